@@ -1,0 +1,18 @@
+# The library: every piece of planner logic lives here; the programs are thin layers over it.
+add_library(tentacles_core
+  src/clothoid.cpp
+  src/fan.cpp
+  src/io.cpp
+  src/json_io.cpp
+  src/provenance.cpp
+)
+add_library(tentacles::core ALIAS tentacles_core)
+target_include_directories(tentacles_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(tentacles_core PUBLIC cxx_std_20)
+target_link_libraries(tentacles_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+  PRIVATE tentacles_warnings yaml-cpp PNG::PNG)
+
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TENTACLES_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";TENTACLES_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";TENTACLES_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";TENTACLES_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}\"")

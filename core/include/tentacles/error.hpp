@@ -1,0 +1,53 @@
+// One error type for everything a user can get wrong: configuration, files, command-line values.
+// The command line turns it into one message on stderr and exit code 2.
+#pragma once
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tentacles {
+
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Formats a value for an error message: the shortest text that reads back as the same double.
+inline std::string show(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  std::array<char, 32> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), value);
+  return std::string(buf.data(), res.ptr);
+}
+
+// `name = value must be ...`: the message form every validator uses.
+[[noreturn]] inline void fail_value(const std::string& name, double value,
+                                    const std::string& requirement) {
+  throw InputError(name + " = " + show(value) + " " + requirement);
+}
+
+inline void require_finite(const std::string& name, double value) {
+  if (!std::isfinite(value)) fail_value(name, value, "must be a finite number");
+}
+
+inline void require_positive(const std::string& name, double value) {
+  require_finite(name, value);
+  if (!(value > 0.0)) fail_value(name, value, "must be > 0");
+}
+
+inline void require_non_negative(const std::string& name, double value) {
+  require_finite(name, value);
+  if (!(value >= 0.0)) fail_value(name, value, "must be >= 0");
+}
+
+inline void require_range(const std::string& name, double value, double lo, double hi) {
+  require_finite(name, value);
+  if (!(value >= lo && value <= hi))
+    fail_value(name, value, "must be in [" + show(lo) + ", " + show(hi) + "]");
+}
+
+}  // namespace tentacles

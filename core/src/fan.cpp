@@ -1,0 +1,178 @@
+#include "tentacles/fan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "tentacles/error.hpp"
+
+namespace tentacles {
+
+Family parse_family(const std::string& name) {
+  if (name == "clothoid") return Family::clothoid;
+  if (name == "circular") return Family::circular;
+  if (name == "vh2008") return Family::vh2008;
+  throw InputError("family = '" + name + "' is not one of clothoid, circular, vh2008");
+}
+
+std::string to_string(Family family) {
+  switch (family) {
+    case Family::clothoid: return "clothoid";
+    case Family::circular: return "circular";
+    case Family::vh2008: return "vh2008";
+  }
+  return "?";
+}
+
+void validate(const FanParams& p) {
+  if (p.count < 2) fail_value("count", p.count, "must be >= 2");
+  if (p.count > 10001) fail_value("count", p.count, "must be <= 10001");
+  require_positive("t0", p.t0);
+  require_positive("L0", p.L0);
+  require_positive("low_speed_length", p.low_speed_length);
+  require_positive("wheelbase", p.wheelbase);
+  require_positive("vehicle_width", p.vehicle_width);
+  require_positive("steer_max", p.steer_max);
+  if (p.steer_max >= std::numbers::pi / 2) fail_value("steer_max", p.steer_max, "must be < pi/2");
+  require_positive("lateral_accel_max", p.lateral_accel_max);
+  require_positive("comfort_decel_max", p.comfort_decel_max);
+  require_positive("collision_distance_min", p.collision_distance_min);
+  require_positive("circular_dc_factor", p.circular_dc_factor);
+  require_positive("speed_max", p.speed_max);
+  if (p.vh_speed_sets < 2) fail_value("vh_speed_sets", p.vh_speed_sets, "must be >= 2");
+  if (p.vh_count < 3 || p.vh_count % 2 == 0 || p.vh_count > 10001)
+    fail_value("vh_count", p.vh_count, "must be odd, in [3, 10001]");
+  require_non_negative("vh_speed_start", p.vh_speed_start);
+  require_positive("vh_speed_end", p.vh_speed_end);
+  if (!(p.vh_speed_end > p.vh_speed_start))
+    fail_value("vh_speed_end", p.vh_speed_end, "must be > vh_speed_start");
+  require_positive("vh_base_length", p.vh_base_length);
+  require_non_negative("vh_length_gain", p.vh_length_gain);
+  require_positive("vh_radius_ratio", p.vh_radius_ratio);
+}
+
+double tentacle_length(const FanParams& p, double v) {
+  return v > 1.0 ? p.t0 * v - p.L0 : p.low_speed_length;
+}
+
+double collision_distance(const FanParams& p, double v) {
+  return std::max(v * v / p.comfort_decel_max, p.collision_distance_min);
+}
+
+double kappa_limit(const FanParams& p) { return std::tan(p.steer_max) / p.wheelbase; }
+
+double kappa_max(const FanParams& p, double v) {
+  const double lim = kappa_limit(p);
+  return v > 0.0 ? std::min(p.lateral_accel_max / (v * v), lim) : lim;
+}
+
+double clothoid_dc(double v) {
+  return v < 3.0 ? 1.4 + 0.2 * v / 3.0 : 1.6 + 0.6 * (v - 3.0) / 15.0;
+}
+
+double initial_kappa(const FanParams& p, double steer) { return std::tan(steer) / p.wheelbase; }
+
+namespace {
+
+Tentacle make_tentacle(int index, double kappa0, double sigma, double length, double kappa_lim) {
+  return {index, kappa0, sigma, length, saturated_clothoid(kappa0, sigma, length, kappa_lim)};
+}
+
+// The speed set of von Hundelshausen 2008 nearest to v: its index, speed, base length and the
+// curvatures of its arcs, ordered from rightmost to leftmost.
+struct SpeedSet {
+  int index;
+  double length;
+  std::vector<double> curvatures;
+};
+
+SpeedSet vh2008_speed_set(const FanParams& p, double v) {
+  const int n = p.vh_speed_sets;
+  int best = 0;
+  double best_gap = INFINITY;
+  for (int j = 0; j < n; ++j) {
+    const double q = static_cast<double>(j) / (n - 1);
+    const double vj = p.vh_speed_start + std::pow(q, 1.2) * (p.vh_speed_end - p.vh_speed_start);
+    if (std::abs(v - vj) < best_gap) {
+      best_gap = std::abs(v - vj);
+      best = j;
+    }
+  }
+  const double q = static_cast<double>(best) / (n - 1);
+  const double length = p.vh_base_length + p.vh_length_gain * std::pow(q, 1.2);
+  const double dphi = 1.2 * std::numbers::pi / 2.0;
+  // 1/R_j written as a curvature, so the last set (q = 1, R = ∞) is straight without dividing by 0.
+  const double seed_curvature = dphi * (1.0 - std::pow(q, 0.9)) / length;
+  const int half = p.vh_count / 2;  // 40 for 81 arcs: k < 40 one side, 40 straight, k > 40 other
+  // k < half: radius ρ^k·R_j (left); k = half: straight; k > half: radius −ρ^(k−half−1)·R_j.
+  std::vector<double> curv;
+  curv.reserve(p.vh_count);
+  for (int k = 0; k < p.vh_count; ++k) {
+    if (k < half) curv.push_back(seed_curvature / std::pow(p.vh_radius_ratio, k));
+    else if (k == half) curv.push_back(0.0);
+    else curv.push_back(-seed_curvature / std::pow(p.vh_radius_ratio, k - half - 1));
+  }
+  // The original numbering is not monotone in curvature; sort so that index 0 is the rightmost.
+  std::sort(curv.begin(), curv.end());
+  return {best, length, curv};
+}
+
+}  // namespace
+
+Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
+  validate(p);
+  require_range("speed", speed, 0.0, p.speed_max);
+  require_finite("steer", steer);
+  if (std::abs(steer) > p.steer_max)
+    fail_value("steer", steer, "must satisfy |steer| <= steer_max = " + show(p.steer_max));
+
+  Fan fan;
+  fan.family = family;
+  fan.speed = speed;
+  fan.steer = steer;
+  fan.length = tentacle_length(p, speed);
+  if (!(fan.length > 0.0))
+    fail_value("tentacle length t0*v - L0", fan.length, "must be > 0 (check t0 and L0)");
+  fan.collision_distance = collision_distance(p, speed);
+  fan.kappa0 = initial_kappa(p, steer);
+  fan.kappa_limit = kappa_limit(p);
+  fan.kappa_max = kappa_max(p, speed);
+
+  switch (family) {
+    case Family::clothoid: {
+      fan.dc = clothoid_dc(speed);
+      const double lc = fan.collision_distance;
+      const double first = (-fan.kappa_max - fan.kappa0) / lc;
+      const double spacing = (2.0 * fan.kappa_max / lc) / (p.count - 1);
+      for (int i = 0; i < p.count; ++i)
+        fan.tentacles.push_back(
+            make_tentacle(i, fan.kappa0, first + i * spacing, fan.length, fan.kappa_limit));
+      break;
+    }
+    case Family::circular: {
+      fan.dc = p.circular_dc_factor * p.vehicle_width;
+      const double spacing = 2.0 * fan.kappa_max / (p.count - 1);
+      for (int i = 0; i < p.count; ++i)
+        fan.tentacles.push_back(
+            make_tentacle(i, -fan.kappa_max + i * spacing, 0.0, fan.length, fan.kappa_limit));
+      break;
+    }
+    case Family::vh2008: {
+      fan.dc = p.circular_dc_factor * p.vehicle_width;
+      const SpeedSet set = vh2008_speed_set(p, speed);
+      fan.speed_set = set.index;
+      fan.length = set.length;
+      fan.kappa_max = std::max(std::abs(set.curvatures.front()), std::abs(set.curvatures.back()));
+      for (std::size_t i = 0; i < set.curvatures.size(); ++i) {
+        // The original arcs are kept as they are, even beyond this car's steering limit.
+        Tentacle t{static_cast<int>(i), set.curvatures[i], 0.0, set.length, {}};
+        t.path.segments.push_back({0.0, 0.0, 0.0, set.curvatures[i], 0.0, set.length});
+        fan.tentacles.push_back(std::move(t));
+      }
+      break;
+    }
+  }
+  return fan;
+}
+
+}  // namespace tentacles

@@ -1,0 +1,67 @@
+#include "tentacles/json_io.hpp"
+
+#include "tentacles/error.hpp"
+
+namespace tentacles {
+
+nlohmann::json fan_params_json(const FanParams& p) {
+  return {{"count", p.count},
+          {"t0", p.t0},
+          {"L0", p.L0},
+          {"wheelbase", p.wheelbase},
+          {"vehicle_width", p.vehicle_width},
+          {"steer_max", p.steer_max},
+          {"lateral_accel_max", p.lateral_accel_max},
+          {"comfort_decel_max", p.comfort_decel_max},
+          {"collision_distance_min", p.collision_distance_min}};
+}
+
+nlohmann::json fan_params_full_json(const FanParams& p) {
+  nlohmann::json j = fan_params_json(p);
+  j["low_speed_length"] = p.low_speed_length;
+  j["circular_dc_factor"] = p.circular_dc_factor;
+  j["speed_max"] = p.speed_max;
+  j["vh_speed_sets"] = p.vh_speed_sets;
+  j["vh_count"] = p.vh_count;
+  j["vh_speed_start"] = p.vh_speed_start;
+  j["vh_speed_end"] = p.vh_speed_end;
+  j["vh_base_length"] = p.vh_base_length;
+  j["vh_length_gain"] = p.vh_length_gain;
+  j["vh_radius_ratio"] = p.vh_radius_ratio;
+  return j;
+}
+
+nlohmann::json fan_json(const Fan& fan, const FanParams& p, double step) {
+  require_positive("step", step);
+  if (fan.length / step > 1e6) fail_value("step", step, "gives more than 1e6 points a tentacle");
+  nlohmann::json j = {{"family", to_string(fan.family)},
+                      {"speed", fan.speed},
+                      {"steer", fan.steer},
+                      {"params", fan_params_json(p)},
+                      {"length", fan.length},
+                      {"collision_distance", fan.collision_distance},
+                      {"kappa0", fan.kappa0},
+                      {"kappa_max", fan.kappa_max},
+                      {"kappa_limit", fan.kappa_limit},
+                      {"dc", fan.dc}};
+  if (fan.family == Family::vh2008) {
+    j["speed_set"] = fan.speed_set;
+    j["note"] = "vh2008 speed sets as restated by a public re-implementation, not verified";
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (const Tentacle& t : fan.tentacles) {
+    const SampledPath sp = sample(t.path, step);
+    nlohmann::json points = nlohmann::json::array();
+    for (std::size_t k = 0; k < sp.size(); ++k)
+      points.push_back({sp.s[k], sp.x[k], sp.y[k], sp.theta[k], sp.kappa[k]});
+    list.push_back({{"index", t.index},
+                    {"kappa0", t.kappa0},
+                    {"sharpness", t.sharpness},
+                    {"length", t.length},
+                    {"points", std::move(points)}});
+  }
+  j["tentacles"] = std::move(list);
+  return j;
+}
+
+}  // namespace tentacles

@@ -1,0 +1,106 @@
+#!/usr/bin/python3
+"""The command line's contract, through the real binary: JSON keys and values against an
+independent Python implementation of the fan formulas, and exit code 2 with a message on bad input.
+Usage: cli_contract.py PATH/TO/tentacles"""
+import json
+import math
+import subprocess
+import sys
+
+BIN = sys.argv[1]
+failures = 0
+
+
+def check(cond, what):
+    global failures
+    if not cond:
+        failures += 1
+        print("FAIL:", what)
+
+
+def run(*args):
+    return subprocess.run([BIN, *args], capture_output=True, text=True, timeout=120)
+
+
+def ref_point(k0, sigma, klim, s, n=4000):
+    """Position on the saturated clothoid by composite Simpson over the saturated curvature."""
+    s_sat = s
+    if sigma != 0:
+        target = klim if sigma > 0 else -klim
+        s_sat = min(max((target - k0) / sigma, 0.0), s)
+
+    def theta(t):
+        if t <= s_sat:
+            return k0 * t + 0.5 * sigma * t * t
+        th_sat = k0 * s_sat + 0.5 * sigma * s_sat * s_sat
+        return th_sat + (klim if sigma > 0 else -klim) * (t - s_sat)
+
+    def simpson(a, b, f):
+        if b <= a:
+            return 0.0
+        h = (b - a) / n
+        acc = f(a) + f(b)
+        for i in range(1, n):
+            acc += (4 if i % 2 else 2) * f(a + i * h)
+        return acc * h / 3
+
+    x = simpson(0, s_sat, lambda t: math.cos(theta(t))) + simpson(s_sat, s, lambda t: math.cos(theta(t)))
+    y = simpson(0, s_sat, lambda t: math.sin(theta(t))) + simpson(s_sat, s, lambda t: math.sin(theta(t)))
+    return x, y
+
+
+def check_fan(family, v, steer):
+    r = run("fan", "--speed", str(v), "--steer", str(steer), "--family", family, "--json")
+    check(r.returncode == 0, f"fan {family} {v} {steer} exit {r.returncode}: {r.stderr}")
+    j = json.loads(r.stdout)
+    for key in ["family", "speed", "steer", "params", "length", "collision_distance", "kappa0",
+                "kappa_max", "kappa_limit", "dc", "tentacles"]:
+        check(key in j, f"key {key}")
+    L = 7 * v - 5 if v > 1 else 2.0
+    lc = max(v * v / 1.5, 2.0)
+    klim = math.tan(0.5) / 2.61
+    kmax = min(3.0 / (v * v), klim) if v > 0 else klim
+    k0 = math.tan(steer) / 2.61
+    check(abs(j["length"] - L) < 1e-12, "length")
+    check(abs(j["collision_distance"] - lc) < 1e-12, "Lc")
+    check(abs(j["kappa_max"] - kmax) < 1e-12, "kappa_max")
+    check(len(j["tentacles"]) == 41, "41 tentacles")
+    for t in j["tentacles"][::8]:
+        i = t["index"]
+        if family == "clothoid":
+            sigma = (-kmax - k0) / lc + i * (2 * kmax / lc) / 40
+            kap0 = k0
+        else:
+            sigma = 0.0
+            kap0 = -kmax + i * 2 * kmax / 40
+        check(abs(t["sharpness"] - sigma) < 1e-12, f"sharpness {i}")
+        pts = t["points"]
+        check(pts[0][0] == 0.0 and abs(pts[-1][0] - L) < 1e-12, "first and last s")
+        for p in pts[:: max(1, len(pts) // 5)] + [pts[-1]]:
+            x, y = ref_point(kap0, sigma, klim, p[0])
+            check(abs(p[1] - x) < 1e-6 and abs(p[2] - y) < 1e-6,
+                  f"{family} v={v} steer={steer} tentacle {i} s={p[0]}: {p[1:3]} vs {(x, y)}")
+
+
+for family in ["clothoid", "circular"]:
+    for v, steer in [(0.0, 0.0), (0.5, 0.4), (3.0, -0.3), (6.0, 0.1), (10.0, 0.3), (15.0, -0.5), (4.37, 0.123)]:
+        check_fan(family, v, steer)
+
+r = run("fan", "--speed", "6", "--steer", "0.1", "--json")
+check(json.loads(r.stdout)["params"]["count"] == 41, "params.count")
+check(run("fan", "--speed", "6").returncode == 0, "table output")
+check(run("fan", "--speed", "6", "--family", "vh2008", "--json").returncode == 0, "vh2008")
+
+for bad in [["--speed", "31"], ["--speed", "-1"], ["--speed", "nan"], ["--speed", "inf"],
+            ["--speed", "5", "--steer", "0.6"], ["--speed", "5", "--steer", "nan"],
+            ["--speed", "5", "--count", "1"], ["--speed", "5", "--wheelbase", "0"],
+            ["--speed", "5", "--lateral-accel-max", "-1"], ["--speed", "5", "--comfort-decel-max", "0"],
+            ["--speed", "5", "--step", "0"], ["--speed", "abc"], ["--speed", "5", "--family", "x"],
+            ["--speed", "5", "--no-such-flag"], []]:
+    r = run("fan", *bad)
+    check(r.returncode == 2, f"fan {bad}: exit {r.returncode}")
+    check(r.stdout == "", f"fan {bad}: no output on stdout")
+    check(r.stderr.strip() != "", f"fan {bad}: a message on stderr")
+
+print(f"cli_contract: {'ok' if failures == 0 else str(failures) + ' failures'}")
+sys.exit(1 if failures else 0)
