@@ -2,9 +2,20 @@
 add_library(tentacles_core
   src/clothoid.cpp
   src/fan.cpp
+  src/grid.cpp
+  src/ros_map.cpp
+  src/world.cpp
+  src/lidar.cpp
+  src/csv.cpp
+  src/reference_path.cpp
+  src/classify.cpp
+  src/criteria.cpp
+  src/select.cpp
+  src/planner.cpp
   src/io.cpp
   src/json_io.cpp
   src/provenance.cpp
+  src/data_root.cpp
 )
 add_library(tentacles::core ALIAS tentacles_core)
 target_include_directories(tentacles_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -16,3 +27,5 @@ target_link_libraries(tentacles_core
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "TENTACLES_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";TENTACLES_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";TENTACLES_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";TENTACLES_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}\"")
+set_source_files_properties(src/data_root.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TENTACLES_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")

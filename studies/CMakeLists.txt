@@ -3,6 +3,7 @@ add_executable(tentacles
   main.cpp
   options.cpp
   cmd_fan.cpp
+  cmd_plan.cpp
   cmd_study.cpp
   study_fans.cpp
 )

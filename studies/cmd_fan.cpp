@@ -20,7 +20,8 @@ Subcommand add_fan(CLI::App& app) {
   cmd->add_option("--speed", o->speed, "vehicle speed v [m/s]")->required();
   cmd->add_option("--steer", o->steer, "current steering angle δ0 [rad]")->capture_default_str();
   cmd->add_option("--family", o->family, "clothoid | circular | vh2008")->capture_default_str();
-  cmd->add_option("--step", o->step, "sample spacing along each tentacle [m]")->capture_default_str();
+  cmd->add_option("--step", o->step, "sample spacing along each tentacle [m]")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object");
   add_fan_param_options(*cmd, o->params);
 
@@ -34,8 +35,9 @@ Subcommand add_fan(CLI::App& app) {
             std::printf("%s fan: v = %.3f m/s, steer = %.4f rad, L = %.3f m, Lc = %.3f m,\n",
                         to_string(fan.family).c_str(), fan.speed, fan.steer, fan.length,
                         fan.collision_distance);
-            std::printf("  kappa0 = %.5f 1/m, kappa_max = %.5f 1/m, kappa_limit = %.5f 1/m, dc = %.3f m\n",
-                        fan.kappa0, fan.kappa_max, fan.kappa_limit, fan.dc);
+            std::printf(
+                "  kappa0 = %.5f 1/m, kappa_max = %.5f 1/m, kappa_limit = %.5f 1/m, dc = %.3f m\n",
+                fan.kappa0, fan.kappa_max, fan.kappa_limit, fan.dc);
             std::printf("%5s %12s %12s %9s %10s %10s %10s\n", "index", "kappa0", "sharpness",
                         "length", "x_end", "y_end", "theta_end");
             for (const Tentacle& t : fan.tentacles) {

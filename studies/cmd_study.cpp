@@ -17,8 +17,8 @@ Subcommand add_study(CLI::App& app) {
   cmd->add_option("--out", o->out, "results folder")->capture_default_str();
   add_fan_param_options(*cmd, o->params);
   return {cmd, [o] {
-            const std::string table = studies::run_fan_study(std::filesystem::path(o->out) / "fans",
-                                                             o->params);
+            const std::string table =
+                studies::run_fan_study(std::filesystem::path(o->out) / "fans", o->params);
             std::cout << "Fan quantities (clothoid and circular, delta0 = 0):\n" << table;
             return 0;
           }};

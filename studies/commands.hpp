@@ -15,6 +15,7 @@ struct Subcommand {
 
 Subcommand add_fan(CLI::App& app);
 Subcommand add_study(CLI::App& app);
+Subcommand add_plan(CLI::App& app);
 
 // One flag per fan parameter (e.g. --wheelbase, --lateral-accel-max), shared by every command
 // that builds fans.

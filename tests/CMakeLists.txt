@@ -2,7 +2,17 @@ include(GoogleTest)
 add_executable(tentacles_tests
   test_clothoid.cpp
   test_fan.cpp
+  test_grid.cpp
+  test_classify.cpp
+  test_sensors.cpp
 )
+# The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
+if(DEFINED ENV{TENTACLES_DATA_ROOT})
+  set(TENTACLES_TEST_DATA_ROOT "$ENV{TENTACLES_DATA_ROOT}")
+else()
+  get_filename_component(TENTACLES_TEST_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/datasets" ABSOLUTE)
+endif()
+target_compile_definitions(tentacles_tests PRIVATE TENTACLES_TEST_DATA_ROOT="${TENTACLES_TEST_DATA_ROOT}")
 target_link_libraries(tentacles_tests PRIVATE tentacles::core GTest::gtest_main tentacles_warnings)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
 

@@ -102,5 +102,47 @@ for bad in [["--speed", "31"], ["--speed", "-1"], ["--speed", "nan"], ["--speed"
     check(r.stdout == "", f"fan {bad}: no output on stdout")
     check(r.stderr.strip() != "", f"fan {bad}: a message on stderr")
 
+# plan: a map the test writes, a reference CSV, and every kind of bad input.
+import os
+import tempfile
+
+tmp = tempfile.mkdtemp(prefix="tentacles_cli_")
+W = 400
+pix = bytearray([254] * (W * W))
+for iy in range(195, 205):  # an obstacle 20 m ahead on the x axis
+    for ix in range(279, 282):
+        pix[(W - 1 - iy) * W + ix] = 0
+open(os.path.join(tmp, "m.pgm"), "wb").write(b"P5\n%d %d\n255\n" % (W, W) + bytes(pix))
+open(os.path.join(tmp, "m.yaml"), "w").write("image: m.pgm\nresolution: 0.25\norigin: [-50, -50, 0]\n")
+open(os.path.join(tmp, "ref.csv"), "w").write("x,y\n0,1\n50,1\n")
+open(os.path.join(tmp, "ref1.csv"), "w").write("x,y\n0,1\n")
+open(os.path.join(tmp, "refbad.csv"), "w").write("0,1\n5,nan\n")
+open(os.path.join(tmp, "bad.yaml"), "w").write("image: [m.pgm\n")
+open(os.path.join(tmp, "nopgm.yaml"), "w").write("image: none.pgm\nresolution: 0.25\norigin: [0, 0, 0]\n")
+m = os.path.join(tmp, "m.yaml")
+r = run("plan", "--grid", m, "--speed", "6", "--json")
+check(r.returncode == 0, f"plan: {r.stderr}")
+j = json.loads(r.stdout)
+for key in ["family", "speed", "steer", "collision_distance", "dc", "selected", "fallback", "deceleration", "tentacles"]:
+    check(key in j, f"plan key {key}")
+for key in ["index", "navigable", "obstacle_distance", "clearance", "curvature", "trajectory", "combined"]:
+    check(key in j["tentacles"][0], f"plan tentacle key {key}")
+check(j["tentacles"][20]["obstacle_distance"] is not None and not j["tentacles"][20]["navigable"], "obstacle ahead")
+check(j["tentacles"][j["selected"]]["navigable"], "selected is navigable")
+check(run("plan", "--grid", m, "--speed", "6", "--reference", os.path.join(tmp, "ref.csv"), "--json").returncode == 0, "reference csv")
+for bad in [["--grid", os.path.join(tmp, "none.yaml"), "--speed", "6"],
+            ["--grid", os.path.join(tmp, "bad.yaml"), "--speed", "6"],
+            ["--grid", os.path.join(tmp, "nopgm.yaml"), "--speed", "6"],
+            ["--grid", m, "--speed", "6", "--reference", os.path.join(tmp, "ref1.csv")],
+            ["--grid", m, "--speed", "6", "--reference", os.path.join(tmp, "refbad.csv")],
+            ["--grid", m, "--speed", "6", "--reference", os.path.join(tmp, "missing.csv")],
+            ["--grid", m, "--speed", "nan"], ["--grid", m, "--speed", "6", "--a0", "-1"],
+            ["--grid", m, "--speed", "6", "--engine", "warp"],
+            ["--pointcloud", os.path.join(tmp, "m.pgm"), "--format", "kitti", "--speed", "3"],
+            ["--speed", "6"]]:
+    r = run("plan", *bad)
+    check(r.returncode == 2, f"plan {bad}: exit {r.returncode}")
+    check(r.stdout == "" and r.stderr.strip() != "", f"plan {bad}: one message on stderr, none on stdout")
+
 print(f"cli_contract: {'ok' if failures == 0 else str(failures) + ' failures'}")
 sys.exit(1 if failures else 0)

@@ -51,17 +51,19 @@ TEST_P(ClothoidAccuracy, MatchesReferenceOver100m) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Cases, ClothoidAccuracy,
-    ::testing::Values(Case{"line", {0, 0, 0, 0, 0, 100}}, Case{"line_tilted", {1, -2, 0.7, 0, 0, 100}},
-                      Case{"near_line", {0, 0, 0, 1e-12, 1e-15, 100}},
-                      Case{"circle", {0, 0, 0, 0.2, 0, 100}},
-                      Case{"circle_right", {0, 0, 0.3, -0.15, 0, 100}},
-                      Case{"near_circle", {0, 0, 0, 0.1, 1e-13, 100}},
-                      Case{"clothoid", {0, 0, 0, 0.0384, -0.00507, 100}},
-                      Case{"clothoid_steep", {3, 4, -1.0, -0.2, 0.004, 100}},
-                      Case{"pure_spiral", {0, 0, 0, 0, 0.001, 100}}),
-    [](const ::testing::TestParamInfo<Case>& tp) { return std::string(tp.param.name); });
+INSTANTIATE_TEST_SUITE_P(Cases, ClothoidAccuracy,
+                         ::testing::Values(Case{"line", {0, 0, 0, 0, 0, 100}},
+                                           Case{"line_tilted", {1, -2, 0.7, 0, 0, 100}},
+                                           Case{"near_line", {0, 0, 0, 1e-12, 1e-15, 100}},
+                                           Case{"circle", {0, 0, 0, 0.2, 0, 100}},
+                                           Case{"circle_right", {0, 0, 0.3, -0.15, 0, 100}},
+                                           Case{"near_circle", {0, 0, 0, 0.1, 1e-13, 100}},
+                                           Case{"clothoid", {0, 0, 0, 0.0384, -0.00507, 100}},
+                                           Case{"clothoid_steep", {3, 4, -1.0, -0.2, 0.004, 100}},
+                                           Case{"pure_spiral", {0, 0, 0, 0, 0.001, 100}}),
+                         [](const ::testing::TestParamInfo<Case>& tp) {
+                           return std::string(tp.param.name);
+                         });
 
 TEST(Clothoid, CircleClosedForm) {
   const double k = 0.05;

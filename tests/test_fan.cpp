@@ -18,6 +18,10 @@ struct State {
   double v, steer;
 };
 
+void PrintTo(const State& s, std::ostream* os) {
+  *os << "v=" << s.v << " steer=" << s.steer;
+}
+
 class FanFormulas : public ::testing::TestWithParam<State> {};
 
 TEST_P(FanFormulas, ClothoidFanMatchesTheFormulas) {
@@ -91,9 +95,8 @@ TEST_P(FanFormulas, MirrorSymmetry) {
 INSTANTIATE_TEST_SUITE_P(Grid, FanFormulas,
                          ::testing::Values(State{0, 0}, State{0, 0.3}, State{0, -0.5}, State{1, 0},
                                            State{1, -0.3}, State{3, 0.5}, State{3, 0},
-                                           State{6, 0.3}, State{6, -0.3}, State{6, 0},
-                                           State{15, 0}, State{15, 0.5}, State{15, -0.5},
-                                           State{10, 0.1}));
+                                           State{6, 0.3}, State{6, -0.3}, State{6, 0}, State{15, 0},
+                                           State{15, 0.5}, State{15, -0.5}, State{10, 0.1}));
 
 TEST(FanFormulas, PaperExampleAt6mps) {
   const Fan fan = make_fan(Family::clothoid, kDefault, 6.0, 0.1);
@@ -172,8 +175,9 @@ TEST(FanBadInput, RefusedWithTheParameterAndValue) {
   for (const auto& [p, msg] : bad)
     expect_input_error([&] { make_fan(Family::clothoid, p, 5, 0); }, msg);
   // A length that becomes non-positive through t0 and L0.
-  expect_input_error([&] { make_fan(Family::clothoid, with([](FanParams& p) { p.L0 = 20; }), 2, 0); },
-                     "tentacle length");
+  expect_input_error(
+      [&] { make_fan(Family::clothoid, with([](FanParams& p) { p.L0 = 20; }), 2, 0); },
+      "tentacle length");
   expect_input_error([] { parse_family("spiral"); }, "family = 'spiral'");
 }
 

@@ -17,9 +17,12 @@ Family parse_family(const std::string& name) {
 
 std::string to_string(Family family) {
   switch (family) {
-    case Family::clothoid: return "clothoid";
-    case Family::circular: return "circular";
-    case Family::vh2008: return "vh2008";
+    case Family::clothoid:
+      return "clothoid";
+    case Family::circular:
+      return "circular";
+    case Family::vh2008:
+      return "vh2008";
   }
   return "?";
 }
@@ -59,7 +62,9 @@ double collision_distance(const FanParams& p, double v) {
   return std::max(v * v / p.comfort_decel_max, p.collision_distance_min);
 }
 
-double kappa_limit(const FanParams& p) { return std::tan(p.steer_max) / p.wheelbase; }
+double kappa_limit(const FanParams& p) {
+  return std::tan(p.steer_max) / p.wheelbase;
+}
 
 double kappa_max(const FanParams& p, double v) {
   const double lim = kappa_limit(p);
@@ -70,7 +75,9 @@ double clothoid_dc(double v) {
   return v < 3.0 ? 1.4 + 0.2 * v / 3.0 : 1.6 + 0.6 * (v - 3.0) / 15.0;
 }
 
-double initial_kappa(const FanParams& p, double steer) { return std::tan(steer) / p.wheelbase; }
+double initial_kappa(const FanParams& p, double steer) {
+  return std::tan(steer) / p.wheelbase;
+}
 
 namespace {
 
@@ -108,9 +115,12 @@ SpeedSet vh2008_speed_set(const FanParams& p, double v) {
   std::vector<double> curv;
   curv.reserve(p.vh_count);
   for (int k = 0; k < p.vh_count; ++k) {
-    if (k < half) curv.push_back(seed_curvature / std::pow(p.vh_radius_ratio, k));
-    else if (k == half) curv.push_back(0.0);
-    else curv.push_back(-seed_curvature / std::pow(p.vh_radius_ratio, k - half - 1));
+    if (k < half)
+      curv.push_back(seed_curvature / std::pow(p.vh_radius_ratio, k));
+    else if (k == half)
+      curv.push_back(0.0);
+    else
+      curv.push_back(-seed_curvature / std::pow(p.vh_radius_ratio, k - half - 1));
   }
   // The original numbering is not monotone in curvature; sort so that index 0 is the rightmost.
   std::sort(curv.begin(), curv.end());

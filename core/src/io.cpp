@@ -1,9 +1,10 @@
 #include "tentacles/io.hpp"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <sstream>
 #include <system_error>
-#include <unistd.h>
 
 #include "tentacles/error.hpp"
 

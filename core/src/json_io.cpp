@@ -64,4 +64,49 @@ nlohmann::json fan_json(const Fan& fan, const FanParams& p, double step) {
   return j;
 }
 
+nlohmann::json decision_json(const Fan& fan, const Decision& d, const std::string& engine) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const TentacleRecord& r : d.records) {
+    list.push_back({{"index", r.index},
+                    {"navigable", r.navigable},
+                    {"obstacle_distance", r.obstacle_distance ? nlohmann::json(*r.obstacle_distance)
+                                                              : nlohmann::json(nullptr)},
+                    {"leaves_grid", r.leaves_grid},
+                    {"sharpness", r.sharpness},
+                    {"clearance", r.clearance},
+                    {"curvature", r.curvature},
+                    {"trajectory_distance", r.trajectory_distance},
+                    {"trajectory", r.trajectory},
+                    {"weighted",
+                     {{"clearance", r.weighted_clearance},
+                      {"curvature", r.weighted_curvature},
+                      {"trajectory", r.weighted_trajectory}}},
+                    {"combined", r.combined}});
+  }
+  return {{"family", to_string(fan.family)},
+          {"engine", engine},
+          {"speed", fan.speed},
+          {"steer", fan.steer},
+          {"collision_distance", fan.collision_distance},
+          {"length", fan.length},
+          {"kappa_max", fan.kappa_max},
+          {"dc", fan.dc},
+          {"selected", d.selected},
+          {"fallback", d.fallback},
+          {"deceleration", d.deceleration},
+          {"deceleration_capped", d.deceleration_capped},
+          {"tentacles", std::move(list)}};
+}
+
+nlohmann::json planner_params_json(const PlannerParams& p) {
+  return {{"a0", p.a0},
+          {"a1", p.a1},
+          {"a2", p.a2},
+          {"clearance_half_distance", p.clearance_half_distance},
+          {"heading_weight", p.heading_weight},
+          {"sample_step", p.sample_step},
+          {"fallback_margin", p.fallback_margin},
+          {"fallback_decel_max", p.fallback_decel_max}};
+}
+
 }  // namespace tentacles

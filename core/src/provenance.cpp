@@ -37,8 +37,10 @@ BuildInfo build_info() {
     BuildInfo b;
     const std::string dir = TENTACLES_SOURCE_DIR;
     b.git_sha = run("git -C '" + dir + "' rev-parse HEAD 2>/dev/null");
-    if (b.git_sha.empty()) b.git_sha = "unknown";
-    else if (!run("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null").empty())
+    if (b.git_sha.empty())
+      b.git_sha = "unknown";
+    else if (!run("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null")
+                  .empty())
       b.git_sha += "+dirty";
     b.build_type = TENTACLES_BUILD_TYPE;
     b.compiler = TENTACLES_COMPILER;
@@ -51,9 +53,10 @@ BuildInfo build_info() {
 
 nlohmann::json provenance(int threads, std::uint64_t seed, const nlohmann::json& config) {
   const BuildInfo b = build_info();
-  return {{"git_sha", b.git_sha}, {"build_type", b.build_type}, {"compiler", b.compiler},
-          {"flags", b.flags},     {"cpu", b.cpu},               {"threads", threads},
-          {"seed", seed},         {"config", config}};
+  return {{"git_sha", b.git_sha},   {"build_type", b.build_type},
+          {"compiler", b.compiler}, {"flags", b.flags},
+          {"cpu", b.cpu},           {"threads", threads},
+          {"seed", seed},           {"config", config}};
 }
 
 }  // namespace tentacles

@@ -17,18 +17,18 @@ std::string to_string(Family family);
 // Every tunable number of the fans. Defaults are the paper's, or the project's choice where the
 // paper gives none (see ../shared/papers/NOTES.md).
 struct FanParams {
-  int count{41};                      // tentacles per fan (clothoid, circular)
-  double t0{7.0};                     // [s]   length L(v) = t0·v − L0 for v > 1 m/s
-  double L0{5.0};                     // [m]
-  double low_speed_length{2.0};       // [m]   L(v) for v <= 1 m/s
-  double wheelbase{2.61};             // [m]   Peugeot 308
-  double vehicle_width{1.8};          // [m]
-  double steer_max{0.5};              // [rad] δmax
-  double lateral_accel_max{3.0};      // [m/s²] amax: κmax = amax/v² (paper gives none)
-  double comfort_decel_max{1.5};      // [m/s²] acmax: Lc = v²/acmax (eq. 6)
-  double collision_distance_min{2.0}; // [m]   floor of Lc at low speed
-  double circular_dc_factor{2.0};     // circular/vh2008 classification radius = factor × width
-  double speed_max{30.0};             // [m/s] speeds above are refused as input errors
+  int count{41};                       // tentacles per fan (clothoid, circular)
+  double t0{7.0};                      // [s]   length L(v) = t0·v − L0 for v > 1 m/s
+  double L0{5.0};                      // [m]
+  double low_speed_length{2.0};        // [m]   L(v) for v <= 1 m/s
+  double wheelbase{2.61};              // [m]   Peugeot 308
+  double vehicle_width{1.8};           // [m]
+  double steer_max{0.5};               // [rad] δmax
+  double lateral_accel_max{3.0};       // [m/s²] amax: κmax = amax/v² (paper gives none)
+  double comfort_decel_max{1.5};       // [m/s²] acmax: Lc = v²/acmax (eq. 6)
+  double collision_distance_min{2.0};  // [m]   floor of Lc at low speed
+  double circular_dc_factor{2.0};      // circular/vh2008 classification radius = factor × width
+  double speed_max{30.0};              // [m/s] speeds above are refused as input errors
 
   // von Hundelshausen 2008 speed sets, as restated in NOTES.md (not verified against the original).
   int vh_speed_sets{16};
@@ -44,19 +44,19 @@ struct FanParams {
 void validate(const FanParams& p);
 
 // The closed-form quantities of the fan at speed v [m/s].
-double tentacle_length(const FanParams& p, double v);      // L(v) [m]
-double collision_distance(const FanParams& p, double v);   // Lc(v) [m]
-double kappa_limit(const FanParams& p);                    // tan(δmax)/ℓ [1/m]
-double kappa_max(const FanParams& p, double v);            // min(amax/v², κlim) [1/m]
-double clothoid_dc(double v);                              // dc(v) of §II-C [m]
-double initial_kappa(const FanParams& p, double steer);    // tan(δ0)/ℓ [1/m]
+double tentacle_length(const FanParams& p, double v);     // L(v) [m]
+double collision_distance(const FanParams& p, double v);  // Lc(v) [m]
+double kappa_limit(const FanParams& p);                   // tan(δmax)/ℓ [1/m]
+double kappa_max(const FanParams& p, double v);           // min(amax/v², κlim) [1/m]
+double clothoid_dc(double v);                             // dc(v) of §II-C [m]
+double initial_kappa(const FanParams& p, double steer);   // tan(δ0)/ℓ [1/m]
 
 struct Tentacle {
-  int index{0};         // 0 is the rightmost tentacle
-  double kappa0{0.0};   // curvature at s = 0 [1/m]
+  int index{0};           // 0 is the rightmost tentacle
+  double kappa0{0.0};     // curvature at s = 0 [1/m]
   double sharpness{0.0};  // σ [1/m²], 0 for arcs
-  double length{0.0};   // [m]
-  ClothoidPath path;    // starts at the centre of gravity, heading +x
+  double length{0.0};     // [m]
+  ClothoidPath path;      // starts at the centre of gravity, heading +x
 };
 
 struct Fan {

@@ -9,6 +9,7 @@ namespace tentacles {
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 // Reads a whole file; throws InputError naming the file when it is missing or unreadable.
-std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t(1) << 31);
+std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = std::size_t(1)
+                                                                                 << 31);
 
 }  // namespace tentacles

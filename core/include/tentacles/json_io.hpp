@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "tentacles/fan.hpp"
+#include "tentacles/planner_params.hpp"
+#include "tentacles/select.hpp"
 
 namespace tentacles {
 
@@ -13,5 +15,10 @@ nlohmann::json fan_params_json(const FanParams& p);
 nlohmann::json fan_params_full_json(const FanParams& p);
 // The fan as `tentacles fan --json` prints it, points every `step` m.
 nlohmann::json fan_json(const Fan& fan, const FanParams& p, double step);
+
+// The decision as `tentacles plan --json` prints it: the keys, plus every critic's raw and
+// weighted score for each tentacle.
+nlohmann::json decision_json(const Fan& fan, const Decision& d, const std::string& engine);
+nlohmann::json planner_params_json(const PlannerParams& p);
 
 }  // namespace tentacles

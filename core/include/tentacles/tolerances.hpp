@@ -10,6 +10,9 @@ inline constexpr double kArcLengthEps = 1e-9;
 inline constexpr double kPanelMaxTurn = 0.5;
 // Combined scores closer than this are a tie (broken by |sharpness|, then index).
 inline constexpr double kScoreTieEps = 1e-12;
+// Sharpnesses closer than this are equal for tie-breaking [1/m²]: mirrored tentacles i and
+// count−1−i differ by rounding only.
+inline constexpr double kSharpnessTieEps = 1e-12;
 // Clothoid positions agree with the high-precision reference to this [m] over 100 m.
 inline constexpr double kClothoidPositionTol = 1e-9;
 

@@ -1,0 +1,69 @@
+// The occupancy grid (paper §II-A) and the bit-packed copy the planner reads.
+//
+// Axis convention: the grid lies in the vehicle frame (x forward, y left). Cell (ix, iy) covers
+// [origin_x + ix·res, origin_x + (ix+1)·res) × [origin_y + iy·res, origin_y + (iy+1)·res); its
+// centre is at origin + (i + 0.5)·res. Storage is row-major by iy: index = iy·nx + ix. An
+// ego-centred grid puts the centre of gravity at the grid centre: origin = −(n·res)/2.
+//
+// Cells outside the grid are outside what the sensor saw and take no part in classification:
+// they are skipped, never counted as obstacles, and a tentacle whose zone reaches them is
+// reported as leaving the grid.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace tentacles {
+
+enum class Cell : std::uint8_t { free = 0, occupied = 1, unknown = 2 };
+
+struct GridSpec {
+  int nx{800};
+  int ny{800};
+  double resolution{0.25};  // [m] cell side
+  double origin_x{-100.0};  // [m] lower-left corner of cell (0, 0) in the vehicle frame
+  double origin_y{-100.0};  // [m]
+
+  // The paper's simulation grid (800 × 800 of 0.25 m) and experimental grid (400 × 400).
+  static GridSpec ego_centred(int nx, int ny, double resolution);
+  static GridSpec paper_simulation() { return ego_centred(800, 800, 0.25); }
+  static GridSpec paper_experiment() { return ego_centred(400, 400, 0.25); }
+
+  double centre_x(int ix) const { return origin_x + (ix + 0.5) * resolution; }
+  double centre_y(int iy) const { return origin_y + (iy + 0.5) * resolution; }
+  bool contains(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < nx && iy < ny; }
+  std::size_t cell_count() const { return static_cast<std::size_t>(nx) * ny; }
+};
+
+// Refuses sizes and resolutions that are not finite, not positive, or too large to hold
+// (more than kMaxGridCells cells).
+inline constexpr std::size_t kMaxGridCells = std::size_t(1) << 26;  // 67 M cells, 8192²
+void validate(const GridSpec& spec);
+
+struct OccupancyGrid {
+  GridSpec spec;
+  std::vector<Cell> cells;  // row-major by iy
+
+  OccupancyGrid() = default;
+  OccupancyGrid(const GridSpec& s, Cell fill);
+
+  Cell at(int ix, int iy) const { return cells[static_cast<std::size_t>(iy) * spec.nx + ix]; }
+  Cell& at(int ix, int iy) { return cells[static_cast<std::size_t>(iy) * spec.nx + ix]; }
+  std::size_t count(Cell c) const;
+};
+
+// 1 bit a cell, set for occupied and unknown (unknown counts as occupied). Row iy holds
+// words_per_row 64-bit words; bit ix % 64 of word ix / 64 is cell ix. Padding bits are 0.
+struct BitGrid {
+  GridSpec spec;
+  int words_per_row{0};
+  std::vector<std::uint64_t> words;
+
+  bool blocked(int ix, int iy) const {
+    return (words[static_cast<std::size_t>(iy) * words_per_row + (ix >> 6)] >> (ix & 63)) & 1u;
+  }
+};
+
+BitGrid pack(const OccupancyGrid& grid);
+
+}  // namespace tentacles

@@ -1,0 +1,66 @@
+// Sensors that build the ego grid: a simulated 2D LIDAR casting rays into the world, and real
+// 3D point clouds (KITTI Velodyne, nuScenes LIDAR_TOP).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+struct LidarParams {
+  double fov{2.0 * std::numbers::pi};                        // [rad] field of view, centred ahead
+  double angular_resolution{0.25 * std::numbers::pi / 180};  // [rad] between beams
+  double range{100.0};                                       // [m]
+  double mount_x{1.04};   // [m] ahead of the centre of gravity: the paper's front axle (Lf)
+  double mount_y{0.0};    // [m]
+  double noise_std{0.0};  // [m] Gaussian range noise, 0 for none
+};
+
+void validate(const LidarParams& p);
+
+// One scan (no accumulation between scans). Each cell takes the beam nearest its bearing, so
+// that every beam covers its angular width and no false gaps open between beams: cells before
+// the beam's hit are free, the cell of the hit occupied, cells behind it or out of range
+// unknown. `seed` drives the range noise.
+OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
+                             const LidarParams& p, std::uint64_t seed);
+
+// The range of every beam (index 0 at −fov/2), before noise; INFINITY where nothing is hit.
+std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p);
+
+enum class CloudFormat { kitti, nuscenes };
+CloudFormat parse_cloud_format(const std::string& name);
+
+struct PointCloud {
+  std::vector<float> x, y, z;  // sensor frame: x forward, y left, z up [m]
+};
+
+// KITTI: float32 x, y, z, reflectance; nuScenes: float32 x, y, z, intensity, ring. Refuses a
+// size that is not a whole number of points, non-finite coordinates and oversized files.
+PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat format);
+
+struct CloudParams {
+  double sensor_height{1.73};       // [m] above the ground (KITTI HDL-64E; nuScenes 1.84)
+  double obstacle_min_height{0.3};  // [m] above ground: lower returns are ground
+  double obstacle_max_height{2.5};  // [m] above ground: higher returns (trees, signs) are ignored
+  double mount_x{0.0};              // [m] sensor ahead of the centre of gravity
+  double mount_y{0.0};              // [m]
+  // Cells within this distance of the sensor that no return marks occupied are free: the vehicle
+  // stands there and the lowest beam cannot see the ground (KITTI: 1.73/tan 24.8° ≈ 3.7 m).
+  double blind_radius{4.0};     // [m]
+  bool unobserved_free{false};  // cells no ray reached: unknown (default) or free
+};
+
+CloudParams default_cloud_params(CloudFormat format);
+void validate(const CloudParams& p);
+
+// Obstacle returns occupy their cell; every ray, to the ground or to an obstacle, frees the cells
+// it crosses before its end; the rest is unknown (unless unobserved_free).
+OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const CloudParams& p);
+
+}  // namespace tentacles

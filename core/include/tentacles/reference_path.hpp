@@ -1,0 +1,32 @@
+// The reference trajectory: a polyline in the vehicle frame (default: the line y = 0).
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+struct ReferencePath {
+  std::vector<Vec2> points;
+
+  // The x axis, long enough for any fan.
+  static ReferencePath x_axis();
+
+  struct Nearest {
+    double distance;  // [m]
+    double heading;   // [rad] heading of the segment holding the nearest point
+    Vec2 point;
+  };
+  // Degenerate (zero-length) segments are skipped; validate() guarantees one remains.
+  Nearest nearest(const Vec2& p) const;
+};
+
+// At least 2 finite points, not all coinciding.
+void validate(const ReferencePath& ref, const std::string& where = "reference");
+
+// Lines "x,y"; one header line and '#' comments allowed. Errors name the file and line.
+ReferencePath read_reference_csv(const std::filesystem::path& path);
+
+}  // namespace tentacles

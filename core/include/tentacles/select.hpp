@@ -1,0 +1,44 @@
+// The selector (§II-D): weights the critics' raw scores, picks the navigable tentacle with the
+// smallest combined score, or falls back to braking along the tentacle whose first obstacle is
+// farthest. Every tentacle's record keeps the raw and weighted scores (like nav2 DWB's critics).
+#pragma once
+
+#include <vector>
+
+#include "tentacles/classify.hpp"
+#include "tentacles/fan.hpp"
+#include "tentacles/planner_params.hpp"
+#include "tentacles/reference_path.hpp"
+
+namespace tentacles {
+
+struct TentacleRecord {
+  int index{0};
+  double sharpness{0.0};
+  bool navigable{true};
+  std::optional<double> obstacle_distance;
+  bool leaves_grid{false};
+  // Raw criteria.
+  double clearance{0.0};
+  double curvature{0.0};
+  double trajectory_distance{0.0};  // V_dist [m], before normalisation
+  double trajectory{0.0};           // V_trajectory, min–max normalised over the fan
+  // Weighted terms and their sum.
+  double weighted_clearance{0.0};
+  double weighted_curvature{0.0};
+  double weighted_trajectory{0.0};
+  double combined{0.0};
+};
+
+struct Decision {
+  int selected{-1};
+  bool fallback{false};
+  double deceleration{0.0};  // [m/s²] commanded when fallback, else 0
+  bool deceleration_capped{false};
+  std::vector<TentacleRecord> records;
+};
+
+Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
+                          const ReferencePath& reference, const PlannerParams& params);
+
+}  // namespace tentacles

@@ -1,0 +1,71 @@
+// The simulated world of the paper's §III-A: a road given by its centerline and widths (everything
+// off the road is occupied) and obstacles (circles, oriented rectangles, polygons), some moving.
+// Rasterising it at a vehicle pose gives the ego grid ("global map → local grid").
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "tentacles/grid.hpp"
+
+namespace tentacles {
+
+using Vec2 = Eigen::Vector2d;
+
+// A planar pose: position and heading ψ [rad] in the world frame.
+struct Pose2 {
+  double x{0.0}, y{0.0}, psi{0.0};
+  Vec2 to_world(const Vec2& local) const;  // vehicle frame → world
+  Vec2 to_local(const Vec2& world) const;  // world → vehicle frame
+};
+
+struct Obstacle {
+  enum class Shape { circle, rectangle, polygon };
+  Shape shape{Shape::circle};
+  Vec2 center{0.0, 0.0};     // circle, rectangle [m]
+  double radius{0.0};        // circle [m]
+  double length{0.0};        // rectangle, along its heading [m]
+  double width{0.0};         // rectangle [m]
+  double heading{0.0};       // rectangle [rad]
+  std::vector<Vec2> points;  // polygon, in order
+  Vec2 velocity{0.0, 0.0};   // constant velocity [m/s]
+
+  // The obstacle at time t [s] (moved by velocity·t).
+  Obstacle at(double t) const;
+  // The outline as a polygon (rectangle, polygon); empty for a circle.
+  std::vector<Vec2> outline() const;
+  bool contains(const Vec2& p) const;
+  double distance(const Vec2& p) const;  // 0 inside
+};
+
+struct Road {
+  std::vector<Vec2> centerline;
+  std::vector<double> width_left;   // per point [m]
+  std::vector<double> width_right;  // per point [m]
+  bool closed{false};
+
+  std::size_t segment_count() const;
+  // Boundary points, offset along the mitred vertex normals so that each side keeps its width.
+  std::vector<Vec2> left_boundary() const;
+  std::vector<Vec2> right_boundary() const;
+};
+
+struct World {
+  bool has_road{false};  // without a road, everything outside obstacles is free
+  Road road;
+  std::vector<Obstacle> obstacles;
+
+  World at(double t) const;  // obstacles moved to time t
+};
+
+// Throws InputError on degenerate or non-finite geometry.
+void validate(const World& world);
+
+// The ego grid at a vehicle pose: off-road and obstacle cells occupied, the rest free.
+OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec);
+
+// Geometry helpers shared by the rasteriser, the LIDAR and collision checks.
+bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p);
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
+
+}  // namespace tentacles

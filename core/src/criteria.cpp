@@ -1,0 +1,25 @@
+#include "tentacles/criteria.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace tentacles {
+
+double clearance_criterion(const std::optional<double>& d, double half_distance) {
+  if (!d) return 0.0;
+  const double c = std::log(3.0) / half_distance;
+  return 2.0 - 2.0 / (1.0 + std::exp(-c * *d));
+}
+
+double curvature_criterion(double sharpness, double kappa_max, double collision_distance) {
+  return std::abs(sharpness) / (2.0 * kappa_max / collision_distance);
+}
+
+double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight) {
+  const ReferencePath::Nearest n = ref.nearest({pose.x, pose.y});
+  const double diff = pose.theta - n.heading;
+  const double alpha = std::abs(std::atan2(std::sin(diff), std::cos(diff)));  // [0, π]
+  return n.distance + heading_weight * alpha;
+}
+
+}  // namespace tentacles

@@ -1,0 +1,96 @@
+#include "tentacles/select.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tentacles/criteria.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/tolerances.hpp"
+
+namespace tentacles {
+
+void validate(const PlannerParams& p) {
+  require_non_negative("a0", p.a0);
+  require_non_negative("a1", p.a1);
+  require_non_negative("a2", p.a2);
+  require_positive("clearance_half_distance", p.clearance_half_distance);
+  require_non_negative("heading_weight", p.heading_weight);
+  require_positive("sample_step", p.sample_step);
+  if (p.sample_step < 0.01) fail_value("sample_step", p.sample_step, "must be >= 0.01");
+  require_non_negative("fallback_margin", p.fallback_margin);
+  require_positive("fallback_decel_max", p.fallback_decel_max);
+}
+
+namespace {
+
+// a is preferred to b: lower score, then smaller |σ|, then lower index.
+bool better(double score_a, const TentacleRecord& a, double score_b, const TentacleRecord& b) {
+  if (std::abs(score_a - score_b) > kScoreTieEps) return score_a < score_b;
+  const double sa = std::abs(a.sharpness), sb = std::abs(b.sharpness);
+  if (std::abs(sa - sb) > kSharpnessTieEps) return sa < sb;
+  return a.index < b.index;
+}
+
+}  // namespace
+
+Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
+                          const ReferencePath& reference, const PlannerParams& p) {
+  Decision d;
+  const std::size_t n = fan.tentacles.size();
+  d.records.resize(n);
+  const double lc = fan.collision_distance;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Tentacle& t = fan.tentacles[i];
+    TentacleRecord& r = d.records[i];
+    r.index = t.index;
+    r.sharpness = t.sharpness;
+    r.navigable = classes[i].navigable;
+    r.obstacle_distance = classes[i].obstacle_distance;
+    r.leaves_grid = classes[i].leaves_grid;
+    r.clearance = clearance_criterion(r.obstacle_distance, p.clearance_half_distance);
+    r.curvature = curvature_criterion(t.sharpness, fan.kappa_max, lc);
+    r.trajectory_distance =
+        trajectory_distance(t.path.eval(std::min(lc, t.length)), reference, p.heading_weight);
+  }
+  // Min–max normalisation over every tentacle of the fan.
+  const auto [lo, hi] = std::minmax_element(
+      d.records.begin(), d.records.end(),
+      [](const auto& a, const auto& b) { return a.trajectory_distance < b.trajectory_distance; });
+  const double vmin = lo->trajectory_distance, vmax = hi->trajectory_distance;
+  for (TentacleRecord& r : d.records) {
+    r.trajectory = vmax > vmin ? (r.trajectory_distance - vmin) / (vmax - vmin) : 0.0;
+    r.weighted_clearance = p.a0 * r.clearance;
+    r.weighted_curvature = p.a1 * r.curvature;
+    r.weighted_trajectory = p.a2 * r.trajectory;
+    r.combined = r.weighted_clearance + r.weighted_curvature + r.weighted_trajectory;
+  }
+
+  for (const TentacleRecord& r : d.records) {
+    if (!r.navigable) continue;
+    if (d.selected < 0 ||
+        better(r.combined, r, d.records[d.selected].combined, d.records[d.selected]))
+      d.selected = r.index;
+  }
+  if (d.selected >= 0) return d;
+
+  // Fallback: the tentacle whose first obstacle is farthest (ties as above, on −distance).
+  d.fallback = true;
+  for (const TentacleRecord& r : d.records) {
+    const double score = -r.obstacle_distance.value_or(INFINITY);
+    if (d.selected < 0 ||
+        better(score, r, -d.records[d.selected].obstacle_distance.value_or(INFINITY),
+               d.records[d.selected]))
+      d.selected = r.index;
+  }
+  const double stop = *d.records[d.selected].obstacle_distance - p.fallback_margin;
+  const double v = fan.speed;
+  double decel = v > 0.0 ? (stop > 0.0 ? v * v / (2.0 * stop) : INFINITY) : 0.0;
+  if (decel > p.fallback_decel_max) {
+    decel = p.fallback_decel_max;
+    d.deceleration_capped = true;
+  }
+  d.deceleration = decel;
+  return d;
+}
+
+}  // namespace tentacles

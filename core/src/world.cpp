@@ -1,0 +1,242 @@
+#include "tentacles/world.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "tentacles/error.hpp"
+
+namespace tentacles {
+
+Vec2 Pose2::to_world(const Vec2& l) const {
+  const double c = std::cos(psi), s = std::sin(psi);
+  return {x + c * l.x() - s * l.y(), y + s * l.x() + c * l.y()};
+}
+
+Vec2 Pose2::to_local(const Vec2& w) const {
+  const double c = std::cos(psi), s = std::sin(psi);
+  const double dx = w.x() - x, dy = w.y() - y;
+  return {c * dx + s * dy, -s * dx + c * dy};
+}
+
+Obstacle Obstacle::at(double t) const {
+  Obstacle o = *this;
+  const Vec2 d = velocity * t;
+  o.center += d;
+  for (Vec2& p : o.points) p += d;
+  return o;
+}
+
+std::vector<Vec2> Obstacle::outline() const {
+  if (shape == Shape::polygon) return points;
+  if (shape == Shape::circle) return {};
+  const Vec2 u(std::cos(heading), std::sin(heading)), v(-u.y(), u.x());
+  const double hl = 0.5 * length, hw = 0.5 * width;
+  return {center + hl * u + hw * v, center - hl * u + hw * v, center - hl * u - hw * v,
+          center + hl * u - hw * v};
+}
+
+bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+bool Obstacle::contains(const Vec2& p) const {
+  if (shape == Shape::circle) return (p - center).norm() <= radius;
+  return point_in_polygon(outline(), p);
+}
+
+double Obstacle::distance(const Vec2& p) const {
+  if (shape == Shape::circle) return std::max(0.0, (p - center).norm() - radius);
+  const std::vector<Vec2> poly = outline();
+  if (point_in_polygon(poly, p)) return 0.0;
+  double d = INFINITY;
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    d = std::min(d, distance_to_segment(p, poly[i], poly[(i + 1) % poly.size()]));
+  return d;
+}
+
+std::size_t Road::segment_count() const {
+  if (centerline.size() < 2) return 0;
+  return closed ? centerline.size() : centerline.size() - 1;
+}
+
+namespace {
+
+// Offset of the centerline by `side` (+1 left, −1 right) times the per-point widths, along the
+// mitred vertex normal; the mitre is limited to twice the width at sharp corners.
+std::vector<Vec2> offset_boundary(const Road& road, double side) {
+  const auto& c = road.centerline;
+  const std::size_t n = c.size();
+  std::vector<Vec2> out(n);
+  auto seg_normal = [&](std::size_t i) {  // normal of segment i → i+1 (wrapping when closed)
+    const Vec2 d = (c[(i + 1) % n] - c[i]).normalized();
+    return Vec2(-d.y(), d.x());
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec2 normal;
+    const bool has_prev = road.closed || i > 0;
+    const bool has_next = road.closed || i + 1 < n;
+    const Vec2 prev = has_prev ? seg_normal((i + n - 1) % n) : seg_normal(i);
+    const Vec2 next = has_next ? seg_normal(i % n) : prev;
+    normal = (prev + next);
+    double scale = 1.0;
+    if (normal.norm() < 1e-9)
+      normal = next;
+    else {
+      normal.normalize();
+      scale = std::min(2.0, 1.0 / std::max(0.5, normal.dot(next)));
+    }
+    const double w = side > 0 ? road.width_left[i] : road.width_right[i];
+    out[i] = c[i] + side * w * scale * normal;
+  }
+  return out;
+}
+
+void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value) {
+  const GridSpec& s = grid.spec;
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  for (const Vec2& p : poly) {
+    xmin = std::min(xmin, p.x());
+    xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y());
+    ymax = std::max(ymax, p.y());
+  }
+  const int ix0 = std::max(0, static_cast<int>(std::floor((xmin - s.origin_x) / s.resolution)));
+  const int ix1 =
+      std::min(s.nx - 1, static_cast<int>(std::floor((xmax - s.origin_x) / s.resolution)));
+  const int iy0 = std::max(0, static_cast<int>(std::floor((ymin - s.origin_y) / s.resolution)));
+  const int iy1 =
+      std::min(s.ny - 1, static_cast<int>(std::floor((ymax - s.origin_y) / s.resolution)));
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix)
+      if (point_in_polygon(poly, {s.centre_x(ix), s.centre_y(iy)})) grid.at(ix, iy) = value;
+}
+
+void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value) {
+  const GridSpec& s = grid.spec;
+  const int ix = static_cast<int>(std::floor((p.x() - s.origin_x) / s.resolution));
+  const int iy = static_cast<int>(std::floor((p.y() - s.origin_y) / s.resolution));
+  if (s.contains(ix, iy)) grid.at(ix, iy) = value;
+}
+
+}  // namespace
+
+std::vector<Vec2> Road::left_boundary() const {
+  return offset_boundary(*this, +1.0);
+}
+std::vector<Vec2> Road::right_boundary() const {
+  return offset_boundary(*this, -1.0);
+}
+
+World World::at(double t) const {
+  World w = *this;
+  for (Obstacle& o : w.obstacles) o = o.at(t);
+  return w;
+}
+
+void validate(const World& world) {
+  if (world.has_road) {
+    const Road& r = world.road;
+    if (r.centerline.size() < 2)
+      throw InputError("road centerline has " + std::to_string(r.centerline.size()) +
+                       " points, needs at least 2");
+    if (r.width_left.size() != r.centerline.size() || r.width_right.size() != r.centerline.size())
+      throw InputError("road widths: one [left, right] pair per centerline point is needed");
+    for (std::size_t i = 0; i < r.centerline.size(); ++i) {
+      require_finite("road centerline[" + std::to_string(i) + "].x", r.centerline[i].x());
+      require_finite("road centerline[" + std::to_string(i) + "].y", r.centerline[i].y());
+      require_positive("road width_left[" + std::to_string(i) + "]", r.width_left[i]);
+      require_positive("road width_right[" + std::to_string(i) + "]", r.width_right[i]);
+      if (i + 1 < r.centerline.size() && (r.centerline[i + 1] - r.centerline[i]).norm() < 1e-9)
+        throw InputError("road centerline points " + std::to_string(i) + " and " +
+                         std::to_string(i + 1) + " coincide");
+    }
+  }
+  for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
+    const Obstacle& o = world.obstacles[k];
+    const std::string name = "obstacles[" + std::to_string(k) + "]";
+    require_finite(name + ".center.x", o.center.x());
+    require_finite(name + ".center.y", o.center.y());
+    require_finite(name + ".velocity.x", o.velocity.x());
+    require_finite(name + ".velocity.y", o.velocity.y());
+    switch (o.shape) {
+      case Obstacle::Shape::circle:
+        require_positive(name + ".radius", o.radius);
+        break;
+      case Obstacle::Shape::rectangle:
+        require_positive(name + ".length", o.length);
+        require_positive(name + ".width", o.width);
+        require_finite(name + ".heading", o.heading);
+        break;
+      case Obstacle::Shape::polygon:
+        if (o.points.size() < 3)
+          throw InputError(name + ".points has " + std::to_string(o.points.size()) +
+                           " points, needs at least 3");
+        for (std::size_t i = 0; i < o.points.size(); ++i) {
+          require_finite(name + ".points[" + std::to_string(i) + "].x", o.points[i].x());
+          require_finite(name + ".points[" + std::to_string(i) + "].y", o.points[i].y());
+        }
+        break;
+    }
+  }
+}
+
+OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec) {
+  OccupancyGrid grid(spec, world.has_road ? Cell::occupied : Cell::free);
+  auto local = [&](const std::vector<Vec2>& pts) {
+    std::vector<Vec2> out;
+    out.reserve(pts.size());
+    for (const Vec2& p : pts) out.push_back(vehicle.to_local(p));
+    return out;
+  };
+  if (world.has_road) {
+    const std::vector<Vec2> left = local(world.road.left_boundary());
+    const std::vector<Vec2> right = local(world.road.right_boundary());
+    const std::size_t n = left.size();
+    for (std::size_t i = 0; i < world.road.segment_count(); ++i) {
+      const std::size_t j = (i + 1) % n;
+      fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free);
+    }
+  }
+  for (const Obstacle& o : world.obstacles) {
+    if (o.shape == Obstacle::Shape::circle) {
+      const Vec2 c = vehicle.to_local(o.center);
+      const GridSpec& s = spec;
+      const int ix0 =
+          std::max(0, static_cast<int>(std::floor((c.x() - o.radius - s.origin_x) / s.resolution)));
+      const int ix1 = std::min(
+          s.nx - 1, static_cast<int>(std::floor((c.x() + o.radius - s.origin_x) / s.resolution)));
+      const int iy0 =
+          std::max(0, static_cast<int>(std::floor((c.y() - o.radius - s.origin_y) / s.resolution)));
+      const int iy1 = std::min(
+          s.ny - 1, static_cast<int>(std::floor((c.y() + o.radius - s.origin_y) / s.resolution)));
+      for (int iy = iy0; iy <= iy1; ++iy)
+        for (int ix = ix0; ix <= ix1; ++ix)
+          if ((Vec2(s.centre_x(ix), s.centre_y(iy)) - c).norm() <= o.radius)
+            grid.at(ix, iy) = Cell::occupied;
+      mark_cell(grid, c, Cell::occupied);  // an obstacle smaller than a cell still occupies one
+    } else {
+      const std::vector<Vec2> poly = local(o.outline());
+      fill_polygon(grid, poly, Cell::occupied);
+      for (const Vec2& p : poly) mark_cell(grid, p, Cell::occupied);
+    }
+  }
+  return grid;
+}
+
+}  // namespace tentacles

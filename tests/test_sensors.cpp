@@ -1,0 +1,204 @@
+// The grid sources: world rasterisation, the simulated LIDAR, and the real KITTI frame.
+#include <cmath>
+
+#include "tentacles/classify.hpp"
+#include "tentacles/lidar.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/world.hpp"
+#include "test_support.hpp"
+
+using namespace tentacles;
+using tentacles::testing::expect_input_error;
+
+namespace {
+
+const GridSpec kSpec = GridSpec::paper_simulation();
+
+Cell cell_at(const OccupancyGrid& g, double x, double y) {
+  return g.at(static_cast<int>(std::floor((x - g.spec.origin_x) / g.spec.resolution)),
+              static_cast<int>(std::floor((y - g.spec.origin_y) / g.spec.resolution)));
+}
+
+World straight_road() {
+  World w;
+  w.has_road = true;
+  w.road.centerline = {{-200, 0}, {0, 0}, {400, 0}};
+  w.road.width_left = {3.5, 3.5, 3.5};
+  w.road.width_right = {3.5, 3.5, 3.5};
+  return w;
+}
+
+TEST(Rasterize, RoadAndObstaclesAtAVehiclePose) {
+  World w = straight_road();
+  Obstacle c;
+  c.shape = Obstacle::Shape::circle;
+  c.center = {60, 0.3};
+  c.radius = 1.0;
+  Obstacle r;
+  r.shape = Obstacle::Shape::rectangle;
+  r.center = {40, -1.5};
+  r.length = 4.5;
+  r.width = 1.8;
+  r.heading = 0.3;
+  w.obstacles = {c, r};
+  const Pose2 pose{20, 1.0, 0.1};
+  const OccupancyGrid g = rasterize(w, pose, kSpec);
+  // Every cell centre agrees with the geometry, transformed into the vehicle frame.
+  int mismatches = 0;
+  for (int iy = 0; iy < kSpec.ny; iy += 3)
+    for (int ix = 0; ix < kSpec.nx; ix += 3) {
+      const Vec2 world = pose.to_world({kSpec.centre_x(ix), kSpec.centre_y(iy)});
+      const bool on_road = std::abs(world.y()) <= 3.5;
+      const bool in_obstacle = c.contains(world) || r.contains(world);
+      const Cell expect = (!on_road || in_obstacle) ? Cell::occupied : Cell::free;
+      // Cells cut by an edge may go either way; skip those within half a cell diagonal of one.
+      const double edge = std::min({std::abs(std::abs(world.y()) - 3.5),
+                                    c.distance(world) + (c.contains(world) ? 1.0 : 0.0),
+                                    r.distance(world) + (r.contains(world) ? 1.0 : 0.0)});
+      if (edge < 0.18 && !in_obstacle) continue;
+      if (g.at(ix, iy) != expect) ++mismatches;
+    }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_EQ(cell_at(g, pose.to_local({60, 0.3}).x(), pose.to_local({60, 0.3}).y()), Cell::occupied);
+}
+
+TEST(Rasterize, MovingObstacleMovesWithTime) {
+  World w;
+  Obstacle c;
+  c.center = {10, 0};
+  c.radius = 0.5;
+  c.velocity = {0, 2};
+  w.obstacles = {c};
+  const OccupancyGrid g = rasterize(w.at(1.5), Pose2{}, kSpec);
+  EXPECT_EQ(cell_at(g, 10, 3), Cell::occupied);
+  EXPECT_EQ(cell_at(g, 10, 0), Cell::free);
+}
+
+TEST(Lidar, ShadowsAreUnknownFreeSpaceIsFreeNoGaps) {
+  World w;
+  Obstacle c;
+  c.center = {30, 0};
+  c.radius = 2.0;
+  w.obstacles = {c};
+  LidarParams p;
+  p.mount_x = 0.0;
+  const OccupancyGrid g = simulate_lidar(w, Pose2{}, kSpec, p, 1);
+  EXPECT_EQ(cell_at(g, 15, 0), Cell::free);        // in front of it
+  EXPECT_EQ(cell_at(g, 27.9, 0), Cell::occupied);  // its near face
+  EXPECT_EQ(cell_at(g, 40, 0), Cell::unknown);     // hidden behind it
+  EXPECT_EQ(cell_at(g, 60, 1.0), Cell::unknown);
+  EXPECT_EQ(cell_at(g, 40, 10), Cell::free);  // beside the shadow
+  // No gaps: every cell within range and outside the shadow cone is free.
+  int gaps = 0;
+  for (int iy = 0; iy < kSpec.ny; ++iy)
+    for (int ix = 0; ix < kSpec.nx; ++ix) {
+      const double x = kSpec.centre_x(ix), y = kSpec.centre_y(iy);
+      const double r = std::hypot(x, y), bearing = std::atan2(y, x);
+      const bool shadow = std::abs(bearing) < std::asin(2.0 / 30.0) + 0.01 && r > 27.5;
+      if (r < 99.5 && !shadow && g.at(ix, iy) != Cell::free) ++gaps;
+    }
+  EXPECT_EQ(gaps, 0);
+  // Out of range: unknown.
+  EXPECT_EQ(cell_at(g, 99.8, 99.8), Cell::unknown);
+}
+
+TEST(Lidar, RoadEdgesAreHitAndNoiseIsSeeded) {
+  World w = straight_road();
+  LidarParams p;
+  p.noise_std = 0.05;
+  const OccupancyGrid a = simulate_lidar(w, Pose2{}, kSpec, p, 42);
+  const OccupancyGrid b = simulate_lidar(w, Pose2{}, kSpec, p, 42);
+  const OccupancyGrid c = simulate_lidar(w, Pose2{}, kSpec, p, 43);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_NE(a.cells, c.cells);
+  EXPECT_EQ(cell_at(a, 10, 0), Cell::free);
+  EXPECT_EQ(cell_at(a, 10, 10), Cell::unknown);  // behind the road edge
+  const std::vector<double> beams = cast_beams(w, Pose2{}, LidarParams{});
+  const double left = beams[beams.size() / 2 + 360];  // 90° to the left of the front axle
+  EXPECT_NEAR(left, 3.5, 1e-9);
+}
+
+TEST(Lidar, LimitedFieldOfView) {
+  LidarParams p;
+  p.fov = M_PI / 2;
+  p.mount_x = 0;
+  const OccupancyGrid g = simulate_lidar(World{}, Pose2{}, kSpec, p, 1);
+  EXPECT_EQ(cell_at(g, 20, 0), Cell::free);
+  EXPECT_EQ(cell_at(g, 20, 19), Cell::free);
+  EXPECT_EQ(cell_at(g, 20, 21), Cell::unknown);
+  EXPECT_EQ(cell_at(g, -20, 0), Cell::unknown);
+}
+
+TEST(PointCloud, BadFiles) {
+  const auto dir = tentacles::testing::temp_dir("clouds");
+  auto write = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return dir / name;
+  };
+  expect_input_error(
+      [&] { read_point_cloud(write("a.bin", std::string(17, '\0')), CloudFormat::kitti); },
+      "not a whole number");
+  expect_input_error([&] { read_point_cloud(write("e.bin", ""), CloudFormat::kitti); }, "empty");
+  const float nan_point[4] = {1.0f, NAN, 0.0f, 0.0f};
+  expect_input_error(
+      [&] {
+        read_point_cloud(write("n.bin", std::string(reinterpret_cast<const char*>(nan_point), 16)),
+                         CloudFormat::kitti);
+      },
+      "point 0 coordinate y = nan");
+  expect_input_error([&] { read_point_cloud(dir / "none.bin", CloudFormat::nuscenes); },
+                     "file not found");
+  expect_input_error([] { parse_cloud_format("velodyne"); }, "format = 'velodyne'");
+}
+
+// The real KITTI frame 000008: a residential street with parked cars on both sides.
+TEST(PointCloud, KittiParkedCarsAreOccupiedAndThePlanStaysInTheStreet) {
+  const auto path =
+      std::filesystem::path(TENTACLES_TEST_DATA_ROOT) / "lidar/kitti/kitti_000008.bin";
+  const PointCloud cloud = read_point_cloud(path, CloudFormat::kitti);
+  ASSERT_EQ(cloud.x.size(), 17238u);
+  const OccupancyGrid g = cloud_to_grid(cloud, kSpec, default_cloud_params(CloudFormat::kitti));
+  auto count = [&](double x0, double x1, double y0, double y1, Cell c) {
+    int n = 0;
+    for (double x = x0; x < x1; x += 0.25)
+      for (double y = y0; y < y1; y += 0.25) n += cell_at(g, x, y) == c;
+    return n;
+  };
+  // Boxes inspected by hand against the camera image: the black car parked on the right, the
+  // red and grey cars parked on the left, and the street between them.
+  EXPECT_GE(count(5.0, 7.5, -4.5, -3.0, Cell::occupied), 15);  // black car, right
+  EXPECT_GE(count(3.5, 6.0, 1.2, 3.0, Cell::occupied), 15);    // red car, left, nearest
+  EXPECT_GE(count(6.5, 8.5, 1.5, 3.0, Cell::occupied), 10);    // grey car, left
+  EXPECT_GE(count(10.0, 25.0, -3.0, -1.0, Cell::free), 400);   // the street ahead-right is free
+  EXPECT_EQ(count(10.0, 25.0, -3.0, -1.0, Cell::unknown), 0);
+  EXPECT_EQ(cell_at(g, -20, 0), Cell::unknown);  // behind: outside the camera-cropped view
+
+  const Fan fan = make_fan(Family::clothoid, FanParams{}, 3.0, 0.0);
+  const Decision d = plan_reference(fan, pack(g), ReferencePath::x_axis(), PlannerParams{});
+  ASSERT_FALSE(d.fallback);
+  const TentacleRecord& r = d.records[d.selected];
+  EXPECT_TRUE(r.navigable);
+  // Its zone is clear up to Lc and beyond: every sample until its first obstacle (or its end) lies
+  // on a free cell between the parked cars.
+  const double reach = r.obstacle_distance.value_or(fan.length);
+  EXPECT_GE(reach, fan.collision_distance);
+  const SampledPath sp = sample(fan.tentacles[d.selected].path, 0.25);
+  for (std::size_t k = 0; k < sp.size() && sp.s[k] < reach; ++k) {
+    EXPECT_EQ(cell_at(g, sp.x[k], sp.y[k]), Cell::free) << "s = " << sp.s[k];
+    EXPECT_GT(sp.y[k], -3.0);
+    EXPECT_LT(sp.y[k], 1.2);
+  }
+}
+
+TEST(PointCloud, NuscenesFrameLoads) {
+  const auto path =
+      std::filesystem::path(TENTACLES_TEST_DATA_ROOT) / "lidar/nuscenes/n015_lidar_top.pcd.bin";
+  const PointCloud cloud = read_point_cloud(path, CloudFormat::nuscenes);
+  EXPECT_EQ(cloud.x.size(), 34688u);
+  const OccupancyGrid g = cloud_to_grid(cloud, kSpec, default_cloud_params(CloudFormat::nuscenes));
+  EXPECT_GT(g.count(Cell::occupied), 500u);
+  EXPECT_GT(g.count(Cell::free), 20000u);
+  EXPECT_EQ(cell_at(g, 0.5, 0.5), Cell::free);  // the blind zone around the sensor
+}
+
+}  // namespace
