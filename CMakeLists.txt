@@ -12,6 +12,10 @@ find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
 
+# ISO C++ (no GNU extensions) and no FMA contraction: the engines must agree to the last bit.
+set(CMAKE_CXX_EXTENSIONS OFF)
+add_compile_options(-ffp-contract=off)
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

@@ -12,6 +12,8 @@ add_library(tentacles_core
   src/criteria.cpp
   src/select.cpp
   src/planner.cpp
+  src/zone_table.cpp
+  src/fan_tables.cpp
   src/io.cpp
   src/json_io.cpp
   src/provenance.cpp

@@ -29,7 +29,8 @@ void add_planner_param_options(CLI::App& cmd, PlannerParams& p) {
 Subcommand add_plan(CLI::App& app) {
   struct Options {
     std::string grid, pointcloud, save_grid, format{"kitti"}, reference, family{"clothoid"},
-        engine{"reference"};
+        engine{"reference"}, off_bin{"exact"};
+    int threads{1};
     double speed{0.0}, steer{0.0};
     int grid_size{800};
     double resolution{0.25};
@@ -72,6 +73,8 @@ Subcommand add_plan(CLI::App& app) {
   cmd->add_option("--reference", o->reference,
                   "reference trajectory CSV (x,y per line); default y = 0");
   cmd->add_option("--engine", o->engine, "reference | scalar | fast")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP threads of the fast engine")->capture_default_str();
+  cmd->add_option("--off-bin", o->off_bin, "table engines between bin centres: exact | nearest")->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--save-grid", o->save_grid,
                   "also write the ego grid as a map_server YAML + PGM");
@@ -84,7 +87,6 @@ Subcommand add_plan(CLI::App& app) {
             const Family family = parse_family(o->family);
             const Engine engine = parse_engine(o->engine);
             validate(o->planner);
-            const Fan fan = make_fan(family, o->fan, o->speed, o->steer);
             const ReferencePath ref =
                 o->reference.empty() ? ReferencePath::x_axis() : read_reference_csv(o->reference);
             OccupancyGrid grid;
@@ -103,13 +105,17 @@ Subcommand add_plan(CLI::App& app) {
             }
             if (!o->save_grid.empty()) write_ros_map(grid, o->save_grid);
             const BitGrid bits = pack(grid);
-            if (engine != Engine::reference)
-              throw InputError("engine = '" + o->engine + "' is not built yet; use reference");
-            const Decision d = plan_reference(fan, bits, ref, o->planner);
+            EngineConfig ec;
+            ec.engine = engine;
+            ec.threads = o->threads;
+            ec.off_bin = parse_off_bin(o->off_bin);
+            Planner planner(family, o->fan, o->planner, grid.spec, ec);
+            const Decision d = planner.plan(bits, o->speed, o->steer, ref);
             if (o->json) {
-              std::cout << decision_json(fan, d, to_string(engine)).dump() << "\n";
+              std::cout << decision_json(planner.fan(), d, to_string(engine)).dump() << "\n";
               return 0;
             }
+            const Fan& fan = planner.fan();
             std::printf("%s fan at v = %.3f m/s, steer = %.4f rad: Lc = %.2f m, dc = %.3f m\n",
                         to_string(family).c_str(), fan.speed, fan.steer, fan.collision_distance,
                         fan.dc);

@@ -15,6 +15,18 @@ bool is_navigable(const std::optional<double>& d, double collision_distance) {
   return !d || *d >= collision_distance;
 }
 
+bool zone_leaves_grid(const SampledPath& sp, double dc, const GridSpec& g) {
+  const double dc2 = dc * dc;
+  for (std::size_t j = 0; j < sp.size(); ++j) {
+    const DiskBounds b = disk_bounds(g, sp.x[j], sp.y[j], dc);
+    if (b.ix0 >= 0 && b.iy0 >= 0 && b.ix1 < g.nx && b.iy1 < g.ny) continue;
+    for (int iy = b.iy0; iy <= b.iy1; ++iy)
+      for (int ix = b.ix0; ix <= b.ix1; ++ix)
+        if (!g.contains(ix, iy) && in_disk(g, ix, iy, sp.x[j], sp.y[j], dc2)) return true;
+  }
+  return false;
+}
+
 std::vector<Classification> classify_reference(const std::vector<SampledPath>& samples, double dc,
                                                double collision_distance, const BitGrid& grid) {
   const GridSpec& g = grid.spec;
@@ -24,29 +36,16 @@ std::vector<Classification> classify_reference(const std::vector<SampledPath>& s
     const SampledPath& sp = samples[t];
     Classification& c = out[t];
     for (std::size_t j = 0; j < sp.size() && !c.obstacle_distance; ++j) {
-      const double px = sp.x[j], py = sp.y[j];
-      // Cell indices whose centres can lie within dc: centre = origin + (i + 0.5)·res.
-      const int ix0 = static_cast<int>(std::ceil((px - dc - g.origin_x) / g.resolution - 0.5));
-      const int ix1 = static_cast<int>(std::floor((px + dc - g.origin_x) / g.resolution - 0.5));
-      const int iy0 = static_cast<int>(std::ceil((py - dc - g.origin_y) / g.resolution - 0.5));
-      const int iy1 = static_cast<int>(std::floor((py + dc - g.origin_y) / g.resolution - 0.5));
-      for (int iy = iy0; iy <= iy1 && !c.obstacle_distance; ++iy) {
-        const double dy = g.centre_y(iy) - py;
-        for (int ix = ix0; ix <= ix1; ++ix) {
-          const double dx = g.centre_x(ix) - px;
-          if (dx * dx + dy * dy > dc2) continue;
-          if (!g.contains(ix, iy)) {
-            c.leaves_grid = true;
-            continue;
-          }
-          if (grid.blocked(ix, iy)) {
+      const DiskBounds b = disk_bounds(g, sp.x[j], sp.y[j], dc);
+      for (int iy = std::max(b.iy0, 0); iy <= std::min(b.iy1, g.ny - 1) && !c.obstacle_distance; ++iy)
+        for (int ix = std::max(b.ix0, 0); ix <= std::min(b.ix1, g.nx - 1); ++ix)
+          if (in_disk(g, ix, iy, sp.x[j], sp.y[j], dc2) && grid.blocked(ix, iy)) {
             c.obstacle_distance = sp.s[j];
             break;
           }
-        }
-      }
     }
     c.navigable = is_navigable(c.obstacle_distance, collision_distance);
+    c.leaves_grid = zone_leaves_grid(sp, dc, g);
   }
   return out;
 }

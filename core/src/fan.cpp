@@ -81,6 +81,11 @@ double initial_kappa(const FanParams& p, double steer) {
 
 namespace {
 
+// u_i = (2i − (n − 1))/(n − 1), uniform in [−1, 1] and exactly antisymmetric: u_{n−1−i} = −u_i.
+double mirror_unit(int i, int n) {
+  return static_cast<double>(2 * i - (n - 1)) / static_cast<double>(n - 1);
+}
+
 Tentacle make_tentacle(int index, double kappa0, double sigma, double length, double kappa_lim) {
   return {index, kappa0, sigma, length, saturated_clothoid(kappa0, sigma, length, kappa_lim)};
 }
@@ -129,12 +134,16 @@ SpeedSet vh2008_speed_set(const FanParams& p, double v) {
 
 }  // namespace
 
-Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
-  validate(p);
+void validate_state(const FanParams& p, double speed, double steer) {
   require_range("speed", speed, 0.0, p.speed_max);
   require_finite("steer", steer);
   if (std::abs(steer) > p.steer_max)
     fail_value("steer", steer, "must satisfy |steer| <= steer_max = " + show(p.steer_max));
+}
+
+Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
+  validate(p);
+  validate_state(p, speed, steer);
 
   Fan fan;
   fan.family = family;
@@ -152,19 +161,20 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
     case Family::clothoid: {
       fan.dc = clothoid_dc(speed);
       const double lc = fan.collision_distance;
-      const double first = (-fan.kappa_max - fan.kappa0) / lc;
-      const double spacing = (2.0 * fan.kappa_max / lc) / (p.count - 1);
+      // σ_i = (−κmax − κ0)/Lc + i·(2κmax/Lc)/(count − 1), written as (u_i·κmax − κ0)/Lc with
+      // u_i = (2i − (count − 1))/(count − 1): the numerator is an exact integer, so the fan at −δ0
+      // is the bit-exact mirror of the fan at δ0 (the table engine relies on it).
       for (int i = 0; i < p.count; ++i)
-        fan.tentacles.push_back(
-            make_tentacle(i, fan.kappa0, first + i * spacing, fan.length, fan.kappa_limit));
+        fan.tentacles.push_back(make_tentacle(
+            i, fan.kappa0, (mirror_unit(i, p.count) * fan.kappa_max - fan.kappa0) / lc, fan.length,
+            fan.kappa_limit));
       break;
     }
     case Family::circular: {
       fan.dc = p.circular_dc_factor * p.vehicle_width;
-      const double spacing = 2.0 * fan.kappa_max / (p.count - 1);
       for (int i = 0; i < p.count; ++i)
-        fan.tentacles.push_back(
-            make_tentacle(i, -fan.kappa_max + i * spacing, 0.0, fan.length, fan.kappa_limit));
+        fan.tentacles.push_back(make_tentacle(i, mirror_unit(i, p.count) * fan.kappa_max, 0.0,
+                                              fan.length, fan.kappa_limit));
       break;
     }
     case Family::vh2008: {

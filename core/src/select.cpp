@@ -33,8 +33,16 @@ bool better(double score_a, const TentacleRecord& a, double score_b, const Tenta
 
 }  // namespace
 
+std::vector<Pose> criterion_poses(const Fan& fan) {
+  std::vector<Pose> out;
+  out.reserve(fan.tentacles.size());
+  for (const Tentacle& t : fan.tentacles) out.push_back(t.path.eval(std::min(fan.collision_distance, t.length)));
+  return out;
+}
+
 Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
-                          const ReferencePath& reference, const PlannerParams& p) {
+                          const std::vector<Pose>& poses, const ReferencePath& reference,
+                          const PlannerParams& p) {
   Decision d;
   const std::size_t n = fan.tentacles.size();
   d.records.resize(n);
@@ -49,8 +57,7 @@ Decision score_and_select(const Fan& fan, const std::vector<Classification>& cla
     r.leaves_grid = classes[i].leaves_grid;
     r.clearance = clearance_criterion(r.obstacle_distance, p.clearance_half_distance);
     r.curvature = curvature_criterion(t.sharpness, fan.kappa_max, lc);
-    r.trajectory_distance =
-        trajectory_distance(t.path.eval(std::min(lc, t.length)), reference, p.heading_weight);
+    r.trajectory_distance = trajectory_distance(poses[i], reference, p.heading_weight);
   }
   // Min–max normalisation over every tentacle of the fan.
   const auto [lo, hi] = std::minmax_element(

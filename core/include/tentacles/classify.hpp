@@ -4,6 +4,7 @@
 // none, or when that distance is at least Lc.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -18,6 +19,25 @@ struct Classification {
   bool navigable{true};
   bool leaves_grid{false};  // part of the zone lies outside the grid (those cells are skipped)
 };
+
+// The disk of a sample point: the index ranges of the cells whose centres can lie within dc, and
+// the exact membership test. Every engine uses these two, so that all agree to the last bit.
+struct DiskBounds {
+  int ix0, ix1, iy0, iy1;
+};
+inline DiskBounds disk_bounds(const GridSpec& g, double px, double py, double dc) {
+  return {static_cast<int>(std::ceil((px - dc - g.origin_x) / g.resolution - 0.5)),
+          static_cast<int>(std::floor((px + dc - g.origin_x) / g.resolution - 0.5)),
+          static_cast<int>(std::ceil((py - dc - g.origin_y) / g.resolution - 0.5)),
+          static_cast<int>(std::floor((py + dc - g.origin_y) / g.resolution - 0.5))};
+}
+inline bool in_disk(const GridSpec& g, int ix, int iy, double px, double py, double dc2) {
+  const double dx = g.centre_x(ix) - px, dy = g.centre_y(iy) - py;
+  return dx * dx + dy * dy <= dc2;
+}
+
+// Whether any cell of the zone lies outside the grid.
+bool zone_leaves_grid(const SampledPath& sp, double dc, const GridSpec& g);
 
 // Samples every tentacle every `step` m (the last sample at its end).
 std::vector<SampledPath> sample_fan(const Fan& fan, double step);

@@ -73,6 +73,9 @@ struct Fan {
   std::vector<Tentacle> tentacles;
 };
 
+// Refuses a speed outside [0, speed_max], |steer| > steer_max, NaN or inf.
+void validate_state(const FanParams& p, double speed, double steer);
+
 // Builds the fan of a family at speed v and steering δ0. Throws InputError on bad input.
 Fan make_fan(Family family, const FanParams& p, double speed, double steer);
 

@@ -1,9 +1,11 @@
-// One planning cycle: fan → classification → critics → selection.
+// One planning cycle: fan → classification → critics → selection, with the engine of choice.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "tentacles/fan.hpp"
+#include "tentacles/fan_tables.hpp"
 #include "tentacles/grid.hpp"
 #include "tentacles/planner_params.hpp"
 #include "tentacles/select.hpp"
@@ -14,8 +16,50 @@ enum class Engine { reference, scalar, fast };
 Engine parse_engine(const std::string& name);
 std::string to_string(Engine engine);
 
+// What the table engines do with a state between bin centres: plan from the nearest bin's fan
+// (fast, with the geometric error that bench reports), or build the exact fan's zones for it
+// (no error, at the cost of a table build, about a millisecond; the default).
+enum class OffBin { exact, nearest };
+OffBin parse_off_bin(const std::string& name);
+std::string to_string(OffBin off_bin);
+
 // The reference engine, literally: sample the fan, walk each sample's disk, score, select.
 Decision plan_reference(const Fan& fan, const BitGrid& grid, const ReferencePath& reference,
                         const PlannerParams& params);
+
+struct EngineConfig {
+  Engine engine{Engine::reference};
+  int threads{1};  // OpenMP threads of the fast engine
+  OffBin off_bin{OffBin::exact};
+  BinSpec bins;
+};
+
+class Planner {
+ public:
+  // `tables` may be shared between planners of the same family, parameters and grid geometry;
+  // when null, the table engines make their own (bins built on first use).
+  Planner(Family family, const FanParams& fan, const PlannerParams& params, const GridSpec& grid,
+          const EngineConfig& engine, std::shared_ptr<FanTables> tables = nullptr);
+
+  Decision plan(const BitGrid& grid, double speed, double steer, const ReferencePath& reference);
+  // The fan the last plan() decided on (the bin's fan when it planned from the nearest bin).
+  const Fan& fan() const { return *fan_; }
+  bool last_on_bin() const { return on_bin_; }
+  const std::shared_ptr<FanTables>& tables() const { return tables_; }
+
+ private:
+  Family family_;
+  FanParams fan_params_;
+  PlannerParams params_;
+  GridSpec grid_;
+  EngineConfig engine_;
+  std::shared_ptr<FanTables> tables_;
+  // The exact fan of the last off-bin state, with its zones.
+  Fan exact_fan_;
+  std::vector<Pose> exact_poses_;
+  std::unique_ptr<ZoneTable> exact_zones_;
+  const Fan* fan_{nullptr};
+  bool on_bin_{false};
+};
 
 }  // namespace tentacles

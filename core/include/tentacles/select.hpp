@@ -38,7 +38,11 @@ struct Decision {
   std::vector<TentacleRecord> records;
 };
 
+// The pose at which each tentacle meets the trajectory criterion: arc length min(Lc, length).
+std::vector<Pose> criterion_poses(const Fan& fan);
+
 Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
-                          const ReferencePath& reference, const PlannerParams& params);
+                          const std::vector<Pose>& criterion_poses, const ReferencePath& reference,
+                          const PlannerParams& params);
 
 }  // namespace tentacles

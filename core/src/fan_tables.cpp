@@ -1,0 +1,111 @@
+#include "tentacles/fan_tables.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "tentacles/error.hpp"
+#include "tentacles/select.hpp"
+
+namespace tentacles {
+
+void validate(const BinSpec& b) {
+  require_positive("bins speed_step", b.speed_step);
+  require_positive("bins speed_max", b.speed_max);
+  require_positive("bins steer_step", b.steer_step);
+  if (b.speed_max / b.speed_step > 1000) fail_value("bins speed_step", b.speed_step, "gives more than 1000 speed bins");
+}
+
+FanTables::FanTables(Family family, const FanParams& fan, double sample_step, const GridSpec& grid,
+                     const BinSpec& bins)
+    : family_(family), fan_params_(fan), sample_step_(sample_step), grid_(grid), bins_(bins) {
+  validate(fan);
+  validate(grid);
+  validate(bins);
+  if (bins.speed_max > fan.speed_max)
+    fail_value("bins speed_max", bins.speed_max, "must be <= speed_max = " + show(fan.speed_max));
+  K_ = std::max(1, static_cast<int>(std::lround(bins.speed_max / bins.speed_step)));
+  M_ = std::max(1, static_cast<int>(std::lround(fan.steer_max / bins.steer_step)));
+  if (static_cast<double>(K_ + 1) * (2 * M_ + 1) > 200000)
+    throw InputError("bins: " + std::to_string(K_ + 1) + " x " + std::to_string(2 * M_ + 1) + " bins is more than 200000");
+  // Mirroring is exact when cell centres are symmetric about y = 0 in floating point.
+  const double scaled = grid.resolution * 1024.0;
+  mirror_ = family == Family::clothoid && grid.origin_y == -0.5 * grid.ny * grid.resolution &&
+            scaled == std::floor(scaled);
+  slots_.resize(static_cast<std::size_t>(K_ + 1) * (2 * M_ + 1));
+  for (auto& s : slots_) s = std::make_unique<Slot>();
+}
+
+double FanTables::speed_at(int k) const { return bins_.speed_max * k / K_; }
+double FanTables::steer_at(int m) const { return fan_params_.steer_max * m / M_; }
+
+int FanTables::nearest_speed(double v) const {
+  return std::clamp(static_cast<int>(std::lround(v / bins_.speed_max * K_)), 0, K_);
+}
+int FanTables::nearest_steer(double steer) const {
+  return std::clamp(static_cast<int>(std::lround(steer / fan_params_.steer_max * M_)), -M_, M_);
+}
+
+void FanTables::build(int k, int m) {
+  Slot& s = slot(k, m);
+  s.fan = make_fan(family_, fan_params_, speed_at(k), steer_at(m));
+  s.poses = criterion_poses(s.fan);
+  if (family_ != Family::clothoid && m != 0) {
+    // Circular and vh2008 arcs do not depend on the steering: share the zones of m = 0.
+    bin(k, 0);
+    s.zones = slot(k, 0).zones;
+  } else if (mirror_ && m < 0) {
+    bin(k, -m);
+    s.zones = slot(k, -m).zones;
+    s.mirrored = true;
+  } else {
+    s.zones = std::make_shared<const ZoneTable>(build_zone_table(s.fan, sample_step_, grid_));
+  }
+}
+
+FanTables::Bin FanTables::bin(int k, int m) {
+  if (k < 0 || k > K_ || m < -M_ || m > M_)
+    throw InputError("bin (" + std::to_string(k) + ", " + std::to_string(m) + ") out of range");
+  Slot& s = slot(k, m);
+  std::call_once(s.once, [&] { build(k, m); });
+  return {&s.fan, &s.poses, {s.zones.get(), s.mirrored}};
+}
+
+double FanTables::build_all(int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int n = K_ + 1;
+  // Positive steering (and m = 0) first: mirrored bins then only alias them.
+#pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
+  for (int k = 0; k < n; ++k)
+    for (int m = 0; m <= M_; ++m) bin(k, m);
+  for (int k = 0; k < n; ++k)
+    for (int m = -M_; m < 0; ++m) bin(k, m);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::size_t FanTables::bytes() const {
+  std::size_t total = slots_.capacity() * sizeof(void*);
+  for (const auto& s : slots_) {
+    total += sizeof(Slot) + s->poses.capacity() * sizeof(Pose);
+    for (const Tentacle& t : s->fan.tentacles) total += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
+  }
+  // Each shared zone table counts once, by its owner: the clothoid bins that are not mirrored,
+  // or m = 0 for the steering-free families.
+  for (int k = 0; k <= K_; ++k)
+    for (int m = -M_; m <= M_; ++m) {
+      const Slot& s = *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)];
+      if (!s.zones) continue;
+      const bool owner = family_ == Family::clothoid ? !s.mirrored : m == 0;
+      if (owner) total += s.zones->bytes();
+    }
+  return total;
+}
+
+std::size_t FanTables::built_tables() const {
+  std::size_t n = 0;
+  for (const auto& s : slots_) n += s->zones != nullptr;
+  return n;
+}
+
+}  // namespace tentacles

@@ -1,0 +1,288 @@
+#include "tentacles/zone_table.hpp"
+
+#include <immintrin.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cstring>
+#include <tuple>
+
+#include "tentacles/error.hpp"
+
+namespace tentacles {
+
+std::size_t ZoneTable::bytes() const {
+  return sizeof(*this) + tentacles.capacity() * sizeof(TentacleZone) +
+         chunks.capacity() * sizeof(ZoneChunk) + runs.capacity() * sizeof(ZoneRun) +
+         offsets.capacity() + union_rows.capacity() * sizeof(UnionRow) +
+         union_masks.capacity() * sizeof(std::uint64_t);
+}
+
+ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
+  if (g.ny > 65535 || (g.nx + 63) / 64 > 255)
+    throw InputError("grid of " + std::to_string(g.nx) + " x " + std::to_string(g.ny) +
+                     " cells is too large for the table engines (at most 16320 x 65535)");
+  ZoneTable t;
+  t.step = step;
+  t.dc = fan.dc;
+  const double dc2 = fan.dc * fan.dc;
+  const int wpr = (g.nx + 63) / 64;
+  std::vector<std::uint32_t> stamp(g.cell_count(), 0);
+  std::vector<std::uint64_t> fan_union(static_cast<std::size_t>(wpr) * g.ny, 0);
+  struct ZoneCell {
+    std::uint32_t chunk;
+    std::uint16_t iy;
+    std::uint16_t ix;
+    std::uint8_t offset;
+  };
+  std::vector<ZoneCell> cells;
+  for (std::size_t ti = 0; ti < fan.tentacles.size(); ++ti) {
+    const SampledPath sp = sample(fan.tentacles[ti].path, step);
+    if (sp.size() > 65535u * kChunkSamples) throw InputError("too many samples a tentacle for the table engines");
+    const auto id = static_cast<std::uint32_t>(ti + 1);
+    TentacleZone tz;
+    tz.sample_count = static_cast<std::uint32_t>(sp.size());
+    cells.clear();
+    // Each cell is kept once, with the first sample whose disk holds it (samples in order).
+    for (std::size_t j = 0; j < sp.size(); ++j) {
+      const DiskBounds b = disk_bounds(g, sp.x[j], sp.y[j], fan.dc);
+      for (int iy = b.iy0; iy <= b.iy1; ++iy)
+        for (int ix = b.ix0; ix <= b.ix1; ++ix) {
+          if (!in_disk(g, ix, iy, sp.x[j], sp.y[j], dc2)) continue;
+          if (!g.contains(ix, iy)) {
+            tz.leaves_grid = true;
+            continue;
+          }
+          std::uint32_t& st = stamp[static_cast<std::size_t>(iy) * g.nx + ix];
+          if (st == id) continue;
+          st = id;
+          cells.push_back({static_cast<std::uint32_t>(j / kChunkSamples), static_cast<std::uint16_t>(iy),
+                           static_cast<std::uint16_t>(ix), static_cast<std::uint8_t>(j % kChunkSamples)});
+          fan_union[static_cast<std::size_t>(iy) * wpr + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
+        }
+    }
+    std::sort(cells.begin(), cells.end(), [](const ZoneCell& a, const ZoneCell& b) {
+      return std::tie(a.chunk, a.iy, a.ix) < std::tie(b.chunk, b.iy, b.ix);
+    });
+    tz.first_chunk = static_cast<std::uint32_t>(t.chunks.size());
+    // Runs: consecutive cells of one chunk, one row and one 64-bit word.
+    std::size_t k = 0;
+    std::vector<std::uint8_t> nibbles;
+    while (k < cells.size()) {
+      ZoneChunk chunk{static_cast<std::uint32_t>(t.runs.size()), 0, 0,
+                      static_cast<std::uint16_t>(cells[k].chunk * kChunkSamples)};
+      chunk.first_cell = static_cast<std::uint32_t>(nibbles.size());
+      const std::uint32_t c = cells[k].chunk;
+      while (k < cells.size() && cells[k].chunk == c) {
+        const ZoneCell& first = cells[k];
+        ZoneRun run{first.iy, static_cast<std::uint8_t>(first.ix >> 6), static_cast<std::uint8_t>(first.ix & 63), 0};
+        int expect = first.ix;
+        while (k < cells.size() && cells[k].chunk == c && cells[k].iy == first.iy && cells[k].ix == expect &&
+               (cells[k].ix >> 6) == (first.ix >> 6)) {
+          nibbles.push_back(cells[k].offset);
+          ++run.len;
+          ++expect;
+          ++k;
+        }
+        t.runs.push_back(run);
+        ++chunk.run_count;
+        if (chunk.run_count == 65535) throw InputError("zone chunk too large for the table engines");
+      }
+      t.chunks.push_back(chunk);
+    }
+    // Pack the nibbles, tentacle after tentacle, and make first_cell absolute.
+    const auto base = static_cast<std::uint32_t>(t.offsets.size() * 2);
+    for (std::uint32_t ci = tz.first_chunk; ci < t.chunks.size(); ++ci) t.chunks[ci].first_cell += base;
+    t.offsets.resize(t.offsets.size() + (nibbles.size() + 1) / 2, 0);
+    for (std::size_t n = 0; n < nibbles.size(); ++n)
+      t.offsets[(base + n) >> 1] |= static_cast<std::uint8_t>(nibbles[n] << (((base + n) & 1) * 4));
+    tz.chunk_count = static_cast<std::uint32_t>(t.chunks.size()) - tz.first_chunk;
+    t.tentacles.push_back(tz);
+  }
+  // The fan's union as whole-word masks, row by row.
+  for (int iy = 0; iy < g.ny; ++iy) {
+    const std::uint64_t* row = &fan_union[static_cast<std::size_t>(iy) * wpr];
+    int w0 = 0, w1 = wpr - 1;
+    while (w0 < wpr && row[w0] == 0) ++w0;
+    if (w0 == wpr) continue;
+    while (row[w1] == 0) --w1;
+    t.union_rows.push_back({static_cast<std::uint16_t>(iy), static_cast<std::uint16_t>(w0),
+                            static_cast<std::uint16_t>(w1 - w0 + 1), static_cast<std::uint32_t>(t.union_masks.size())});
+    t.union_masks.insert(t.union_masks.end(), row + w0, row + w1 + 1);
+  }
+  t.tentacles.shrink_to_fit();
+  t.chunks.shrink_to_fit();
+  t.runs.shrink_to_fit();
+  t.offsets.shrink_to_fit();
+  t.union_rows.shrink_to_fit();
+  t.union_masks.shrink_to_fit();
+  return t;
+}
+
+namespace {
+
+inline std::uint64_t run_mask(const ZoneRun& r) {
+  return r.len == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << r.len) - 1);
+}
+
+inline int grid_row(const TableView& v, const BitGrid& grid, int row) {
+  return v.mirrored ? grid.spec.ny - 1 - row : row;
+}
+
+Classification finish(const TableView& v, const Fan& fan, std::size_t i, const TentacleZone& tz,
+                      long hit_sample) {
+  Classification c;
+  c.leaves_grid = tz.leaves_grid;
+  const double length = fan.tentacles[i].length;
+  if (hit_sample >= 0) c.obstacle_distance = v.table->sample_s(tz, static_cast<std::uint32_t>(hit_sample), length);
+  c.navigable = is_navigable(c.obstacle_distance, fan.collision_distance);
+  return c;
+}
+
+// The first sample of tentacle tz whose zone holds a blocked cell, or −1: chunk by chunk, and in
+// the first chunk with a hit, the smallest offset among its hit cells.
+long scan_tentacle(const TableView& v, const TentacleZone& tz, const BitGrid& grid) {
+  const ZoneTable& t = *v.table;
+  for (std::uint32_t ci = tz.first_chunk; ci < tz.first_chunk + tz.chunk_count; ++ci) {
+    const ZoneChunk& ch = t.chunks[ci];
+    int best = kChunkSamples;
+    std::uint32_t cell = ch.first_cell;
+    for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
+      const ZoneRun& run = t.runs[r];
+      const std::uint64_t w = grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row + run.word];
+      std::uint64_t bits = (w >> run.bit) & run_mask(run);
+      while (bits) {
+        const int b = __builtin_ctzll(bits);
+        best = std::min(best, static_cast<int>(t.offset(cell + static_cast<std::uint32_t>(b))));
+        bits &= bits - 1;
+      }
+      cell += run.len;
+    }
+    if (best < kChunkSamples) return ch.first_sample + best;
+  }
+  return -1;
+}
+
+// Union pass kernels: is any blocked cell inside the fan's union?
+bool union_hits_portable(const TableView& v, const BitGrid& grid) {
+  const ZoneTable& t = *v.table;
+  for (const UnionRow& ur : t.union_rows) {
+    const std::uint64_t* g = &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row + ur.word0];
+    const std::uint64_t* m = &t.union_masks[ur.mask_index];
+    std::uint64_t acc = 0;
+    for (int k = 0; k < ur.count; ++k) acc |= g[k] & m[k];
+    if (acc) return true;
+  }
+  return false;
+}
+
+__attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const BitGrid& grid) {
+  const ZoneTable& t = *v.table;
+  for (const UnionRow& ur : t.union_rows) {
+    const std::uint64_t* g = &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row + ur.word0];
+    const std::uint64_t* m = &t.union_masks[ur.mask_index];
+    __m256i acc = _mm256_setzero_si256();
+    int k = 0;
+    for (; k + 4 <= ur.count; k += 4)
+      acc = _mm256_or_si256(acc, _mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(g + k)),
+                                                   _mm256_loadu_si256(reinterpret_cast<const __m256i*>(m + k))));
+    std::uint64_t tail = 0;
+    for (; k < ur.count; ++k) tail |= g[k] & m[k];
+    if (tail || !_mm256_testz_si256(acc, acc)) return true;
+  }
+  return false;
+}
+
+__attribute__((target("avx512f"))) bool union_hits_avx512(const TableView& v, const BitGrid& grid) {
+  const ZoneTable& t = *v.table;
+  for (const UnionRow& ur : t.union_rows) {
+    const std::uint64_t* g = &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row + ur.word0];
+    const std::uint64_t* m = &t.union_masks[ur.mask_index];
+    for (int k = 0; k < ur.count; k += 8) {
+      const int left = std::min(8, ur.count - k);
+      const __mmask8 lanes = static_cast<__mmask8>((1u << left) - 1u);
+      const __m512i gw = _mm512_maskz_loadu_epi64(lanes, g + k);
+      const __m512i mw = _mm512_maskz_loadu_epi64(lanes, m + k);
+      if (_mm512_test_epi64_mask(gw, mw)) return true;
+    }
+  }
+  return false;
+}
+
+using UnionKernel = bool (*)(const TableView&, const BitGrid&);
+
+struct Kernel {
+  UnionKernel fn;
+  const char* name;
+};
+
+Kernel detect_kernel() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return {union_hits_avx512, "avx512"};
+  if (__builtin_cpu_supports("avx2")) return {union_hits_avx2, "avx2"};
+  return {union_hits_portable, "portable"};
+}
+
+Kernel& active_kernel() {
+  static Kernel k = detect_kernel();
+  return k;
+}
+
+}  // namespace
+
+const char* simd_kernel_name() { return active_kernel().name; }
+
+void force_simd_kernel(const char* name) {
+  const std::string n = name;
+  if (n == "auto") active_kernel() = detect_kernel();
+  else if (n == "avx512" && __builtin_cpu_supports("avx512f")) active_kernel() = {union_hits_avx512, "avx512"};
+  else if (n == "avx2" && __builtin_cpu_supports("avx2")) active_kernel() = {union_hits_avx2, "avx2"};
+  else if (n == "portable") active_kernel() = {union_hits_portable, "portable"};
+  else throw InputError("simd kernel = '" + n + "' is not available on this CPU (avx512, avx2, portable, auto)");
+}
+
+std::vector<Classification> classify_table_scalar(const TableView& v, const Fan& fan, const BitGrid& grid) {
+  const ZoneTable& t = *v.table;
+  const std::size_t n = t.tentacles.size();
+  std::vector<Classification> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t stored = v.mirrored ? n - 1 - i : i;
+    const TentacleZone& tz = t.tentacles[stored];
+    long hit = -1;
+    for (std::uint32_t ci = tz.first_chunk; ci < tz.first_chunk + tz.chunk_count && hit < 0; ++ci) {
+      const ZoneChunk& ch = t.chunks[ci];
+      int best = kChunkSamples;
+      std::uint32_t cell = ch.first_cell;
+      for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
+        const ZoneRun& run = t.runs[r];
+        const int iy = grid_row(v, grid, run.row);
+        for (int b = 0; b < run.len; ++b, ++cell)  // one cell at a time
+          if (grid.blocked(run.word * 64 + run.bit + b, iy)) best = std::min(best, static_cast<int>(t.offset(cell)));
+      }
+      if (best < kChunkSamples) hit = ch.first_sample + best;
+    }
+    out[i] = finish(v, fan, i, tz, hit);
+  }
+  return out;
+}
+
+std::vector<Classification> classify_table_fast(const TableView& v, const Fan& fan, const BitGrid& grid,
+                                                int threads) {
+  const ZoneTable& t = *v.table;
+  const std::size_t n = t.tentacles.size();
+  std::vector<Classification> out(n);
+  if (!active_kernel().fn(v, grid)) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1);
+    return out;
+  }
+  const int n_int = static_cast<int>(n);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (int i = 0; i < n_int; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    const TentacleZone& tz = t.tentacles[v.mirrored ? n - 1 - iu : iu];
+    out[iu] = finish(v, fan, iu, tz, scan_tentacle(v, tz, grid));
+  }
+  return out;
+}
+
+}  // namespace tentacles
