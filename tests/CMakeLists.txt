@@ -5,6 +5,7 @@ add_executable(tentacles_tests
   test_grid.cpp
   test_classify.cpp
   test_sensors.cpp
+  test_engines.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})
