@@ -1,31 +1,285 @@
 // tentacles_bench: per-stage and per-cycle microbenchmarks (Google Benchmark).
+//
+// Full cycles are named PlanCycle/<engine>/<scene>/v<speed>/t<threads>[/g400]. The cycle takes the
+// bit-packed grid and the vehicle state, and returns the decision and the feedforward steering
+// command of the selected tentacle. Every benchmark times each call itself and reports p50_us,
+// p99_us and max_us (Google Benchmark 1.7 aggregates only means).
 #include <benchmark/benchmark.h>
 
-#include "tentacles/fan.hpp"
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+
+#include "tentacles/data_root.hpp"
+#include "tentacles/lidar.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/provenance.hpp"
+#include "tentacles/world.hpp"
 
 namespace {
 
 using namespace tentacles;
+using Clock = std::chrono::steady_clock;
 
-// Exact fan generation (no tables): 41 saturated clothoids, sampled every 0.25 m.
-void fan_exact(benchmark::State& state, Family family, double speed) {
-  const FanParams params;
-  for (auto _ : state) {
-    const Fan fan = make_fan(family, params, speed, 0.1);
-    std::size_t points = 0;
-    for (const Tentacle& t : fan.tentacles) points += sample(t.path, 0.25).size();
-    benchmark::DoNotOptimize(points);
+// Per-call timings → percentile counters.
+class CallTimer {
+ public:
+  template <typename F>
+  void time(F&& f) {
+    const auto t0 = Clock::now();
+    f();
+    samples_.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
-  state.SetItemsProcessed(state.iterations() * params.count);
+  void report(benchmark::State& state) {
+    if (samples_.empty()) return;
+    std::sort(samples_.begin(), samples_.end());
+    auto pct = [&](double q) {
+      const auto i = static_cast<std::size_t>(q * static_cast<double>(samples_.size()));
+      return samples_[std::min(samples_.size() - 1, i)];
+    };
+    state.counters["p50_us"] = pct(0.50);
+    state.counters["p99_us"] = pct(0.99);
+    state.counters["max_us"] = samples_.back();
+  }
+
+ private:
+  std::vector<double> samples_;
+};
+
+// The scenes of the full-cycle benchmarks, on the 800 × 800 or the 400 × 400 grid.
+World paper_road() {
+  World w;
+  w.has_road = true;
+  w.road.centerline = {{-100, 0}, {300, 0}};
+  w.road.width_left = {3.5, 3.5};
+  w.road.width_right = {3.5, 3.5};
+  Obstacle o;
+  o.center = {30, 0.3};
+  o.radius = 1.0;
+  w.obstacles = {o};
+  return w;
+}
+
+OccupancyGrid make_scene(const std::string& scene, const GridSpec& spec) {
+  if (scene == "empty") return OccupancyGrid(spec, Cell::free);
+  if (scene == "road") return rasterize(paper_road(), Pose2{}, spec);
+  if (scene == "kitti") {
+    const PointCloud cloud = read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
+    return cloud_to_grid(cloud, spec, default_cloud_params(CloudFormat::kitti));
+  }
+  // clutter: seeded random discs, none within 3 m of the vehicle.
+  OccupancyGrid g(spec, Cell::free);
+  std::mt19937_64 rng(2015);
+  const double half = 0.5 * spec.nx * spec.resolution;
+  std::uniform_real_distribution<double> u(-half, half), r(0.2, 1.5);
+  for (int b = 0; b < static_cast<int>(spec.cell_count() / 2000); ++b) {
+    Obstacle o;
+    o.center = {u(rng), u(rng)};
+    o.radius = r(rng);
+    if (o.center.norm() < 3.0 + o.radius) continue;
+    World w;
+    w.obstacles = {o};
+    const OccupancyGrid one = rasterize(w, Pose2{}, spec);
+    for (std::size_t k = 0; k < g.cells.size(); ++k)
+      if (one.cells[k] == Cell::occupied) g.cells[k] = Cell::occupied;
+  }
+  return g;
+}
+
+// Tables are built once per grid geometry and shared by every benchmark.
+std::shared_ptr<FanTables> tables_for(const GridSpec& spec) {
+  static std::map<int, std::shared_ptr<FanTables>> cache;
+  auto& t = cache[spec.nx];
+  if (!t) {
+    t = std::make_shared<FanTables>(Family::clothoid, FanParams{}, PlannerParams{}.sample_step, spec, BinSpec{});
+    t->build_all(2);
+  }
+  return t;
+}
+
+const BitGrid& scene_bits(const std::string& scene, const GridSpec& spec) {
+  static std::map<std::pair<std::string, int>, BitGrid> cache;
+  auto key = std::make_pair(scene, spec.nx);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, pack(make_scene(scene, spec))).first;
+  return it->second;
+}
+
+void plan_cycle(benchmark::State& state, Engine engine, std::string scene, double speed, int threads, int n) {
+  const GridSpec spec = GridSpec::ego_centred(n, n, 0.25);
+  const BitGrid& bits = scene_bits(scene, spec);
+  EngineConfig cfg;
+  cfg.engine = engine;
+  cfg.threads = threads;
+  Planner planner(Family::clothoid, FanParams{}, PlannerParams{}, spec, cfg,
+                  engine == Engine::reference ? nullptr : tables_for(spec));
+  const ReferencePath ref = ReferencePath::x_axis();
+  const double wheelbase = FanParams{}.wheelbase;
+  CallTimer timer;
+  int selected = 0;
+  for (auto _ : state) {
+    timer.time([&] {
+      const Decision d = planner.plan(bits, speed, 0.0, ref);
+      // Feedforward steering of the selected tentacle, one cycle (0.1 s) ahead.
+      const double s = std::min(speed * 0.1, planner.fan().tentacles[d.selected].length);
+      const double steer = std::atan(wheelbase * planner.fan().tentacles[d.selected].path.eval(s).kappa);
+      benchmark::DoNotOptimize(steer);
+      selected = d.selected;
+    });
+  }
+  timer.report(state);
+  state.counters["selected"] = selected;
+  state.SetItemsProcessed(state.iterations() * FanParams{}.count);
+}
+
+// Per stage -----------------------------------------------------------------------------------
+
+void fan_exact(benchmark::State& state, double speed) {
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] {
+      const Fan fan = make_fan(Family::clothoid, FanParams{}, speed, 0.1);
+      benchmark::DoNotOptimize(sample_fan(fan, 0.25));
+    });
+  timer.report(state);
+}
+
+void fan_table(benchmark::State& state, double speed) {
+  auto tables = tables_for(GridSpec::paper_simulation());
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] { benchmark::DoNotOptimize(tables->bin(tables->nearest_speed(speed), tables->nearest_steer(0.1))); });
+  timer.report(state);
+}
+
+void table_build_one(benchmark::State& state, double speed) {
+  const Fan fan = make_fan(Family::clothoid, FanParams{}, speed, 0.1);
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] { benchmark::DoNotOptimize(build_zone_table(fan, 0.25, GridSpec::paper_simulation())); });
+  timer.report(state);
+}
+
+void table_build_all(benchmark::State& state, int threads) {
+  for (auto _ : state) {
+    FanTables t(Family::clothoid, FanParams{}, 0.25, GridSpec::paper_simulation(), BinSpec{});
+    const double seconds = t.build_all(threads);
+    state.counters["build_s"] = seconds;
+    state.counters["bytes_MB"] = static_cast<double>(t.bytes()) / 1e6;
+    state.counters["tables"] = static_cast<double>(t.built_tables());
+    const FanTables::Memory mem = t.memory();
+    state.counters["runs_MB"] = static_cast<double>(mem.runs) / 1e6;
+    state.counters["chunks_MB"] = static_cast<double>(mem.chunks) / 1e6;
+    state.counters["offsets_MB"] = static_cast<double>(mem.offsets) / 1e6;
+    state.counters["unions_MB"] = static_cast<double>(mem.unions) / 1e6;
+    state.counters["fans_MB"] = static_cast<double>(mem.fans) / 1e6;
+  }
+}
+
+void grid_pack(benchmark::State& state, int n) {
+  const OccupancyGrid g = make_scene("clutter", GridSpec::ego_centred(n, n, 0.25));
+  CallTimer timer;
+  for (auto _ : state) timer.time([&] { benchmark::DoNotOptimize(pack(g)); });
+  timer.report(state);
+}
+
+void lidar_scan(benchmark::State& state) {
+  const World w = paper_road();
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] { benchmark::DoNotOptimize(simulate_lidar(w, Pose2{}, GridSpec::paper_simulation(), LidarParams{}, 1)); });
+  timer.report(state);
+}
+
+void cloud_grid(benchmark::State& state) {
+  const PointCloud cloud = read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] {
+      benchmark::DoNotOptimize(cloud_to_grid(cloud, GridSpec::paper_simulation(), default_cloud_params(CloudFormat::kitti)));
+    });
+  timer.report(state);
+}
+
+void classification(benchmark::State& state, Engine engine, std::string scene, double speed) {
+  const GridSpec spec = GridSpec::paper_simulation();
+  const BitGrid& bits = scene_bits(scene, spec);
+  auto tables = tables_for(spec);
+  const FanTables::Bin bin = tables->bin(tables->nearest_speed(speed), 0);
+  const std::vector<SampledPath> samples = sample_fan(*bin.fan, 0.25);
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] {
+      if (engine == Engine::reference)
+        benchmark::DoNotOptimize(classify_reference(samples, bin.fan->dc, bin.fan->collision_distance, bits));
+      else if (engine == Engine::scalar)
+        benchmark::DoNotOptimize(classify_table_scalar(bin.view, *bin.fan, bits));
+      else
+        benchmark::DoNotOptimize(classify_table_fast(bin.view, *bin.fan, bits, 1));
+    });
+  timer.report(state);
+}
+
+void scoring_and_selection(benchmark::State& state, bool select_only) {
+  const GridSpec spec = GridSpec::paper_simulation();
+  auto tables = tables_for(spec);
+  const FanTables::Bin bin = tables->bin(tables->nearest_speed(10.0), 0);
+  const auto classes = classify_table_fast(bin.view, *bin.fan, scene_bits("clutter", spec), 1);
+  const ReferencePath ref = ReferencePath::x_axis();
+  const auto records = score(*bin.fan, classes, *bin.poses, ref, PlannerParams{});
+  CallTimer timer;
+  for (auto _ : state)
+    timer.time([&] {
+      if (select_only) benchmark::DoNotOptimize(select(records, 10.0, PlannerParams{}));
+      else benchmark::DoNotOptimize(score(*bin.fan, classes, *bin.poses, ref, PlannerParams{}));
+    });
+  timer.report(state);
+}
+
+template <typename F, typename... Args>
+void add(const std::string& name, F f, Args... args) {
+  benchmark::RegisterBenchmark(name.c_str(), f, args...)->Unit(benchmark::kMicrosecond);
 }
 
 const bool registered = [] {
-  for (const Family family : {Family::clothoid, Family::circular})
-    for (const double v : {3.0, 6.0, 10.0, 15.0})
-      benchmark::RegisterBenchmark(
-          ("FanExact/" + to_string(family) + "/v" + std::to_string(static_cast<int>(v))).c_str(),
-          fan_exact, family, v)
-          ->Unit(benchmark::kMicrosecond);
+  const BuildInfo b = build_info();
+  benchmark::AddCustomContext("git_sha", b.git_sha);
+  benchmark::AddCustomContext("build_type", b.build_type);
+  benchmark::AddCustomContext("compiler", b.compiler);
+  benchmark::AddCustomContext("flags", b.flags);
+  benchmark::AddCustomContext("cpu_model", b.cpu);
+  benchmark::AddCustomContext("simd_kernel", simd_kernel_name());
+
+  for (const double v : {3.0, 15.0}) {
+    const std::string sv = std::to_string(static_cast<int>(v));
+    add("Stage/FanExact/v" + sv, fan_exact, v);
+    add("Stage/FanTable/v" + sv, fan_table, v);
+    add("Stage/TableBuildOne/v" + sv, table_build_one, v);
+  }
+  benchmark::RegisterBenchmark("Stage/TableBuildAll/t2", table_build_all, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+  add("Stage/GridPack/g800", grid_pack, 800);
+  add("Stage/GridPack/g400", grid_pack, 400);
+  add("Stage/LidarScan/g800", lidar_scan);
+  add("Stage/PointCloudToGrid/kitti", cloud_grid);
+  for (const Engine e : {Engine::reference, Engine::scalar, Engine::fast})
+    for (const char* scene : {"empty", "clutter"})
+      add("Stage/Classify/" + to_string(e) + "/" + scene + "/v10", classification, e, std::string(scene), 10.0);
+  add("Stage/Score/v10", scoring_and_selection, false);
+  add("Stage/Select/v10", scoring_and_selection, true);
+
+  for (const int n : {800, 400})
+    for (const Engine e : {Engine::reference, Engine::scalar, Engine::fast})
+      for (const char* scene : {"empty", "clutter", "road", "kitti"})
+        for (const double v : {3.0, 6.0, 10.0, 15.0})
+          for (const int threads : {1, 2}) {
+            if (threads == 2 && e != Engine::fast) continue;  // reference and scalar are 1-thread engines
+            std::string name = "PlanCycle/" + to_string(e) + "/" + scene + "/v" + std::to_string(static_cast<int>(v)) +
+                               "/t" + std::to_string(threads) + (n == 400 ? "/g400" : "");
+            add(name, plan_cycle, e, std::string(scene), v, threads, n);
+          }
   return true;
 }();
 

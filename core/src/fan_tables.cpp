@@ -102,6 +102,22 @@ std::size_t FanTables::bytes() const {
   return total;
 }
 
+FanTables::Memory FanTables::memory() const {
+  Memory mem{0, 0, 0, 0, 0};
+  for (int k = 0; k <= K_; ++k)
+    for (int m = -M_; m <= M_; ++m) {
+      const Slot& s = *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)];
+      mem.fans += sizeof(Slot) + s.poses.capacity() * sizeof(Pose);
+      for (const Tentacle& t : s.fan.tentacles) mem.fans += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
+      if (!s.zones || (family_ == Family::clothoid ? s.mirrored : m != 0)) continue;
+      mem.runs += s.zones->runs.capacity() * sizeof(ZoneRun);
+      mem.chunks += s.zones->chunks.capacity() * sizeof(ZoneChunk) + s.zones->tentacles.capacity() * sizeof(TentacleZone);
+      mem.offsets += s.zones->offsets.capacity();
+      mem.unions += s.zones->union_rows.capacity() * sizeof(UnionRow) + s.zones->union_masks.capacity() * 8;
+    }
+  return mem;
+}
+
 std::size_t FanTables::built_tables() const {
   std::size_t n = 0;
   for (const auto& s : slots_) n += s->zones != nullptr;

@@ -40,16 +40,15 @@ std::vector<Pose> criterion_poses(const Fan& fan) {
   return out;
 }
 
-Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
-                          const std::vector<Pose>& poses, const ReferencePath& reference,
-                          const PlannerParams& p) {
-  Decision d;
+std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classification>& classes,
+                                  const std::vector<Pose>& poses, const ReferencePath& reference,
+                                  const PlannerParams& p) {
   const std::size_t n = fan.tentacles.size();
-  d.records.resize(n);
+  std::vector<TentacleRecord> records(n);
   const double lc = fan.collision_distance;
   for (std::size_t i = 0; i < n; ++i) {
     const Tentacle& t = fan.tentacles[i];
-    TentacleRecord& r = d.records[i];
+    TentacleRecord& r = records[i];
     r.index = t.index;
     r.sharpness = t.sharpness;
     r.navigable = classes[i].navigable;
@@ -61,17 +60,22 @@ Decision score_and_select(const Fan& fan, const std::vector<Classification>& cla
   }
   // Min–max normalisation over every tentacle of the fan.
   const auto [lo, hi] = std::minmax_element(
-      d.records.begin(), d.records.end(),
+      records.begin(), records.end(),
       [](const auto& a, const auto& b) { return a.trajectory_distance < b.trajectory_distance; });
   const double vmin = lo->trajectory_distance, vmax = hi->trajectory_distance;
-  for (TentacleRecord& r : d.records) {
+  for (TentacleRecord& r : records) {
     r.trajectory = vmax > vmin ? (r.trajectory_distance - vmin) / (vmax - vmin) : 0.0;
     r.weighted_clearance = p.a0 * r.clearance;
     r.weighted_curvature = p.a1 * r.curvature;
     r.weighted_trajectory = p.a2 * r.trajectory;
     r.combined = r.weighted_clearance + r.weighted_curvature + r.weighted_trajectory;
   }
+  return records;
+}
 
+Decision select(std::vector<TentacleRecord> records, double speed, const PlannerParams& p) {
+  Decision d;
+  d.records = std::move(records);
   for (const TentacleRecord& r : d.records) {
     if (!r.navigable) continue;
     if (d.selected < 0 ||
@@ -90,7 +94,7 @@ Decision score_and_select(const Fan& fan, const std::vector<Classification>& cla
       d.selected = r.index;
   }
   const double stop = *d.records[d.selected].obstacle_distance - p.fallback_margin;
-  const double v = fan.speed;
+  const double v = speed;
   double decel = v > 0.0 ? (stop > 0.0 ? v * v / (2.0 * stop) : INFINITY) : 0.0;
   if (decel > p.fallback_decel_max) {
     decel = p.fallback_decel_max;
@@ -98,6 +102,12 @@ Decision score_and_select(const Fan& fan, const std::vector<Classification>& cla
   }
   d.deceleration = decel;
   return d;
+}
+
+Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
+                          const std::vector<Pose>& poses, const ReferencePath& reference,
+                          const PlannerParams& p) {
+  return select(score(fan, classes, poses, reference, p), fan.speed, p);
 }
 
 }  // namespace tentacles

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <tuple>
 
 #include "tentacles/error.hpp"
 
@@ -27,59 +26,114 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
   t.dc = fan.dc;
   const double dc2 = fan.dc * fan.dc;
   const int wpr = (g.nx + 63) / 64;
-  std::vector<std::uint32_t> stamp(g.cell_count(), 0);
   std::vector<std::uint64_t> fan_union(static_cast<std::size_t>(wpr) * g.ny, 0);
+  // A zone cell as one sortable key: chunk, row, column, then its offset in the chunk.
   struct ZoneCell {
-    std::uint32_t chunk;
-    std::uint16_t iy;
-    std::uint16_t ix;
-    std::uint8_t offset;
+    std::uint64_t key;
+    std::uint32_t chunk() const { return static_cast<std::uint32_t>(key >> 40); }
+    int iy() const { return static_cast<int>((key >> 24) & 0xFFFF); }
+    int ix() const { return static_cast<int>((key >> 8) & 0xFFFF); }
+    std::uint8_t offset() const { return static_cast<std::uint8_t>(key & 0xFF); }
   };
   std::vector<ZoneCell> cells;
+  // What each row of the current tentacle's zone already covers: one interval [lo, hi] while the
+  // disks met so far overlap in that row; a row whose cover splits falls back to per-cell stamps.
+  std::vector<int> cover_lo(g.ny), cover_hi(g.ny, -2);
+  std::vector<std::uint8_t> split(g.ny, 0);
+  std::vector<int> touched;
+  std::vector<std::uint32_t> stamp;  // per cell, only for split rows (allocated on first need)
+  std::uint32_t id = 0;
+  auto add_cell = [&](int ix, int iy, std::size_t j) {
+    cells.push_back({(static_cast<std::uint64_t>(j / kChunkSamples) << 40) | (static_cast<std::uint64_t>(iy) << 24) |
+                     (static_cast<std::uint64_t>(ix) << 8) | (j % kChunkSamples)});
+    fan_union[static_cast<std::size_t>(iy) * wpr + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
+  };
   for (std::size_t ti = 0; ti < fan.tentacles.size(); ++ti) {
     const SampledPath sp = sample(fan.tentacles[ti].path, step);
     if (sp.size() > 65535u * kChunkSamples) throw InputError("too many samples a tentacle for the table engines");
-    const auto id = static_cast<std::uint32_t>(ti + 1);
+    ++id;
+    for (const int iy : touched) {
+      cover_hi[iy] = -2;
+      split[iy] = 0;
+    }
+    touched.clear();
     TentacleZone tz;
     tz.sample_count = static_cast<std::uint32_t>(sp.size());
     cells.clear();
     // Each cell is kept once, with the first sample whose disk holds it (samples in order).
     for (std::size_t j = 0; j < sp.size(); ++j) {
-      const DiskBounds b = disk_bounds(g, sp.x[j], sp.y[j], fan.dc);
-      for (int iy = b.iy0; iy <= b.iy1; ++iy)
-        for (int ix = b.ix0; ix <= b.ix1; ++ix) {
-          if (!in_disk(g, ix, iy, sp.x[j], sp.y[j], dc2)) continue;
-          if (!g.contains(ix, iy)) {
-            tz.leaves_grid = true;
-            continue;
+      const double px = sp.x[j], py = sp.y[j];
+      const DiskBounds box = disk_bounds(g, px, py, fan.dc);
+      for (int iy = box.iy0; iy <= box.iy1; ++iy) {
+        // The disk meets a row in an interval of cells (|dx| is monotone along the row, and so is
+        // its rounded square); find its ends with the exact membership test.
+        const double dy = g.centre_y(iy) - py;
+        if (dy * dy > dc2) continue;
+        const double half = std::sqrt(dc2 - dy * dy);
+        int lo = std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5)));
+        int hi = std::min(box.ix1, static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)));
+        while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
+        while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
+        while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
+        while (hi + 1 <= box.ix1 && in_disk(g, hi + 1, iy, px, py, dc2)) ++hi;
+        if (lo > hi) continue;
+        if (iy < 0 || iy >= g.ny || lo < 0 || hi >= g.nx) tz.leaves_grid = true;
+        if (iy < 0 || iy >= g.ny) continue;
+        lo = std::max(lo, 0);
+        hi = std::min(hi, g.nx - 1);
+        if (lo > hi) continue;
+        int& clo = cover_lo[iy];
+        int& chi = cover_hi[iy];
+        if (chi == -2) {  // first cover of this row
+          touched.push_back(iy);
+          clo = lo;
+          chi = hi;
+          for (int ix = lo; ix <= hi; ++ix) add_cell(ix, iy, j);
+        } else if (!split[iy] && lo <= chi + 1 && hi >= clo - 1) {  // overlaps or touches: grow
+          for (int ix = lo; ix < clo; ++ix) add_cell(ix, iy, j);
+          for (int ix = chi + 1; ix <= hi; ++ix) add_cell(ix, iy, j);
+          clo = std::min(clo, lo);
+          chi = std::max(chi, hi);
+        } else {
+          if (!split[iy]) {  // the cover splits: stamp what it holds, then go cell by cell
+            if (stamp.empty()) stamp.assign(g.cell_count(), 0);
+            split[iy] = 1;
+            for (int ix = clo; ix <= chi; ++ix) stamp[static_cast<std::size_t>(iy) * g.nx + ix] = id;
           }
-          std::uint32_t& st = stamp[static_cast<std::size_t>(iy) * g.nx + ix];
-          if (st == id) continue;
-          st = id;
-          cells.push_back({static_cast<std::uint32_t>(j / kChunkSamples), static_cast<std::uint16_t>(iy),
-                           static_cast<std::uint16_t>(ix), static_cast<std::uint8_t>(j % kChunkSamples)});
-          fan_union[static_cast<std::size_t>(iy) * wpr + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
+          for (int ix = lo; ix <= hi; ++ix) {
+            std::uint32_t& st = stamp[static_cast<std::size_t>(iy) * g.nx + ix];
+            if (st == id) continue;
+            st = id;
+            add_cell(ix, iy, j);
+          }
         }
+      }
     }
-    std::sort(cells.begin(), cells.end(), [](const ZoneCell& a, const ZoneCell& b) {
-      return std::tie(a.chunk, a.iy, a.ix) < std::tie(b.chunk, b.iy, b.ix);
-    });
+    // Cells come in sample order, so already grouped by chunk: sort each chunk by row and column.
+    for (std::size_t c0 = 0; c0 < cells.size();) {
+      std::size_t c1 = c0;
+      while (c1 < cells.size() && cells[c1].chunk() == cells[c0].chunk()) ++c1;
+      std::sort(cells.begin() + static_cast<long>(c0), cells.begin() + static_cast<long>(c1),
+                [](const ZoneCell& a, const ZoneCell& b) { return a.key < b.key; });
+      c0 = c1;
+    }
     tz.first_chunk = static_cast<std::uint32_t>(t.chunks.size());
     // Runs: consecutive cells of one chunk, one row and one 64-bit word.
     std::size_t k = 0;
     std::vector<std::uint8_t> nibbles;
     while (k < cells.size()) {
       ZoneChunk chunk{static_cast<std::uint32_t>(t.runs.size()), 0, 0,
-                      static_cast<std::uint16_t>(cells[k].chunk * kChunkSamples)};
+                      static_cast<std::uint16_t>(cells[k].chunk() * kChunkSamples)};
       chunk.first_cell = static_cast<std::uint32_t>(nibbles.size());
-      const std::uint32_t c = cells[k].chunk;
-      while (k < cells.size() && cells[k].chunk == c) {
-        const ZoneCell& first = cells[k];
-        ZoneRun run{first.iy, static_cast<std::uint8_t>(first.ix >> 6), static_cast<std::uint8_t>(first.ix & 63), 0};
-        int expect = first.ix;
-        while (k < cells.size() && cells[k].chunk == c && cells[k].iy == first.iy && cells[k].ix == expect &&
-               (cells[k].ix >> 6) == (first.ix >> 6)) {
-          nibbles.push_back(cells[k].offset);
+      const std::uint32_t c = cells[k].chunk();
+      while (k < cells.size() && cells[k].chunk() == c) {
+        const int iy = cells[k].iy(), ix0 = cells[k].ix();
+        ZoneRun run{static_cast<std::uint16_t>(iy), static_cast<std::uint8_t>(ix0 >> 6),
+                    static_cast<std::uint8_t>(ix0 & 63), 0};
+        int expect = ix0;
+        while (k < cells.size() && cells[k].chunk() == c && cells[k].iy() == iy && cells[k].ix() == expect &&
+               (expect >> 6) == (ix0 >> 6)) {
+          nibbles.push_back(cells[k].offset());
           ++run.len;
           ++expect;
           ++k;

@@ -44,6 +44,10 @@ class FanTables {
   double build_all(int threads);
 
   std::size_t bytes() const;  // zones, fans and poses held now
+  struct Memory {
+    std::size_t runs, chunks, offsets, unions, fans;  // [bytes]
+  };
+  Memory memory() const;
   std::size_t built_tables() const;
   bool mirrored() const { return mirror_; }
   Family family() const { return family_; }

@@ -41,6 +41,13 @@ struct Decision {
 // The pose at which each tentacle meets the trajectory criterion: arc length min(Lc, length).
 std::vector<Pose> criterion_poses(const Fan& fan);
 
+// The critics' raw and weighted scores for every tentacle.
+std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classification>& classes,
+                                  const std::vector<Pose>& criterion_poses,
+                                  const ReferencePath& reference, const PlannerParams& params);
+// The navigable tentacle with the smallest combined score, or the fallback.
+Decision select(std::vector<TentacleRecord> records, double speed, const PlannerParams& params);
+
 Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
                           const std::vector<Pose>& criterion_poses, const ReferencePath& reference,
                           const PlannerParams& params);

@@ -18,12 +18,14 @@ namespace tentacles {
 
 inline constexpr int kChunkSamples = 16;  // samples per chunk: offsets fit in 4 bits
 
-struct ZoneRun {
+// Packed to 5 bytes: runs are half of the tables' memory (x86 reads the unaligned row freely).
+struct __attribute__((packed)) ZoneRun {
   std::uint16_t row;  // grid row iy
   std::uint8_t word;  // word index in the row
   std::uint8_t bit;   // first bit
   std::uint8_t len;   // number of cells, 1..64 − bit
 };
+static_assert(sizeof(ZoneRun) == 5);
 
 struct ZoneChunk {
   std::uint32_t first_run;    // index into ZoneTable::runs
