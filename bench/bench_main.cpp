@@ -132,6 +132,12 @@ void plan_cycle(benchmark::State& state, Engine engine, std::string scene, doubl
   }
   timer.report(state);
   state.counters["selected"] = selected;
+  if (engine != Engine::reference) {
+    // The bytes the fast engine's union pass reads: its masks and as many grid words.
+    const auto tables = tables_for(spec);
+    const ZoneTable& z = *tables->bin(tables->nearest_speed(speed), 0).view.table;
+    state.counters["union_bytes"] = static_cast<double>(z.union_masks.size() * 16);
+  }
   state.SetItemsProcessed(state.iterations() * FanParams{}.count);
 }
 
@@ -160,6 +166,22 @@ void table_build_one(benchmark::State& state, double speed) {
   CallTimer timer;
   for (auto _ : state)
     timer.time([&] { benchmark::DoNotOptimize(build_zone_table(fan, 0.25, GridSpec::paper_simulation())); });
+  timer.report(state);
+}
+
+// Off-bin states: the exact policy builds the state's own zones every call.
+void off_bin_exact(benchmark::State& state, double speed) {
+  const GridSpec spec = GridSpec::paper_simulation();
+  const BitGrid& bits = scene_bits("clutter", spec);
+  EngineConfig cfg;
+  cfg.engine = Engine::fast;
+  Planner planner(Family::clothoid, FanParams{}, PlannerParams{}, spec, cfg, tables_for(spec));
+  CallTimer timer;
+  int n = 0;
+  for (auto _ : state) {
+    const double steer = 0.011 + 1e-6 * (n++ % 2);  // never on a bin, never the cached state
+    timer.time([&] { benchmark::DoNotOptimize(planner.plan(bits, speed, steer, ReferencePath::x_axis())); });
+  }
   timer.report(state);
 }
 
@@ -260,6 +282,8 @@ const bool registered = [] {
     add("Stage/TableBuildOne/v" + sv, table_build_one, v);
   }
   benchmark::RegisterBenchmark("Stage/TableBuildAll/t2", table_build_all, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+  add("Stage/OffBinExact/v6", off_bin_exact, 6.25);
+  add("Stage/OffBinExact/v15", off_bin_exact, 14.75);
   add("Stage/GridPack/g800", grid_pack, 800);
   add("Stage/GridPack/g400", grid_pack, 400);
   add("Stage/LidarScan/g800", lidar_scan);

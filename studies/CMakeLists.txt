@@ -6,5 +6,6 @@ add_executable(tentacles
   cmd_plan.cpp
   cmd_study.cpp
   study_fans.cpp
+  study_engine.cpp
 )
 target_link_libraries(tentacles PRIVATE tentacles::core CLI11::CLI11 tentacles_warnings)

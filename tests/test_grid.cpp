@@ -44,6 +44,13 @@ TEST(Grid, PackSetsOccupiedAndUnknown) {
   EXPECT_EQ(b.words[8], std::uint64_t(1) << 1);  // 129 = 2·64 + 1; padding bits stay 0
 }
 
+TEST(Grid, SimdPackMatchesThePlainLoop) {
+  for (const int n : {1, 63, 64, 65, 130, 400, 801}) {
+    const OccupancyGrid g = tentacles::testing::random_grid(GridSpec::ego_centred(n, 7, 0.25), 100 + n, n / 4);
+    EXPECT_EQ(pack(g).words, pack_portable(g).words) << n;
+  }
+}
+
 TEST(Grid, RefusesBadSizes) {
   expect_input_error([] { OccupancyGrid g(GridSpec::ego_centred(0, 10, 0.25), Cell::free); },
                      "grid nx = 0");

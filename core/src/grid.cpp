@@ -1,5 +1,7 @@
 #include "tentacles/grid.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 
 #include "tentacles/error.hpp"
@@ -30,17 +32,73 @@ std::size_t OccupancyGrid::count(Cell c) const {
   return static_cast<std::size_t>(std::count(cells.begin(), cells.end(), c));
 }
 
+namespace {
+
+// One row of cells → its words: bit ix set when cell ix is not free. Three kernels, chosen at run
+// time; AVX-512BW turns 64 cells into one word with a single masked load and test.
+void pack_row_portable(const Cell* row, int nx, std::uint64_t* out) {
+  for (int ix = 0; ix < nx; ++ix)
+    if (row[ix] != Cell::free) out[ix >> 6] |= std::uint64_t(1) << (ix & 63);
+}
+
+__attribute__((target("avx2"))) void pack_row_avx2(const Cell* row, int nx, std::uint64_t* out) {
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(row);
+  const __m256i zero = _mm256_setzero_si256();
+  int ix = 0;
+  for (; ix + 64 <= nx; ix += 64) {
+    const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + ix));
+    const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + ix + 32));
+    const auto free_a = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(a, zero)));
+    const auto free_b = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(b, zero)));
+    out[ix >> 6] = ~(static_cast<std::uint64_t>(free_b) << 32 | free_a);
+  }
+  pack_row_portable(row + ix, nx - ix, out + (ix >> 6));
+}
+
+__attribute__((target("avx512f,avx512bw"))) void pack_row_avx512(const Cell* row, int nx, std::uint64_t* out) {
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(row);
+  for (int ix = 0; ix < nx; ix += 64) {
+    const int left = std::min(64, nx - ix);
+    const __mmask64 lanes = left == 64 ? ~__mmask64(0) : ((__mmask64(1) << left) - 1);
+    const __m512i v = _mm512_maskz_loadu_epi8(lanes, bytes + ix);
+    out[ix >> 6] = _mm512_test_epi8_mask(v, v);
+  }
+}
+
+using PackRow = void (*)(const Cell*, int, std::uint64_t*);
+
+PackRow pack_kernel() {
+  static const PackRow k = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512bw")) return &pack_row_avx512;
+    if (__builtin_cpu_supports("avx2")) return &pack_row_avx2;
+    return &pack_row_portable;
+  }();
+  return k;
+}
+
+}  // namespace
+
 BitGrid pack(const OccupancyGrid& grid) {
   BitGrid bits;
   bits.spec = grid.spec;
   bits.words_per_row = (grid.spec.nx + 63) / 64;
   bits.words.assign(static_cast<std::size_t>(bits.words_per_row) * grid.spec.ny, 0);
-  for (int iy = 0; iy < grid.spec.ny; ++iy) {
-    const Cell* row = &grid.cells[static_cast<std::size_t>(iy) * grid.spec.nx];
-    std::uint64_t* out = &bits.words[static_cast<std::size_t>(iy) * bits.words_per_row];
-    for (int ix = 0; ix < grid.spec.nx; ++ix)
-      if (row[ix] != Cell::free) out[ix >> 6] |= std::uint64_t(1) << (ix & 63);
-  }
+  const PackRow kernel = pack_kernel();
+  for (int iy = 0; iy < grid.spec.ny; ++iy)
+    kernel(&grid.cells[static_cast<std::size_t>(iy) * grid.spec.nx], grid.spec.nx,
+           &bits.words[static_cast<std::size_t>(iy) * bits.words_per_row]);
+  return bits;
+}
+
+BitGrid pack_portable(const OccupancyGrid& grid) {
+  BitGrid bits;
+  bits.spec = grid.spec;
+  bits.words_per_row = (grid.spec.nx + 63) / 64;
+  bits.words.assign(static_cast<std::size_t>(bits.words_per_row) * grid.spec.ny, 0);
+  for (int iy = 0; iy < grid.spec.ny; ++iy)
+    pack_row_portable(&grid.cells[static_cast<std::size_t>(iy) * grid.spec.nx], grid.spec.nx,
+                      &bits.words[static_cast<std::size_t>(iy) * bits.words_per_row]);
   return bits;
 }
 

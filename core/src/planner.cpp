@@ -60,29 +60,19 @@ Decision Planner::plan(const BitGrid& grid, double speed, double steer, const Re
   validate_state(fan_params_, speed, steer);
   const int k = tables_->nearest_speed(speed), m = tables_->nearest_steer(steer);
   on_bin_ = tables_->speed_at(k) == speed && tables_->steer_at(m) == steer;
-  const Fan* fan;
-  const std::vector<Pose>* poses;
-  TableView view;
-  if (on_bin_ || engine_.off_bin == OffBin::nearest) {
-    const FanTables::Bin b = tables_->bin(k, m);
-    fan = b.fan;
-    poses = b.poses;
-    view = b.view;
-  } else {
-    if (!exact_zones_ || exact_fan_.speed != speed || exact_fan_.steer != steer) {
-      exact_fan_ = make_fan(family_, fan_params_, speed, steer);
-      exact_poses_ = criterion_poses(exact_fan_);
-      exact_zones_ = std::make_unique<ZoneTable>(build_zone_table(exact_fan_, params_.sample_step, grid_));
-    }
-    fan = &exact_fan_;
-    poses = &exact_poses_;
-    view = {exact_zones_.get(), false};
+  if (!on_bin_ && engine_.off_bin == OffBin::exact) {
+    // Off-bin, exact: the state's own fan, classified directly (a zone table of its own would
+    // cost more to build than the reference classification does to run).
+    exact_fan_ = make_fan(family_, fan_params_, speed, steer);
+    fan_ = &exact_fan_;
+    return plan_reference(exact_fan_, grid, reference, params_);
   }
-  fan_ = fan;
+  const FanTables::Bin b = tables_->bin(k, m);
+  fan_ = b.fan;
   const std::vector<Classification> classes = engine_.engine == Engine::scalar
-                                                  ? classify_table_scalar(view, *fan, grid)
-                                                  : classify_table_fast(view, *fan, grid, engine_.threads);
-  return score_and_select(*fan, classes, *poses, reference, params_);
+                                                  ? classify_table_scalar(b.view, *b.fan, grid)
+                                                  : classify_table_fast(b.view, *b.fan, grid, engine_.threads);
+  return score_and_select(*b.fan, classes, *b.poses, reference, params_);
 }
 
 }  // namespace tentacles

@@ -64,6 +64,7 @@ struct BitGrid {
   }
 };
 
-BitGrid pack(const OccupancyGrid& grid);
+BitGrid pack(const OccupancyGrid& grid);           // SIMD kernel chosen at run time
+BitGrid pack_portable(const OccupancyGrid& grid);  // the plain loop, for tests
 
 }  // namespace tentacles

@@ -17,8 +17,8 @@ Engine parse_engine(const std::string& name);
 std::string to_string(Engine engine);
 
 // What the table engines do with a state between bin centres: plan from the nearest bin's fan
-// (fast, with the geometric error that bench reports), or build the exact fan's zones for it
-// (no error, at the cost of a table build, about a millisecond; the default).
+// (table speed, with the geometric error the engine study reports), or classify the exact fan of
+// the state directly as the reference engine does (no error, reference speed; the default).
 enum class OffBin { exact, nearest };
 OffBin parse_off_bin(const std::string& name);
 std::string to_string(OffBin off_bin);
@@ -54,10 +54,7 @@ class Planner {
   GridSpec grid_;
   EngineConfig engine_;
   std::shared_ptr<FanTables> tables_;
-  // The exact fan of the last off-bin state, with its zones.
-  Fan exact_fan_;
-  std::vector<Pose> exact_poses_;
-  std::unique_ptr<ZoneTable> exact_zones_;
+  Fan exact_fan_;  // the fan of the last off-bin (or reference-engine) state
   const Fan* fan_{nullptr};
   bool on_bin_{false};
 };

@@ -1,0 +1,107 @@
+#!/usr/bin/python3
+"""Writes results/REPORT.md from the files the default study produced:
+results/bench/latest.json (tentacles_bench), results/engine/tables.json and results/fans/fan_table.md.
+Usage: report.py RESULTS_DIR"""
+import json
+import os
+import sys
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def main(results):
+    bench = load(os.path.join(results, "bench", "latest.json"))
+    tables = load(os.path.join(results, "engine", "tables.json"))
+    ctx = bench["context"]
+    runs = {b["name"]: b for b in bench["benchmarks"] if b.get("run_type", "iteration") == "iteration"}
+    out = []
+    w = out.append
+    w("# tentacles: results of the default study\n")
+    w("Produced by `scripts/study`; never edited by hand. Timings come from one short benchmark run on a shared,")
+    w("noisy machine: compare ratios within this run, and read medians (p50) and p99 rather than means.\n")
+    w(f"- git: `{ctx.get('git_sha')}`, build type {ctx.get('build_type')}, compiler {ctx.get('compiler')}, flags `{ctx.get('flags').strip()}`")
+    w(f"- CPU: {ctx.get('cpu_model')}, {ctx.get('num_cpus')} cores at {ctx.get('mhz_per_cpu')} MHz; SIMD kernel {ctx.get('simd_kernel')}")
+    w(f"- fan: 41 clothoid tentacles, grid 800 × 800 of 0.25 m unless marked g400; benchmark min time per case: short run\n")
+
+    def p(name, key="p50_us"):
+        b = runs.get(name)
+        return b[key] if b and key in b else None
+
+    def fmt(x):
+        return "–" if x is None else (f"{x:.1f}" if x >= 10 else f"{x:.2f}")
+
+    w("## Full planning cycle (bit grid and state in, decision and steering command out)\n")
+    w("p50 [µs] per engine; `fast` with 1 and 2 OpenMP threads; ratios are reference/fast and scalar/fast (t1).\n")
+    w("| grid | scene | v [m/s] | reference | scalar | fast t1 (p50 / p99) | fast t2 | ref/fast | scalar/fast |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    for g in ["", "/g400"]:
+        for scene in ["empty", "clutter", "road", "kitti"]:
+            for v in [3, 6, 10, 15]:
+                r = p(f"PlanCycle/reference/{scene}/v{v}/t1{g}")
+                s = p(f"PlanCycle/scalar/{scene}/v{v}/t1{g}")
+                f1 = p(f"PlanCycle/fast/{scene}/v{v}/t1{g}")
+                f1p99 = p(f"PlanCycle/fast/{scene}/v{v}/t1{g}", "p99_us")
+                f2 = p(f"PlanCycle/fast/{scene}/v{v}/t2{g}")
+                ratio = lambda a: "–" if a is None or not f1 else f"{a / f1:.0f}×"
+                w(f"| {'400' if g else '800'} | {scene} | {v} | {fmt(r)} | {fmt(s)} | {fmt(f1)} / {fmt(f1p99)} | {fmt(f2)} | {ratio(r)} | {ratio(s)} |")
+    w("")
+
+    name = "PlanCycle/fast/empty/v15/t1"
+    f = p(name)
+    ref = p("PlanCycle/reference/empty/v15/t1")
+    sc = p("PlanCycle/scalar/empty/v15/t1")
+    t = tables["tables"]
+    mb = t["bytes"] / 1e6
+    w("## Targets (benchmarks, not tests)\n")
+    w("| target | measured | verdict |")
+    w("|---|---|---|")
+    if f is not None:
+        w(f"| fast, empty 800², 15 m/s, p50 ≤ 15 µs | {f:.2f} µs | {'met' if f <= 15 else 'not met'} |")
+        if ref:
+            w(f"| ≥ 100× faster than reference, same run | {ref / f:.0f}× | {'met' if ref / f >= 100 else 'not met'} |")
+        if sc:
+            w(f"| ≥ 5× faster than scalar, same run | {sc / f:.0f}× | {'met' if sc / f >= 5 else 'not met'} |")
+    w(f"| tables for the default bins ≤ 128 MB | {mb:.1f} MB | {'met' if mb <= 128 else 'not met'} |")
+    w(f"| tables build ≤ 5 s | {t['build_seconds']:.2f} s on 2 threads | {'met' if t['build_seconds'] <= 5 else 'not met'} |")
+    w("")
+    ub = runs.get(name, {}).get("union_bytes")
+    if f is not None and ub:
+        mhz = float(ctx.get("mhz_per_cpu", 2000))
+        bw = 32.0 * mhz * 1e6  # bytes/s: 32 B per cycle from L2, one core
+        bound = ub / bw * 1e6
+        w("## How far from the physical bound\n")
+        w(f"On the empty grid no tentacle meets an obstacle, so the whole fan's zone must be read: the fast engine")
+        w(f"reads it once as the fan's union, {ub / 1024:.0f} KiB of masks and grid words. At an assumed 32 B/cycle from")
+        w(f"L2 at {mhz:.0f} MHz that takes {bound:.2f} µs; the measured cycle, {f:.2f} µs, is {f / bound:.1f}× that bound.")
+        w("The rest is the critics (41 nearest-point queries on the reference and the min–max normalisation), the")
+        w("per-tentacle records (allocation and fill), the selection and the steering command; `Stage/Score` and")
+        w("`Stage/Select` below time them alone.\n")
+    w("## Stages\n")
+    w("| stage | p50 [µs] | p99 [µs] |")
+    w("|---|---:|---:|")
+    for n, b in runs.items():
+        if n.startswith("Stage/") and "p50_us" in b:
+            w(f"| {n[6:]} | {fmt(b['p50_us'])} | {fmt(b['p99_us'])} |")
+    tb = runs.get("Stage/TableBuildAll/t2/iterations:1")
+    if tb:
+        w(f"\nAll tables built in one call: {tb['build_s']:.2f} s, {tb['bytes_MB']:.1f} MB (runs {tb['runs_MB']:.1f}, "
+          f"offsets {tb['offsets_MB']:.1f}, chunks {tb['chunks_MB']:.1f}, unions {tb['unions_MB']:.1f}, fans {tb['fans_MB']:.1f} MB).")
+    w("")
+    with open(os.path.join(results, "engine", "tables.md")) as fmd:
+        w("## Tables and off-bin states\n")
+        w(fmd.read())
+    with open(os.path.join(results, "fans", "fan_table.md")) as fmd:
+        w("")
+        w(fmd.read().replace("# Fan quantities", "## Fan quantities"))
+    text = "\n".join(out) + "\n"
+    tmp = os.path.join(results, "REPORT.md.tmp")
+    with open(tmp, "w") as fo:
+        fo.write(text)
+    os.replace(tmp, os.path.join(results, "REPORT.md"))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
