@@ -67,7 +67,8 @@ OccupancyGrid make_scene(const std::string& scene, const GridSpec& spec) {
   if (scene == "empty") return OccupancyGrid(spec, Cell::free);
   if (scene == "road") return rasterize(paper_road(), Pose2{}, spec);
   if (scene == "kitti") {
-    const PointCloud cloud = read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
+    const PointCloud cloud =
+        read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
     return cloud_to_grid(cloud, spec, default_cloud_params(CloudFormat::kitti));
   }
   // clutter: seeded random discs, none within 3 m of the vehicle.
@@ -94,7 +95,8 @@ std::shared_ptr<FanTables> tables_for(const GridSpec& spec) {
   static std::map<int, std::shared_ptr<FanTables>> cache;
   auto& t = cache[spec.nx];
   if (!t) {
-    t = std::make_shared<FanTables>(Family::clothoid, FanParams{}, PlannerParams{}.sample_step, spec, BinSpec{});
+    t = std::make_shared<FanTables>(Family::clothoid, FanParams{}, PlannerParams{}.sample_step,
+                                    spec, BinSpec{});
     t->build_all(2);
   }
   return t;
@@ -108,7 +110,8 @@ const BitGrid& scene_bits(const std::string& scene, const GridSpec& spec) {
   return it->second;
 }
 
-void plan_cycle(benchmark::State& state, Engine engine, std::string scene, double speed, int threads, int n) {
+void plan_cycle(benchmark::State& state, Engine engine, std::string scene, double speed,
+                int threads, int n) {
   const GridSpec spec = GridSpec::ego_centred(n, n, 0.25);
   const BitGrid& bits = scene_bits(scene, spec);
   EngineConfig cfg;
@@ -125,7 +128,8 @@ void plan_cycle(benchmark::State& state, Engine engine, std::string scene, doubl
       const Decision d = planner.plan(bits, speed, 0.0, ref);
       // Feedforward steering of the selected tentacle, one cycle (0.1 s) ahead.
       const double s = std::min(speed * 0.1, planner.fan().tentacles[d.selected].length);
-      const double steer = std::atan(wheelbase * planner.fan().tentacles[d.selected].path.eval(s).kappa);
+      const double steer =
+          std::atan(wheelbase * planner.fan().tentacles[d.selected].path.eval(s).kappa);
       benchmark::DoNotOptimize(steer);
       selected = d.selected;
     });
@@ -157,7 +161,10 @@ void fan_table(benchmark::State& state, double speed) {
   auto tables = tables_for(GridSpec::paper_simulation());
   CallTimer timer;
   for (auto _ : state)
-    timer.time([&] { benchmark::DoNotOptimize(tables->bin(tables->nearest_speed(speed), tables->nearest_steer(0.1))); });
+    timer.time([&] {
+      benchmark::DoNotOptimize(
+          tables->bin(tables->nearest_speed(speed), tables->nearest_steer(0.1)));
+    });
   timer.report(state);
 }
 
@@ -165,7 +172,9 @@ void table_build_one(benchmark::State& state, double speed) {
   const Fan fan = make_fan(Family::clothoid, FanParams{}, speed, 0.1);
   CallTimer timer;
   for (auto _ : state)
-    timer.time([&] { benchmark::DoNotOptimize(build_zone_table(fan, 0.25, GridSpec::paper_simulation())); });
+    timer.time([&] {
+      benchmark::DoNotOptimize(build_zone_table(fan, 0.25, GridSpec::paper_simulation()));
+    });
   timer.report(state);
 }
 
@@ -180,7 +189,9 @@ void off_bin_exact(benchmark::State& state, double speed) {
   int n = 0;
   for (auto _ : state) {
     const double steer = 0.011 + 1e-6 * (n++ % 2);  // never on a bin, never the cached state
-    timer.time([&] { benchmark::DoNotOptimize(planner.plan(bits, speed, steer, ReferencePath::x_axis())); });
+    timer.time([&] {
+      benchmark::DoNotOptimize(planner.plan(bits, speed, steer, ReferencePath::x_axis()));
+    });
   }
   timer.report(state);
 }
@@ -212,16 +223,21 @@ void lidar_scan(benchmark::State& state) {
   const World w = paper_road();
   CallTimer timer;
   for (auto _ : state)
-    timer.time([&] { benchmark::DoNotOptimize(simulate_lidar(w, Pose2{}, GridSpec::paper_simulation(), LidarParams{}, 1)); });
+    timer.time([&] {
+      benchmark::DoNotOptimize(
+          simulate_lidar(w, Pose2{}, GridSpec::paper_simulation(), LidarParams{}, 1));
+    });
   timer.report(state);
 }
 
 void cloud_grid(benchmark::State& state) {
-  const PointCloud cloud = read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
+  const PointCloud cloud =
+      read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
   CallTimer timer;
   for (auto _ : state)
     timer.time([&] {
-      benchmark::DoNotOptimize(cloud_to_grid(cloud, GridSpec::paper_simulation(), default_cloud_params(CloudFormat::kitti)));
+      benchmark::DoNotOptimize(cloud_to_grid(cloud, GridSpec::paper_simulation(),
+                                             default_cloud_params(CloudFormat::kitti)));
     });
   timer.report(state);
 }
@@ -236,7 +252,8 @@ void classification(benchmark::State& state, Engine engine, std::string scene, d
   for (auto _ : state)
     timer.time([&] {
       if (engine == Engine::reference)
-        benchmark::DoNotOptimize(classify_reference(samples, bin.fan->dc, bin.fan->collision_distance, bits));
+        benchmark::DoNotOptimize(
+            classify_reference(samples, bin.fan->dc, bin.fan->collision_distance, bits));
       else if (engine == Engine::scalar)
         benchmark::DoNotOptimize(classify_table_scalar(bin.view, *bin.fan, bits));
       else
@@ -255,8 +272,10 @@ void scoring_and_selection(benchmark::State& state, bool select_only) {
   CallTimer timer;
   for (auto _ : state)
     timer.time([&] {
-      if (select_only) benchmark::DoNotOptimize(select(records, 10.0, PlannerParams{}));
-      else benchmark::DoNotOptimize(score(*bin.fan, classes, *bin.poses, ref, PlannerParams{}));
+      if (select_only)
+        benchmark::DoNotOptimize(select(records, 10.0, PlannerParams{}));
+      else
+        benchmark::DoNotOptimize(score(*bin.fan, classes, *bin.poses, ref, PlannerParams{}));
     });
   timer.report(state);
 }
@@ -281,7 +300,9 @@ const bool registered = [] {
     add("Stage/FanTable/v" + sv, fan_table, v);
     add("Stage/TableBuildOne/v" + sv, table_build_one, v);
   }
-  benchmark::RegisterBenchmark("Stage/TableBuildAll/t2", table_build_all, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Stage/TableBuildAll/t2", table_build_all, 2)
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
   add("Stage/OffBinExact/v6", off_bin_exact, 6.25);
   add("Stage/OffBinExact/v15", off_bin_exact, 14.75);
   add("Stage/GridPack/g800", grid_pack, 800);
@@ -290,7 +311,8 @@ const bool registered = [] {
   add("Stage/PointCloudToGrid/kitti", cloud_grid);
   for (const Engine e : {Engine::reference, Engine::scalar, Engine::fast})
     for (const char* scene : {"empty", "clutter"})
-      add("Stage/Classify/" + to_string(e) + "/" + scene + "/v10", classification, e, std::string(scene), 10.0);
+      add("Stage/Classify/" + to_string(e) + "/" + scene + "/v10", classification, e,
+          std::string(scene), 10.0);
   add("Stage/Score/v10", scoring_and_selection, false);
   add("Stage/Select/v10", scoring_and_selection, true);
 
@@ -299,9 +321,11 @@ const bool registered = [] {
       for (const char* scene : {"empty", "clutter", "road", "kitti"})
         for (const double v : {3.0, 6.0, 10.0, 15.0})
           for (const int threads : {1, 2}) {
-            if (threads == 2 && e != Engine::fast) continue;  // reference and scalar are 1-thread engines
-            std::string name = "PlanCycle/" + to_string(e) + "/" + scene + "/v" + std::to_string(static_cast<int>(v)) +
-                               "/t" + std::to_string(threads) + (n == 400 ? "/g400" : "");
+            if (threads == 2 && e != Engine::fast)
+              continue;  // reference and scalar are 1-thread engines
+            std::string name = "PlanCycle/" + to_string(e) + "/" + scene + "/v" +
+                               std::to_string(static_cast<int>(v)) + "/t" +
+                               std::to_string(threads) + (n == 400 ? "/g400" : "");
             add(name, plan_cycle, e, std::string(scene), v, threads, n);
           }
   return true;

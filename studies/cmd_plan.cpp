@@ -73,8 +73,10 @@ Subcommand add_plan(CLI::App& app) {
   cmd->add_option("--reference", o->reference,
                   "reference trajectory CSV (x,y per line); default y = 0");
   cmd->add_option("--engine", o->engine, "reference | scalar | fast")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "OpenMP threads of the fast engine")->capture_default_str();
-  cmd->add_option("--off-bin", o->off_bin, "table engines between bin centres: exact | nearest")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP threads of the fast engine")
+      ->capture_default_str();
+  cmd->add_option("--off-bin", o->off_bin, "table engines between bin centres: exact | nearest")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--save-grid", o->save_grid,
                   "also write the ego grid as a map_server YAML + PGM");

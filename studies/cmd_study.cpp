@@ -22,7 +22,8 @@ Subcommand add_study(CLI::App& app) {
             const std::string table =
                 studies::run_fan_study(std::filesystem::path(o->out) / "fans", o->params);
             std::cout << "Fan quantities (clothoid and circular, delta0 = 0):\n" << table;
-            const std::string engine = studies::run_engine_study(std::filesystem::path(o->out) / "engine", o->params);
+            const std::string engine =
+                studies::run_engine_study(std::filesystem::path(o->out) / "engine", o->params);
             write_file_atomic(std::filesystem::path(o->out) / "engine" / "tables.md", engine);
             std::cout << "\n" << engine;
             return 0;

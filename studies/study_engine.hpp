@@ -13,6 +13,7 @@ std::string run_engine_study(const std::filesystem::path& dir, const FanParams& 
 
 // The largest lateral deviation [m] of the nearest-bin fan from the exact fan at (v, δ0): for
 // every tentacle, the distance of each exact sample to the same-index binned tentacle.
-double binned_fan_error(const FanParams& params, double speed, double steer, double bin_speed, double bin_steer);
+double binned_fan_error(const FanParams& params, double speed, double steer, double bin_speed,
+                        double bin_steer);
 
 }  // namespace tentacles::studies

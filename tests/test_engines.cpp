@@ -23,7 +23,9 @@ TEST(Tables, BinCentresSitOnTheLimitsAndMirror) {
   EXPECT_TRUE(t.mirrored());
   EXPECT_EQ(t.nearest_speed(6.2), 12);
   EXPECT_EQ(t.nearest_steer(-0.031), -2);
-  EXPECT_FALSE(FanTables(Family::clothoid, kFan, 0.25, GridSpec::ego_centred(100, 100, 0.2), BinSpec{}).mirrored());
+  EXPECT_FALSE(
+      FanTables(Family::clothoid, kFan, 0.25, GridSpec::ego_centred(100, 100, 0.2), BinSpec{})
+          .mirrored());
 }
 
 TEST(Tables, MirroredFanIsBitExact) {
@@ -53,7 +55,8 @@ TEST(Tables, ZoneCellsAreExactlyTheReferenceZone) {
     for (std::size_t j = 0; j < sp.size(); ++j)
       for (int iy = 0; iy < spec.ny; ++iy)
         for (int ix = 0; ix < spec.nx; ++ix)
-          if (first[iy * spec.nx + ix] < 0 && in_disk(spec, ix, iy, sp.x[j], sp.y[j], fan.dc * fan.dc))
+          if (first[iy * spec.nx + ix] < 0 &&
+              in_disk(spec, ix, iy, sp.x[j], sp.y[j], fan.dc * fan.dc))
             first[iy * spec.nx + ix] = static_cast<int>(j);
     std::vector<int> table(spec.cell_count(), -1);
     const TentacleZone& tz = zt.tentacles[ti];
@@ -114,7 +117,8 @@ TEST_P(Agreement, IdenticalDecisionsOnSeededRandomGrids) {
   const int grids = 5000;
   int fallbacks = 0, empty = 0;
   for (int n = 0; n < grids; ++n) {
-    const std::uint64_t seed = 77000 + static_cast<std::uint64_t>(n) + (GetParam() == Family::circular ? 500000 : 0);
+    const std::uint64_t seed =
+        77000 + static_cast<std::uint64_t>(n) + (GetParam() == Family::circular ? 500000 : 0);
     std::mt19937_64 rng(seed);
     const int blobs = n % 10 == 0 ? 0 : static_cast<int>(rng() % 600);
     empty += blobs == 0;
@@ -122,8 +126,10 @@ TEST_P(Agreement, IdenticalDecisionsOnSeededRandomGrids) {
     const BitGrid bits = pack(g);
     const int k = static_cast<int>(rng() % 31), m = static_cast<int>(rng() % 51) - 25;
     const double v = e.tables->speed_at(k), steer = e.tables->steer_at(m);
-    SCOPED_TRACE(::testing::Message() << "seed " << seed << " blobs " << blobs << " v " << v << " steer " << steer);
-    const ReferencePath ref = n % 3 == 0 ? ReferencePath{{{-5, 2}, {20, -3}, {60, 4}}} : ReferencePath::x_axis();
+    SCOPED_TRACE(::testing::Message()
+                 << "seed " << seed << " blobs " << blobs << " v " << v << " steer " << steer);
+    const ReferencePath ref =
+        n % 3 == 0 ? ReferencePath{{{-5, 2}, {20, -3}, {60, 4}}} : ReferencePath::x_axis();
     const Decision r = e.reference.plan(bits, v, steer, ref);
     expect_same(r, e.scalar.plan(bits, v, steer, ref), "scalar", kPlanner.sample_step);
     expect_same(r, e.fast1.plan(bits, v, steer, ref), "fast t1", kPlanner.sample_step);
@@ -139,20 +145,24 @@ TEST_P(Agreement, IdenticalDecisionsOnSeededRandomGrids) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Families, Agreement, ::testing::Values(Family::clothoid, Family::circular),
-                         [](const ::testing::TestParamInfo<Family>& i) { return to_string(i.param); });
+                         [](const ::testing::TestParamInfo<Family>& i) {
+                           return to_string(i.param);
+                         });
 
 TEST(Agreement, OffBinExactMatchesReference) {
   const GridSpec spec = GridSpec::ego_centred(200, 200, 0.25);
   EngineSet e = make_engines(Family::clothoid, spec);
   for (int n = 0; n < 200; ++n) {
     std::mt19937_64 rng(900 + n);
-    const OccupancyGrid g = tentacles::testing::random_grid(spec, 900 + n, static_cast<int>(rng() % 300));
+    const OccupancyGrid g =
+        tentacles::testing::random_grid(spec, 900 + n, static_cast<int>(rng() % 300));
     const double v = static_cast<double>(rng() % 1500) / 100.0;
     const double steer = (static_cast<double>(rng() % 1001) / 1000.0 - 0.5) * 0.9;
     SCOPED_TRACE(::testing::Message() << "v " << v << " steer " << steer);
     const BitGrid bits = pack(g);
     const Decision r = e.reference.plan(bits, v, steer, ReferencePath::x_axis());
-    expect_same(r, e.fast1.plan(bits, v, steer, ReferencePath::x_axis()), "fast exact off-bin", 0.25);
+    expect_same(r, e.fast1.plan(bits, v, steer, ReferencePath::x_axis()), "fast exact off-bin",
+                0.25);
     if (::testing::Test::HasFatalFailure()) return;
   }
 }
@@ -162,7 +172,8 @@ TEST(Agreement, FullSizeGridAtSpeed) {
   EngineSet e = make_engines(Family::clothoid, spec);
   for (int n = 0; n < 30; ++n) {
     std::mt19937_64 rng(5000 + n);
-    const OccupancyGrid g = tentacles::testing::random_grid(spec, 5000 + n, static_cast<int>(rng() % 2000));
+    const OccupancyGrid g =
+        tentacles::testing::random_grid(spec, 5000 + n, static_cast<int>(rng() % 2000));
     const int k = 20 + static_cast<int>(rng() % 11), m = static_cast<int>(rng() % 51) - 25;
     const BitGrid bits = pack(g);
     const double v = e.tables->speed_at(k), steer = e.tables->steer_at(m);
@@ -183,9 +194,11 @@ TEST(Kernels, EveryAvailableSimdKernelAgrees) {
     }
     for (int n = 0; n < 300; ++n) {
       std::mt19937_64 rng(31 + n);
-      const OccupancyGrid g = tentacles::testing::random_grid(spec, 31 + n, static_cast<int>(rng() % 40));
+      const OccupancyGrid g =
+          tentacles::testing::random_grid(spec, 31 + n, static_cast<int>(rng() % 40));
       const BitGrid bits = pack(g);
-      const double v = e.tables->speed_at(static_cast<int>(rng() % 31)), steer = e.tables->steer_at(static_cast<int>(rng() % 51) - 25);
+      const double v = e.tables->speed_at(static_cast<int>(rng() % 31)),
+                   steer = e.tables->steer_at(static_cast<int>(rng() % 51) - 25);
       SCOPED_TRACE(kernel);
       expect_same(e.reference.plan(bits, v, steer, ReferencePath::x_axis()),
                   e.fast1.plan(bits, v, steer, ReferencePath::x_axis()), kernel, 0.25);

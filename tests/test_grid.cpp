@@ -46,7 +46,8 @@ TEST(Grid, PackSetsOccupiedAndUnknown) {
 
 TEST(Grid, SimdPackMatchesThePlainLoop) {
   for (const int n : {1, 63, 64, 65, 130, 400, 801}) {
-    const OccupancyGrid g = tentacles::testing::random_grid(GridSpec::ego_centred(n, 7, 0.25), 100 + n, n / 4);
+    const OccupancyGrid g =
+        tentacles::testing::random_grid(GridSpec::ego_centred(n, 7, 0.25), 100 + n, n / 4);
     EXPECT_EQ(pack(g).words, pack_portable(g).words) << n;
   }
 }

@@ -37,7 +37,8 @@ std::vector<Classification> classify_reference(const std::vector<SampledPath>& s
     Classification& c = out[t];
     for (std::size_t j = 0; j < sp.size() && !c.obstacle_distance; ++j) {
       const DiskBounds b = disk_bounds(g, sp.x[j], sp.y[j], dc);
-      for (int iy = std::max(b.iy0, 0); iy <= std::min(b.iy1, g.ny - 1) && !c.obstacle_distance; ++iy)
+      for (int iy = std::max(b.iy0, 0); iy <= std::min(b.iy1, g.ny - 1) && !c.obstacle_distance;
+           ++iy)
         for (int ix = std::max(b.ix0, 0); ix <= std::min(b.ix1, g.nx - 1); ++ix)
           if (in_disk(g, ix, iy, sp.x[j], sp.y[j], dc2) && grid.blocked(ix, iy)) {
             c.obstacle_distance = sp.s[j];

@@ -14,7 +14,8 @@ void validate(const BinSpec& b) {
   require_positive("bins speed_step", b.speed_step);
   require_positive("bins speed_max", b.speed_max);
   require_positive("bins steer_step", b.steer_step);
-  if (b.speed_max / b.speed_step > 1000) fail_value("bins speed_step", b.speed_step, "gives more than 1000 speed bins");
+  if (b.speed_max / b.speed_step > 1000)
+    fail_value("bins speed_step", b.speed_step, "gives more than 1000 speed bins");
 }
 
 FanTables::FanTables(Family family, const FanParams& fan, double sample_step, const GridSpec& grid,
@@ -28,7 +29,8 @@ FanTables::FanTables(Family family, const FanParams& fan, double sample_step, co
   K_ = std::max(1, static_cast<int>(std::lround(bins.speed_max / bins.speed_step)));
   M_ = std::max(1, static_cast<int>(std::lround(fan.steer_max / bins.steer_step)));
   if (static_cast<double>(K_ + 1) * (2 * M_ + 1) > 200000)
-    throw InputError("bins: " + std::to_string(K_ + 1) + " x " + std::to_string(2 * M_ + 1) + " bins is more than 200000");
+    throw InputError("bins: " + std::to_string(K_ + 1) + " x " + std::to_string(2 * M_ + 1) +
+                     " bins is more than 200000");
   // Mirroring is exact when cell centres are symmetric about y = 0 in floating point.
   const double scaled = grid.resolution * 1024.0;
   mirror_ = family == Family::clothoid && grid.origin_y == -0.5 * grid.ny * grid.resolution &&
@@ -37,8 +39,12 @@ FanTables::FanTables(Family family, const FanParams& fan, double sample_step, co
   for (auto& s : slots_) s = std::make_unique<Slot>();
 }
 
-double FanTables::speed_at(int k) const { return bins_.speed_max * k / K_; }
-double FanTables::steer_at(int m) const { return fan_params_.steer_max * m / M_; }
+double FanTables::speed_at(int k) const {
+  return bins_.speed_max * k / K_;
+}
+double FanTables::steer_at(int m) const {
+  return fan_params_.steer_max * m / M_;
+}
 
 int FanTables::nearest_speed(double v) const {
   return std::clamp(static_cast<int>(std::lround(v / bins_.speed_max * K_)), 0, K_);
@@ -88,7 +94,8 @@ std::size_t FanTables::bytes() const {
   std::size_t total = slots_.capacity() * sizeof(void*);
   for (const auto& s : slots_) {
     total += sizeof(Slot) + s->poses.capacity() * sizeof(Pose);
-    for (const Tentacle& t : s->fan.tentacles) total += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
+    for (const Tentacle& t : s->fan.tentacles)
+      total += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
   }
   // Each shared zone table counts once, by its owner: the clothoid bins that are not mirrored,
   // or m = 0 for the steering-free families.
@@ -108,12 +115,15 @@ FanTables::Memory FanTables::memory() const {
     for (int m = -M_; m <= M_; ++m) {
       const Slot& s = *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)];
       mem.fans += sizeof(Slot) + s.poses.capacity() * sizeof(Pose);
-      for (const Tentacle& t : s.fan.tentacles) mem.fans += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
+      for (const Tentacle& t : s.fan.tentacles)
+        mem.fans += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
       if (!s.zones || (family_ == Family::clothoid ? s.mirrored : m != 0)) continue;
       mem.runs += s.zones->runs.capacity() * sizeof(ZoneRun);
-      mem.chunks += s.zones->chunks.capacity() * sizeof(ZoneChunk) + s.zones->tentacles.capacity() * sizeof(TentacleZone);
+      mem.chunks += s.zones->chunks.capacity() * sizeof(ZoneChunk) +
+                    s.zones->tentacles.capacity() * sizeof(TentacleZone);
       mem.offsets += s.zones->offsets.capacity();
-      mem.unions += s.zones->union_rows.capacity() * sizeof(UnionRow) + s.zones->union_masks.capacity() * 8;
+      mem.unions +=
+          s.zones->union_rows.capacity() * sizeof(UnionRow) + s.zones->union_masks.capacity() * 8;
     }
   return mem;
 }

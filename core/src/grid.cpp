@@ -48,14 +48,17 @@ __attribute__((target("avx2"))) void pack_row_avx2(const Cell* row, int nx, std:
   for (; ix + 64 <= nx; ix += 64) {
     const __m256i a = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + ix));
     const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bytes + ix + 32));
-    const auto free_a = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(a, zero)));
-    const auto free_b = static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(b, zero)));
+    const auto free_a =
+        static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(a, zero)));
+    const auto free_b =
+        static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(b, zero)));
     out[ix >> 6] = ~(static_cast<std::uint64_t>(free_b) << 32 | free_a);
   }
   pack_row_portable(row + ix, nx - ix, out + (ix >> 6));
 }
 
-__attribute__((target("avx512f,avx512bw"))) void pack_row_avx512(const Cell* row, int nx, std::uint64_t* out) {
+__attribute__((target("avx512f,avx512bw"))) void pack_row_avx512(const Cell* row, int nx,
+                                                                 std::uint64_t* out) {
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(row);
   for (int ix = 0; ix < nx; ix += 64) {
     const int left = std::min(64, nx - ix);

@@ -39,7 +39,8 @@ BuildInfo build_info() {
     b.git_sha = run("git -C '" + dir + "' rev-parse HEAD 2>/dev/null");
     if (b.git_sha.empty())
       b.git_sha = "unknown";
-    else if (!run("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null")
+    else if (!run("git -C '" + dir +
+                  "' status --porcelain --untracked-files=no -- . ':(exclude)results' 2>/dev/null")
                   .empty())
       b.git_sha += "+dirty";
     b.build_type = TENTACLES_BUILD_TYPE;

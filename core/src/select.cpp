@@ -36,7 +36,8 @@ bool better(double score_a, const TentacleRecord& a, double score_b, const Tenta
 std::vector<Pose> criterion_poses(const Fan& fan) {
   std::vector<Pose> out;
   out.reserve(fan.tentacles.size());
-  for (const Tentacle& t : fan.tentacles) out.push_back(t.path.eval(std::min(fan.collision_distance, t.length)));
+  for (const Tentacle& t : fan.tentacles)
+    out.push_back(t.path.eval(std::min(fan.collision_distance, t.length)));
   return out;
 }
 

@@ -44,13 +44,15 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
   std::vector<std::uint32_t> stamp;  // per cell, only for split rows (allocated on first need)
   std::uint32_t id = 0;
   auto add_cell = [&](int ix, int iy, std::size_t j) {
-    cells.push_back({(static_cast<std::uint64_t>(j / kChunkSamples) << 40) | (static_cast<std::uint64_t>(iy) << 24) |
+    cells.push_back({(static_cast<std::uint64_t>(j / kChunkSamples) << 40) |
+                     (static_cast<std::uint64_t>(iy) << 24) |
                      (static_cast<std::uint64_t>(ix) << 8) | (j % kChunkSamples)});
     fan_union[static_cast<std::size_t>(iy) * wpr + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
   };
   for (std::size_t ti = 0; ti < fan.tentacles.size(); ++ti) {
     const SampledPath sp = sample(fan.tentacles[ti].path, step);
-    if (sp.size() > 65535u * kChunkSamples) throw InputError("too many samples a tentacle for the table engines");
+    if (sp.size() > 65535u * kChunkSamples)
+      throw InputError("too many samples a tentacle for the table engines");
     ++id;
     for (const int iy : touched) {
       cover_hi[iy] = -2;
@@ -70,8 +72,10 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
         const double dy = g.centre_y(iy) - py;
         if (dy * dy > dc2) continue;
         const double half = std::sqrt(dc2 - dy * dy);
-        int lo = std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5)));
-        int hi = std::min(box.ix1, static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)));
+        int lo = std::max(
+            box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5)));
+        int hi = std::min(
+            box.ix1, static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)));
         while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
         while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
         while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
@@ -98,7 +102,8 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
           if (!split[iy]) {  // the cover splits: stamp what it holds, then go cell by cell
             if (stamp.empty()) stamp.assign(g.cell_count(), 0);
             split[iy] = 1;
-            for (int ix = clo; ix <= chi; ++ix) stamp[static_cast<std::size_t>(iy) * g.nx + ix] = id;
+            for (int ix = clo; ix <= chi; ++ix)
+              stamp[static_cast<std::size_t>(iy) * g.nx + ix] = id;
           }
           for (int ix = lo; ix <= hi; ++ix) {
             std::uint32_t& st = stamp[static_cast<std::size_t>(iy) * g.nx + ix];
@@ -131,8 +136,8 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
         ZoneRun run{static_cast<std::uint16_t>(iy), static_cast<std::uint8_t>(ix0 >> 6),
                     static_cast<std::uint8_t>(ix0 & 63), 0};
         int expect = ix0;
-        while (k < cells.size() && cells[k].chunk() == c && cells[k].iy() == iy && cells[k].ix() == expect &&
-               (expect >> 6) == (ix0 >> 6)) {
+        while (k < cells.size() && cells[k].chunk() == c && cells[k].iy() == iy &&
+               cells[k].ix() == expect && (expect >> 6) == (ix0 >> 6)) {
           nibbles.push_back(cells[k].offset());
           ++run.len;
           ++expect;
@@ -140,13 +145,15 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
         }
         t.runs.push_back(run);
         ++chunk.run_count;
-        if (chunk.run_count == 65535) throw InputError("zone chunk too large for the table engines");
+        if (chunk.run_count == 65535)
+          throw InputError("zone chunk too large for the table engines");
       }
       t.chunks.push_back(chunk);
     }
     // Pack the nibbles, tentacle after tentacle, and make first_cell absolute.
     const auto base = static_cast<std::uint32_t>(t.offsets.size() * 2);
-    for (std::uint32_t ci = tz.first_chunk; ci < t.chunks.size(); ++ci) t.chunks[ci].first_cell += base;
+    for (std::uint32_t ci = tz.first_chunk; ci < t.chunks.size(); ++ci)
+      t.chunks[ci].first_cell += base;
     t.offsets.resize(t.offsets.size() + (nibbles.size() + 1) / 2, 0);
     for (std::size_t n = 0; n < nibbles.size(); ++n)
       t.offsets[(base + n) >> 1] |= static_cast<std::uint8_t>(nibbles[n] << (((base + n) & 1) * 4));
@@ -161,7 +168,8 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
     if (w0 == wpr) continue;
     while (row[w1] == 0) --w1;
     t.union_rows.push_back({static_cast<std::uint16_t>(iy), static_cast<std::uint16_t>(w0),
-                            static_cast<std::uint16_t>(w1 - w0 + 1), static_cast<std::uint32_t>(t.union_masks.size())});
+                            static_cast<std::uint16_t>(w1 - w0 + 1),
+                            static_cast<std::uint32_t>(t.union_masks.size())});
     t.union_masks.insert(t.union_masks.end(), row + w0, row + w1 + 1);
   }
   t.tentacles.shrink_to_fit();
@@ -188,7 +196,8 @@ Classification finish(const TableView& v, const Fan& fan, std::size_t i, const T
   Classification c;
   c.leaves_grid = tz.leaves_grid;
   const double length = fan.tentacles[i].length;
-  if (hit_sample >= 0) c.obstacle_distance = v.table->sample_s(tz, static_cast<std::uint32_t>(hit_sample), length);
+  if (hit_sample >= 0)
+    c.obstacle_distance = v.table->sample_s(tz, static_cast<std::uint32_t>(hit_sample), length);
   c.navigable = is_navigable(c.obstacle_distance, fan.collision_distance);
   return c;
 }
@@ -203,7 +212,9 @@ long scan_tentacle(const TableView& v, const TentacleZone& tz, const BitGrid& gr
     std::uint32_t cell = ch.first_cell;
     for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
       const ZoneRun& run = t.runs[r];
-      const std::uint64_t w = grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row + run.word];
+      const std::uint64_t w =
+          grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row +
+                     run.word];
       std::uint64_t bits = (w >> run.bit) & run_mask(run);
       while (bits) {
         const int b = __builtin_ctzll(bits);
@@ -221,7 +232,9 @@ long scan_tentacle(const TableView& v, const TentacleZone& tz, const BitGrid& gr
 bool union_hits_portable(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g = &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row + ur.word0];
+    const std::uint64_t* g =
+        &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
+                    ur.word0];
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     std::uint64_t acc = 0;
     for (int k = 0; k < ur.count; ++k) acc |= g[k] & m[k];
@@ -233,13 +246,16 @@ bool union_hits_portable(const TableView& v, const BitGrid& grid) {
 __attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g = &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row + ur.word0];
+    const std::uint64_t* g =
+        &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
+                    ur.word0];
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     __m256i acc = _mm256_setzero_si256();
     int k = 0;
     for (; k + 4 <= ur.count; k += 4)
-      acc = _mm256_or_si256(acc, _mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(g + k)),
-                                                   _mm256_loadu_si256(reinterpret_cast<const __m256i*>(m + k))));
+      acc = _mm256_or_si256(
+          acc, _mm256_and_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(g + k)),
+                                _mm256_loadu_si256(reinterpret_cast<const __m256i*>(m + k))));
     std::uint64_t tail = 0;
     for (; k < ur.count; ++k) tail |= g[k] & m[k];
     if (tail || !_mm256_testz_si256(acc, acc)) return true;
@@ -250,7 +266,9 @@ __attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const B
 __attribute__((target("avx512f"))) bool union_hits_avx512(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g = &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row + ur.word0];
+    const std::uint64_t* g =
+        &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
+                    ur.word0];
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     for (int k = 0; k < ur.count; k += 8) {
       const int left = std::min(8, ur.count - k);
@@ -284,18 +302,27 @@ Kernel& active_kernel() {
 
 }  // namespace
 
-const char* simd_kernel_name() { return active_kernel().name; }
+const char* simd_kernel_name() {
+  return active_kernel().name;
+}
 
 void force_simd_kernel(const char* name) {
   const std::string n = name;
-  if (n == "auto") active_kernel() = detect_kernel();
-  else if (n == "avx512" && __builtin_cpu_supports("avx512f")) active_kernel() = {union_hits_avx512, "avx512"};
-  else if (n == "avx2" && __builtin_cpu_supports("avx2")) active_kernel() = {union_hits_avx2, "avx2"};
-  else if (n == "portable") active_kernel() = {union_hits_portable, "portable"};
-  else throw InputError("simd kernel = '" + n + "' is not available on this CPU (avx512, avx2, portable, auto)");
+  if (n == "auto")
+    active_kernel() = detect_kernel();
+  else if (n == "avx512" && __builtin_cpu_supports("avx512f"))
+    active_kernel() = {union_hits_avx512, "avx512"};
+  else if (n == "avx2" && __builtin_cpu_supports("avx2"))
+    active_kernel() = {union_hits_avx2, "avx2"};
+  else if (n == "portable")
+    active_kernel() = {union_hits_portable, "portable"};
+  else
+    throw InputError("simd kernel = '" + n +
+                     "' is not available on this CPU (avx512, avx2, portable, auto)");
 }
 
-std::vector<Classification> classify_table_scalar(const TableView& v, const Fan& fan, const BitGrid& grid) {
+std::vector<Classification> classify_table_scalar(const TableView& v, const Fan& fan,
+                                                  const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   const std::size_t n = t.tentacles.size();
   std::vector<Classification> out(n);
@@ -311,7 +338,8 @@ std::vector<Classification> classify_table_scalar(const TableView& v, const Fan&
         const ZoneRun& run = t.runs[r];
         const int iy = grid_row(v, grid, run.row);
         for (int b = 0; b < run.len; ++b, ++cell)  // one cell at a time
-          if (grid.blocked(run.word * 64 + run.bit + b, iy)) best = std::min(best, static_cast<int>(t.offset(cell)));
+          if (grid.blocked(run.word * 64 + run.bit + b, iy))
+            best = std::min(best, static_cast<int>(t.offset(cell)));
       }
       if (best < kChunkSamples) hit = ch.first_sample + best;
     }
@@ -320,13 +348,14 @@ std::vector<Classification> classify_table_scalar(const TableView& v, const Fan&
   return out;
 }
 
-std::vector<Classification> classify_table_fast(const TableView& v, const Fan& fan, const BitGrid& grid,
-                                                int threads) {
+std::vector<Classification> classify_table_fast(const TableView& v, const Fan& fan,
+                                                const BitGrid& grid, int threads) {
   const ZoneTable& t = *v.table;
   const std::size_t n = t.tentacles.size();
   std::vector<Classification> out(n);
   if (!active_kernel().fn(v, grid)) {
-    for (std::size_t i = 0; i < n; ++i) out[i] = finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1);
+    for (std::size_t i = 0; i < n; ++i)
+      out[i] = finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1);
     return out;
   }
   const int n_int = static_cast<int>(n);

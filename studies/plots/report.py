@@ -24,7 +24,11 @@ def main(results):
     w("noisy machine: compare ratios within this run, and read medians (p50) and p99 rather than means.\n")
     w(f"- git: `{ctx.get('git_sha')}`, build type {ctx.get('build_type')}, compiler {ctx.get('compiler')}, flags `{ctx.get('flags').strip()}`")
     w(f"- CPU: {ctx.get('cpu_model')}, {ctx.get('num_cpus')} cores at {ctx.get('mhz_per_cpu')} MHz; SIMD kernel {ctx.get('simd_kernel')}")
-    w(f"- fan: 41 clothoid tentacles, grid 800 × 800 of 0.25 m unless marked g400; benchmark min time per case: short run\n")
+    w(f"- fan: 41 clothoid tentacles, grid 800 × 800 of 0.25 m unless marked g400; benchmark min time per case: short run")
+    w("- Google Benchmark prints that its library was built as DEBUG: that is Debian's libbenchmark package itself;")
+    w("  the project's code is built Release, and every case times its own calls with steady_clock.")
+    w("- The fast engine forks its 2 threads only when the union pass finds something (clutter, road, kitti): on the")
+    w("  empty grid a fork/join would cost more than the whole cycle.\n")
 
     def p(name, key="p50_us"):
         b = runs.get(name)

@@ -61,7 +61,9 @@ class FanTables {
     std::shared_ptr<const ZoneTable> zones;  // shared by mirrored and steering-free bins
     bool mirrored{false};
   };
-  Slot& slot(int k, int m) { return *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)]; }
+  Slot& slot(int k, int m) {
+    return *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)];
+  }
   void build(int k, int m);
 
   Family family_;

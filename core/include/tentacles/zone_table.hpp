@@ -28,10 +28,10 @@ struct __attribute__((packed)) ZoneRun {
 static_assert(sizeof(ZoneRun) == 5);
 
 struct ZoneChunk {
-  std::uint32_t first_run;    // index into ZoneTable::runs
-  std::uint32_t first_cell;   // index of its first cell's offset nibble
+  std::uint32_t first_run;   // index into ZoneTable::runs
+  std::uint32_t first_cell;  // index of its first cell's offset nibble
   std::uint16_t run_count;
-  std::uint16_t first_sample; // sample index of offset 0
+  std::uint16_t first_sample;  // sample index of offset 0
 };
 
 struct TentacleZone {
@@ -50,8 +50,8 @@ struct UnionRow {
 };
 
 struct ZoneTable {
-  double step{0.25};    // sample spacing [m]
-  double dc{0.0};       // [m]
+  double step{0.25};  // sample spacing [m]
+  double dc{0.0};     // [m]
   std::vector<TentacleZone> tentacles;
   std::vector<ZoneChunk> chunks;
   std::vector<ZoneRun> runs;
@@ -64,7 +64,9 @@ struct ZoneTable {
   double sample_s(const TentacleZone& t, std::uint32_t j, double length) const {
     return j + 1 == t.sample_count ? length : j * step;
   }
-  std::uint8_t offset(std::uint32_t cell) const { return (offsets[cell >> 1] >> ((cell & 1) * 4)) & 15; }
+  std::uint8_t offset(std::uint32_t cell) const {
+    return (offsets[cell >> 1] >> ((cell & 1) * 4)) & 15;
+  }
 };
 
 // Builds the zones of `fan` sampled every `step` m, for grids of geometry `spec`.
