@@ -14,6 +14,10 @@ add_library(tentacles_core
   src/planner.cpp
   src/zone_table.cpp
   src/fan_tables.cpp
+  src/vehicle.cpp
+  src/tracking.cpp
+  src/simulation.cpp
+  src/scenario_io.cpp
   src/io.cpp
   src/json_io.cpp
   src/provenance.cpp

@@ -4,8 +4,12 @@ add_executable(tentacles
   options.cpp
   cmd_fan.cpp
   cmd_plan.cpp
+  cmd_simulate.cpp
+  cmd_generate.cpp
   cmd_study.cpp
+  run_output.cpp
   study_fans.cpp
   study_engine.cpp
 )
 target_link_libraries(tentacles PRIVATE tentacles::core CLI11::CLI11 tentacles_warnings)
+target_compile_definitions(tentacles PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "tentacles/fan.hpp"
+#include "tentacles/simulation.hpp"
 
 namespace tentacles::cli {
 
@@ -16,6 +17,19 @@ struct Subcommand {
 Subcommand add_fan(CLI::App& app);
 Subcommand add_study(CLI::App& app);
 Subcommand add_plan(CLI::App& app);
+Subcommand add_simulate(CLI::App& app);
+Subcommand add_generate(CLI::App& app);
+
+// The options every closed-loop command shares (simulate, compare, tune).
+struct SimOptions {
+  std::string family{"clothoid"}, engine{"fast"}, off_bin{"nearest"}, sensor, controller, data_root;
+  int threads{1};
+  bool predict_moving{false};
+  std::uint64_t seed{1};
+};
+void add_sim_options(CLI::App& cmd, SimOptions& o);
+SimConfig make_config(const SimOptions& o);
+void apply_cli_overrides(const SimOptions& o, SimConfig& c);
 
 // One flag per fan parameter (e.g. --wheelbase, --lateral-accel-max), shared by every command
 // that builds fans.

@@ -6,6 +6,7 @@ add_executable(tentacles_tests
   test_classify.cpp
   test_sensors.cpp
   test_engines.cpp
+  test_simulation.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})
@@ -13,7 +14,8 @@ if(DEFINED ENV{TENTACLES_DATA_ROOT})
 else()
   get_filename_component(TENTACLES_TEST_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/datasets" ABSOLUTE)
 endif()
-target_compile_definitions(tentacles_tests PRIVATE TENTACLES_TEST_DATA_ROOT="${TENTACLES_TEST_DATA_ROOT}")
+target_compile_definitions(tentacles_tests PRIVATE TENTACLES_TEST_DATA_ROOT="${TENTACLES_TEST_DATA_ROOT}"
+                                                  TENTACLES_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tentacles_tests PRIVATE tentacles::core GTest::gtest_main tentacles_warnings)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
 

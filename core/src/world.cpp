@@ -21,7 +21,23 @@ Vec2 Pose2::to_local(const Vec2& w) const {
 
 Obstacle Obstacle::at(double t) const {
   Obstacle o = *this;
-  const Vec2 d = velocity * t;
+  Vec2 d = velocity * t;
+  if (!waypoints.empty()) {
+    // Displacement of the centre from where the file put it, interpolated in time.
+    auto at_wp = [&](std::size_t i) { return Vec2(waypoints[i][1], waypoints[i][2]); };
+    Vec2 pos = at_wp(0);
+    if (t >= waypoints.back()[0])
+      pos = at_wp(waypoints.size() - 1);
+    else
+      for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
+        if (t >= waypoints[i][0] && t < waypoints[i + 1][0]) {
+          const double u = (t - waypoints[i][0]) / (waypoints[i + 1][0] - waypoints[i][0]);
+          pos = at_wp(i) + u * (at_wp(i + 1) - at_wp(i));
+          break;
+        }
+    const Vec2 base = shape == Shape::polygon ? points.front() : center;
+    d = pos - base;
+  }
   o.center += d;
   for (Vec2& p : o.points) p += d;
   return o;
@@ -73,6 +89,25 @@ double Obstacle::distance(const Vec2& p) const {
 std::size_t Road::segment_count() const {
   if (centerline.size() < 2) return 0;
   return closed ? centerline.size() : centerline.size() - 1;
+}
+
+// An open road goes on beyond its ends, straight, for kOpenRoadExtension: its ends are where the
+// scenario stops, not walls (a car starting at the first point overhangs it with its rear).
+constexpr double kOpenRoadExtension = 50.0;  // [m]
+
+static Road extended(const Road& r) {
+  if (r.closed || r.centerline.size() < 2) return r;
+  Road e = r;
+  const std::size_t n = r.centerline.size();
+  const Vec2 d0 = (r.centerline[0] - r.centerline[1]).normalized();
+  const Vec2 d1 = (r.centerline[n - 1] - r.centerline[n - 2]).normalized();
+  e.centerline.insert(e.centerline.begin(), r.centerline[0] + kOpenRoadExtension * d0);
+  e.width_left.insert(e.width_left.begin(), r.width_left.front());
+  e.width_right.insert(e.width_right.begin(), r.width_right.front());
+  e.centerline.push_back(r.centerline[n - 1] + kOpenRoadExtension * d1);
+  e.width_left.push_back(r.width_left.back());
+  e.width_right.push_back(r.width_right.back());
+  return e;
 }
 
 namespace {
@@ -137,10 +172,10 @@ void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value) {
 }  // namespace
 
 std::vector<Vec2> Road::left_boundary() const {
-  return offset_boundary(*this, +1.0);
+  return offset_boundary(extended(*this), +1.0);
 }
 std::vector<Vec2> Road::right_boundary() const {
-  return offset_boundary(*this, -1.0);
+  return offset_boundary(extended(*this), -1.0);
 }
 
 World World::at(double t) const {
@@ -174,6 +209,14 @@ void validate(const World& world) {
     require_finite(name + ".center.y", o.center.y());
     require_finite(name + ".velocity.x", o.velocity.x());
     require_finite(name + ".velocity.y", o.velocity.y());
+    for (std::size_t w = 0; w < o.waypoints.size(); ++w) {
+      for (int c = 0; c < 3; ++c)
+        require_finite(name + ".waypoints[" + std::to_string(w) + "][" + std::to_string(c) + "]",
+                       o.waypoints[w][c]);
+      if (w > 0 && !(o.waypoints[w][0] > o.waypoints[w - 1][0]))
+        fail_value(name + ".waypoints[" + std::to_string(w) + "][0]", o.waypoints[w][0],
+                   "must be later than the waypoint before");
+    }
     switch (o.shape) {
       case Obstacle::Shape::circle:
         require_positive(name + ".radius", o.radius);
@@ -196,6 +239,42 @@ void validate(const World& world) {
   }
 }
 
+void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle) {
+  const GridSpec& spec = grid.spec;
+  if (o.shape == Obstacle::Shape::circle) {
+    const Vec2 c = vehicle.to_local(o.center);
+    const GridSpec& s = spec;
+    const int ix0 =
+        std::max(0, static_cast<int>(std::floor((c.x() - o.radius - s.origin_x) / s.resolution)));
+    const int ix1 = std::min(
+        s.nx - 1, static_cast<int>(std::floor((c.x() + o.radius - s.origin_x) / s.resolution)));
+    const int iy0 =
+        std::max(0, static_cast<int>(std::floor((c.y() - o.radius - s.origin_y) / s.resolution)));
+    const int iy1 = std::min(
+        s.ny - 1, static_cast<int>(std::floor((c.y() + o.radius - s.origin_y) / s.resolution)));
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix)
+        if ((Vec2(s.centre_x(ix), s.centre_y(iy)) - c).norm() <= o.radius)
+          grid.at(ix, iy) = Cell::occupied;
+    mark_cell(grid, c, Cell::occupied);  // an obstacle smaller than a cell still occupies one
+    return;
+  }
+  std::vector<Vec2> poly;
+  for (const Vec2& p : o.outline()) poly.push_back(vehicle.to_local(p));
+  fill_polygon(grid, poly, Cell::occupied);
+  for (const Vec2& p : poly) mark_cell(grid, p, Cell::occupied);
+}
+
+std::vector<std::vector<Vec2>> Road::quads() const {
+  const std::vector<Vec2> left = left_boundary(), right = right_boundary();
+  std::vector<std::vector<Vec2>> out;
+  for (std::size_t i = 0; i < extended(*this).segment_count(); ++i) {
+    const std::size_t j = (i + 1) % left.size();
+    out.push_back({left[i], left[j], right[j], right[i]});
+  }
+  return out;
+}
+
 OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec) {
   OccupancyGrid grid(spec, world.has_road ? Cell::occupied : Cell::free);
   auto local = [&](const std::vector<Vec2>& pts) {
@@ -208,34 +287,12 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
     const std::vector<Vec2> left = local(world.road.left_boundary());
     const std::vector<Vec2> right = local(world.road.right_boundary());
     const std::size_t n = left.size();
-    for (std::size_t i = 0; i < world.road.segment_count(); ++i) {
+    for (std::size_t i = 0; i < extended(world.road).segment_count(); ++i) {
       const std::size_t j = (i + 1) % n;
       fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free);
     }
   }
-  for (const Obstacle& o : world.obstacles) {
-    if (o.shape == Obstacle::Shape::circle) {
-      const Vec2 c = vehicle.to_local(o.center);
-      const GridSpec& s = spec;
-      const int ix0 =
-          std::max(0, static_cast<int>(std::floor((c.x() - o.radius - s.origin_x) / s.resolution)));
-      const int ix1 = std::min(
-          s.nx - 1, static_cast<int>(std::floor((c.x() + o.radius - s.origin_x) / s.resolution)));
-      const int iy0 =
-          std::max(0, static_cast<int>(std::floor((c.y() - o.radius - s.origin_y) / s.resolution)));
-      const int iy1 = std::min(
-          s.ny - 1, static_cast<int>(std::floor((c.y() + o.radius - s.origin_y) / s.resolution)));
-      for (int iy = iy0; iy <= iy1; ++iy)
-        for (int ix = ix0; ix <= ix1; ++ix)
-          if ((Vec2(s.centre_x(ix), s.centre_y(iy)) - c).norm() <= o.radius)
-            grid.at(ix, iy) = Cell::occupied;
-      mark_cell(grid, c, Cell::occupied);  // an obstacle smaller than a cell still occupies one
-    } else {
-      const std::vector<Vec2> poly = local(o.outline());
-      fill_polygon(grid, poly, Cell::occupied);
-      for (const Vec2& p : poly) mark_cell(grid, p, Cell::occupied);
-    }
-  }
+  for (const Obstacle& o : world.obstacles) add_obstacle(grid, o, vehicle);
   return grid;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "tentacles/grid.hpp"
@@ -29,8 +30,13 @@ struct Obstacle {
   double heading{0.0};       // rectangle [rad]
   std::vector<Vec2> points;  // polygon, in order
   Vec2 velocity{0.0, 0.0};   // constant velocity [m/s]
+  // Timed waypoints (t [s], x, y [m]) of the centre (a polygon: of its first point); when given
+  // they replace the velocity. Before the first time the obstacle holds its first position, after
+  // the last its last.
+  std::vector<std::array<double, 3>> waypoints;
 
-  // The obstacle at time t [s] (moved by velocity·t).
+  bool moving() const { return !waypoints.empty() || velocity.squaredNorm() > 0.0; }
+  // The obstacle at time t [s]: moved by velocity·t, or along its waypoints.
   Obstacle at(double t) const;
   // The outline as a polygon (rectangle, polygon); empty for a circle.
   std::vector<Vec2> outline() const;
@@ -48,6 +54,8 @@ struct Road {
   // Boundary points, offset along the mitred vertex normals so that each side keeps its width.
   std::vector<Vec2> left_boundary() const;
   std::vector<Vec2> right_boundary() const;
+  // The road as quads between consecutive boundary points (what rasterize() fills).
+  std::vector<std::vector<Vec2>> quads() const;
 };
 
 struct World {
@@ -63,6 +71,9 @@ void validate(const World& world);
 
 // The ego grid at a vehicle pose: off-road and obstacle cells occupied, the rest free.
 OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec);
+
+// Marks one obstacle occupied in an ego grid taken at `vehicle`.
+void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle);
 
 // Geometry helpers shared by the rasteriser, the LIDAR and collision checks.
 bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p);

@@ -1,0 +1,90 @@
+// tentacles simulate: one scenario in closed loop.
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "run_output.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/scenario_io.hpp"
+
+namespace tentacles::cli {
+
+void add_sim_options(CLI::App& cmd, SimOptions& o) {
+  cmd.add_option("--family", o.family, "clothoid | circular | vh2008")->capture_default_str();
+  cmd.add_option("--engine", o.engine, "reference | scalar | fast")->capture_default_str();
+  cmd.add_option("--threads", o.threads, "OpenMP threads of the fast engine")
+      ->capture_default_str();
+  cmd.add_option("--off-bin", o.off_bin, "table engines between bin centres: exact | nearest")
+      ->capture_default_str();
+  cmd.add_option("--sensor", o.sensor, "map | lidar (overrides the scenario)");
+  cmd.add_option("--controller", o.controller, "ii | pure_pursuit (overrides the scenario)");
+  cmd.add_flag("--predict-moving", o.predict_moving,
+               "project moving obstacles' predicted positions into the grid");
+  cmd.add_option("--seed", o.seed, "LIDAR noise seed")->capture_default_str();
+  cmd.add_option("--data-root", o.data_root,
+                 "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
+}
+
+SimConfig make_config(const SimOptions& o) {
+  SimConfig c;
+  c.family = parse_family(o.family);
+  c.engine.engine = parse_engine(o.engine);
+  c.engine.threads = o.threads;
+  c.engine.off_bin = parse_off_bin(o.off_bin);
+  c.predict_moving = o.predict_moving;
+  c.seed = o.seed;
+  return c;
+}
+
+void apply_cli_overrides(const SimOptions& o, SimConfig& c) {
+  if (!o.sensor.empty()) {
+    if (o.sensor != "map" && o.sensor != "lidar")
+      throw InputError("sensor = '" + o.sensor + "' is not one of map, lidar");
+    c.sensor.mode = o.sensor;
+  }
+  if (!o.controller.empty()) {
+    if (o.controller != "ii" && o.controller != "pure_pursuit")
+      throw InputError("controller = '" + o.controller + "' is not one of ii, pure_pursuit");
+    c.controller.law = o.controller;
+  }
+}
+
+Subcommand add_simulate(CLI::App& app) {
+  struct Options {
+    std::string scenario, out;
+    bool json{false}, no_plots{false};
+    SimOptions sim;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run one scenario in closed loop");
+  cmd->add_option("--scenario", o->scenario, "scenario JSON")->required();
+  cmd->add_option("--out", o->out, "folder for metrics.json, trajectory.csv and the plots");
+  cmd->add_flag("--json", o->json, "print the metrics as one JSON object");
+  cmd->add_flag("--no-plots", o->no_plots, "with --out, skip the PNG plots");
+  add_sim_options(*cmd, o->sim);
+  return {
+      cmd, [o] {
+        SimConfig cfg = make_config(o->sim);
+        const Scenario sc = load_scenario(o->scenario, cfg, o->sim.data_root);
+        apply_cli_overrides(o->sim, cfg);
+        const RunResult r = simulate(sc, cfg);
+        if (!o->out.empty()) studies::write_run(o->out, sc, cfg, r, !o->no_plots);
+        const nlohmann::json j = studies::run_json(sc, cfg, r);
+        if (o->json) {
+          std::cout << j.dump() << "\n";
+        } else {
+          const RunMetrics& m = r.metrics;
+          std::printf(
+              "%s (%s): %s%s after %.1f s, %.1f m; min clearance %.2f m, rms lateral error %.2f m, "
+              "fallback cycles %d, planning p50 %.0f us, real-time factor %.0f\n",
+              sc.name.c_str(), to_string(cfg.family).c_str(),
+              m.collision ? "COLLISION with " : (m.completed ? "completed" : "not completed"),
+              m.collision ? m.collision_with.c_str() : "", m.time, m.distance, m.min_clearance,
+              m.rms_lateral_error, m.fallback_cycles, m.latency_p50_us,
+              m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0);
+        }
+        return 0;
+      }};
+}
+
+}  // namespace tentacles::cli

@@ -1,0 +1,82 @@
+#!/usr/bin/python3
+"""Plots one closed-loop run from its folder (snapshots.json, trajectory.csv, metrics.json):
+trajectory.png (road, obstacles, reference, a few planned fans, like the paper's Fig. 7) and
+signals.png (yaw rate, sideslip, steering and lateral error over time, like Fig. 8)."""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.patches as patches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main(d):
+    with open(os.path.join(d, "snapshots.json")) as f:
+        snap = json.load(f)
+    with open(os.path.join(d, "metrics.json")) as f:
+        metrics = json.load(f)
+    rows = list(csv.DictReader(open(os.path.join(d, "trajectory.csv"))))
+    t = [float(r["t"]) for r in rows]
+    x = [float(r["x"]) for r in rows]
+    y = [float(r["y"]) for r in rows]
+    world = snap["world"]
+
+    fig, ax = plt.subplots(figsize=(12, 5))
+    for key, style in [("road_left", "k-"), ("road_right", "k-")]:
+        pts = world.get(key, [])
+        if pts:
+            closed = world.get("road", {}).get("closed", False)
+            pts = pts + ([pts[0]] if closed else [])
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, lw=1)
+    ref = world.get("reference", [])
+    ax.plot([p[0] for p in ref], [p[1] for p in ref], "g--", lw=0.8, label="reference")
+    for o in world.get("obstacles", []):
+        if o["shape"] == "circle":
+            ax.add_patch(patches.Circle(o["center"], o["radius"], color="tab:red", alpha=0.6))
+        elif o["shape"] == "rectangle":
+            import math
+            c, L, W, h = o["center"], o["length"], o["width"], o.get("heading", 0.0)
+            corners = []
+            for sx, sy in [(1, 1), (-1, 1), (-1, -1), (1, -1)]:
+                corners.append((c[0] + sx * L / 2 * math.cos(h) - sy * W / 2 * math.sin(h),
+                                c[1] + sx * L / 2 * math.sin(h) + sy * W / 2 * math.cos(h)))
+            ax.add_patch(patches.Polygon(corners, color="tab:red", alpha=0.6))
+        else:
+            ax.add_patch(patches.Polygon(o["points"], color="tab:red", alpha=0.6))
+    for s in snap["snapshots"][:: max(1, len(snap["snapshots"]) // 6)]:
+        for i, tent in enumerate(s["tentacles"]):
+            col = "tab:orange" if i == s["selected"] else "tab:blue"
+            ax.plot([p[0] for p in tent], [p[1] for p in tent], color=col, lw=1.2 if i == s["selected"] else 0.3,
+                    alpha=0.9 if i == s["selected"] else 0.4)
+    ax.plot(x, y, "m-", lw=1.5, label="vehicle (CoG)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    outcome = "collision: " + str(metrics["collision_with"]) if metrics["collision"] else ("completed" if metrics["completed"] else "not completed")
+    ax.set_title(f"{metrics['scenario']} — {metrics['family']} — {outcome}")
+    ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "trajectory.png"), dpi=90)
+    plt.close(fig)
+
+    fig, axes = plt.subplots(4, 1, figsize=(10, 9), sharex=True)
+    import math
+    series = [("yaw_rate", "yaw rate [deg/s]", 180 / math.pi), ("beta", "sideslip [deg]", 180 / math.pi),
+              ("steer", "steering [deg]", 180 / math.pi), ("e", "lateral error to tentacle [m]", 1.0)]
+    for ax, (key, label, scale) in zip(axes, series):
+        ax.plot(t, [float(r[key]) * scale for r in rows], lw=1)
+        ax.set_ylabel(label)
+        ax.grid(True, lw=0.3)
+    axes[-1].set_xlabel("t [s]")
+    fig.suptitle(f"{metrics['scenario']} — {metrics['family']}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "signals.png"), dpi=90)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])

@@ -1,0 +1,116 @@
+#include "run_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "tentacles/error.hpp"
+#include "tentacles/io.hpp"
+#include "tentacles/provenance.hpp"
+#include "tentacles/scenario_io.hpp"
+
+namespace tentacles::studies {
+
+using nlohmann::json;
+
+namespace {
+json number_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+}  // namespace
+
+json metrics_json(const RunMetrics& m) {
+  json lsd = json::array();
+  double lsd_min = INFINITY;
+  for (const double d : m.lateral_security_distance) {
+    lsd.push_back(number_or_null(d));
+    if (std::isfinite(d)) lsd_min = std::min(lsd_min, d);
+  }
+  return {{"collision", m.collision},
+          {"collision_with", m.collision ? json(m.collision_with) : json(nullptr)},
+          {"collision_time", m.collision ? json(m.collision_time) : json(nullptr)},
+          {"completed", m.completed},
+          {"time", m.time},
+          {"distance", m.distance},
+          {"min_clearance", number_or_null(m.min_clearance)},
+          {"lateral_security_distance", lsd},
+          {"lateral_security_distance_min", number_or_null(lsd_min)},
+          {"rms_lateral_error", m.rms_lateral_error},
+          {"max_lateral_error", m.max_lateral_error},
+          {"rms_yaw_rate", m.rms_yaw_rate},
+          {"max_yaw_rate", m.max_yaw_rate},
+          {"max_sideslip", m.max_sideslip},
+          {"rms_steering_rate", m.rms_steering_rate},
+          {"max_lateral_accel", m.max_lateral_accel},
+          {"rms_jerk", m.rms_jerk},
+          {"rms_accel", m.rms_accel},
+          {"rms_steer", m.rms_steer},
+          {"fallback_cycles", m.fallback_cycles},
+          {"plan_cycles", m.plan_cycles},
+          {"planning_latency_us",
+           {{"p50", m.latency_p50_us}, {"p99", m.latency_p99_us}, {"max", m.latency_max_us}}},
+          {"wall_seconds", m.wall_seconds},
+          {"real_time_factor", m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0}};
+}
+
+json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
+  json j = metrics_json(r.metrics);
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.source;
+  j["family"] = to_string(c.family);
+  j["provenance"] = provenance(c.engine.threads, c.seed, sim_config_json(c));
+  return j;
+}
+
+void run_plot_script(const std::string& script, const std::vector<std::string>& args) {
+  std::string cmd =
+      "/usr/bin/python3 '" + std::string(TENTACLES_SOURCE_DIR) + "/studies/plots/" + script + "'";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plot script failed: " + cmd);
+}
+
+void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
+               const RunResult& r, bool plots) {
+  std::filesystem::create_directories(dir);
+  write_file_atomic(dir / "metrics.json", run_json(s, c, r).dump(1) + "\n");
+  std::string csv = "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback\n";
+  char line[256];
+  for (const TrajectoryRow& row : r.rows) {
+    std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.5f,%.4f,%.5f,%.5f,%.5f,%.4f,%d,%d\n", row.t,
+                  row.x, row.y, row.psi, row.v, row.yaw_rate, row.beta, row.steer, row.e,
+                  row.selected, row.fallback ? 1 : 0);
+    csv += line;
+  }
+  write_file_atomic(dir / "trajectory.csv", csv);
+  json snaps = json::array();
+  for (const PlannedSnapshot& p : r.snapshots) {
+    json t = json::array();
+    for (const auto& tent : p.tentacles) {
+      json pts = json::array();
+      for (const Vec2& q : tent)
+        pts.push_back({std::round(q.x() * 100) / 100, std::round(q.y() * 100) / 100});
+      t.push_back(pts);
+    }
+    snaps.push_back(
+        {{"t", p.t}, {"selected", p.selected}, {"fallback", p.fallback}, {"tentacles", t}});
+  }
+  json world = scenario_json(s);
+  world["road_left"] = json::array();
+  world["road_right"] = json::array();
+  if (s.world.has_road) {
+    for (const Vec2& p : s.world.road.left_boundary()) world["road_left"].push_back({p.x(), p.y()});
+    for (const Vec2& p : s.world.road.right_boundary())
+      world["road_right"].push_back({p.x(), p.y()});
+    world["road"]["centerline"] = json::array();
+    for (const Vec2& p : s.world.road.centerline)
+      world["road"]["centerline"].push_back({p.x(), p.y()});
+  }
+  json ref = json::array();
+  for (const Vec2& p : s.reference.points) ref.push_back({p.x(), p.y()});
+  world["reference"] = ref;
+  write_file_atomic(dir / "snapshots.json",
+                    json{{"world", world}, {"snapshots", snaps}}.dump() + "\n");
+  if (plots) run_plot_script("plot_run.py", {dir.string()});
+}
+
+}  // namespace tentacles::studies

@@ -1,0 +1,20 @@
+// What a simulation run writes: metrics.json, trajectory.csv, snapshots.json and the plots.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "tentacles/simulation.hpp"
+
+namespace tentacles::studies {
+
+nlohmann::json metrics_json(const RunMetrics& m);
+// The metrics with the scenario, the resolved configuration and the provenance.
+nlohmann::json run_json(const Scenario& s, const SimConfig& c, const RunResult& r);
+// Writes DIR/metrics.json, DIR/trajectory.csv, DIR/snapshots.json; with `plots`, also the PNGs.
+void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
+               const RunResult& r, bool plots);
+// Runs a plotting script of studies/plots with /usr/bin/python3; throws on failure.
+void run_plot_script(const std::string& script, const std::vector<std::string>& args);
+
+}  // namespace tentacles::studies

@@ -1,0 +1,240 @@
+// The closed loop: vehicle model, controllers, collision checks, scenario files, and the outcome
+// of every shipped scenario.
+#include <cmath>
+#include <fstream>
+
+#include "tentacles/scenario_io.hpp"
+#include "tentacles/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace tentacles;
+using tentacles::testing::expect_input_error;
+
+namespace {
+
+const std::filesystem::path kScenarios =
+    std::filesystem::path(TENTACLES_TEST_SOURCE_DIR) / "datasets" / "scenarios";
+
+TEST(Vehicle, SteadyStateYawRateMatchesTheBicycleGain) {
+  const VehicleParams p;
+  for (const double v : {5.0, 10.0, 15.0}) {
+    VehicleState s;
+    s.vx = v;
+    for (int k = 0; k < 10000; ++k) s = step_vehicle(s, p, 0.02, v);
+    SCOPED_TRACE(v);
+    EXPECT_NEAR(s.yaw_rate, steady_state_yaw_gain(p, v) * 0.02,
+                1e-3 * steady_state_yaw_gain(p, v) * 0.02 + 1e-6);
+    EXPECT_NEAR(s.steer, 0.02, 1e-9);
+  }
+}
+
+TEST(Vehicle, StandingStillStaysSane) {
+  const VehicleParams p;
+  VehicleState s;
+  for (int k = 0; k < 2000; ++k) s = step_vehicle(s, p, 0.4, 0.0);
+  EXPECT_EQ(s.x, 0.0);
+  EXPECT_EQ(s.y, 0.0);
+  EXPECT_EQ(s.vx, 0.0);
+  EXPECT_NEAR(s.steer, 0.4, 1e-9);  // the wheels turn, the car does not move
+  EXPECT_TRUE(std::isfinite(s.beta()));
+  // Braking never reverses.
+  s.vx = 1.0;
+  for (int k = 0; k < 2000; ++k) s = step_vehicle(s, p, 0.0, 5.0, 8.0);
+  EXPECT_EQ(s.vx, 0.0);
+}
+
+TEST(Vehicle, ActuatorLimits) {
+  const VehicleParams p;
+  VehicleState s;
+  s.vx = 10;
+  s = step_vehicle(s, p, 10.0, 10.0);  // a huge command: rate-limited, then angle-limited
+  EXPECT_NEAR(s.steer, p.steer_rate_max * p.step, 1e-12);
+  for (int k = 0; k < 5000; ++k) s = step_vehicle(s, p, 10.0, 30.0);
+  EXPECT_LE(s.steer, p.steer_max);
+  EXPECT_LE(s.vx, 10.0 + p.accel_max * 5.0 + 1e-9);
+}
+
+// Tracking a fixed path from an offset, at 3 to 15 m/s, with both laws.
+class Tracking : public ::testing::TestWithParam<std::tuple<std::string, double, bool>> {};
+
+TEST_P(Tracking, ConvergesFromAnOffset) {
+  const auto [law, v, circle] = GetParam();
+  ControllerParams c;
+  c.law = law;
+  const VehicleParams vp;
+  const double kappa = circle ? 1.0 / 60.0 : 0.0;
+  const TrackedPath path =
+      TrackedPath::from_tentacle(saturated_clothoid(kappa, 0.0, 800.0, 1.0), Pose2{}, 0.25);
+  VehicleState s;
+  s.vx = v;
+  s.y = -1.0;  // 1 m right of the path
+  double last_e = 0.0;
+  for (int k = 0; k < 2000; ++k) {  // 20 s
+    const double cmd = steering_command(c, vp, s, path);
+    for (int i = 0; i < 10; ++i) s = step_vehicle(s, vp, cmd, v);
+    last_e = path.project(s.x, s.y).e;
+  }
+  // Pure pursuit cuts corners: on a circle it settles about Ld²κ/2 inside (Ld its look-ahead).
+  const double ld = std::max(c.lookahead_min, c.lookahead_time * v);
+  const double bound = (law == "pure_pursuit" && circle) ? 0.5 * ld * ld * kappa : 0.05;
+  EXPECT_LT(std::abs(last_e), bound) << law << " v " << v << (circle ? " circle" : " line");
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, Tracking,
+                         ::testing::Combine(::testing::Values("ii", "pure_pursuit"),
+                                            ::testing::Values(3.0, 6.0, 10.0, 15.0),
+                                            ::testing::Bool()));
+
+TEST(Collision, ContactsAndNearMisses) {
+  const VehicleParams vp;
+  const std::vector<Vec2> fp =
+      footprint(vp, Pose2{0, 0, 0});  // x in [-2.39, 1.86], y in [-0.9, 0.9]
+  Obstacle c;
+  c.center = {3.0, 0.0};
+  c.radius = 1.0;
+  EXPECT_NEAR(footprint_distance(fp, c), 3.0 - 1.0 - (vp.lf + 0.5 * (vp.length - vp.wheelbase())),
+              1e-9);
+  c.center = {2.8, 0.0};
+  EXPECT_EQ(footprint_distance(fp, c), 0.0);  // touching
+  Obstacle r;
+  r.shape = Obstacle::Shape::rectangle;
+  r.center = {0.0, 2.0};
+  r.length = 2.0;
+  r.width = 2.0;
+  EXPECT_NEAR(footprint_distance(fp, r), 0.1, 1e-9);  // 1 m half-width: 1.0 − 0.9
+  r.center = {0.0, 1.85};
+  EXPECT_EQ(footprint_distance(fp, r), 0.0);
+  Road road;
+  road.centerline = {{-50, 0}, {50, 0}};
+  road.width_left = {1.0, 1.0};
+  road.width_right = {1.0, 1.0};
+  EXPECT_TRUE(on_road(road, fp));
+  road.width_left = {0.85, 0.85};
+  EXPECT_FALSE(on_road(road, fp));
+}
+
+RunResult run(const std::string& file, Family family, SimConfig cfg = SimConfig{}) {
+  cfg.family = family;
+  cfg.engine.engine = Engine::fast;
+  cfg.engine.off_bin = OffBin::nearest;
+  const Scenario sc = load_scenario(kScenarios / file, cfg);
+  return simulate(sc, cfg);
+}
+
+struct Outcome {
+  const char* file;
+  Family family;
+  bool completed, collision;
+};
+
+// The measured outcome of every shipped scenario (see datasets/README.md).
+class Shipped : public ::testing::TestWithParam<Outcome> {};
+
+TEST_P(Shipped, RunsWithTheRecordedOutcome) {
+  const Outcome o = GetParam();
+  const RunResult r = run(o.file, o.family);
+  EXPECT_EQ(r.metrics.completed, o.completed) << o.file << " " << to_string(o.family);
+  EXPECT_EQ(r.metrics.collision, o.collision)
+      << o.file << " " << to_string(o.family) << " " << r.metrics.collision_with;
+  EXPECT_TRUE(std::isfinite(r.metrics.rms_lateral_error));
+  EXPECT_GT(r.metrics.plan_cycles, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, Shipped,
+    ::testing::Values(Outcome{"obstacle_avoidance_6mps.json", Family::clothoid, true, false},
+                      Outcome{"obstacle_avoidance_6mps.json", Family::circular, false, false},
+                      Outcome{"narrow_gate_10mps.json", Family::clothoid, true, false},
+                      Outcome{"narrow_gate_10mps.json", Family::circular, false, false},
+                      Outcome{"narrow_gate_15mps.json", Family::clothoid, true, false},
+                      Outcome{"narrow_gate_15mps.json", Family::circular, false, false},
+                      Outcome{"winding_road_6mps.json", Family::clothoid, true, false},
+                      Outcome{"slalom_6mps.json", Family::clothoid, false, false},
+                      Outcome{"crossing_6mps.json", Family::clothoid, true, false},
+                      Outcome{"oncoming_6mps.json", Family::clothoid, false, true}),
+    [](const ::testing::TestParamInfo<Outcome>& i) {
+      std::string n = std::string(i.param.file).substr(0, std::string(i.param.file).find('.')) +
+                      "_" + to_string(i.param.family);
+      return n;
+    });
+
+TEST(Simulation, SeededRunsAreDeterministic) {
+  SimConfig cfg;
+  cfg.sensor.mode = "lidar";
+  cfg.sensor.lidar.noise_std = 0.05;
+  cfg.seed = 11;
+  const RunResult a = run("obstacle_avoidance_6mps.json", Family::clothoid, cfg);
+  const RunResult b = run("obstacle_avoidance_6mps.json", Family::clothoid, cfg);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    ASSERT_EQ(a.rows[i].x, b.rows[i].x);
+    ASSERT_EQ(a.rows[i].y, b.rows[i].y);
+    ASSERT_EQ(a.rows[i].selected, b.rows[i].selected);
+  }
+}
+
+TEST(ScenarioFiles, BadInputNamesPointerAndValue) {
+  const auto dir = tentacles::testing::temp_dir("scenarios");
+  auto check = [&](const std::string& text, const std::string& fragment) {
+    std::ofstream(dir / "s.json") << text;
+    SimConfig cfg;
+    expect_input_error([&] { load_scenario(dir / "s.json", cfg); }, fragment);
+  };
+  const std::string road =
+      R"("road": {"centerline": [[0, 0], [100, 0]], "width_left": 3.5, "width_right": 3.5})";
+  check("{" + road + R"(, "speed": 3})", "/speed = 3: unknown key");
+  check("{" + road + R"(, "obstacles": [{"shape": "circle", "center": [10, 0], "radius": -1}]})",
+        "/obstacles/0/radius = -1: must be > 0");
+  check("{" + road + R"(, "obstacles": [{"shape": "blob"}]})", "/obstacles/0/shape");
+  check("{" + road + R"(, "obstacles": [{"shape": "circle", "center": [10], "radius": 1}]})",
+        "/obstacles/0/center");
+  check("{" + road + R"(, "duration": "long"})", "/duration = \"long\": must be a number");
+  check("{" + road + R"(, "duration": 5, "duration": 6})", "duplicate key 'duration'");
+  check("{" + road + R"(, "duration": NaN})", "malformed JSON");
+  check(R"({"road": {"centerline": [[0, 0], [0, 0]]}})", "/road/centerline/1");
+  check(R"({"road": {"centerline": [[0, 0]]}})", "needs at least 2 points");
+  check("{" + road + R"(, "planner": {"a0": -1}})", "a0 = -1");
+  check("{" + road + R"(, "vehicle": {"mass": "heavy"}})", "/vehicle/mass");
+  check("{" + road + R"(, "controller": {"law": "mpc"}})", "/controller/law");
+  check("{" + road + R"(, "ego": {"speed": 40}})", "/ego/speed = 40");
+  check(R"({"road": {"track_csv": "racetracks/tracks/Nowhere.csv"}})", "/road/track_csv");
+  check("", "empty file");
+  check("[1, 2]", "must be an object");
+  SimConfig cfg;
+  expect_input_error([&] { load_scenario(dir / "missing.json", cfg); }, "file not found");
+}
+
+TEST(ScenarioFiles, TheFormatExampleIsAcceptedAsWritten) {
+  const std::string text = R"({
+  "name": "obstacle_avoidance_6mps",
+  "duration": 40.0,
+  "road": {"centerline": [[0, 0], [100, 0], [200, 20]], "width_left": 3.5, "width_right": 3.5, "closed": false},
+  "obstacles": [
+    {"shape": "circle", "center": [60, 0.3], "radius": 1.0},
+    {"shape": "rectangle", "center": [120, -1.5], "length": 4.5, "width": 1.8, "heading": 0.0},
+    {"shape": "polygon", "points": [[150, 1], [152, 1], [152, 3]]},
+    {"shape": "circle", "center": [180, 10], "radius": 0.5, "velocity": [0.0, -1.5]}
+  ],
+  "ego": {"x": 0, "y": 0, "heading": 0, "speed": 6.0},
+  "target_speed": 6.0
+})";
+  SimConfig cfg;
+  const Scenario s = parse_scenario(text, "example", cfg, ".");
+  EXPECT_EQ(s.world.obstacles.size(), 4u);
+  EXPECT_EQ(s.world.obstacles[3].velocity.y(), -1.5);
+  EXPECT_EQ(s.reference.points.size(), 3u);
+  EXPECT_EQ(s.target_speed, 6.0);
+  const RunResult r = simulate(s, cfg);
+  EXPECT_GT(r.metrics.plan_cycles, 10);
+}
+
+TEST(ScenarioFiles, RaceTrackFromTheDataRoot) {
+  SimConfig cfg;
+  const Scenario s =
+      load_scenario(kScenarios / "track_monza_10mps.json", cfg, TENTACLES_TEST_DATA_ROOT);
+  EXPECT_TRUE(s.world.road.closed);
+  EXPECT_GT(s.world.road.centerline.size(), 1000u);
+  EXPECT_TRUE(s.reference_closed);
+}
+
+}  // namespace
