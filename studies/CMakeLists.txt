@@ -6,6 +6,8 @@ add_executable(tentacles
   cmd_plan.cpp
   cmd_simulate.cpp
   cmd_generate.cpp
+  cmd_compare.cpp
+  study_compare.cpp
   cmd_study.cpp
   run_output.cpp
   study_fans.cpp

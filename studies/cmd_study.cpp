@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "study_compare.hpp"
 #include "study_engine.hpp"
 #include "study_fans.hpp"
 #include "tentacles/io.hpp"
@@ -11,12 +12,13 @@ namespace tentacles::cli {
 
 Subcommand add_study(CLI::App& app) {
   struct Options {
-    std::string out{"results"};
+    std::string out{"results"}, data_root;
     FanParams params;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("study", "Run the default study, writing under --out");
   cmd->add_option("--out", o->out, "results folder")->capture_default_str();
+  cmd->add_option("--data-root", o->data_root, "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
   add_fan_param_options(*cmd, o->params);
   return {cmd, [o] {
             const std::string table =
@@ -26,6 +28,15 @@ Subcommand add_study(CLI::App& app) {
                 studies::run_engine_study(std::filesystem::path(o->out) / "engine", o->params);
             write_file_atomic(std::filesystem::path(o->out) / "engine" / "tables.md", engine);
             std::cout << "\n" << engine;
+            // Clothoid versus circular (and vh2008) on every shipped scenario.
+            SimConfig base;
+            base.fan = o->params;
+            base.engine.engine = Engine::fast;
+            base.engine.off_bin = OffBin::nearest;
+            const auto runs = studies::run_comparison(studies::scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios"),
+                                                      {Family::clothoid, Family::circular, Family::vh2008}, base,
+                                                      o->data_root, 2);
+            std::cout << "\n" << studies::write_comparison(std::filesystem::path(o->out) / "compare", runs, base, 2);
             return 0;
           }};
 }

@@ -39,6 +39,7 @@ json metrics_json(const RunMetrics& m) {
           {"max_lateral_error", m.max_lateral_error},
           {"rms_yaw_rate", m.rms_yaw_rate},
           {"max_yaw_rate", m.max_yaw_rate},
+          {"rms_yaw_accel", m.rms_yaw_accel},
           {"max_sideslip", m.max_sideslip},
           {"rms_steering_rate", m.rms_steering_rate},
           {"max_lateral_accel", m.max_lateral_accel},

@@ -214,7 +214,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   double progress = 0.0, last_s = ref.nearest({st.x, st.y}).s;
   double sq_e = 0, sq_r = 0, sq_sr = 0, sq_j = 0, sq_a = 0, sq_d = 0;
   std::size_t n_samples = 0;
-  double prev_steer = st.steer, prev_ax = 0, prev_ay = 0;
+  double prev_steer = st.steer, prev_ax = 0, prev_ay = 0, prev_r = st.yaw_rate, sq_ra = 0;
   bool have_prev_acc = false;
   const std::size_t total_controls = static_cast<std::size_t>(std::ceil(sc.duration / dt_control));
 
@@ -314,6 +314,9 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const double steer_rate = (st.steer - prev_steer) / dt_control;
     prev_steer = st.steer;
     if (c > 0) sq_sr += steer_rate * steer_rate;
+    const double yaw_accel = (st.yaw_rate - prev_r) / dt_control;
+    prev_r = st.yaw_rate;
+    if (c > 0) sq_ra += yaw_accel * yaw_accel;
     m.max_lateral_accel = std::max(m.max_lateral_accel, std::abs(st.lateral_accel));
     if (have_prev_acc) {
       const double jx = (st.accel - prev_ax) / dt_control,
@@ -349,6 +352,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   m.rms_yaw_rate = rms(sq_r, n_samples);
   m.rms_steering_rate = rms(sq_sr, n_samples > 1 ? n_samples - 1 : 0);
   m.rms_jerk = rms(sq_j, n_samples > 1 ? n_samples - 1 : 0);
+  m.rms_yaw_accel = rms(sq_ra, n_samples > 1 ? n_samples - 1 : 0);
   m.rms_accel = rms(sq_a, n_samples);
   m.rms_steer = rms(sq_d, n_samples);
   std::sort(latencies.begin(), latencies.end());

@@ -94,6 +94,15 @@ def main(results):
         w(f"\nAll tables built in one call: {tb['build_s']:.2f} s, {tb['bytes_MB']:.1f} MB (runs {tb['runs_MB']:.1f}, "
           f"offsets {tb['offsets_MB']:.1f}, chunks {tb['chunks_MB']:.1f}, unions {tb['unions_MB']:.1f}, fans {tb['fans_MB']:.1f} MB).")
     w("")
+    cmp = os.path.join(results, "compare", "compare.md")
+    if os.path.exists(cmp):
+        w("## Clothoid versus circular tentacles (closed loop, shipped scenarios)\n")
+        w("Fast engine, nearest bin, I&I controller, sensor `map`. Every run: `results/compare/compare.{json,csv}`.")
+        w("The circular fan's classification radius is 2 × vehicle width = 3.6 m (the issue's definition): its zone is")
+        w("7.2 m wide, wider than any gap in these scenarios, so the circular planner mostly stops in fallback; the claims")
+        w("are only compared where both families got past an obstacle or completed.\n")
+        with open(cmp) as fc:
+            w(fc.read())
     with open(os.path.join(results, "engine", "tables.md")) as fmd:
         w("## Tables and off-bin states\n")
         w(fmd.read())

@@ -82,6 +82,7 @@ struct RunMetrics {
                                                   // NaN if never passed
   double rms_lateral_error{0}, max_lateral_error{0};  // [m] to the reference
   double rms_yaw_rate{0}, max_yaw_rate{0};            // [rad/s]
+  double rms_yaw_accel{0};                            // [rad/s²]
   double max_sideslip{0};                             // [rad]
   double rms_steering_rate{0};                        // [rad/s]
   double max_lateral_accel{0};                        // [m/s²]

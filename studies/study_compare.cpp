@@ -1,0 +1,225 @@
+#include "study_compare.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "run_output.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/io.hpp"
+#include "tentacles/provenance.hpp"
+#include "tentacles/scenario_io.hpp"
+
+namespace tentacles::studies {
+
+using nlohmann::json;
+
+std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
+  std::vector<std::filesystem::path> out;
+  std::error_code ec;
+  if (std::filesystem::is_directory(arg, ec)) {
+    for (const auto& e : std::filesystem::directory_iterator(arg))
+      if (e.path().extension() == ".json") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    if (out.empty()) throw InputError(arg + ": no scenario (.json) files in this folder");
+    return out;
+  }
+  std::stringstream ss(arg);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) {
+      if (!std::filesystem::exists(item)) throw InputError(item + ": file not found");
+      out.push_back(item);
+    }
+  if (out.empty()) throw InputError("scenarios = '" + arg + "' names no file");
+  return out;
+}
+
+std::vector<Family> family_list(const std::string& arg) {
+  std::vector<Family> out;
+  std::stringstream ss(arg);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(parse_family(item));
+  if (out.empty()) throw InputError("families = '" + arg + "' names no family");
+  return out;
+}
+
+std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& files,
+                                       const std::vector<Family>& families, const SimConfig& base,
+                                       const std::string& data_root, int threads) {
+  // Load (and validate) every scenario first: a bad file stops the study before any run.
+  std::vector<Scenario> scenarios;
+  std::vector<SimConfig> configs;
+  for (const auto& f : files) {
+    SimConfig c = base;
+    scenarios.push_back(load_scenario(f, c, data_root));
+    configs.push_back(c);
+  }
+  std::vector<CompareRun> runs;
+  for (std::size_t s = 0; s < files.size(); ++s)
+    for (const Family fam : families) runs.push_back({scenarios[s].name, files[s].string(), fam, {}});
+  const int n = static_cast<int>(runs.size());
+  std::vector<std::string> errors(runs.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
+  for (int i = 0; i < n; ++i) {
+    const std::size_t s = static_cast<std::size_t>(i) / families.size();
+    SimConfig c = configs[s];
+    c.family = runs[static_cast<std::size_t>(i)].family;
+    c.engine.threads = 1;
+    c.snapshot_every = 0;
+    try {
+      runs[static_cast<std::size_t>(i)].metrics = simulate(scenarios[s], c).metrics;
+    } catch (const std::exception& e) {
+      errors[static_cast<std::size_t>(i)] = e.what();
+    }
+  }
+  for (std::size_t i = 0; i < errors.size(); ++i)
+    if (!errors[i].empty()) throw InputError(runs[i].file + " (" + to_string(runs[i].family) + "): " + errors[i]);
+  return runs;
+}
+
+namespace {
+
+double lsd_min(const RunMetrics& m) {
+  double v = INFINITY;
+  for (const double d : m.lateral_security_distance)
+    if (std::isfinite(d)) v = std::min(v, d);
+  return v;
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+json check_claims(const std::vector<CompareRun>& runs) {
+  std::map<std::string, std::map<Family, const CompareRun*>> by;
+  for (const CompareRun& r : runs) by[r.scenario][r.family] = &r;
+  auto pair_of = [&](const std::string& s) -> std::pair<const CompareRun*, const CompareRun*> {
+    auto& m = by[s];
+    return {m.count(Family::clothoid) ? m[Family::clothoid] : nullptr, m.count(Family::circular) ? m[Family::circular] : nullptr};
+  };
+  json claims = json::array();
+
+  // 1. Smaller lateral security distance, collision-free: where both passed an obstacle.
+  {
+    json rows = json::array();
+    int holds = 0, fails = 0;
+    for (const auto& [s, m] : by) {
+      const auto [c, r] = pair_of(s);
+      if (!c || !r) continue;
+      const double lc = lsd_min(c->metrics), lr = lsd_min(r->metrics);
+      const bool comparable = std::isfinite(lc) && std::isfinite(lr) && !c->metrics.collision && !r->metrics.collision;
+      json row = {{"scenario", s}, {"clothoid", num(lc)}, {"circular", num(lr)},
+                  {"clothoid_collision", c->metrics.collision}, {"circular_collision", r->metrics.collision}};
+      if (comparable) {
+        row["smaller"] = lc < lr;
+        (lc < lr ? holds : fails)++;
+      } else {
+        row["smaller"] = nullptr;
+        row["why_not_compared"] = !std::isfinite(lr) ? "circular never passed an obstacle"
+                                  : !std::isfinite(lc) ? "clothoid never passed an obstacle"
+                                                       : "a collision";
+      }
+      rows.push_back(row);
+    }
+    claims.push_back({{"claim", "the clothoid planner takes a smaller lateral security distance around obstacles than the circular one, collision-free"},
+                      {"figures", rows},
+                      {"verdict", holds + fails == 0 ? "undetermined" : (fails == 0 ? "holds" : "does not hold")},
+                      {"scenarios_compared", holds + fails}});
+  }
+  // 2. Smoother motion: where both completed without collision.
+  {
+    json rows = json::array();
+    int holds = 0, fails = 0;
+    for (const auto& [s, m] : by) {
+      const auto [c, r] = pair_of(s);
+      if (!c || !r) continue;
+      if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision && !r->metrics.collision)) continue;
+      const bool smoother = c->metrics.rms_steering_rate < r->metrics.rms_steering_rate &&
+                            c->metrics.rms_yaw_accel < r->metrics.rms_yaw_accel && c->metrics.max_sideslip < r->metrics.max_sideslip;
+      rows.push_back({{"scenario", s},
+                      {"rms_steering_rate", {{"clothoid", c->metrics.rms_steering_rate}, {"circular", r->metrics.rms_steering_rate}}},
+                      {"rms_yaw_accel", {{"clothoid", c->metrics.rms_yaw_accel}, {"circular", r->metrics.rms_yaw_accel}}},
+                      {"max_sideslip", {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
+                      {"smoother_on_all_three", smoother}});
+      (smoother ? holds : fails)++;
+    }
+    claims.push_back({{"claim", "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
+                      {"figures", rows},
+                      {"verdict", holds + fails == 0 ? "undetermined (no scenario that both families completed)" : (fails == 0 ? "holds" : "does not hold")},
+                      {"scenarios_compared", holds + fails}});
+  }
+  // 3. The narrow gate at high speed: circular declares it impassable, clothoid passes.
+  {
+    json rows = json::array();
+    int holds = 0, fails = 0;
+    for (const auto& [s, m] : by) {
+      if (s.find("narrow_gate") == std::string::npos) continue;
+      const auto [c, r] = pair_of(s);
+      if (!c || !r) continue;
+      const bool clothoid_passes = c->metrics.completed && !c->metrics.collision;
+      const bool circular_refuses = !r->metrics.completed && !r->metrics.collision && r->metrics.fallback_cycles > 0;
+      rows.push_back({{"scenario", s}, {"clothoid_completed", c->metrics.completed}, {"clothoid_collision", c->metrics.collision},
+                      {"circular_completed", r->metrics.completed}, {"circular_collision", r->metrics.collision},
+                      {"circular_fallback_cycles", r->metrics.fallback_cycles}});
+      (clothoid_passes && circular_refuses ? holds : fails)++;
+    }
+    claims.push_back({{"claim", "the circular planner declares the narrow gate impassable at high speed, while the clothoid planner passes it"},
+                      {"figures", rows},
+                      {"verdict", holds + fails == 0 ? "undetermined (no narrow_gate scenario)" : (fails == 0 ? "holds" : "does not hold")},
+                      {"scenarios_compared", holds + fails}});
+  }
+  return claims;
+}
+
+std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
+                             const SimConfig& base, int threads) {
+  json table = json::array();
+  std::string csv =
+      "scenario,family,collision,completed,time,distance,min_clearance,lateral_security_distance_min,rms_lateral_error,"
+      "max_lateral_error,rms_yaw_rate,rms_yaw_accel,max_sideslip,rms_steering_rate,max_lateral_accel,rms_jerk,fallback_cycles,"
+      "latency_p50_us,latency_p99_us\n";
+  std::string md = "| scenario | family | outcome | time [s] | min clearance [m] | LSD [m] | rms e [m] | rms δ̇ [rad/s] | rms ψ̈ [rad/s²] | max β [rad] | fallback | p50 [µs] |\n"
+                   "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[600];
+  for (const CompareRun& r : runs) {
+    const RunMetrics& m = r.metrics;
+    json j = metrics_json(m);
+    j["scenario"] = r.scenario;
+    j["file"] = r.file;
+    j["family"] = to_string(r.family);
+    j.erase("wall_seconds");
+    j.erase("real_time_factor");
+    table.push_back(j);
+    std::snprintf(line, sizeof line, "%s,%s,%d,%d,%.2f,%.2f,%.3f,%.3f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%d,%.1f,%.1f\n",
+                  r.scenario.c_str(), to_string(r.family).c_str(), m.collision, m.completed, m.time, m.distance,
+                  m.min_clearance, lsd_min(m), m.rms_lateral_error, m.max_lateral_error, m.rms_yaw_rate, m.rms_yaw_accel,
+                  m.max_sideslip, m.rms_steering_rate, m.max_lateral_accel, m.rms_jerk, m.fallback_cycles,
+                  m.latency_p50_us, m.latency_p99_us);
+    csv += line;
+    const std::string outcome = m.collision ? "collision (" + m.collision_with + ")" : (m.completed ? "completed" : "stopped / not completed");
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %.1f | %.2f | %s | %.2f | %.4f | %.4f | %.4f | %d | %.0f |\n",
+                  r.scenario.c_str(), to_string(r.family).c_str(), outcome.c_str(), m.time, m.min_clearance,
+                  std::isfinite(lsd_min(m)) ? (std::to_string(lsd_min(m)).substr(0, 5)).c_str() : "–", m.rms_lateral_error,
+                  m.rms_steering_rate, m.rms_yaw_accel, m.max_sideslip, m.fallback_cycles, m.latency_p50_us);
+    md += line;
+  }
+  const json claims = check_claims(runs);
+  md += "\nLSD: the smallest lateral security distance while passing an obstacle. Latency: planning only, per cycle "
+        "(timing fields vary run to run).\n\n### The paper's claims\n\n";
+  for (const json& c : claims)
+    md += "- **" + c["verdict"].get<std::string>() + "**: " + c["claim"].get<std::string>() + " (" +
+          std::to_string(c["scenarios_compared"].get<int>()) + " scenario(s) compared; figures in compare.json)\n";
+  json out = {{"provenance", provenance(threads, base.seed, sim_config_json(base))}, {"runs", table}, {"claims", claims}};
+  write_file_atomic(dir / "compare.json", out.dump(1) + "\n");
+  write_file_atomic(dir / "compare.csv", csv);
+  write_file_atomic(dir / "compare.md", md);
+  return md;
+}
+
+}  // namespace tentacles::studies
