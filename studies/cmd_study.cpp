@@ -6,6 +6,7 @@
 #include "study_compare.hpp"
 #include "study_engine.hpp"
 #include "study_fans.hpp"
+#include "study_tune.hpp"
 #include "tentacles/io.hpp"
 
 namespace tentacles::cli {
@@ -37,6 +38,17 @@ Subcommand add_study(CLI::App& app) {
                                                       {Family::clothoid, Family::circular, Family::vh2008}, base,
                                                       o->data_root, 2);
             std::cout << "\n" << studies::write_comparison(std::filesystem::path(o->out) / "compare", runs, base, 2);
+            // A short tuning run: the paper's five parameters on a train/test split of the shipped scenarios.
+            const std::string dir = std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/";
+            studies::TuneOptions tune;
+            tune.algorithm = "GN_DIRECT_L+LN_BOBYQA";
+            tune.budget = 30;
+            tune.seed = 1;
+            const auto problem = studies::make_problem("a0,a1,a2,dc,Lc", "");
+            std::cout << "\n" << studies::run_tuning(problem,
+                                                     {dir + "obstacle_avoidance_6mps.json", dir + "narrow_gate_10mps.json", dir + "slalom_6mps.json"},
+                                                     {dir + "winding_road_6mps.json", dir + "narrow_gate_15mps.json", dir + "crossing_6mps.json"},
+                                                     base, tune, o->data_root, std::filesystem::path(o->out) / "tune");
             return 0;
           }};
 }

@@ -20,6 +20,7 @@ Subcommand add_plan(CLI::App& app);
 Subcommand add_simulate(CLI::App& app);
 Subcommand add_generate(CLI::App& app);
 Subcommand add_compare(CLI::App& app);
+Subcommand add_tune(CLI::App& app);
 
 // The options every closed-loop command shares (simulate, compare, tune).
 struct SimOptions {

@@ -42,6 +42,8 @@ void validate(const FanParams& p) {
   require_positive("collision_distance_min", p.collision_distance_min);
   require_positive("circular_dc_factor", p.circular_dc_factor);
   require_positive("speed_max", p.speed_max);
+  require_range("dc_scale", p.dc_scale, 0.1, 10.0);
+  require_range("lc_scale", p.lc_scale, 0.1, 10.0);
   if (p.vh_speed_sets < 2) fail_value("vh_speed_sets", p.vh_speed_sets, "must be >= 2");
   if (p.vh_count < 3 || p.vh_count % 2 == 0 || p.vh_count > 10001)
     fail_value("vh_count", p.vh_count, "must be odd, in [3, 10001]");
@@ -59,7 +61,7 @@ double tentacle_length(const FanParams& p, double v) {
 }
 
 double collision_distance(const FanParams& p, double v) {
-  return std::max(v * v / p.comfort_decel_max, p.collision_distance_min);
+  return std::max(p.lc_scale * v * v / p.comfort_decel_max, p.collision_distance_min);
 }
 
 double kappa_limit(const FanParams& p) {
@@ -159,7 +161,7 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
 
   switch (family) {
     case Family::clothoid: {
-      fan.dc = clothoid_dc(speed);
+      fan.dc = p.dc_scale * clothoid_dc(speed);
       const double lc = fan.collision_distance;
       // σ_i = (−κmax − κ0)/Lc + i·(2κmax/Lc)/(count − 1), written as (u_i·κmax − κ0)/Lc with
       // u_i = (2i − (count − 1))/(count − 1): the numerator is an exact integer, so the fan at −δ0
@@ -171,14 +173,14 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
       break;
     }
     case Family::circular: {
-      fan.dc = p.circular_dc_factor * p.vehicle_width;
+      fan.dc = p.dc_scale * p.circular_dc_factor * p.vehicle_width;
       for (int i = 0; i < p.count; ++i)
         fan.tentacles.push_back(make_tentacle(i, mirror_unit(i, p.count) * fan.kappa_max, 0.0,
                                               fan.length, fan.kappa_limit));
       break;
     }
     case Family::vh2008: {
-      fan.dc = p.circular_dc_factor * p.vehicle_width;
+      fan.dc = p.dc_scale * p.circular_dc_factor * p.vehicle_width;
       const SpeedSet set = vh2008_speed_set(p, speed);
       fan.speed_set = set.index;
       fan.length = set.length;

@@ -21,6 +21,8 @@ nlohmann::json fan_params_full_json(const FanParams& p) {
   j["low_speed_length"] = p.low_speed_length;
   j["circular_dc_factor"] = p.circular_dc_factor;
   j["speed_max"] = p.speed_max;
+  j["dc_scale"] = p.dc_scale;
+  j["lc_scale"] = p.lc_scale;
   j["vh_speed_sets"] = p.vh_speed_sets;
   j["vh_count"] = p.vh_count;
   j["vh_speed_start"] = p.vh_speed_start;

@@ -103,6 +103,13 @@ def main(results):
         w("are only compared where both families got past an obstacle or completed.\n")
         with open(cmp) as fc:
             w(fc.read())
+    tune = os.path.join(results, "tune", "tune.md")
+    if os.path.exists(tune):
+        w("## Offline tuning (NLopt)\n")
+        w("Train: obstacle_avoidance_6mps, narrow_gate_10mps, slalom_6mps; test: winding_road_6mps, narrow_gate_15mps,")
+        w("crossing_6mps. Every evaluation: `results/tune/log.csv`; the summary: `results/tune/tune.json`.\n")
+        with open(tune) as ft:
+            w(ft.read())
     with open(os.path.join(results, "engine", "tables.md")) as fmd:
         w("## Tables and off-bin states\n")
         w(fmd.read())

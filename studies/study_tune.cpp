@@ -1,0 +1,311 @@
+#include "study_tune.hpp"
+
+#include <nlopt.hpp>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "tentacles/csv.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/io.hpp"
+#include "tentacles/provenance.hpp"
+#include "tentacles/scenario_io.hpp"
+
+namespace tentacles::studies {
+
+using nlohmann::json;
+
+ScenarioTerms scenario_objective(const RunMetrics& m, double duration, const ObjectiveWeights& w) {
+  ScenarioTerms t{};
+  t.penalty = (m.collision || !m.completed) ? w.failure_penalty : 0.0;
+  t.lateral_error = w.lateral_error * m.rms_lateral_error;
+  t.steer = w.steer * m.rms_steer;
+  t.steer_rate = w.steer_rate * m.rms_steering_rate;
+  t.accel = w.accel * m.rms_accel;
+  t.jerk = w.jerk * m.rms_jerk;
+  t.time = w.time * m.time / duration;
+  t.total = t.penalty + t.lateral_error + t.steer + t.steer_rate + t.accel + t.jerk + t.time;
+  return t;
+}
+
+SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double>& x) const {
+  SimConfig c = base;
+  double a[3] = {c.planner.a0, c.planner.a1, c.planner.a2};
+  bool weights = false;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const std::string& n = params[i].name;
+    if (n == "a0") a[0] = x[i], weights = true;
+    else if (n == "a1") a[1] = x[i], weights = true;
+    else if (n == "a2") a[2] = x[i], weights = true;
+    else if (n == "dc") c.fan.dc_scale = x[i];
+    else if (n == "Lc") c.fan.lc_scale = x[i];
+  }
+  if (weights) {
+    const double sum = a[0] + a[1] + a[2];
+    for (double& v : a) v = sum > 0 ? v / sum : 1.0 / 3.0;
+  }
+  c.planner.a0 = a[0];
+  c.planner.a1 = a[1];
+  c.planner.a2 = a[2];
+  return c;
+}
+
+TuneProblem make_problem(const std::string& names, const std::string& bounds) {
+  // Defaults: weights in [0, 1] from the paper's values; dc ×0.7–1.5; Lc ×0.5–1.5.
+  const std::map<std::string, TuneParam> known = {{"a0", {"a0", 0.0, 1.0, 0.1}}, {"a1", {"a1", 0.0, 1.0, 0.2}},
+                                                  {"a2", {"a2", 0.0, 1.0, 0.5}}, {"dc", {"dc", 0.7, 1.5, 1.0}},
+                                                  {"Lc", {"Lc", 0.5, 1.5, 1.0}}};
+  TuneProblem p;
+  std::stringstream ss(names);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    const auto it = known.find(item);
+    if (it == known.end()) throw InputError("params: '" + item + "' is not one of a0, a1, a2, dc, Lc");
+    for (const auto& q : p.params)
+      if (q.name == item) throw InputError("params: '" + item + "' given twice");
+    p.params.push_back(it->second);
+  }
+  if (p.params.empty()) throw InputError("params = '" + names + "' names no parameter");
+  // --bounds name=lo:hi,...
+  std::stringstream bs(bounds);
+  while (std::getline(bs, item, ',')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('='), colon = item.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw InputError("bounds: '" + item + "' is not name=lower:upper");
+    const std::string name = item.substr(0, eq);
+    auto it = std::find_if(p.params.begin(), p.params.end(), [&](const TuneParam& q) { return q.name == name; });
+    if (it == p.params.end()) throw InputError("bounds: '" + name + "' is not among the tuned params");
+    try {
+      it->lower = std::stod(item.substr(eq + 1, colon - eq - 1));
+      it->upper = std::stod(item.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw InputError("bounds: '" + item + "' has a value that is not a number");
+    }
+    if (!std::isfinite(it->lower) || !std::isfinite(it->upper) || !(it->lower < it->upper))
+      throw InputError("bounds: '" + item + "' needs finite lower < upper");
+    if (name.size() == 2 && name[0] == 'a' && (it->lower < 0)) throw InputError("bounds: weights must be >= 0 in '" + item + "'");
+    if ((name == "dc" || name == "Lc") && !(it->lower > 0.1 && it->upper <= 10)) throw InputError("bounds: scales must lie in (0.1, 10] in '" + item + "'");
+    it->start = std::clamp(it->start, it->lower, it->upper);
+  }
+  return p;
+}
+
+namespace {
+
+struct Loaded {
+  std::vector<Scenario> scenarios;
+  std::vector<SimConfig> configs;  // each scenario's own overrides on top of the base
+};
+
+Loaded load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base, const std::string& root) {
+  Loaded l;
+  for (const auto& f : files) {
+    SimConfig c = base;
+    l.scenarios.push_back(load_scenario(f, c, root));
+    l.configs.push_back(c);
+  }
+  return l;
+}
+
+// Mean objective over a set, the runs in parallel (common random numbers: every evaluation runs
+// the same scenarios with the same seeds).
+double evaluate(const TuneProblem& p, const std::vector<double>& x, const Loaded& set, const ObjectiveWeights& w,
+                int jobs, std::vector<ScenarioTerms>& terms) {
+  const int n = static_cast<int>(set.scenarios.size());
+  terms.assign(set.scenarios.size(), {});
+  std::vector<std::string> errors(set.scenarios.size());
+#pragma omp parallel for num_threads(jobs) schedule(dynamic) if (jobs > 1)
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    try {
+      SimConfig c = p.configure(set.configs[k], x);
+      c.snapshot_every = 0;
+      terms[k] = scenario_objective(simulate(set.scenarios[k], c).metrics, set.scenarios[k].duration, w);
+    } catch (const std::exception& e) {
+      errors[k] = e.what();
+    }
+  }
+  for (const auto& e : errors)
+    if (!e.empty()) throw InputError(e);
+  double sum = 0;
+  for (const auto& t : terms) sum += t.total;
+  return sum / n;
+}
+
+nlopt::algorithm parse_algorithm(const std::string& name) {
+  static const std::map<std::string, nlopt::algorithm> known = {
+      {"GN_DIRECT_L", nlopt::GN_DIRECT_L}, {"GN_CRS2_LM", nlopt::GN_CRS2_LM}, {"G_MLSL_LDS", nlopt::G_MLSL_LDS},
+      {"LN_SBPLX", nlopt::LN_SBPLX},       {"LN_COBYLA", nlopt::LN_COBYLA},   {"LN_BOBYQA", nlopt::LN_BOBYQA},
+      {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD}, {"GN_ISRES", nlopt::GN_ISRES}};
+  const auto it = known.find(name);
+  if (it == known.end())
+    throw InputError("algorithm = '" + name + "' is not one of GN_DIRECT_L, GN_CRS2_LM, G_MLSL_LDS, LN_SBPLX, LN_COBYLA, LN_BOBYQA, LN_NELDERMEAD, GN_ISRES (or GLOBAL+LOCAL)");
+  return it->second;
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+}  // namespace
+
+std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
+                       const std::vector<std::filesystem::path>& test_files, const SimConfig& base,
+                       const TuneOptions& o, const std::string& root, const std::filesystem::path& dir) {
+  if (o.budget < 1 || o.budget > 100000) fail_value("budget", o.budget, "must be in [1, 100000]");
+  if (o.jobs < 1 || o.jobs > 64) fail_value("jobs", o.jobs, "must be in [1, 64]");
+  const std::string global_name = o.algorithm.substr(0, o.algorithm.find('+'));
+  const std::string local_name = o.algorithm.find('+') == std::string::npos ? "" : o.algorithm.substr(o.algorithm.find('+') + 1);
+  const nlopt::algorithm first = parse_algorithm(global_name);
+  const std::optional<nlopt::algorithm> polish = local_name.empty() ? std::nullopt : std::optional(parse_algorithm(local_name));
+  const Loaded train = load_set(train_files, base, root), test = load_set(test_files, base, root);
+  const ObjectiveWeights w;
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path log_path = dir / "log.csv";
+
+  // Resume: the log's evaluations are replayed in order (NLopt is deterministic for a fixed seed),
+  // so a killed study loses at most the evaluation in flight.
+  std::vector<std::vector<double>> logged_x;
+  std::vector<double> logged_f;
+  std::string header = "eval";
+  for (const auto& q : p.params) header += "," + q.name;
+  header += ",objective";
+  for (const auto& s : train.scenarios) header += "," + s.name;
+  if (o.resume && std::filesystem::exists(log_path)) {
+    std::ifstream in(log_path);
+    std::string first_line;
+    std::getline(in, first_line);
+    if (first_line != header) throw InputError(log_path.string() + ":1: header does not match this study (params or training set differ)");
+    for (const CsvRow& row : read_numeric_csv(log_path, static_cast<int>(p.params.size() + 2 + train.scenarios.size()),
+                                              static_cast<int>(p.params.size() + 2 + train.scenarios.size()))) {
+      if (static_cast<std::size_t>(row.values[0]) != logged_x.size())
+        throw InputError(log_path.string() + ":" + std::to_string(row.line) + ": eval = " + show(row.values[0]) + ", expected " + std::to_string(logged_x.size()));
+      logged_x.emplace_back(row.values.begin() + 1, row.values.begin() + 1 + static_cast<long>(p.params.size()));
+      logged_f.push_back(row.values[1 + p.params.size()]);
+    }
+  } else {
+    std::ofstream(log_path, std::ios::trunc) << header << "\n";
+  }
+  std::size_t evals = 0;
+  std::vector<double> best_x;
+  double best_f = INFINITY;
+  std::vector<ScenarioTerms> terms;
+  auto objective = [&](const std::vector<double>& x) {
+    double f;
+    if (evals < logged_x.size()) {
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::abs(x[i] - logged_x[evals][i]) > 1e-9 * (1 + std::abs(x[i])))
+          throw InputError(log_path.string() + ": evaluation " + std::to_string(evals) + " does not replay (different seed, algorithm or code?)");
+      f = logged_f[evals];
+    } else {
+      f = evaluate(p, x, train, w, o.jobs, terms);
+      std::string line = std::to_string(evals);
+      for (const double v : x) line += "," + fmt(v);
+      line += "," + fmt(f);
+      for (const auto& t : terms) line += "," + fmt(t.total);
+      std::ofstream(log_path, std::ios::app) << line << "\n" << std::flush;  // one whole line per evaluation
+    }
+    ++evals;
+    if (f < best_f) {
+      best_f = f;
+      best_x = x;
+    }
+    return f;
+  };
+  struct Ctx {
+    std::function<double(const std::vector<double>&)> f;
+  } ctx{objective};
+  auto run_nlopt = [&](nlopt::algorithm alg, std::vector<double> x, int budget) {
+    const unsigned n = static_cast<unsigned>(p.params.size());
+    nlopt::opt opt(alg, n);
+    std::vector<double> lo, hi;
+    for (const auto& q : p.params) {
+      lo.push_back(q.lower);
+      hi.push_back(q.upper);
+    }
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_maxeval(budget);
+    opt.set_min_objective(
+        [](const std::vector<double>& xx, std::vector<double>&, void* data) { return static_cast<Ctx*>(data)->f(xx); }, &ctx);
+    if (alg == nlopt::G_MLSL_LDS) {
+      nlopt::opt local(nlopt::LN_BOBYQA, n);
+      local.set_xtol_rel(1e-3);
+      local.set_maxeval(std::max(5, budget / 4));
+      opt.set_local_optimizer(local);
+    }
+    std::vector<double> step;
+    for (const auto& q : p.params) step.push_back(0.25 * (q.upper - q.lower));
+    opt.set_initial_step(step);
+    double f = 0;
+    try {
+      opt.optimize(x, f);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception&) {
+      // NLopt stops on maxeval or a roundoff-limited step; the best point is kept above.
+    }
+  };
+  nlopt::srand(o.seed);
+  std::vector<double> x0;
+  for (const auto& q : p.params) x0.push_back(q.start);
+  const double default_train = objective(x0);  // evaluation 0: the paper's values
+  const int remaining = o.budget - 1;
+  if (remaining > 0) {
+    if (polish) {
+      run_nlopt(first, x0, remaining / 2);
+      run_nlopt(*polish, best_x, remaining - remaining / 2);
+    } else {
+      run_nlopt(first, x0, remaining);
+    }
+  }
+  // The held-out test set: defaults against the best point.
+  std::vector<ScenarioTerms> t_default, t_best, tr_best;
+  const double test_default = evaluate(p, x0, test, w, o.jobs, t_default);
+  const double test_best = evaluate(p, best_x, test, w, o.jobs, t_best);
+  const SimConfig tuned = p.configure(base, best_x);
+  json params_json = json::object();
+  for (std::size_t i = 0; i < p.params.size(); ++i)
+    params_json[p.params[i].name] = {{"best", best_x[i]}, {"start", x0[i]}, {"lower", p.params[i].lower}, {"upper", p.params[i].upper}};
+  json test_rows = json::array();
+  for (std::size_t i = 0; i < test.scenarios.size(); ++i)
+    test_rows.push_back({{"scenario", test.scenarios[i].name}, {"default", t_default[i].total}, {"tuned", t_best[i].total}});
+  json out = {{"provenance", provenance(o.jobs, o.seed, sim_config_json(base))},
+              {"algorithm", o.algorithm},
+              {"budget", o.budget},
+              {"evaluations", evals},
+              {"resumed_evaluations", logged_x.size()},
+              {"objective_weights", {{"failure_penalty", w.failure_penalty}, {"lateral_error", w.lateral_error}, {"steer", w.steer},
+                                     {"steer_rate", w.steer_rate}, {"accel", w.accel}, {"jerk", w.jerk}, {"time", w.time}}},
+              {"normalisation", "a0, a1, a2 divided by their sum before use"},
+              {"params", params_json},
+              {"tuned_weights", {{"a0", tuned.planner.a0}, {"a1", tuned.planner.a1}, {"a2", tuned.planner.a2}}},
+              {"train", {{"default", default_train}, {"best", best_f}}},
+              {"test", {{"default", test_default}, {"tuned", test_best}, {"scenarios", test_rows}}}};
+  write_file_atomic(dir / "tune.json", out.dump(1) + "\n");
+  std::string md = "Algorithm " + o.algorithm + ", budget " + std::to_string(o.budget) + " evaluations (" +
+                   std::to_string(logged_x.size()) + " replayed from the log), seed " + std::to_string(o.seed) + ".\n\n";
+  md += "| parameter | start | best | bounds |\n|---|---:|---:|---|\n";
+  for (std::size_t i = 0; i < p.params.size(); ++i)
+    md += "| " + p.params[i].name + " | " + fmt(x0[i]) + " | " + fmt(best_x[i]) + " | [" + fmt(p.params[i].lower) + ", " +
+          fmt(p.params[i].upper) + "] |\n";
+  md += "\nWeights used (normalised to sum 1): a0 = " + fmt(tuned.planner.a0) + ", a1 = " + fmt(tuned.planner.a1) +
+        ", a2 = " + fmt(tuned.planner.a2) + ".\n\n| set | default | tuned |\n|---|---:|---:|\n";
+  md += "| train (" + std::to_string(train.scenarios.size()) + " scenarios) | " + fmt(default_train) + " | " + fmt(best_f) + " |\n";
+  md += "| test (" + std::to_string(test.scenarios.size()) + " scenarios) | " + fmt(test_default) + " | " + fmt(test_best) + " |\n";
+  md += "\nObjective per scenario: " + fmt(w.failure_penalty) +
+        " per collision or failure to complete, plus rms lateral error + rms steering + rms steering rate + 0.1 rms "
+        "acceleration + 0.1 rms jerk + time/duration; the mean over the set.\n";
+  write_file_atomic(dir / "tune.md", md);
+  return md;
+}
+
+}  // namespace tentacles::studies

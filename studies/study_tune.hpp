@@ -1,0 +1,62 @@
+// Offline tuning of the planner: a0, a1, a2, a dc scale and an Lc scale, by NLopt, on a training
+// set of scenarios, reported on a held-out test set. The problem is a plain object (names,
+// bounds, start, objective); a small adapter hands it to NLopt.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tentacles/simulation.hpp"
+
+namespace tentacles::studies {
+
+// The per-scenario objective: a large fixed penalty per collision or failure to complete, plus
+// CommonRoad-style terms (NOTES.md: lateral error, steering angle and rate, acceleration and
+// jerk, time), each weighted here and nowhere else.
+struct ObjectiveWeights {
+  double failure_penalty{1000.0};  // collision, or not completed within the duration
+  double lateral_error{1.0};       // × rms lateral error to the reference [m]
+  double steer{1.0};               // × rms steering angle [rad]
+  double steer_rate{1.0};          // × rms steering rate [rad/s]
+  double accel{0.1};               // × rms acceleration [m/s²]
+  double jerk{0.1};                // × rms jerk [m/s³]
+  double time{1.0};                // × time / scenario duration
+};
+
+struct ScenarioTerms {
+  double total, penalty, lateral_error, steer, steer_rate, accel, jerk, time;
+};
+ScenarioTerms scenario_objective(const RunMetrics& m, double duration, const ObjectiveWeights& w);
+
+struct TuneParam {
+  std::string name;  // a0, a1, a2, dc, Lc
+  double lower, upper, start;
+};
+
+struct TuneProblem {
+  std::vector<TuneParam> params;
+  // Applies x to a configuration: a0..a2 are normalised to sum 1 (only their ratios matter);
+  // dc and Lc are scales of the paper's dc(v) and Lc(v).
+  SimConfig configure(const SimConfig& base, const std::vector<double>& x) const;
+};
+
+TuneProblem make_problem(const std::string& names, const std::string& bounds);
+
+struct TuneOptions {
+  std::string algorithm{"LN_BOBYQA"};  // or GLOBAL+LOCAL, e.g. GN_DIRECT_L+LN_BOBYQA
+  int budget{40};                      // objective evaluations in all
+  std::uint64_t seed{1};
+  int jobs{2};                         // scenario runs in parallel inside one evaluation
+  bool resume{false};
+};
+
+// Runs the study: writes DIR/log.csv (one row an evaluation, appended as it completes),
+// DIR/tune.json and DIR/tune.md; returns the markdown.
+std::string run_tuning(const TuneProblem& problem, const std::vector<std::filesystem::path>& train,
+                       const std::vector<std::filesystem::path>& test, const SimConfig& base,
+                       const TuneOptions& options, const std::string& data_root,
+                       const std::filesystem::path& dir);
+
+}  // namespace tentacles::studies
