@@ -144,5 +144,59 @@ for bad in [["--grid", os.path.join(tmp, "none.yaml"), "--speed", "6"],
     check(r.returncode == 2, f"plan {bad}: exit {r.returncode}")
     check(r.stdout == "" and r.stderr.strip() != "", f"plan {bad}: one message on stderr, none on stdout")
 
+# simulate, generate, compare, tune: outputs, exit codes, resume.
+short = os.path.join(tmp, "short.json")
+json.dump({"name": "short", "duration": 6.0,
+           "road": {"centerline": [[-20, 0], [60, 0]], "width_left": 5.25, "width_right": 5.25},
+           "obstacles": [{"shape": "circle", "center": [30, 0.3], "radius": 0.5}],
+           "ego": {"x": 0, "y": 0, "heading": 0, "speed": 6.0}, "target_speed": 6.0}, open(short, "w"))
+out = os.path.join(tmp, "run")
+r = run("simulate", "--scenario", short, "--out", out, "--json")
+check(r.returncode == 0, f"simulate: {r.stderr}")
+m = json.loads(r.stdout)
+for key in ["collision", "completed", "time", "distance", "min_clearance", "lateral_security_distance",
+            "rms_lateral_error", "max_lateral_error", "rms_yaw_rate", "max_yaw_rate", "max_sideslip",
+            "rms_steering_rate", "max_lateral_accel", "rms_jerk", "fallback_cycles", "planning_latency_us", "provenance"]:
+    check(key in m, f"metrics key {key}")
+for f in ["metrics.json", "trajectory.csv", "trajectory.png", "signals.png"]:
+    check(os.path.exists(os.path.join(out, f)), f"simulate wrote {f}")
+check(open(os.path.join(out, "trajectory.csv")).readline().strip() == "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback",
+      "trajectory.csv columns")
+bad = os.path.join(tmp, "bad.json")
+open(bad, "w").write('{"road": {"centerline": [[0, 0], [10, 0]]}, "obstacles": [{"shape": "circle", "center": [5, 0], "radius": "big"}]}')
+for args in [["--scenario", bad], ["--scenario", os.path.join(tmp, "none.json")], ["--scenario", short, "--family", "spiral"],
+             ["--scenario", short, "--sensor", "radar"], ["--scenario", short, "--threads", "0"]]:
+    r = run("simulate", *args)
+    check(r.returncode == 2 and r.stderr.strip() != "" and r.stdout == "", f"simulate {args}: exit {r.returncode}")
+r = run("simulate", "--scenario", bad)
+check("/obstacles/0/radius" in r.stderr, "the error names the JSON pointer")
+gen = os.path.join(tmp, "gen.json")
+r = run("generate", "--obstacles", "3", "--seed", "5", "--out", gen)
+check(r.returncode == 0 and os.path.exists(gen), f"generate: {r.stderr}")
+r2 = run("generate", "--obstacles", "3", "--seed", "5")
+check(json.loads(r2.stdout) == json.load(open(gen)), "generate is deterministic for a seed")
+check(run("generate", "--track", "racetracks/tracks/NoSuchTrack.csv").returncode == 2, "generate: missing track")
+cmp_dir = os.path.join(tmp, "cmp")
+r = run("compare", "--scenarios", short + "," + gen, "--families", "clothoid,circular", "--out", cmp_dir)
+check(r.returncode == 0, f"compare: {r.stderr}")
+c = json.load(open(os.path.join(cmp_dir, "compare.json")))
+check(len(c["runs"]) == 4 and len(c["claims"]) == 3, "compare: 2 scenarios x 2 families, 3 claims")
+check(all(k in c["provenance"] for k in ["git_sha", "build_type", "compiler", "cpu", "threads", "seed", "config"]), "provenance")
+check(run("compare", "--scenarios", tmp + "/nothing_here").returncode == 2, "compare: bad list")
+tdir = os.path.join(tmp, "tune")
+targs = ["tune", "--train", short, "--test", short, "--params", "a0,a2,Lc", "--algorithm", "LN_BOBYQA", "--out", tdir]
+r = run(*targs, "--budget", "4")
+check(r.returncode == 0, f"tune: {r.stderr}")
+rows = open(os.path.join(tdir, "log.csv")).read().strip().splitlines()
+check(len(rows) == 5, f"tune log: header + 4 evaluations, got {len(rows)}")
+r = run(*targs, "--budget", "7", "--resume")
+check(r.returncode == 0, f"tune --resume: {r.stderr}")
+t = json.load(open(os.path.join(tdir, "tune.json")))
+check(t["resumed_evaluations"] == 4 and t["evaluations"] == 7, f"resume replayed 4 of 7: {t['resumed_evaluations']}, {t['evaluations']}")
+rows2 = open(os.path.join(tdir, "log.csv")).read().strip().splitlines()
+check(rows2[:5] == rows, "resume keeps the logged evaluations")
+check(run("tune", "--train", short, "--test", short, "--algorithm", "NOPE", "--out", tdir).returncode == 2, "tune: bad algorithm")
+check(run("tune", "--train", short, "--test", short, "--params", "a9", "--out", tdir).returncode == 2, "tune: bad param")
+
 print(f"cli_contract: {'ok' if failures == 0 else str(failures) + ' failures'}")
 sys.exit(1 if failures else 0)
