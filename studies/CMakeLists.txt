@@ -1,4 +1,16 @@
-# The `tentacles` command line and the study drivers: thin programs over tentacles::core.
+# The study drivers (a library the tests use too) and the `tentacles` command line over them.
+add_library(tentacles_studies STATIC
+  study_fans.cpp
+  study_engine.cpp
+  study_compare.cpp
+  study_tune.cpp
+  study_sweep.cpp
+  run_output.cpp
+)
+target_include_directories(tentacles_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tentacles_studies PUBLIC tentacles::core NLopt::nlopt PRIVATE tentacles_warnings)
+target_compile_definitions(tentacles_studies PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(tentacles
   main.cpp
   options.cpp
@@ -8,12 +20,8 @@ add_executable(tentacles
   cmd_generate.cpp
   cmd_compare.cpp
   cmd_tune.cpp
-  study_tune.cpp
-  study_compare.cpp
+  cmd_sweep.cpp
   cmd_study.cpp
-  run_output.cpp
-  study_fans.cpp
-  study_engine.cpp
 )
-target_link_libraries(tentacles PRIVATE tentacles::core CLI11::CLI11 NLopt::nlopt tentacles_warnings)
+target_link_libraries(tentacles PRIVATE tentacles_studies CLI11::CLI11 tentacles_warnings)
 target_compile_definitions(tentacles PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

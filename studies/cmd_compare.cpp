@@ -16,18 +16,22 @@ Subcommand add_compare(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("compare", "Compare tentacle families on a set of scenarios");
-  cmd->add_option("--scenarios", o->scenarios, "a folder of scenario JSON files, or a comma-separated list")->required();
+  cmd->add_option("--scenarios", o->scenarios,
+                  "a folder of scenario JSON files, or a comma-separated list")
+      ->required();
   cmd->add_option("--families", o->families, "comma-separated families")->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "runs in parallel (OpenMP)")->capture_default_str();
   add_sim_options(*cmd, o->sim);
   return {cmd, [o] {
-            if (o->jobs < 1 || o->jobs > 64) throw InputError("jobs = " + std::to_string(o->jobs) + " must be in [1, 64]");
+            if (o->jobs < 1 || o->jobs > 64)
+              throw InputError("jobs = " + std::to_string(o->jobs) + " must be in [1, 64]");
             SimConfig base = make_config(o->sim);
             apply_cli_overrides(o->sim, base);
             const auto files = studies::scenario_list(o->scenarios);
             const auto families = studies::family_list(o->families);
-            const auto runs = studies::run_comparison(files, families, base, o->sim.data_root, o->jobs);
+            const auto runs =
+                studies::run_comparison(files, families, base, o->sim.data_root, o->jobs);
             std::cout << studies::write_comparison(o->out, runs, base, o->jobs);
             return 0;
           }};

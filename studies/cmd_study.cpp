@@ -3,11 +3,14 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "run_output.hpp"
 #include "study_compare.hpp"
 #include "study_engine.hpp"
 #include "study_fans.hpp"
+#include "study_sweep.hpp"
 #include "study_tune.hpp"
 #include "tentacles/io.hpp"
+#include "tentacles/scenario_io.hpp"
 
 namespace tentacles::cli {
 
@@ -19,7 +22,8 @@ Subcommand add_study(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("study", "Run the default study, writing under --out");
   cmd->add_option("--out", o->out, "results folder")->capture_default_str();
-  cmd->add_option("--data-root", o->data_root, "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
+  cmd->add_option("--data-root", o->data_root,
+                  "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
   add_fan_param_options(*cmd, o->params);
   return {cmd, [o] {
             const std::string table =
@@ -34,21 +38,47 @@ Subcommand add_study(CLI::App& app) {
             base.fan = o->params;
             base.engine.engine = Engine::fast;
             base.engine.off_bin = OffBin::nearest;
-            const auto runs = studies::run_comparison(studies::scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios"),
-                                                      {Family::clothoid, Family::circular, Family::vh2008}, base,
-                                                      o->data_root, 2);
-            std::cout << "\n" << studies::write_comparison(std::filesystem::path(o->out) / "compare", runs, base, 2);
-            // A short tuning run: the paper's five parameters on a train/test split of the shipped scenarios.
+            const auto runs = studies::run_comparison(
+                studies::scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios"),
+                {Family::clothoid, Family::circular, Family::vh2008}, base, o->data_root, 2);
+            std::cout << "\n"
+                      << studies::write_comparison(std::filesystem::path(o->out) / "compare", runs,
+                                                   base, 2);
+            // A short tuning run: the paper's five parameters on a train/test split of the shipped
+            // scenarios.
             const std::string dir = std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/";
             studies::TuneOptions tune;
             tune.algorithm = "GN_DIRECT_L+LN_BOBYQA";
             tune.budget = 30;
             tune.seed = 1;
             const auto problem = studies::make_problem("a0,a1,a2,dc,Lc", "");
-            std::cout << "\n" << studies::run_tuning(problem,
-                                                     {dir + "obstacle_avoidance_6mps.json", dir + "narrow_gate_10mps.json", dir + "slalom_6mps.json"},
-                                                     {dir + "winding_road_6mps.json", dir + "narrow_gate_15mps.json", dir + "crossing_6mps.json"},
-                                                     base, tune, o->data_root, std::filesystem::path(o->out) / "tune");
+            std::cout << "\n"
+                      << studies::run_tuning(
+                             problem,
+                             {dir + "obstacle_avoidance_6mps.json", dir + "narrow_gate_10mps.json",
+                              dir + "slalom_6mps.json"},
+                             {dir + "winding_road_6mps.json", dir + "narrow_gate_15mps.json",
+                              dir + "crossing_6mps.json"},
+                             base, tune, o->data_root, std::filesystem::path(o->out) / "tune");
+            // Two sweeps: the weights a0 × a2, and the dc scale × speed on the gate.
+            std::cout << studies::run_sweep(
+                {{"a0", 0.0, 1.0, 5}, {"a2", 0.0, 1.0, 5}},
+                {dir + "obstacle_avoidance_6mps.json", dir + "slalom_6mps.json"}, base,
+                o->data_root, 2, std::filesystem::path(o->out) / "sweep_a0_a2", true);
+            std::cout << studies::run_sweep({{"dc", 0.7, 1.5, 5}, {"speed", 6.0, 15.0, 4}},
+                                            {dir + "narrow_gate_10mps.json"}, base, o->data_root, 2,
+                                            std::filesystem::path(o->out) / "sweep_dc_speed", true);
+            // The paper's figures: trajectories and dynamic variables per family (Figs. 7 and 8),
+            // and the gate.
+            for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
+              for (const Family fam : {Family::clothoid, Family::circular, Family::vh2008}) {
+                SimConfig c = base;
+                c.family = fam;
+                const Scenario sc = load_scenario(dir + name + ".json", c, o->data_root);
+                studies::write_run(
+                    std::filesystem::path(o->out) / "runs" / (name + "_" + to_string(fam)), sc, c,
+                    simulate(sc, c), true);
+              }
             return 0;
           }};
 }

@@ -16,13 +16,20 @@ Subcommand add_tune(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("tune", "Tune planner weights and parameters offline (NLopt)");
-  cmd->add_option("--params", o->params, "comma-separated: a0, a1, a2, dc, Lc")->capture_default_str();
-  cmd->add_option("--bounds", o->bounds, "name=lower:upper,... (defaults: weights [0,1], dc [0.7,1.5], Lc [0.5,1.5])");
-  cmd->add_option("--algorithm", o->tune.algorithm, "NLopt algorithm, or GLOBAL+LOCAL (e.g. GN_DIRECT_L+LN_BOBYQA)")->capture_default_str();
+  cmd->add_option("--params", o->params, "comma-separated: a0, a1, a2, dc, Lc")
+      ->capture_default_str();
+  cmd->add_option("--bounds", o->bounds,
+                  "name=lower:upper,... (defaults: weights [0,1], dc [0.7,1.5], Lc [0.5,1.5])");
+  cmd->add_option("--algorithm", o->tune.algorithm,
+                  "NLopt algorithm, or GLOBAL+LOCAL (e.g. GN_DIRECT_L+LN_BOBYQA)")
+      ->capture_default_str();
   cmd->add_option("--budget", o->tune.budget, "objective evaluations")->capture_default_str();
-  cmd->add_option("--train", o->train, "training scenarios: a folder or a comma-separated list")->required();
-  cmd->add_option("--test", o->test, "test scenarios: a folder or a comma-separated list")->required();
-  cmd->add_option("--jobs", o->tune.jobs, "scenario runs in parallel inside an evaluation")->capture_default_str();
+  cmd->add_option("--train", o->train, "training scenarios: a folder or a comma-separated list")
+      ->required();
+  cmd->add_option("--test", o->test, "test scenarios: a folder or a comma-separated list")
+      ->required();
+  cmd->add_option("--jobs", o->tune.jobs, "scenario runs in parallel inside an evaluation")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_flag("--resume", o->tune.resume, "continue from DIR/log.csv");
   add_sim_options(*cmd, o->sim);
@@ -32,8 +39,9 @@ Subcommand add_tune(CLI::App& app) {
             apply_cli_overrides(o->sim, base);
             o->tune.seed = o->sim.seed;
             const auto problem = studies::make_problem(o->params, o->bounds);
-            std::cout << studies::run_tuning(problem, studies::scenario_list(o->train), studies::scenario_list(o->test), base,
-                                             o->tune, o->sim.data_root, o->out);
+            std::cout << studies::run_tuning(problem, studies::scenario_list(o->train),
+                                             studies::scenario_list(o->test), base, o->tune,
+                                             o->sim.data_root, o->out);
             return 0;
           }};
 }

@@ -9,9 +9,9 @@ int main(int argc, char** argv) {
   using namespace tentacles;
   CLI::App app{"tentacles: the clothoid-tentacle local planner and its benchmark harness"};
   app.require_subcommand(1);
-  const std::vector<cli::Subcommand> commands = {cli::add_fan(app), cli::add_plan(app),
-                                                 cli::add_simulate(app), cli::add_generate(app), cli::add_compare(app), cli::add_tune(app),
-                                                 cli::add_study(app)};
+  const std::vector<cli::Subcommand> commands = {
+      cli::add_fan(app),     cli::add_plan(app), cli::add_simulate(app), cli::add_generate(app),
+      cli::add_compare(app), cli::add_tune(app), cli::add_sweep(app),    cli::add_study(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

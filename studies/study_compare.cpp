@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -26,6 +27,26 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
       if (e.path().extension() == ".json") out.push_back(e.path());
     std::sort(out.begin(), out.end());
     if (out.empty()) throw InputError(arg + ": no scenario (.json) files in this folder");
+    return out;
+  }
+  if (std::filesystem::path(arg).extension() == ".txt") {
+    // A list file: one scenario path a line, relative to the list's folder; '#' comments.
+    const std::filesystem::path list = arg;
+    std::ifstream in(list);
+    if (!in) throw InputError(arg + ": file not found");
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+      if (line.empty() || line[0] == '#') continue;
+      std::filesystem::path p = line;
+      if (p.is_relative()) p = list.parent_path() / p;
+      if (!std::filesystem::exists(p))
+        throw InputError(arg + ":" + std::to_string(number) + ": " + line + ": file not found");
+      out.push_back(p);
+    }
+    if (out.empty()) throw InputError(arg + ": lists no scenario");
     return out;
   }
   std::stringstream ss(arg);
@@ -62,7 +83,8 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
   }
   std::vector<CompareRun> runs;
   for (std::size_t s = 0; s < files.size(); ++s)
-    for (const Family fam : families) runs.push_back({scenarios[s].name, files[s].string(), fam, {}});
+    for (const Family fam : families)
+      runs.push_back({scenarios[s].name, files[s].string(), fam, {}});
   const int n = static_cast<int>(runs.size());
   std::vector<std::string> errors(runs.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
@@ -79,7 +101,8 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
     }
   }
   for (std::size_t i = 0; i < errors.size(); ++i)
-    if (!errors[i].empty()) throw InputError(runs[i].file + " (" + to_string(runs[i].family) + "): " + errors[i]);
+    if (!errors[i].empty())
+      throw InputError(runs[i].file + " (" + to_string(runs[i].family) + "): " + errors[i]);
   return runs;
 }
 
@@ -92,7 +115,9 @@ double lsd_min(const RunMetrics& m) {
   return v;
 }
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json num(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 }  // namespace
 
@@ -101,7 +126,8 @@ json check_claims(const std::vector<CompareRun>& runs) {
   for (const CompareRun& r : runs) by[r.scenario][r.family] = &r;
   auto pair_of = [&](const std::string& s) -> std::pair<const CompareRun*, const CompareRun*> {
     auto& m = by[s];
-    return {m.count(Family::clothoid) ? m[Family::clothoid] : nullptr, m.count(Family::circular) ? m[Family::circular] : nullptr};
+    return {m.count(Family::clothoid) ? m[Family::clothoid] : nullptr,
+            m.count(Family::circular) ? m[Family::circular] : nullptr};
   };
   json claims = json::array();
 
@@ -113,23 +139,30 @@ json check_claims(const std::vector<CompareRun>& runs) {
       const auto [c, r] = pair_of(s);
       if (!c || !r) continue;
       const double lc = lsd_min(c->metrics), lr = lsd_min(r->metrics);
-      const bool comparable = std::isfinite(lc) && std::isfinite(lr) && !c->metrics.collision && !r->metrics.collision;
-      json row = {{"scenario", s}, {"clothoid", num(lc)}, {"circular", num(lr)},
-                  {"clothoid_collision", c->metrics.collision}, {"circular_collision", r->metrics.collision}};
+      const bool comparable =
+          std::isfinite(lc) && std::isfinite(lr) && !c->metrics.collision && !r->metrics.collision;
+      json row = {{"scenario", s},
+                  {"clothoid", num(lc)},
+                  {"circular", num(lr)},
+                  {"clothoid_collision", c->metrics.collision},
+                  {"circular_collision", r->metrics.collision}};
       if (comparable) {
         row["smaller"] = lc < lr;
         (lc < lr ? holds : fails)++;
       } else {
         row["smaller"] = nullptr;
-        row["why_not_compared"] = !std::isfinite(lr) ? "circular never passed an obstacle"
+        row["why_not_compared"] = !std::isfinite(lr)   ? "circular never passed an obstacle"
                                   : !std::isfinite(lc) ? "clothoid never passed an obstacle"
                                                        : "a collision";
       }
       rows.push_back(row);
     }
-    claims.push_back({{"claim", "the clothoid planner takes a smaller lateral security distance around obstacles than the circular one, collision-free"},
+    claims.push_back({{"claim",
+                       "the clothoid planner takes a smaller lateral security distance around "
+                       "obstacles than the circular one, collision-free"},
                       {"figures", rows},
-                      {"verdict", holds + fails == 0 ? "undetermined" : (fails == 0 ? "holds" : "does not hold")},
+                      {"verdict", holds + fails == 0 ? "undetermined"
+                                                     : (fails == 0 ? "holds" : "does not hold")},
                       {"scenarios_compared", holds + fails}});
   }
   // 2. Smoother motion: where both completed without collision.
@@ -139,20 +172,31 @@ json check_claims(const std::vector<CompareRun>& runs) {
     for (const auto& [s, m] : by) {
       const auto [c, r] = pair_of(s);
       if (!c || !r) continue;
-      if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision && !r->metrics.collision)) continue;
+      if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision &&
+            !r->metrics.collision))
+        continue;
       const bool smoother = c->metrics.rms_steering_rate < r->metrics.rms_steering_rate &&
-                            c->metrics.rms_yaw_accel < r->metrics.rms_yaw_accel && c->metrics.max_sideslip < r->metrics.max_sideslip;
-      rows.push_back({{"scenario", s},
-                      {"rms_steering_rate", {{"clothoid", c->metrics.rms_steering_rate}, {"circular", r->metrics.rms_steering_rate}}},
-                      {"rms_yaw_accel", {{"clothoid", c->metrics.rms_yaw_accel}, {"circular", r->metrics.rms_yaw_accel}}},
-                      {"max_sideslip", {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
-                      {"smoother_on_all_three", smoother}});
+                            c->metrics.rms_yaw_accel < r->metrics.rms_yaw_accel &&
+                            c->metrics.max_sideslip < r->metrics.max_sideslip;
+      rows.push_back(
+          {{"scenario", s},
+           {"rms_steering_rate",
+            {{"clothoid", c->metrics.rms_steering_rate},
+             {"circular", r->metrics.rms_steering_rate}}},
+           {"rms_yaw_accel",
+            {{"clothoid", c->metrics.rms_yaw_accel}, {"circular", r->metrics.rms_yaw_accel}}},
+           {"max_sideslip",
+            {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
+           {"smoother_on_all_three", smoother}});
       (smoother ? holds : fails)++;
     }
-    claims.push_back({{"claim", "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
-                      {"figures", rows},
-                      {"verdict", holds + fails == 0 ? "undetermined (no scenario that both families completed)" : (fails == 0 ? "holds" : "does not hold")},
-                      {"scenarios_compared", holds + fails}});
+    claims.push_back(
+        {{"claim",
+          "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
+         {"figures", rows},
+         {"verdict", holds + fails == 0 ? "undetermined (no scenario that both families completed)"
+                                        : (fails == 0 ? "holds" : "does not hold")},
+         {"scenarios_compared", holds + fails}});
   }
   // 3. The narrow gate at high speed: circular declares it impassable, clothoid passes.
   {
@@ -163,15 +207,22 @@ json check_claims(const std::vector<CompareRun>& runs) {
       const auto [c, r] = pair_of(s);
       if (!c || !r) continue;
       const bool clothoid_passes = c->metrics.completed && !c->metrics.collision;
-      const bool circular_refuses = !r->metrics.completed && !r->metrics.collision && r->metrics.fallback_cycles > 0;
-      rows.push_back({{"scenario", s}, {"clothoid_completed", c->metrics.completed}, {"clothoid_collision", c->metrics.collision},
-                      {"circular_completed", r->metrics.completed}, {"circular_collision", r->metrics.collision},
+      const bool circular_refuses =
+          !r->metrics.completed && !r->metrics.collision && r->metrics.fallback_cycles > 0;
+      rows.push_back({{"scenario", s},
+                      {"clothoid_completed", c->metrics.completed},
+                      {"clothoid_collision", c->metrics.collision},
+                      {"circular_completed", r->metrics.completed},
+                      {"circular_collision", r->metrics.collision},
                       {"circular_fallback_cycles", r->metrics.fallback_cycles}});
       (clothoid_passes && circular_refuses ? holds : fails)++;
     }
-    claims.push_back({{"claim", "the circular planner declares the narrow gate impassable at high speed, while the clothoid planner passes it"},
+    claims.push_back({{"claim",
+                       "the circular planner declares the narrow gate impassable at high speed, "
+                       "while the clothoid planner passes it"},
                       {"figures", rows},
-                      {"verdict", holds + fails == 0 ? "undetermined (no narrow_gate scenario)" : (fails == 0 ? "holds" : "does not hold")},
+                      {"verdict", holds + fails == 0 ? "undetermined (no narrow_gate scenario)"
+                                                     : (fails == 0 ? "holds" : "does not hold")},
                       {"scenarios_compared", holds + fails}});
   }
   return claims;
@@ -181,11 +232,15 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
                              const SimConfig& base, int threads) {
   json table = json::array();
   std::string csv =
-      "scenario,family,collision,completed,time,distance,min_clearance,lateral_security_distance_min,rms_lateral_error,"
-      "max_lateral_error,rms_yaw_rate,rms_yaw_accel,max_sideslip,rms_steering_rate,max_lateral_accel,rms_jerk,fallback_cycles,"
+      "scenario,family,collision,completed,time,distance,min_clearance,lateral_security_distance_"
+      "min,rms_lateral_error,"
+      "max_lateral_error,rms_yaw_rate,rms_yaw_accel,max_sideslip,rms_steering_rate,max_lateral_"
+      "accel,rms_jerk,fallback_cycles,"
       "latency_p50_us,latency_p99_us\n";
-  std::string md = "| scenario | family | outcome | time [s] | min clearance [m] | LSD [m] | rms e [m] | rms δ̇ [rad/s] | rms ψ̈ [rad/s²] | max β [rad] | fallback | p50 [µs] |\n"
-                   "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::string md =
+      "| scenario | family | outcome | time [s] | min clearance [m] | LSD [m] | rms e [m] | rms δ̇ "
+      "[rad/s] | rms ψ̈ [rad/s²] | max β [rad] | fallback | p50 [µs] |\n"
+      "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char line[600];
   for (const CompareRun& r : runs) {
     const RunMetrics& m = r.metrics;
@@ -196,26 +251,38 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     j.erase("wall_seconds");
     j.erase("real_time_factor");
     table.push_back(j);
-    std::snprintf(line, sizeof line, "%s,%s,%d,%d,%.2f,%.2f,%.3f,%.3f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%d,%.1f,%.1f\n",
-                  r.scenario.c_str(), to_string(r.family).c_str(), m.collision, m.completed, m.time, m.distance,
-                  m.min_clearance, lsd_min(m), m.rms_lateral_error, m.max_lateral_error, m.rms_yaw_rate, m.rms_yaw_accel,
-                  m.max_sideslip, m.rms_steering_rate, m.max_lateral_accel, m.rms_jerk, m.fallback_cycles,
-                  m.latency_p50_us, m.latency_p99_us);
+    std::snprintf(
+        line, sizeof line,
+        "%s,%s,%d,%d,%.2f,%.2f,%.3f,%.3f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%d,%.1f,%.1f\n",
+        r.scenario.c_str(), to_string(r.family).c_str(), m.collision, m.completed, m.time,
+        m.distance, m.min_clearance, lsd_min(m), m.rms_lateral_error, m.max_lateral_error,
+        m.rms_yaw_rate, m.rms_yaw_accel, m.max_sideslip, m.rms_steering_rate, m.max_lateral_accel,
+        m.rms_jerk, m.fallback_cycles, m.latency_p50_us, m.latency_p99_us);
     csv += line;
-    const std::string outcome = m.collision ? "collision (" + m.collision_with + ")" : (m.completed ? "completed" : "stopped / not completed");
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %.1f | %.2f | %s | %.2f | %.4f | %.4f | %.4f | %d | %.0f |\n",
-                  r.scenario.c_str(), to_string(r.family).c_str(), outcome.c_str(), m.time, m.min_clearance,
-                  std::isfinite(lsd_min(m)) ? (std::to_string(lsd_min(m)).substr(0, 5)).c_str() : "–", m.rms_lateral_error,
-                  m.rms_steering_rate, m.rms_yaw_accel, m.max_sideslip, m.fallback_cycles, m.latency_p50_us);
+    const std::string outcome = m.collision
+                                    ? "collision (" + m.collision_with + ")"
+                                    : (m.completed ? "completed" : "stopped / not completed");
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %s | %s | %.1f | %.2f | %s | %.2f | %.4f | %.4f | %.4f | %d | %.0f |\n",
+        r.scenario.c_str(), to_string(r.family).c_str(), outcome.c_str(), m.time, m.min_clearance,
+        std::isfinite(lsd_min(m)) ? (std::to_string(lsd_min(m)).substr(0, 5)).c_str() : "–",
+        m.rms_lateral_error, m.rms_steering_rate, m.rms_yaw_accel, m.max_sideslip,
+        m.fallback_cycles, m.latency_p50_us);
     md += line;
   }
   const json claims = check_claims(runs);
-  md += "\nLSD: the smallest lateral security distance while passing an obstacle. Latency: planning only, per cycle "
-        "(timing fields vary run to run).\n\n### The paper's claims\n\n";
+  md +=
+      "\nLSD: the smallest lateral security distance while passing an obstacle. Latency: planning "
+      "only, per cycle "
+      "(timing fields vary run to run).\n\n### The paper's claims\n\n";
   for (const json& c : claims)
     md += "- **" + c["verdict"].get<std::string>() + "**: " + c["claim"].get<std::string>() + " (" +
-          std::to_string(c["scenarios_compared"].get<int>()) + " scenario(s) compared; figures in compare.json)\n";
-  json out = {{"provenance", provenance(threads, base.seed, sim_config_json(base))}, {"runs", table}, {"claims", claims}};
+          std::to_string(c["scenarios_compared"].get<int>()) +
+          " scenario(s) compared; figures in compare.json)\n";
+  json out = {{"provenance", provenance(threads, base.seed, sim_config_json(base))},
+              {"runs", table},
+              {"claims", claims}};
   write_file_atomic(dir / "compare.json", out.dump(1) + "\n");
   write_file_atomic(dir / "compare.csv", csv);
   write_file_atomic(dir / "compare.md", md);

@@ -1,14 +1,16 @@
 #include "study_tune.hpp"
 
-#include <nlopt.hpp>
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <nlopt.hpp>
 #include <sstream>
 
+#include "run_output.hpp"
 #include "tentacles/csv.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
@@ -38,11 +40,16 @@ SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double
   bool weights = false;
   for (std::size_t i = 0; i < params.size(); ++i) {
     const std::string& n = params[i].name;
-    if (n == "a0") a[0] = x[i], weights = true;
-    else if (n == "a1") a[1] = x[i], weights = true;
-    else if (n == "a2") a[2] = x[i], weights = true;
-    else if (n == "dc") c.fan.dc_scale = x[i];
-    else if (n == "Lc") c.fan.lc_scale = x[i];
+    if (n == "a0")
+      a[0] = x[i], weights = true;
+    else if (n == "a1")
+      a[1] = x[i], weights = true;
+    else if (n == "a2")
+      a[2] = x[i], weights = true;
+    else if (n == "dc")
+      c.fan.dc_scale = x[i];
+    else if (n == "Lc")
+      c.fan.lc_scale = x[i];
   }
   if (weights) {
     const double sum = a[0] + a[1] + a[2];
@@ -56,8 +63,10 @@ SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double
 
 TuneProblem make_problem(const std::string& names, const std::string& bounds) {
   // Defaults: weights in [0, 1] from the paper's values; dc ×0.7–1.5; Lc ×0.5–1.5.
-  const std::map<std::string, TuneParam> known = {{"a0", {"a0", 0.0, 1.0, 0.1}}, {"a1", {"a1", 0.0, 1.0, 0.2}},
-                                                  {"a2", {"a2", 0.0, 1.0, 0.5}}, {"dc", {"dc", 0.7, 1.5, 1.0}},
+  const std::map<std::string, TuneParam> known = {{"a0", {"a0", 0.0, 1.0, 0.1}},
+                                                  {"a1", {"a1", 0.0, 1.0, 0.2}},
+                                                  {"a2", {"a2", 0.0, 1.0, 0.5}},
+                                                  {"dc", {"dc", 0.7, 1.5, 1.0}},
                                                   {"Lc", {"Lc", 0.5, 1.5, 1.0}}};
   TuneProblem p;
   std::stringstream ss(names);
@@ -65,7 +74,8 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     const auto it = known.find(item);
-    if (it == known.end()) throw InputError("params: '" + item + "' is not one of a0, a1, a2, dc, Lc");
+    if (it == known.end())
+      throw InputError("params: '" + item + "' is not one of a0, a1, a2, dc, Lc");
     for (const auto& q : p.params)
       if (q.name == item) throw InputError("params: '" + item + "' given twice");
     p.params.push_back(it->second);
@@ -79,8 +89,10 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
       throw InputError("bounds: '" + item + "' is not name=lower:upper");
     const std::string name = item.substr(0, eq);
-    auto it = std::find_if(p.params.begin(), p.params.end(), [&](const TuneParam& q) { return q.name == name; });
-    if (it == p.params.end()) throw InputError("bounds: '" + name + "' is not among the tuned params");
+    auto it = std::find_if(p.params.begin(), p.params.end(),
+                           [&](const TuneParam& q) { return q.name == name; });
+    if (it == p.params.end())
+      throw InputError("bounds: '" + name + "' is not among the tuned params");
     try {
       it->lower = std::stod(item.substr(eq + 1, colon - eq - 1));
       it->upper = std::stod(item.substr(colon + 1));
@@ -89,22 +101,18 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
     }
     if (!std::isfinite(it->lower) || !std::isfinite(it->upper) || !(it->lower < it->upper))
       throw InputError("bounds: '" + item + "' needs finite lower < upper");
-    if (name.size() == 2 && name[0] == 'a' && (it->lower < 0)) throw InputError("bounds: weights must be >= 0 in '" + item + "'");
-    if ((name == "dc" || name == "Lc") && !(it->lower > 0.1 && it->upper <= 10)) throw InputError("bounds: scales must lie in (0.1, 10] in '" + item + "'");
+    if (name.size() == 2 && name[0] == 'a' && (it->lower < 0))
+      throw InputError("bounds: weights must be >= 0 in '" + item + "'");
+    if ((name == "dc" || name == "Lc") && !(it->lower > 0.1 && it->upper <= 10))
+      throw InputError("bounds: scales must lie in (0.1, 10] in '" + item + "'");
     it->start = std::clamp(it->start, it->lower, it->upper);
   }
   return p;
 }
 
-namespace {
-
-struct Loaded {
-  std::vector<Scenario> scenarios;
-  std::vector<SimConfig> configs;  // each scenario's own overrides on top of the base
-};
-
-Loaded load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base, const std::string& root) {
-  Loaded l;
+ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
+                     const std::string& root) {
+  ScenarioSet l;
   for (const auto& f : files) {
     SimConfig c = base;
     l.scenarios.push_back(load_scenario(f, c, root));
@@ -115,8 +123,8 @@ Loaded load_set(const std::vector<std::filesystem::path>& files, const SimConfig
 
 // Mean objective over a set, the runs in parallel (common random numbers: every evaluation runs
 // the same scenarios with the same seeds).
-double evaluate(const TuneProblem& p, const std::vector<double>& x, const Loaded& set, const ObjectiveWeights& w,
-                int jobs, std::vector<ScenarioTerms>& terms) {
+double evaluate(const TuneProblem& p, const std::vector<double>& x, const ScenarioSet& set,
+                const ObjectiveWeights& w, int jobs, std::vector<ScenarioTerms>& terms) {
   const int n = static_cast<int>(set.scenarios.size());
   terms.assign(set.scenarios.size(), {});
   std::vector<std::string> errors(set.scenarios.size());
@@ -126,7 +134,8 @@ double evaluate(const TuneProblem& p, const std::vector<double>& x, const Loaded
     try {
       SimConfig c = p.configure(set.configs[k], x);
       c.snapshot_every = 0;
-      terms[k] = scenario_objective(simulate(set.scenarios[k], c).metrics, set.scenarios[k].duration, w);
+      terms[k] =
+          scenario_objective(simulate(set.scenarios[k], c).metrics, set.scenarios[k].duration, w);
     } catch (const std::exception& e) {
       errors[k] = e.what();
     }
@@ -138,20 +147,31 @@ double evaluate(const TuneProblem& p, const std::vector<double>& x, const Loaded
   return sum / n;
 }
 
+namespace {
+
 nlopt::algorithm parse_algorithm(const std::string& name) {
   static const std::map<std::string, nlopt::algorithm> known = {
-      {"GN_DIRECT_L", nlopt::GN_DIRECT_L}, {"GN_CRS2_LM", nlopt::GN_CRS2_LM}, {"G_MLSL_LDS", nlopt::G_MLSL_LDS},
-      {"LN_SBPLX", nlopt::LN_SBPLX},       {"LN_COBYLA", nlopt::LN_COBYLA},   {"LN_BOBYQA", nlopt::LN_BOBYQA},
+      {"GN_DIRECT_L", nlopt::GN_DIRECT_L},     {"GN_CRS2_LM", nlopt::GN_CRS2_LM},
+      {"G_MLSL_LDS", nlopt::G_MLSL_LDS},       {"LN_SBPLX", nlopt::LN_SBPLX},
+      {"LN_COBYLA", nlopt::LN_COBYLA},         {"LN_BOBYQA", nlopt::LN_BOBYQA},
       {"LN_NELDERMEAD", nlopt::LN_NELDERMEAD}, {"GN_ISRES", nlopt::GN_ISRES}};
   const auto it = known.find(name);
   if (it == known.end())
-    throw InputError("algorithm = '" + name + "' is not one of GN_DIRECT_L, GN_CRS2_LM, G_MLSL_LDS, LN_SBPLX, LN_COBYLA, LN_BOBYQA, LN_NELDERMEAD, GN_ISRES (or GLOBAL+LOCAL)");
+    throw InputError("algorithm = '" + name +
+                     "' is not one of GN_DIRECT_L, GN_CRS2_LM, G_MLSL_LDS, LN_SBPLX, LN_COBYLA, "
+                     "LN_BOBYQA, LN_NELDERMEAD, GN_ISRES (or GLOBAL+LOCAL)");
   return it->second;
 }
 
 std::string fmt(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.10g", v);
+  std::snprintf(b, sizeof b, "%.17g", v);  // round-trips: a resumed study replays exactly
+  return b;
+}
+
+std::string fmt_md(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.5g", v);
   return b;
 }
 
@@ -159,14 +179,19 @@ std::string fmt(double v) {
 
 std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
                        const std::vector<std::filesystem::path>& test_files, const SimConfig& base,
-                       const TuneOptions& o, const std::string& root, const std::filesystem::path& dir) {
+                       const TuneOptions& o, const std::string& root,
+                       const std::filesystem::path& dir) {
   if (o.budget < 1 || o.budget > 100000) fail_value("budget", o.budget, "must be in [1, 100000]");
   if (o.jobs < 1 || o.jobs > 64) fail_value("jobs", o.jobs, "must be in [1, 64]");
   const std::string global_name = o.algorithm.substr(0, o.algorithm.find('+'));
-  const std::string local_name = o.algorithm.find('+') == std::string::npos ? "" : o.algorithm.substr(o.algorithm.find('+') + 1);
+  const std::string local_name = o.algorithm.find('+') == std::string::npos
+                                     ? ""
+                                     : o.algorithm.substr(o.algorithm.find('+') + 1);
   const nlopt::algorithm first = parse_algorithm(global_name);
-  const std::optional<nlopt::algorithm> polish = local_name.empty() ? std::nullopt : std::optional(parse_algorithm(local_name));
-  const Loaded train = load_set(train_files, base, root), test = load_set(test_files, base, root);
+  const std::optional<nlopt::algorithm> polish =
+      local_name.empty() ? std::nullopt : std::optional(parse_algorithm(local_name));
+  const ScenarioSet train = load_set(train_files, base, root),
+                    test = load_set(test_files, base, root);
   const ObjectiveWeights w;
   std::filesystem::create_directories(dir);
   const std::filesystem::path log_path = dir / "log.csv";
@@ -183,18 +208,25 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
     std::ifstream in(log_path);
     std::string first_line;
     std::getline(in, first_line);
-    if (first_line != header) throw InputError(log_path.string() + ":1: header does not match this study (params or training set differ)");
-    for (const CsvRow& row : read_numeric_csv(log_path, static_cast<int>(p.params.size() + 2 + train.scenarios.size()),
-                                              static_cast<int>(p.params.size() + 2 + train.scenarios.size()))) {
+    if (first_line != header)
+      throw InputError(log_path.string() +
+                       ":1: header does not match this study (params or training set differ)");
+    for (const CsvRow& row :
+         read_numeric_csv(log_path, static_cast<int>(p.params.size() + 2 + train.scenarios.size()),
+                          static_cast<int>(p.params.size() + 2 + train.scenarios.size()))) {
       if (static_cast<std::size_t>(row.values[0]) != logged_x.size())
-        throw InputError(log_path.string() + ":" + std::to_string(row.line) + ": eval = " + show(row.values[0]) + ", expected " + std::to_string(logged_x.size()));
-      logged_x.emplace_back(row.values.begin() + 1, row.values.begin() + 1 + static_cast<long>(p.params.size()));
+        throw InputError(log_path.string() + ":" + std::to_string(row.line) + ": eval = " +
+                         show(row.values[0]) + ", expected " + std::to_string(logged_x.size()));
+      logged_x.emplace_back(row.values.begin() + 1,
+                            row.values.begin() + 1 + static_cast<long>(p.params.size()));
       logged_f.push_back(row.values[1 + p.params.size()]);
     }
   } else {
     std::ofstream(log_path, std::ios::trunc) << header << "\n";
   }
   std::size_t evals = 0;
+  const auto t_start = std::chrono::steady_clock::now();
+  std::size_t computed = 0;
   std::vector<double> best_x;
   double best_f = INFINITY;
   std::vector<ScenarioTerms> terms;
@@ -203,7 +235,8 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
     if (evals < logged_x.size()) {
       for (std::size_t i = 0; i < x.size(); ++i)
         if (std::abs(x[i] - logged_x[evals][i]) > 1e-9 * (1 + std::abs(x[i])))
-          throw InputError(log_path.string() + ": evaluation " + std::to_string(evals) + " does not replay (different seed, algorithm or code?)");
+          throw InputError(log_path.string() + ": evaluation " + std::to_string(evals) +
+                           " does not replay (different seed, algorithm or code?)");
       f = logged_f[evals];
     } else {
       f = evaluate(p, x, train, w, o.jobs, terms);
@@ -211,12 +244,26 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
       for (const double v : x) line += "," + fmt(v);
       line += "," + fmt(f);
       for (const auto& t : terms) line += "," + fmt(t.total);
-      std::ofstream(log_path, std::ios::app) << line << "\n" << std::flush;  // one whole line per evaluation
+      std::ofstream(log_path, std::ios::app) << line << "\n"
+                                             << std::flush;  // one whole line per evaluation
     }
     ++evals;
     if (f < best_f) {
       best_f = f;
       best_x = x;
+    }
+    if (o.progress) {
+      if (evals > logged_x.size()) ++computed;
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      const double eta =
+          computed ? elapsed / static_cast<double>(computed) *
+                         static_cast<double>(
+                             o.budget - static_cast<int>(std::min<std::size_t>(evals, o.budget)))
+                   : 0.0;
+      std::fprintf(stderr, "\rtune: %zu/%d evaluations, best %.6g, ETA %.0f s   ", evals, o.budget,
+                   best_f, eta);
+      if (static_cast<int>(evals) >= o.budget) std::fprintf(stderr, "\n");
     }
     return f;
   };
@@ -234,8 +281,9 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
     opt.set_lower_bounds(lo);
     opt.set_upper_bounds(hi);
     opt.set_maxeval(budget);
-    opt.set_min_objective(
-        [](const std::vector<double>& xx, std::vector<double>&, void* data) { return static_cast<Ctx*>(data)->f(xx); }, &ctx);
+    opt.set_min_objective([](const std::vector<double>& xx, std::vector<double>&,
+                             void* data) { return static_cast<Ctx*>(data)->f(xx); },
+                          &ctx);
     if (alg == nlopt::G_MLSL_LDS) {
       nlopt::opt local(nlopt::LN_BOBYQA, n);
       local.set_xtol_rel(1e-3);
@@ -274,37 +322,56 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   const SimConfig tuned = p.configure(base, best_x);
   json params_json = json::object();
   for (std::size_t i = 0; i < p.params.size(); ++i)
-    params_json[p.params[i].name] = {{"best", best_x[i]}, {"start", x0[i]}, {"lower", p.params[i].lower}, {"upper", p.params[i].upper}};
+    params_json[p.params[i].name] = {{"best", best_x[i]},
+                                     {"start", x0[i]},
+                                     {"lower", p.params[i].lower},
+                                     {"upper", p.params[i].upper}};
   json test_rows = json::array();
   for (std::size_t i = 0; i < test.scenarios.size(); ++i)
-    test_rows.push_back({{"scenario", test.scenarios[i].name}, {"default", t_default[i].total}, {"tuned", t_best[i].total}});
-  json out = {{"provenance", provenance(o.jobs, o.seed, sim_config_json(base))},
-              {"algorithm", o.algorithm},
-              {"budget", o.budget},
-              {"evaluations", evals},
-              {"resumed_evaluations", logged_x.size()},
-              {"objective_weights", {{"failure_penalty", w.failure_penalty}, {"lateral_error", w.lateral_error}, {"steer", w.steer},
-                                     {"steer_rate", w.steer_rate}, {"accel", w.accel}, {"jerk", w.jerk}, {"time", w.time}}},
-              {"normalisation", "a0, a1, a2 divided by their sum before use"},
-              {"params", params_json},
-              {"tuned_weights", {{"a0", tuned.planner.a0}, {"a1", tuned.planner.a1}, {"a2", tuned.planner.a2}}},
-              {"train", {{"default", default_train}, {"best", best_f}}},
-              {"test", {{"default", test_default}, {"tuned", test_best}, {"scenarios", test_rows}}}};
+    test_rows.push_back({{"scenario", test.scenarios[i].name},
+                         {"default", t_default[i].total},
+                         {"tuned", t_best[i].total}});
+  json out = {
+      {"provenance", provenance(o.jobs, o.seed, sim_config_json(base))},
+      {"algorithm", o.algorithm},
+      {"budget", o.budget},
+      {"evaluations", evals},
+      {"resumed_evaluations", logged_x.size()},
+      {"objective_weights",
+       {{"failure_penalty", w.failure_penalty},
+        {"lateral_error", w.lateral_error},
+        {"steer", w.steer},
+        {"steer_rate", w.steer_rate},
+        {"accel", w.accel},
+        {"jerk", w.jerk},
+        {"time", w.time}}},
+      {"normalisation", "a0, a1, a2 divided by their sum before use"},
+      {"params", params_json},
+      {"tuned_weights",
+       {{"a0", tuned.planner.a0}, {"a1", tuned.planner.a1}, {"a2", tuned.planner.a2}}},
+      {"train", {{"default", default_train}, {"best", best_f}}},
+      {"test", {{"default", test_default}, {"tuned", test_best}, {"scenarios", test_rows}}}};
   write_file_atomic(dir / "tune.json", out.dump(1) + "\n");
-  std::string md = "Algorithm " + o.algorithm + ", budget " + std::to_string(o.budget) + " evaluations (" +
-                   std::to_string(logged_x.size()) + " replayed from the log), seed " + std::to_string(o.seed) + ".\n\n";
+  std::string md = "Algorithm " + o.algorithm + ", budget " + std::to_string(o.budget) +
+                   " evaluations (" + std::to_string(logged_x.size()) +
+                   " replayed from the log), seed " + std::to_string(o.seed) + ".\n\n";
   md += "| parameter | start | best | bounds |\n|---|---:|---:|---|\n";
   for (std::size_t i = 0; i < p.params.size(); ++i)
-    md += "| " + p.params[i].name + " | " + fmt(x0[i]) + " | " + fmt(best_x[i]) + " | [" + fmt(p.params[i].lower) + ", " +
-          fmt(p.params[i].upper) + "] |\n";
-  md += "\nWeights used (normalised to sum 1): a0 = " + fmt(tuned.planner.a0) + ", a1 = " + fmt(tuned.planner.a1) +
-        ", a2 = " + fmt(tuned.planner.a2) + ".\n\n| set | default | tuned |\n|---|---:|---:|\n";
-  md += "| train (" + std::to_string(train.scenarios.size()) + " scenarios) | " + fmt(default_train) + " | " + fmt(best_f) + " |\n";
-  md += "| test (" + std::to_string(test.scenarios.size()) + " scenarios) | " + fmt(test_default) + " | " + fmt(test_best) + " |\n";
-  md += "\nObjective per scenario: " + fmt(w.failure_penalty) +
-        " per collision or failure to complete, plus rms lateral error + rms steering + rms steering rate + 0.1 rms "
+    md += "| " + p.params[i].name + " | " + fmt_md(x0[i]) + " | " + fmt_md(best_x[i]) + " | [" +
+          fmt_md(p.params[i].lower) + ", " + fmt_md(p.params[i].upper) + "] |\n";
+  md += "\nWeights used (normalised to sum 1): a0 = " + fmt_md(tuned.planner.a0) +
+        ", a1 = " + fmt_md(tuned.planner.a1) + ", a2 = " + fmt_md(tuned.planner.a2) +
+        ".\n\n| set | default | tuned |\n|---|---:|---:|\n";
+  md += "| train (" + std::to_string(train.scenarios.size()) + " scenarios) | " +
+        fmt_md(default_train) + " | " + fmt_md(best_f) + " |\n";
+  md += "| test (" + std::to_string(test.scenarios.size()) + " scenarios) | " +
+        fmt_md(test_default) + " | " + fmt_md(test_best) + " |\n";
+  md += "\nObjective per scenario: " + fmt_md(w.failure_penalty) +
+        " per collision or failure to complete, plus rms lateral error + rms steering + rms "
+        "steering rate + 0.1 rms "
         "acceleration + 0.1 rms jerk + time/duration; the mean over the set.\n";
   write_file_atomic(dir / "tune.md", md);
+  if (o.plots) run_plot_script("plot_tune.py", {dir.string()});
   return md;
 }
 

@@ -44,12 +44,24 @@ struct TuneProblem {
 
 TuneProblem make_problem(const std::string& names, const std::string& bounds);
 
+// Mean objective of a parameter point over a scenario set (common random numbers), with the terms.
+struct ScenarioSet {
+  std::vector<Scenario> scenarios;
+  std::vector<SimConfig> configs;  // each scenario's own overrides on top of the base
+};
+ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
+                     const std::string& data_root);
+double evaluate(const TuneProblem& p, const std::vector<double>& x, const ScenarioSet& set,
+                const ObjectiveWeights& w, int jobs, std::vector<ScenarioTerms>& terms);
+
 struct TuneOptions {
   std::string algorithm{"LN_BOBYQA"};  // or GLOBAL+LOCAL, e.g. GN_DIRECT_L+LN_BOBYQA
   int budget{40};                      // objective evaluations in all
   std::uint64_t seed{1};
-  int jobs{2};                         // scenario runs in parallel inside one evaluation
+  int jobs{2};  // scenario runs in parallel inside one evaluation
   bool resume{false};
+  bool progress{true};  // a progress line on stderr
+  bool plots{true};     // DIR/convergence.png
 };
 
 // Runs the study: writes DIR/log.csv (one row an evaluation, appended as it completes),

@@ -22,6 +22,38 @@ def main(results):
     w("# tentacles: results of the default study\n")
     w("Produced by `scripts/study`; never edited by hand. Timings come from one short benchmark run on a shared,")
     w("noisy machine: compare ratios within this run, and read medians (p50) and p99 rather than means.\n")
+    # The summary a reader can act on, from the files below.
+    summary = []
+    f15 = runs.get("PlanCycle/fast/empty/v15/t1", {}).get("p50_us")
+    r15 = runs.get("PlanCycle/reference/empty/v15/t1", {}).get("p50_us")
+    s15 = runs.get("PlanCycle/scalar/empty/v15/t1", {}).get("p50_us")
+    if f15 and r15 and s15:
+        summary.append(f"- **Latency**: a full planning cycle of the fast engine on the empty 800 × 800 grid at 15 m/s takes "
+                       f"{f15:.1f} µs (p50), {r15 / f15:.0f}× faster than the reference engine and {s15 / f15:.0f}× faster "
+                       f"than the scalar table engine in the same run; all three make identical decisions (10,000-grid test).")
+    cmpj = os.path.join(results, "compare", "compare.json")
+    if os.path.exists(cmpj):
+        c = load(cmpj)
+        done = {}
+        for r in c["runs"]:
+            done.setdefault(r["family"], [0, 0])
+            done[r["family"]][1] += 1
+            done[r["family"]][0] += bool(r["completed"]) and not r["collision"]
+        summary.append("- **Closed loop**: scenarios completed without collision: " +
+                       ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in done.items()) +
+                       ". The circular fan's 3.6 m classification radius blocks it on every road here.")
+        for cl in c["claims"]:
+            summary.append(f"- **Claim** — {cl['claim']}: **{cl['verdict']}** ({cl['scenarios_compared']} scenario(s) compared).")
+    tj = os.path.join(results, "tune", "tune.json")
+    if os.path.exists(tj):
+        t = load(tj)
+        summary.append(f"- **Tuning** ({t['algorithm']}, {t['evaluations']} evaluations): training objective "
+                       f"{t['train']['default']:.3g} with the paper's values → {t['train']['best']:.3g}; held-out test "
+                       f"{t['test']['default']:.3g} → {t['test']['tuned']:.3g}.")
+    w("## Summary\n")
+    for line in summary:
+        w(line)
+    w("")
     w(f"- git: `{ctx.get('git_sha')}`, build type {ctx.get('build_type')}, compiler {ctx.get('compiler')}, flags `{ctx.get('flags').strip()}`")
     w(f"- CPU: {ctx.get('cpu_model')}, {ctx.get('num_cpus')} cores at {ctx.get('mhz_per_cpu')} MHz; SIMD kernel {ctx.get('simd_kernel')}")
     w(f"- fan: 41 clothoid tentacles, grid 800 × 800 of 0.25 m unless marked g400; benchmark min time per case: short run")
@@ -113,6 +145,27 @@ def main(results):
     with open(os.path.join(results, "engine", "tables.md")) as fmd:
         w("## Tables and off-bin states\n")
         w(fmd.read())
+    w("## Figures\n")
+    w("Fans like the paper's Fig. 3:\n\n![fans](fans/fans.png)\n")
+    for name, title in [("obstacle_avoidance_6mps", "Obstacle avoidance (Fig. 7) and dynamic variables (Fig. 8)"),
+                        ("narrow_gate_10mps", "The narrow gate at 10 m/s")]:
+        w(f"### {title}\n")
+        for fam in ["clothoid", "circular", "vh2008"]:
+            d = f"runs/{name}_{fam}"
+            if os.path.exists(os.path.join(results, d, "trajectory.png")):
+                w(f"{fam}: ![{name} {fam}]({d}/trajectory.png)\n")
+        d = f"runs/{name}_clothoid/signals.png"
+        if os.path.exists(os.path.join(results, d)):
+            w(f"clothoid, dynamic variables: ![signals]({d})\n")
+    for d, title in [("tune/convergence.png", "Tuning convergence"), ("sweep_a0_a2/sweep.png", "Sweep a0 × a2 (obstacle avoidance, slalom)"),
+                     ("sweep_dc_speed/sweep.png", "Sweep dc scale × speed (narrow gate)")]:
+        if os.path.exists(os.path.join(results, d)):
+            w(f"### {title}\n\n![{title}]({d})\n")
+    for d in ["sweep_a0_a2", "sweep_dc_speed"]:
+        sj = os.path.join(results, d, "sweep.json")
+        if os.path.exists(sj):
+            sw = load(sj)
+            w(f"{d}: best mean objective {sw['best']:.4g} at {sw['best_at']} (every point: `results/{d}/sweep.csv`).\n")
     with open(os.path.join(results, "fans", "fan_table.md")) as fmd:
         w("")
         w(fmd.read().replace("# Fan quantities", "## Fan quantities"))

@@ -29,8 +29,8 @@ struct FanParams {
   double collision_distance_min{2.0};  // [m]   floor of Lc at low speed
   double circular_dc_factor{2.0};      // circular/vh2008 classification radius = factor × width
   double speed_max{30.0};              // [m/s] speeds above are refused as input errors
-  double dc_scale{1.0};  // multiplies every family's dc (tuning; 1 = the paper's)
-  double lc_scale{1.0};  // multiplies Lc(v) (tuning; 1 = the paper's eq. 6)
+  double dc_scale{1.0};                // multiplies every family's dc (tuning; 1 = the paper's)
+  double lc_scale{1.0};                // multiplies Lc(v) (tuning; 1 = the paper's eq. 6)
 
   // von Hundelshausen 2008 speed sets, as restated in NOTES.md (not verified against the original).
   int vh_speed_sets{16};

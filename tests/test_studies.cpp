@@ -1,0 +1,127 @@
+// The study drivers: the claim checks on either side of each threshold, the objective's
+// determinism, a short tune that improves on its start, and resume.
+#include <fstream>
+
+#include "study_compare.hpp"
+#include "study_tune.hpp"
+#include "tentacles/scenario_io.hpp"
+#include "test_support.hpp"
+
+using namespace tentacles;
+using namespace tentacles::studies;
+
+namespace {
+
+RunMetrics metrics(bool completed, bool collision, double lsd, double steer_rate, double yaw_accel,
+                   double sideslip, int fallback) {
+  RunMetrics m;
+  m.completed = completed;
+  m.collision = collision;
+  m.lateral_security_distance = {lsd};
+  m.rms_steering_rate = steer_rate;
+  m.rms_yaw_accel = yaw_accel;
+  m.max_sideslip = sideslip;
+  m.fallback_cycles = fallback;
+  return m;
+}
+
+std::string verdict(const nlohmann::json& claims, int k) {
+  return claims[k]["verdict"].get<std::string>();
+}
+
+TEST(Claims, LateralSecurityDistanceEitherSide) {
+  EXPECT_EQ(
+      verdict(check_claims({{"s", "", Family::clothoid, metrics(true, false, 1.0, 1, 1, 1, 0)},
+                            {"s", "", Family::circular, metrics(true, false, 1.1, 1, 1, 1, 0)}}),
+              0),
+      "holds");
+  EXPECT_EQ(
+      verdict(check_claims({{"s", "", Family::clothoid, metrics(true, false, 1.2, 1, 1, 1, 0)},
+                            {"s", "", Family::circular, metrics(true, false, 1.1, 1, 1, 1, 0)}}),
+              0),
+      "does not hold");
+  // A collision takes the scenario out of the comparison.
+  EXPECT_EQ(
+      verdict(check_claims({{"s", "", Family::clothoid, metrics(true, true, 0.5, 1, 1, 1, 0)},
+                            {"s", "", Family::circular, metrics(true, false, 1.1, 1, 1, 1, 0)}}),
+              0),
+      "undetermined");
+}
+
+TEST(Claims, SmoothnessNeedsAllThree) {
+  auto run = [](double sr, double ya, double ss) {
+    return check_claims({{"s", "", Family::clothoid, metrics(true, false, 1, sr, ya, ss, 0)},
+                         {"s", "", Family::circular, metrics(true, false, 1, 0.5, 0.5, 0.5, 0)}});
+  };
+  EXPECT_EQ(verdict(run(0.4, 0.4, 0.4), 1), "holds");
+  EXPECT_EQ(verdict(run(0.6, 0.4, 0.4), 1), "does not hold");
+  EXPECT_EQ(verdict(run(0.4, 0.6, 0.4), 1), "does not hold");
+  EXPECT_EQ(verdict(run(0.4, 0.4, 0.6), 1), "does not hold");
+}
+
+TEST(Claims, NarrowGate) {
+  auto run = [](bool clothoid_completes, bool circular_completes) {
+    return check_claims({{"narrow_gate_15mps", "", Family::clothoid,
+                          metrics(clothoid_completes, false, 1, 1, 1, 1, 0)},
+                         {"narrow_gate_15mps", "", Family::circular,
+                          metrics(circular_completes, false, 1, 1, 1, 1, 50)}});
+  };
+  EXPECT_EQ(verdict(run(true, false), 2), "holds");
+  EXPECT_EQ(verdict(run(true, true), 2), "does not hold");
+  EXPECT_EQ(verdict(run(false, false), 2), "does not hold");
+}
+
+// A gate 3.6 m wide at 10 m/s: the paper's dc (1.88 m) makes a 3.76 m zone that does not fit, a
+// smaller dc scale does.
+std::filesystem::path tight_gate(const std::filesystem::path& dir) {
+  std::ofstream(dir / "gate.json") << R"({"name": "tight_gate", "duration": 12,
+    "road": {"centerline": [[-20, 0], [120, 0]], "width_left": 5.25, "width_right": 5.25},
+    "obstacles": [{"shape": "rectangle", "center": [60, 3.45], "length": 2, "width": 3.6},
+                  {"shape": "rectangle", "center": [60, -3.45], "length": 2, "width": 3.6}],
+    "ego": {"x": 0, "y": 0, "heading": 0, "speed": 10}, "target_speed": 10})";
+  return dir / "gate.json";
+}
+
+TEST(Tune, ObjectiveIsDeterministic) {
+  const auto dir = tentacles::testing::temp_dir("tune_det");
+  SimConfig base;
+  base.engine.engine = Engine::fast;
+  base.engine.off_bin = OffBin::nearest;
+  const ScenarioSet set = load_set({tight_gate(dir)}, base, "");
+  const TuneProblem p = make_problem("dc", "");
+  std::vector<ScenarioTerms> a, b;
+  EXPECT_EQ(evaluate(p, {0.9}, set, ObjectiveWeights{}, 2, a),
+            evaluate(p, {0.9}, set, ObjectiveWeights{}, 1, b));
+}
+
+TEST(Tune, ShortTuneImprovesAndResumes) {
+  const auto dir = tentacles::testing::temp_dir("tune_short");
+  SimConfig base;
+  base.engine.engine = Engine::fast;
+  base.engine.off_bin = OffBin::nearest;
+  const auto gate = tight_gate(dir);
+  TuneOptions o;
+  o.algorithm = "LN_BOBYQA";
+  o.budget = 8;
+  o.progress = false;
+  o.plots = false;
+  const TuneProblem p = make_problem("dc", "");
+  run_tuning(p, {gate}, {gate}, base, o, "", dir / "run");
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "run" / "tune.json"));
+  EXPECT_GE(j["train"]["default"].get<double>(), 1000.0);  // the paper's dc stops before the gate
+  EXPECT_LT(j["train"]["best"].get<double>(), 100.0);      // a smaller one passes
+  // Interrupted after 4 evaluations: the log keeps them, resume replays them and ends the same.
+  std::ifstream in(dir / "run" / "log.csv");
+  std::string text, line;
+  for (int k = 0; k < 5 && std::getline(in, line); ++k) text += line + "\n";
+  std::filesystem::create_directories(dir / "cut");
+  std::ofstream(dir / "cut" / "log.csv") << text;
+  o.resume = true;
+  run_tuning(p, {gate}, {gate}, base, o, "", dir / "cut");
+  const auto k = nlohmann::json::parse(std::ifstream(dir / "cut" / "tune.json"));
+  EXPECT_EQ(k["resumed_evaluations"].get<int>(), 4);
+  EXPECT_EQ(k["train"]["best"], j["train"]["best"]);
+  EXPECT_EQ(k["params"]["dc"]["best"], j["params"]["dc"]["best"]);
+}
+
+}  // namespace
