@@ -23,3 +23,7 @@ gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
 # The command line's contract: exit codes and JSON output, through the real binary.
 add_test(NAME cli_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli_contract.py
                                    $<TARGET_FILE:tentacles>)
+
+# An independent Python implementation of the planner's definitions against `tentacles plan`.
+add_test(NAME independent_plan_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/independent_plan_check.py
+                                             $<TARGET_FILE:tentacles>)
