@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "run_output.hpp"
+#include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_engine.hpp"
 #include "study_fans.hpp"
@@ -25,62 +26,88 @@ Subcommand add_study(CLI::App& app) {
   cmd->add_option("--data-root", o->data_root,
                   "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
   add_fan_param_options(*cmd, o->params);
-  return {cmd, [o] {
-            const std::string table =
-                studies::run_fan_study(std::filesystem::path(o->out) / "fans", o->params);
-            std::cout << "Fan quantities (clothoid and circular, delta0 = 0):\n" << table;
-            const std::string engine =
-                studies::run_engine_study(std::filesystem::path(o->out) / "engine", o->params);
-            write_file_atomic(std::filesystem::path(o->out) / "engine" / "tables.md", engine);
-            std::cout << "\n" << engine;
-            // Clothoid versus circular (and vh2008) on every shipped scenario.
-            SimConfig base;
-            base.fan = o->params;
-            base.engine.engine = Engine::fast;
-            base.engine.off_bin = OffBin::nearest;
-            const auto runs = studies::run_comparison(
-                studies::scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios"),
-                {Family::clothoid, Family::circular, Family::vh2008}, base, o->data_root, 2);
-            std::cout << "\n"
-                      << studies::write_comparison(std::filesystem::path(o->out) / "compare", runs,
-                                                   base, 2);
-            // A short tuning run: the paper's five parameters on a train/test split of the shipped
-            // scenarios.
-            const std::string dir = std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/";
-            studies::TuneOptions tune;
-            tune.algorithm = "GN_DIRECT_L+LN_BOBYQA";
-            tune.budget = 30;
-            tune.seed = 1;
-            const auto problem = studies::make_problem("a0,a1,a2,dc,Lc", "");
-            std::cout << "\n"
-                      << studies::run_tuning(
-                             problem,
-                             {dir + "obstacle_avoidance_6mps.json", dir + "narrow_gate_10mps.json",
-                              dir + "slalom_6mps.json"},
-                             {dir + "winding_road_6mps.json", dir + "narrow_gate_15mps.json",
-                              dir + "crossing_6mps.json"},
-                             base, tune, o->data_root, std::filesystem::path(o->out) / "tune");
-            // Two sweeps: the weights a0 × a2, and the dc scale × speed on the gate.
-            std::cout << studies::run_sweep(
-                {{"a0", 0.0, 1.0, 5}, {"a2", 0.0, 1.0, 5}},
-                {dir + "obstacle_avoidance_6mps.json", dir + "slalom_6mps.json"}, base,
-                o->data_root, 2, std::filesystem::path(o->out) / "sweep_a0_a2", true);
-            std::cout << studies::run_sweep({{"dc", 0.7, 1.5, 5}, {"speed", 6.0, 15.0, 4}},
-                                            {dir + "narrow_gate_10mps.json"}, base, o->data_root, 2,
-                                            std::filesystem::path(o->out) / "sweep_dc_speed", true);
-            // The paper's figures: trajectories and dynamic variables per family (Figs. 7 and 8),
-            // and the gate.
-            for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
-              for (const Family fam : {Family::clothoid, Family::circular, Family::vh2008}) {
-                SimConfig c = base;
-                c.family = fam;
-                const Scenario sc = load_scenario(dir + name + ".json", c, o->data_root);
-                studies::write_run(
-                    std::filesystem::path(o->out) / "runs" / (name + "_" + to_string(fam)), sc, c,
-                    simulate(sc, c), true);
-              }
-            return 0;
-          }};
+  return {
+      cmd, [o] {
+        const std::string table =
+            studies::run_fan_study(std::filesystem::path(o->out) / "fans", o->params);
+        std::cout << "Fan quantities (clothoid and circular, delta0 = 0):\n" << table;
+        const std::string engine =
+            studies::run_engine_study(std::filesystem::path(o->out) / "engine", o->params);
+        write_file_atomic(std::filesystem::path(o->out) / "engine" / "tables.md", engine);
+        std::cout << "\n" << engine;
+        // Clothoid versus circular (and vh2008) on every shipped scenario.
+        SimConfig base;
+        base.fan = o->params;
+        base.engine.engine = Engine::fast;
+        base.engine.off_bin = OffBin::nearest;
+        const auto runs = studies::run_comparison(
+            studies::scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios"),
+            {Family::clothoid, Family::circular, Family::vh2008}, base, o->data_root, 2);
+        std::cout << "\n"
+                  << studies::write_comparison(std::filesystem::path(o->out) / "compare", runs,
+                                               base, 2);
+        // A short tuning run: the paper's five parameters on a train/test split of the shipped
+        // scenarios and of random roads generated from seeds (train: seeds 1, 2; test: 3, 4).
+        const std::string dir = std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/";
+        const std::filesystem::path gen_dir = std::filesystem::path(o->out) / "tune" / "scenarios";
+        std::vector<std::filesystem::path> train = {dir + "obstacle_avoidance_6mps.json",
+                                                    dir + "narrow_gate_10mps.json",
+                                                    dir + "slalom_6mps.json"};
+        std::vector<std::filesystem::path> test = {dir + "winding_road_6mps.json",
+                                                   dir + "narrow_gate_15mps.json",
+                                                   dir + "crossing_6mps.json"};
+        for (const int seed : {1, 2, 3, 4}) {
+          const std::filesystem::path f =
+              gen_dir / ("random_road_seed" + std::to_string(seed) + ".json");
+          write_file_atomic(
+              f, scenario_json(studies::random_road_scenario(seed, 6, 6.0)).dump(1) + "\n");
+          (seed <= 2 ? train : test).push_back(f);
+        }
+        studies::TuneOptions tune;
+        tune.algorithm = "GN_DIRECT_L+LN_BOBYQA";
+        tune.budget = 30;
+        tune.seed = 1;
+        const auto problem = studies::make_problem("a0,a1,a2,dc,Lc", "");
+        std::cout << "\n"
+                  << studies::run_tuning(problem, train, test, base, tune, o->data_root,
+                                         std::filesystem::path(o->out) / "tune");
+        // predict_moving against the plain grid on the scenarios with moving obstacles.
+        {
+          SimConfig pm = base;
+          pm.predict_moving = true;
+          const std::vector<std::filesystem::path> moving = {dir + "oncoming_6mps.json",
+                                                             dir + "crossing_6mps.json"};
+          auto plain = studies::run_comparison(moving, {Family::clothoid, Family::circular}, base,
+                                               o->data_root, 2);
+          auto predicted = studies::run_comparison(moving, {Family::clothoid, Family::circular}, pm,
+                                                   o->data_root, 2);
+          for (auto& r : predicted) r.scenario += " (predict_moving)";
+          plain.insert(plain.end(), predicted.begin(), predicted.end());
+          std::cout << "\n"
+                    << studies::write_comparison(
+                           std::filesystem::path(o->out) / "compare_predict_moving", plain, pm, 2);
+        }
+        // Two sweeps: the weights a0 × a2, and the dc scale × speed on the gate.
+        std::cout << studies::run_sweep(
+            {{"a0", 0.0, 1.0, 5}, {"a2", 0.0, 1.0, 5}},
+            {dir + "obstacle_avoidance_6mps.json", dir + "slalom_6mps.json"}, base, o->data_root, 2,
+            std::filesystem::path(o->out) / "sweep_a0_a2", true);
+        std::cout << studies::run_sweep({{"dc", 0.7, 1.5, 5}, {"speed", 6.0, 15.0, 4}},
+                                        {dir + "narrow_gate_10mps.json"}, base, o->data_root, 2,
+                                        std::filesystem::path(o->out) / "sweep_dc_speed", true);
+        // The paper's figures: trajectories and dynamic variables per family (Figs. 7 and 8),
+        // and the gate.
+        for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
+          for (const Family fam : {Family::clothoid, Family::circular, Family::vh2008}) {
+            SimConfig c = base;
+            c.family = fam;
+            const Scenario sc = load_scenario(dir + name + ".json", c, o->data_root);
+            studies::write_run(
+                std::filesystem::path(o->out) / "runs" / (name + "_" + to_string(fam)), sc, c,
+                simulate(sc, c), true);
+          }
+        return 0;
+      }};
 }
 
 }  // namespace tentacles::cli

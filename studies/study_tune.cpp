@@ -305,6 +305,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   nlopt::srand(o.seed);
   std::vector<double> x0;
   for (const auto& q : p.params) x0.push_back(q.start);
+  const auto wall0 = std::chrono::steady_clock::now();
   const double default_train = objective(x0);  // evaluation 0: the paper's values
   const int remaining = o.budget - 1;
   if (remaining > 0) {
@@ -315,6 +316,8 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
       run_nlopt(first, x0, remaining);
     }
   }
+  const double tune_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   // The held-out test set: defaults against the best point.
   std::vector<ScenarioTerms> t_default, t_best, tr_best;
   const double test_default = evaluate(p, x0, test, w, o.jobs, t_default);
@@ -366,6 +369,15 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
         fmt_md(default_train) + " | " + fmt_md(best_f) + " |\n";
   md += "| test (" + std::to_string(test.scenarios.size()) + " scenarios) | " +
         fmt_md(test_default) + " | " + fmt_md(test_best) + " |\n";
+  if (computed) {
+    const double per_run = tune_seconds / static_cast<double>(computed * train.scenarios.size());
+    md += "\nTiming (not a test): " + fmt_md(tune_seconds) + " s for " + std::to_string(computed) +
+          " computed evaluations, " + fmt_md(per_run) + " s a scenario run with " +
+          std::to_string(o.jobs) +
+          " in parallel; a 200-evaluation run on 10 such "
+          "scenarios would take about " +
+          fmt_md(2000.0 * per_run) + " s (target ≤ 180 s; it depends on the scenarios' length).\n";
+  }
   md += "\nObjective per scenario: " + fmt_md(w.failure_penalty) +
         " per collision or failure to complete, plus rms lateral error + rms steering + rms "
         "steering rate + 0.1 rms "

@@ -195,6 +195,11 @@ t = json.load(open(os.path.join(tdir, "tune.json")))
 check(t["resumed_evaluations"] == 4 and t["evaluations"] == 7, f"resume replayed 4 of 7: {t['resumed_evaluations']}, {t['evaluations']}")
 rows2 = open(os.path.join(tdir, "log.csv")).read().strip().splitlines()
 check(rows2[:5] == rows, "resume keeps the logged evaluations")
+tdir2 = os.path.join(tmp, "tune2")
+targs2 = ["tune", "--train", short, "--test", short, "--params", "a0,a2,Lc", "--algorithm", "LN_BOBYQA", "--budget", "7", "--out", tdir2]
+check(run(*targs2).returncode == 0, "tune again")
+t2 = json.load(open(os.path.join(tdir2, "tune.json")))
+check(t2["params"] == t["params"] and t2["train"] == t["train"] and t2["test"] == t["test"], "the same seed gives the same result twice")
 check(run("tune", "--train", short, "--test", short, "--algorithm", "NOPE", "--out", tdir).returncode == 2, "tune: bad algorithm")
 check(run("tune", "--train", short, "--test", short, "--params", "a9", "--out", tdir).returncode == 2, "tune: bad param")
 

@@ -113,10 +113,10 @@ def write_map(path, occ, n, res, origin):
 tmp = tempfile.mkdtemp(prefix="tentacles_indep_")
 n, res = 160, 0.25
 origin = -n * res / 2
-for case in range(8):
+for case in range(16):
     rng = random.Random(4242 + case)
     occ = [[False] * n for _ in range(n)]
-    for _ in range(rng.randint(0, 25)):
+    for _ in range(rng.randint(0, 40)):
         cx, cy, r = rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(0.3, 2.0)
         if math.hypot(cx, cy) < 2.5 + r:
             continue

@@ -1,0 +1,95 @@
+#include "scenario_gen.hpp"
+
+#include <cmath>
+#include <random>
+
+#include "tentacles/error.hpp"
+#include "tentacles/scenario_io.hpp"
+
+namespace tentacles::studies {
+
+namespace {
+
+// Obstacles at seeded arc positions (none in the first 60 m), offsets within the road less a
+// 2.5 m margin on each side so that a car can pass, radii 0.5-1.2 m.
+void place_obstacles(Scenario& sc, int count, std::uint64_t seed) {
+  const Road& road = sc.world.road;
+  std::vector<double> s{0.0};
+  for (std::size_t i = 1; i < road.centerline.size(); ++i)
+    s.push_back(s.back() + (road.centerline[i] - road.centerline[i - 1]).norm());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double usable = s.back() - 60.0;
+  if (usable <= 0)
+    throw InputError("road of " + show(s.back()) + " m is too short for obstacles (needs > 60 m)");
+  for (int k = 0; k < count; ++k) {
+    // Evenly spread slots with a seeded jitter, so obstacles do not pile up.
+    const double at = 60.0 + usable * (k + 0.2 + 0.6 * u(rng)) / count;
+    std::size_t i = 0;
+    while (i + 2 < s.size() && s[i + 1] < at) ++i;
+    const Vec2 a = road.centerline[i], b = road.centerline[i + 1];
+    const Vec2 dir = (b - a).normalized(), normal(-dir.y(), dir.x());
+    const double t = (at - s[i]) / std::max(s[i + 1] - s[i], 1e-9);
+    const double wl = road.width_left[i], wr = road.width_right[i];
+    Obstacle o;
+    o.radius = 0.5 + 0.7 * u(rng);
+    const double lo = -(wr - 2.5), hi = wl - 2.5;
+    const double off = hi > lo ? lo + (hi - lo) * u(rng) : 0.0;
+    o.center = a + t * (b - a) + off * normal;
+    sc.world.obstacles.push_back(o);
+  }
+}
+
+void finish(Scenario& sc, int start, double speed, double duration) {
+  const Road& r = sc.world.road;
+  sc.world.has_road = true;
+  const Vec2 a = r.centerline[static_cast<std::size_t>(start)],
+             b = r.centerline[static_cast<std::size_t>(start) + 1];
+  sc.ego.x = a.x();
+  sc.ego.y = a.y();
+  sc.ego.psi = std::atan2(b.y() - a.y(), b.x() - a.x());
+  sc.ego.vx = speed;
+  sc.target_speed = speed;
+  double length = 0;
+  for (std::size_t i = 1; i < r.centerline.size(); ++i)
+    length += (r.centerline[i] - r.centerline[i - 1]).norm();
+  sc.duration = duration > 0 ? duration : std::ceil(1.5 * length / speed);
+  sc.reference.points = r.centerline;
+  sc.reference_closed = r.closed;
+}
+
+}  // namespace
+
+Scenario random_road_scenario(std::uint64_t seed, int obstacles, double speed, double duration) {
+  Scenario sc;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> turn(-0.12, 0.12);
+  Vec2 p(-20, 0);
+  double heading = 0.0;
+  for (int i = 0; i < 63; ++i) {
+    sc.world.road.centerline.push_back(p);
+    if (i > 2) heading = std::clamp(heading + turn(rng), -0.8, 0.8);
+    p += 10.0 * Vec2(std::cos(heading), std::sin(heading));
+  }
+  const std::size_t n = sc.world.road.centerline.size();
+  sc.world.road.width_left.assign(n, 5.25);
+  sc.world.road.width_right.assign(n, 5.25);
+  sc.name = "random_road_seed" + std::to_string(seed);
+  sc.world.has_road = true;
+  place_obstacles(sc, obstacles, seed);
+  finish(sc, 2, speed, duration);
+  return sc;
+}
+
+Scenario track_scenario(const std::filesystem::path& csv, const std::string& name, int obstacles,
+                        std::uint64_t seed, double speed, double duration) {
+  Scenario sc;
+  sc.world.road = read_track_csv(csv);
+  sc.world.has_road = true;
+  sc.name = name + "_" + std::to_string(obstacles) + "obs_seed" + std::to_string(seed);
+  place_obstacles(sc, obstacles, seed);
+  finish(sc, 0, speed, duration);
+  return sc;
+}
+
+}  // namespace tentacles::studies
