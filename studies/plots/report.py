@@ -135,11 +135,19 @@ def main(results):
         w("are only compared where both families got past an obstacle or completed.\n")
         with open(cmp) as fc:
             w(fc.read())
+    pm = os.path.join(results, "compare_predict_moving", "compare.md")
+    if os.path.exists(pm):
+        w("## Moving obstacles: the plain grid against `predict_moving`\n")
+        w("The same runs with the moving obstacles' predicted positions (every 0.5 s over 3 s) projected into the grid.\n")
+        with open(pm) as fp:
+            w(fp.read().split("\n### The paper's claims")[0])
     tune = os.path.join(results, "tune", "tune.md")
     if os.path.exists(tune):
         w("## Offline tuning (NLopt)\n")
-        w("Train: obstacle_avoidance_6mps, narrow_gate_10mps, slalom_6mps; test: winding_road_6mps, narrow_gate_15mps,")
-        w("crossing_6mps. Every evaluation: `results/tune/log.csv`; the summary: `results/tune/tune.json`.\n")
+        w("Train: obstacle_avoidance_6mps, narrow_gate_10mps, slalom_6mps and the random roads of seeds 1 and 2; test:")
+        w("winding_road_6mps, narrow_gate_15mps, crossing_6mps and the random roads of seeds 3 and 4 (written to")
+        w("`results/tune/scenarios/`). Tuning never sees the test set. Every evaluation: `results/tune/log.csv`; the")
+        w("summary: `results/tune/tune.json`.\n")
         with open(tune) as ft:
             w(ft.read())
     with open(os.path.join(results, "engine", "tables.md")) as fmd:
