@@ -7,6 +7,7 @@ add_library(tentacles_studies STATIC
   study_sweep.cpp
   run_output.cpp
   scenario_gen.cpp
+  study_tracking.cpp
 )
 target_include_directories(tentacles_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacles_studies PUBLIC tentacles::core NLopt::nlopt PRIVATE tentacles_warnings)

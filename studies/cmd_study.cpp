@@ -9,6 +9,7 @@
 #include "study_engine.hpp"
 #include "study_fans.hpp"
 #include "study_sweep.hpp"
+#include "study_tracking.hpp"
 #include "study_tune.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/scenario_io.hpp"

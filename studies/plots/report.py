@@ -135,6 +135,12 @@ def main(results):
         w("are only compared where both families got past an obstacle or completed.\n")
         with open(cmp) as fc:
             w(fc.read())
+    tr = os.path.join(results, "tracking", "tracking.md")
+    if os.path.exists(tr):
+        w("## Tracking with the default gains (K = λ = 2 1/s, ρ previewed 1 s)\n")
+        with open(tr) as ft:
+            w(ft.read())
+        w("Pure pursuit settles inside a circle by about Ld²κ/2 (Ld its look-ahead), as geometry dictates.\n")
     pm = os.path.join(results, "compare_predict_moving", "compare.md")
     if os.path.exists(pm):
         w("## Moving obstacles: the plain grid against `predict_moving`\n")
