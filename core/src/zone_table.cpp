@@ -228,13 +228,18 @@ long scan_tentacle(const TableView& v, const TentacleZone& tz, const BitGrid& gr
   return -1;
 }
 
+// The grid words a union row covers (mirrored rows read from the other side).
+inline const std::uint64_t* union_row_words(const TableView& v, const BitGrid& grid,
+                                            const UnionRow& ur) {
+  return &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
+                     ur.word0];
+}
+
 // Union pass kernels: is any blocked cell inside the fan's union?
 bool union_hits_portable(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g =
-        &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
-                    ur.word0];
+    const std::uint64_t* g = union_row_words(v, grid, ur);
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     std::uint64_t acc = 0;
     for (int k = 0; k < ur.count; ++k) acc |= g[k] & m[k];
@@ -246,9 +251,7 @@ bool union_hits_portable(const TableView& v, const BitGrid& grid) {
 __attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g =
-        &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
-                    ur.word0];
+    const std::uint64_t* g = union_row_words(v, grid, ur);
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     __m256i acc = _mm256_setzero_si256();
     int k = 0;
@@ -266,9 +269,7 @@ __attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const B
 __attribute__((target("avx512f"))) bool union_hits_avx512(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g =
-        &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
-                    ur.word0];
+    const std::uint64_t* g = union_row_words(v, grid, ur);
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     for (int k = 0; k < ur.count; k += 8) {
       const int left = std::min(8, ur.count - k);
