@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "run_output.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/json_io.hpp"
 #include "tentacles/lidar.hpp"
@@ -28,8 +29,8 @@ void add_planner_param_options(CLI::App& cmd, PlannerParams& p) {
 
 Subcommand add_plan(CLI::App& app) {
   struct Options {
-    std::string grid, pointcloud, save_grid, format{"kitti"}, reference, family{"clothoid"},
-        engine{"reference"}, off_bin{"exact"};
+    std::string grid, pointcloud, save_grid, figure, camera, format{"kitti"}, reference,
+        family{"clothoid"}, engine{"reference"}, off_bin{"exact"};
     int threads{1};
     double speed{0.0}, steer{0.0};
     int grid_size{800};
@@ -80,6 +81,9 @@ Subcommand add_plan(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_option("--save-grid", o->save_grid,
                   "also write the ego grid as a map_server YAML + PGM");
+  cmd->add_option("--figure", o->figure,
+                  "also draw the grid, the fan and the chosen tentacle's zone (PNG), like Fig. 10");
+  cmd->add_option("--camera", o->camera, "with --figure: a camera image to show beside the grid");
   add_fan_param_options(*cmd, o->fan);
   add_planner_param_options(*cmd, o->planner);
 
@@ -113,6 +117,12 @@ Subcommand add_plan(CLI::App& app) {
             ec.off_bin = parse_off_bin(o->off_bin);
             Planner planner(family, o->fan, o->planner, grid.spec, ec);
             const Decision d = planner.plan(bits, o->speed, o->steer, ref);
+            if (!o->figure.empty()) {
+              if (!o->camera.empty() && !std::filesystem::exists(o->camera))
+                throw InputError(o->camera + ": file not found");
+              studies::write_plan_figure(o->figure, grid, planner.fan(), d,
+                                         o->grid.empty() ? o->pointcloud : o->grid, o->camera);
+            }
             if (o->json) {
               std::cout << decision_json(planner.fan(), d, to_string(engine)).dump() << "\n";
               return 0;

@@ -114,4 +114,48 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
   if (plots) run_plot_script("plot_run.py", {dir.string()});
 }
 
+void write_plan_figure(const std::filesystem::path& png, const OccupancyGrid& grid, const Fan& fan,
+                       const Decision& d, const std::string& source, const std::string& camera) {
+  const GridSpec& g = grid.spec;
+  json cells = json::array();
+  for (int iy = 0; iy < g.ny; ++iy) {
+    json row = json::array();
+    for (int ix = 0; ix < g.nx; ++ix) row.push_back(static_cast<int>(grid.at(ix, iy)));
+    cells.push_back(std::move(row));
+  }
+  json tentacles = json::array();
+  double reach = 10.0;
+  for (const Tentacle& t : fan.tentacles) {
+    const SampledPath sp = sample(t.path, 0.5);
+    json pts = json::array();
+    for (std::size_t k = 0; k < sp.size(); ++k) {
+      pts.push_back({sp.x[k], sp.y[k]});
+      reach = std::max(reach, std::hypot(sp.x[k], sp.y[k]));
+    }
+    tentacles.push_back(pts);
+  }
+  const double r = std::min(reach + 5.0, 60.0);
+  json j = {{"grid",
+             {{"nx", g.nx},
+              {"ny", g.ny},
+              {"resolution", g.resolution},
+              {"origin_x", g.origin_x},
+              {"origin_y", g.origin_y},
+              {"cells", cells}}},
+            {"view", {-5.0, r, -0.6 * r, 0.6 * r}},
+            {"tentacles", tentacles},
+            {"selected_points", tentacles[static_cast<std::size_t>(d.selected)]},
+            {"selected", d.selected},
+            {"fallback", d.fallback},
+            {"dc", fan.dc},
+            {"speed", fan.speed},
+            {"source", std::filesystem::path(source).filename().string()}};
+  const std::filesystem::path tmp = png.string() + ".plan.json";
+  write_file_atomic(tmp, j.dump());
+  std::vector<std::string> args = {tmp.string(), png.string()};
+  if (!camera.empty()) args.push_back(camera);
+  run_plot_script("plot_plan.py", args);
+  std::filesystem::remove(tmp);
+}
+
 }  // namespace tentacles::studies

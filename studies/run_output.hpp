@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "tentacles/grid.hpp"
 #include "tentacles/simulation.hpp"
 
 namespace tentacles::studies {
@@ -14,6 +15,10 @@ nlohmann::json run_json(const Scenario& s, const SimConfig& c, const RunResult& 
 // Writes DIR/metrics.json, DIR/trajectory.csv, DIR/snapshots.json; with `plots`, also the PNGs.
 void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
                const RunResult& r, bool plots);
+// Draws one plan like Fig. 10 (grid, fan, chosen tentacle and its zone, optional camera image).
+void write_plan_figure(const std::filesystem::path& png, const OccupancyGrid& grid, const Fan& fan,
+                       const Decision& d, const std::string& source, const std::string& camera);
+
 // Runs a plotting script of studies/plots with /usr/bin/python3; throws on failure.
 void run_plot_script(const std::string& script, const std::vector<std::string>& args);
 

@@ -165,8 +165,13 @@ PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat forma
       if (!std::isfinite(v[c]))
         throw InputError(path.string() + ": point " + std::to_string(i) + " coordinate " +
                          "xyz"[c] + " = " + show(v[c]) + " is not finite");
-    cloud.x[i] = v[0];
-    cloud.y[i] = v[1];
+    if (format == CloudFormat::nuscenes) {  // sensor x right, y forward → x forward, y left
+      cloud.x[i] = v[1];
+      cloud.y[i] = -v[0];
+    } else {
+      cloud.x[i] = v[0];
+      cloud.y[i] = v[1];
+    }
     cloud.z[i] = v[2];
   }
   return cloud;
@@ -188,6 +193,8 @@ void validate(const CloudParams& p) {
   require_finite("mount_x", p.mount_x);
   require_finite("mount_y", p.mount_y);
   require_non_negative("blind_radius", p.blind_radius);
+  require_non_negative("self_half_length", p.self_half_length);
+  require_non_negative("self_half_width", p.self_half_width);
 }
 
 OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const CloudParams& p) {
@@ -203,6 +210,8 @@ OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const
   for (std::size_t i = 0; i < cloud.x.size(); ++i) {
     const double height = cloud.z[i] + p.sensor_height;
     if (height > p.obstacle_max_height) continue;
+    if (std::abs(cloud.x[i]) <= p.self_half_length && std::abs(cloud.y[i]) <= p.self_half_width)
+      continue;  // the ego car
     const double px = cloud.x[i] + p.mount_x, py = cloud.y[i] + p.mount_y;
     const bool obstacle = height >= p.obstacle_min_height;
     // Free along the ray, up to the cell before its end.

@@ -171,6 +171,16 @@ def main(results):
         d = f"runs/{name}_clothoid/signals.png"
         if os.path.exists(os.path.join(results, d)):
             w(f"clothoid, dynamic variables: ![signals]({d})\n")
+    for name in ["kitti", "nuscenes"]:
+        pj = os.path.join(results, "real", f"{name}_plan.json")
+        if os.path.exists(pj):
+            pl = load(pj)
+            nav = sum(t["navigable"] for t in pl["tentacles"])
+            w(f"### Real frame: {name} (Fig. 10)\n")
+            w(f"`tentacles plan --pointcloud … --format {name} --speed 3`: {nav} of {len(pl['tentacles'])} tentacles navigable, "
+              f"tentacle {pl['selected']} chosen{' (fallback)' if pl['fallback'] else ''}. Green free, red occupied, blue unknown "
+              f"(counted as occupied); white: the fan, the chosen tentacle and its zone.\n")
+            w(f"![{name}](real/{name}_plan.png)\n")
     for d, title in [("tune/convergence.png", "Tuning convergence"), ("sweep_a0_a2/sweep.png", "Sweep a0 × a2 (obstacle avoidance, slalom)"),
                      ("sweep_dc_speed/sweep.png", "Sweep dc scale × speed (narrow gate)")]:
         if os.path.exists(os.path.join(results, d)):

@@ -37,10 +37,11 @@ enum class CloudFormat { kitti, nuscenes };
 CloudFormat parse_cloud_format(const std::string& name);
 
 struct PointCloud {
-  std::vector<float> x, y, z;  // sensor frame: x forward, y left, z up [m]
+  std::vector<float> x, y, z;  // sensor axes turned to x forward, y left, z up [m]
 };
 
-// KITTI: float32 x, y, z, reflectance; nuScenes: float32 x, y, z, intensity, ring. Refuses a
+// KITTI: float32 x, y, z, reflectance (x forward, y left); nuScenes LIDAR_TOP: float32 x, y, z,
+// intensity, ring, with x to the right and y forward, turned here to x forward, y left. Refuses a
 // size that is not a whole number of points, non-finite coordinates and oversized files.
 PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat format);
 
@@ -54,6 +55,10 @@ struct CloudParams {
   // stands there and the lowest beam cannot see the ground (KITTI: 1.73/tan 24.8° ≈ 3.7 m).
   double blind_radius{4.0};     // [m]
   bool unobserved_free{false};  // cells no ray reached: unknown (default) or free
+  // Returns from the ego vehicle itself (roof, mirrors) are dropped: points inside this box
+  // around the sensor [m] (nuScenes sweeps keep them; KITTI's start beyond 3.6 m).
+  double self_half_length{2.6};
+  double self_half_width{1.1};
 };
 
 CloudParams default_cloud_params(CloudFormat format);

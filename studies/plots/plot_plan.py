@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""Draws one plan like the paper's Fig. 10: the ego grid (free, occupied, unknown), the fan, the
+chosen tentacle and its classification zone, and the camera image beside it.
+Usage: plot_plan.py PLAN.json OUT.png [CAMERA_IMAGE]"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.image as mpimg  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+
+
+def main(plan_path, out, camera=None):
+    with open(plan_path) as f:
+        p = json.load(f)
+    g = p["grid"]
+    nx, ny, res, ox, oy = g["nx"], g["ny"], g["resolution"], g["origin_x"], g["origin_y"]
+    cells = g["cells"]  # rows from iy = 0 upward: 0 free, 1 occupied, 2 unknown
+    view = p["view"]  # [xmin, xmax, ymin, ymax]
+    i0 = max(0, int((view[0] - ox) / res)); i1 = min(nx, int((view[1] - ox) / res))
+    j0 = max(0, int((view[2] - oy) / res)); j1 = min(ny, int((view[3] - oy) / res))
+    img = [[cells[j][i] for i in range(i0, i1)] for j in range(j0, j1)]
+    ncols = 2 if camera else 1
+    fig, axes = plt.subplots(1, ncols, figsize=(8 * ncols, 7), squeeze=False)
+    ax = axes[0][0]
+    cmap = ListedColormap(["#3a9d3a", "#d62728", "#1f5fbf"])  # green free, red occupied, blue unknown (Fig. 2)
+    ax.imshow(img, origin="lower", cmap=cmap, vmin=0, vmax=2, interpolation="nearest",
+              extent=[ox + i0 * res, ox + i1 * res, oy + j0 * res, oy + j1 * res])
+    for t in p["tentacles"]:
+        ax.plot([q[0] for q in t], [q[1] for q in t], color="white", lw=0.4, alpha=0.5)
+    sel = p["selected_points"]
+    ax.plot([q[0] for q in sel], [q[1] for q in sel], color="white", lw=2.0)
+    # The support area (classification zone) of the chosen tentacle, like Fig. 10a's white area.
+    for q in sel[::4]:
+        ax.add_patch(plt.Circle((q[0], q[1]), p["dc"], color="white", alpha=0.12, lw=0))
+    ax.set_xlim(view[0], view[1]); ax.set_ylim(view[2], view[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m] (forward)"); ax.set_ylabel("y [m] (left)")
+    ax.set_title(f"{p['source']}: v = {p['speed']} m/s, tentacle {p['selected']}"
+                 f"{' (fallback)' if p['fallback'] else ''}, dc = {p['dc']:.2f} m", fontsize=9)
+    if camera:
+        axes[0][1].imshow(mpimg.imread(camera))
+        axes[0][1].axis("off")
+        axes[0][1].set_title("camera", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:])
