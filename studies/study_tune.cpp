@@ -205,6 +205,15 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   header += ",objective";
   for (const auto& s : train.scenarios) header += "," + s.name;
   if (o.resume && std::filesystem::exists(log_path)) {
+    // A study killed while writing leaves at most one partial last line: drop it (that evaluation
+    // is computed again).
+    {
+      std::string text = read_file(log_path);
+      if (!text.empty() && text.back() != '\n') {
+        text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+        write_file_atomic(log_path, text);
+      }
+    }
     std::ifstream in(log_path);
     std::string first_line;
     std::getline(in, first_line);

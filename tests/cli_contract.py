@@ -203,5 +203,32 @@ check(t2["params"] == t["params"] and t2["train"] == t["train"] and t2["test"] =
 check(run("tune", "--train", short, "--test", short, "--algorithm", "NOPE", "--out", tdir).returncode == 2, "tune: bad algorithm")
 check(run("tune", "--train", short, "--test", short, "--params", "a9", "--out", tdir).returncode == 2, "tune: bad param")
 
+# A tuning study killed with SIGKILL loses at most the evaluation in flight and resumes to the
+# same result as an uninterrupted run.
+import signal
+import time
+kdir, udir = os.path.join(tmp, "killed"), os.path.join(tmp, "uninterrupted")
+kargs = ["tune", "--train", short + "," + short, "--test", short, "--params", "a0,Lc", "--algorithm", "LN_SBPLX", "--budget", "10"]
+check(run(*kargs, "--out", udir).returncode == 0, "uninterrupted tune")
+proc = subprocess.Popen([BIN, *kargs, "--out", kdir], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+deadline = time.time() + 120
+while time.time() < deadline:
+    try:
+        if len(open(os.path.join(kdir, "log.csv")).read().splitlines()) >= 4:
+            break
+    except FileNotFoundError:
+        pass
+    time.sleep(0.05)
+proc.send_signal(signal.SIGKILL)
+proc.wait()
+with open(os.path.join(kdir, "log.csv"), "a") as f:
+    f.write("7,0.3")  # as if killed in the middle of writing a line
+r = run(*kargs, "--out", kdir, "--resume")
+check(r.returncode == 0, f"resume after SIGKILL: {r.stderr}")
+ku, kk = json.load(open(os.path.join(udir, "tune.json"))), json.load(open(os.path.join(kdir, "tune.json")))
+check(kk["resumed_evaluations"] >= 3, f"resumed {kk['resumed_evaluations']} evaluations")
+check(kk["params"] == ku["params"] and kk["train"] == ku["train"], "resumed study reaches the uninterrupted result")
+check(open(os.path.join(kdir, "log.csv")).read() == open(os.path.join(udir, "log.csv")).read(), "the logs agree line for line")
+
 print(f"cli_contract: {'ok' if failures == 0 else str(failures) + ' failures'}")
 sys.exit(1 if failures else 0)
