@@ -91,33 +91,21 @@ double FanTables::build_all(int threads) {
 }
 
 std::size_t FanTables::bytes() const {
-  std::size_t total = slots_.capacity() * sizeof(void*);
-  for (const auto& s : slots_) {
-    total += sizeof(Slot) + s->poses.capacity() * sizeof(Pose);
-    for (const Tentacle& t : s->fan.tentacles)
-      total += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
-  }
-  // Each shared zone table counts once, by its owner: the clothoid bins that are not mirrored,
-  // or m = 0 for the steering-free families.
-  for (int k = 0; k <= K_; ++k)
-    for (int m = -M_; m <= M_; ++m) {
-      const Slot& s = *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)];
-      if (!s.zones) continue;
-      const bool owner = family_ == Family::clothoid ? !s.mirrored : m == 0;
-      if (owner) total += s.zones->bytes();
-    }
-  return total;
+  return memory().total;
 }
 
 FanTables::Memory FanTables::memory() const {
-  Memory mem{0, 0, 0, 0, 0};
+  Memory mem{0, 0, 0, 0, 0, slots_.capacity() * sizeof(void*)};
   for (int k = 0; k <= K_; ++k)
     for (int m = -M_; m <= M_; ++m) {
       const Slot& s = *slots_[static_cast<std::size_t>(k) * (2 * M_ + 1) + (m + M_)];
       mem.fans += sizeof(Slot) + s.poses.capacity() * sizeof(Pose);
       for (const Tentacle& t : s.fan.tentacles)
         mem.fans += sizeof(Tentacle) + t.path.segments.capacity() * sizeof(Clothoid);
+      // Each shared zone table counts once, by its owner: the clothoid bins that are not mirrored,
+      // or m = 0 for the steering-free families.
       if (!s.zones || (family_ == Family::clothoid ? s.mirrored : m != 0)) continue;
+      mem.zones_total += s.zones->bytes();
       mem.runs += s.zones->runs.capacity() * sizeof(ZoneRun);
       mem.chunks += s.zones->chunks.capacity() * sizeof(ZoneChunk) +
                     s.zones->tentacles.capacity() * sizeof(TentacleZone);
@@ -125,6 +113,7 @@ FanTables::Memory FanTables::memory() const {
       mem.unions +=
           s.zones->union_rows.capacity() * sizeof(UnionRow) + s.zones->union_masks.capacity() * 8;
     }
+  mem.total += mem.fans + mem.zones_total;
   return mem;
 }
 

@@ -263,14 +263,14 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
         out.snapshots.push_back(std::move(snap));
       }
     }
-    steer_cmd = steering_command(cfg.controller, cfg.vehicle, st, path);
     const TrackedPath::Projection proj = path.project(st.x, st.y);
+    steer_cmd = steering_command(cfg.controller, cfg.vehicle, st, path, proj);
 
     // Metrics at this control step.
     const std::vector<Vec2> fp = footprint(cfg.vehicle, pose);
-    const World now = sc.world.at(t);
-    for (std::size_t k = 0; k < now.obstacles.size(); ++k) {
-      const Obstacle& o = now.obstacles[k];
+    // The obstacles at time t (World::at would copy the road too, every control step).
+    for (std::size_t k = 0; k < sc.world.obstacles.size(); ++k) {
+      const Obstacle o = sc.world.obstacles[k].at(t);
       if ((o.center - Vec2(st.x, st.y)).norm() > 60.0 && o.shape != Obstacle::Shape::polygon)
         continue;
       const double d = footprint_distance(fp, o);

@@ -105,7 +105,11 @@ double pure_pursuit_steering(const ControllerParams& c, const VehicleParams& v,
 
 double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,
                         const TrackedPath& path) {
-  const TrackedPath::Projection proj = path.project(s.x, s.y);
+  return steering_command(c, v, s, path, path.project(s.x, s.y));
+}
+
+double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,
+                        const TrackedPath& path, const TrackedPath::Projection& proj) {
   if (c.law != "ii") return pure_pursuit_steering(c, v, s, path, proj);
   const double rho = c.preview_time > 0.0
                          ? path.kappa_at(proj.s + c.preview_time * std::max(s.vx, 0.0))

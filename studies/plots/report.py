@@ -126,36 +126,35 @@ def main(results):
         w(f"\nAll tables built in one call: {tb['build_s']:.2f} s, {tb['bytes_MB']:.1f} MB (runs {tb['runs_MB']:.1f}, "
           f"offsets {tb['offsets_MB']:.1f}, chunks {tb['chunks_MB']:.1f}, unions {tb['unions_MB']:.1f}, fans {tb['fans_MB']:.1f} MB).")
     w("")
-    cmp = os.path.join(results, "compare", "compare.md")
-    if os.path.exists(cmp):
-        w("## Clothoid versus circular tentacles (closed loop, shipped scenarios)\n")
-        w("Fast engine, nearest bin, I&I controller, sensor `map`. Every run: `results/compare/compare.{json,csv}`.")
-        w("The circular fan's classification radius is 2 × vehicle width = 3.6 m (the issue's definition): its zone is")
-        w("7.2 m wide, wider than any gap in these scenarios, so the circular planner mostly stops in fallback; the claims")
-        w("are only compared where both families got past an obstacle or completed.\n")
-        with open(cmp) as fc:
-            w(fc.read())
-    tr = os.path.join(results, "tracking", "tracking.md")
-    if os.path.exists(tr):
-        w("## Tracking with the default gains (K = λ = 2 1/s, ρ previewed 1 s)\n")
-        with open(tr) as ft:
-            w(ft.read())
-        w("Pure pursuit settles inside a circle by about Ld²κ/2 (Ld its look-ahead), as geometry dictates.\n")
-    pm = os.path.join(results, "compare_predict_moving", "compare.md")
-    if os.path.exists(pm):
-        w("## Moving obstacles: the plain grid against `predict_moving`\n")
-        w("The same runs with the moving obstacles' predicted positions (every 0.5 s over 3 s) projected into the grid.\n")
-        with open(pm) as fp:
-            w(fp.read().split("\n### The paper's claims")[0])
-    tune = os.path.join(results, "tune", "tune.md")
-    if os.path.exists(tune):
-        w("## Offline tuning (NLopt)\n")
-        w("Train: obstacle_avoidance_6mps, narrow_gate_10mps, slalom_6mps and the random roads of seeds 1 and 2; test:")
-        w("winding_road_6mps, narrow_gate_15mps, crossing_6mps and the random roads of seeds 3 and 4 (written to")
-        w("`results/tune/scenarios/`). Tuning never sees the test set. Every evaluation: `results/tune/log.csv`; the")
-        w("summary: `results/tune/tune.json`.\n")
-        with open(tune) as ft:
-            w(ft.read())
+    def section(rel, title, intro, after="", cut=None):
+        """A section from one of the study's markdown files, when the study wrote it."""
+        path = os.path.join(results, rel)
+        if not os.path.exists(path):
+            return
+        w(f"## {title}\n")
+        if intro:
+            w(intro + "\n")
+        with open(path) as fs:
+            text = fs.read()
+        w(text.split(cut)[0] if cut else text)
+        if after:
+            w(after + "\n")
+
+    section("compare/compare.md", "Clothoid versus circular tentacles (closed loop, shipped scenarios)",
+            "Fast engine, nearest bin, I&I controller, sensor `map`. Every run: `results/compare/compare.{json,csv}`.\n"
+            "The circular fan's classification radius is 2 × vehicle width = 3.6 m (the issue's definition): its zone is\n"
+            "7.2 m wide, wider than any gap in these scenarios, so the circular planner mostly stops in fallback; the claims\n"
+            "are only compared where both families got past an obstacle or completed.")
+    section("tracking/tracking.md", "Tracking with the default gains (K = λ = 2 1/s, ρ previewed 1 s)", "",
+            after="Pure pursuit settles inside a circle by about Ld²κ/2 (Ld its look-ahead), as geometry dictates.")
+    section("compare_predict_moving/compare.md", "Moving obstacles: the plain grid against `predict_moving`",
+            "The same runs with the moving obstacles' predicted positions (every 0.5 s over 3 s) projected into the grid.",
+            cut="\n### The paper's claims")
+    section("tune/tune.md", "Offline tuning (NLopt)",
+            "Train: obstacle_avoidance_6mps, narrow_gate_10mps, slalom_6mps and the random roads of seeds 1 and 2; test:\n"
+            "winding_road_6mps, narrow_gate_15mps, crossing_6mps and the random roads of seeds 3 and 4 (written to\n"
+            "`results/tune/scenarios/`). Tuning never sees the test set. Every evaluation: `results/tune/log.csv`; the\n"
+            "summary: `results/tune/tune.json`.")
     with open(os.path.join(results, "engine", "tables.md")) as fmd:
         w("## Tables and off-bin states\n")
         w(fmd.read())

@@ -45,7 +45,9 @@ class FanTables {
 
   std::size_t bytes() const;  // zones, fans and poses held now
   struct Memory {
-    std::size_t runs, chunks, offsets, unions, fans;  // [bytes]
+    std::size_t runs, chunks, offsets, unions, fans;  // [bytes], the parts
+    std::size_t total;        // [bytes] everything held: fans, zone tables, the slot array
+    std::size_t zones_total;  // [bytes] the zone tables whole (ZoneTable::bytes())
   };
   Memory memory() const;
   std::size_t built_tables() const;

@@ -57,5 +57,8 @@ double pure_pursuit_steering(const ControllerParams& c, const VehicleParams& v,
 
 double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,
                         const TrackedPath& path);
+// The same, with the vehicle's projection onto the path already made.
+double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,
+                        const TrackedPath& path, const TrackedPath::Projection& proj);
 
 }  // namespace tentacles
