@@ -11,6 +11,7 @@ find_package(OpenMP REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
+find_package(pugixml REQUIRED)
 
 # ISO C++ (no GNU extensions) and no FMA contraction: the engines must agree to the last bit.
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -18,6 +18,7 @@ add_library(tentacles_core
   src/tracking.cpp
   src/simulation.cpp
   src/scenario_io.cpp
+  src/commonroad.cpp
   src/io.cpp
   src/json_io.cpp
   src/provenance.cpp
@@ -28,7 +29,7 @@ target_include_directories(tentacles_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_compile_features(tentacles_core PUBLIC cxx_std_20)
 target_link_libraries(tentacles_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-  PRIVATE tentacles_warnings yaml-cpp PNG::PNG)
+  PRIVATE tentacles_warnings yaml-cpp PNG::PNG pugixml::pugixml)
 
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS

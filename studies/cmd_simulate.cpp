@@ -1,10 +1,13 @@
 // tentacles simulate: one scenario in closed loop.
+#include <cmath>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "run_output.hpp"
+#include "tentacles/commonroad.hpp"
 #include "tentacles/error.hpp"
+#include "tentacles/io.hpp"
 #include "tentacles/scenario_io.hpp"
 
 namespace tentacles::cli {
@@ -51,7 +54,7 @@ void apply_cli_overrides(const SimOptions& o, SimConfig& c) {
 
 Subcommand add_simulate(CLI::App& app) {
   struct Options {
-    std::string scenario, out;
+    std::string scenario, out, solution, cost{"SM1"};
     bool json{false}, no_plots{false};
     SimOptions sim;
   };
@@ -60,6 +63,10 @@ Subcommand add_simulate(CLI::App& app) {
   cmd->add_option("--scenario", o->scenario, "scenario JSON")->required();
   cmd->add_option("--out", o->out, "folder for metrics.json, trajectory.csv and the plots");
   cmd->add_flag("--json", o->json, "print the metrics as one JSON object");
+  cmd->add_option("--solution", o->solution,
+                  "CommonRoad scenarios: write the ego trajectory as a CommonRoad solution file");
+  cmd->add_option("--cost", o->cost, "cost function named in the solution's benchmark id")
+      ->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "with --out, skip the PNG plots");
   add_sim_options(*cmd, o->sim);
   return {
@@ -67,7 +74,13 @@ Subcommand add_simulate(CLI::App& app) {
         SimConfig cfg = make_config(o->sim);
         const Scenario sc = load_scenario(o->scenario, cfg, o->sim.data_root);
         apply_cli_overrides(o->sim, cfg);
+        if (!o->solution.empty() && !sc.commonroad)
+          throw InputError("--solution: " + o->scenario + " is not a CommonRoad scenario (.xml)");
+        if (!o->solution.empty())  // a bad --cost fails before the run
+          (void)commonroad_solution_xml(sc, {}, cfg.vehicle, o->cost);
         const RunResult r = simulate(sc, cfg);
+        if (!o->solution.empty())
+          write_file_atomic(o->solution, commonroad_solution_xml(sc, r.rows, cfg.vehicle, o->cost));
         if (!o->out.empty()) studies::write_run(o->out, sc, cfg, r, !o->no_plots);
         const nlohmann::json j = studies::run_json(sc, cfg, r);
         if (o->json) {
@@ -82,6 +95,16 @@ Subcommand add_simulate(CLI::App& app) {
               m.collision ? m.collision_with.c_str() : "", m.time, m.distance, m.min_clearance,
               m.rms_lateral_error, m.fallback_cycles, m.latency_p50_us,
               m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0);
+          if (m.has_goal)
+            std::printf(
+                "  goal %s%s\n", m.goal_reached ? "reached at " : "not reached",
+                m.goal_reached ? (show(std::round(m.goal_time * 100) / 100) + " s").c_str() : "");
+          if (!m.costs.empty()) {
+            std::printf("  costs:");
+            for (std::size_t k = 0; k < 4 && k < m.costs.size(); ++k)
+              std::printf(" %s %.4g", m.costs[k].first.c_str(), m.costs[k].second);
+            std::printf("\n");
+          }
         }
         return 0;
       }};

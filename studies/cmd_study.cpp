@@ -11,6 +11,8 @@
 #include "study_sweep.hpp"
 #include "study_tracking.hpp"
 #include "study_tune.hpp"
+#include "tentacles/commonroad.hpp"
+#include "tentacles/data_root.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/scenario_io.hpp"
 
@@ -96,6 +98,29 @@ Subcommand add_study(CLI::App& app) {
         std::cout << studies::run_sweep({{"dc", 0.7, 1.5, 5}, {"speed", 6.0, 15.0, 4}},
                                         {dir + "narrow_gate_10mps.json"}, base, o->data_root, 2,
                                         std::filesystem::path(o->out) / "sweep_dc_speed", true);
+        // Real data: every CommonRoad scenario of the data root, per family, with a figure and a
+        // solution file per run.
+        {
+          const std::filesystem::path real = std::filesystem::path(o->out) / "real";
+          const auto files =
+              studies::scenario_list(dataset_path("commonroad/scenarios", o->data_root).string());
+          const std::vector<Family> fams = {Family::clothoid, Family::circular, Family::vh2008};
+          std::cout << "\n"
+                    << studies::write_comparison(
+                           real / "commonroad",
+                           studies::run_comparison(files, fams, base, o->data_root, 2), base, 2);
+          for (const auto& f : files)
+            for (const Family fam : fams) {
+              SimConfig c = base;
+              c.family = fam;
+              const Scenario sc = load_scenario(f, c, o->data_root);
+              const RunResult r = simulate(sc, c);
+              const std::string name = sc.name + "_" + to_string(fam);
+              studies::write_run(real / "commonroad_runs" / name, sc, c, r, true);
+              write_file_atomic(real / "commonroad_runs" / name / "solution.xml",
+                                commonroad_solution_xml(sc, r.rows, c.vehicle, "SM1"));
+            }
+        }
         // The paper's figures: trajectories and dynamic variables per family (Figs. 7 and 8),
         // and the gate.
         for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "tentacles/commonroad.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/provenance.hpp"
@@ -26,38 +27,65 @@ json metrics_json(const RunMetrics& m) {
     lsd.push_back(number_or_null(d));
     if (std::isfinite(d)) lsd_min = std::min(lsd_min, d);
   }
-  return {{"collision", m.collision},
-          {"collision_with", m.collision ? json(m.collision_with) : json(nullptr)},
-          {"collision_time", m.collision ? json(m.collision_time) : json(nullptr)},
-          {"completed", m.completed},
-          {"time", m.time},
-          {"distance", m.distance},
-          {"min_clearance", number_or_null(m.min_clearance)},
-          {"lateral_security_distance", lsd},
-          {"lateral_security_distance_min", number_or_null(lsd_min)},
-          {"rms_lateral_error", m.rms_lateral_error},
-          {"max_lateral_error", m.max_lateral_error},
-          {"rms_yaw_rate", m.rms_yaw_rate},
-          {"max_yaw_rate", m.max_yaw_rate},
-          {"rms_yaw_accel", m.rms_yaw_accel},
-          {"max_sideslip", m.max_sideslip},
-          {"rms_steering_rate", m.rms_steering_rate},
-          {"max_lateral_accel", m.max_lateral_accel},
-          {"rms_jerk", m.rms_jerk},
-          {"rms_accel", m.rms_accel},
-          {"rms_steer", m.rms_steer},
-          {"fallback_cycles", m.fallback_cycles},
-          {"plan_cycles", m.plan_cycles},
-          {"planning_latency_us",
-           {{"p50", m.latency_p50_us}, {"p99", m.latency_p99_us}, {"max", m.latency_max_us}}},
-          {"wall_seconds", m.wall_seconds},
-          {"real_time_factor", m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0}};
+  json j = {{"collision", m.collision},
+            {"collision_with", m.collision ? json(m.collision_with) : json(nullptr)},
+            {"collision_time", m.collision ? json(m.collision_time) : json(nullptr)},
+            {"collision_speed", m.collision ? json(m.collision_speed) : json(nullptr)},
+            {"collision_side",
+             m.collision && !m.collision_side.empty() ? json(m.collision_side) : json(nullptr)},
+            {"collision_moving", m.collision ? json(m.collision_moving) : json(nullptr)},
+            {"completed", m.completed},
+            {"time", m.time},
+            {"distance", m.distance},
+            {"min_clearance", number_or_null(m.min_clearance)},
+            {"lateral_security_distance", lsd},
+            {"lateral_security_distance_min", number_or_null(lsd_min)},
+            {"rms_lateral_error", m.rms_lateral_error},
+            {"max_lateral_error", m.max_lateral_error},
+            {"rms_yaw_rate", m.rms_yaw_rate},
+            {"max_yaw_rate", m.max_yaw_rate},
+            {"rms_yaw_accel", m.rms_yaw_accel},
+            {"max_sideslip", m.max_sideslip},
+            {"rms_steering_rate", m.rms_steering_rate},
+            {"max_lateral_accel", m.max_lateral_accel},
+            {"rms_jerk", m.rms_jerk},
+            {"rms_accel", m.rms_accel},
+            {"rms_steer", m.rms_steer},
+            {"fallback_cycles", m.fallback_cycles},
+            {"plan_cycles", m.plan_cycles},
+            {"planning_latency_us",
+             {{"p50", m.latency_p50_us}, {"p99", m.latency_p99_us}, {"max", m.latency_max_us}}},
+            {"wall_seconds", m.wall_seconds},
+            {"real_time_factor", m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0}};
+  if (m.has_goal) {
+    j["goal_reached"] = m.goal_reached;
+    j["goal_time"] = number_or_null(m.goal_time);
+  }
+  if (!m.costs.empty()) {
+    json c = json::object();
+    for (const auto& [k, v] : m.costs) c[k] = v;
+    j["commonroad_costs"] = c;
+  }
+  return j;
 }
 
 json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
   json j = metrics_json(r.metrics);
   j["scenario"] = s.name;
   j["scenario_file"] = s.source;
+  if (s.commonroad) {
+    const CommonRoadInfo& cr = *s.commonroad;
+    j["commonroad"] = {{"benchmark_id", cr.benchmark_id},
+                       {"planning_problem", cr.planning_problem_id},
+                       {"time_step", cr.dt},
+                       {"lanelets", cr.lanelets.size()},
+                       {"static_obstacles", cr.static_obstacles},
+                       {"dynamic_obstacles", cr.dynamic_obstacles},
+                       {"traffic_lights", cr.traffic_lights},
+                       {"route", cr.route},
+                       {"target_speed", s.target_speed},
+                       {"notes", cr.notes}};
+  }
   j["family"] = to_string(c.family);
   j["provenance"] = provenance(c.engine.threads, c.seed, sim_config_json(c));
   return j;
@@ -109,6 +137,33 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
   json ref = json::array();
   for (const Vec2& p : s.reference.points) ref.push_back({p.x(), p.y()});
   world["reference"] = ref;
+  // Lanelet maps: the lanes near the run, and every obstacle where it was at the run's end.
+  auto round2 = [](const Vec2& p) {
+    return json{std::round(p.x() * 100) / 100, std::round(p.y() * 100) / 100};
+  };
+  auto near_run = [&](const std::vector<Vec2>& poly) {
+    for (const Vec2& q : poly)
+      for (std::size_t k = 0; k < r.rows.size(); k += 10)
+        if ((q - Vec2(r.rows[k].x, r.rows[k].y)).norm() < 80.0) return true;
+    return false;
+  };
+  world["lanes"] = json::array();
+  for (const auto& lane : s.world.lanes)
+    if (near_run(lane)) {
+      json poly = json::array();
+      for (const Vec2& q : lane) poly.push_back(round2(q));
+      world["lanes"].push_back(poly);
+    }
+  if (!s.world.lanes.empty()) {
+    world["obstacles_end"] = json::array();
+    const double t_end = r.rows.empty() ? 0.0 : r.rows.back().t;
+    for (const Obstacle& o : s.world.obstacles)
+      if (o.present_at(t_end) && o.shape != Obstacle::Shape::circle) {
+        json poly = json::array();
+        for (const Vec2& q : o.at(t_end).outline()) poly.push_back(round2(q));
+        world["obstacles_end"].push_back(poly);
+      }
+  }
   write_file_atomic(dir / "snapshots.json",
                     json{{"world", world}, {"snapshots", snaps}}.dump() + "\n");
   if (plots) run_plot_script("plot_run.py", {dir.string()});

@@ -24,9 +24,10 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
   std::error_code ec;
   if (std::filesystem::is_directory(arg, ec)) {
     for (const auto& e : std::filesystem::directory_iterator(arg))
-      if (e.path().extension() == ".json") out.push_back(e.path());
+      if (e.path().extension() == ".json" || e.path().extension() == ".xml")
+        out.push_back(e.path());
     std::sort(out.begin(), out.end());
-    if (out.empty()) throw InputError(arg + ": no scenario (.json) files in this folder");
+    if (out.empty()) throw InputError(arg + ": no scenario (.json, .xml) files in this folder");
     return out;
   }
   if (std::filesystem::path(arg).extension() == ".txt") {
@@ -44,6 +45,9 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
       if (p.is_relative()) p = list.parent_path() / p;
       if (!std::filesystem::exists(p))
         throw InputError(arg + ":" + std::to_string(number) + ": " + line + ": file not found");
+      if (p.extension() != ".json" && p.extension() != ".xml")
+        throw InputError(arg + ":" + std::to_string(number) + ": " + line +
+                         ": not a scenario file (.json or CommonRoad .xml)");
       out.push_back(p);
     }
     if (out.empty()) throw InputError(arg + ": lists no scenario");
@@ -54,6 +58,9 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
   while (std::getline(ss, item, ','))
     if (!item.empty()) {
       if (!std::filesystem::exists(item)) throw InputError(item + ": file not found");
+      const auto ext = std::filesystem::path(item).extension();
+      if (ext != ".json" && ext != ".xml")
+        throw InputError(item + ": not a scenario file (.json or CommonRoad .xml)");
       out.push_back(item);
     }
   if (out.empty()) throw InputError("scenarios = '" + arg + "' names no file");

@@ -8,6 +8,7 @@ add_executable(tentacles_tests
   test_engines.cpp
   test_simulation.cpp
   test_studies.cpp
+  test_commonroad.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})
@@ -17,7 +18,7 @@ else()
 endif()
 target_compile_definitions(tentacles_tests PRIVATE TENTACLES_TEST_DATA_ROOT="${TENTACLES_TEST_DATA_ROOT}"
                                                   TENTACLES_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(tentacles_tests PRIVATE tentacles::core tentacles_studies GTest::gtest_main tentacles_warnings)
+target_link_libraries(tentacles_tests PRIVATE tentacles::core tentacles_studies GTest::gtest_main tentacles_warnings pugixml::pugixml)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
 
 # The command line's contract: exit codes and JSON output, through the real binary.

@@ -170,6 +170,34 @@ for args in [["--scenario", bad], ["--scenario", os.path.join(tmp, "none.json")]
     check(r.returncode == 2 and r.stderr.strip() != "" and r.stdout == "", f"simulate {args}: exit {r.returncode}")
 r = run("simulate", "--scenario", bad)
 check("/obstacles/0/radius" in r.stderr, "the error names the JSON pointer")
+# CommonRoad: a real file runs and writes a solution; broken ones exit 2 with the file and line.
+data_root = os.environ.get("TENTACLES_DATA_ROOT") or os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "datasets")
+cr_dir = os.path.join(data_root, "commonroad", "scenarios")
+if os.path.isdir(cr_dir):
+    tut = os.path.join(cr_dir, "ZAM_Tutorial-1_2_T-1.xml")
+    sol = os.path.join(tmp, "solution.xml")
+    r = run("simulate", "--scenario", tut, "--solution", sol, "--json")
+    check(r.returncode == 0 and os.path.exists(sol), f"simulate CommonRoad: {r.stderr}")
+    m = json.loads(r.stdout)
+    check("goal_reached" in m and "commonroad_costs" in m and set(m["commonroad_costs"]) >= {"JB1", "SA1", "SM1", "WX1"},
+          "CommonRoad metrics: goal and costs")
+    check("KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a" in open(sol).read(), "solution benchmark id")
+    text = open(tut).read()
+    for name, broken, frag in [("v2018b.xml", text.replace('commonRoadVersion="2020a"', 'commonRoadVersion="2018b"'), "2018b"),
+                               ("nan.xml", text.replace("<x>15.0</x>", "<x>nan</x>", 1), "nan"),
+                               ("cut.xml", text[: len(text) // 3], "XML error")]:
+        bad_xml = os.path.join(tmp, name)
+        open(bad_xml, "w").write(broken)
+        sol2 = os.path.join(tmp, name + ".solution.xml")
+        r = run("simulate", "--scenario", bad_xml, "--solution", sol2)
+        check(r.returncode == 2 and name in r.stderr and frag in r.stderr and not os.path.exists(sol2),
+              f"simulate {name}: exit {r.returncode}, {r.stderr.strip()}")
+    r = run("simulate", "--scenario", short, "--solution", os.path.join(tmp, "x.xml"))
+    check(r.returncode == 2 and "not a CommonRoad scenario" in r.stderr, "--solution needs a CommonRoad scenario")
+    r = run("simulate", "--scenario", tut, "--solution", os.path.join(tmp, "y.xml"), "--cost", "ZZ1")
+    check(r.returncode == 2 and not os.path.exists(os.path.join(tmp, "y.xml")), "--cost checked before the run")
+else:
+    check(False, f"no CommonRoad data at {cr_dir}")
 gen = os.path.join(tmp, "gen.json")
 r = run("generate", "--obstacles", "3", "--seed", "5", "--out", gen)
 check(r.returncode == 0 and os.path.exists(gen), f"generate: {r.stderr}")

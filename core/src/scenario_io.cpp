@@ -4,6 +4,7 @@
 #include <functional>
 #include <set>
 
+#include "tentacles/commonroad.hpp"
 #include "tentacles/csv.hpp"
 #include "tentacles/data_root.hpp"
 #include "tentacles/error.hpp"
@@ -437,6 +438,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
 
 Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
                        const std::string& data_root_flag) {
+  if (path.extension() == ".xml") return load_commonroad(path);
   const std::string text = read_file(path, std::size_t(1) << 28);
   if (text.empty()) throw InputError(path.string() + ": empty file");
   return parse_scenario(text, path.string(), config, path.parent_path(), data_root_flag);

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
+#include "tentacles/commonroad.hpp"
 #include "tentacles/error.hpp"
 
 namespace tentacles {
@@ -167,6 +169,33 @@ bool on_road(const Road& road, const std::vector<Vec2>& poly) {
   return true;
 }
 
+bool GoalState::reached(double t, const VehicleState& s) const {
+  if (t < t_start - 1e-9 || t > t_end + 1e-9) return false;
+  if (has_speed && (s.vx < speed_lo || s.vx > speed_hi)) return false;
+  if (has_heading) {
+    // Heading within [lo, hi] modulo 2π.
+    const double two_pi = 2.0 * std::numbers::pi;
+    const double off = std::fmod(std::fmod(s.psi - heading_lo, two_pi) + two_pi, two_pi);
+    if (off > heading_hi - heading_lo + 1e-9) return false;
+  }
+  if (areas.empty()) return true;
+  for (const auto& a : areas)
+    if (point_in_polygon(a, {s.x, s.y})) return true;
+  return false;
+}
+
+bool GoalRegion::reached(double t, const VehicleState& s) const {
+  for (const GoalState& g : any_of)
+    if (g.reached(t, s)) return true;
+  return false;
+}
+
+double GoalRegion::t_end() const {
+  double e = -INFINITY;
+  for (const GoalState& g : any_of) e = std::max(e, g.t_end);
+  return e;
+}
+
 RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<FanTables> tables) {
   validate(cfg);
   validate(sc.world);
@@ -179,8 +208,11 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
       GridSpec::ego_centred(cfg.sensor.grid_size, cfg.sensor.grid_size, cfg.sensor.resolution);
   Planner planner(cfg.family, cfg.fan, cfg.planner, spec, cfg.engine, std::move(tables));
   ReferenceTracker ref(sc.reference, sc.reference_closed);
-  const auto road_quads =
-      sc.world.has_road ? sc.world.road.quads() : std::vector<std::vector<Vec2>>{};
+  if (cfg.sensor.mode == "lidar" && !sc.world.lanes.empty())
+    throw InputError(sc.source +
+                     ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet maps "
+                     "(CommonRoad) run with sensor.mode \"map\"");
+  const auto road_quads = sc.world.free_area();
   std::vector<std::pair<Vec2, Vec2>> quad_boxes;
   for (const auto& q : road_quads) {
     Vec2 lo = q[0], hi = q[0];
@@ -216,7 +248,9 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   std::size_t n_samples = 0;
   double prev_steer = st.steer, prev_ax = 0, prev_ay = 0, prev_r = st.yaw_rate, sq_ra = 0;
   bool have_prev_acc = false;
-  const std::size_t total_controls = static_cast<std::size_t>(std::ceil(sc.duration / dt_control));
+  // With a goal window the last control step is at the scenario's end, inclusive.
+  const std::size_t total_controls =
+      static_cast<std::size_t>(std::ceil(sc.duration / dt_control - 1e-9)) + (sc.goal ? 1 : 0);
 
   for (std::size_t c = 0; c < total_controls; ++c) {
     const double t = static_cast<double>(c) * dt_control;
@@ -232,7 +266,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
           if (o.moving())
             for (double tau = cfg.predict_step; tau <= cfg.predict_horizon + 1e-9;
                  tau += cfg.predict_step)
-              add_obstacle(grid, o.at(t + tau), pose);
+              if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose);
       const BitGrid bits = pack(grid);
       const ReferencePath local = ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0);
       const double v_plan = std::clamp(st.vx, 0.0, cfg.fan.speed_max);
@@ -270,18 +304,23 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const std::vector<Vec2> fp = footprint(cfg.vehicle, pose);
     // The obstacles at time t (World::at would copy the road too, every control step).
     for (std::size_t k = 0; k < sc.world.obstacles.size(); ++k) {
+      if (!sc.world.obstacles[k].present_at(t)) continue;
       const Obstacle o = sc.world.obstacles[k].at(t);
       if ((o.center - Vec2(st.x, st.y)).norm() > 60.0 && o.shape != Obstacle::Shape::polygon)
         continue;
       const double d = footprint_distance(fp, o);
       m.min_clearance = std::min(m.min_clearance, d);
+      const Vec2 rel = pose.to_local(o.center);
       if (d <= 0.0 && !m.collision) {
         m.collision = true;
-        m.collision_with = "obstacle " + std::to_string(k);
+        m.collision_with = o.label.empty() ? "obstacle " + std::to_string(k) : o.label;
         m.collision_time = t;
+        m.collision_speed = st.vx;
+        m.collision_moving = o.moving();
+        const double half = 0.5 * cfg.vehicle.length;
+        m.collision_side = rel.x() > half ? "front" : rel.x() < -half ? "rear" : "side";
       }
       // Passing: the obstacle is beside the car, within half a car length plus its own size.
-      const Vec2 rel = pose.to_local(o.center);
       const double reach =
           0.5 * cfg.vehicle.length +
           (o.shape == Obstacle::Shape::circle ? o.radius : 0.5 * std::max(o.length, o.width) + 1.0);
@@ -290,12 +329,13 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
         lsd = std::isnan(lsd) ? d : std::min(lsd, d);
       }
     }
-    if (sc.world.has_road && !m.collision)
+    if (sc.world.bounded() && !m.collision)
       for (const Vec2& p : fp)
         if (!point_on_road(p)) {
           m.collision = true;
           m.collision_with = "road edge";
           m.collision_time = t;
+          m.collision_speed = st.vx;
           break;
         }
     const ReferenceTracker::Near near = ref.nearest({st.x, st.y});
@@ -334,12 +374,22 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     m.time = t;
 
     if (m.collision) break;
-    const bool done = sc.reference_closed
-                          ? progress >= lap
-                          : (Vec2(st.x, st.y) - sc.reference.points.back()).norm() <= 5.0;
-    if (done) {
-      m.completed = true;
-      break;
+    if (sc.goal) {
+      // A goal region decides: done when reached, failed once its window has passed.
+      if (sc.goal->reached(t, st)) {
+        m.goal_reached = m.completed = true;
+        m.goal_time = t;
+        break;
+      }
+      if (t > sc.goal->t_end() + 1e-9) break;
+    } else {
+      const bool done = sc.reference_closed
+                            ? progress >= lap
+                            : (Vec2(st.x, st.y) - sc.reference.points.back()).norm() <= 5.0;
+      if (done) {
+        m.completed = true;
+        break;
+      }
     }
     // Advance the vehicle to the next control step.
     const double x0 = st.x, y0 = st.y;
@@ -366,6 +416,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     m.latency_p99_us = pct(0.99);
     m.latency_max_us = latencies.back();
   }
+  m.has_goal = sc.goal.has_value();
+  if (sc.commonroad) m.costs = commonroad_costs(sc, out.rows, cfg.vehicle);
   m.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "tentacles/error.hpp"
 
@@ -19,22 +20,42 @@ Vec2 Pose2::to_local(const Vec2& w) const {
   return {c * dx + s * dy, -s * dx + c * dy};
 }
 
+bool Obstacle::present_at(double t) const {
+  if (present.empty()) return true;
+  for (const auto& w : present)
+    if (t >= w[0] && t <= w[1]) return true;
+  return false;
+}
+
+// Shortest-way interpolation between two headings.
+static double lerp_angle(double a, double b, double u) {
+  const double d = std::remainder(b - a, 2.0 * std::numbers::pi);
+  return a + u * d;
+}
+
 Obstacle Obstacle::at(double t) const {
   Obstacle o = *this;
   Vec2 d = velocity * t;
   if (!waypoints.empty()) {
     // Displacement of the centre from where the file put it, interpolated in time.
     auto at_wp = [&](std::size_t i) { return Vec2(waypoints[i][1], waypoints[i][2]); };
+    const bool turns = waypoint_headings.size() == waypoints.size();
     Vec2 pos = at_wp(0);
-    if (t >= waypoints.back()[0])
+    if (turns) o.heading = waypoint_headings.front();
+    if (t >= waypoints.back()[0]) {
       pos = at_wp(waypoints.size() - 1);
-    else
-      for (std::size_t i = 0; i + 1 < waypoints.size(); ++i)
-        if (t >= waypoints[i][0] && t < waypoints[i + 1][0]) {
-          const double u = (t - waypoints[i][0]) / (waypoints[i + 1][0] - waypoints[i][0]);
-          pos = at_wp(i) + u * (at_wp(i + 1) - at_wp(i));
-          break;
-        }
+      if (turns) o.heading = waypoint_headings.back();
+    } else {
+      // Binary search: recorded trajectories have hundreds of states.
+      const auto it = std::upper_bound(waypoints.begin(), waypoints.end(), t,
+                                       [](double v, const auto& w) { return v < w[0]; });
+      if (it != waypoints.begin()) {
+        const std::size_t i = static_cast<std::size_t>(it - waypoints.begin()) - 1;
+        const double u = (t - waypoints[i][0]) / (waypoints[i + 1][0] - waypoints[i][0]);
+        pos = at_wp(i) + u * (at_wp(i + 1) - at_wp(i));
+        if (turns) o.heading = lerp_angle(waypoint_headings[i], waypoint_headings[i + 1], u);
+      }
+    }
     const Vec2 base = shape == Shape::polygon ? points.front() : center;
     d = pos - base;
   }
@@ -180,8 +201,16 @@ std::vector<Vec2> Road::right_boundary() const {
 
 World World::at(double t) const {
   World w = *this;
-  for (Obstacle& o : w.obstacles) o = o.at(t);
+  w.obstacles.clear();
+  for (const Obstacle& o : obstacles)
+    if (o.present_at(t)) w.obstacles.push_back(o.at(t));
   return w;
+}
+
+std::vector<std::vector<Vec2>> World::free_area() const {
+  std::vector<std::vector<Vec2>> out = has_road ? road.quads() : std::vector<std::vector<Vec2>>{};
+  out.insert(out.end(), lanes.begin(), lanes.end());
+  return out;
 }
 
 void validate(const World& world) {
@@ -202,9 +231,17 @@ void validate(const World& world) {
                          std::to_string(i + 1) + " coincide");
     }
   }
+  for (std::size_t k = 0; k < world.lanes.size(); ++k) {
+    if (world.lanes[k].size() < 3)
+      throw InputError("lane polygon " + std::to_string(k) + " has " +
+                       std::to_string(world.lanes[k].size()) + " points, needs at least 3");
+    for (const Vec2& p : world.lanes[k])
+      if (!p.allFinite())
+        throw InputError("lane polygon " + std::to_string(k) + ": non-finite point");
+  }
   for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
     const Obstacle& o = world.obstacles[k];
-    const std::string name = "obstacles[" + std::to_string(k) + "]";
+    const std::string name = o.label.empty() ? "obstacles[" + std::to_string(k) + "]" : o.label;
     require_finite(name + ".center.x", o.center.x());
     require_finite(name + ".center.y", o.center.y());
     require_finite(name + ".velocity.x", o.velocity.x());
@@ -217,6 +254,12 @@ void validate(const World& world) {
         fail_value(name + ".waypoints[" + std::to_string(w) + "][0]", o.waypoints[w][0],
                    "must be later than the waypoint before");
     }
+    if (!o.waypoint_headings.empty() && o.waypoint_headings.size() != o.waypoints.size())
+      throw InputError(name + ": one heading per waypoint is needed");
+    for (double h : o.waypoint_headings) require_finite(name + " waypoint heading", h);
+    for (const auto& w : o.present)
+      if (!std::isfinite(w[0]) || !std::isfinite(w[1]) || w[1] < w[0])
+        throw InputError(name + ": bad presence window [" + show(w[0]) + ", " + show(w[1]) + "]");
     switch (o.shape) {
       case Obstacle::Shape::circle:
         require_positive(name + ".radius", o.radius);
@@ -276,7 +319,7 @@ std::vector<std::vector<Vec2>> Road::quads() const {
 }
 
 OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec) {
-  OccupancyGrid grid(spec, world.has_road ? Cell::occupied : Cell::free);
+  OccupancyGrid grid(spec, world.bounded() ? Cell::occupied : Cell::free);
   auto local = [&](const std::vector<Vec2>& pts) {
     std::vector<Vec2> out;
     out.reserve(pts.size());
@@ -291,6 +334,19 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
       const std::size_t j = (i + 1) % n;
       fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free);
     }
+  }
+  // Lanes: only those that can reach the grid (a city map has thousands of quads).
+  const double x1 = spec.origin_x + spec.nx * spec.resolution,
+               y1 = spec.origin_y + spec.ny * spec.resolution;
+  const double reach =
+      std::max({std::hypot(spec.origin_x, spec.origin_y), std::hypot(x1, spec.origin_y),
+                std::hypot(spec.origin_x, y1), std::hypot(x1, y1)});
+  const Vec2 here(vehicle.x, vehicle.y);
+  for (const auto& lane : world.lanes) {
+    double near = INFINITY;
+    for (std::size_t i = 0; i < lane.size(); ++i)
+      near = std::min(near, distance_to_segment(here, lane[i], lane[(i + 1) % lane.size()]));
+    if (near <= reach || point_in_polygon(lane, here)) fill_polygon(grid, local(lane), Cell::free);
   }
   for (const Obstacle& o : world.obstacles) add_obstacle(grid, o, vehicle);
   return grid;

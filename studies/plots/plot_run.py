@@ -26,6 +26,15 @@ def main(d):
     world = snap["world"]
 
     fig, ax = plt.subplots(figsize=(12, 5))
+    lanes = world.get("lanes", [])
+    for lane in lanes:  # CommonRoad lanelets: the drivable area
+        ax.add_patch(patches.Polygon(lane, facecolor="0.88", edgecolor="0.8", lw=0.2))
+    for poly in world.get("obstacles_end", []):  # recorded traffic at the run's end
+        ax.add_patch(patches.Polygon(poly, facecolor="none", edgecolor="darkred", lw=1.0))
+    for o in world.get("obstacles", []):
+        wp = o.get("waypoints", [])
+        if wp:
+            ax.plot([w[1] for w in wp], [w[2] for w in wp], ":", color="tab:red", lw=0.6)
     for key, style in [("road_left", "k-"), ("road_right", "k-")]:
         pts = world.get(key, [])
         if pts:
@@ -54,9 +63,16 @@ def main(d):
                     alpha=0.9 if i == s["selected"] else 0.4)
     ax.plot(x, y, "m-", lw=1.5, label="vehicle (CoG)")
     ax.set_aspect("equal", adjustable="datalim")
+    if lanes:  # a city map: frame the run, not the whole map
+        span = max(max(x) - min(x), max(y) - min(y), 40.0) / 2 + 25.0
+        cx, cy = (max(x) + min(x)) / 2, (max(y) + min(y)) / 2
+        ax.set_xlim(cx - span * 2.4, cx + span * 2.4)
+        ax.set_ylim(cy - span, cy + span)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     outcome = "collision: " + str(metrics["collision_with"]) if metrics["collision"] else ("completed" if metrics["completed"] else "not completed")
+    if "goal_reached" in metrics:
+        outcome += "; goal " + ("reached" if metrics["goal_reached"] else "not reached")
     ax.set_title(f"{metrics['scenario']} — {metrics['family']} — {outcome}")
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()

@@ -3,6 +3,7 @@
 // fixed in the world frame, until the next plan.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -44,6 +45,28 @@ struct SimConfig {
 
 void validate(const SimConfig& c);
 
+// A goal region (CommonRoad's goal): reached at the first control step where one of its states
+// holds: inside the time window, the CoG in one of the areas (none: anywhere), heading and speed in
+// their ranges.
+struct GoalState {
+  double t_start{0.0}, t_end{INFINITY};  // [s]
+  std::vector<std::vector<Vec2>> areas;  // polygons, world frame
+  bool has_heading{false};
+  double heading_lo{0.0}, heading_hi{0.0};  // [rad], compared modulo 2π
+  bool has_speed{false};
+  double speed_lo{0.0}, speed_hi{0.0};  // [m/s]
+
+  bool reached(double t, const VehicleState& s) const;
+};
+
+struct GoalRegion {
+  std::vector<GoalState> any_of;
+  bool reached(double t, const VehicleState& s) const;
+  double t_end() const;  // the latest end of a window
+};
+
+struct CommonRoadInfo;  // commonroad.hpp: lanelets, route and ids of an imported scenario
+
 struct Scenario {
   std::string name;
   std::string source;     // the file it came from
@@ -52,8 +75,10 @@ struct Scenario {
   ReferencePath reference;  // world frame
   bool reference_closed{false};
   VehicleState ego;
-  double target_speed{6.0};   // [m/s]
-  double goal_distance{0.0};  // [m] along a closed road; 0: one lap
+  double target_speed{6.0};        // [m/s]
+  double goal_distance{0.0};       // [m] along a closed road; 0: one lap
+  std::optional<GoalRegion> goal;  // replaces "reach the end of the reference" when given
+  std::shared_ptr<const CommonRoadInfo> commonroad;  // set for imported CommonRoad files
 };
 
 struct TrajectoryRow {
@@ -72,8 +97,16 @@ struct PlannedSnapshot {
 
 struct RunMetrics {
   bool collision{false};
-  std::string collision_with;  // "obstacle N" or "road edge"
+  std::string collision_with;  // "obstacle N" (or its label) or "road edge"
   double collision_time{0.0};
+  double collision_speed{0.0};   // [m/s] ego speed at the collision
+  std::string collision_side;    // where the obstacle was: "front", "side" or "rear"
+  bool collision_moving{false};  // the obstacle was moving
+  bool has_goal{false};
+  bool goal_reached{false};
+  double goal_time{NAN};  // [s]
+  // Scenario-defined costs (CommonRoad JB1, SA1, SM1, WX1 and their partial terms), in order.
+  std::vector<std::pair<std::string, double>> costs;
   bool completed{false};
   double time{0.0};                               // [s] simulated
   double distance{0.0};                           // [m] driven

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "tentacles/grid.hpp"
@@ -34,7 +35,14 @@ struct Obstacle {
   // they replace the velocity. Before the first time the obstacle holds its first position, after
   // the last its last.
   std::vector<std::array<double, 3>> waypoints;
+  // Optional heading [rad] per waypoint (a rectangle turns with its recorded orientation).
+  std::vector<double> waypoint_headings;
+  // Time windows [t0, t1] [s] in which the obstacle exists (a recorded vehicle between its first
+  // and last state, a traffic light while red); empty: always.
+  std::vector<std::array<double, 2>> present;
+  std::string label;  // how results name it (e.g. "dynamic obstacle 42"); empty: by index
 
+  bool present_at(double t) const;
   bool moving() const { return !waypoints.empty() || velocity.squaredNorm() > 0.0; }
   // The obstacle at time t [s]: moved by velocity·t, or along its waypoints.
   Obstacle at(double t) const;
@@ -59,11 +67,15 @@ struct Road {
 };
 
 struct World {
-  bool has_road{false};  // without a road, everything outside obstacles is free
+  bool has_road{false};  // without a road (or lanes), everything outside obstacles is free
   Road road;
+  // Drivable polygons besides the road (CommonRoad lanelets, one quad per bound segment).
+  std::vector<std::vector<Vec2>> lanes;
   std::vector<Obstacle> obstacles;
 
-  World at(double t) const;  // obstacles moved to time t
+  bool bounded() const { return has_road || !lanes.empty(); }  // off the free area is occupied
+  std::vector<std::vector<Vec2>> free_area() const;            // road quads and lanes
+  World at(double t) const;  // obstacles moved to time t; those absent at t dropped
 };
 
 // Throws InputError on degenerate or non-finite geometry.

@@ -1,0 +1,63 @@
+// CommonRoad 2020a scenarios (https://commonroad.in.tum.de): lanelets become the drivable area,
+// static and dynamic obstacles keep their recorded trajectories, the planning problem gives the
+// ego's initial state and goal, and a route over the lanelet graph gives the reference path.
+// What the importer cannot represent is refused with the file, line and value, never guessed.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tentacles/simulation.hpp"
+
+namespace tentacles {
+
+struct Lanelet {
+  long id{0};
+  std::vector<Vec2> left, right;  // bounds, resampled to the same point count
+  std::vector<Vec2> center;       // mid-points of the bounds
+  std::vector<long> successors, predecessors;
+  long adjacent_left{0}, adjacent_right{0};  // 0: none
+  bool left_same_direction{false}, right_same_direction{false};
+  std::vector<std::string> types;  // laneletType entries
+  double length() const;           // of the centre line [m]
+  std::vector<Vec2> polygon() const;
+};
+
+struct CommonRoadInfo {
+  std::string benchmark_id;  // e.g. "USA_US101-4_1_T-1"
+  long planning_problem_id{0};
+  double dt{0.1};  // [s] the file's timeStepSize
+  std::vector<Lanelet> lanelets;
+  std::vector<long> route;  // lanelet ids along the reference, from the initial lanelet
+  int static_obstacles{0}, dynamic_obstacles{0}, traffic_lights{0};
+  double goal_speed{NAN};  // [m/s] the goal's lowest speed, when the goal has one (cost V)
+  // What the import approximated or left out (traffic signs, extra planning problems, ...).
+  std::vector<std::string> notes;
+};
+
+// Refinements a caller may set before loading.
+struct CommonRoadOptions {
+  double open_end_extension{50.0};  // [m] lanelets without successor (predecessor) go on straight
+};
+
+// Reads a CommonRoad 2020a XML file. Throws InputError naming the file, line and value for
+// malformed or unsupported content (other versions, set-based predictions, dangling references).
+Scenario load_commonroad(const std::filesystem::path& path, const CommonRoadOptions& opt = {});
+Scenario parse_commonroad(const std::string& text, const std::string& source,
+                          const CommonRoadOptions& opt = {});
+
+// The CommonRoad cost functions JB1, SA1, SM1 and WX1 and their partial terms (T, A, J, SA, SR,
+// D, LC, V, O) for a run, integrated with Simpson's rule at the scenario's time step as
+// commonroad_dc does. Names come first, values in the same order.
+std::vector<std::pair<std::string, double>> commonroad_costs(const Scenario& s,
+                                                             const std::vector<TrajectoryRow>& rows,
+                                                             const VehicleParams& v);
+
+// A CommonRoad solution file: benchmark id "KS2:<cost>:<scenario>:2020a" and one ksTrajectory
+// of the run sampled at the scenario's time step (rear-axle position, as the KS model defines).
+std::string commonroad_solution_xml(const Scenario& s, const std::vector<TrajectoryRow>& rows,
+                                    const VehicleParams& v, const std::string& cost = "SM1");
+
+}  // namespace tentacles

@@ -1,0 +1,243 @@
+// The CommonRoad importer against the five third-party files: counts and initial states read
+// independently from the XML text, recorded trajectories, closed-loop runs, solution files and
+// the errors for what it cannot handle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <pugixml.hpp>
+#include <regex>
+
+#include "tentacles/commonroad.hpp"
+#include "tentacles/io.hpp"
+#include "test_support.hpp"
+
+namespace tentacles {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scenario_dir() {
+  return fs::path(TENTACLES_TEST_DATA_ROOT) / "commonroad" / "scenarios";
+}
+
+std::vector<fs::path> shipped_files() {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(scenario_dir()))
+    if (e.path().extension() == ".xml") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// The first number after `tag` inside the planning problem's initial state.
+double initial_value(const std::string& text, const std::string& tag) {
+  const std::string init = text.substr(text.find("<initialState>", text.find("<planningProblem")));
+  const std::string block = init.substr(0, init.find("</initialState>"));
+  const std::regex re("<" + tag + ">\\s*(?:<exact>)?\\s*([-+0-9.eE]+)");
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(block, m, re)) << tag;
+  return std::stod(m[1]);
+}
+
+TEST(CommonRoad, FiveFilesShipped) {
+  EXPECT_EQ(shipped_files().size(), 5u);
+}
+
+TEST(CommonRoad, EveryFileImportsWithTheFilesCountsAndInitialState) {
+  for (const fs::path& f : shipped_files()) {
+    SCOPED_TRACE(f.filename().string());
+    const std::string text = read_file(f, std::size_t(1) << 30);
+    const Scenario s = load_commonroad(f);
+    ASSERT_TRUE(s.commonroad);
+    const CommonRoadInfo& cr = *s.commonroad;
+    EXPECT_EQ(cr.lanelets.size(), count(text, "<lanelet id="));
+    EXPECT_EQ(static_cast<std::size_t>(cr.dynamic_obstacles), count(text, "<dynamicObstacle "));
+    EXPECT_EQ(static_cast<std::size_t>(cr.static_obstacles), count(text, "<staticObstacle "));
+    EXPECT_EQ(static_cast<std::size_t>(cr.traffic_lights), count(text, "<trafficLight id="));
+    EXPECT_DOUBLE_EQ(s.ego.x, initial_value(text, "x"));
+    EXPECT_DOUBLE_EQ(s.ego.y, initial_value(text, "y"));
+    EXPECT_DOUBLE_EQ(s.ego.psi, initial_value(text, "orientation"));
+    EXPECT_DOUBLE_EQ(s.ego.vx, initial_value(text, "velocity"));
+    EXPECT_FALSE(s.world.lanes.empty());
+    EXPECT_TRUE(s.world.bounded());
+    ASSERT_TRUE(s.goal);
+    EXPECT_GT(s.reference.points.size(), 1u);
+    EXPECT_FALSE(cr.route.empty());
+    // The ego starts inside the drivable area.
+    bool inside = false;
+    for (const auto& q : s.world.lanes) inside = inside || point_in_polygon(q, {s.ego.x, s.ego.y});
+    EXPECT_TRUE(inside);
+  }
+}
+
+TEST(CommonRoad, DynamicObstacleFollowsItsRecordedStates) {
+  const fs::path f = scenario_dir() / "USA_US101-4_1_T-1.xml";
+  const Scenario s = load_commonroad(f);
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_file(f.c_str()));
+  const double dt = doc.child("commonRoad").attribute("timeStepSize").as_double();
+  int checked = 0;
+  for (const pugi::xml_node& dn : doc.child("commonRoad").children("dynamicObstacle")) {
+    const std::string label = "dynamic obstacle " + std::string(dn.attribute("id").value());
+    const auto it = std::find_if(s.world.obstacles.begin(), s.world.obstacles.end(),
+                                 [&](const Obstacle& o) { return o.label.rfind(label, 0) == 0; });
+    ASSERT_NE(it, s.world.obstacles.end()) << label;
+    std::vector<std::array<double, 4>> states;  // t, x, y, heading
+    auto read = [&](const pugi::xml_node& st) {
+      const pugi::xml_node p = st.child("position").child("point");
+      states.push_back({st.child("time").child("exact").text().as_double() * dt,
+                        p.child("x").text().as_double(), p.child("y").text().as_double(),
+                        st.child("orientation").child("exact").text().as_double()});
+    };
+    read(dn.child("initialState"));
+    for (const pugi::xml_node& st : dn.child("trajectory").children("state")) read(st);
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      const auto& [t, x, y, h] = states[k];
+      EXPECT_TRUE(it->present_at(t));
+      const Obstacle o = it->at(t);
+      EXPECT_NEAR(o.center.x(), x, 1e-9);
+      EXPECT_NEAR(o.center.y(), y, 1e-9);
+      EXPECT_NEAR(std::remainder(o.heading - h, 2 * M_PI), 0.0, 1e-9);
+      if (k + 1 < states.size()) {  // half-way: the mean of the neighbours
+        const Obstacle mid = it->at(0.5 * (t + states[k + 1][0]));
+        EXPECT_NEAR(mid.center.x(), 0.5 * (x + states[k + 1][1]), 1e-9);
+        EXPECT_NEAR(mid.center.y(), 0.5 * (y + states[k + 1][2]), 1e-9);
+      }
+      ++checked;
+    }
+    // Absent after its last recorded state.
+    EXPECT_FALSE(it->present_at(states.back()[0] + dt));
+    const World w = s.world.at(states.back()[0] + dt);
+    EXPECT_EQ(std::count_if(w.obstacles.begin(), w.obstacles.end(),
+                            [&](const Obstacle& o) { return o.label == it->label; }),
+              0);
+  }
+  EXPECT_GT(checked, 500);
+}
+
+TEST(CommonRoad, EveryFileRunsToItsEndWithGoalAndCosts) {
+  for (const fs::path& f : shipped_files()) {
+    SCOPED_TRACE(f.filename().string());
+    const Scenario s = load_commonroad(f);
+    SimConfig cfg;
+    cfg.snapshot_every = 0;
+    const RunResult r = simulate(s, cfg);
+    const RunMetrics& m = r.metrics;
+    EXPECT_TRUE(m.has_goal);
+    // The run ends at the goal, a collision, or the end of the goal's time window.
+    if (!m.collision && !m.goal_reached) EXPECT_NEAR(m.time, s.goal->t_end(), 0.02);
+    if (m.goal_reached) {  // the last recorded state is in the goal
+      VehicleState at_goal;
+      at_goal.x = r.rows.back().x;
+      at_goal.y = r.rows.back().y;
+      at_goal.psi = r.rows.back().psi;
+      at_goal.vx = r.rows.back().v;
+      EXPECT_DOUBLE_EQ(r.rows.back().t, m.goal_time);
+      EXPECT_TRUE(s.goal->reached(m.goal_time, at_goal));
+    }
+    ASSERT_EQ(m.costs.size(), 13u);
+    for (const auto& [k, v] : m.costs) EXPECT_TRUE(std::isfinite(v)) << k;
+    EXPECT_EQ(m.costs[0].first, "JB1");
+    EXPECT_NEAR(m.costs[0].second, std::floor(r.rows.back().t / 0.1 + 1e-9) * 0.1, 1e-9);
+  }
+}
+
+TEST(CommonRoad, TimeOnlyGoalIsReachedByLastingUntilIt) {
+  const Scenario s = load_commonroad(scenario_dir() / "FRA_Anglet-1_1_T-1.xml");
+  const RunResult r = simulate(s, SimConfig{});
+  if (!r.metrics.collision) {
+    EXPECT_TRUE(r.metrics.goal_reached);
+    EXPECT_NEAR(r.metrics.goal_time, 3.3, 1e-6);
+  }
+}
+
+TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {
+  const Scenario s = load_commonroad(scenario_dir() / "USA_US101-4_1_T-1.xml");
+  SimConfig cfg;
+  const RunResult r = simulate(s, cfg);
+  const std::string xml = commonroad_solution_xml(s, r.rows, cfg.vehicle, "SM1");
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(xml.c_str()));
+  const pugi::xml_node root = doc.child("CommonRoadSolution");
+  ASSERT_TRUE(root);
+  EXPECT_STREQ(root.attribute("benchmark_id").value(), "KS2:SM1:USA_US101-4_1_T-1:2020a");
+  ASSERT_EQ(std::distance(root.children().begin(), root.children().end()), 1);
+  const pugi::xml_node tr = root.child("ksTrajectory");
+  EXPECT_STREQ(tr.attribute("planningProblem").value(), "458");
+  const std::vector<std::string> fields{"x",        "y",           "steeringAngle",
+                                        "velocity", "orientation", "time"};
+  int k = 0;
+  for (const pugi::xml_node& st : tr.children()) {
+    EXPECT_STREQ(st.name(), "ksState");
+    std::vector<std::string> names;
+    for (const pugi::xml_node& c : st.children()) {
+      names.push_back(c.name());
+      EXPECT_TRUE(std::isfinite(c.text().as_double(NAN))) << c.name();
+    }
+    EXPECT_EQ(names, fields);
+    EXPECT_EQ(st.child("time").text().as_int(-1), k);
+    ++k;
+  }
+  EXPECT_EQ(k, static_cast<int>(std::floor(r.rows.back().t / 0.1 + 1e-9)) + 1);
+  // The first state is the initial state, at the rear axle.
+  const pugi::xml_node first = tr.first_child();
+  EXPECT_NEAR(first.child("x").text().as_double(), s.ego.x - cfg.vehicle.lr * std::cos(s.ego.psi),
+              1e-6);
+  EXPECT_NEAR(first.child("velocity").text().as_double(), s.ego.vx, 1e-6);
+  testing::expect_input_error([&] { commonroad_solution_xml(s, r.rows, cfg.vehicle, "XX9"); },
+                              "XX9");
+}
+
+// Errors: one message with the file, the line and the value.
+class CommonRoadErrors : public ::testing::Test {
+ protected:
+  std::string base = read_file(scenario_dir() / "ZAM_Tutorial-1_2_T-1.xml", 1 << 26);
+  static std::string replaced(std::string s, const std::string& from, const std::string& to) {
+    const auto p = s.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    return s.replace(p, from.size(), to);
+  }
+  void expect_error(const std::string& text, const std::string& fragment) {
+    testing::expect_input_error([&] { parse_commonroad(text, "bad.xml"); }, fragment);
+    testing::expect_input_error([&] { parse_commonroad(text, "bad.xml"); }, "bad.xml");
+  }
+};
+
+TEST_F(CommonRoadErrors, OtherVersions) {
+  expect_error(replaced(base, "commonRoadVersion=\"2020a\"", "commonRoadVersion=\"2018b\""),
+               "2018b");
+}
+TEST_F(CommonRoadErrors, SetBasedPredictions) {
+  expect_error(
+      replaced(base, "<trajectory>", "<occupancySet><occupancy/></occupancySet><trajectory>"),
+      "set-based prediction");
+}
+TEST_F(CommonRoadErrors, DanglingReferences) {
+  expect_error(replaced(base, "<adjacentLeft ref=\"2\"", "<adjacentLeft ref=\"987654\""),
+               "adjacentLeft ref 987654 names no lanelet");
+}
+TEST_F(CommonRoadErrors, NaNAndNonNumbers) {
+  expect_error(replaced(base, "<x>15.0</x>", "<x>nan</x>"), "finite");
+  expect_error(replaced(base, "<x>15.0</x>", "<x>fifteen</x>"), "\"fifteen\" is not a number");
+}
+TEST_F(CommonRoadErrors, TruncatedAndWrongRoot) {
+  expect_error(base.substr(0, base.size() / 2), "XML error");
+  expect_error("<?xml version=\"1.0\"?><osm/>", "not a CommonRoad file");
+  expect_error(replaced(replaced(base, "<planningProblem ", "<planningProblemX "),
+                        "</planningProblem>", "</planningProblemX>"),
+               "<planningProblem>");
+}
+TEST_F(CommonRoadErrors, ErrorsNameTheLine) {
+  const std::string bad = replaced(base, "<x>15.0</x>", "<x>nan</x>");
+  const std::size_t line =
+      1 + static_cast<std::size_t>(std::count(bad.begin(), bad.begin() + bad.find("<x>nan"), '\n'));
+  expect_error(bad, "bad.xml:" + std::to_string(line) + ":");
+}
+
+}  // namespace
+}  // namespace tentacles
