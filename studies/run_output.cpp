@@ -154,6 +154,25 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
       for (const Vec2& q : lane) poly.push_back(round2(q));
       world["lanes"].push_back(poly);
     }
+  if (s.world.map && !r.rows.empty()) {
+    // The map around the run, every cell 1 where blocked, rows from the bottom.
+    Vec2 lo(r.rows[0].x, r.rows[0].y), hi = lo;
+    for (const TrajectoryRow& row : r.rows) {
+      lo = lo.cwiseMin(Vec2(row.x, row.y));
+      hi = hi.cwiseMax(Vec2(row.x, row.y));
+    }
+    lo -= Vec2(10, 10);
+    hi += Vec2(10, 10);
+    const double step = std::max(s.world.map->spec.resolution, (hi - lo).maxCoeff() / 600.0);
+    json rows = json::array();
+    for (double y = lo.y(); y < hi.y(); y += step) {
+      std::string line;
+      for (double x = lo.x(); x < hi.x(); x += step)
+        line += s.world.map_blocked({x, y}) ? '1' : '0';
+      rows.push_back(line);
+    }
+    world["map_crop"] = {{"x0", lo.x()}, {"y0", lo.y()}, {"step", step}, {"rows", rows}};
+  }
   if (!s.world.lanes.empty()) {
     world["obstacles_end"] = json::array();
     const double t_end = r.rows.empty() ? 0.0 : r.rows.back().t;

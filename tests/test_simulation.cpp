@@ -151,7 +151,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Outcome{"winding_road_6mps.json", Family::clothoid, true, false},
                       Outcome{"slalom_6mps.json", Family::clothoid, false, false},
                       Outcome{"crossing_6mps.json", Family::clothoid, true, false},
-                      Outcome{"oncoming_6mps.json", Family::clothoid, false, true}),
+                      Outcome{"oncoming_6mps.json", Family::clothoid, false, true},
+                      Outcome{"map_tsudanuma_corridor_robot.json", Family::clothoid, true, false}),
     [](const ::testing::TestParamInfo<Outcome>& i) {
       std::string n = std::string(i.param.file).substr(0, std::string(i.param.file).find('.')) +
                       "_" + to_string(i.param.family);
@@ -235,6 +236,38 @@ TEST(ScenarioFiles, RaceTrackFromTheDataRoot) {
   EXPECT_TRUE(s.world.road.closed);
   EXPECT_GT(s.world.road.centerline.size(), 1000u);
   EXPECT_TRUE(s.reference_closed);
+}
+
+// A ROS map as the world: every ego cell takes the map cell under its centre, and the footprint
+// collides with the map's blocked cells.
+TEST(MapWorld, RasterisesTheMapCellForCell) {
+  SimConfig cfg;
+  const Scenario sc = load_scenario(kScenarios / "map_tsudanuma_corridor_robot.json", cfg);
+  ASSERT_TRUE(sc.world.map);
+  const GridSpec& m = sc.world.map->spec;
+  // An ego grid aligned with the map's cells, 40 m square around a point of the corridor.
+  const Pose2 pose{m.origin_x + 2300 * m.resolution, m.origin_y + 1990 * m.resolution, 0.0};
+  const GridSpec spec = GridSpec::ego_centred(800, 800, m.resolution);
+  const OccupancyGrid g = rasterize(sc.world, pose, spec);
+  int blocked = 0;
+  for (int iy = 0; iy < spec.ny; ++iy)
+    for (int ix = 0; ix < spec.nx; ++ix) {
+      const bool map_free = sc.world.map->at(2300 + ix - 400, 1990 + iy - 400) == Cell::free;
+      ASSERT_EQ(g.at(ix, iy) == Cell::free, map_free) << ix << " " << iy;
+      blocked += !map_free;
+    }
+  EXPECT_GT(blocked, 0);
+  EXPECT_LT(blocked, 800 * 800);
+  EXPECT_TRUE(sc.world.map_blocked({m.origin_x - 1.0, 0.0}));  // outside the map
+  // A car-sized footprint against the corridor's upper wall (y ≈ 61.1 m) collides with the map.
+  Scenario car = sc;
+  car.reference.points = {{91.0, 61.0}, {117.5, 61.0}};
+  car.ego.y = 61.0;
+  SimConfig car_cfg;
+  car_cfg.snapshot_every = 0;
+  const RunResult r = simulate(car, car_cfg);
+  EXPECT_TRUE(r.metrics.collision);
+  EXPECT_EQ(r.metrics.collision_with, "map");
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/json_io.hpp"
+#include "tentacles/ros_map.hpp"
 
 namespace tentacles {
 
@@ -154,7 +155,9 @@ void apply_overrides(const json& j, const std::string& ptr, const std::string& s
       num("comfort_decel_max", &FanParams::comfort_decel_max),
       num("collision_distance_min", &FanParams::collision_distance_min),
       num("circular_dc_factor", &FanParams::circular_dc_factor),
-      num("speed_max", &FanParams::speed_max)};
+      num("speed_max", &FanParams::speed_max),
+      num("dc_scale", &FanParams::dc_scale),
+      num("lc_scale", &FanParams::lc_scale)};
   apply(f, j, ptr, source, p);
 }
 
@@ -273,7 +276,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
   const json j = parse_json_strict(text, source);
   const Reader r{source};
   r.keys(j, "",
-         {"name", "description", "duration", "road", "reference", "obstacles", "ego",
+         {"name", "description", "duration", "road", "map", "reference", "obstacles", "ego",
           "target_speed", "goal_distance", "sensor", "planner", "vehicle", "controller", "fan"});
   Scenario s;
   s.source = source;
@@ -334,6 +337,34 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
         if ((s.world.road.centerline[i + 1] - s.world.road.centerline[i]).norm() < 1e-9)
           bad(source, "/road/centerline/" + std::to_string(i + 1), rd["centerline"][i + 1],
               "repeats the point before it");
+    }
+  }
+  if (j.contains("map")) {
+    // A ROS map_server map as the static world: {"yaml": PATH} or {"pgm": PATH, "resolution",
+    // "origin": [x, y]}; paths beside the scenario or under the data root.
+    const json& mp = j["map"];
+    r.keys(mp, "/map", {"yaml", "pgm", "resolution", "origin"});
+    if (mp.contains("yaml") == mp.contains("pgm"))
+      bad(source, "/map", mp, "give either yaml or pgm");
+    const std::string key = mp.contains("yaml") ? "yaml" : "pgm";
+    const std::string rel = r.string(mp[key], "/map/" + key);
+    std::filesystem::path p = rel;
+    if (p.is_relative()) {
+      const std::filesystem::path local = base_dir / p;
+      p = std::filesystem::exists(local) ? local : data_root(data_root_flag) / rel;
+    }
+    if (!std::filesystem::exists(p))
+      bad(source, "/map/" + key, mp[key],
+          "not found beside the scenario nor under the data root " +
+              data_root(data_root_flag).string());
+    if (key == "yaml") {
+      s.world.map = std::make_shared<const OccupancyGrid>(load_ros_map(p));
+    } else {
+      if (!mp.contains("resolution") || !mp.contains("origin"))
+        bad(source, "/map", mp, "a pgm map needs resolution and origin");
+      const std::vector<Vec2> o = r.points(json::array({mp["origin"]}), "/map/origin", 1);
+      s.world.map = std::make_shared<const OccupancyGrid>(
+          load_pgm_map(p, r.positive(mp["resolution"], "/map/resolution"), o[0].x(), o[0].y()));
     }
   }
   if (j.contains("reference")) {

@@ -208,10 +208,10 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
       GridSpec::ego_centred(cfg.sensor.grid_size, cfg.sensor.grid_size, cfg.sensor.resolution);
   Planner planner(cfg.family, cfg.fan, cfg.planner, spec, cfg.engine, std::move(tables));
   ReferenceTracker ref(sc.reference, sc.reference_closed);
-  if (cfg.sensor.mode == "lidar" && !sc.world.lanes.empty())
+  if (cfg.sensor.mode == "lidar" && (!sc.world.lanes.empty() || sc.world.map))
     throw InputError(sc.source +
-                     ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet maps "
-                     "(CommonRoad) run with sensor.mode \"map\"");
+                     ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet and "
+                     "occupancy maps run with sensor.mode \"map\"");
   const auto road_quads = sc.world.free_area();
   std::vector<std::pair<Vec2, Vec2>> quad_boxes;
   for (const auto& q : road_quads) {
@@ -338,6 +338,23 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
           m.collision_speed = st.vx;
           break;
         }
+    if (sc.world.map && !m.collision) {
+      // The footprint, sampled at the map's resolution, against the map's blocked cells.
+      const double step = std::min(0.1, sc.world.map->spec.resolution);
+      const int nl = static_cast<int>(std::ceil(cfg.vehicle.length / step)),
+                nw = static_cast<int>(std::ceil(cfg.vehicle.width / step));
+      const Vec2 rear = (fp[1] + fp[2]) / 2.0;  // the rear edge's midpoint
+      const Vec2 along = (fp[0] - fp[1]) / nl, across = (fp[3] - fp[0]) / nw;
+      for (int a = 0; a <= nl && !m.collision; ++a)
+        for (int b = 0; b <= nw; ++b)
+          if (sc.world.map_blocked(rear + a * along + (b - 0.5 * nw) * across)) {
+            m.collision = true;
+            m.collision_with = "map";
+            m.collision_time = t;
+            m.collision_speed = st.vx;
+            break;
+          }
+    }
     const ReferenceTracker::Near near = ref.nearest({st.x, st.y});
     double ds = near.s - last_s;
     if (sc.reference_closed) {

@@ -207,6 +207,14 @@ World World::at(double t) const {
   return w;
 }
 
+bool World::map_blocked(const Vec2& p) const {
+  if (!map) return false;
+  const GridSpec& g = map->spec;
+  const int ix = static_cast<int>(std::floor((p.x() - g.origin_x) / g.resolution));
+  const int iy = static_cast<int>(std::floor((p.y() - g.origin_y) / g.resolution));
+  return !g.contains(ix, iy) || map->at(ix, iy) != Cell::free;
+}
+
 std::vector<std::vector<Vec2>> World::free_area() const {
   std::vector<std::vector<Vec2>> out = has_road ? road.quads() : std::vector<std::vector<Vec2>>{};
   out.insert(out.end(), lanes.begin(), lanes.end());
@@ -347,6 +355,15 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
     for (std::size_t i = 0; i < lane.size(); ++i)
       near = std::min(near, distance_to_segment(here, lane[i], lane[(i + 1) % lane.size()]));
     if (near <= reach || point_in_polygon(lane, here)) fill_polygon(grid, local(lane), Cell::free);
+  }
+  if (world.map) {
+    // Each ego cell takes the map cell under its centre (an affine walk along the rows).
+    const Vec2 ex = vehicle.to_world({spec.resolution, 0.0}) - vehicle.to_world({0.0, 0.0});
+    for (int iy = 0; iy < spec.ny; ++iy) {
+      Vec2 p = vehicle.to_world({spec.centre_x(0), spec.centre_y(iy)});
+      for (int ix = 0; ix < spec.nx; ++ix, p += ex)
+        if (world.map_blocked(p)) grid.at(ix, iy) = Cell::occupied;
+    }
   }
   for (const Obstacle& o : world.obstacles) add_obstacle(grid, o, vehicle);
   return grid;

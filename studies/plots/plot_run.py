@@ -26,6 +26,12 @@ def main(d):
     world = snap["world"]
 
     fig, ax = plt.subplots(figsize=(12, 5))
+    crop = world.get("map_crop")
+    if crop:  # an occupancy map (ROS map_server): blocked cells dark
+        img = [[int(c) for c in row] for row in crop["rows"]]
+        h, w_ = len(img), len(img[0]) if img else 0
+        ax.imshow(img, origin="lower", cmap="Greys", vmin=0, vmax=1.5, interpolation="nearest",
+                  extent=[crop["x0"], crop["x0"] + w_ * crop["step"], crop["y0"], crop["y0"] + h * crop["step"]])
     lanes = world.get("lanes", [])
     for lane in lanes:  # CommonRoad lanelets: the drivable area
         ax.add_patch(patches.Polygon(lane, facecolor="0.88", edgecolor="0.8", lw=0.2))

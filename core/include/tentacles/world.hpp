@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -71,10 +72,14 @@ struct World {
   Road road;
   // Drivable polygons besides the road (CommonRoad lanelets, one quad per bound segment).
   std::vector<std::vector<Vec2>> lanes;
+  // A static map in the world frame (a ROS map_server map): its occupied and unknown cells, and
+  // everything outside it, are obstacles.
+  std::shared_ptr<const OccupancyGrid> map;
   std::vector<Obstacle> obstacles;
 
   bool bounded() const { return has_road || !lanes.empty(); }  // off the free area is occupied
-  std::vector<std::vector<Vec2>> free_area() const;            // road quads and lanes
+  bool map_blocked(const Vec2& p) const;  // p is not a free cell of the map (false without one)
+  std::vector<std::vector<Vec2>> free_area() const;  // road quads and lanes
   World at(double t) const;  // obstacles moved to time t; those absent at t dropped
 };
 
