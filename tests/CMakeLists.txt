@@ -28,3 +28,23 @@ add_test(NAME cli_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
 # An independent Python implementation of the planner's definitions against `tentacles plan`.
 add_test(NAME independent_plan_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/independent_plan_check.py
                                              $<TARGET_FILE:tentacles>)
+
+# libFuzzer targets (clang builds with TENTACLES_FUZZ, the asan preset): the readers of every
+# input format, seeded from datasets/ and the data root, each run by ctest for a short fixed time.
+option(TENTACLES_FUZZ "build the libFuzzer targets (clang only)" OFF)
+set(TENTACLES_FUZZ_SECONDS 15 CACHE STRING "seconds each fuzz target runs under ctest")
+if(TENTACLES_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
+  add_test(NAME fuzz_corpus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/make_corpus.py
+                                    ${corpus} ${PROJECT_SOURCE_DIR} ${TENTACLES_TEST_DATA_ROOT})
+  set_tests_properties(fuzz_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
+  foreach(t scenario_json commonroad track_csv ros_map point_cloud)
+    add_executable(fuzz_${t} fuzz/fuzz_${t}.cpp)
+    target_link_libraries(fuzz_${t} PRIVATE tentacles::core)
+    target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+    add_test(NAME fuzz_${t} COMMAND fuzz_${t} -max_total_time=${TENTACLES_FUZZ_SECONDS}
+                                    -timeout=10 -rss_limit_mb=2048 -max_len=1048576 ${corpus}/${t})
+    set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
+  endforeach()
+endif()

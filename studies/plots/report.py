@@ -18,7 +18,7 @@ def why(r):
         w = r["collision_with"] or ""
         v = r.get("collision_speed") or 0.0
         if w == "road edge":
-            return f"left the lanelets at {v:.1f} m/s: the road was too narrow for the chosen tentacle"
+            return f"left the drivable area (lanelets or road) at {v:.1f} m/s while tracking its tentacle"
         if w.startswith("traffic light"):
             return f"ran a red light at {v:.1f} m/s: the vehicle was too fast to stop"
         side = r.get("collision_side") or "?"
