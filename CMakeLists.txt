@@ -12,6 +12,13 @@ find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(PNG REQUIRED)
 find_package(pugixml REQUIRED)
+# MPI is optional: distributed compare/tune/sweep (--mpi) when Open MPI is installed.
+find_package(MPI COMPONENTS CXX QUIET)
+option(TENTACLES_MPI "build the --mpi distributed runs" ${MPI_CXX_FOUND})
+if(TENTACLES_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "TENTACLES_MPI is ON but no MPI was found (install libopenmpi-dev)")
+endif()
+message(STATUS "tentacles: MPI ${TENTACLES_MPI}")
 
 # ISO C++ (no GNU extensions) and no FMA contraction: the engines must agree to the last bit.
 set(CMAKE_CXX_EXTENSIONS OFF)

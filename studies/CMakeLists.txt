@@ -8,10 +8,16 @@ add_library(tentacles_studies STATIC
   run_output.cpp
   scenario_gen.cpp
   study_tracking.cpp
+  run_jobs.cpp
+  mpi_runs.cpp
 )
 target_include_directories(tentacles_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacles_studies PUBLIC tentacles::core NLopt::nlopt PRIVATE tentacles_warnings)
 target_compile_definitions(tentacles_studies PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TENTACLES_MPI)
+  target_link_libraries(tentacles_studies PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(tentacles_studies PUBLIC TENTACLES_HAVE_MPI)
+endif()
 
 add_executable(tentacles
   main.cpp

@@ -27,7 +27,9 @@ Subcommand add_generate(CLI::App& app) {
   cmd->add_option("--track", o->track,
                   "TUMFTM track CSV, relative to the data root (e.g. racetracks/tracks/Monza.csv)");
   cmd->add_option("--obstacles", o->obstacles, "number of obstacles")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "random seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--speed", o->speed, "initial and target speed [m/s]")->capture_default_str();
   cmd->add_option("--duration", o->duration,
                   "[s]; default: a lap or the road at the speed, plus 50 %");

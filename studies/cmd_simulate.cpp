@@ -23,7 +23,9 @@ void add_sim_options(CLI::App& cmd, SimOptions& o) {
   cmd.add_option("--controller", o.controller, "ii | pure_pursuit (overrides the scenario)");
   cmd.add_flag("--predict-moving", o.predict_moving,
                "project moving obstacles' predicted positions into the grid");
-  cmd.add_option("--seed", o.seed, "LIDAR noise seed")->capture_default_str();
+  cmd.add_option("--seed", o.seed, "LIDAR noise seed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd.add_option("--data-root", o.data_root,
                  "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
 }

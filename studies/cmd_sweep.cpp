@@ -25,6 +25,7 @@ Subcommand add_sweep(CLI::App& app) {
   cmd->add_option("--scenarios", o->scenarios, "a folder, a .txt list or a comma-separated list")
       ->required();
   cmd->add_option("--jobs", o->jobs, "scenario runs in parallel")->capture_default_str();
+  add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG");
   add_sim_options(*cmd, o->sim);

@@ -30,6 +30,7 @@ Subcommand add_tune(CLI::App& app) {
       ->required();
   cmd->add_option("--jobs", o->tune.jobs, "scenario runs in parallel inside an evaluation")
       ->capture_default_str();
+  add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_flag("--resume", o->tune.resume, "continue from DIR/log.csv");
   add_sim_options(*cmd, o->sim);

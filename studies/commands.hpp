@@ -38,4 +38,8 @@ void apply_cli_overrides(const SimOptions& o, SimConfig& c);
 // that builds fans.
 void add_fan_param_options(CLI::App& cmd, FanParams& p);
 
+// --mpi on compare, tune and sweep: spread the runs over the ranks of mpirun.
+void add_mpi_flag(CLI::App& cmd);
+bool mpi_requested();
+
 }  // namespace tentacles::cli

@@ -22,4 +22,17 @@ void add_fan_param_options(CLI::App& cmd, FanParams& p) {
       ->capture_default_str();
 }
 
+namespace {
+bool g_mpi = false;
+}
+
+void add_mpi_flag(CLI::App& cmd) {
+  cmd.add_flag("--mpi", g_mpi,
+               "under mpirun: spread the scenario runs over the MPI ranks (rank 0 writes)");
+}
+
+bool mpi_requested() {
+  return g_mpi;
+}
+
 }  // namespace tentacles::cli

@@ -9,6 +9,8 @@
 #include <map>
 #include <sstream>
 
+#include "mpi_runs.hpp"
+#include "run_jobs.hpp"
 #include "run_output.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
@@ -92,24 +94,17 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
   for (std::size_t s = 0; s < files.size(); ++s)
     for (const Family fam : families)
       runs.push_back({scenarios[s].name, files[s].string(), fam, {}});
-  const int n = static_cast<int>(runs.size());
-  std::vector<std::string> errors(runs.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
-  for (int i = 0; i < n; ++i) {
-    const std::size_t s = static_cast<std::size_t>(i) / families.size();
-    SimConfig c = configs[s];
-    c.family = runs[static_cast<std::size_t>(i)].family;
-    c.engine.threads = 1;
-    c.snapshot_every = 0;
-    try {
-      runs[static_cast<std::size_t>(i)].metrics = simulate(scenarios[s], c).metrics;
-    } catch (const std::exception& e) {
-      errors[static_cast<std::size_t>(i)] = e.what();
-    }
+  std::vector<Job> jobs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::size_t s = i / families.size();
+    Job j{&scenarios[s], configs[s]};
+    j.config.family = runs[i].family;
+    j.config.engine.threads = 1;
+    j.config.snapshot_every = 0;
+    jobs.push_back(std::move(j));
   }
-  for (std::size_t i = 0; i < errors.size(); ++i)
-    if (!errors[i].empty())
-      throw InputError(runs[i].file + " (" + to_string(runs[i].family) + "): " + errors[i]);
+  const std::vector<RunMetrics> metrics = run_jobs(jobs, threads);
+  for (std::size_t i = 0; i < runs.size(); ++i) runs[i].metrics = metrics[i];
   return runs;
 }
 
@@ -290,6 +285,8 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
   json out = {{"provenance", provenance(threads, base.seed, sim_config_json(base))},
               {"runs", table},
               {"claims", claims}};
+  if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
+  if (!mpi::is_root()) return md;  // rank 0 writes
   write_file_atomic(dir / "compare.json", out.dump(1) + "\n");
   write_file_atomic(dir / "compare.csv", csv);
   write_file_atomic(dir / "compare.md", md);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mpi_runs.hpp"
 #include "run_output.hpp"
 #include "study_tune.hpp"
 #include "tentacles/error.hpp"
@@ -111,6 +112,7 @@ std::string run_sweep(const std::vector<SweepAxis>& axes,
     axes_json.push_back({{"name", a.name}, {"lo", a.lo}, {"hi", a.hi}, {"n", a.n}});
   json scen = json::array();
   for (const auto& s : set0.scenarios) scen.push_back(s.name);
+  if (!mpi::is_root()) return "";  // rank 0 writes
   write_file_atomic(dir / "sweep.csv", csv);
   write_file_atomic(dir / "sweep.json",
                     json{{"provenance", provenance(jobs, base.seed, sim_config_json(base))},

@@ -10,6 +10,8 @@
 #include <nlopt.hpp>
 #include <sstream>
 
+#include "mpi_runs.hpp"
+#include "run_jobs.hpp"
 #include "run_output.hpp"
 #include "tentacles/csv.hpp"
 #include "tentacles/error.hpp"
@@ -127,21 +129,14 @@ double evaluate(const TuneProblem& p, const std::vector<double>& x, const Scenar
                 const ObjectiveWeights& w, int jobs, std::vector<ScenarioTerms>& terms) {
   const int n = static_cast<int>(set.scenarios.size());
   terms.assign(set.scenarios.size(), {});
-  std::vector<std::string> errors(set.scenarios.size());
-#pragma omp parallel for num_threads(jobs) schedule(dynamic) if (jobs > 1)
-  for (int i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    try {
-      SimConfig c = p.configure(set.configs[k], x);
-      c.snapshot_every = 0;
-      terms[k] =
-          scenario_objective(simulate(set.scenarios[k], c).metrics, set.scenarios[k].duration, w);
-    } catch (const std::exception& e) {
-      errors[k] = e.what();
-    }
+  std::vector<Job> jobs_list;
+  for (std::size_t k = 0; k < set.scenarios.size(); ++k) {
+    jobs_list.push_back({&set.scenarios[k], p.configure(set.configs[k], x)});
+    jobs_list.back().config.snapshot_every = 0;
   }
-  for (const auto& e : errors)
-    if (!e.empty()) throw InputError(e);
+  const std::vector<RunMetrics> metrics = run_jobs(jobs_list, jobs);
+  for (std::size_t k = 0; k < set.scenarios.size(); ++k)
+    terms[k] = scenario_objective(metrics[k], set.scenarios[k].duration, w);
   double sum = 0;
   for (const auto& t : terms) sum += t.total;
   return sum / n;
@@ -209,10 +204,11 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
     // is computed again).
     {
       std::string text = read_file(log_path);
-      if (!text.empty() && text.back() != '\n') {
+      if (!text.empty() && text.back() != '\n' && mpi::is_root()) {
         text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
         write_file_atomic(log_path, text);
       }
+      mpi::barrier();  // every rank reads the log as rank 0 left it
     }
     std::ifstream in(log_path);
     std::string first_line;
@@ -230,7 +226,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
                             row.values.begin() + 1 + static_cast<long>(p.params.size()));
       logged_f.push_back(row.values[1 + p.params.size()]);
     }
-  } else {
+  } else if (mpi::is_root()) {
     std::ofstream(log_path, std::ios::trunc) << header << "\n";
   }
   std::size_t evals = 0;
@@ -253,15 +249,16 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
       for (const double v : x) line += "," + fmt(v);
       line += "," + fmt(f);
       for (const auto& t : terms) line += "," + fmt(t.total);
-      std::ofstream(log_path, std::ios::app) << line << "\n"
-                                             << std::flush;  // one whole line per evaluation
+      if (mpi::is_root())
+        std::ofstream(log_path, std::ios::app) << line << "\n"
+                                               << std::flush;  // one whole line per evaluation
     }
     ++evals;
     if (f < best_f) {
       best_f = f;
       best_x = x;
     }
-    if (o.progress) {
+    if (o.progress && mpi::is_root()) {
       if (evals > logged_x.size()) ++computed;
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -363,7 +360,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
        {{"a0", tuned.planner.a0}, {"a1", tuned.planner.a1}, {"a2", tuned.planner.a2}}},
       {"train", {{"default", default_train}, {"best", best_f}}},
       {"test", {{"default", test_default}, {"tuned", test_best}, {"scenarios", test_rows}}}};
-  write_file_atomic(dir / "tune.json", out.dump(1) + "\n");
+  if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
   std::string md = "Algorithm " + o.algorithm + ", budget " + std::to_string(o.budget) +
                    " evaluations (" + std::to_string(logged_x.size()) +
                    " replayed from the log), seed " + std::to_string(o.seed) + ".\n\n";
@@ -382,8 +379,9 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
     const double per_run = tune_seconds / static_cast<double>(computed * train.scenarios.size());
     md += "\nTiming (not a test): " + fmt_md(tune_seconds) + " s for " + std::to_string(computed) +
           " computed evaluations, " + fmt_md(per_run) + " s a scenario run with " +
-          std::to_string(o.jobs) +
-          " in parallel; a 200-evaluation run on 10 such "
+          (mpi::active() ? std::to_string(mpi::size()) + " MPI ranks"
+                         : std::to_string(o.jobs) + " in parallel") +
+          "; a 200-evaluation run on 10 such "
           "scenarios would take about " +
           fmt_md(2000.0 * per_run) + " s (target ≤ 180 s; it depends on the scenarios' length).\n";
   }
@@ -391,8 +389,11 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
         " per collision or failure to complete, plus rms lateral error + rms steering + rms "
         "steering rate + 0.1 rms "
         "acceleration + 0.1 rms jerk + time/duration; the mean over the set.\n";
-  write_file_atomic(dir / "tune.md", md);
-  if (o.plots) run_plot_script("plot_tune.py", {dir.string()});
+  if (mpi::is_root()) {  // under MPI every rank computed the same; rank 0 writes
+    write_file_atomic(dir / "tune.json", out.dump(1) + "\n");
+    write_file_atomic(dir / "tune.md", md);
+    if (o.plots) run_plot_script("plot_tune.py", {dir.string()});
+  }
   return md;
 }
 

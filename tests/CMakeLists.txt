@@ -29,6 +29,22 @@ add_test(NAME cli_contract COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME independent_plan_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/independent_plan_check.py
                                              $<TARGET_FILE:tentacles>)
 
+# Same inputs and seed, byte-identical results (timing aside), across runs and 1 or 2 threads.
+add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/determinism.py
+                                  $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+# Malformed inputs of every kind: exit 2, one message naming the file, no output, no crash or hang.
+add_test(NAME bad_inputs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py
+                                 $<TARGET_FILE:tentacles> ${TENTACLES_TEST_DATA_ROOT}
+                                 ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+
+# MPI: 2 ranks on localhost against the single-process runs (builds with MPI only).
+find_program(MPIRUN_EXECUTABLE mpirun)
+if(TENTACLES_MPI AND MPIRUN_EXECUTABLE)
+  add_test(NAME mpi_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_check.py
+                                  $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+  set_tests_properties(mpi_check PROPERTIES RUN_SERIAL TRUE)
+endif()
+
 # libFuzzer targets (clang builds with TENTACLES_FUZZ, the asan preset): the readers of every
 # input format, seeded from datasets/ and the data root, each run by ctest for a short fixed time.
 option(TENTACLES_FUZZ "build the libFuzzer targets (clang only)" OFF)

@@ -11,26 +11,11 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from result_files import TIMING, Failures, strip  # noqa: E402
+
 BIN, SCEN = sys.argv[1], sys.argv[2]
-# Fields that measure the machine, not the result: wall time, latency, and the thread count the
-# provenance records.
-TIMING = {"wall_seconds", "real_time_factor", "planning_latency_us", "latency_p50_us", "latency_p99_us",
-          "latency_max_us", "threads", "seconds", "eval_seconds", "projected_seconds", "date", "timing"}
-failures = 0
-
-
-def fail(what):
-    global failures
-    failures += 1
-    print("FAIL:", what)
-
-
-def strip(x):
-    if isinstance(x, dict):
-        return {k: strip(v) for k, v in x.items() if k not in TIMING}
-    if isinstance(x, list):
-        return [strip(v) for v in x]
-    return x
+fail = Failures()
 
 
 def canonical(path):
@@ -45,6 +30,8 @@ def canonical(path):
     if path.endswith(".md"):  # markdown tables: drop the latency columns
         out = []
         for line in data.decode().splitlines():
+            if line.startswith("Timing (not a test)"):
+                continue
             cells = line.split("|")
             out.append("|".join(c for k, c in enumerate(cells) if k < len(cells) - 3 or not line.startswith("|")))
         return "\n".join(out).encode()
@@ -105,5 +92,5 @@ for k, j in enumerate(["1", "2", "2"]):
          "--train", ",".join(scen), "--test", scen[0], "--jobs", j], d)
     dirs.append(d)
 same("tune", dirs)
-print("determinism:", "ok" if failures == 0 else f"{failures} failure(s)")
-sys.exit(1 if failures else 0)
+print("determinism:", "ok" if fail.count == 0 else f"{fail.count} failure(s)")
+sys.exit(1 if fail.count else 0)

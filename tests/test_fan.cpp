@@ -172,8 +172,10 @@ TEST(FanBadInput, RefusedWithTheParameterAndValue) {
       {with([](FanParams& p) { p.collision_distance_min = 0; }), "collision_distance_min = 0"},
       {with([](FanParams& p) { p.steer_max = 2.0; }), "steer_max = 2"},
   };
-  for (const auto& [p, msg] : bad)
-    expect_input_error([&] { make_fan(Family::clothoid, p, 5, 0); }, msg);
+  for (const auto& item : bad) {
+    const FanParams& p = item.first;
+    expect_input_error([&] { make_fan(Family::clothoid, p, 5, 0); }, item.second);
+  }
   // A length that becomes non-positive through t0 and L0.
   expect_input_error(
       [&] { make_fan(Family::clothoid, with([](FanParams& p) { p.L0 = 20; }), 2, 0); },

@@ -202,3 +202,30 @@ TEST(PointCloud, NuscenesFrameLoads) {
 }
 
 }  // namespace
+
+namespace tentacles {
+namespace {
+
+// The row-by-row polygon fill marks exactly the cells whose centres point_in_polygon() puts
+// inside, on seeded random polygons (convex, concave, self-intersecting).
+TEST(Rasterise, PolygonFillMatchesThePointTest) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-12.0, 12.0);
+  const GridSpec spec = GridSpec::ego_centred(96, 96, 0.25);
+  for (int trial = 0; trial < 200; ++trial) {
+    World w;
+    std::vector<Vec2> poly;
+    const int n = 3 + trial % 7;
+    for (int i = 0; i < n; ++i) poly.push_back({u(rng), u(rng)});
+    w.lanes.push_back(poly);
+    const OccupancyGrid g = rasterize(w, {0.0, 0.0, 0.0}, spec);
+    for (int iy = 0; iy < spec.ny; ++iy)
+      for (int ix = 0; ix < spec.nx; ++ix)
+        ASSERT_EQ(g.at(ix, iy) == Cell::free,
+                  point_in_polygon(poly, {spec.centre_x(ix), spec.centre_y(iy)}))
+            << "trial " << trial << " cell " << ix << "," << iy;
+  }
+}
+
+}  // namespace
+}  // namespace tentacles

@@ -65,8 +65,8 @@ class Reader {
     double v = 0.0;
     const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
     if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
-      fail(n, "= \"" + t + "\" is not a number");
-    if (!std::isfinite(v)) fail(n, "= " + t + " must be a finite number");
+      fail(n, "= \"" + printable(t) + "\" is not a number");
+    if (!std::isfinite(v)) fail(n, "= " + printable(t) + " must be a finite number");
     return v;
   }
   double number(const pugi::xml_node& n, const char* name) const { return number(child(n, name)); }
@@ -78,7 +78,7 @@ class Reader {
     long v = 0;
     const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
     if (t.empty() || res.ec != std::errc() || res.ptr != t.data() + t.size())
-      fail(n, std::string(attr) + "=\"" + t + "\" is not an integer id");
+      fail(n, std::string(attr) + "=\"" + printable(t) + "\" is not an integer id");
     return v;
   }
 
@@ -86,7 +86,11 @@ class Reader {
 
   std::vector<Vec2> points(const pugi::xml_node& n, std::size_t at_least) const {
     std::vector<Vec2> out;
-    for (const pugi::xml_node& p : n.children("point")) out.push_back(point(p));
+    for (const pugi::xml_node& p : n.children("point")) {
+      if (out.size() == kMaxPolylinePoints)
+        fail(n, "has more than " + std::to_string(kMaxPolylinePoints) + " points");
+      out.push_back(point(p));
+    }
     if (out.size() < at_least)
       fail(n, "has " + std::to_string(out.size()) + " points, needs at least " +
                   std::to_string(at_least));
@@ -160,7 +164,8 @@ std::vector<Vec2> resample(const std::vector<Vec2>& p, std::size_t n) {
 }
 
 // A shape element (rectangle, circle, polygon; a shapeGroup gives several) in its own frame.
-std::vector<Obstacle> read_shapes(const Reader& r, const pugi::xml_node& shape) {
+std::vector<Obstacle> read_shapes(const Reader& r, const pugi::xml_node& shape,
+                                  bool in_group = false) {
   std::vector<Obstacle> out;
   for (const pugi::xml_node& s : shape.children()) {
     if (s.type() != pugi::node_element) continue;
@@ -182,7 +187,8 @@ std::vector<Obstacle> read_shapes(const Reader& r, const pugi::xml_node& shape) 
       o.shape = Obstacle::Shape::polygon;
       o.points = r.points(s, 3);
     } else if (kind == "shapeGroup") {
-      for (Obstacle& g : read_shapes(r, s)) out.push_back(std::move(g));
+      if (in_group) r.fail(s, "is nested in a shapeGroup; a group holds basic shapes only");
+      for (Obstacle& g : read_shapes(r, s, true)) out.push_back(std::move(g));
       continue;
     } else {
       r.fail(s, "is not a shape this importer knows (rectangle, circle, polygon, shapeGroup)");
@@ -332,6 +338,14 @@ std::vector<Vec2> route_reference(const Network& net, const std::vector<long>& r
   return out;
 }
 
+// A whole number of time steps, |n| <= 1e9.
+double whole_steps(const Reader& r, const pugi::xml_node& n) {
+  const double v = r.number(n);
+  if (v != std::floor(v) || std::abs(v) > 1e9)
+    r.fail(n, "= " + show(v) + " must be a whole number of time steps, at most 1e9");
+  return v;
+}
+
 // Windows [t0, t1] within [0, horizon] in which a traffic light shows red, red-yellow or yellow.
 std::vector<std::array<double, 2>> stop_windows(const Reader& r, const pugi::xml_node& light,
                                                 double dt, double horizon) {
@@ -339,9 +353,8 @@ std::vector<std::array<double, 2>> stop_windows(const Reader& r, const pugi::xml
   std::vector<std::pair<long, bool>> phases;  // duration [steps], stop
   long total = 0;
   for (const pugi::xml_node& e : cycle.children("cycleElement")) {
-    const double dur = r.number(e, "duration");
-    if (!(dur > 0) || dur != std::floor(dur) || dur > 1e9)
-      r.fail(e, "duration = " + show(dur) + " must be a positive whole number of time steps");
+    const double dur = whole_steps(r, r.child(e, "duration"));
+    if (!(dur > 0)) r.fail(e, "duration = " + show(dur) + " must be a positive number of steps");
     const std::string color = r.child(e, "color").text().as_string();
     static const std::set<std::string> known{"red", "redYellow", "yellow", "green", "inactive"};
     if (!known.count(color)) r.fail(e.child("color"), "= \"" + color + "\" is not a light colour");
@@ -351,7 +364,7 @@ std::vector<std::array<double, 2>> stop_windows(const Reader& r, const pugi::xml
   }
   if (phases.empty()) r.fail(cycle, "has no <cycleElement>");
   const long offset =
-      cycle.child("timeOffset") ? static_cast<long>(r.number(cycle, "timeOffset")) : 0;
+      cycle.child("timeOffset") ? static_cast<long>(whole_steps(r, cycle.child("timeOffset"))) : 0;
   std::vector<std::array<double, 2>> out;
   const long steps = static_cast<long>(std::ceil(horizon / dt)) + 1;
   for (long k = 0; k <= steps; ++k) {
@@ -410,8 +423,8 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
     const std::string t = root.attribute("timeStepSize").value();
     double dt = 0.0;
     const auto res = std::from_chars(t.data(), t.data() + t.size(), dt);
-    if (res.ec != std::errc() || res.ptr != t.data() + t.size() || !(dt > 0) || !(dt <= 10.0))
-      r.fail(root, "timeStepSize = \"" + t + "\" must be a number in (0, 10] s");
+    if (res.ec != std::errc() || res.ptr != t.data() + t.size() || !(dt >= 1e-3) || !(dt <= 10.0))
+      r.fail(root, "timeStepSize = \"" + printable(t) + "\" must be a number in [0.001, 10] s");
     info->dt = dt;
   }
   const double dt = info->dt;

@@ -62,12 +62,12 @@ std::vector<CsvRow> read_numeric_csv(const std::filesystem::path& path, int min_
                        (min_cols == max_cols
                             ? std::to_string(min_cols)
                             : std::to_string(min_cols) + " to " + std::to_string(max_cols)) +
-                       " in '" + t.substr(0, 80) + "'");
+                       " in '" + printable(t) + "'");
     for (std::size_t c = 0; c < fields.size(); ++c) {
       double v;
       if (!parse_double(fields[c], v))
         throw InputError(where + ": column " + std::to_string(c + 1) + " = '" +
-                         trim(fields[c]).substr(0, 40) + "' is not a number");
+                         printable(trim(fields[c]), 40) + "' is not a number");
       values[c] = v;
       if (!std::isfinite(v))
         throw InputError(where + ": column " + std::to_string(c + 1) + " = " + show(v) +

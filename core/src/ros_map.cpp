@@ -223,7 +223,11 @@ OccupancyGrid load_ros_map(const std::filesystem::path& yaml_path) {
     throw InputError(where(yaml_path, image_node.Mark()) + ": image must be a file name");
   std::filesystem::path image = image_node.Scalar();
   if (image.is_relative()) image = yaml_path.parent_path() / image;
-  return to_grid(read_grey_image(image), spec, t);
+  try {
+    return to_grid(read_grey_image(image), spec, t);
+  } catch (const InputError& e) {
+    throw InputError(where(yaml_path, image_node.Mark()) + ": image: " + e.what());
+  }
 }
 
 OccupancyGrid load_pgm_map(const std::filesystem::path& image_path, double resolution,

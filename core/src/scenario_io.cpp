@@ -58,7 +58,9 @@ struct Reader {
     if (!j.is_array()) bad(source, ptr, j, "must be a list of points");
     if (j.size() < min_count)
       bad(source, ptr, j, "needs at least " + std::to_string(min_count) + " points");
-    if (j.size() > 1'000'000) bad(source, ptr, json(j.size()), "more than 1,000,000 points");
+    if (j.size() > kMaxPolylinePoints)
+      bad(source, ptr, json(j.size()),
+          "more than " + std::to_string(kMaxPolylinePoints) + " points");
     std::vector<Vec2> out;
     out.reserve(j.size());
     for (std::size_t i = 0; i < j.size(); ++i)
@@ -100,7 +102,9 @@ void apply(const std::vector<Field<T>>& fields, const json& j, const std::string
            const std::string& source, T& t) {
   const Reader r{source};
   if (!j.is_object()) bad(source, ptr, j, "must be an object");
-  for (const auto& [k, v] : j.items()) {
+  for (const auto& item : j.items()) {
+    const std::string& k = item.key();
+    const json& v = item.value();
     const auto it =
         std::find_if(fields.begin(), fields.end(), [&](const Field<T>& f) { return k == f.name; });
     if (it == fields.end()) bad(source, ptr + "/" + k, v, "unknown key");
@@ -128,11 +132,32 @@ json parse_json_strict(const std::string& text, const std::string& source) {
     }
     return true;
   };
+  // Nesting deeper than any scenario needs is refused before parsing (the parser recurses).
+  constexpr int kMaxDepth = 64;
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      escaped = !escaped && c == '\\';
+      if (c == '"' && !escaped) in_string = false;
+      if (c != '\\') escaped = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth)
+        throw InputError(source + ": malformed JSON: nesting deeper than " +
+                         std::to_string(kMaxDepth) + " levels at byte " + std::to_string(i + 1));
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
   json j;
   try {
     j = json::parse(text, cb);
-  } catch (const json::parse_error& e) {
-    throw InputError(source + ": malformed JSON: " + e.what());
+  } catch (const json::exception& e) {  // syntax, number overflow (1e999), invalid UTF-8, ...
+    throw InputError(source + ": malformed JSON: " + printable(e.what()));
   }
   if (!duplicate.empty())
     throw InputError(source + ": duplicate key '" + duplicate + "' (object at depth " +
@@ -248,7 +273,11 @@ void apply_overrides(const json& j, const std::string& ptr, const std::string& s
 Road read_track_csv(const std::filesystem::path& path) {
   Road road;
   road.closed = true;
-  for (const CsvRow& row : read_numeric_csv(path, 4, 4)) {
+  const std::vector<CsvRow> rows = read_numeric_csv(path, 4, 4);
+  if (rows.size() > kMaxPolylinePoints)
+    throw InputError(path.string() + ": " + std::to_string(rows.size()) + " points; at most " +
+                     std::to_string(kMaxPolylinePoints) + " are read");
+  for (const CsvRow& row : rows) {
     const Vec2 p(row.values[0], row.values[1]);
     if (!road.centerline.empty() && (p - road.centerline.back()).norm() < 1e-6)
       throw InputError(path.string() + ":" + std::to_string(row.line) +
@@ -523,6 +552,25 @@ json scenario_json(const Scenario& s, const std::string& track_csv) {
   j["target_speed"] = s.target_speed;
   if (s.goal_distance > 0) j["goal_distance"] = s.goal_distance;
   return j;
+}
+
+std::string tables_key(const SimConfig& c) {
+  const BinSpec& b = c.engine.bins;
+  return json{{"family", to_string(c.family)},
+              {"engine", to_string(c.engine.engine)},
+              {"fan", fan_params_full_json(c.fan)},
+              {"sample_step", c.planner.sample_step},
+              {"grid", {c.sensor.grid_size, c.sensor.resolution}},
+              {"bins", {b.speed_step, b.speed_max, b.steer_step}}}
+      .dump();
+}
+
+std::shared_ptr<FanTables> make_tables(const SimConfig& c) {
+  if (c.engine.engine == Engine::reference) return nullptr;
+  return std::make_shared<FanTables>(
+      c.family, c.fan, c.planner.sample_step,
+      GridSpec::ego_centred(c.sensor.grid_size, c.sensor.grid_size, c.sensor.resolution),
+      c.engine.bins);
 }
 
 json sim_config_json(const SimConfig& c) {

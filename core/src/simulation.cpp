@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "tentacles/commonroad.hpp"
@@ -222,8 +223,25 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     }
     quad_boxes.emplace_back(lo, hi);
   }
+  // Buckets of kBucket metres: a point tests only the quads whose boxes touch its bucket.
+  constexpr double kBucket = 10.0;  // [m]
+  auto bucket_of = [&](double x, double y) {
+    return std::pair<long, long>(static_cast<long>(std::floor(x / kBucket)),
+                                 static_cast<long>(std::floor(y / kBucket)));
+  };
+  std::map<std::pair<long, long>, std::vector<std::size_t>> buckets;
+  for (std::size_t i = 0; i < road_quads.size(); ++i) {
+    const auto lo = bucket_of(quad_boxes[i].first.x(), quad_boxes[i].first.y());
+    const auto hi = bucket_of(quad_boxes[i].second.x(), quad_boxes[i].second.y());
+    if ((hi.first - lo.first + 1) * (hi.second - lo.second + 1) > 10000)
+      throw InputError(sc.source + ": a road or lane quad spans more than 1 km");
+    for (long bx = lo.first; bx <= hi.first; ++bx)
+      for (long by = lo.second; by <= hi.second; ++by) buckets[{bx, by}].push_back(i);
+  }
   auto point_on_road = [&](const Vec2& p) {
-    for (std::size_t i = 0; i < road_quads.size(); ++i)
+    const auto it = buckets.find(bucket_of(p.x(), p.y()));
+    if (it == buckets.end()) return false;
+    for (const std::size_t i : it->second)
       if (p.x() >= quad_boxes[i].first.x() && p.y() >= quad_boxes[i].first.y() &&
           p.x() <= quad_boxes[i].second.x() && p.y() <= quad_boxes[i].second.y() &&
           point_in_polygon(road_quads[i], p))
@@ -231,6 +249,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     return false;
   };
 
+  World now = sc.world;  // what the sensor sees at the plan time
   VehicleState st = sc.ego;
   const int steps_per_control =
       std::max(1, static_cast<int>(std::lround(cfg.controller.period / cfg.vehicle.step)));
@@ -257,7 +276,9 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const Pose2 pose{st.x, st.y, st.psi};
     if (c % static_cast<std::size_t>(controls_per_plan) == 0) {
       // Plan: grid from the world at time t, then the chosen engine.
-      const World now = sc.world.at(t);
+      now.obstacles.clear();  // the obstacles present at t; the static world is not copied
+      for (const Obstacle& o : sc.world.obstacles)
+        if (o.present_at(t)) now.obstacles.push_back(o.at(t));
       OccupancyGrid grid = cfg.sensor.mode == "lidar"
                                ? simulate_lidar(now, pose, spec, cfg.sensor.lidar, cfg.seed + c)
                                : rasterize(now, pose, spec);

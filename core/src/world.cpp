@@ -163,24 +163,36 @@ std::vector<Vec2> offset_boundary(const Road& road, double side) {
   return out;
 }
 
+// Fills the cells whose centres point_in_polygon() puts inside `poly`, row by row: the same
+// crossing test, evaluated once per edge and row instead of once per cell.
 void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value) {
   const GridSpec& s = grid.spec;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  double ymin = INFINITY, ymax = -INFINITY;
   for (const Vec2& p : poly) {
-    xmin = std::min(xmin, p.x());
-    xmax = std::max(xmax, p.x());
     ymin = std::min(ymin, p.y());
     ymax = std::max(ymax, p.y());
   }
-  const int ix0 = std::max(0, static_cast<int>(std::floor((xmin - s.origin_x) / s.resolution)));
-  const int ix1 =
-      std::min(s.nx - 1, static_cast<int>(std::floor((xmax - s.origin_x) / s.resolution)));
   const int iy0 = std::max(0, static_cast<int>(std::floor((ymin - s.origin_y) / s.resolution)));
   const int iy1 =
       std::min(s.ny - 1, static_cast<int>(std::floor((ymax - s.origin_y) / s.resolution)));
-  for (int iy = iy0; iy <= iy1; ++iy)
-    for (int ix = ix0; ix <= ix1; ++ix)
-      if (point_in_polygon(poly, {s.centre_x(ix), s.centre_y(iy)})) grid.at(ix, iy) = value;
+  std::vector<double> xs;
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const double y = s.centre_y(iy);
+    xs.clear();
+    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+      const Vec2& a = poly[i];
+      const Vec2& b = poly[j];
+      if ((a.y() > y) != (b.y() > y))
+        xs.push_back((b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x());
+    }
+    std::sort(xs.begin(), xs.end());
+    // A centre x is inside when an odd number of crossings lie at x' > x: in [xs[2k], xs[2k+1]).
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      int ix = std::max(0, static_cast<int>(std::floor((xs[k] - s.origin_x) / s.resolution)) - 1);
+      while (ix < s.nx && !(s.centre_x(ix) >= xs[k])) ++ix;
+      for (; ix < s.nx && s.centre_x(ix) < xs[k + 1]; ++ix) grid.at(ix, iy) = value;
+    }
+  }
 }
 
 void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value) {

@@ -17,8 +17,8 @@ namespace tentacles::fuzz {
 
 inline std::filesystem::path scratch(const std::string& name) {
   static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() /
-             ("tentacles_fuzz_" + std::to_string(::getpid()));
+    auto d =
+        std::filesystem::temp_directory_path() / ("tentacles_fuzz_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
@@ -28,8 +28,8 @@ inline std::filesystem::path scratch(const std::string& name) {
 inline std::filesystem::path as_file(const std::uint8_t* data, std::size_t size,
                                      const std::string& name) {
   const auto p = scratch(name);
-  std::ofstream(p, std::ios::binary).write(reinterpret_cast<const char*>(data),
-                                           static_cast<std::streamsize>(size));
+  std::ofstream(p, std::ios::binary)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return p;
 }
 

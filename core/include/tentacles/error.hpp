@@ -30,6 +30,28 @@ inline std::string show(double value) {
   throw InputError(name + " = " + show(value) + " " + requirement);
 }
 
+// Offending text quoted in a message: control bytes escaped, at most `max` characters, so that
+// an error stays one line whatever the file holds.
+inline std::string printable(const std::string& s, std::size_t max = 80) {
+  std::string out;
+  for (const unsigned char c : s.substr(0, max)) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  if (s.size() > max) out += "...";
+  return out;
+}
+
+// The longest polyline any reader accepts (road centerlines, references, polygons, track CSVs,
+// lanelet bounds): beyond it a closed loop would no longer run in bounded time.
+inline constexpr std::size_t kMaxPolylinePoints = 100'000;
+
 inline void require_finite(const std::string& name, double value) {
   if (!std::isfinite(value)) fail_value(name, value, "must be a finite number");
 }

@@ -42,4 +42,9 @@ void apply_overrides(const nlohmann::json& j, const std::string& pointer, const 
 
 nlohmann::json sim_config_json(const SimConfig& c);
 
+// The zone tables a configuration's planner reads; runs whose configurations have the same key
+// (family, fan, sample step, grid, bins) may share one set (null for the reference engine).
+std::string tables_key(const SimConfig& c);
+std::shared_ptr<FanTables> make_tables(const SimConfig& c);
+
 }  // namespace tentacles

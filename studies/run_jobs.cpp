@@ -1,0 +1,42 @@
+#include "run_jobs.hpp"
+
+#include <map>
+#include <string>
+
+#include "mpi_runs.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/scenario_io.hpp"
+
+namespace tentacles::studies {
+
+std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
+  std::vector<std::shared_ptr<FanTables>> tables;
+  std::map<std::string, std::shared_ptr<FanTables>> by_key;
+  for (const Job& j : jobs) {
+    auto& t = by_key[tables_key(j.config)];
+    if (!t) t = make_tables(j.config);
+    tables.push_back(t);
+  }
+  auto run_one = [&](std::size_t i) {
+    return simulate(*jobs[i].scenario, jobs[i].config, tables[i]).metrics;
+  };
+  if (mpi::active()) return mpi::run_distributed(jobs.size(), run_one);
+
+  const int n = static_cast<int>(jobs.size());
+  std::vector<RunMetrics> out(jobs.size());
+  std::vector<std::string> errors(jobs.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    try {
+      out[k] = run_one(k);
+    } catch (const std::exception& e) {
+      errors[k] = e.what();
+    }
+  }
+  for (std::size_t k = 0; k < errors.size(); ++k)
+    if (!errors[k].empty()) throw InputError(jobs[k].scenario->source + ": " + errors[k]);
+  return out;
+}
+
+}  // namespace tentacles::studies
