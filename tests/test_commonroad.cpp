@@ -193,6 +193,73 @@ TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {
                               "XX9");
 }
 
+// A 2020a file with what the five shipped ones do not use: a goal on the adjacent lane (a lane
+// change), circle and polygon goal areas, two goal states, a shapeGroup static obstacle, an
+// environment obstacle, and a second planning problem.
+std::string lane_change_file() {
+  auto bound = [](double y, double x0, double x1) {
+    std::string b;
+    for (double x = x0; x <= x1 + 1e-9; x += 10)
+      b += "<point><x>" + std::to_string(x) + "</x><y>" + std::to_string(y) + "</y></point>";
+    return b;
+  };
+  auto lanelet = [&](int id, double y_right, double x0, double x1, const std::string& links) {
+    return "<lanelet id=\"" + std::to_string(id) + "\"><leftBound>" + bound(y_right + 4.5, x0, x1) +
+           "</leftBound><rightBound>" + bound(y_right, x0, x1) + "</rightBound>" + links +
+           "<laneletType>highway</laneletType></lanelet>";
+  };
+  return R"(<?xml version="1.0"?><commonRoad commonRoadVersion="2020a" benchmarkID="ZAM_Test-1_1_T-1" timeStepSize="0.1">)" +
+         lanelet(10, -2.25, 0, 150,
+                 R"(<successor ref="12"/><adjacentLeft ref="11" drivingDir="same"/>)") +
+         lanelet(11, 2.25, 0, 150,
+                 R"(<successor ref="13"/><adjacentRight ref="10" drivingDir="same"/>)") +
+         lanelet(12, -2.25, 150, 300,
+                 R"(<predecessor ref="10"/><adjacentLeft ref="13" drivingDir="same"/>)") +
+         lanelet(13, 2.25, 150, 300,
+                 R"(<predecessor ref="11"/><adjacentRight ref="12" drivingDir="same"/>)") +
+         R"(<staticObstacle id="50"><type>parkedVehicle</type><shape><shapeGroup>
+              <rectangle><length>2</length><width>1</width></rectangle>
+              <circle><radius>0.5</radius><center><x>3</x><y>0</y></center></circle></shapeGroup></shape>
+            <initialState><position><point><x>60</x><y>-40</y></point></position><orientation><exact>0</exact></orientation>
+            <time><exact>0</exact></time></initialState></staticObstacle>
+          <environmentObstacle id="60"><type>building</type><shape><polygon>
+              <point><x>0</x><y>30</y></point><point><x>10</x><y>30</y></point><point><x>10</x><y>40</y></point>
+            </polygon></shape></environmentObstacle>
+          <planningProblem id="7"><initialState><position><point><x>10</x><y>0</y></point></position>
+            <orientation><exact>0</exact></orientation><time><exact>0</exact></time><velocity><exact>8</exact></velocity>
+            <yawRate><exact>0</exact></yawRate><slipAngle><exact>0</exact></slipAngle></initialState>
+            <goalState><position><circle><radius>2</radius><center><x>200</x><y>4.5</y></center></circle></position>
+              <time><intervalStart>0</intervalStart><intervalEnd>400</intervalEnd></time></goalState>
+            <goalState><position><polygon><point><x>500</x><y>0</y></point><point><x>510</x><y>0</y></point>
+              <point><x>510</x><y>5</y></point></polygon></position>
+              <time><exact>300</exact></time></goalState></planningProblem>
+          <planningProblem id="8"><initialState><position><point><x>20</x><y>0</y></point></position>
+            <orientation><exact>0</exact></orientation><time><exact>0</exact></time><velocity><exact>5</exact></velocity>
+            </initialState><goalState><time><exact>50</exact></time></goalState></planningProblem></commonRoad>)";
+}
+
+TEST(CommonRoad, FeaturesBeyondTheShippedFilesImportAndRun) {
+  const Scenario s = parse_commonroad(lane_change_file(), "lane_change.xml");
+  const CommonRoadInfo& cr = *s.commonroad;
+  EXPECT_EQ(cr.lanelets.size(), 4u);
+  EXPECT_EQ(cr.planning_problem_id, 7);
+  EXPECT_EQ(cr.static_obstacles, 1);
+  ASSERT_EQ(s.goal->any_of.size(), 2u);
+  // Two shapes of the group and the building are obstacles.
+  EXPECT_EQ(s.world.obstacles.size(), 3u);
+  // The route changes lanes: it visits a right lane (10 or 12) and ends on the left (13 ...).
+  const auto& route = cr.route;
+  EXPECT_EQ(route.front(), 10);
+  EXPECT_NE(std::find(route.begin(), route.end(), 13), route.end());
+  // The reference ends in the left lane (y = 4.5) and starts in the right one (y = 0).
+  EXPECT_NEAR(s.reference.points.front().y(), 0.0, 1e-9);
+  EXPECT_NEAR(s.reference.points.back().y(), 4.5, 1e-9);
+  const RunResult r = simulate(s, SimConfig{});
+  EXPECT_FALSE(r.metrics.collision) << r.metrics.collision_with;
+  EXPECT_TRUE(r.metrics.goal_reached);
+  EXPECT_GT(r.rows.back().y, 0.0);
+}
+
 // Errors: one message with the file, the line and the value.
 class CommonRoadErrors : public ::testing::Test {
  protected:

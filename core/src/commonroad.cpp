@@ -693,10 +693,26 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
     if ((inside || d <= kStartSearchRadius) && mismatch < 0.5 * std::numbers::pi)
       starts.push_back({mismatch + (inside ? 0.0 : 10.0), l.id});
   }
-  if (starts.empty())
-    r.fail(init_pos,
-           "(" + show(ego.x()) + ", " + show(ego.y()) + ") is on no lanelet heading the ego's way");
+  if (starts.empty()) {  // off every lanelet, or against their direction: the nearest one
+    double best = INFINITY;
+    long nearest = net.lanelets.front().id;
+    for (const Lanelet& l : net.lanelets)
+      if (const double d = to_center(l, ego).first; d < best) {
+        best = d;
+        nearest = l.id;
+      }
+    starts.push_back({0.0, nearest});
+    info->notes.push_back(
+        "the initial state is on no lanelet heading its way; the route starts "
+        "on the nearest lanelet, " +
+        std::to_string(nearest));
+  }
   std::sort(starts.begin(), starts.end());
+  // Lanelets holding the ego win over those merely near it (scores below 10 are inside).
+  if (starts.front().first < 10.0)
+    starts.erase(
+        std::remove_if(starts.begin(), starts.end(), [](const auto& c) { return c.first >= 10.0; }),
+        starts.end());
   if (goal_lanelets.empty())
     for (const GoalState& g : goal.any_of)
       for (const auto& area : g.areas)

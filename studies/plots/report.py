@@ -227,6 +227,9 @@ def main(results):
             "winding_road_6mps, narrow_gate_15mps, crossing_6mps and the random roads of seeds 3 and 4 (written to\n"
             "`results/tune/scenarios/`). Tuning never sees the test set. Every evaluation: `results/tune/log.csv`; the\n"
             "summary: `results/tune/tune.json`.")
+    section("mpi/mpi_bench.md", "Scaling out with MPI (`--mpi`)",
+            "`scripts/mpi_bench`: the same comparison under `mpirun -np 1` and `-np 2` on this machine (results identical\n"
+            "to a single process: `tests/mpi_check.py`).")
     with open(os.path.join(results, "engine", "tables.md")) as fmd:
         w("## Tables and off-bin states\n")
         w(fmd.read())
