@@ -263,3 +263,50 @@ TEST_P(RandomGrids, MirroringGridAndSteeringMirrorsTheDecision) {
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomGrids, ::testing::Range(0, 40));
 
 }  // namespace
+
+namespace {
+
+// Degenerate planning states never produce NaN: v = 0, steering at its limits, every cell
+// occupied or none, a reference wholly behind the vehicle or with repeated points, an obstacle
+// exactly at Lc; every family and engine.
+TEST(Degenerate, NoNaNInAnyDecision) {
+  const GridSpec spec = GridSpec::ego_centred(200, 200, 0.25);
+  FanParams fp;
+  PlannerParams pp;
+  ReferencePath behind;
+  behind.points = {{-30.0, 5.0}, {-20.0, 5.0}};
+  ReferencePath repeated;
+  repeated.points = {{0.0, 0.0}, {0.0, 0.0}, {40.0, 0.0}, {40.0, 0.0}};
+  const std::vector<ReferencePath> refs = {ReferencePath::x_axis(), behind, repeated};
+  for (const Family fam : {Family::clothoid, Family::circular, Family::vh2008})
+    for (const Engine eng : {Engine::reference, Engine::scalar, Engine::fast}) {
+      EngineConfig ec;
+      ec.engine = eng;
+      Planner planner(fam, fp, pp, spec, ec);
+      for (const double v : {0.0, 6.0, 15.0})
+        for (const double steer : {-fp.steer_max, 0.0, fp.steer_max}) {
+          const Fan fan = make_fan(fam, fp, v, steer);
+          OccupancyGrid at_lc(spec, Cell::free);
+          // An obstacle exactly at Lc straight ahead (the cell holding x = Lc).
+          set_cell(at_lc, fan.collision_distance, 0.0, Cell::occupied);
+          for (const OccupancyGrid& g :
+               {OccupancyGrid(spec, Cell::free), OccupancyGrid(spec, Cell::occupied), at_lc})
+            for (const ReferencePath& ref : refs) {
+              const Decision d = planner.plan(pack(g), v, steer, ref);
+              SCOPED_TRACE(to_string(fam) + " " + to_string(eng) + " v " + std::to_string(v) +
+                           " steer " + std::to_string(steer));
+              ASSERT_GE(d.selected, 0);
+              ASSERT_LT(d.selected, static_cast<int>(d.records.size()));
+              ASSERT_TRUE(std::isfinite(d.deceleration));
+              for (const TentacleRecord& r : d.records) {
+                ASSERT_TRUE(std::isfinite(r.combined));
+                ASSERT_TRUE(std::isfinite(r.clearance));
+                ASSERT_TRUE(std::isfinite(r.trajectory));
+                ASSERT_TRUE(std::isfinite(r.trajectory_distance));
+              }
+            }
+        }
+    }
+}
+
+}  // namespace

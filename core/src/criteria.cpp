@@ -12,6 +12,8 @@ double clearance_criterion(const std::optional<double>& d, double half_distance)
 }
 
 double curvature_criterion(double sharpness, double kappa_max, double collision_distance) {
+  // A fan without curvature range (vh2008's straight set, κmax = 0) has no curvature change.
+  if (!(kappa_max > 0.0)) return 0.0;
   return std::abs(sharpness) / (2.0 * kappa_max / collision_distance);
 }
 
