@@ -60,7 +60,8 @@ if(TENTACLES_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     add_test(NAME fuzz_${t} COMMAND fuzz_${t} -max_total_time=${TENTACLES_FUZZ_SECONDS}
-                                    -timeout=10 -rss_limit_mb=2048 -max_len=1048576 ${corpus}/${t})
+                                    -timeout=10 -rss_limit_mb=2048 -max_len=1048576
+                                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz_${t}_ ${corpus}/${t})
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
   endforeach()
 endif()

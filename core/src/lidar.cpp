@@ -202,11 +202,22 @@ OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const
   OccupancyGrid grid(spec, p.unobserved_free ? Cell::free : Cell::unknown);
   std::vector<std::uint8_t> seen_free(spec.cell_count(), 0), hit(spec.cell_count(), 0);
   auto cell_of = [&](double x, double y, int& ix, int& iy) {
-    ix = static_cast<int>(std::floor((x - spec.origin_x) / spec.resolution));
-    iy = static_cast<int>(std::floor((y - spec.origin_y) / spec.resolution));
-    return spec.contains(ix, iy);
+    const double fx = std::floor((x - spec.origin_x) / spec.resolution);
+    const double fy = std::floor((y - spec.origin_y) / spec.resolution);
+    if (!(fx >= 0 && fy >= 0 && fx < spec.nx && fy < spec.ny)) return false;  // also NaN
+    ix = static_cast<int>(fx);
+    iy = static_cast<int>(fy);
+    return true;
   };
   const double step = 0.5 * spec.resolution;
+  // No ray needs to march farther than the grid's farthest corner from the sensor.
+  const double x1 = spec.origin_x + spec.nx * spec.resolution - p.mount_x,
+               x0 = spec.origin_x - p.mount_x;
+  const double y1 = spec.origin_y + spec.ny * spec.resolution - p.mount_y,
+               y0 = spec.origin_y - p.mount_y;
+  const double reach = std::max({std::hypot(x0, y0), std::hypot(x0, y1), std::hypot(x1, y0),
+                                 std::hypot(x1, y1)}) +
+                       step;
   for (std::size_t i = 0; i < cloud.x.size(); ++i) {
     const double height = cloud.z[i] + p.sensor_height;
     if (height > p.obstacle_max_height) continue;
@@ -217,7 +228,7 @@ OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const
     // Free along the ray, up to the cell before its end.
     const double dx = px - p.mount_x, dy = py - p.mount_y;
     const double len = std::hypot(dx, dy);
-    const int steps = static_cast<int>(len / step);
+    const int steps = static_cast<int>(std::min(len, reach) / step);
     int ex = 0, ey = 0;
     const bool end_in = cell_of(px, py, ex, ey);
     for (int k = 0; k < steps; ++k) {

@@ -122,6 +122,28 @@ def main(results):
         summary.append(f"- **Tuning** ({t['algorithm']}, {t['evaluations']} evaluations): training objective "
                        f"{t['train']['default']:.3g} with the paper's values → {t['train']['best']:.3g}; held-out test "
                        f"{t['test']['default']:.3g} → {t['test']['tuned']:.3g}.")
+    tmd = os.path.join(results, "tune", "tune.md")
+    if os.path.exists(tmd):
+        for line in open(tmd).read().splitlines():
+            if line.startswith("Timing (not a test)"):
+                summary.append("- **Tuning speed** — " + line.replace("Timing (not a test): ", ""))
+    crj = os.path.join(results, "real", "commonroad", "compare.json")
+    if os.path.exists(crj):
+        cr = load(crj)["runs"]
+        per = {}
+        for r in cr:
+            per.setdefault(r["family"], [0, 0])
+            per[r["family"]][1] += 1
+            per[r["family"]][0] += bool(r.get("goal_reached"))
+        summary.append("- **Real data (CommonRoad 2020a)**: goal reached " +
+                       ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in per.items()) +
+                       "; most failures are recorded traffic running into the ego, which has no prediction "
+                       "(section *Real data*).")
+    mj = os.path.join(results, "mpi", "mpi_bench.json")
+    if os.path.exists(mj):
+        m = load(mj)
+        summary.append(f"- **MPI**: `compare --mpi` speed-up from 1 to 2 ranks {m['speedup_1_to_2']:.2f} on this machine "
+                       f"(median of 3); identical results to a single process.")
     w("## Summary\n")
     for line in summary:
         w(line)
