@@ -258,5 +258,23 @@ check(kk["resumed_evaluations"] >= 3, f"resumed {kk['resumed_evaluations']} eval
 check(kk["params"] == ku["params"] and kk["train"] == ku["train"], "resumed study reaches the uninterrupted result")
 check(open(os.path.join(kdir, "log.csv")).read() == open(os.path.join(udir, "log.csv")).read(), "the logs agree line for line")
 
+# The same with SIGINT (Ctrl-C): the study stops, no tune.json, and --resume completes it.
+idir = os.path.join(tmp, "interrupted")
+proc = subprocess.Popen([BIN, *kargs, "--out", idir], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+deadline = time.time() + 120
+while time.time() < deadline:
+    try:
+        if len(open(os.path.join(idir, "log.csv")).read().splitlines()) >= 4:
+            break
+    except FileNotFoundError:
+        pass
+    time.sleep(0.05)
+proc.send_signal(signal.SIGINT)
+proc.wait()
+check(proc.returncode != 0 and not os.path.exists(os.path.join(idir, "tune.json")), "SIGINT stops the study before its result")
+r = run(*kargs, "--out", idir, "--resume")
+check(r.returncode == 0, f"resume after SIGINT: {r.stderr}")
+check(open(os.path.join(idir, "log.csv")).read() == open(os.path.join(udir, "log.csv")).read(), "SIGINT: the logs agree")
+
 print(f"cli_contract: {'ok' if failures == 0 else str(failures) + ' failures'}")
 sys.exit(1 if failures else 0)
