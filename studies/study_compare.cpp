@@ -250,8 +250,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     j["scenario"] = r.scenario;
     j["file"] = r.file;
     j["family"] = to_string(r.family);
-    j.erase("wall_seconds");
-    j.erase("real_time_factor");
+    j.erase("real_time_factor");  // wall_seconds stays: a timing field, like the latencies
     table.push_back(j);
     std::snprintf(
         line, sizeof line,
