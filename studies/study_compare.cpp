@@ -190,14 +190,25 @@ json check_claims(const std::vector<CompareRun>& runs) {
            {"max_sideslip",
             {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
            {"smoother_on_all_three", smoother}});
+      // Identical motion (neither steered at all, e.g. a straight corridor) says nothing either
+      // way: listed, not counted.
+      const bool identical = c->metrics.rms_steering_rate == r->metrics.rms_steering_rate &&
+                             c->metrics.rms_yaw_accel == r->metrics.rms_yaw_accel &&
+                             c->metrics.max_sideslip == r->metrics.max_sideslip;
+      if (identical) {
+        rows.back()["why_not_compared"] = "identical motion: neither family steered";
+        continue;
+      }
       (smoother ? holds : fails)++;
     }
     claims.push_back(
         {{"claim",
           "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
          {"figures", rows},
-         {"verdict", holds + fails == 0 ? "undetermined (no scenario that both families completed)"
-                                        : (fails == 0 ? "holds" : "does not hold")},
+         {"verdict",
+          holds + fails == 0
+              ? "undetermined (no scenario both families completed with different motion)"
+              : (fails == 0 ? "holds" : "does not hold")},
          {"scenarios_compared", holds + fails}});
   }
   // 3. The narrow gate at high speed: circular declares it impassable, clothoid passes.

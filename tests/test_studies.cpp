@@ -57,6 +57,11 @@ TEST(Claims, SmoothnessNeedsAllThree) {
   EXPECT_EQ(verdict(run(0.6, 0.4, 0.4), 1), "does not hold");
   EXPECT_EQ(verdict(run(0.4, 0.6, 0.4), 1), "does not hold");
   EXPECT_EQ(verdict(run(0.4, 0.4, 0.6), 1), "does not hold");
+  // Equal on one metric is not smoother; identical on all three (neither steered) is no evidence.
+  EXPECT_EQ(verdict(run(0.5, 0.4, 0.4), 1), "does not hold");
+  const nlohmann::json same = run(0.5, 0.5, 0.5);
+  EXPECT_EQ(same[1]["scenarios_compared"], 0);
+  EXPECT_EQ(same[1]["figures"][0]["why_not_compared"], "identical motion: neither family steered");
 }
 
 TEST(Claims, NarrowGate) {
