@@ -1,6 +1,7 @@
 #include "run_jobs.hpp"
 
-#include <map>
+#include <list>
+#include <mutex>
 #include <string>
 
 #include "mpi_runs.hpp"
@@ -9,14 +10,32 @@
 
 namespace tentacles::studies {
 
+namespace {
+
+// Tables of the last few configurations, kept across calls: a tuner that changes only the
+// weights (or a sweep over them) reuses the zones already built. Bounded, most recent first.
+constexpr std::size_t kCachedTableSets = 4;
+
+std::shared_ptr<FanTables> cached_tables(const SimConfig& c) {
+  static std::mutex mutex;
+  static std::list<std::pair<std::string, std::shared_ptr<FanTables>>> cache;
+  const std::string key = tables_key(c);
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = cache.begin(); it != cache.end(); ++it)
+    if (it->first == key) {
+      cache.splice(cache.begin(), cache, it);
+      return cache.front().second;
+    }
+  cache.emplace_front(key, make_tables(c));
+  if (cache.size() > kCachedTableSets) cache.pop_back();
+  return cache.front().second;
+}
+
+}  // namespace
+
 std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
   std::vector<std::shared_ptr<FanTables>> tables;
-  std::map<std::string, std::shared_ptr<FanTables>> by_key;
-  for (const Job& j : jobs) {
-    auto& t = by_key[tables_key(j.config)];
-    if (!t) t = make_tables(j.config);
-    tables.push_back(t);
-  }
+  for (const Job& j : jobs) tables.push_back(cached_tables(j.config));
   auto run_one = [&](std::size_t i) {
     return simulate(*jobs[i].scenario, jobs[i].config, tables[i]).metrics;
   };
