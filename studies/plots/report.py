@@ -127,12 +127,6 @@ def main(results):
         for line in open(tmd).read().splitlines():
             if line.startswith("Timing (not a test)"):
                 summary.append("- **Tuning speed** — " + line.replace("Timing (not a test): ", ""))
-    bj = os.path.join(results, "tune_200x10", "wall.json")
-    if os.path.exists(bj):
-        b = load(bj)
-        summary.append(f"- **Tuning speed, measured**: {b['evaluations']} evaluations on {b['scenarios']} scenarios took "
-                       f"{b['wall_seconds']:.0f} s on 2 cores (target ≤ {b['target_seconds']} s; `results/tune_200x10/`, "
-                       "a timing on a shared machine).")
     crj = os.path.join(results, "real", "commonroad", "compare.json")
     if os.path.exists(crj):
         cr = load(crj)["runs"]
