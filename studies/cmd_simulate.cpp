@@ -78,8 +78,7 @@ Subcommand add_simulate(CLI::App& app) {
         apply_cli_overrides(o->sim, cfg);
         if (!o->solution.empty() && !sc.commonroad)
           throw InputError("--solution: " + o->scenario + " is not a CommonRoad scenario (.xml)");
-        if (!o->solution.empty())  // a bad --cost fails before the run
-          (void)commonroad_solution_xml(sc, {}, cfg.vehicle, o->cost);
+        if (!o->solution.empty()) check_cost_function(o->cost);  // fails before the run
         const RunResult r = simulate(sc, cfg);
         if (!o->solution.empty())
           write_file_atomic(o->solution, commonroad_solution_xml(sc, r.rows, cfg.vehicle, o->cost));

@@ -9,17 +9,15 @@ import struct
 import subprocess
 import sys
 import tempfile
+import zlib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from result_files import Failures  # noqa: E402
 
 BIN, DATA, SCEN = sys.argv[1], sys.argv[2], sys.argv[3]
 tmp = tempfile.mkdtemp(prefix="tentacles_bad_inputs_")
-failures = 0
+fail = Failures()
 cases = 0
-
-
-def fail(what):
-    global failures
-    failures += 1
-    print("FAIL:", what)
 
 
 def write(name, content):
@@ -139,7 +137,6 @@ write("short.pgm", b"P5\n100 100\n255\n" + bytes(50))
 write("zero.pgm", b"P5\n0 0\n255\n")
 write("bad.png", b"\x89PNG\r\n\x1a\n" + bytes(100))
 ihdr = b"IHDR" + struct.pack(">IIBBBBB", 20000, 20000, 8, 0, 0, 0, 0)
-import zlib  # noqa: E402
 write("huge.png", b"\x89PNG\r\n\x1a\n" + struct.pack(">I", 13) + ihdr + struct.pack(">I", zlib.crc32(ihdr)) + bytes(64))
 for name, content in yaml_cases.items():
     p = write(name, content)
@@ -208,5 +205,5 @@ flag_cases = [
 for args, frag in flag_cases:
     expect_exit2(args, frag)
 
-print(f"bad_inputs: {cases} cases,", "ok" if failures == 0 else f"{failures} failure(s)")
-sys.exit(1 if failures else 0)
+print(f"bad_inputs: {cases} cases,", "ok" if fail.count == 0 else f"{fail.count} failure(s)")
+sys.exit(1 if fail.count else 0)

@@ -238,15 +238,23 @@ import time
 kdir, udir = os.path.join(tmp, "killed"), os.path.join(tmp, "uninterrupted")
 kargs = ["tune", "--train", short + "," + short, "--test", short, "--params", "a0,Lc", "--algorithm", "LN_SBPLX", "--budget", "10"]
 check(run(*kargs, "--out", udir).returncode == 0, "uninterrupted tune")
-proc = subprocess.Popen([BIN, *kargs, "--out", kdir], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-deadline = time.time() + 120
-while time.time() < deadline:
-    try:
-        if len(open(os.path.join(kdir, "log.csv")).read().splitlines()) >= 4:
-            break
-    except FileNotFoundError:
-        pass
-    time.sleep(0.05)
+
+
+def start_tune_until_logged(out, lines=4):
+    """Starts the tune and returns once its log holds `lines` lines (header included)."""
+    proc = subprocess.Popen([BIN, *kargs, "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        try:
+            if len(open(os.path.join(out, "log.csv")).read().splitlines()) >= lines:
+                break
+        except FileNotFoundError:
+            pass
+        time.sleep(0.05)
+    return proc
+
+
+proc = start_tune_until_logged(kdir)
 proc.send_signal(signal.SIGKILL)
 proc.wait()
 with open(os.path.join(kdir, "log.csv"), "a") as f:
@@ -260,15 +268,7 @@ check(open(os.path.join(kdir, "log.csv")).read() == open(os.path.join(udir, "log
 
 # The same with SIGINT (Ctrl-C): the study stops, no tune.json, and --resume completes it.
 idir = os.path.join(tmp, "interrupted")
-proc = subprocess.Popen([BIN, *kargs, "--out", idir], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-deadline = time.time() + 120
-while time.time() < deadline:
-    try:
-        if len(open(os.path.join(idir, "log.csv")).read().splitlines()) >= 4:
-            break
-    except FileNotFoundError:
-        pass
-    time.sleep(0.05)
+proc = start_tune_until_logged(idir)
 proc.send_signal(signal.SIGINT)
 proc.wait()
 check(proc.returncode != 0 and not os.path.exists(os.path.join(idir, "tune.json")), "SIGINT stops the study before its result")

@@ -130,6 +130,13 @@ double polyline_length(const std::vector<Vec2>& p) {
   return l;
 }
 
+// The mean of a polygon's vertices.
+Vec2 centroid(const std::vector<Vec2>& poly) {
+  Vec2 c(0, 0);
+  for (const Vec2& p : poly) c += p / static_cast<double>(poly.size());
+  return c;
+}
+
 // Arc length along a polyline of the point nearest to p.
 double arc_position(const std::vector<Vec2>& poly, const Vec2& p) {
   double best = INFINITY, at = 0.0, s = 0.0;
@@ -684,23 +691,27 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
     info->notes.push_back("traffic signs (speed limits, priorities) are not used");
 
   // The route: from the lanelet the ego starts on to a goal lanelet.
-  std::vector<std::pair<double, long>> starts;  // heading mismatch, id
+  // Lanelets holding the ego and heading its way; failing that, those within kStartSearchRadius;
+  // failing that, the nearest one. Best aligned first.
+  std::vector<std::pair<double, long>> inside, near;  // heading mismatch, id
   const Vec2 ego(sc.ego.x, sc.ego.y);
+  double nearest_d = INFINITY;
+  long nearest = net.lanelets.front().id;
   for (const Lanelet& l : net.lanelets) {
     const auto [d, h] = to_center(l, ego);
-    const bool inside = point_in_polygon(l.polygon(), ego);
+    if (d < nearest_d) {
+      nearest_d = d;
+      nearest = l.id;
+    }
     const double mismatch = std::abs(std::remainder(h - sc.ego.psi, kTwoPi));
-    if ((inside || d <= kStartSearchRadius) && mismatch < 0.5 * std::numbers::pi)
-      starts.push_back({mismatch + (inside ? 0.0 : 10.0), l.id});
+    if (mismatch >= 0.5 * std::numbers::pi) continue;
+    if (point_in_polygon(l.polygon(), ego))
+      inside.push_back({mismatch, l.id});
+    else if (d <= kStartSearchRadius)
+      near.push_back({mismatch, l.id});
   }
-  if (starts.empty()) {  // off every lanelet, or against their direction: the nearest one
-    double best = INFINITY;
-    long nearest = net.lanelets.front().id;
-    for (const Lanelet& l : net.lanelets)
-      if (const double d = to_center(l, ego).first; d < best) {
-        best = d;
-        nearest = l.id;
-      }
+  std::vector<std::pair<double, long>>& starts = inside.empty() ? near : inside;
+  if (starts.empty()) {
     starts.push_back({0.0, nearest});
     info->notes.push_back(
         "the initial state is on no lanelet heading its way; the route starts "
@@ -708,21 +719,16 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
         std::to_string(nearest));
   }
   std::sort(starts.begin(), starts.end());
-  // Lanelets holding the ego win over those merely near it (scores below 10 are inside).
-  if (starts.front().first < 10.0)
-    starts.erase(
-        std::remove_if(starts.begin(), starts.end(), [](const auto& c) { return c.first >= 10.0; }),
-        starts.end());
   if (goal_lanelets.empty())
     for (const GoalState& g : goal.any_of)
-      for (const auto& area : g.areas)
+      for (const auto& area : g.areas) {
+        const Vec2 mid = centroid(area);
         for (const Lanelet& l : net.lanelets) {
           bool hit = false;
           for (const Vec2& c : l.center) hit = hit || point_in_polygon(area, c);
-          Vec2 centroid(0, 0);
-          for (const Vec2& p : area) centroid += p / static_cast<double>(area.size());
-          if (hit || point_in_polygon(l.polygon(), centroid)) goal_lanelets.insert(l.id);
+          if (hit || point_in_polygon(l.polygon(), mid)) goal_lanelets.insert(l.id);
         }
+      }
   std::vector<long> start_ids;
   for (const auto& s : starts) start_ids.push_back(s.second);
   std::vector<long> route;
@@ -759,8 +765,7 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   {
     const GoalState& g = goal.any_of.front();
     if (!g.areas.empty()) {
-      Vec2 c(0, 0);
-      for (const Vec2& p : g.areas.front()) c += p / static_cast<double>(g.areas.front().size());
+      const Vec2 c = centroid(g.areas.front());
       const double dist =
           arc_position(sc.reference.points, c) - arc_position(sc.reference.points, ego);
       const double t_mid = 0.5 * (g.t_start + g.t_end);
@@ -832,15 +837,17 @@ std::vector<std::pair<std::string, double>> commonroad_costs(const Scenario& s,
   const CommonRoadInfo& info = *s.commonroad;
   const double dt = info.dt;
   const std::vector<TrajectoryRow> st = at_time_steps(rows, dt);
+  std::vector<std::vector<Vec2>> polygons;  // of the lanelets, once for every time step
+  for (const Lanelet& l : info.lanelets) polygons.push_back(l.polygon());
   std::vector<double> speed, steer, lc, orient, vel_off, near_obst;
   for (const TrajectoryRow& r : st) {
     speed.push_back(r.v / std::cos(r.beta));
     steer.push_back(r.steer);
     // Lane centre: of the lanelet holding the CoG that runs closest to the ego's heading.
     double best = INFINITY, best_d = INFINITY, heading = r.psi;
-    for (const Lanelet& l : info.lanelets) {
-      if (!point_in_polygon(l.polygon(), {r.x, r.y})) continue;
-      const auto [d, h] = to_center(l, {r.x, r.y});
+    for (std::size_t i = 0; i < info.lanelets.size(); ++i) {
+      if (!point_in_polygon(polygons[i], {r.x, r.y})) continue;
+      const auto [d, h] = to_center(info.lanelets[i], {r.x, r.y});
       const double mismatch = std::abs(std::remainder(h - r.psi, kTwoPi));
       if (mismatch + d < best) {
         best = mismatch + d;
@@ -893,14 +900,18 @@ std::vector<std::pair<std::string, double>> commonroad_costs(const Scenario& s,
           {"O", O}};
 }
 
+void check_cost_function(const std::string& cost) {
+  static const std::set<std::string> costs{"JB1", "SA1", "SM1", "SM2", "SM3", "WX1"};
+  if (!costs.count(cost))
+    throw InputError("--cost = \"" + printable(cost) +
+                     "\" is not a CommonRoad cost function "
+                     "(JB1, SA1, SM1, SM2, SM3, WX1)");
+}
+
 std::string commonroad_solution_xml(const Scenario& s, const std::vector<TrajectoryRow>& rows,
                                     const VehicleParams& vp, const std::string& cost) {
   const CommonRoadInfo& info = *s.commonroad;
-  static const std::set<std::string> costs{"JB1", "SA1", "SM1", "SM2", "SM3", "WX1"};
-  if (!costs.count(cost))
-    throw InputError("--cost = \"" + cost +
-                     "\" is not a CommonRoad cost function "
-                     "(JB1, SA1, SM1, SM2, SM3, WX1)");
+  check_cost_function(cost);
   pugi::xml_document doc;
   pugi::xml_node decl = doc.append_child(pugi::node_declaration);
   decl.append_attribute("version") = "1.0";

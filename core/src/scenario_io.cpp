@@ -307,6 +307,20 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
   r.keys(j, "",
          {"name", "description", "duration", "road", "map", "reference", "obstacles", "ego",
           "target_speed", "goal_distance", "sensor", "planner", "vehicle", "controller", "fan"});
+  // A dataset file named in the scenario: beside the scenario, else under the data root.
+  auto data_file = [&](const json& v, const std::string& ptr) {
+    const std::string rel = r.string(v, ptr);
+    std::filesystem::path p = rel;
+    if (p.is_relative()) {
+      const std::filesystem::path local = base_dir / p;
+      p = std::filesystem::exists(local) ? local : data_root(data_root_flag) / rel;
+    }
+    if (!std::filesystem::exists(p))
+      bad(source, ptr, v,
+          "not found beside the scenario nor under the data root " +
+              data_root(data_root_flag).string());
+    return p;
+  };
   Scenario s;
   s.source = source;
   s.name = j.contains("name") ? r.string(j["name"], "/name")
@@ -323,17 +337,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
     if (rd.contains("track_csv")) {
       if (rd.contains("centerline"))
         bad(source, "/road/track_csv", rd["track_csv"], "give either centerline or track_csv");
-      const std::string rel = r.string(rd["track_csv"], "/road/track_csv");
-      std::filesystem::path p = rel;
-      if (p.is_relative()) {
-        const std::filesystem::path local = base_dir / p;
-        p = std::filesystem::exists(local) ? local : data_root(data_root_flag) / rel;
-      }
-      if (!std::filesystem::exists(p))
-        bad(source, "/road/track_csv", rd["track_csv"],
-            "not found beside the scenario nor under the data root " +
-                data_root(data_root_flag).string());
-      s.world.road = read_track_csv(p);
+      s.world.road = read_track_csv(data_file(rd["track_csv"], "/road/track_csv"));
       if (rd.contains("closed") && !r.boolean(rd["closed"], "/road/closed"))
         s.world.road.closed = false;
     } else {
@@ -376,16 +380,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
     if (mp.contains("yaml") == mp.contains("pgm"))
       bad(source, "/map", mp, "give either yaml or pgm");
     const std::string key = mp.contains("yaml") ? "yaml" : "pgm";
-    const std::string rel = r.string(mp[key], "/map/" + key);
-    std::filesystem::path p = rel;
-    if (p.is_relative()) {
-      const std::filesystem::path local = base_dir / p;
-      p = std::filesystem::exists(local) ? local : data_root(data_root_flag) / rel;
-    }
-    if (!std::filesystem::exists(p))
-      bad(source, "/map/" + key, mp[key],
-          "not found beside the scenario nor under the data root " +
-              data_root(data_root_flag).string());
+    const std::filesystem::path p = data_file(mp[key], "/map/" + key);
     if (key == "yaml") {
       s.world.map = std::make_shared<const OccupancyGrid>(load_ros_map(p));
     } else {

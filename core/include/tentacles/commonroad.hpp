@@ -55,6 +55,9 @@ std::vector<std::pair<std::string, double>> commonroad_costs(const Scenario& s,
                                                              const std::vector<TrajectoryRow>& rows,
                                                              const VehicleParams& v);
 
+// Throws InputError unless `cost` names a CommonRoad cost function (JB1, SA1, SM1, SM2, SM3, WX1).
+void check_cost_function(const std::string& cost);
+
 // A CommonRoad solution file: benchmark id "KS2:<cost>:<scenario>:2020a" and one ksTrajectory
 // of the run sampled at the scenario's time step (rear-axle position, as the KS model defines).
 std::string commonroad_solution_xml(const Scenario& s, const std::vector<TrajectoryRow>& rows,
