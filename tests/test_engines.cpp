@@ -208,3 +208,69 @@ TEST(Kernels, EveryAvailableSimdKernelAgrees) {
 }
 
 }  // namespace
+
+namespace tentacles {
+namespace {
+
+// Planner::reach() is every cell a plan reads: flipping all cells outside it (to occupied, or to
+// free) leaves the decision bit-identical, for each family, engine and off-bin mode, on seeded
+// random grids and states on and between bins. The closed loop rasterises only the reach.
+TEST(Reach, CellsOutsideTheReachDoNotChangeTheDecision) {
+  const GridSpec spec = GridSpec::ego_centred(400, 400, 0.25);
+  for (const Family family : {Family::clothoid, Family::circular, Family::vh2008}) {
+    auto tables = std::make_shared<FanTables>(family, kFan, kPlanner.sample_step, spec, BinSpec{});
+    std::vector<std::pair<std::string, Planner>> planners;
+    for (const Engine engine : {Engine::reference, Engine::scalar, Engine::fast})
+      for (const OffBin off : {OffBin::exact, OffBin::nearest}) {
+        if (engine == Engine::reference && off == OffBin::nearest) continue;
+        EngineConfig c;
+        c.engine = engine;
+        c.off_bin = off;
+        c.threads = engine == Engine::fast ? 2 : 1;
+        planners.emplace_back(to_string(engine) + "/" + to_string(off),
+                              Planner(family, kFan, kPlanner, spec, c,
+                                      engine == Engine::reference ? nullptr : tables));
+      }
+    double reach_share = 0.0;
+    int plans = 0;
+    for (int n = 0; n < 60; ++n) {
+      const std::uint64_t seed = 31000 + static_cast<std::uint64_t>(n);
+      std::mt19937_64 rng(seed);
+      const OccupancyGrid g =
+          tentacles::testing::random_grid(spec, seed, static_cast<int>(rng() % 400));
+      // Half the states on bin centres, half anywhere in [0, 15] m/s × [−0.45, 0.45] rad.
+      const bool on_bin = n % 2 == 0;
+      const double v = on_bin ? tables->speed_at(static_cast<int>(rng() % 31))
+                              : static_cast<double>(rng() % 1500) / 100.0;
+      const double steer = on_bin ? tables->steer_at(static_cast<int>(rng() % 51) - 25)
+                                  : (static_cast<double>(rng() % 1001) / 1000.0 - 0.5) * 0.9;
+      const ReferencePath ref =
+          n % 3 == 0 ? ReferencePath{{{-5, 2}, {20, -3}, {60, 4}}} : ReferencePath::x_axis();
+      for (auto& [name, planner] : planners) {
+        SCOPED_TRACE(::testing::Message() << to_string(family) << " " << name << " seed " << seed
+                                          << " v " << v << " steer " << steer);
+        const CellBox box = planner.reach(v, steer);
+        ASSERT_FALSE(box.empty());
+        ASSERT_EQ(box.ix0, box.clipped(spec).ix0);
+        ASSERT_EQ(box.iy1, box.clipped(spec).iy1);
+        reach_share += static_cast<double>(box.ix1 - box.ix0 + 1) * (box.iy1 - box.iy0 + 1) /
+                       static_cast<double>(spec.cell_count());
+        ++plans;
+        const Decision d = planner.plan(pack(g), v, steer, ref);
+        for (const Cell outside : {Cell::occupied, Cell::free}) {
+          OccupancyGrid h = g;
+          for (int iy = 0; iy < spec.ny; ++iy)
+            for (int ix = 0; ix < spec.nx; ++ix)
+              if (!box.contains(ix, iy)) h.at(ix, iy) = outside;
+          expect_same(d, planner.plan(pack(h), v, steer, ref), "outside flipped", 0.0);
+        }
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+    // The reach is a real saving: on average well under half of this 100 m × 100 m grid.
+    EXPECT_LT(reach_share / plans, 0.5) << to_string(family);
+  }
+}
+
+}  // namespace
+}  // namespace tentacles

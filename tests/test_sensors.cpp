@@ -227,5 +227,46 @@ TEST(Rasterise, PolygonFillMatchesThePointTest) {
   }
 }
 
+// Rasterising a region gives exactly the full grid's cells inside it and unknown outside, on
+// seeded random worlds: a road, lanes, a map and obstacles of every shape, some far off the grid.
+TEST(Rasterise, RegionMatchesTheFullGridInsideAndIsUnknownOutside) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  const GridSpec spec = GridSpec::ego_centred(240, 200, 0.25);
+  for (int trial = 0; trial < 60; ++trial) {
+    World w;
+    if (trial % 3 != 2) w = straight_road();
+    if (trial % 3 == 1) w.lanes.push_back({{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}});
+    if (trial % 4 == 3) {
+      const GridSpec map_spec{160, 160, 0.5, -40.0, -40.0};
+      w.map = std::make_shared<const OccupancyGrid>(
+          tentacles::testing::random_grid(map_spec, 70 + trial, 40));
+    }
+    for (int k = 0; k < 12; ++k) {
+      Obstacle o;
+      o.shape = static_cast<Obstacle::Shape>(k % 3);
+      o.center = {u(rng), u(rng)};
+      if (k == 11) o.center = {1e9, -1e9};  // far outside any grid
+      o.radius = 0.05 + std::abs(u(rng)) / 20.0;
+      o.length = 0.1 + std::abs(u(rng)) / 8.0;
+      o.width = 0.1 + std::abs(u(rng)) / 10.0;
+      o.heading = u(rng);
+      for (int i = 0; i < 5; ++i) o.points.push_back(o.center + Vec2(u(rng), u(rng)) / 8.0);
+      w.obstacles.push_back(o);
+    }
+    const Pose2 pose{u(rng) / 4.0, u(rng) / 10.0, u(rng) / 20.0};
+    std::uniform_int_distribution<int> ix(-20, spec.nx + 20), iy(-20, spec.ny + 20);
+    CellBox region;
+    region.include(ix(rng), iy(rng));
+    region.include(ix(rng), iy(rng));
+    const OccupancyGrid full = rasterize(w, pose, spec);
+    const OccupancyGrid part = rasterize(w, pose, spec, region);
+    for (int y = 0; y < spec.ny; ++y)
+      for (int x = 0; x < spec.nx; ++x)
+        ASSERT_EQ(part.at(x, y), region.contains(x, y) ? full.at(x, y) : Cell::unknown)
+            << "trial " << trial << " cell " << x << "," << y;
+  }
+}
+
 }  // namespace
 }  // namespace tentacles

@@ -2,6 +2,7 @@
 // determinism, a short tune that improves on its start, and resume.
 #include <fstream>
 
+#include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
 #include "tentacles/scenario_io.hpp"
@@ -130,3 +131,64 @@ TEST(Tune, ShortTuneImprovesAndResumes) {
 }
 
 }  // namespace
+
+// The closed loop rasterises only the planner's reach each cycle (SimConfig::rasterize_full off);
+// a run is bit-identical to one that rasterises the whole 800 × 800 grid: random roads at 6 and
+// 10 m/s for every family, the reference engine, off-bin exact, predicted obstacles, a ROS map
+// and a CommonRoad recording.
+TEST(ClosedLoop, RasterisingOnlyTheReachGivesTheSameRun) {
+  struct Case {
+    std::string name;
+    Scenario scenario;
+    SimConfig cfg;
+  };
+  std::vector<Case> cases;
+  for (const Family f : {Family::clothoid, Family::circular, Family::vh2008})
+    for (const std::uint64_t seed : {1u, 2u}) {
+      SimConfig cfg;
+      cfg.family = f;
+      cfg.engine.engine = Engine::fast;
+      cfg.engine.off_bin = OffBin::nearest;
+      cases.push_back({to_string(f) + " seed " + std::to_string(seed),
+                       random_road_scenario(seed, 10, seed == 1 ? 6.0 : 10.0, 25.0), cfg});
+    }
+  SimConfig exact;
+  exact.engine.engine = Engine::fast;
+  exact.engine.off_bin = OffBin::exact;
+  exact.predict_moving = true;
+  cases.push_back({"off-bin exact, predicted", random_road_scenario(3, 12, 8.0, 20.0), exact});
+  SimConfig reference;
+  reference.engine.engine = Engine::reference;
+  cases.push_back({"reference", random_road_scenario(4, 10, 6.0, 8.0), reference});
+  const auto shipped = std::filesystem::path(TENTACLES_TEST_SOURCE_DIR) / "datasets" / "scenarios";
+  for (const std::filesystem::path& f :
+       {shipped / "map_tsudanuma_corridor_robot.json",
+        std::filesystem::path(TENTACLES_TEST_DATA_ROOT) / "commonroad" / "scenarios" /
+            "USA_US101-4_1_T-1.xml"}) {
+    SimConfig cfg;
+    cfg.engine.engine = Engine::fast;
+    cfg.engine.off_bin = OffBin::nearest;
+    Scenario sc = load_scenario(f, cfg, TENTACLES_TEST_DATA_ROOT);
+    cases.push_back({f.filename().string(), std::move(sc), cfg});
+  }
+  for (Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    c.cfg.snapshot_every = 0;
+    c.cfg.rasterize_full = true;
+    const RunResult full = simulate(c.scenario, c.cfg);
+    c.cfg.rasterize_full = false;
+    const RunResult reach = simulate(c.scenario, c.cfg);
+    ASSERT_GT(full.rows.size(), 20u);
+    ASSERT_EQ(full.rows.size(), reach.rows.size());
+    for (std::size_t i = 0; i < full.rows.size(); ++i) {
+      const TrajectoryRow &a = full.rows[i], &b = reach.rows[i];
+      ASSERT_TRUE(a.t == b.t && a.x == b.x && a.y == b.y && a.psi == b.psi && a.v == b.v &&
+                  a.yaw_rate == b.yaw_rate && a.beta == b.beta && a.steer == b.steer &&
+                  a.e == b.e && a.selected == b.selected && a.fallback == b.fallback)
+          << "row " << i;
+    }
+    EXPECT_EQ(full.metrics.collision, reach.metrics.collision);
+    EXPECT_EQ(full.metrics.completed, reach.metrics.completed);
+    EXPECT_EQ(full.metrics.fallback_cycles, reach.metrics.fallback_cycles);
+  }
+}

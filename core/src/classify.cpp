@@ -51,4 +51,14 @@ std::vector<Classification> classify_reference(const std::vector<SampledPath>& s
   return out;
 }
 
+CellBox sampled_reach(const std::vector<SampledPath>& samples, double dc, const GridSpec& g) {
+  CellBox box;
+  for (const SampledPath& sp : samples)
+    for (std::size_t j = 0; j < sp.size(); ++j) {
+      const DiskBounds b = disk_bounds(g, sp.x[j], sp.y[j], dc);
+      box.include(CellBox{b.ix0, b.iy0, b.ix1, b.iy1}.clipped(g));
+    }
+  return box;
+}
+
 }  // namespace tentacles

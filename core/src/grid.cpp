@@ -23,6 +23,28 @@ void validate(const GridSpec& spec) {
                      " cells exceeds the limit of " + std::to_string(kMaxGridCells) + " cells");
 }
 
+void CellBox::include(int ix, int iy) {
+  if (empty()) {
+    *this = {ix, iy, ix, iy};
+    return;
+  }
+  ix0 = std::min(ix0, ix);
+  iy0 = std::min(iy0, iy);
+  ix1 = std::max(ix1, ix);
+  iy1 = std::max(iy1, iy);
+}
+
+void CellBox::include(const CellBox& b) {
+  if (b.empty()) return;
+  include(b.ix0, b.iy0);
+  include(b.ix1, b.iy1);
+}
+
+CellBox CellBox::clipped(const GridSpec& s) const {
+  CellBox c{std::max(ix0, 0), std::max(iy0, 0), std::min(ix1, s.nx - 1), std::min(iy1, s.ny - 1)};
+  return c.empty() ? CellBox{} : c;
+}
+
 OccupancyGrid::OccupancyGrid(const GridSpec& s, Cell fill) : spec(s) {
   validate(spec);
   cells.assign(spec.cell_count(), fill);

@@ -59,28 +59,49 @@ Planner::Planner(Family family, const FanParams& fan, const PlannerParams& param
     tables_ = std::make_shared<FanTables>(family, fan, params.sample_step, grid, engine.bins);
 }
 
-Decision Planner::plan(const BitGrid& grid, double speed, double steer,
-                       const ReferencePath& reference) {
-  if (engine_.engine == Engine::reference) {
-    exact_fan_ = make_fan(family_, fan_params_, speed, steer);
-    fan_ = &exact_fan_;
-    on_bin_ = false;
-    return plan_reference(exact_fan_, grid, reference, params_);
-  }
-  if (grid.spec.nx != grid_.nx || grid.spec.ny != grid_.ny ||
-      grid.spec.resolution != grid_.resolution || grid.spec.origin_x != grid_.origin_x ||
-      grid.spec.origin_y != grid_.origin_y)
-    throw InputError("grid geometry differs from the one the planner's tables were built for");
+std::optional<std::pair<int, int>> Planner::table_bin(double speed, double steer) const {
+  if (engine_.engine == Engine::reference) return std::nullopt;
   validate_state(fan_params_, speed, steer);
   const int k = tables_->nearest_speed(speed), m = tables_->nearest_steer(steer);
-  on_bin_ = tables_->speed_at(k) == speed && tables_->steer_at(m) == steer;
-  if (!on_bin_ && engine_.off_bin == OffBin::exact) {
-    // Off-bin, exact: the state's own fan, classified directly (a zone table of its own would
-    // cost more to build than the reference classification does to run).
+  const bool on_bin = tables_->speed_at(k) == speed && tables_->steer_at(m) == steer;
+  // Off-bin, exact: the state's own fan, classified directly (a zone table of its own would cost
+  // more to build than the reference classification does to run).
+  if (!on_bin && engine_.off_bin == OffBin::exact) return std::nullopt;
+  return std::pair{k, m};
+}
+
+const Fan& Planner::exact_fan(double speed, double steer) {
+  if (!exact_valid_ || exact_speed_ != speed || exact_steer_ != steer) {
     exact_fan_ = make_fan(family_, fan_params_, speed, steer);
-    fan_ = &exact_fan_;
-    return plan_reference(exact_fan_, grid, reference, params_);
+    exact_valid_ = true;
+    exact_speed_ = speed;
+    exact_steer_ = steer;
   }
+  return exact_fan_;
+}
+
+CellBox Planner::reach(double speed, double steer) {
+  if (const auto km = table_bin(speed, steer))
+    return tables_->bin(km->first, km->second).view.reach(grid_);
+  const Fan& f = exact_fan(speed, steer);
+  return sampled_reach(sample_fan(f, params_.sample_step), f.dc, grid_);
+}
+
+Decision Planner::plan(const BitGrid& grid, double speed, double steer,
+                       const ReferencePath& reference) {
+  if (engine_.engine != Engine::reference &&
+      (grid.spec.nx != grid_.nx || grid.spec.ny != grid_.ny ||
+       grid.spec.resolution != grid_.resolution || grid.spec.origin_x != grid_.origin_x ||
+       grid.spec.origin_y != grid_.origin_y))
+    throw InputError("grid geometry differs from the one the planner's tables were built for");
+  const auto km = table_bin(speed, steer);
+  if (!km) {
+    fan_ = &exact_fan(speed, steer);
+    on_bin_ = false;  // the reference engine, or a state between bins
+    return plan_reference(*fan_, grid, reference, params_);
+  }
+  const auto [k, m] = *km;
+  on_bin_ = tables_->speed_at(k) == speed && tables_->steer_at(m) == steer;
   const FanTables::Bin b = tables_->bin(k, m);
   fan_ = b.fan;
   const std::vector<Classification> classes =

@@ -279,19 +279,22 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
       now.obstacles.clear();  // the obstacles present at t; the static world is not copied
       for (const Obstacle& o : sc.world.obstacles)
         if (o.present_at(t)) now.obstacles.push_back(o.at(t));
+      const double v_plan = std::clamp(st.vx, 0.0, cfg.fan.speed_max);
+      const double steer_plan = std::clamp(st.steer, -cfg.fan.steer_max, cfg.fan.steer_max);
+      // Only the cells the planner reads are rasterised (the decision is the same, tested).
+      const CellBox region =
+          cfg.rasterize_full ? CellBox::all(spec) : planner.reach(v_plan, steer_plan);
       OccupancyGrid grid = cfg.sensor.mode == "lidar"
                                ? simulate_lidar(now, pose, spec, cfg.sensor.lidar, cfg.seed + c)
-                               : rasterize(now, pose, spec);
+                               : rasterize(now, pose, spec, region);
       if (cfg.predict_moving)
         for (const Obstacle& o : sc.world.obstacles)
           if (o.moving())
             for (double tau = cfg.predict_step; tau <= cfg.predict_horizon + 1e-9;
                  tau += cfg.predict_step)
-              if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose);
+              if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose, region);
       const BitGrid bits = pack(grid);
       const ReferencePath local = ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0);
-      const double v_plan = std::clamp(st.vx, 0.0, cfg.fan.speed_max);
-      const double steer_plan = std::clamp(st.steer, -cfg.fan.steer_max, cfg.fan.steer_max);
       const auto t0 = std::chrono::steady_clock::now();
       decision = planner.plan(bits, v_plan, steer_plan, local);
       latencies.push_back(

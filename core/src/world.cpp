@@ -163,18 +163,25 @@ std::vector<Vec2> offset_boundary(const Road& road, double side) {
   return out;
 }
 
-// Fills the cells whose centres point_in_polygon() puts inside `poly`, row by row: the same
-// crossing test, evaluated once per edge and row instead of once per cell.
-void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value) {
+// floor((v − origin) / resolution), the index of the cell holding v, clamped to [−1, n] so that
+// far geometry cannot overflow the int conversion.
+int cell_floor(double v, double origin, double resolution, int n) {
+  return static_cast<int>(
+      std::clamp(std::floor((v - origin) / resolution), -1.0, static_cast<double>(n)));
+}
+
+// Fills the cells of `roi` whose centres point_in_polygon() puts inside `poly`, row by row: the
+// same crossing test, evaluated once per edge and row instead of once per cell.
+void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value,
+                  const CellBox& roi) {
   const GridSpec& s = grid.spec;
   double ymin = INFINITY, ymax = -INFINITY;
   for (const Vec2& p : poly) {
     ymin = std::min(ymin, p.y());
     ymax = std::max(ymax, p.y());
   }
-  const int iy0 = std::max(0, static_cast<int>(std::floor((ymin - s.origin_y) / s.resolution)));
-  const int iy1 =
-      std::min(s.ny - 1, static_cast<int>(std::floor((ymax - s.origin_y) / s.resolution)));
+  const int iy0 = std::max(roi.iy0, cell_floor(ymin, s.origin_y, s.resolution, s.ny));
+  const int iy1 = std::min(roi.iy1, cell_floor(ymax, s.origin_y, s.resolution, s.ny));
   std::vector<double> xs;
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double y = s.centre_y(iy);
@@ -188,18 +195,19 @@ void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value
     std::sort(xs.begin(), xs.end());
     // A centre x is inside when an odd number of crossings lie at x' > x: in [xs[2k], xs[2k+1]).
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
-      int ix = std::max(0, static_cast<int>(std::floor((xs[k] - s.origin_x) / s.resolution)) - 1);
-      while (ix < s.nx && !(s.centre_x(ix) >= xs[k])) ++ix;
-      for (; ix < s.nx && s.centre_x(ix) < xs[k + 1]; ++ix) grid.at(ix, iy) = value;
+      int ix = std::max(roi.ix0, cell_floor(xs[k], s.origin_x, s.resolution, s.nx) - 1);
+      while (ix <= roi.ix1 && !(s.centre_x(ix) >= xs[k])) ++ix;
+      for (; ix <= roi.ix1 && s.centre_x(ix) < xs[k + 1]; ++ix) grid.at(ix, iy) = value;
     }
   }
 }
 
-void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value) {
+void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value, const CellBox& roi) {
   const GridSpec& s = grid.spec;
-  const int ix = static_cast<int>(std::floor((p.x() - s.origin_x) / s.resolution));
-  const int iy = static_cast<int>(std::floor((p.y() - s.origin_y) / s.resolution));
-  if (s.contains(ix, iy)) grid.at(ix, iy) = value;
+  const double fx = std::floor((p.x() - s.origin_x) / s.resolution);
+  const double fy = std::floor((p.y() - s.origin_y) / s.resolution);
+  if (!(fx >= roi.ix0 && fx <= roi.ix1 && fy >= roi.iy0 && fy <= roi.iy1)) return;
+  grid.at(static_cast<int>(fx), static_cast<int>(fy)) = value;
 }
 
 }  // namespace
@@ -302,30 +310,31 @@ void validate(const World& world) {
   }
 }
 
-void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle) {
-  const GridSpec& spec = grid.spec;
+void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle,
+                  const CellBox& region) {
+  const GridSpec& s = grid.spec;
+  const CellBox roi = region.clipped(s);
   if (o.shape == Obstacle::Shape::circle) {
     const Vec2 c = vehicle.to_local(o.center);
-    const GridSpec& s = spec;
-    const int ix0 =
-        std::max(0, static_cast<int>(std::floor((c.x() - o.radius - s.origin_x) / s.resolution)));
-    const int ix1 = std::min(
-        s.nx - 1, static_cast<int>(std::floor((c.x() + o.radius - s.origin_x) / s.resolution)));
-    const int iy0 =
-        std::max(0, static_cast<int>(std::floor((c.y() - o.radius - s.origin_y) / s.resolution)));
-    const int iy1 = std::min(
-        s.ny - 1, static_cast<int>(std::floor((c.y() + o.radius - s.origin_y) / s.resolution)));
+    const int ix0 = std::max(roi.ix0, cell_floor(c.x() - o.radius, s.origin_x, s.resolution, s.nx));
+    const int ix1 = std::min(roi.ix1, cell_floor(c.x() + o.radius, s.origin_x, s.resolution, s.nx));
+    const int iy0 = std::max(roi.iy0, cell_floor(c.y() - o.radius, s.origin_y, s.resolution, s.ny));
+    const int iy1 = std::min(roi.iy1, cell_floor(c.y() + o.radius, s.origin_y, s.resolution, s.ny));
     for (int iy = iy0; iy <= iy1; ++iy)
       for (int ix = ix0; ix <= ix1; ++ix)
         if ((Vec2(s.centre_x(ix), s.centre_y(iy)) - c).norm() <= o.radius)
           grid.at(ix, iy) = Cell::occupied;
-    mark_cell(grid, c, Cell::occupied);  // an obstacle smaller than a cell still occupies one
+    mark_cell(grid, c, Cell::occupied, roi);  // an obstacle smaller than a cell still occupies one
     return;
   }
   std::vector<Vec2> poly;
   for (const Vec2& p : o.outline()) poly.push_back(vehicle.to_local(p));
-  fill_polygon(grid, poly, Cell::occupied);
-  for (const Vec2& p : poly) mark_cell(grid, p, Cell::occupied);
+  fill_polygon(grid, poly, Cell::occupied, roi);
+  for (const Vec2& p : poly) mark_cell(grid, p, Cell::occupied, roi);
+}
+
+void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle) {
+  add_obstacle(grid, o, vehicle, CellBox::all(grid.spec));
 }
 
 std::vector<std::vector<Vec2>> Road::quads() const {
@@ -339,7 +348,17 @@ std::vector<std::vector<Vec2>> Road::quads() const {
 }
 
 OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec) {
-  OccupancyGrid grid(spec, world.bounded() ? Cell::occupied : Cell::free);
+  return rasterize(world, vehicle, spec, CellBox::all(spec));
+}
+
+OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec,
+                        const CellBox& region) {
+  const Cell background = world.bounded() ? Cell::occupied : Cell::free;
+  const CellBox roi = region.clipped(spec);
+  OccupancyGrid grid(spec, Cell::unknown);
+  for (int iy = roi.iy0; iy <= roi.iy1; ++iy)
+    std::fill_n(&grid.at(roi.ix0, iy), roi.ix1 - roi.ix0 + 1, background);
+  if (roi.empty()) return grid;
   auto local = [&](const std::vector<Vec2>& pts) {
     std::vector<Vec2> out;
     out.reserve(pts.size());
@@ -352,7 +371,7 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
     const std::size_t n = left.size();
     for (std::size_t i = 0; i < extended(world.road).segment_count(); ++i) {
       const std::size_t j = (i + 1) % n;
-      fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free);
+      fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free, roi);
     }
   }
   // Lanes: only those that can reach the grid (a city map has thousands of quads).
@@ -366,18 +385,19 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
     double near = INFINITY;
     for (std::size_t i = 0; i < lane.size(); ++i)
       near = std::min(near, distance_to_segment(here, lane[i], lane[(i + 1) % lane.size()]));
-    if (near <= reach || point_in_polygon(lane, here)) fill_polygon(grid, local(lane), Cell::free);
+    if (near <= reach || point_in_polygon(lane, here))
+      fill_polygon(grid, local(lane), Cell::free, roi);
   }
   if (world.map) {
     // Each ego cell takes the map cell under its centre (an affine walk along the rows).
     const Vec2 ex = vehicle.to_world({spec.resolution, 0.0}) - vehicle.to_world({0.0, 0.0});
-    for (int iy = 0; iy < spec.ny; ++iy) {
-      Vec2 p = vehicle.to_world({spec.centre_x(0), spec.centre_y(iy)});
-      for (int ix = 0; ix < spec.nx; ++ix, p += ex)
+    for (int iy = roi.iy0; iy <= roi.iy1; ++iy) {
+      Vec2 p = vehicle.to_world({spec.centre_x(roi.ix0), spec.centre_y(iy)});
+      for (int ix = roi.ix0; ix <= roi.ix1; ++ix, p += ex)
         if (world.map_blocked(p)) grid.at(ix, iy) = Cell::occupied;
     }
   }
-  for (const Obstacle& o : world.obstacles) add_obstacle(grid, o, vehicle);
+  for (const Obstacle& o : world.obstacles) add_obstacle(grid, o, vehicle, roi);
   return grid;
 }
 

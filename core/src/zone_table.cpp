@@ -48,6 +48,7 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
                      (static_cast<std::uint64_t>(iy) << 24) |
                      (static_cast<std::uint64_t>(ix) << 8) | (j % kChunkSamples)});
     fan_union[static_cast<std::size_t>(iy) * wpr + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
+    t.reach.include(ix, iy);
   };
   for (std::size_t ti = 0; ti < fan.tentacles.size(); ++ti) {
     const SampledPath sp = sample(fan.tentacles[ti].path, step);
@@ -179,6 +180,12 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
   t.union_rows.shrink_to_fit();
   t.union_masks.shrink_to_fit();
   return t;
+}
+
+CellBox TableView::reach(const GridSpec& grid) const {
+  const CellBox& r = table->reach;
+  if (!mirrored || r.empty()) return r;
+  return {r.ix0, grid.ny - 1 - r.iy1, r.ix1, grid.ny - 1 - r.iy0};
 }
 
 namespace {

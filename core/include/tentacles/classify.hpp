@@ -49,4 +49,7 @@ bool is_navigable(const std::optional<double>& obstacle_distance, double collisi
 std::vector<Classification> classify_reference(const std::vector<SampledPath>& samples, double dc,
                                                double collision_distance, const BitGrid& grid);
 
+// The cells classify_reference() may read: the bounding boxes of the sample disks, clipped.
+CellBox sampled_reach(const std::vector<SampledPath>& samples, double dc, const GridSpec& g);
+
 }  // namespace tentacles

@@ -35,6 +35,19 @@ struct GridSpec {
   std::size_t cell_count() const { return static_cast<std::size_t>(nx) * ny; }
 };
 
+// An inclusive rectangle of cells [ix0, ix1] × [iy0, iy1]; empty when ix0 > ix1 or iy0 > iy1.
+// The planner reports the cells a cycle reads as one, so that the world is rasterised there only.
+struct CellBox {
+  int ix0{0}, iy0{0}, ix1{-1}, iy1{-1};
+
+  static CellBox all(const GridSpec& s) { return {0, 0, s.nx - 1, s.ny - 1}; }
+  bool empty() const { return ix0 > ix1 || iy0 > iy1; }
+  bool contains(int ix, int iy) const { return ix >= ix0 && ix <= ix1 && iy >= iy0 && iy <= iy1; }
+  void include(int ix, int iy);              // grows to hold the cell
+  void include(const CellBox& b);            // grows to hold b
+  CellBox clipped(const GridSpec& s) const;  // the part inside the grid
+};
+
 // Refuses sizes and resolutions that are not finite, not positive, or too large to hold
 // (more than kMaxGridCells cells).
 inline constexpr std::size_t kMaxGridCells = std::size_t(1) << 26;  // 67 M cells, 8192²

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "tentacles/fan.hpp"
 #include "tentacles/fan_tables.hpp"
@@ -42,6 +44,9 @@ class Planner {
           const EngineConfig& engine, std::shared_ptr<FanTables> tables = nullptr);
 
   Decision plan(const BitGrid& grid, double speed, double steer, const ReferencePath& reference);
+  // The cells plan() reads of the grid for this state (clipped to the grid): cells outside it
+  // take no part in the decision, so the world need only be rasterised there.
+  CellBox reach(double speed, double steer);
   // The fan the last plan() decided on (the bin's fan when it planned from the nearest bin).
   const Fan& fan() const { return *fan_; }
   bool last_on_bin() const { return on_bin_; }
@@ -54,7 +59,14 @@ class Planner {
   GridSpec grid_;
   EngineConfig engine_;
   std::shared_ptr<FanTables> tables_;
+  // The table bin (k, m) that plans a state; none when its exact fan does (the reference
+  // engine, or an off-bin state under OffBin::exact).
+  std::optional<std::pair<int, int>> table_bin(double speed, double steer) const;
+  const Fan& exact_fan(double speed, double steer);  // built once per state
+
   Fan exact_fan_;  // the fan of the last off-bin (or reference-engine) state
+  bool exact_valid_{false};
+  double exact_speed_{0.0}, exact_steer_{0.0};
   const Fan* fan_{nullptr};
   bool on_bin_{false};
 };

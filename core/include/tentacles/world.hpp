@@ -88,9 +88,15 @@ void validate(const World& world);
 
 // The ego grid at a vehicle pose: off-road and obstacle cells occupied, the rest free.
 OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec);
+// The same cells inside `region` (what the planner will read, Planner::reach()), every cell
+// outside it unknown: most of an 800 × 800 grid lies beyond the fan's reach.
+OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec,
+                        const CellBox& region);
 
-// Marks one obstacle occupied in an ego grid taken at `vehicle`.
+// Marks one obstacle occupied in an ego grid taken at `vehicle` (only inside `region`).
 void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle);
+void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle,
+                  const CellBox& region);
 
 // Geometry helpers shared by the rasteriser, the LIDAR and collision checks.
 bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p);

@@ -58,6 +58,7 @@ struct ZoneTable {
   std::vector<std::uint8_t> offsets;  // two 4-bit offsets a byte, cell k in byte k/2
   std::vector<UnionRow> union_rows;
   std::vector<std::uint64_t> union_masks;
+  CellBox reach;  // the bounding box of every zone cell: all a check reads of the grid
 
   std::size_t bytes() const;
   // Arc length of sample j of tentacle t (j·step, the last sample exactly at the end).
@@ -77,6 +78,8 @@ ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& spec);
 struct TableView {
   const ZoneTable* table;
   bool mirrored;
+
+  CellBox reach(const GridSpec& grid) const;  // the table's reach, as this view reads it
 };
 
 // Per-cell checks over the table's runs, no SIMD, no union pass: the `scalar` engine.
