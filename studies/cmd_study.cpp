@@ -1,4 +1,5 @@
 // tentacles study: the default study that scripts/study runs on the shipped datasets.
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +15,7 @@
 #include "tentacles/commonroad.hpp"
 #include "tentacles/data_root.hpp"
 #include "tentacles/io.hpp"
+#include "tentacles/provenance.hpp"
 #include "tentacles/scenario_io.hpp"
 
 namespace tentacles::cli {
@@ -74,6 +76,36 @@ Subcommand add_study(CLI::App& app) {
         std::cout << "\n"
                   << studies::run_tuning(problem, train, test, base, tune, o->data_root,
                                          std::filesystem::path(o->out) / "tune");
+        // The tuning-speed target, measured rather than projected: 200 evaluations on 10 scenarios
+        // (the shipped ones without the track laps, and the random roads of seeds 1 and 2).
+        {
+          std::vector<std::filesystem::path> ten;
+          for (const auto& f : studies::scenario_list(dir))
+            if (f.filename().string().rfind("track_", 0) != 0) ten.push_back(f);
+          ten.push_back(gen_dir / "random_road_seed1.json");
+          ten.push_back(gen_dir / "random_road_seed2.json");
+          studies::TuneOptions bench = tune;
+          bench.budget = 200;
+          bench.plots = false;
+          const auto t0 = std::chrono::steady_clock::now();
+          studies::run_tuning(problem, ten, {gen_dir / "random_road_seed3.json"}, base, bench,
+                              o->data_root, std::filesystem::path(o->out) / "tune_200x10");
+          const double wall =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          nlohmann::json names = nlohmann::json::array();
+          for (const auto& f : ten) names.push_back(f.filename().string());
+          write_file_atomic(std::filesystem::path(o->out) / "tune_200x10" / "wall.json",
+                            nlohmann::json{{"provenance", provenance(bench.jobs, bench.seed,
+                                                                     sim_config_json(base))},
+                                           {"algorithm", bench.algorithm},
+                                           {"scenarios", names},
+                                           {"evaluations", bench.budget},
+                                           {"wall_seconds", wall},
+                                           {"target_seconds", 180},
+                                           {"jobs", bench.jobs}}
+                                    .dump(1) +
+                                "\n");
+        }
         // predict_moving against the plain grid on the scenarios with moving obstacles.
         {
           SimConfig pm = base;

@@ -127,6 +127,14 @@ def main(results):
         for line in open(tmd).read().splitlines():
             if line.startswith("Timing (not a test)"):
                 summary.append("- **Tuning speed** — " + line.replace("Timing (not a test): ", ""))
+    bj = os.path.join(results, "tune_200x10", "wall.json")
+    if os.path.exists(bj):
+        b = load(bj)
+        verdict = "meets" if b["wall_seconds"] <= b["target_seconds"] else "misses"
+        summary.append(f"- **Tuning speed, measured**: {b['evaluations']} {b['algorithm']} evaluations on "
+                       f"{len(b['scenarios'])} scenarios took {b['wall_seconds']:.0f} s on {b['jobs']} cores, which "
+                       f"{verdict} the target of ≤ {b['target_seconds']} s (`results/tune_200x10/`; one timing "
+                       "on a shared machine).")
     crj = os.path.join(results, "real", "commonroad", "compare.json")
     if os.path.exists(crj):
         cr = load(crj)["runs"]
@@ -249,6 +257,14 @@ def main(results):
             "winding_road_6mps, narrow_gate_15mps, crossing_6mps and the random roads of seeds 3 and 4 (written to\n"
             "`results/tune/scenarios/`). Tuning never sees the test set. Every evaluation: `results/tune/log.csv`; the\n"
             "summary: `results/tune/tune.json`.")
+    if os.path.exists(bj):
+        b = load(bj)
+        section("tune_200x10/tune.md", "Tuning speed: 200 evaluations on 10 scenarios",
+                f"The issue's target, measured: {b['algorithm']} for {b['evaluations']} evaluations on "
+                f"{', '.join(x.removesuffix('.json') for x in b['scenarios'])} (every shipped scenario but the track laps, and\n"
+                f"the random roads of seeds 1 and 2), {b['jobs']} runs in parallel. Wall time "
+                f"**{b['wall_seconds']:.1f} s** (target ≤ {b['target_seconds']} s; `results/tune_200x10/wall.json`). "
+                "The held-out set is\nthe random road of seed 3 only; this run is a timing, the tuning study is the one above.")
     section("mpi/mpi_bench.md", "Scaling out with MPI (`--mpi`)",
             "`scripts/mpi_bench`: the same comparison under `mpirun -np 1` and `-np 2` on this machine (results identical\n"
             "to a single process: `tests/mpi_check.py`).")
