@@ -614,6 +614,7 @@ json sim_config_json(const SimConfig& c) {
           {"plan_period", c.plan_period},
           {"predict_moving", c.predict_moving},
           {"predict_horizon", c.predict_horizon},
+          {"rasterize_full", c.rasterize_full},
           {"seed", c.seed}};
 }
 
