@@ -227,8 +227,8 @@ TEST(Rasterise, PolygonFillMatchesThePointTest) {
   }
 }
 
-// Rasterising a region gives exactly the full grid's cells inside it and unknown outside, on
-// seeded random worlds: a road, lanes, a map and obstacles of every shape, some far off the grid.
+// Rasterising (or scanning) a region gives exactly the full grid's cells inside it and unknown
+// outside, on seeded random worlds: a road, lanes, a map, obstacles of every shape, one far off.
 TEST(Rasterise, RegionMatchesTheFullGridInsideAndIsUnknownOutside) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-40.0, 40.0);
@@ -259,12 +259,17 @@ TEST(Rasterise, RegionMatchesTheFullGridInsideAndIsUnknownOutside) {
     CellBox region;
     region.include(ix(rng), iy(rng));
     region.include(ix(rng), iy(rng));
-    const OccupancyGrid full = rasterize(w, pose, spec);
-    const OccupancyGrid part = rasterize(w, pose, spec, region);
-    for (int y = 0; y < spec.ny; ++y)
-      for (int x = 0; x < spec.nx; ++x)
-        ASSERT_EQ(part.at(x, y), region.contains(x, y) ? full.at(x, y) : Cell::unknown)
-            << "trial " << trial << " cell " << x << "," << y;
+    LidarParams lidar;
+    lidar.noise_std = 0.05;
+    lidar.range = 30.0;
+    const std::pair<OccupancyGrid, OccupancyGrid> grids[] = {
+        {rasterize(w, pose, spec), rasterize(w, pose, spec, region)},
+        {simulate_lidar(w, pose, spec, lidar, 9), simulate_lidar(w, pose, spec, lidar, 9, region)}};
+    for (const auto& [full, part] : grids)
+      for (int y = 0; y < spec.ny; ++y)
+        for (int x = 0; x < spec.nx; ++x)
+          ASSERT_EQ(part.at(x, y), region.contains(x, y) ? full.at(x, y) : Cell::unknown)
+              << "trial " << trial << " cell " << x << "," << y;
   }
 }
 

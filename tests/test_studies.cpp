@@ -133,9 +133,9 @@ TEST(Tune, ShortTuneImprovesAndResumes) {
 }  // namespace
 
 // The closed loop rasterises only the planner's reach each cycle (SimConfig::rasterize_full off);
-// a run is bit-identical to one that rasterises the whole 800 × 800 grid: random roads at 6 and
-// 10 m/s for every family, the reference engine, off-bin exact, predicted obstacles, a ROS map
-// and a CommonRoad recording.
+// a run is bit-identical to one that fills the whole 800 × 800 grid: random roads at 6 and
+// 10 m/s for every family, the reference engine, off-bin exact, predicted obstacles, the noisy
+// simulated LIDAR, a ROS map and a CommonRoad recording.
 TEST(ClosedLoop, RasterisingOnlyTheReachGivesTheSameRun) {
   struct Case {
     std::string name;
@@ -157,6 +157,11 @@ TEST(ClosedLoop, RasterisingOnlyTheReachGivesTheSameRun) {
   exact.engine.off_bin = OffBin::exact;
   exact.predict_moving = true;
   cases.push_back({"off-bin exact, predicted", random_road_scenario(3, 12, 8.0, 20.0), exact});
+  SimConfig lidar;
+  lidar.sensor.mode = "lidar";
+  lidar.sensor.lidar.noise_std = 0.05;
+  lidar.seed = 7;
+  cases.push_back({"lidar with noise", random_road_scenario(5, 10, 6.0, 20.0), lidar});
   SimConfig reference;
   reference.engine.engine = Engine::reference;
   cases.push_back({"reference", random_road_scenario(4, 10, 6.0, 8.0), reference});

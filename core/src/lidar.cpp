@@ -87,6 +87,12 @@ std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const L
 
 OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
                              const LidarParams& p, std::uint64_t seed) {
+  return simulate_lidar(world, vehicle, spec, p, seed, CellBox::all(spec));
+}
+
+OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
+                             const LidarParams& p, std::uint64_t seed, const CellBox& region) {
+  const CellBox roi = region.clipped(spec);
   std::vector<double> ranges = cast_beams(world, vehicle, p);
   if (p.noise_std > 0.0) {
     std::mt19937_64 rng(seed);
@@ -99,8 +105,8 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Gri
   const double full_circle = 2.0 * std::numbers::pi;
   const bool wraps = p.fov >= full_circle - 1e-9;
   const int beams = static_cast<int>(ranges.size());
-  for (int iy = 0; iy < spec.ny; ++iy) {
-    for (int ix = 0; ix < spec.nx; ++ix) {
+  for (int iy = roi.iy0; iy <= roi.iy1; ++iy) {
+    for (int ix = roi.ix0; ix <= roi.ix1; ++ix) {
       const Vec2 c(spec.centre_x(ix) - p.mount_x, spec.centre_y(iy) - p.mount_y);
       const double r = c.norm();
       if (r > p.range + half_cell) continue;
@@ -132,7 +138,7 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Gri
     const Vec2 h = o + ranges[k] * Vec2(std::cos(a), std::sin(a));
     const int ix = static_cast<int>(std::floor((h.x() - spec.origin_x) / spec.resolution));
     const int iy = static_cast<int>(std::floor((h.y() - spec.origin_y) / spec.resolution));
-    if (spec.contains(ix, iy)) grid.at(ix, iy) = Cell::occupied;
+    if (roi.contains(ix, iy)) grid.at(ix, iy) = Cell::occupied;
   }
   return grid;
 }
@@ -215,9 +221,9 @@ OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const
                x0 = spec.origin_x - p.mount_x;
   const double y1 = spec.origin_y + spec.ny * spec.resolution - p.mount_y,
                y0 = spec.origin_y - p.mount_y;
-  const double reach = std::max({std::hypot(x0, y0), std::hypot(x0, y1), std::hypot(x1, y0),
-                                 std::hypot(x1, y1)}) +
-                       step;
+  const double reach =
+      std::max({std::hypot(x0, y0), std::hypot(x0, y1), std::hypot(x1, y0), std::hypot(x1, y1)}) +
+      step;
   for (std::size_t i = 0; i < cloud.x.size(); ++i) {
     const double height = cloud.z[i] + p.sensor_height;
     if (height > p.obstacle_max_height) continue;

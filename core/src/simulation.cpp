@@ -281,13 +281,13 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
         if (o.present_at(t)) now.obstacles.push_back(o.at(t));
       const double v_plan = std::clamp(st.vx, 0.0, cfg.fan.speed_max);
       const double steer_plan = std::clamp(st.steer, -cfg.fan.steer_max, cfg.fan.steer_max);
-      // A map grid is rasterised only where the planner reads it (the decision is the same,
-      // tested); the simulated LIDAR scans the whole grid.
-      const bool lidar = cfg.sensor.mode == "lidar";
+      // The grid is filled only where the planner reads it (the decision is the same, tested).
       const CellBox region =
-          cfg.rasterize_full || lidar ? CellBox::all(spec) : planner.reach(v_plan, steer_plan);
-      OccupancyGrid grid = lidar ? simulate_lidar(now, pose, spec, cfg.sensor.lidar, cfg.seed + c)
-                                 : rasterize(now, pose, spec, region);
+          cfg.rasterize_full ? CellBox::all(spec) : planner.reach(v_plan, steer_plan);
+      OccupancyGrid grid =
+          cfg.sensor.mode == "lidar"
+              ? simulate_lidar(now, pose, spec, cfg.sensor.lidar, cfg.seed + c, region)
+              : rasterize(now, pose, spec, region);
       if (cfg.predict_moving)
         for (const Obstacle& o : sc.world.obstacles)
           if (o.moving())

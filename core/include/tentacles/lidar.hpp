@@ -26,7 +26,10 @@ void validate(const LidarParams& p);
 // One scan (no accumulation between scans). Each cell takes the beam nearest its bearing, so
 // that every beam covers its angular width and no false gaps open between beams: cells before
 // the beam's hit are free, the cell of the hit occupied, cells behind it or out of range
-// unknown. `seed` drives the range noise.
+// unknown. `seed` drives the range noise. Only the cells inside `region` are filled (every other
+// cell is unknown); the beams, and so those cells, are the same as in a full scan.
+OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
+                             const LidarParams& p, std::uint64_t seed, const CellBox& region);
 OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
                              const LidarParams& p, std::uint64_t seed);
 

@@ -41,8 +41,8 @@ struct SimConfig {
   double predict_step{0.5};     // [s]
   std::uint64_t seed{1};        // LIDAR noise
   int snapshot_every{20};       // keep every n-th planned fan for the plots (0: none)
-  // Rasterise the whole ego grid each cycle instead of only the planner's reach (Planner::reach);
-  // the decisions are the same either way, which a test checks.
+  // Fill the whole ego grid each cycle (rasterised or scanned) instead of only the planner's
+  // reach (Planner::reach); the decisions are the same either way, which a test checks.
   bool rasterize_full{false};
 };
 
