@@ -52,7 +52,15 @@ Subcommand add_generate(CLI::App& app) {
             } else {
               sc = studies::random_road_scenario(o->seed, o->obstacles, o->speed, o->duration);
             }
-            const std::string text = scenario_json(sc, track_ref).dump(1) + "\n";
+            const nlohmann::json generator = {
+                {"generator", o->track.empty() ? "random_road" : "track"},
+                {"track", o->track},
+                {"obstacles", o->obstacles},
+                {"seed", o->seed},
+                {"speed", o->speed},
+                {"duration", o->duration}};
+            const std::string text =
+                studies::generated_scenario_json(sc, generator, o->seed, track_ref).dump(1) + "\n";
             if (o->out.empty())
               std::cout << text;
             else

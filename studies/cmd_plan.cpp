@@ -9,6 +9,7 @@
 #include "tentacles/json_io.hpp"
 #include "tentacles/lidar.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/provenance.hpp"
 #include "tentacles/reference_path.hpp"
 #include "tentacles/ros_map.hpp"
 
@@ -96,11 +97,11 @@ Subcommand add_plan(CLI::App& app) {
             const ReferencePath ref =
                 o->reference.empty() ? ReferencePath::x_axis() : read_reference_csv(o->reference);
             OccupancyGrid grid;
+            CloudParams cp = o->cloud;  // as used, with the format's sensor height by default
             if (!o->grid.empty()) {
               grid = load_ros_map(o->grid);
             } else {
               const CloudFormat format = parse_cloud_format(o->format);
-              CloudParams cp = o->cloud;
               if (sh->count() == 0) cp.sensor_height = default_cloud_params(format).sensor_height;
               if (o->grid_size < 1 || o->grid_size > 8192)
                 fail_value("grid-size", o->grid_size, "must be in [1, 8192]");
@@ -124,7 +125,36 @@ Subcommand add_plan(CLI::App& app) {
                                          o->grid.empty() ? o->pointcloud : o->grid, o->camera);
             }
             if (o->json) {
-              std::cout << decision_json(planner.fan(), d, to_string(engine)).dump() << "\n";
+              nlohmann::json j = decision_json(planner.fan(), d, to_string(engine));
+              const bool cloud = o->grid.empty();
+              nlohmann::json config = {{"input", cloud ? o->pointcloud : o->grid},
+                                       {"family", to_string(family)},
+                                       {"engine", to_string(engine)},
+                                       {"off_bin", to_string(ec.off_bin)},
+                                       {"speed", o->speed},
+                                       {"steer", o->steer},
+                                       {"reference", o->reference.empty() ? "y = 0" : o->reference},
+                                       {"grid",
+                                        {{"nx", grid.spec.nx},
+                                         {"ny", grid.spec.ny},
+                                         {"resolution", grid.spec.resolution},
+                                         {"origin_x", grid.spec.origin_x},
+                                         {"origin_y", grid.spec.origin_y}}},
+                                       {"fan", fan_params_full_json(o->fan)},
+                                       {"planner", planner_params_json(o->planner)}};
+              if (cloud)
+                config["cloud"] = {{"format", o->format},
+                                   {"sensor_height", cp.sensor_height},
+                                   {"obstacle_min_height", cp.obstacle_min_height},
+                                   {"obstacle_max_height", cp.obstacle_max_height},
+                                   {"mount_x", cp.mount_x},
+                                   {"mount_y", cp.mount_y},
+                                   {"blind_radius", cp.blind_radius},
+                                   {"unobserved_free", cp.unobserved_free},
+                                   {"self_half_length", cp.self_half_length},
+                                   {"self_half_width", cp.self_half_width}};
+              j["provenance"] = provenance(o->threads, 0, config);
+              std::cout << j.dump() << "\n";
               return 0;
             }
             const Fan& fan = planner.fan();

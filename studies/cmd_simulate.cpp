@@ -81,7 +81,7 @@ Subcommand add_simulate(CLI::App& app) {
         if (!o->solution.empty()) check_cost_function(o->cost);  // fails before the run
         const RunResult r = simulate(sc, cfg);
         if (!o->solution.empty())
-          write_file_atomic(o->solution, commonroad_solution_xml(sc, r.rows, cfg.vehicle, o->cost));
+          write_file_atomic(o->solution, studies::solution_xml(sc, cfg, r, o->cost));
         if (!o->out.empty()) studies::write_run(o->out, sc, cfg, r, !o->no_plots);
         const nlohmann::json j = studies::run_json(sc, cfg, r);
         if (o->json) {

@@ -65,7 +65,13 @@ Subcommand add_study(CLI::App& app) {
           const std::filesystem::path f =
               gen_dir / ("random_road_seed" + std::to_string(seed) + ".json");
           write_file_atomic(
-              f, scenario_json(studies::random_road_scenario(seed, 6, 6.0)).dump(1) + "\n");
+              f,
+              studies::generated_scenario_json(
+                  studies::random_road_scenario(seed, 6, 6.0),
+                  {{"generator", "random_road"}, {"obstacles", 6}, {"seed", seed}, {"speed", 6.0}},
+                  static_cast<std::uint64_t>(seed))
+                      .dump(1) +
+                  "\n");
           (seed <= 2 ? train : test).push_back(f);
         }
         studies::TuneOptions tune;
@@ -150,7 +156,7 @@ Subcommand add_study(CLI::App& app) {
               const std::string name = sc.name + "_" + to_string(fam);
               studies::write_run(real / "commonroad_runs" / name, sc, c, r, true);
               write_file_atomic(real / "commonroad_runs" / name / "solution.xml",
-                                commonroad_solution_xml(sc, r.rows, c.vehicle, "SM1"));
+                                studies::solution_xml(sc, c, r, "SM1"));
             }
         }
         // The paper's figures: trajectories and dynamic variables per family (Figs. 7 and 8),

@@ -91,6 +91,14 @@ json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
   return j;
 }
 
+std::string solution_xml(const Scenario& s, const SimConfig& c, const RunResult& r,
+                         const std::string& cost) {
+  return commonroad_solution_xml(
+      s, r.rows, c.vehicle, cost,
+      "written by tentacles; provenance: " +
+          provenance(c.engine.threads, c.seed, sim_config_json(c)).dump());
+}
+
 void run_plot_script(const std::string& script, const std::vector<std::string>& args) {
   std::string cmd =
       "/usr/bin/python3 '" + std::string(TENTACLES_SOURCE_DIR) + "/studies/plots/" + script + "'";
@@ -184,7 +192,11 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
       }
   }
   write_file_atomic(dir / "snapshots.json",
-                    json{{"world", world}, {"snapshots", snaps}}.dump() + "\n");
+                    json{{"provenance", provenance(c.engine.threads, c.seed, sim_config_json(c))},
+                         {"world", world},
+                         {"snapshots", snaps}}
+                            .dump() +
+                        "\n");
   if (plots) run_plot_script("plot_run.py", {dir.string()});
 }
 

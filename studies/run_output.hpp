@@ -15,6 +15,9 @@ nlohmann::json run_json(const Scenario& s, const SimConfig& c, const RunResult& 
 // Writes DIR/metrics.json, DIR/trajectory.csv, DIR/snapshots.json; with `plots`, also the PNGs.
 void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
                const RunResult& r, bool plots);
+// A run's CommonRoad solution file, its provenance and configuration in a comment.
+std::string solution_xml(const Scenario& s, const SimConfig& c, const RunResult& r,
+                         const std::string& cost);
 // Draws one plan like Fig. 10 (grid, fan, chosen tentacle and its zone, optional camera image).
 void write_plan_figure(const std::filesystem::path& png, const OccupancyGrid& grid, const Fan& fan,
                        const Decision& d, const std::string& source, const std::string& camera);

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "tentacles/error.hpp"
+#include "tentacles/provenance.hpp"
 #include "tentacles/scenario_io.hpp"
 
 namespace tentacles::studies {
@@ -90,6 +91,13 @@ Scenario track_scenario(const std::filesystem::path& csv, const std::string& nam
   place_obstacles(sc, obstacles, seed);
   finish(sc, 0, speed, duration);
   return sc;
+}
+
+nlohmann::json generated_scenario_json(const Scenario& s, const nlohmann::json& generator,
+                                       std::uint64_t seed, const std::string& track_ref) {
+  nlohmann::json j = scenario_json(s, track_ref);
+  j["provenance"] = provenance(1, seed, generator);
+  return j;
 }
 
 }  // namespace tentacles::studies

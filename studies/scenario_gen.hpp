@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "tentacles/simulation.hpp"
@@ -15,5 +16,10 @@ Scenario random_road_scenario(std::uint64_t seed, int obstacles, double speed,
 // A closed road from a TUMFTM CSV with `obstacles` seeded circles.
 Scenario track_scenario(const std::filesystem::path& csv, const std::string& name, int obstacles,
                         std::uint64_t seed, double speed, double duration = 0.0);
+
+// A generated scenario as a file: scenario_json() plus its provenance, with `generator` (the
+// generator's name and arguments) as the configuration; loading ignores the provenance.
+nlohmann::json generated_scenario_json(const Scenario& s, const nlohmann::json& generator,
+                                       std::uint64_t seed, const std::string& track_ref = "");
 
 }  // namespace tentacles::studies

@@ -32,6 +32,9 @@ add_test(NAME independent_plan_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 # Same inputs and seed, byte-identical results (timing aside), across runs and 1 or 2 threads.
 add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/determinism.py
                                   $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+# The committed results/ describe themselves (provenance in or beside every file).
+add_test(NAME results_provenance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results_provenance.py
+                                         ${PROJECT_SOURCE_DIR}/results)
 # Malformed inputs of every kind: exit 2, one message naming the file, no output, no crash or hang.
 add_test(NAME bad_inputs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py
                                  $<TARGET_FILE:tentacles> ${TENTACLES_TEST_DATA_ROOT}

@@ -67,6 +67,7 @@ json_cases = {
     "million.json": json.dumps({"road": {"centerline": [[i * 0.5, 0.0] for i in range(1_000_000)]}}),
     "hugegrid.json": text[:-1] + ', "sensor": {"grid_size": 20000}}',
     "badobstacle.json": text[:-1] + ', "obstacles": [{"shape": "circle", "center": [1, NaN], "radius": 1}]}',
+    "badprovenance.json": text[:-1] + ', "provenance": 5}',
 }
 for name, content in json_cases.items():
     p = write(name, content)

@@ -129,6 +129,9 @@ for key in ["index", "navigable", "obstacle_distance", "clearance", "curvature",
     check(key in j["tentacles"][0], f"plan tentacle key {key}")
 check(j["tentacles"][20]["obstacle_distance"] is not None and not j["tentacles"][20]["navigable"], "obstacle ahead")
 check(j["tentacles"][j["selected"]]["navigable"], "selected is navigable")
+prov = j.get("provenance", {})
+check(all(k in prov for k in ["git_sha", "build_type", "compiler", "cpu", "threads", "seed"]) and
+      prov.get("config", {}).get("speed") == 6 and prov["config"].get("input") == m, "plan --json records its provenance")
 check(run("plan", "--grid", m, "--speed", "6", "--reference", os.path.join(tmp, "ref.csv"), "--json").returncode == 0, "reference csv")
 for bad in [["--grid", os.path.join(tmp, "none.yaml"), "--speed", "6"],
             ["--grid", os.path.join(tmp, "bad.yaml"), "--speed", "6"],
@@ -203,6 +206,8 @@ r = run("generate", "--obstacles", "3", "--seed", "5", "--out", gen)
 check(r.returncode == 0 and os.path.exists(gen), f"generate: {r.stderr}")
 r2 = run("generate", "--obstacles", "3", "--seed", "5")
 check(json.loads(r2.stdout) == json.load(open(gen)), "generate is deterministic for a seed")
+check(json.load(open(gen))["provenance"]["config"] == {"generator": "random_road", "track": "", "obstacles": 3, "seed": 5,
+                                                       "speed": 10.0, "duration": 0.0}, "generate records its provenance")
 check(run("generate", "--track", "racetracks/tracks/NoSuchTrack.csv").returncode == 2, "generate: missing track")
 cmp_dir = os.path.join(tmp, "cmp")
 r = run("compare", "--scenarios", short + "," + gen, "--families", "clothoid,circular", "--out", cmp_dir)

@@ -909,13 +909,21 @@ void check_cost_function(const std::string& cost) {
 }
 
 std::string commonroad_solution_xml(const Scenario& s, const std::vector<TrajectoryRow>& rows,
-                                    const VehicleParams& vp, const std::string& cost) {
+                                    const VehicleParams& vp, const std::string& cost,
+                                    const std::string& note) {
   const CommonRoadInfo& info = *s.commonroad;
   check_cost_function(cost);
   pugi::xml_document doc;
   pugi::xml_node decl = doc.append_child(pugi::node_declaration);
   decl.append_attribute("version") = "1.0";
   decl.append_attribute("encoding") = "UTF-8";
+  if (!note.empty()) {
+    std::string text = " " + note + " ";
+    // "--" may not appear inside an XML comment.
+    for (std::size_t i = text.find("--"); i != std::string::npos; i = text.find("--", i))
+      text.replace(i, 2, "- -");
+    doc.append_child(pugi::node_comment).set_value(text.c_str());
+  }
   pugi::xml_node root = doc.append_child("CommonRoadSolution");
   root.append_attribute("benchmark_id") =
       ("KS2:" + cost + ":" + info.benchmark_id + ":2020a").c_str();

@@ -305,8 +305,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
   const json j = parse_json_strict(text, source);
   const Reader r{source};
   r.keys(j, "",
-         {"name", "description", "duration", "road", "map", "reference", "obstacles", "ego",
-          "target_speed", "goal_distance", "sensor", "planner", "vehicle", "controller", "fan"});
+         {"name", "description", "provenance", "duration", "road", "map", "reference", "obstacles",
+          "ego", "target_speed", "goal_distance", "sensor", "planner", "vehicle", "controller",
+          "fan"});
+  // "provenance" (how a generated file was made) is kept for the reader, not used.
+  if (j.contains("provenance") && !j["provenance"].is_object())
+    bad(source, "/provenance", j["provenance"], "must be an object");
   // A dataset file named in the scenario: beside the scenario, else under the data root.
   auto data_file = [&](const json& v, const std::string& ptr) {
     const std::string rel = r.string(v, ptr);
