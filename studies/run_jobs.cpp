@@ -1,11 +1,10 @@
 #include "run_jobs.hpp"
 
-#include <list>
-#include <mutex>
 #include <string>
 
 #include "mpi_runs.hpp"
 #include "tentacles/error.hpp"
+#include "tentacles/lru_cache.hpp"
 #include "tentacles/scenario_io.hpp"
 
 namespace tentacles::studies {
@@ -13,22 +12,12 @@ namespace tentacles::studies {
 namespace {
 
 // Tables of the last few configurations, kept across calls: a tuner that changes only the
-// weights (or a sweep over them) reuses the zones already built. Bounded, most recent first.
+// weights (or a sweep over them) reuses the zones already built.
 constexpr std::size_t kCachedTableSets = 4;
 
 std::shared_ptr<FanTables> cached_tables(const SimConfig& c) {
-  static std::mutex mutex;
-  static std::list<std::pair<std::string, std::shared_ptr<FanTables>>> cache;
-  const std::string key = tables_key(c);
-  const std::lock_guard<std::mutex> lock(mutex);
-  for (auto it = cache.begin(); it != cache.end(); ++it)
-    if (it->first == key) {
-      cache.splice(cache.begin(), cache, it);
-      return cache.front().second;
-    }
-  cache.emplace_front(key, make_tables(c));
-  if (cache.size() > kCachedTableSets) cache.pop_back();
-  return cache.front().second;
+  static LruCache<FanTables> cache(kCachedTableSets);
+  return cache.get(tables_key(c), [&] { return make_tables(c); });
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <cstring>
+#include <memory>
 #include <set>
 
 #include "tentacles/error.hpp"
@@ -91,8 +92,10 @@ GreyImage read_png(const std::filesystem::path& path, const std::string& data) {
                           std::to_string(kMaxGridCells) + " pixels");
   }
   image.format = PNG_FORMAT_GA;  // grey and alpha; the alpha channel is ignored
-  std::vector<png_byte> buf(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, buf.data(), 0, nullptr)) {
+  // Left uninitialised: libpng writes every byte (zeroing a 4000² GA image cost as much as
+  // decoding).
+  const std::unique_ptr<png_byte[]> buf(new png_byte[PNG_IMAGE_SIZE(image)]);
+  if (!png_image_finish_read(&image, nullptr, buf.get(), 0, nullptr)) {
     const std::string msg = image.message;
     png_image_free(&image);
     image_error(path, "PNG: " + msg);
