@@ -134,25 +134,13 @@ Subcommand add_plan(CLI::App& app) {
                                        {"speed", o->speed},
                                        {"steer", o->steer},
                                        {"reference", o->reference.empty() ? "y = 0" : o->reference},
-                                       {"grid",
-                                        {{"nx", grid.spec.nx},
-                                         {"ny", grid.spec.ny},
-                                         {"resolution", grid.spec.resolution},
-                                         {"origin_x", grid.spec.origin_x},
-                                         {"origin_y", grid.spec.origin_y}}},
+                                       {"grid", grid_spec_json(grid.spec)},
                                        {"fan", fan_params_full_json(o->fan)},
                                        {"planner", planner_params_json(o->planner)}};
-              if (cloud)
-                config["cloud"] = {{"format", o->format},
-                                   {"sensor_height", cp.sensor_height},
-                                   {"obstacle_min_height", cp.obstacle_min_height},
-                                   {"obstacle_max_height", cp.obstacle_max_height},
-                                   {"mount_x", cp.mount_x},
-                                   {"mount_y", cp.mount_y},
-                                   {"blind_radius", cp.blind_radius},
-                                   {"unobserved_free", cp.unobserved_free},
-                                   {"self_half_length", cp.self_half_length},
-                                   {"self_half_width", cp.self_half_width}};
+              if (cloud) {
+                config["cloud"] = cloud_params_json(cp);
+                config["cloud"]["format"] = o->format;
+              }
               j["provenance"] = provenance(o->threads, 0, config);
               std::cout << j.dump() << "\n";
               return 0;

@@ -7,6 +7,7 @@
 #include "tentacles/commonroad.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
+#include "tentacles/json_io.hpp"
 #include "tentacles/provenance.hpp"
 #include "tentacles/scenario_io.hpp"
 
@@ -221,13 +222,9 @@ void write_plan_figure(const std::filesystem::path& png, const OccupancyGrid& gr
     tentacles.push_back(pts);
   }
   const double r = std::min(reach + 5.0, 60.0);
-  json j = {{"grid",
-             {{"nx", g.nx},
-              {"ny", g.ny},
-              {"resolution", g.resolution},
-              {"origin_x", g.origin_x},
-              {"origin_y", g.origin_y},
-              {"cells", cells}}},
+  json grid_json = grid_spec_json(g);
+  grid_json["cells"] = cells;
+  json j = {{"grid", grid_json},
             {"view", {-5.0, r, -0.6 * r, 0.6 * r}},
             {"tentacles", tentacles},
             {"selected_points", tentacles[static_cast<std::size_t>(d.selected)]},

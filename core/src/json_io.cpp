@@ -111,4 +111,24 @@ nlohmann::json planner_params_json(const PlannerParams& p) {
           {"fallback_decel_max", p.fallback_decel_max}};
 }
 
+nlohmann::json grid_spec_json(const GridSpec& g) {
+  return {{"nx", g.nx},
+          {"ny", g.ny},
+          {"resolution", g.resolution},
+          {"origin_x", g.origin_x},
+          {"origin_y", g.origin_y}};
+}
+
+nlohmann::json cloud_params_json(const CloudParams& p) {
+  return {{"sensor_height", p.sensor_height},
+          {"obstacle_min_height", p.obstacle_min_height},
+          {"obstacle_max_height", p.obstacle_max_height},
+          {"mount_x", p.mount_x},
+          {"mount_y", p.mount_y},
+          {"blind_radius", p.blind_radius},
+          {"unobserved_free", p.unobserved_free},
+          {"self_half_length", p.self_half_length},
+          {"self_half_width", p.self_half_width}};
+}
+
 }  // namespace tentacles

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "tentacles/fan.hpp"
+#include "tentacles/grid.hpp"
+#include "tentacles/lidar.hpp"
 #include "tentacles/planner_params.hpp"
 #include "tentacles/select.hpp"
 
@@ -20,5 +22,8 @@ nlohmann::json fan_json(const Fan& fan, const FanParams& p, double step);
 // weighted score for each tentacle.
 nlohmann::json decision_json(const Fan& fan, const Decision& d, const std::string& engine);
 nlohmann::json planner_params_json(const PlannerParams& p);
+// {"nx", "ny", "resolution", "origin_x", "origin_y"}.
+nlohmann::json grid_spec_json(const GridSpec& g);
+nlohmann::json cloud_params_json(const CloudParams& p);
 
 }  // namespace tentacles
