@@ -60,7 +60,7 @@ Subcommand add_generate(CLI::App& app) {
                 {"speed", o->speed},
                 {"duration", o->duration}};
             const std::string text =
-                studies::generated_scenario_json(sc, generator, o->seed, track_ref).dump(1) + "\n";
+                studies::generated_scenario_json(sc, generator, track_ref).dump(1) + "\n";
             if (o->out.empty())
               std::cout << text;
             else

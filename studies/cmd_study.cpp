@@ -65,13 +65,17 @@ Subcommand add_study(CLI::App& app) {
           const std::filesystem::path f =
               gen_dir / ("random_road_seed" + std::to_string(seed) + ".json");
           write_file_atomic(
-              f,
-              studies::generated_scenario_json(
-                  studies::random_road_scenario(seed, 6, 6.0),
-                  {{"generator", "random_road"}, {"obstacles", 6}, {"seed", seed}, {"speed", 6.0}},
-                  static_cast<std::uint64_t>(seed))
-                      .dump(1) +
-                  "\n");
+              f, studies::generated_scenario_json(
+                     studies::random_road_scenario(seed, 6, 6.0),
+                     // The arguments of the `tentacles generate` call that writes the same file.
+                     {{"generator", "random_road"},
+                      {"track", ""},
+                      {"obstacles", 6},
+                      {"seed", seed},
+                      {"speed", 6.0},
+                      {"duration", 0.0}})
+                         .dump(1) +
+                     "\n");
           (seed <= 2 ? train : test).push_back(f);
         }
         studies::TuneOptions tune;

@@ -94,9 +94,9 @@ Scenario track_scenario(const std::filesystem::path& csv, const std::string& nam
 }
 
 nlohmann::json generated_scenario_json(const Scenario& s, const nlohmann::json& generator,
-                                       std::uint64_t seed, const std::string& track_ref) {
+                                       const std::string& track_ref) {
   nlohmann::json j = scenario_json(s, track_ref);
-  j["provenance"] = provenance(1, seed, generator);
+  j["provenance"] = provenance(1, generator.at("seed").get<std::uint64_t>(), generator);
   return j;
 }
 

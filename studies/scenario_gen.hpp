@@ -18,8 +18,8 @@ Scenario track_scenario(const std::filesystem::path& csv, const std::string& nam
                         std::uint64_t seed, double speed, double duration = 0.0);
 
 // A generated scenario as a file: scenario_json() plus its provenance, with `generator` (the
-// generator's name and arguments) as the configuration; loading ignores the provenance.
+// generator's name and arguments, "seed" among them) as the configuration; loading ignores it.
 nlohmann::json generated_scenario_json(const Scenario& s, const nlohmann::json& generator,
-                                       std::uint64_t seed, const std::string& track_ref = "");
+                                       const std::string& track_ref = "");
 
 }  // namespace tentacles::studies
