@@ -33,12 +33,21 @@ std::string to_string(OffBin off_bin) {
   return off_bin == OffBin::exact ? "exact" : "nearest";
 }
 
-Decision plan_reference(const Fan& fan, const BitGrid& grid, const ReferencePath& reference,
-                        const PlannerParams& params) {
-  const std::vector<SampledPath> samples = sample_fan(fan, params.sample_step);
+namespace {
+
+// The reference engine on a fan already sampled every params.sample_step.
+Decision plan_sampled(const Fan& fan, const std::vector<SampledPath>& samples, const BitGrid& grid,
+                      const ReferencePath& reference, const PlannerParams& params) {
   const std::vector<Classification> classes =
       classify_reference(samples, fan.dc, fan.collision_distance, grid);
   return score_and_select(fan, classes, criterion_poses(fan), reference, params);
+}
+
+}  // namespace
+
+Decision plan_reference(const Fan& fan, const BitGrid& grid, const ReferencePath& reference,
+                        const PlannerParams& params) {
+  return plan_sampled(fan, sample_fan(fan, params.sample_step), grid, reference, params);
 }
 
 Planner::Planner(Family family, const FanParams& fan, const PlannerParams& params,
@@ -73,6 +82,7 @@ std::optional<std::pair<int, int>> Planner::table_bin(double speed, double steer
 const Fan& Planner::exact_fan(double speed, double steer) {
   if (!exact_valid_ || exact_speed_ != speed || exact_steer_ != steer) {
     exact_fan_ = make_fan(family_, fan_params_, speed, steer);
+    exact_samples_ = sample_fan(exact_fan_, params_.sample_step);
     exact_valid_ = true;
     exact_speed_ = speed;
     exact_steer_ = steer;
@@ -83,8 +93,8 @@ const Fan& Planner::exact_fan(double speed, double steer) {
 CellBox Planner::reach(double speed, double steer) {
   if (const auto km = table_bin(speed, steer))
     return tables_->bin(km->first, km->second).view.reach(grid_);
-  const Fan& f = exact_fan(speed, steer);
-  return sampled_reach(sample_fan(f, params_.sample_step), f.dc, grid_);
+  const double dc = exact_fan(speed, steer).dc;  // builds and samples the fan when new
+  return sampled_reach(exact_samples_, dc, grid_);
 }
 
 Decision Planner::plan(const BitGrid& grid, double speed, double steer,
@@ -98,7 +108,7 @@ Decision Planner::plan(const BitGrid& grid, double speed, double steer,
   if (!km) {
     fan_ = &exact_fan(speed, steer);
     on_bin_ = false;  // the reference engine, or a state between bins
-    return plan_reference(*fan_, grid, reference, params_);
+    return plan_sampled(*fan_, exact_samples_, grid, reference, params_);
   }
   const auto [k, m] = *km;
   on_bin_ = tables_->speed_at(k) == speed && tables_->steer_at(m) == steer;

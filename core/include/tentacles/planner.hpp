@@ -62,9 +62,10 @@ class Planner {
   // The table bin (k, m) that plans a state; none when its exact fan does (the reference
   // engine, or an off-bin state under OffBin::exact).
   std::optional<std::pair<int, int>> table_bin(double speed, double steer) const;
-  const Fan& exact_fan(double speed, double steer);  // built once per state
+  const Fan& exact_fan(double speed, double steer);  // built and sampled once per state
 
   Fan exact_fan_;  // the fan of the last off-bin (or reference-engine) state
+  std::vector<SampledPath> exact_samples_;  // exact_fan_ every params_.sample_step
   bool exact_valid_{false};
   double exact_speed_{0.0}, exact_steer_{0.0};
   const Fan* fan_{nullptr};
