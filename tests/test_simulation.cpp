@@ -240,25 +240,6 @@ TEST(ScenarioFiles, RaceTrackFromTheDataRoot) {
 
 // A ROS map as the world: every ego cell takes the map cell under its centre, and the footprint
 // collides with the map's blocked cells.
-// A map is decoded once per process: loading the scenario again shares it, and a rewritten map
-// file is decoded anew.
-TEST(MapWorld, LoadedMapsAreSharedUntilTheFileChanges) {
-  const auto dir = tentacles::testing::temp_dir("mapcache");
-  std::ofstream(dir / "m.pgm", std::ios::binary) << "P5\n4 2\n255\n" << std::string(8, '\xfe');
-  std::ofstream(dir / "m.yaml") << "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\n";
-  std::ofstream(dir / "s.json")
-      << R"({"map": {"yaml": "m.yaml"}, "reference": [[0.5, 0.5], [3.5, 0.5]]})";
-  SimConfig cfg;
-  const Scenario a = load_scenario(dir / "s.json", cfg), b = load_scenario(dir / "s.json", cfg);
-  ASSERT_TRUE(a.world.map);
-  EXPECT_EQ(a.world.map.get(), b.world.map.get());
-  EXPECT_EQ(a.world.map->count(Cell::free), 8u);
-  std::ofstream(dir / "m.yaml") << "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n\n";
-  const Scenario c = load_scenario(dir / "s.json", cfg);
-  EXPECT_NE(a.world.map.get(), c.world.map.get());
-  EXPECT_EQ(c.world.map->spec.resolution, 0.5);
-}
-
 TEST(MapWorld, RasterisesTheMapCellForCell) {
   SimConfig cfg;
   const Scenario sc = load_scenario(kScenarios / "map_tsudanuma_corridor_robot.json", cfg);

@@ -10,7 +10,6 @@
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/json_io.hpp"
-#include "tentacles/lru_cache.hpp"
 #include "tentacles/ros_map.hpp"
 
 namespace tentacles {
@@ -18,22 +17,6 @@ namespace tentacles {
 using nlohmann::json;
 
 namespace {
-
-// Maps decoded before in this process, by file, size, modification time and placement: a
-// comparison loads each scenario once per family, and a 4000 × 4000 map costs more to decode
-// than a short run.
-template <typename Load>
-std::shared_ptr<const OccupancyGrid> cached_map(const std::filesystem::path& file,
-                                                const std::string& placement, Load&& load) {
-  static LruCache<const OccupancyGrid> cache(2);
-  std::error_code ec;
-  const std::string key =
-      std::filesystem::weakly_canonical(file, ec).string() + "|" +
-      std::to_string(std::filesystem::file_size(file, ec)) + "|" +
-      std::to_string(std::filesystem::last_write_time(file, ec).time_since_epoch().count()) + "|" +
-      placement;
-  return cache.get(key, [&] { return std::make_shared<const OccupancyGrid>(load()); });
-}
 
 // Errors: "FILE: /json/pointer = value: what is wrong".
 [[noreturn]] void bad(const std::string& source, const std::string& ptr, const json& value,
@@ -403,14 +386,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
     const std::string key = mp.contains("yaml") ? "yaml" : "pgm";
     const std::filesystem::path p = data_file(mp[key], "/map/" + key);
     if (key == "yaml") {
-      s.world.map = cached_map(p, "", [&] { return load_ros_map(p); });
+      s.world.map = std::make_shared<const OccupancyGrid>(load_ros_map(p));
     } else {
       if (!mp.contains("resolution") || !mp.contains("origin"))
         bad(source, "/map", mp, "a pgm map needs resolution and origin");
       const std::vector<Vec2> o = r.points(json::array({mp["origin"]}), "/map/origin", 1);
-      const double res = r.positive(mp["resolution"], "/map/resolution");
-      s.world.map = cached_map(p, json{res, o[0].x(), o[0].y()}.dump(),
-                               [&] { return load_pgm_map(p, res, o[0].x(), o[0].y()); });
+      s.world.map = std::make_shared<const OccupancyGrid>(
+          load_pgm_map(p, r.positive(mp["resolution"], "/map/resolution"), o[0].x(), o[0].y()));
     }
   }
   if (j.contains("reference")) {

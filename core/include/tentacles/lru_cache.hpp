@@ -1,6 +1,5 @@
 // A small thread-safe cache of the most recently used values by key, for results that are costly
-// to rebuild and shared read-only (zone tables across tuning evaluations, decoded maps across the
-// runs of a comparison).
+// to rebuild and shared read-only (zone tables across tuning evaluations).
 #pragma once
 
 #include <cstddef>
