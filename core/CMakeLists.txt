@@ -4,6 +4,7 @@ add_library(tentacles_core
   src/fan.cpp
   src/grid.cpp
   src/ros_map.cpp
+  src/geometry.cpp
   src/world.cpp
   src/lidar.cpp
   src/csv.cpp
@@ -16,9 +17,26 @@ add_library(tentacles_core
   src/fan_tables.cpp
   src/vehicle.cpp
   src/tracking.cpp
+  src/goal.cpp
+  src/reference_tracker.cpp
+  src/sensing.cpp
+  src/drivable_area.cpp
+  src/collision.cpp
+  src/run_metrics.cpp
   src/simulation.cpp
-  src/scenario_io.cpp
-  src/commonroad.cpp
+  src/run.cpp
+  src/field_table.cpp
+  src/json_reader.cpp
+  src/config_json.cpp
+  src/track_csv.cpp
+  src/scenario_reader.cpp
+  src/scenario_writer.cpp
+  src/commonroad_xml.cpp
+  src/commonroad_obstacles.cpp
+  src/commonroad_reader.cpp
+  src/lanelet_route.cpp
+  src/commonroad_costs.cpp
+  src/commonroad_solution.cpp
   src/io.cpp
   src/json_io.cpp
   src/provenance.cpp

@@ -10,7 +10,8 @@
 #include "tentacles/data_root.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/scenario_writer.hpp"
 
 namespace tentacles::cli {
 

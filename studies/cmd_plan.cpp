@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "field_flags.hpp"
 #include "run_output.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/json_io.hpp"
@@ -15,157 +16,146 @@
 
 namespace tentacles::cli {
 
-void add_planner_param_options(CLI::App& cmd, PlannerParams& p) {
-  cmd.add_option("--a0", p.a0, "weight of the clearance criterion")->capture_default_str();
-  cmd.add_option("--a1", p.a1, "weight of the curvature criterion")->capture_default_str();
-  cmd.add_option("--a2", p.a2, "weight of the trajectory criterion")->capture_default_str();
-  cmd.add_option("--clearance-half-distance", p.clearance_half_distance, "L_0.5 [m]")
+namespace {
+
+struct PlanOptions {
+  std::string grid, pointcloud, save_grid, figure, camera, format{"kitti"}, reference,
+      family{"clothoid"}, engine{"reference"}, off_bin{"exact"};
+  int threads{1};
+  double speed{0.0}, steer{0.0};
+  int grid_size{800};
+  double resolution{0.25};
+  bool json{false};
+  FanParams fan;
+  PlannerParams planner;
+  CloudParams cloud;
+  CLI::Option* sensor_height{nullptr};  // unset: the format's height
+};
+
+void add_plan_options(CLI::App& cmd, PlanOptions& o) {
+  auto* grid_opt =
+      cmd.add_option("--grid", o.grid, "ROS map_server YAML; the map frame is the vehicle frame");
+  auto* cloud_opt =
+      cmd.add_option("--pointcloud", o.pointcloud, "KITTI .bin or nuScenes .pcd.bin point cloud");
+  grid_opt->excludes(cloud_opt);
+  cmd.add_option("--format", o.format, "point cloud format: kitti | nuscenes")
       ->capture_default_str();
-  cmd.add_option("--heading-weight", p.heading_weight, "ca [m/rad]")->capture_default_str();
-  cmd.add_option("--sample-step", p.sample_step, "classification sample spacing [m]")
+  cmd.add_option("--grid-size", o.grid_size, "ego grid cells per side, point clouds")
       ->capture_default_str();
-  cmd.add_option("--fallback-margin", p.fallback_margin, "[m]")->capture_default_str();
-  cmd.add_option("--fallback-decel-max", p.fallback_decel_max, "[m/s^2]")->capture_default_str();
+  cmd.add_option("--resolution", o.resolution, "ego grid cell size [m], point clouds")
+      ->capture_default_str();
+  cmd.add_option("--speed", o.speed, "vehicle speed v [m/s]")->required();
+  cmd.add_option("--steer", o.steer, "current steering angle [rad]")->capture_default_str();
+  cmd.add_option("--family", o.family, "clothoid | circular | vh2008")->capture_default_str();
+  cmd.add_option("--reference", o.reference,
+                 "reference trajectory CSV (x,y per line); default y = 0");
+  cmd.add_option("--engine", o.engine, "reference | scalar | fast")->capture_default_str();
+  cmd.add_option("--threads", o.threads, "OpenMP threads of the fast engine")
+      ->capture_default_str();
+  cmd.add_option("--off-bin", o.off_bin, "table engines between bin centres: exact | nearest")
+      ->capture_default_str();
+  cmd.add_flag("--json", o.json, "print one JSON object");
+  cmd.add_option("--save-grid", o.save_grid, "also write the ego grid as a map_server YAML + PGM");
+  cmd.add_option("--figure", o.figure,
+                 "also draw the grid, the fan and the chosen tentacle's zone (PNG), like Fig. 10");
+  cmd.add_option("--camera", o.camera, "with --figure: a camera image to show beside the grid");
+  add_fan_param_options(cmd, o.fan);
+  add_field_flags(cmd, planner_fields(), o.planner);
+  // Point clouds: the ground and obstacle model (the sensor height defaults by format).
+  o.sensor_height = add_field_flags(cmd, cloud_fields(), o.cloud).at("sensor_height");
 }
 
-Subcommand add_plan(CLI::App& app) {
-  struct Options {
-    std::string grid, pointcloud, save_grid, figure, camera, format{"kitti"}, reference,
-        family{"clothoid"}, engine{"reference"}, off_bin{"exact"};
-    int threads{1};
-    double speed{0.0}, steer{0.0};
-    int grid_size{800};
-    double resolution{0.25};
-    bool json{false};
-    FanParams fan;
-    PlannerParams planner;
-    CloudParams cloud;
-    bool cloud_set{false};
-  };
-  auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("plan", "Plan one cycle on a ROS map or a point cloud");
-  auto* grid_opt =
-      cmd->add_option("--grid", o->grid, "ROS map_server YAML; the map frame is the vehicle frame");
-  auto* cloud_opt =
-      cmd->add_option("--pointcloud", o->pointcloud, "KITTI .bin or nuScenes .pcd.bin point cloud");
-  grid_opt->excludes(cloud_opt);
-  cmd->add_option("--format", o->format, "point cloud format: kitti | nuscenes")
-      ->capture_default_str();
-  cmd->add_option("--grid-size", o->grid_size, "ego grid cells per side, point clouds")
-      ->capture_default_str();
-  cmd->add_option("--resolution", o->resolution, "ego grid cell size [m], point clouds")
-      ->capture_default_str();
-  auto* sh = cmd->add_option("--sensor-height", o->cloud.sensor_height,
-                             "LIDAR height above ground [m] (kitti 1.73, nuscenes 1.84)");
-  cmd->add_option("--obstacle-min-height", o->cloud.obstacle_min_height,
-                  "lower returns are ground [m]")
-      ->capture_default_str();
-  cmd->add_option("--obstacle-max-height", o->cloud.obstacle_max_height,
-                  "higher returns are ignored [m]")
-      ->capture_default_str();
-  cmd->add_option("--blind-radius", o->cloud.blind_radius, "free radius around the sensor [m]")
-      ->capture_default_str();
-  cmd->add_option("--sensor-x", o->cloud.mount_x, "sensor ahead of the centre of gravity [m]")
-      ->capture_default_str();
-  cmd->add_flag("--unobserved-free", o->cloud.unobserved_free,
-                "cells no ray reached are free, not unknown");
-  cmd->add_option("--speed", o->speed, "vehicle speed v [m/s]")->required();
-  cmd->add_option("--steer", o->steer, "current steering angle [rad]")->capture_default_str();
-  cmd->add_option("--family", o->family, "clothoid | circular | vh2008")->capture_default_str();
-  cmd->add_option("--reference", o->reference,
-                  "reference trajectory CSV (x,y per line); default y = 0");
-  cmd->add_option("--engine", o->engine, "reference | scalar | fast")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "OpenMP threads of the fast engine")
-      ->capture_default_str();
-  cmd->add_option("--off-bin", o->off_bin, "table engines between bin centres: exact | nearest")
-      ->capture_default_str();
-  cmd->add_flag("--json", o->json, "print one JSON object");
-  cmd->add_option("--save-grid", o->save_grid,
-                  "also write the ego grid as a map_server YAML + PGM");
-  cmd->add_option("--figure", o->figure,
-                  "also draw the grid, the fan and the chosen tentacle's zone (PNG), like Fig. 10");
-  cmd->add_option("--camera", o->camera, "with --figure: a camera image to show beside the grid");
-  add_fan_param_options(*cmd, o->fan);
-  add_planner_param_options(*cmd, o->planner);
+// The ego grid: the map, or the point cloud through the cloud parameters `cp` (as used).
+OccupancyGrid input_grid(const PlanOptions& o, CloudParams& cp) {
+  if (!o.grid.empty()) return load_ros_map(o.grid);
+  const CloudFormat format = parse_cloud_format(o.format);
+  if (o.sensor_height->count() == 0) cp.sensor_height = default_cloud_params(format).sensor_height;
+  if (o.grid_size < 1 || o.grid_size > 8192)
+    fail_value("grid-size", o.grid_size, "must be in [1, 8192]");
+  require_positive("resolution", o.resolution);
+  const PointCloud cloud = read_point_cloud(o.pointcloud, format);
+  return cloud_to_grid(cloud, GridSpec::ego_centred(o.grid_size, o.grid_size, o.resolution), cp);
+}
 
-  return {cmd, [o, sh] {
-            if (o->grid.empty() && o->pointcloud.empty())
-              throw InputError("plan needs --grid MAP.yaml or --pointcloud FILE");
-            const Family family = parse_family(o->family);
-            const Engine engine = parse_engine(o->engine);
-            validate(o->planner);
-            const ReferencePath ref =
-                o->reference.empty() ? ReferencePath::x_axis() : read_reference_csv(o->reference);
-            OccupancyGrid grid;
-            CloudParams cp = o->cloud;  // as used, with the format's sensor height by default
-            if (!o->grid.empty()) {
-              grid = load_ros_map(o->grid);
-            } else {
-              const CloudFormat format = parse_cloud_format(o->format);
-              if (sh->count() == 0) cp.sensor_height = default_cloud_params(format).sensor_height;
-              if (o->grid_size < 1 || o->grid_size > 8192)
-                fail_value("grid-size", o->grid_size, "must be in [1, 8192]");
-              require_positive("resolution", o->resolution);
-              const PointCloud cloud = read_point_cloud(o->pointcloud, format);
-              grid = cloud_to_grid(
-                  cloud, GridSpec::ego_centred(o->grid_size, o->grid_size, o->resolution), cp);
-            }
-            if (!o->save_grid.empty()) write_ros_map(grid, o->save_grid);
-            const BitGrid bits = pack(grid);
-            EngineConfig ec;
-            ec.engine = engine;
-            ec.threads = o->threads;
-            ec.off_bin = parse_off_bin(o->off_bin);
-            Planner planner(family, o->fan, o->planner, grid.spec, ec);
-            const Decision d = planner.plan(bits, o->speed, o->steer, ref);
-            if (!o->figure.empty()) {
-              if (!o->camera.empty() && !std::filesystem::exists(o->camera))
-                throw InputError(o->camera + ": file not found");
-              studies::write_plan_figure(o->figure, grid, planner.fan(), d,
-                                         o->grid.empty() ? o->pointcloud : o->grid, o->camera);
-            }
-            if (o->json) {
-              nlohmann::json j = decision_json(planner.fan(), d, to_string(engine));
-              const bool cloud = o->grid.empty();
-              nlohmann::json config = {{"input", cloud ? o->pointcloud : o->grid},
-                                       {"family", to_string(family)},
-                                       {"engine", to_string(engine)},
-                                       {"off_bin", to_string(ec.off_bin)},
-                                       {"speed", o->speed},
-                                       {"steer", o->steer},
-                                       {"reference", o->reference.empty() ? "y = 0" : o->reference},
-                                       {"grid", grid_spec_json(grid.spec)},
-                                       {"fan", fan_params_full_json(o->fan)},
-                                       {"planner", planner_params_json(o->planner)}};
-              if (cloud) {
-                config["cloud"] = cloud_params_json(cp);
-                config["cloud"]["format"] = o->format;
-              }
-              j["provenance"] = provenance(o->threads, 0, config);
-              std::cout << j.dump() << "\n";
-              return 0;
-            }
-            const Fan& fan = planner.fan();
-            std::printf("%s fan at v = %.3f m/s, steer = %.4f rad: Lc = %.2f m, dc = %.3f m\n",
-                        to_string(family).c_str(), fan.speed, fan.steer, fan.collision_distance,
-                        fan.dc);
-            std::printf("selected tentacle %d%s", d.selected,
-                        d.fallback ? " (FALLBACK: nothing navigable)" : "");
-            if (d.fallback)
-              std::printf(", brake at %.2f m/s^2%s", d.deceleration,
-                          d.deceleration_capped ? " (capped)" : "");
-            std::printf("\n%5s %4s %10s %9s %9s %9s %9s\n", "index", "nav", "obst [m]", "clear",
-                        "curv", "traj", "combined");
-            for (const TentacleRecord& r : d.records) {
-              char dist[32] = "-";
-              if (r.obstacle_distance)
-                std::snprintf(dist, sizeof dist, "%.2f", *r.obstacle_distance);
-              std::printf("%5d %4s %10s %9.4f %9.4f %9.4f %9.4f%s\n", r.index,
-                          r.navigable ? "yes" : "no", dist, r.clearance, r.curvature, r.trajectory,
-                          r.combined, r.index == d.selected ? "  <" : "");
-            }
-            return 0;
-          }};
+// The decision as one JSON object, with the inputs and the resolved configuration.
+void print_json(const PlanOptions& o, const Planner& planner, const Decision& d,
+                const EngineConfig& ec, const GridSpec& spec, const CloudParams& cp) {
+  nlohmann::json j = decision_json(planner.fan(), d, to_string(ec.engine));
+  const bool cloud = o.grid.empty();
+  nlohmann::json config = {{"input", cloud ? o.pointcloud : o.grid},
+                           {"family", to_string(planner.fan().family)},
+                           {"engine", to_string(ec.engine)},
+                           {"off_bin", to_string(ec.off_bin)},
+                           {"speed", o.speed},
+                           {"steer", o.steer},
+                           {"reference", o.reference.empty() ? "y = 0" : o.reference},
+                           {"grid", grid_spec_json(spec)},
+                           {"fan", fan_params_json(o.fan)},
+                           {"planner", planner_params_json(o.planner)}};
+  if (cloud) {
+    config["cloud"] = cloud_params_json(cp);
+    config["cloud"]["format"] = o.format;
+  }
+  j["provenance"] = provenance(o.threads, 0, config);
+  std::cout << j.dump() << "\n";
+}
+
+// The decision as a table, one row per tentacle.
+void print_table(const Fan& fan, const Decision& d) {
+  std::printf("%s fan at v = %.3f m/s, steer = %.4f rad: Lc = %.2f m, dc = %.3f m\n",
+              to_string(fan.family).c_str(), fan.speed, fan.steer, fan.collision_distance, fan.dc);
+  std::printf("selected tentacle %d%s", d.selected,
+              d.fallback ? " (FALLBACK: nothing navigable)" : "");
+  if (d.fallback)
+    std::printf(", brake at %.2f m/s^2%s", d.deceleration,
+                d.deceleration_capped ? " (capped)" : "");
+  std::printf("\n%5s %4s %10s %9s %9s %9s %9s\n", "index", "nav", "obst [m]", "clear", "curv",
+              "traj", "combined");
+  for (const TentacleRecord& r : d.records) {
+    char dist[32] = "-";
+    if (r.obstacle_distance) std::snprintf(dist, sizeof dist, "%.2f", *r.obstacle_distance);
+    std::printf("%5d %4s %10s %9.4f %9.4f %9.4f %9.4f%s\n", r.index, r.navigable ? "yes" : "no",
+                dist, r.clearance, r.curvature, r.trajectory, r.combined,
+                r.index == d.selected ? "  <" : "");
+  }
+}
+
+int run_plan(const PlanOptions& o) {
+  if (o.grid.empty() && o.pointcloud.empty())
+    throw InputError("plan needs --grid MAP.yaml or --pointcloud FILE");
+  const Family family = parse_family(o.family);
+  EngineConfig ec;
+  ec.engine = parse_engine(o.engine);
+  ec.threads = o.threads;
+  ec.off_bin = parse_off_bin(o.off_bin);
+  validate(o.planner);
+  const ReferencePath ref =
+      o.reference.empty() ? ReferencePath::x_axis() : read_reference_csv(o.reference);
+  CloudParams cp = o.cloud;
+  const OccupancyGrid grid = input_grid(o, cp);
+  if (!o.save_grid.empty()) write_ros_map(grid, o.save_grid);
+  Planner planner(family, o.fan, o.planner, grid.spec, ec);
+  const Decision d = planner.plan(pack(grid), o.speed, o.steer, ref);
+  if (!o.figure.empty()) {
+    if (!o.camera.empty() && !std::filesystem::exists(o.camera))
+      throw InputError(o.camera + ": file not found");
+    studies::write_plan_figure(o.figure, grid, planner.fan(), d,
+                               o.grid.empty() ? o.pointcloud : o.grid, o.camera);
+  }
+  if (o.json)
+    print_json(o, planner, d, ec, grid.spec, cp);
+  else
+    print_table(planner.fan(), d);
+  return 0;
+}
+
+}  // namespace
+
+Subcommand add_plan(CLI::App& app) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand("plan", "Plan one cycle on a ROS map or a point cloud");
+  add_plan_options(*cmd, *o);
+  return {cmd, [o] { return run_plan(*o); }};
 }
 
 }  // namespace tentacles::cli

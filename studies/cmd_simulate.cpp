@@ -6,9 +6,11 @@
 #include "commands.hpp"
 #include "run_output.hpp"
 #include "tentacles/commonroad.hpp"
+#include "tentacles/commonroad_solution.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/run.hpp"
+#include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::cli {
 
@@ -36,7 +38,7 @@ SimConfig make_config(const SimOptions& o) {
   c.engine.engine = parse_engine(o.engine);
   c.engine.threads = o.threads;
   c.engine.off_bin = parse_off_bin(o.off_bin);
-  c.predict_moving = o.predict_moving;
+  c.prediction.enabled = o.predict_moving;
   c.seed = o.seed;
   return c;
 }
@@ -79,7 +81,7 @@ Subcommand add_simulate(CLI::App& app) {
         if (!o->solution.empty() && !sc.commonroad)
           throw InputError("--solution: " + o->scenario + " is not a CommonRoad scenario (.xml)");
         if (!o->solution.empty()) check_cost_function(o->cost);  // fails before the run
-        const RunResult r = simulate(sc, cfg);
+        const RunResult r = run_scenario(sc, cfg);
         if (!o->solution.empty())
           write_file_atomic(o->solution, studies::solution_xml(sc, cfg, r, o->cost));
         if (!o->out.empty()) studies::write_run(o->out, sc, cfg, r, !o->no_plots);

@@ -27,6 +27,22 @@ class Out {
     pod<std::uint64_t>(s.size());
     buf += s;
   }
+  // One metric of each kind for_each_metric() lists.
+  void put(bool v) { pod(v); }
+  void put(int v) { pod(v); }
+  void put(double v) { pod(v); }
+  void put(const std::string& v) { str(v); }
+  void put(const std::vector<double>& v) {
+    pod<std::uint64_t>(v.size());
+    for (const double d : v) pod(d);
+  }
+  void put(const Costs& costs) {
+    pod<std::uint64_t>(costs.size());
+    for (const auto& [k, v] : costs) {
+      str(k);
+      pod(v);
+    }
+  }
   std::string buf;
 };
 
@@ -48,74 +64,38 @@ class In {
     at += n;
     return s;
   }
+  void get(bool& v) { v = pod<bool>(); }
+  void get(int& v) { v = pod<int>(); }
+  void get(double& v) { v = pod<double>(); }
+  void get(std::string& v) { v = str(); }
+  void get(std::vector<double>& v) {
+    const auto n = pod<std::uint64_t>();
+    for (std::uint64_t i = 0; i < n; ++i) v.push_back(pod<double>());
+  }
+  void get(Costs& costs) {
+    const auto n = pod<std::uint64_t>();
+    for (std::uint64_t i = 0; i < n; ++i) {
+      std::string k = str();
+      costs.emplace_back(std::move(k), pod<double>());
+    }
+  }
   const std::string& buf;
   std::size_t at{0};
 };
 
 }  // namespace
 
-// Every field of RunMetrics, in declaration order; a new field must be added here too (the MPI
-// test compares distributed results with single-process ones field by field via JSON).
+// Every field of RunMetrics, in the order for_each_metric() lists them.
 std::string serialize(const RunMetrics& m) {
   Out o;
-  o.pod(m.collision);
-  o.str(m.collision_with);
-  o.pod(m.collision_time);
-  o.pod(m.collision_speed);
-  o.str(m.collision_side);
-  o.pod(m.collision_moving);
-  o.pod(m.has_goal);
-  o.pod(m.goal_reached);
-  o.pod(m.goal_time);
-  o.pod<std::uint64_t>(m.costs.size());
-  for (const auto& [k, v] : m.costs) {
-    o.str(k);
-    o.pod(v);
-  }
-  o.pod(m.completed);
-  for (const double v : {m.time, m.distance, m.min_clearance}) o.pod(v);
-  o.pod<std::uint64_t>(m.lateral_security_distance.size());
-  for (const double v : m.lateral_security_distance) o.pod(v);
-  for (const double v : {m.rms_lateral_error, m.max_lateral_error, m.rms_yaw_rate, m.max_yaw_rate,
-                         m.rms_yaw_accel, m.max_sideslip, m.rms_steering_rate, m.max_lateral_accel,
-                         m.rms_jerk, m.rms_accel, m.rms_steer})
-    o.pod(v);
-  o.pod(m.fallback_cycles);
-  o.pod(m.plan_cycles);
-  for (const double v : {m.latency_p50_us, m.latency_p99_us, m.latency_max_us, m.wall_seconds})
-    o.pod(v);
+  for_each_metric(m, [&](const MetricField&, const auto& v) { o.put(v); });
   return o.buf;
 }
 
 RunMetrics deserialize(const std::string& bytes) {
   In in(bytes);
   RunMetrics m;
-  m.collision = in.pod<bool>();
-  m.collision_with = in.str();
-  m.collision_time = in.pod<double>();
-  m.collision_speed = in.pod<double>();
-  m.collision_side = in.str();
-  m.collision_moving = in.pod<bool>();
-  m.has_goal = in.pod<bool>();
-  m.goal_reached = in.pod<bool>();
-  m.goal_time = in.pod<double>();
-  const auto nc = in.pod<std::uint64_t>();
-  for (std::uint64_t i = 0; i < nc; ++i) {
-    std::string k = in.str();
-    m.costs.emplace_back(std::move(k), in.pod<double>());
-  }
-  m.completed = in.pod<bool>();
-  for (double* v : {&m.time, &m.distance, &m.min_clearance}) *v = in.pod<double>();
-  const auto nl = in.pod<std::uint64_t>();
-  for (std::uint64_t i = 0; i < nl; ++i) m.lateral_security_distance.push_back(in.pod<double>());
-  for (double* v : {&m.rms_lateral_error, &m.max_lateral_error, &m.rms_yaw_rate, &m.max_yaw_rate,
-                    &m.rms_yaw_accel, &m.max_sideslip, &m.rms_steering_rate, &m.max_lateral_accel,
-                    &m.rms_jerk, &m.rms_accel, &m.rms_steer})
-    *v = in.pod<double>();
-  m.fallback_cycles = in.pod<int>();
-  m.plan_cycles = in.pod<int>();
-  for (double* v : {&m.latency_p50_us, &m.latency_p99_us, &m.latency_max_us, &m.wall_seconds})
-    *v = in.pod<double>();
+  for_each_metric(m, [&](const MetricField&, auto& v) { in.get(v); });
   if (in.at != bytes.size()) throw std::runtime_error("mpi: metrics message too long");
   return m;
 }

@@ -5,7 +5,8 @@
 #include "mpi_runs.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/lru_cache.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/run.hpp"
+#include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::studies {
 
@@ -26,7 +27,7 @@ std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
   std::vector<std::shared_ptr<FanTables>> tables;
   for (const Job& j : jobs) tables.push_back(cached_tables(j.config));
   auto run_one = [&](std::size_t i) {
-    return simulate(*jobs[i].scenario, jobs[i].config, tables[i]).metrics;
+    return run_scenario(*jobs[i].scenario, jobs[i].config, tables[i]).metrics;
   };
   if (mpi::active()) return mpi::run_distributed(jobs.size(), run_one);
 

@@ -3,70 +3,68 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <type_traits>
 
 #include "tentacles/commonroad.hpp"
+#include "tentacles/commonroad_solution.hpp"
+#include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/json_io.hpp"
 #include "tentacles/provenance.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/scenario_writer.hpp"
 
 namespace tentacles::studies {
 
 using nlohmann::json;
 
 namespace {
+
 json number_or_null(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
+
+// One metric's JSON value (a vector: the list, with nulls where never passed).
+json metric_value(double v) {
+  return number_or_null(v);
+}
+json metric_value(int v) {
+  return v;
+}
+json metric_value(bool v) {
+  return v;
+}
+json metric_value(const std::string& v) {
+  return v.empty() ? json(nullptr) : json(v);
+}
+json metric_value(const std::vector<double>& v) {
+  json a = json::array();
+  for (const double d : v) a.push_back(number_or_null(d));
+  return a;
+}
+json metric_value(const Costs& costs) {
+  json c = json::object();
+  for (const auto& [k, v] : costs) c[k] = v;
+  return c;
+}
+
 }  // namespace
 
 json metrics_json(const RunMetrics& m) {
-  json lsd = json::array();
-  double lsd_min = INFINITY;
-  for (const double d : m.lateral_security_distance) {
-    lsd.push_back(number_or_null(d));
-    if (std::isfinite(d)) lsd_min = std::min(lsd_min, d);
-  }
-  json j = {{"collision", m.collision},
-            {"collision_with", m.collision ? json(m.collision_with) : json(nullptr)},
-            {"collision_time", m.collision ? json(m.collision_time) : json(nullptr)},
-            {"collision_speed", m.collision ? json(m.collision_speed) : json(nullptr)},
-            {"collision_side",
-             m.collision && !m.collision_side.empty() ? json(m.collision_side) : json(nullptr)},
-            {"collision_moving", m.collision ? json(m.collision_moving) : json(nullptr)},
-            {"completed", m.completed},
-            {"time", m.time},
-            {"distance", m.distance},
-            {"min_clearance", number_or_null(m.min_clearance)},
-            {"lateral_security_distance", lsd},
-            {"lateral_security_distance_min", number_or_null(lsd_min)},
-            {"rms_lateral_error", m.rms_lateral_error},
-            {"max_lateral_error", m.max_lateral_error},
-            {"rms_yaw_rate", m.rms_yaw_rate},
-            {"max_yaw_rate", m.max_yaw_rate},
-            {"rms_yaw_accel", m.rms_yaw_accel},
-            {"max_sideslip", m.max_sideslip},
-            {"rms_steering_rate", m.rms_steering_rate},
-            {"max_lateral_accel", m.max_lateral_accel},
-            {"rms_jerk", m.rms_jerk},
-            {"rms_accel", m.rms_accel},
-            {"rms_steer", m.rms_steer},
-            {"fallback_cycles", m.fallback_cycles},
-            {"plan_cycles", m.plan_cycles},
-            {"planning_latency_us",
-             {{"p50", m.latency_p50_us}, {"p99", m.latency_p99_us}, {"max", m.latency_max_us}}},
-            {"wall_seconds", m.wall_seconds},
-            {"real_time_factor", m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0}};
-  if (m.has_goal) {
-    j["goal_reached"] = m.goal_reached;
-    j["goal_time"] = number_or_null(m.goal_time);
-  }
-  if (!m.costs.empty()) {
-    json c = json::object();
-    for (const auto& [k, v] : m.costs) c[k] = v;
-    j["commonroad_costs"] = c;
-  }
+  using S = MetricField::Shown;
+  json j = json::object();
+  for_each_metric(m, [&](const MetricField& f, const auto& v) {
+    if (f.shown == S::never || (f.shown == S::if_goal && !m.has_goal)) return;
+    json value = f.shown == S::if_collision && !m.collision ? json(nullptr) : metric_value(v);
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Costs>) {
+      if (v.empty()) return;  // a format without costs
+    }
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::vector<double>>)
+      j[std::string(f.json) + "_min"] = number_or_null(finite_min(v));
+    j[json::json_pointer("/" + std::string(f.json))] = std::move(value);
+  });
+  j["real_time_factor"] = m.wall_seconds > 0 ? m.time / m.wall_seconds : 0.0;
   return j;
 }
 

@@ -5,7 +5,9 @@
 
 #include "tentacles/error.hpp"
 #include "tentacles/provenance.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/scenario_writer.hpp"
+#include "tentacles/track_csv.hpp"
 
 namespace tentacles::studies {
 

@@ -8,14 +8,16 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "mpi_runs.hpp"
 #include "run_jobs.hpp"
 #include "run_output.hpp"
+#include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/provenance.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::studies {
 
@@ -111,145 +113,164 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
 namespace {
 
 double lsd_min(const RunMetrics& m) {
-  double v = INFINITY;
-  for (const double d : m.lateral_security_distance)
-    if (std::isfinite(d)) v = std::min(v, d);
-  return v;
+  return finite_min(m.lateral_security_distance);
+}
+
+// One compare.csv row: the scenario, the family and every metric with a CSV column.
+std::string csv_row(const CompareRun& r) {
+  std::string row = r.scenario + "," + to_string(r.family);
+  char cell[64];
+  auto put = [&](const char* format, auto v) {
+    std::snprintf(cell, sizeof cell, format, v);
+    row += std::string(",") + cell;
+  };
+  for_each_metric(r.metrics, [&](const MetricField& f, const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    if (!f.csv) return;
+    if constexpr (std::is_same_v<V, bool>) put(f.csv_format, static_cast<int>(v));
+    if constexpr (std::is_same_v<V, int> || std::is_same_v<V, double>) put(f.csv_format, v);
+    if constexpr (std::is_same_v<V, std::vector<double>>) put(f.csv_format, finite_min(v));
+  });
+  return row + "\n";
 }
 
 json num(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
+// Runs by scenario, then family.
+using Pairs = std::map<std::string, std::map<Family, const CompareRun*>>;
+
+// The clothoid and the circular run of a scenario (null where missing).
+std::pair<const CompareRun*, const CompareRun*> pair_of(const Pairs& by, const std::string& s) {
+  const auto& m = by.at(s);
+  return {m.count(Family::clothoid) ? m.at(Family::clothoid) : nullptr,
+          m.count(Family::circular) ? m.at(Family::circular) : nullptr};
+}
+
+// Smaller lateral security distance, collision-free: where both passed an obstacle.
+json claim_lateral_distance(const Pairs& by) {
+  json rows = json::array();
+  int holds = 0, fails = 0;
+  for (const auto& [s, m] : by) {
+    const auto [c, r] = pair_of(by, s);
+    if (!c || !r) continue;
+    const double lc = lsd_min(c->metrics), lr = lsd_min(r->metrics);
+    const bool comparable =
+        std::isfinite(lc) && std::isfinite(lr) && !c->metrics.collision && !r->metrics.collision;
+    json row = {{"scenario", s},
+                {"clothoid", num(lc)},
+                {"circular", num(lr)},
+                {"clothoid_collision", c->metrics.collision},
+                {"circular_collision", r->metrics.collision}};
+    if (comparable) {
+      row["smaller"] = lc < lr;
+      (lc < lr ? holds : fails)++;
+    } else {
+      row["smaller"] = nullptr;
+      row["why_not_compared"] = !std::isfinite(lr)   ? "circular never passed an obstacle"
+                                : !std::isfinite(lc) ? "clothoid never passed an obstacle"
+                                                     : "a collision";
+    }
+    rows.push_back(row);
+  }
+  return json(
+      {{"claim",
+        "the clothoid planner takes a smaller lateral security distance around "
+        "obstacles than the circular one, collision-free"},
+       {"figures", rows},
+       {"verdict", holds + fails == 0 ? "undetermined" : (fails == 0 ? "holds" : "does not hold")},
+       {"scenarios_compared", holds + fails}});
+}
+
+// Smoother motion: where both completed without collision.
+json claim_smoothness(const Pairs& by) {
+  json rows = json::array();
+  int holds = 0, fails = 0;
+  for (const auto& [s, m] : by) {
+    const auto [c, r] = pair_of(by, s);
+    if (!c || !r) continue;
+    if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision &&
+          !r->metrics.collision))
+      continue;
+    const bool smoother = c->metrics.rms_steering_rate < r->metrics.rms_steering_rate &&
+                          c->metrics.rms_yaw_accel < r->metrics.rms_yaw_accel &&
+                          c->metrics.max_sideslip < r->metrics.max_sideslip;
+    rows.push_back(
+        {{"scenario", s},
+         {"rms_steering_rate",
+          {{"clothoid", c->metrics.rms_steering_rate}, {"circular", r->metrics.rms_steering_rate}}},
+         {"rms_yaw_accel",
+          {{"clothoid", c->metrics.rms_yaw_accel}, {"circular", r->metrics.rms_yaw_accel}}},
+         {"max_sideslip",
+          {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
+         {"smoother_on_all_three", smoother}});
+    // Identical motion (neither steered at all, e.g. a straight corridor) says nothing either
+    // way: listed, not counted.
+    const bool identical = c->metrics.rms_steering_rate == r->metrics.rms_steering_rate &&
+                           c->metrics.rms_yaw_accel == r->metrics.rms_yaw_accel &&
+                           c->metrics.max_sideslip == r->metrics.max_sideslip;
+    if (identical) {
+      rows.back()["why_not_compared"] = "identical motion: neither family steered";
+      continue;
+    }
+    (smoother ? holds : fails)++;
+  }
+  return json(
+      {{"claim",
+        "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
+       {"figures", rows},
+       {"verdict", holds + fails == 0
+                       ? "undetermined (no scenario both families completed with different motion)"
+                       : (fails == 0 ? "holds" : "does not hold")},
+       {"scenarios_compared", holds + fails}});
+}
+
+// The narrow gate at high speed: circular declares it impassable, clothoid passes.
+json claim_narrow_gate(const Pairs& by) {
+  json rows = json::array();
+  int holds = 0, fails = 0;
+  for (const auto& [s, m] : by) {
+    if (s.find("narrow_gate") == std::string::npos) continue;
+    const auto [c, r] = pair_of(by, s);
+    if (!c || !r) continue;
+    const bool clothoid_passes = c->metrics.completed && !c->metrics.collision;
+    const bool circular_refuses =
+        !r->metrics.completed && !r->metrics.collision && r->metrics.fallback_cycles > 0;
+    rows.push_back({{"scenario", s},
+                    {"clothoid_completed", c->metrics.completed},
+                    {"clothoid_collision", c->metrics.collision},
+                    {"circular_completed", r->metrics.completed},
+                    {"circular_collision", r->metrics.collision},
+                    {"circular_fallback_cycles", r->metrics.fallback_cycles}});
+    (clothoid_passes && circular_refuses ? holds : fails)++;
+  }
+  return json({{"claim",
+                "the circular planner declares the narrow gate impassable at high speed, "
+                "while the clothoid planner passes it"},
+               {"figures", rows},
+               {"verdict", holds + fails == 0 ? "undetermined (no narrow_gate scenario)"
+                                              : (fails == 0 ? "holds" : "does not hold")},
+               {"scenarios_compared", holds + fails}});
+}
+
 }  // namespace
 
 json check_claims(const std::vector<CompareRun>& runs) {
-  std::map<std::string, std::map<Family, const CompareRun*>> by;
+  Pairs by;
   for (const CompareRun& r : runs) by[r.scenario][r.family] = &r;
-  auto pair_of = [&](const std::string& s) -> std::pair<const CompareRun*, const CompareRun*> {
-    auto& m = by[s];
-    return {m.count(Family::clothoid) ? m[Family::clothoid] : nullptr,
-            m.count(Family::circular) ? m[Family::circular] : nullptr};
-  };
-  json claims = json::array();
-
-  // 1. Smaller lateral security distance, collision-free: where both passed an obstacle.
-  {
-    json rows = json::array();
-    int holds = 0, fails = 0;
-    for (const auto& [s, m] : by) {
-      const auto [c, r] = pair_of(s);
-      if (!c || !r) continue;
-      const double lc = lsd_min(c->metrics), lr = lsd_min(r->metrics);
-      const bool comparable =
-          std::isfinite(lc) && std::isfinite(lr) && !c->metrics.collision && !r->metrics.collision;
-      json row = {{"scenario", s},
-                  {"clothoid", num(lc)},
-                  {"circular", num(lr)},
-                  {"clothoid_collision", c->metrics.collision},
-                  {"circular_collision", r->metrics.collision}};
-      if (comparable) {
-        row["smaller"] = lc < lr;
-        (lc < lr ? holds : fails)++;
-      } else {
-        row["smaller"] = nullptr;
-        row["why_not_compared"] = !std::isfinite(lr)   ? "circular never passed an obstacle"
-                                  : !std::isfinite(lc) ? "clothoid never passed an obstacle"
-                                                       : "a collision";
-      }
-      rows.push_back(row);
-    }
-    claims.push_back({{"claim",
-                       "the clothoid planner takes a smaller lateral security distance around "
-                       "obstacles than the circular one, collision-free"},
-                      {"figures", rows},
-                      {"verdict", holds + fails == 0 ? "undetermined"
-                                                     : (fails == 0 ? "holds" : "does not hold")},
-                      {"scenarios_compared", holds + fails}});
-  }
-  // 2. Smoother motion: where both completed without collision.
-  {
-    json rows = json::array();
-    int holds = 0, fails = 0;
-    for (const auto& [s, m] : by) {
-      const auto [c, r] = pair_of(s);
-      if (!c || !r) continue;
-      if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision &&
-            !r->metrics.collision))
-        continue;
-      const bool smoother = c->metrics.rms_steering_rate < r->metrics.rms_steering_rate &&
-                            c->metrics.rms_yaw_accel < r->metrics.rms_yaw_accel &&
-                            c->metrics.max_sideslip < r->metrics.max_sideslip;
-      rows.push_back(
-          {{"scenario", s},
-           {"rms_steering_rate",
-            {{"clothoid", c->metrics.rms_steering_rate},
-             {"circular", r->metrics.rms_steering_rate}}},
-           {"rms_yaw_accel",
-            {{"clothoid", c->metrics.rms_yaw_accel}, {"circular", r->metrics.rms_yaw_accel}}},
-           {"max_sideslip",
-            {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
-           {"smoother_on_all_three", smoother}});
-      // Identical motion (neither steered at all, e.g. a straight corridor) says nothing either
-      // way: listed, not counted.
-      const bool identical = c->metrics.rms_steering_rate == r->metrics.rms_steering_rate &&
-                             c->metrics.rms_yaw_accel == r->metrics.rms_yaw_accel &&
-                             c->metrics.max_sideslip == r->metrics.max_sideslip;
-      if (identical) {
-        rows.back()["why_not_compared"] = "identical motion: neither family steered";
-        continue;
-      }
-      (smoother ? holds : fails)++;
-    }
-    claims.push_back(
-        {{"claim",
-          "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
-         {"figures", rows},
-         {"verdict",
-          holds + fails == 0
-              ? "undetermined (no scenario both families completed with different motion)"
-              : (fails == 0 ? "holds" : "does not hold")},
-         {"scenarios_compared", holds + fails}});
-  }
-  // 3. The narrow gate at high speed: circular declares it impassable, clothoid passes.
-  {
-    json rows = json::array();
-    int holds = 0, fails = 0;
-    for (const auto& [s, m] : by) {
-      if (s.find("narrow_gate") == std::string::npos) continue;
-      const auto [c, r] = pair_of(s);
-      if (!c || !r) continue;
-      const bool clothoid_passes = c->metrics.completed && !c->metrics.collision;
-      const bool circular_refuses =
-          !r->metrics.completed && !r->metrics.collision && r->metrics.fallback_cycles > 0;
-      rows.push_back({{"scenario", s},
-                      {"clothoid_completed", c->metrics.completed},
-                      {"clothoid_collision", c->metrics.collision},
-                      {"circular_completed", r->metrics.completed},
-                      {"circular_collision", r->metrics.collision},
-                      {"circular_fallback_cycles", r->metrics.fallback_cycles}});
-      (clothoid_passes && circular_refuses ? holds : fails)++;
-    }
-    claims.push_back({{"claim",
-                       "the circular planner declares the narrow gate impassable at high speed, "
-                       "while the clothoid planner passes it"},
-                      {"figures", rows},
-                      {"verdict", holds + fails == 0 ? "undetermined (no narrow_gate scenario)"
-                                                     : (fails == 0 ? "holds" : "does not hold")},
-                      {"scenarios_compared", holds + fails}});
-  }
-  return claims;
+  return json::array({claim_lateral_distance(by), claim_smoothness(by), claim_narrow_gate(by)});
 }
 
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
                              const SimConfig& base, int threads) {
   json table = json::array();
-  std::string csv =
-      "scenario,family,collision,completed,time,distance,min_clearance,lateral_security_distance_"
-      "min,rms_lateral_error,"
-      "max_lateral_error,rms_yaw_rate,rms_yaw_accel,max_sideslip,rms_steering_rate,max_lateral_"
-      "accel,rms_jerk,fallback_cycles,"
-      "latency_p50_us,latency_p99_us\n";
+  std::string csv = "scenario,family";
+  const RunMetrics none;
+  for_each_metric(none, [&](const MetricField& f, const auto&) {
+    if (f.csv) csv += std::string(",") + f.csv;
+  });
+  csv += "\n";
   std::string md =
       "| scenario | family | outcome | time [s] | min clearance [m] | LSD [m] | rms e [m] | rms δ̇ "
       "[rad/s] | rms ψ̈ [rad/s²] | max β [rad] | fallback | p50 [µs] |\n"
@@ -263,14 +284,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     j["family"] = to_string(r.family);
     j.erase("real_time_factor");  // wall_seconds stays: a timing field, like the latencies
     table.push_back(j);
-    std::snprintf(
-        line, sizeof line,
-        "%s,%s,%d,%d,%.2f,%.2f,%.3f,%.3f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.4f,%.4f,%d,%.1f,%.1f\n",
-        r.scenario.c_str(), to_string(r.family).c_str(), m.collision, m.completed, m.time,
-        m.distance, m.min_clearance, lsd_min(m), m.rms_lateral_error, m.max_lateral_error,
-        m.rms_yaw_rate, m.rms_yaw_accel, m.max_sideslip, m.rms_steering_rate, m.max_lateral_accel,
-        m.rms_jerk, m.fallback_cycles, m.latency_p50_us, m.latency_p99_us);
-    csv += line;
+    csv += csv_row(r);
     const std::string outcome = m.collision
                                     ? "collision (" + m.collision_with + ")"
                                     : (m.completed ? "completed" : "stopped / not completed");

@@ -57,7 +57,7 @@ std::string run_engine_study(const std::filesystem::path& dir, const FanParams& 
                     tables.speed_at(k), tables.steer_at(m), err);
       md += line;
     }
-  const nlohmann::json config = {{"fan", fan_params_full_json(params)},
+  const nlohmann::json config = {{"fan", fan_params_json(params)},
                                  {"planner", planner_params_json(planner)},
                                  {"bins",
                                   {{"speed_step", bins.speed_step},

@@ -9,7 +9,7 @@
 namespace tentacles::studies {
 
 std::string run_fan_study(const std::filesystem::path& dir, const FanParams& params) {
-  const nlohmann::json config = {{"fan", fan_params_full_json(params)}};
+  const nlohmann::json config = {{"fan", fan_params_json(params)}};
 
   // Fig. 3 of the paper: v = 6 and 10 m/s, δ0 = 0.1 and 0.3 rad.
   nlohmann::json panels = nlohmann::json::array();

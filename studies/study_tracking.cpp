@@ -33,7 +33,7 @@ std::string run_tracking_study(const std::filesystem::path& dir) {
         for (int k = 0; k < 2000; ++k) {
           const double cmd = steering_command(c, vp, s, path);
           for (int i = 0; i < 10; ++i) s = step_vehicle(s, vp, cmd, v);
-          e = path.project(s.x, s.y).e;
+          e = path.project({s.x, s.y}).e;
           if (k >= 500) late_max = std::max(late_max, std::abs(e));
           steer_max = std::max(steer_max, std::abs(s.steer));
         }

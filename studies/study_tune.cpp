@@ -13,11 +13,12 @@
 #include "mpi_runs.hpp"
 #include "run_jobs.hpp"
 #include "run_output.hpp"
+#include "tentacles/config_json.hpp"
 #include "tentacles/csv.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/provenance.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::studies {
 
@@ -170,7 +171,239 @@ std::string fmt_md(double v) {
   return b;
 }
 
+// log.csv: the header names the study; each evaluation is one row, appended as it completes.
+// Resume replays the logged evaluations in order (NLopt is deterministic for a fixed seed), so a
+// killed study loses at most the evaluation in flight.
+struct TuneLog {
+  std::filesystem::path path;
+  std::size_t params;  // tuned parameters: the columns after "eval"
+  std::string header;
+  std::vector<std::vector<double>> x;  // logged points, in order
+  std::vector<double> f;               // their objectives
+
+  TuneLog(const std::filesystem::path& dir, const TuneProblem& p, const ScenarioSet& train)
+      : path(dir / "log.csv"), params(p.params.size()), header("eval") {
+    for (const auto& q : p.params) header += "," + q.name;
+    header += ",objective";
+    for (const auto& sc : train.scenarios) header += "," + sc.name;
+  }
+  void start(bool resume, std::size_t columns) {
+    if (resume && std::filesystem::exists(path))
+      read(columns);
+    else if (mpi::is_root())
+      std::ofstream(path, std::ios::trunc) << header << "\n";
+  }
+  void read(std::size_t columns) {
+    // A study killed while writing leaves at most one partial last line: drop it (that
+    // evaluation is computed again).
+    std::string text = read_file(path);
+    if (!text.empty() && text.back() != '\n' && mpi::is_root()) {
+      text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+      write_file_atomic(path, text);
+    }
+    mpi::barrier();  // every rank reads the log as rank 0 left it
+    std::ifstream in(path);
+    std::string first_line;
+    std::getline(in, first_line);
+    if (first_line != header)
+      throw InputError(path.string() +
+                       ":1: header does not match this study (params or training set differ)");
+    const int n = static_cast<int>(columns);
+    for (const CsvRow& row : read_numeric_csv(path, n, n)) {
+      if (static_cast<std::size_t>(row.values[0]) != x.size())
+        throw InputError(path.string() + ":" + std::to_string(row.line) + ": eval = " +
+                         show(row.values[0]) + ", expected " + std::to_string(x.size()));
+      x.emplace_back(row.values.begin() + 1, row.values.begin() + 1 + static_cast<long>(params));
+      f.push_back(row.values[1 + params]);
+    }
+  }
+  void append(std::size_t eval, const std::vector<double>& point, double objective,
+              const std::vector<ScenarioTerms>& terms) const {
+    std::string line = std::to_string(eval);
+    for (const double v : point) line += "," + fmt(v);
+    line += "," + fmt(objective);
+    for (const auto& t : terms) line += "," + fmt(t.total);
+    if (mpi::is_root())
+      std::ofstream(path, std::ios::app) << line << "\n" << std::flush;  // one whole line each
+  }
+};
+
+// The objective NLopt calls: replayed from the log while it lasts, computed after; keeps the best
+// point and prints progress.
+struct Objective {
+  const TuneProblem& p;
+  const ScenarioSet& train;
+  const ObjectiveWeights& w;
+  const TuneOptions& o;
+  const TuneLog& log;
+  std::size_t evals{0}, computed{0};
+  std::vector<double> best_x;
+  double best_f{INFINITY};
+  std::vector<ScenarioTerms> terms;
+  std::chrono::steady_clock::time_point t_start{std::chrono::steady_clock::now()};
+
+  double operator()(const std::vector<double>& x) {
+    double f;
+    if (evals < log.x.size()) {
+      for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::abs(x[i] - log.x[evals][i]) > 1e-9 * (1 + std::abs(x[i])))
+          throw InputError(log.path.string() + ": evaluation " + std::to_string(evals) +
+                           " does not replay (different seed, algorithm or code?)");
+      f = log.f[evals];
+    } else {
+      f = evaluate(p, x, train, w, o.jobs, terms);
+      log.append(evals, x, f, terms);
+    }
+    ++evals;
+    if (f < best_f) {
+      best_f = f;
+      best_x = x;
+    }
+    if (evals > log.x.size()) ++computed;
+    if (o.progress && mpi::is_root()) progress();
+    return f;
+  }
+  void progress() const {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    const auto left = o.budget - static_cast<int>(std::min<std::size_t>(evals, o.budget));
+    const double eta = computed ? elapsed / static_cast<double>(computed) * left : 0.0;
+    std::fprintf(stderr, "\rtune: %zu/%d evaluations, best %.6g, ETA %.0f s   ", evals, o.budget,
+                 best_f, eta);
+    if (static_cast<int>(evals) >= o.budget) std::fprintf(stderr, "\n");
+  }
+};
+
+// One NLopt run of `budget` evaluations from x within the problem's bounds; the objective keeps
+// the best point, so NLopt's own stop (maxeval, a roundoff-limited step) is not an error.
+void run_nlopt(nlopt::algorithm alg, std::vector<double> x, int budget, const TuneProblem& p,
+               Objective& objective) {
+  const unsigned n = static_cast<unsigned>(p.params.size());
+  nlopt::opt opt(alg, n);
+  std::vector<double> lo, hi, step;
+  for (const auto& q : p.params) {
+    lo.push_back(q.lower);
+    hi.push_back(q.upper);
+    step.push_back(0.25 * (q.upper - q.lower));
+  }
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  opt.set_maxeval(budget);
+  opt.set_min_objective([](const std::vector<double>& xx, std::vector<double>&,
+                           void* data) { return (*static_cast<Objective*>(data))(xx); },
+                        &objective);
+  if (alg == nlopt::G_MLSL_LDS) {
+    nlopt::opt local(nlopt::LN_BOBYQA, n);
+    local.set_xtol_rel(1e-3);
+    local.set_maxeval(std::max(5, budget / 4));
+    opt.set_local_optimizer(local);
+  }
+  opt.set_initial_step(step);
+  double f = 0;
+  try {
+    opt.optimize(x, f);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception&) {
+  }
+}
+
+// What a finished tune reports (tune.json and tune.md).
+struct TuneReport {
+  const TuneProblem& p;
+  const TuneOptions& o;
+  const ObjectiveWeights& w;
+  const ScenarioSet& train;
+  const ScenarioSet& test;
+  const Objective& objective;
+  std::size_t replayed;
+  std::vector<double> x0;
+  double default_train, test_default, test_best, tune_seconds;
+  std::vector<ScenarioTerms> t_default, t_best;
+  SimConfig tuned;
+};
+
+json tune_json(const TuneReport& r, const SimConfig& base) {
+  json params_json = json::object();
+  for (std::size_t i = 0; i < r.p.params.size(); ++i)
+    params_json[r.p.params[i].name] = {{"best", r.objective.best_x[i]},
+                                       {"start", r.x0[i]},
+                                       {"lower", r.p.params[i].lower},
+                                       {"upper", r.p.params[i].upper}};
+  json test_rows = json::array();
+  for (std::size_t i = 0; i < r.test.scenarios.size(); ++i)
+    test_rows.push_back({{"scenario", r.test.scenarios[i].name},
+                         {"default", r.t_default[i].total},
+                         {"tuned", r.t_best[i].total}});
+  json out = {
+      {"provenance", provenance(r.o.jobs, r.o.seed, sim_config_json(base))},
+      {"algorithm", r.o.algorithm},
+      {"budget", r.o.budget},
+      {"evaluations", r.objective.evals},
+      {"resumed_evaluations", r.replayed},
+      {"objective_weights", to_json(objective_fields(), r.w)},
+      {"normalisation", "a0, a1, a2 divided by their sum before use"},
+      {"params", params_json},
+      {"tuned_weights",
+       {{"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}}},
+      {"train", {{"default", r.default_train}, {"best", r.objective.best_f}}},
+      {"test", {{"default", r.test_default}, {"tuned", r.test_best}, {"scenarios", test_rows}}}};
+  if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
+  return out;
+}
+
+std::string tune_markdown(const TuneReport& r) {
+  const auto& params = r.p.params;
+  std::string md = "Algorithm " + r.o.algorithm + ", budget " + std::to_string(r.o.budget) +
+                   " evaluations (" + std::to_string(r.replayed) +
+                   " replayed from the log), seed " + std::to_string(r.o.seed) + ".\n\n";
+  md += "| parameter | start | best | bounds |\n|---|---:|---:|---|\n";
+  for (std::size_t i = 0; i < params.size(); ++i)
+    md += "| " + params[i].name + " | " + fmt_md(r.x0[i]) + " | " + fmt_md(r.objective.best_x[i]) +
+          " | [" + fmt_md(params[i].lower) + ", " + fmt_md(params[i].upper) + "] |\n";
+  md += "\nWeights used (normalised to sum 1): a0 = " + fmt_md(r.tuned.planner.a0) +
+        ", a1 = " + fmt_md(r.tuned.planner.a1) + ", a2 = " + fmt_md(r.tuned.planner.a2) +
+        ".\n\n| set | default | tuned |\n|---|---:|---:|\n";
+  md += "| train (" + std::to_string(r.train.scenarios.size()) + " scenarios) | " +
+        fmt_md(r.default_train) + " | " + fmt_md(r.objective.best_f) + " |\n";
+  md += "| test (" + std::to_string(r.test.scenarios.size()) + " scenarios) | " +
+        fmt_md(r.test_default) + " | " + fmt_md(r.test_best) + " |\n";
+  if (r.objective.computed) {
+    const double per_run =
+        r.tune_seconds / static_cast<double>(r.objective.computed * r.train.scenarios.size());
+    md += "\nTiming (not a test): " + fmt_md(r.tune_seconds) + " s for " +
+          std::to_string(r.objective.computed) + " computed evaluations, " + fmt_md(per_run) +
+          " s a scenario run with " +
+          (mpi::active() ? std::to_string(mpi::size()) + " MPI ranks"
+                         : std::to_string(r.o.jobs) + " in parallel") +
+          "; a 200-evaluation run on 10 such "
+          "scenarios would take about " +
+          fmt_md(2000.0 * per_run) + " s (target ≤ 180 s; it depends on the scenarios' length).\n";
+  }
+  md += "\nObjective per scenario: " + fmt_md(r.w.failure_penalty) +
+        " per collision or failure to complete, plus rms lateral error + rms steering + rms "
+        "steering rate + 0.1 rms "
+        "acceleration + 0.1 rms jerk + time/duration; the mean over the set.\n";
+  return md;
+}
+
 }  // namespace
+
+const FieldTable<ObjectiveWeights>& objective_fields() {
+  using W = ObjectiveWeights;
+  using R = Rule;
+  static const FieldTable<W> t{
+      "objective",
+      {field("failure_penalty", &W::failure_penalty, "", "per collision or failure to complete",
+             R::non_negative()),
+       field("lateral_error", &W::lateral_error, "1/m", "x rms lateral error", R::non_negative()),
+       field("steer", &W::steer, "1/rad", "x rms steering angle", R::non_negative()),
+       field("steer_rate", &W::steer_rate, "s/rad", "x rms steering rate", R::non_negative()),
+       field("accel", &W::accel, "s^2/m", "x rms acceleration", R::non_negative()),
+       field("jerk", &W::jerk, "s^3/m", "x rms jerk", R::non_negative()),
+       field("time", &W::time, "", "x time / scenario duration", R::non_negative())}};
+  return t;
+}
 
 std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
                        const std::vector<std::filesystem::path>& test_files, const SimConfig& base,
@@ -178,219 +411,38 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
                        const std::filesystem::path& dir) {
   if (o.budget < 1 || o.budget > 100000) fail_value("budget", o.budget, "must be in [1, 100000]");
   if (o.jobs < 1 || o.jobs > 64) fail_value("jobs", o.jobs, "must be in [1, 64]");
-  const std::string global_name = o.algorithm.substr(0, o.algorithm.find('+'));
-  const std::string local_name = o.algorithm.find('+') == std::string::npos
-                                     ? ""
-                                     : o.algorithm.substr(o.algorithm.find('+') + 1);
-  const nlopt::algorithm first = parse_algorithm(global_name);
+  const std::size_t plus = o.algorithm.find('+');
+  const nlopt::algorithm first = parse_algorithm(o.algorithm.substr(0, plus));
   const std::optional<nlopt::algorithm> polish =
-      local_name.empty() ? std::nullopt : std::optional(parse_algorithm(local_name));
+      plus == std::string::npos ? std::nullopt
+                                : std::optional(parse_algorithm(o.algorithm.substr(plus + 1)));
   const ScenarioSet train = load_set(train_files, base, root),
                     test = load_set(test_files, base, root);
   const ObjectiveWeights w;
   std::filesystem::create_directories(dir);
-  const std::filesystem::path log_path = dir / "log.csv";
-
-  // Resume: the log's evaluations are replayed in order (NLopt is deterministic for a fixed seed),
-  // so a killed study loses at most the evaluation in flight.
-  std::vector<std::vector<double>> logged_x;
-  std::vector<double> logged_f;
-  std::string header = "eval";
-  for (const auto& q : p.params) header += "," + q.name;
-  header += ",objective";
-  for (const auto& s : train.scenarios) header += "," + s.name;
-  if (o.resume && std::filesystem::exists(log_path)) {
-    // A study killed while writing leaves at most one partial last line: drop it (that evaluation
-    // is computed again).
-    {
-      std::string text = read_file(log_path);
-      if (!text.empty() && text.back() != '\n' && mpi::is_root()) {
-        text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
-        write_file_atomic(log_path, text);
-      }
-      mpi::barrier();  // every rank reads the log as rank 0 left it
-    }
-    std::ifstream in(log_path);
-    std::string first_line;
-    std::getline(in, first_line);
-    if (first_line != header)
-      throw InputError(log_path.string() +
-                       ":1: header does not match this study (params or training set differ)");
-    for (const CsvRow& row :
-         read_numeric_csv(log_path, static_cast<int>(p.params.size() + 2 + train.scenarios.size()),
-                          static_cast<int>(p.params.size() + 2 + train.scenarios.size()))) {
-      if (static_cast<std::size_t>(row.values[0]) != logged_x.size())
-        throw InputError(log_path.string() + ":" + std::to_string(row.line) + ": eval = " +
-                         show(row.values[0]) + ", expected " + std::to_string(logged_x.size()));
-      logged_x.emplace_back(row.values.begin() + 1,
-                            row.values.begin() + 1 + static_cast<long>(p.params.size()));
-      logged_f.push_back(row.values[1 + p.params.size()]);
-    }
-  } else if (mpi::is_root()) {
-    std::ofstream(log_path, std::ios::trunc) << header << "\n";
-  }
-  std::size_t evals = 0;
-  const auto t_start = std::chrono::steady_clock::now();
-  std::size_t computed = 0;
-  std::vector<double> best_x;
-  double best_f = INFINITY;
-  std::vector<ScenarioTerms> terms;
-  auto objective = [&](const std::vector<double>& x) {
-    double f;
-    if (evals < logged_x.size()) {
-      for (std::size_t i = 0; i < x.size(); ++i)
-        if (std::abs(x[i] - logged_x[evals][i]) > 1e-9 * (1 + std::abs(x[i])))
-          throw InputError(log_path.string() + ": evaluation " + std::to_string(evals) +
-                           " does not replay (different seed, algorithm or code?)");
-      f = logged_f[evals];
-    } else {
-      f = evaluate(p, x, train, w, o.jobs, terms);
-      std::string line = std::to_string(evals);
-      for (const double v : x) line += "," + fmt(v);
-      line += "," + fmt(f);
-      for (const auto& t : terms) line += "," + fmt(t.total);
-      if (mpi::is_root())
-        std::ofstream(log_path, std::ios::app) << line << "\n"
-                                               << std::flush;  // one whole line per evaluation
-    }
-    ++evals;
-    if (f < best_f) {
-      best_f = f;
-      best_x = x;
-    }
-    if (o.progress && mpi::is_root()) {
-      if (evals > logged_x.size()) ++computed;
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-      const double eta =
-          computed ? elapsed / static_cast<double>(computed) *
-                         static_cast<double>(
-                             o.budget - static_cast<int>(std::min<std::size_t>(evals, o.budget)))
-                   : 0.0;
-      std::fprintf(stderr, "\rtune: %zu/%d evaluations, best %.6g, ETA %.0f s   ", evals, o.budget,
-                   best_f, eta);
-      if (static_cast<int>(evals) >= o.budget) std::fprintf(stderr, "\n");
-    }
-    return f;
-  };
-  struct Ctx {
-    std::function<double(const std::vector<double>&)> f;
-  } ctx{objective};
-  auto run_nlopt = [&](nlopt::algorithm alg, std::vector<double> x, int budget) {
-    const unsigned n = static_cast<unsigned>(p.params.size());
-    nlopt::opt opt(alg, n);
-    std::vector<double> lo, hi;
-    for (const auto& q : p.params) {
-      lo.push_back(q.lower);
-      hi.push_back(q.upper);
-    }
-    opt.set_lower_bounds(lo);
-    opt.set_upper_bounds(hi);
-    opt.set_maxeval(budget);
-    opt.set_min_objective([](const std::vector<double>& xx, std::vector<double>&,
-                             void* data) { return static_cast<Ctx*>(data)->f(xx); },
-                          &ctx);
-    if (alg == nlopt::G_MLSL_LDS) {
-      nlopt::opt local(nlopt::LN_BOBYQA, n);
-      local.set_xtol_rel(1e-3);
-      local.set_maxeval(std::max(5, budget / 4));
-      opt.set_local_optimizer(local);
-    }
-    std::vector<double> step;
-    for (const auto& q : p.params) step.push_back(0.25 * (q.upper - q.lower));
-    opt.set_initial_step(step);
-    double f = 0;
-    try {
-      opt.optimize(x, f);
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception&) {
-      // NLopt stops on maxeval or a roundoff-limited step; the best point is kept above.
-    }
-  };
+  TuneLog log(dir, p, train);
+  log.start(o.resume, p.params.size() + 2 + train.scenarios.size());
+  Objective objective{p, train, w, o, log};
   nlopt::srand(o.seed);
-  std::vector<double> x0;
-  for (const auto& q : p.params) x0.push_back(q.start);
+  TuneReport r{p, o, w, train, test, objective, log.x.size(), {}, 0, 0, 0, 0, {}, {}, {}};
+  for (const auto& q : p.params) r.x0.push_back(q.start);
   const auto wall0 = std::chrono::steady_clock::now();
-  const double default_train = objective(x0);  // evaluation 0: the paper's values
+  r.default_train = objective(r.x0);  // evaluation 0: the paper's values
   const int remaining = o.budget - 1;
-  if (remaining > 0) {
-    if (polish) {
-      run_nlopt(first, x0, remaining / 2);
-      run_nlopt(*polish, best_x, remaining - remaining / 2);
-    } else {
-      run_nlopt(first, x0, remaining);
-    }
+  if (remaining > 0 && polish) {
+    run_nlopt(first, r.x0, remaining / 2, p, objective);
+    run_nlopt(*polish, objective.best_x, remaining - remaining / 2, p, objective);
+  } else if (remaining > 0) {
+    run_nlopt(first, r.x0, remaining, p, objective);
   }
-  const double tune_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.tune_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   // The held-out test set: defaults against the best point.
-  std::vector<ScenarioTerms> t_default, t_best, tr_best;
-  const double test_default = evaluate(p, x0, test, w, o.jobs, t_default);
-  const double test_best = evaluate(p, best_x, test, w, o.jobs, t_best);
-  const SimConfig tuned = p.configure(base, best_x);
-  json params_json = json::object();
-  for (std::size_t i = 0; i < p.params.size(); ++i)
-    params_json[p.params[i].name] = {{"best", best_x[i]},
-                                     {"start", x0[i]},
-                                     {"lower", p.params[i].lower},
-                                     {"upper", p.params[i].upper}};
-  json test_rows = json::array();
-  for (std::size_t i = 0; i < test.scenarios.size(); ++i)
-    test_rows.push_back({{"scenario", test.scenarios[i].name},
-                         {"default", t_default[i].total},
-                         {"tuned", t_best[i].total}});
-  json out = {
-      {"provenance", provenance(o.jobs, o.seed, sim_config_json(base))},
-      {"algorithm", o.algorithm},
-      {"budget", o.budget},
-      {"evaluations", evals},
-      {"resumed_evaluations", logged_x.size()},
-      {"objective_weights",
-       {{"failure_penalty", w.failure_penalty},
-        {"lateral_error", w.lateral_error},
-        {"steer", w.steer},
-        {"steer_rate", w.steer_rate},
-        {"accel", w.accel},
-        {"jerk", w.jerk},
-        {"time", w.time}}},
-      {"normalisation", "a0, a1, a2 divided by their sum before use"},
-      {"params", params_json},
-      {"tuned_weights",
-       {{"a0", tuned.planner.a0}, {"a1", tuned.planner.a1}, {"a2", tuned.planner.a2}}},
-      {"train", {{"default", default_train}, {"best", best_f}}},
-      {"test", {{"default", test_default}, {"tuned", test_best}, {"scenarios", test_rows}}}};
-  if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
-  std::string md = "Algorithm " + o.algorithm + ", budget " + std::to_string(o.budget) +
-                   " evaluations (" + std::to_string(logged_x.size()) +
-                   " replayed from the log), seed " + std::to_string(o.seed) + ".\n\n";
-  md += "| parameter | start | best | bounds |\n|---|---:|---:|---|\n";
-  for (std::size_t i = 0; i < p.params.size(); ++i)
-    md += "| " + p.params[i].name + " | " + fmt_md(x0[i]) + " | " + fmt_md(best_x[i]) + " | [" +
-          fmt_md(p.params[i].lower) + ", " + fmt_md(p.params[i].upper) + "] |\n";
-  md += "\nWeights used (normalised to sum 1): a0 = " + fmt_md(tuned.planner.a0) +
-        ", a1 = " + fmt_md(tuned.planner.a1) + ", a2 = " + fmt_md(tuned.planner.a2) +
-        ".\n\n| set | default | tuned |\n|---|---:|---:|\n";
-  md += "| train (" + std::to_string(train.scenarios.size()) + " scenarios) | " +
-        fmt_md(default_train) + " | " + fmt_md(best_f) + " |\n";
-  md += "| test (" + std::to_string(test.scenarios.size()) + " scenarios) | " +
-        fmt_md(test_default) + " | " + fmt_md(test_best) + " |\n";
-  if (computed) {
-    const double per_run = tune_seconds / static_cast<double>(computed * train.scenarios.size());
-    md += "\nTiming (not a test): " + fmt_md(tune_seconds) + " s for " + std::to_string(computed) +
-          " computed evaluations, " + fmt_md(per_run) + " s a scenario run with " +
-          (mpi::active() ? std::to_string(mpi::size()) + " MPI ranks"
-                         : std::to_string(o.jobs) + " in parallel") +
-          "; a 200-evaluation run on 10 such "
-          "scenarios would take about " +
-          fmt_md(2000.0 * per_run) + " s (target ≤ 180 s; it depends on the scenarios' length).\n";
-  }
-  md += "\nObjective per scenario: " + fmt_md(w.failure_penalty) +
-        " per collision or failure to complete, plus rms lateral error + rms steering + rms "
-        "steering rate + 0.1 rms "
-        "acceleration + 0.1 rms jerk + time/duration; the mean over the set.\n";
+  r.test_default = evaluate(p, r.x0, test, w, o.jobs, r.t_default);
+  r.test_best = evaluate(p, objective.best_x, test, w, o.jobs, r.t_best);
+  r.tuned = p.configure(base, objective.best_x);
+  const std::string md = tune_markdown(r);
   if (mpi::is_root()) {  // under MPI every rank computed the same; rank 0 writes
-    write_file_atomic(dir / "tune.json", out.dump(1) + "\n");
+    write_file_atomic(dir / "tune.json", tune_json(r, base).dump(1) + "\n");
     write_file_atomic(dir / "tune.md", md);
     if (o.plots) run_plot_script("plot_tune.py", {dir.string()});
   }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tentacles/field_table.hpp"
 #include "tentacles/simulation.hpp"
 
 namespace tentacles::studies {
@@ -24,6 +25,8 @@ struct ObjectiveWeights {
   double jerk{0.1};                // × rms jerk [m/s³]
   double time{1.0};                // × time / scenario duration
 };
+
+const FieldTable<ObjectiveWeights>& objective_fields();  // field_table.hpp
 
 struct ScenarioTerms {
   double total, penalty, lateral_error, steer, steer_rate, accel, jerk, time;

@@ -8,7 +8,9 @@
 #include <regex>
 
 #include "tentacles/commonroad.hpp"
+#include "tentacles/commonroad_solution.hpp"
 #include "tentacles/io.hpp"
+#include "tentacles/run.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {
@@ -126,7 +128,7 @@ TEST(CommonRoad, EveryFileRunsToItsEndWithGoalAndCosts) {
     const Scenario s = load_commonroad(f);
     SimConfig cfg;
     cfg.snapshot_every = 0;
-    const RunResult r = simulate(s, cfg);
+    const RunResult r = run_scenario(s, cfg);
     const RunMetrics& m = r.metrics;
     EXPECT_TRUE(m.has_goal);
     // The run ends at the goal, a collision, or the end of the goal's time window.
@@ -149,7 +151,7 @@ TEST(CommonRoad, EveryFileRunsToItsEndWithGoalAndCosts) {
 
 TEST(CommonRoad, TimeOnlyGoalIsReachedByLastingUntilIt) {
   const Scenario s = load_commonroad(scenario_dir() / "FRA_Anglet-1_1_T-1.xml");
-  const RunResult r = simulate(s, SimConfig{});
+  const RunResult r = run_scenario(s, SimConfig{});
   if (!r.metrics.collision) {
     EXPECT_TRUE(r.metrics.goal_reached);
     EXPECT_NEAR(r.metrics.goal_time, 3.3, 1e-6);
@@ -159,7 +161,7 @@ TEST(CommonRoad, TimeOnlyGoalIsReachedByLastingUntilIt) {
 TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {
   const Scenario s = load_commonroad(scenario_dir() / "USA_US101-4_1_T-1.xml");
   SimConfig cfg;
-  const RunResult r = simulate(s, cfg);
+  const RunResult r = run_scenario(s, cfg);
   const std::string xml = commonroad_solution_xml(s, r.rows, cfg.vehicle, "SM1");
   pugi::xml_document doc;
   ASSERT_TRUE(doc.load_string(xml.c_str()));
@@ -254,7 +256,7 @@ TEST(CommonRoad, FeaturesBeyondTheShippedFilesImportAndRun) {
   // The reference ends in the left lane (y = 4.5) and starts in the right one (y = 0).
   EXPECT_NEAR(s.reference.points.front().y(), 0.0, 1e-9);
   EXPECT_NEAR(s.reference.points.back().y(), 4.5, 1e-9);
-  const RunResult r = simulate(s, SimConfig{});
+  const RunResult r = run_scenario(s, SimConfig{});
   EXPECT_FALSE(r.metrics.collision) << r.metrics.collision_with;
   EXPECT_TRUE(r.metrics.goal_reached);
   EXPECT_GT(r.rows.back().y, 0.0);

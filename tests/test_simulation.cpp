@@ -3,7 +3,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/collision.hpp"
+#include "tentacles/drivable_area.hpp"
+#include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 #include "test_support.hpp"
 
@@ -72,7 +74,7 @@ TEST_P(Tracking, ConvergesFromAnOffset) {
   for (int k = 0; k < 2000; ++k) {  // 20 s
     const double cmd = steering_command(c, vp, s, path);
     for (int i = 0; i < 10; ++i) s = step_vehicle(s, vp, cmd, v);
-    last_e = path.project(s.x, s.y).e;
+    last_e = path.project({s.x, s.y}).e;
   }
   // Pure pursuit cuts corners: on a circle it settles about Ld²κ/2 inside (Ld its look-ahead).
   const double ld = std::max(c.lookahead_min, c.lookahead_time * v);
@@ -104,13 +106,15 @@ TEST(Collision, ContactsAndNearMisses) {
   EXPECT_NEAR(footprint_distance(fp, r), 0.1, 1e-9);  // 1 m half-width: 1.0 − 0.9
   r.center = {0.0, 1.85};
   EXPECT_EQ(footprint_distance(fp, r), 0.0);
-  Road road;
-  road.centerline = {{-50, 0}, {50, 0}};
-  road.width_left = {1.0, 1.0};
-  road.width_right = {1.0, 1.0};
-  EXPECT_TRUE(on_road(road, fp));
-  road.width_left = {0.85, 0.85};
-  EXPECT_FALSE(on_road(road, fp));
+  // The road-edge check is the one the closed loop runs (DrivableArea).
+  World w;
+  w.has_road = true;
+  w.road.centerline = {{-50, 0}, {50, 0}};
+  w.road.width_left = {1.0, 1.0};
+  w.road.width_right = {1.0, 1.0};
+  EXPECT_TRUE(DrivableArea(w).covers(fp));
+  w.road.width_left = {0.85, 0.85};
+  EXPECT_FALSE(DrivableArea(w).covers(fp));
 }
 
 RunResult run(const std::string& file, Family family, SimConfig cfg = SimConfig{}) {

@@ -5,7 +5,7 @@
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
-#include "tentacles/scenario_io.hpp"
+#include "tentacles/scenario_reader.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;
@@ -155,7 +155,7 @@ TEST(ClosedLoop, RasterisingOnlyTheReachGivesTheSameRun) {
   SimConfig exact;
   exact.engine.engine = Engine::fast;
   exact.engine.off_bin = OffBin::exact;
-  exact.predict_moving = true;
+  exact.prediction.enabled = true;
   cases.push_back({"off-bin exact, predicted", random_road_scenario(3, 12, 8.0, 20.0), exact});
   SimConfig lidar;
   lidar.sensor.mode = "lidar";

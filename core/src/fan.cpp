@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "tentacles/error.hpp"
+#include "tentacles/field_table.hpp"
 
 namespace tentacles {
 
@@ -27,33 +28,49 @@ std::string to_string(Family family) {
   return "?";
 }
 
+const FieldTable<FanParams>& fan_fields() {
+  using P = FanParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "fan",
+      {field("count", &P::count, "", "tentacles per fan", R::range(2, 10001)),
+       field("t0", &P::t0, "s", "length gain: L = t0*v - L0", R::positive()),
+       field("L0", &P::L0, "m", "length offset", R::positive()),
+       field("low_speed_length", &P::low_speed_length, "m", "length at v <= 1 m/s", R::positive()),
+       field("wheelbase", &P::wheelbase, "m", "", R::positive()),
+       field("vehicle_width", &P::vehicle_width, "m", "", R::positive()),
+       field("steer_max", &P::steer_max, "rad", "steering limit, < pi/2", R::positive()),
+       field("lateral_accel_max", &P::lateral_accel_max, "m/s^2", "amax: kmax = amax/v^2",
+             R::positive()),
+       field("comfort_decel_max", &P::comfort_decel_max, "m/s^2", "acmax: Lc = v^2/acmax",
+             R::positive()),
+       field("collision_distance_min", &P::collision_distance_min, "m", "floor of Lc",
+             R::positive()),
+       field("circular_dc_factor", &P::circular_dc_factor, "",
+             "circular and vh2008 classification radius, in vehicle widths", R::positive()),
+       field("speed_max", &P::speed_max, "m/s", "higher speeds are refused", R::positive()),
+       field("dc_scale", &P::dc_scale, "", "multiplies every family's dc", R::range(0.1, 10.0)),
+       field("lc_scale", &P::lc_scale, "", "multiplies Lc(v)", R::range(0.1, 10.0)),
+       field("vh_speed_sets", &P::vh_speed_sets, "", "vh2008 speed sets", R::range(2, 1e9)),
+       field("vh_count", &P::vh_count, "", "vh2008 arcs per set, odd", R::range(3, 10001)),
+       field("vh_speed_start", &P::vh_speed_start, "m/s", "vh2008 speed of set 0",
+             R::non_negative()),
+       field("vh_speed_end", &P::vh_speed_end, "m/s", "vh2008 speed of the last set",
+             R::positive()),
+       field("vh_base_length", &P::vh_base_length, "m", "vh2008 base length", R::positive()),
+       field("vh_length_gain", &P::vh_length_gain, "m", "vh2008 length gain", R::non_negative()),
+       field("vh_radius_ratio", &P::vh_radius_ratio, "", "vh2008 radius ratio rho",
+             R::positive())}};
+  return t;
+}
+
 void validate(const FanParams& p) {
-  if (p.count < 2) fail_value("count", p.count, "must be >= 2");
-  if (p.count > 10001) fail_value("count", p.count, "must be <= 10001");
-  require_positive("t0", p.t0);
-  require_positive("L0", p.L0);
-  require_positive("low_speed_length", p.low_speed_length);
-  require_positive("wheelbase", p.wheelbase);
-  require_positive("vehicle_width", p.vehicle_width);
-  require_positive("steer_max", p.steer_max);
-  if (p.steer_max >= std::numbers::pi / 2) fail_value("steer_max", p.steer_max, "must be < pi/2");
-  require_positive("lateral_accel_max", p.lateral_accel_max);
-  require_positive("comfort_decel_max", p.comfort_decel_max);
-  require_positive("collision_distance_min", p.collision_distance_min);
-  require_positive("circular_dc_factor", p.circular_dc_factor);
-  require_positive("speed_max", p.speed_max);
-  require_range("dc_scale", p.dc_scale, 0.1, 10.0);
-  require_range("lc_scale", p.lc_scale, 0.1, 10.0);
-  if (p.vh_speed_sets < 2) fail_value("vh_speed_sets", p.vh_speed_sets, "must be >= 2");
-  if (p.vh_count < 3 || p.vh_count % 2 == 0 || p.vh_count > 10001)
-    fail_value("vh_count", p.vh_count, "must be odd, in [3, 10001]");
-  require_non_negative("vh_speed_start", p.vh_speed_start);
-  require_positive("vh_speed_end", p.vh_speed_end);
+  check_fields(fan_fields(), p);
+  if (p.steer_max >= std::numbers::pi / 2)
+    fail_value("fan steer_max", p.steer_max, "must be < pi/2");
+  if (p.vh_count % 2 == 0) fail_value("fan vh_count", p.vh_count, "must be odd");
   if (!(p.vh_speed_end > p.vh_speed_start))
-    fail_value("vh_speed_end", p.vh_speed_end, "must be > vh_speed_start");
-  require_positive("vh_base_length", p.vh_base_length);
-  require_non_negative("vh_length_gain", p.vh_length_gain);
-  require_positive("vh_radius_ratio", p.vh_radius_ratio);
+    fail_value("fan vh_speed_end", p.vh_speed_end, "must be > vh_speed_start");
 }
 
 double tentacle_length(const FanParams& p, double v) {

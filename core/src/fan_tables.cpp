@@ -6,16 +6,35 @@
 #include <cmath>
 
 #include "tentacles/error.hpp"
+#include "tentacles/json_io.hpp"
 #include "tentacles/select.hpp"
 
 namespace tentacles {
 
+const FieldTable<BinSpec>& bin_fields() {
+  using R = Rule;
+  static const FieldTable<BinSpec> t{
+      "bins",
+      {field("speed_step", &BinSpec::speed_step, "m/s", "between speed bins", R::positive()),
+       field("speed_max", &BinSpec::speed_max, "m/s", "the highest speed bin", R::positive()),
+       field("steer_step", &BinSpec::steer_step, "rad", "between steering bins", R::positive())}};
+  return t;
+}
+
 void validate(const BinSpec& b) {
-  require_positive("bins speed_step", b.speed_step);
-  require_positive("bins speed_max", b.speed_max);
-  require_positive("bins steer_step", b.steer_step);
+  check_fields(bin_fields(), b);
   if (b.speed_max / b.speed_step > 1000)
     fail_value("bins speed_step", b.speed_step, "gives more than 1000 speed bins");
+}
+
+std::string FanTables::key(Family family, const FanParams& fan, double sample_step,
+                           const GridSpec& grid, const BinSpec& bins) {
+  return nlohmann::json{{"family", to_string(family)},
+                        {"fan", fan_params_json(fan)},
+                        {"sample_step", sample_step},
+                        {"grid", grid_spec_json(grid)},
+                        {"bins", to_json(bin_fields(), bins)}}
+      .dump();
 }
 
 FanTables::FanTables(Family family, const FanParams& fan, double sample_step, const GridSpec& grid,

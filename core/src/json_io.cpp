@@ -5,32 +5,7 @@
 namespace tentacles {
 
 nlohmann::json fan_params_json(const FanParams& p) {
-  return {{"count", p.count},
-          {"t0", p.t0},
-          {"L0", p.L0},
-          {"wheelbase", p.wheelbase},
-          {"vehicle_width", p.vehicle_width},
-          {"steer_max", p.steer_max},
-          {"lateral_accel_max", p.lateral_accel_max},
-          {"comfort_decel_max", p.comfort_decel_max},
-          {"collision_distance_min", p.collision_distance_min}};
-}
-
-nlohmann::json fan_params_full_json(const FanParams& p) {
-  nlohmann::json j = fan_params_json(p);
-  j["low_speed_length"] = p.low_speed_length;
-  j["circular_dc_factor"] = p.circular_dc_factor;
-  j["speed_max"] = p.speed_max;
-  j["dc_scale"] = p.dc_scale;
-  j["lc_scale"] = p.lc_scale;
-  j["vh_speed_sets"] = p.vh_speed_sets;
-  j["vh_count"] = p.vh_count;
-  j["vh_speed_start"] = p.vh_speed_start;
-  j["vh_speed_end"] = p.vh_speed_end;
-  j["vh_base_length"] = p.vh_base_length;
-  j["vh_length_gain"] = p.vh_length_gain;
-  j["vh_radius_ratio"] = p.vh_radius_ratio;
-  return j;
+  return to_json(fan_fields(), p);
 }
 
 nlohmann::json fan_json(const Fan& fan, const FanParams& p, double step) {
@@ -101,14 +76,7 @@ nlohmann::json decision_json(const Fan& fan, const Decision& d, const std::strin
 }
 
 nlohmann::json planner_params_json(const PlannerParams& p) {
-  return {{"a0", p.a0},
-          {"a1", p.a1},
-          {"a2", p.a2},
-          {"clearance_half_distance", p.clearance_half_distance},
-          {"heading_weight", p.heading_weight},
-          {"sample_step", p.sample_step},
-          {"fallback_margin", p.fallback_margin},
-          {"fallback_decel_max", p.fallback_decel_max}};
+  return to_json(planner_fields(), p);
 }
 
 nlohmann::json grid_spec_json(const GridSpec& g) {
@@ -120,15 +88,7 @@ nlohmann::json grid_spec_json(const GridSpec& g) {
 }
 
 nlohmann::json cloud_params_json(const CloudParams& p) {
-  return {{"sensor_height", p.sensor_height},
-          {"obstacle_min_height", p.obstacle_min_height},
-          {"obstacle_max_height", p.obstacle_max_height},
-          {"mount_x", p.mount_x},
-          {"mount_y", p.mount_y},
-          {"blind_radius", p.blind_radius},
-          {"unobserved_free", p.unobserved_free},
-          {"self_half_length", p.self_half_length},
-          {"self_half_width", p.self_half_width}};
+  return to_json(cloud_fields(), p);
 }
 
 }  // namespace tentacles

@@ -38,16 +38,25 @@ struct Segment {
 
 }  // namespace
 
+const FieldTable<LidarParams>& lidar_fields() {
+  using P = LidarParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "lidar",
+      {field("fov", &P::fov, "rad", "field of view, centred ahead, <= 2 pi", R::positive()),
+       field("angular_resolution", &P::angular_resolution, "rad", "between beams", R::positive()),
+       field("range", &P::range, "m", "", R::positive()),
+       field("mount_x", &P::mount_x, "m", "ahead of the centre of gravity"),
+       field("mount_y", &P::mount_y, "m", "left of the centre of gravity"),
+       field("noise_std", &P::noise_std, "m", "Gaussian range noise", R::non_negative())}};
+  return t;
+}
+
 void validate(const LidarParams& p) {
-  require_positive("lidar fov", p.fov);
+  check_fields(lidar_fields(), p);
   if (p.fov > 2.0 * std::numbers::pi + 1e-12) fail_value("lidar fov", p.fov, "must be <= 2 pi");
-  require_positive("lidar angular_resolution", p.angular_resolution);
   if (p.fov / p.angular_resolution > 1e6)
     fail_value("lidar angular_resolution", p.angular_resolution, "gives more than 1e6 beams");
-  require_positive("lidar range", p.range);
-  require_finite("lidar mount_x", p.mount_x);
-  require_finite("lidar mount_y", p.mount_y);
-  require_non_negative("lidar noise_std", p.noise_std);
 }
 
 std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p) {
@@ -189,18 +198,34 @@ CloudParams default_cloud_params(CloudFormat format) {
   return p;
 }
 
+const FieldTable<CloudParams>& cloud_fields() {
+  using P = CloudParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "cloud",
+      {field("sensor_height", &P::sensor_height, "m", "above the ground", R::positive()),
+       field("obstacle_min_height", &P::obstacle_min_height, "m",
+             "above ground: lower returns are ground"),
+       field("obstacle_max_height", &P::obstacle_max_height, "m",
+             "above ground: higher returns are ignored"),
+       field("mount_x", &P::mount_x, "m", "sensor ahead of the centre of gravity"),
+       field("mount_y", &P::mount_y, "m", "sensor left of the centre of gravity"),
+       field("blind_radius", &P::blind_radius, "m", "free radius around the sensor",
+             R::non_negative()),
+       field("unobserved_free", &P::unobserved_free, "",
+             "cells no ray reached are free, not unknown"),
+       field("self_half_length", &P::self_half_length, "m", "ego returns dropped within",
+             R::non_negative()),
+       field("self_half_width", &P::self_half_width, "m", "ego returns dropped within",
+             R::non_negative())}};
+  return t;
+}
+
 void validate(const CloudParams& p) {
-  require_positive("sensor_height", p.sensor_height);
-  require_finite("obstacle_min_height", p.obstacle_min_height);
-  require_finite("obstacle_max_height", p.obstacle_max_height);
+  check_fields(cloud_fields(), p);
   if (!(p.obstacle_max_height > p.obstacle_min_height))
-    fail_value("obstacle_max_height", p.obstacle_max_height,
+    fail_value("cloud obstacle_max_height", p.obstacle_max_height,
                "must be > obstacle_min_height = " + show(p.obstacle_min_height));
-  require_finite("mount_x", p.mount_x);
-  require_finite("mount_y", p.mount_y);
-  require_non_negative("blind_radius", p.blind_radius);
-  require_non_negative("self_half_length", p.self_half_length);
-  require_non_negative("self_half_width", p.self_half_width);
 }
 
 OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const CloudParams& p) {

@@ -13,17 +13,10 @@ ReferencePath ReferencePath::x_axis() {
 }
 
 ReferencePath::Nearest ReferencePath::nearest(const Vec2& p) const {
-  Nearest best{INFINITY, 0.0, points.front()};
-  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    const Vec2 a = points[i], ab = points[i + 1] - a;
-    const double len2 = ab.squaredNorm();
-    if (len2 <= 0.0) continue;
-    const double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
-    const Vec2 q = a + t * ab;
-    const double d = (p - q).norm();
-    if (d < best.distance) best = {d, std::atan2(ab.y(), ab.x()), q};
-  }
-  return best;
+  const SegmentHit h = nearest_on_segments(points, p, {0, points.size() - 1, false, false});
+  if (!std::isfinite(h.distance2)) return {INFINITY, 0.0, points.front()};
+  const Vec2 ab = points[h.segment + 1] - points[h.segment];
+  return {std::sqrt(h.distance2), std::atan2(ab.y(), ab.x()), h.point};
 }
 
 void validate(const ReferencePath& ref, const std::string& where) {

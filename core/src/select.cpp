@@ -9,16 +9,27 @@
 
 namespace tentacles {
 
+const FieldTable<PlannerParams>& planner_fields() {
+  using P = PlannerParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "planner",
+      {field("a0", &P::a0, "", "weight of the clearance criterion", R::non_negative()),
+       field("a1", &P::a1, "", "weight of the curvature criterion", R::non_negative()),
+       field("a2", &P::a2, "", "weight of the trajectory criterion", R::non_negative()),
+       field("clearance_half_distance", &P::clearance_half_distance, "m", "L_0.5", R::positive()),
+       field("heading_weight", &P::heading_weight, "m/rad", "ca", R::non_negative()),
+       field("sample_step", &P::sample_step, "m", "classification sample spacing, >= 0.01",
+             R::range(0.01, 1e9)),
+       field("fallback_margin", &P::fallback_margin, "m", "stop this far before an obstacle",
+             R::non_negative()),
+       field("fallback_decel_max", &P::fallback_decel_max, "m/s^2", "fallback braking cap",
+             R::positive())}};
+  return t;
+}
+
 void validate(const PlannerParams& p) {
-  require_non_negative("a0", p.a0);
-  require_non_negative("a1", p.a1);
-  require_non_negative("a2", p.a2);
-  require_positive("clearance_half_distance", p.clearance_half_distance);
-  require_non_negative("heading_weight", p.heading_weight);
-  require_positive("sample_step", p.sample_step);
-  if (p.sample_step < 0.01) fail_value("sample_step", p.sample_step, "must be >= 0.01");
-  require_non_negative("fallback_margin", p.fallback_margin);
-  require_positive("fallback_decel_max", p.fallback_decel_max);
+  check_fields(planner_fields(), p);
 }
 
 namespace {

@@ -7,15 +7,24 @@
 
 namespace tentacles {
 
+const FieldTable<ControllerParams>& controller_fields() {
+  using P = ControllerParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "controller",
+      {field("law", &P::law, "", "ii | pure_pursuit", R::one_of({"ii", "pure_pursuit"})),
+       field("K", &P::K, "1/s", "I&I: convergence rate of z", R::positive()),
+       field("lambda", &P::lambda, "1/s", "I&I: convergence rate of e", R::positive()),
+       field("preview_time", &P::preview_time, "s", "I&I: curvature read this far ahead",
+             R::non_negative()),
+       field("lookahead_time", &P::lookahead_time, "s", "pure pursuit", R::positive()),
+       field("lookahead_min", &P::lookahead_min, "m", "pure pursuit", R::positive()),
+       field("period", &P::period, "s", "control period, <= 0.1 s", R::positive())}};
+  return t;
+}
+
 void validate(const ControllerParams& p) {
-  if (p.law != "ii" && p.law != "pure_pursuit")
-    throw InputError("controller law = '" + p.law + "' is not one of ii, pure_pursuit");
-  require_positive("controller K", p.K);
-  require_positive("controller lambda", p.lambda);
-  require_positive("controller lookahead_time", p.lookahead_time);
-  require_positive("controller lookahead_min", p.lookahead_min);
-  require_positive("controller period", p.period);
-  require_non_negative("controller preview_time", p.preview_time);
+  check_fields(controller_fields(), p);
   if (p.period > 0.1) fail_value("controller period", p.period, "must be <= 0.1 s");
 }
 
@@ -23,52 +32,38 @@ TrackedPath TrackedPath::from_tentacle(const ClothoidPath& tentacle, const Pose2
   const SampledPath sp = sample(tentacle, step);
   TrackedPath p;
   for (std::size_t k = 0; k < sp.size(); ++k) {
-    const Vec2 w = at.to_world({sp.x[k], sp.y[k]});
+    p.points.push_back(at.to_world({sp.x[k], sp.y[k]}));
     p.s.push_back(sp.s[k]);
-    p.x.push_back(w.x());
-    p.y.push_back(w.y());
     p.theta.push_back(sp.theta[k] + at.psi);
     p.kappa.push_back(sp.kappa[k]);
   }
   return p;
 }
 
-TrackedPath::Projection TrackedPath::project(double px, double py) const {
-  const std::size_t n = x.size();
-  double best = INFINITY;
-  Projection out{0, theta.front(), kappa.front(), 0};
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double ax = x[i], ay = y[i], dx = x[i + 1] - ax, dy = y[i + 1] - ay;
-    const double len2 = dx * dx + dy * dy;
-    if (len2 <= 0.0) continue;
-    const bool last = i + 2 == n;
-    double t = ((px - ax) * dx + (py - ay) * dy) / len2;
-    t = last ? std::max(t, 0.0) : std::clamp(t, 0.0, 1.0);  // the last segment extends straight
-    const double qx = ax + t * dx, qy = ay + t * dy;
-    const double d2 = (px - qx) * (px - qx) + (py - qy) * (py - qy);
-    if (d2 < best) {
-      best = d2;
-      const double th = t <= 1.0 ? theta[i] + t * (theta[i + 1] - theta[i]) : theta[i + 1];
-      const double sgn = (dx * (py - qy) - dy * (px - qx)) >= 0 ? 1.0 : -1.0;
-      out = {sgn * std::sqrt(d2), th,
-             t <= 1.0 ? kappa[i] + t * (kappa[i + 1] - kappa[i]) : kappa[i + 1],
-             s[i] + t * (s[i + 1] - s[i])};
-    }
-  }
-  return out;
+TrackedPath::Projection TrackedPath::project(const Vec2& p) const {
+  const SegmentHit h = nearest_on_segments(points, p, {0, points.size() - 1, false, true});
+  if (!std::isfinite(h.distance2)) return {0, theta.front(), kappa.front(), 0};
+  const std::size_t i = h.segment;
+  const double t = h.t;
+  const Vec2 ab = points[i + 1] - points[i], d = p - h.point;
+  const double e = std::sqrt(h.distance2);
+  return {ab.x() * d.y() - ab.y() * d.x() >= 0 ? e : -e,
+          t <= 1.0 ? theta[i] + t * (theta[i + 1] - theta[i]) : theta[i + 1],
+          t <= 1.0 ? kappa[i] + t * (kappa[i + 1] - kappa[i]) : kappa[i + 1],
+          s[i] + t * (s[i + 1] - s[i])};
 }
 
 Vec2 TrackedPath::point_at(double sq) const {
   const std::size_t n = s.size();
   if (sq >= s.back()) {
     const double d = sq - s.back();
-    return {x.back() + d * std::cos(theta.back()), y.back() + d * std::sin(theta.back())};
+    return points.back() + d * Vec2(std::cos(theta.back()), std::sin(theta.back()));
   }
   const auto it = std::upper_bound(s.begin(), s.end(), sq);
   const std::size_t i =
       std::min<std::size_t>(n - 2, static_cast<std::size_t>(std::max<long>(0, it - s.begin() - 1)));
   const double t = (sq - s[i]) / std::max(s[i + 1] - s[i], 1e-12);
-  return {x[i] + t * (x[i + 1] - x[i]), y[i] + t * (y[i + 1] - y[i])};
+  return points[i] + t * (points[i + 1] - points[i]);
 }
 
 double TrackedPath::kappa_at(double sq) const {
@@ -105,7 +100,7 @@ double pure_pursuit_steering(const ControllerParams& c, const VehicleParams& v,
 
 double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,
                         const TrackedPath& path) {
-  return steering_command(c, v, s, path, path.project(s.x, s.y));
+  return steering_command(c, v, s, path, path.project({s.x, s.y}));
 }
 
 double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,

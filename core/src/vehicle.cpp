@@ -7,23 +7,34 @@
 
 namespace tentacles {
 
+const FieldTable<VehicleParams>& vehicle_fields() {
+  using P = VehicleParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "vehicle",
+      {field("mass", &P::mass, "kg", "", R::positive()),
+       field("yaw_inertia", &P::yaw_inertia, "kg m^2", "Iz", R::positive()),
+       field("cornering_front", &P::cornering_front, "N/rad", "Cf, front axle", R::positive()),
+       field("cornering_rear", &P::cornering_rear, "N/rad", "Cr, rear axle", R::positive()),
+       field("lf", &P::lf, "m", "CoG to front axle", R::positive()),
+       field("lr", &P::lr, "m", "CoG to rear axle", R::positive()),
+       field("width", &P::width, "m", "", R::positive()),
+       field("length", &P::length, "m", "", R::positive()),
+       field("steer_max", &P::steer_max, "rad", "road-wheel angle limit", R::positive()),
+       field("steer_rate_max", &P::steer_rate_max, "rad/s", "", R::positive()),
+       field("steer_time_constant", &P::steer_time_constant, "s", "steering lag", R::positive()),
+       field("accel_max", &P::accel_max, "m/s^2", "", R::positive()),
+       field("decel_max", &P::decel_max, "m/s^2", "", R::positive()),
+       field("speed_gain", &P::speed_gain, "1/s", "speed tracking gain", R::positive()),
+       field("kinematic_below", &P::kinematic_below, "m/s", "kinematic model below this speed",
+             R::non_negative()),
+       field("kinematic_only", &P::kinematic_only, "", "the kinematic model at every speed"),
+       field("step", &P::step, "s", "RK4 step, <= 0.02 s", R::positive())}};
+  return t;
+}
+
 void validate(const VehicleParams& p) {
-  require_positive("vehicle mass", p.mass);
-  require_positive("vehicle yaw_inertia", p.yaw_inertia);
-  require_positive("vehicle cornering_front", p.cornering_front);
-  require_positive("vehicle cornering_rear", p.cornering_rear);
-  require_positive("vehicle lf", p.lf);
-  require_positive("vehicle lr", p.lr);
-  require_positive("vehicle width", p.width);
-  require_positive("vehicle length", p.length);
-  require_positive("vehicle steer_max", p.steer_max);
-  require_positive("vehicle steer_rate_max", p.steer_rate_max);
-  require_positive("vehicle steer_time_constant", p.steer_time_constant);
-  require_positive("vehicle accel_max", p.accel_max);
-  require_positive("vehicle decel_max", p.decel_max);
-  require_positive("vehicle speed_gain", p.speed_gain);
-  require_non_negative("vehicle kinematic_below", p.kinematic_below);
-  require_positive("vehicle step", p.step);
+  check_fields(vehicle_fields(), p);
   if (p.step > 0.02) fail_value("vehicle step", p.step, "must be <= 0.02 s");
 }
 

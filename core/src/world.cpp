@@ -9,17 +9,6 @@
 
 namespace tentacles {
 
-Vec2 Pose2::to_world(const Vec2& l) const {
-  const double c = std::cos(psi), s = std::sin(psi);
-  return {x + c * l.x() - s * l.y(), y + s * l.x() + c * l.y()};
-}
-
-Vec2 Pose2::to_local(const Vec2& w) const {
-  const double c = std::cos(psi), s = std::sin(psi);
-  const double dx = w.x() - x, dy = w.y() - y;
-  return {c * dx + s * dy, -s * dx + c * dy};
-}
-
 bool Obstacle::present_at(double t) const {
   if (present.empty()) return true;
   for (const auto& w : present)
@@ -71,25 +60,6 @@ std::vector<Vec2> Obstacle::outline() const {
   const double hl = 0.5 * length, hw = 0.5 * width;
   return {center + hl * u + hw * v, center - hl * u + hw * v, center - hl * u - hw * v,
           center + hl * u - hw * v};
-}
-
-bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-  bool inside = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
-
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
 }
 
 bool Obstacle::contains(const Vec2& p) const {

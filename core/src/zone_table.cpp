@@ -4,7 +4,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "tentacles/error.hpp"
 
@@ -17,169 +19,224 @@ std::size_t ZoneTable::bytes() const {
          union_masks.capacity() * sizeof(std::uint64_t);
 }
 
-ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
-  if (g.ny > 65535 || (g.nx + 63) / 64 > 255)
-    throw InputError("grid of " + std::to_string(g.nx) + " x " + std::to_string(g.ny) +
-                     " cells is too large for the table engines (at most 16320 x 65535)");
-  ZoneTable t;
-  t.step = step;
-  t.dc = fan.dc;
-  const double dc2 = fan.dc * fan.dc;
-  const int wpr = (g.nx + 63) / 64;
-  std::vector<std::uint64_t> fan_union(static_cast<std::size_t>(wpr) * g.ny, 0);
-  // A zone cell as one sortable key: chunk, row, column, then its offset in the chunk.
-  struct ZoneCell {
-    std::uint64_t key;
-    std::uint32_t chunk() const { return static_cast<std::uint32_t>(key >> 40); }
-    int iy() const { return static_cast<int>((key >> 24) & 0xFFFF); }
-    int ix() const { return static_cast<int>((key >> 8) & 0xFFFF); }
-    std::uint8_t offset() const { return static_cast<std::uint8_t>(key & 0xFF); }
-  };
-  std::vector<ZoneCell> cells;
-  // What each row of the current tentacle's zone already covers: one interval [lo, hi] while the
-  // disks met so far overlap in that row; a row whose cover splits falls back to per-cell stamps.
-  std::vector<int> cover_lo(g.ny), cover_hi(g.ny, -2);
-  std::vector<std::uint8_t> split(g.ny, 0);
-  std::vector<int> touched;
-  std::vector<std::uint32_t> stamp;  // per cell, only for split rows (allocated on first need)
-  std::uint32_t id = 0;
-  auto add_cell = [&](int ix, int iy, std::size_t j) {
-    cells.push_back({(static_cast<std::uint64_t>(j / kChunkSamples) << 40) |
-                     (static_cast<std::uint64_t>(iy) << 24) |
-                     (static_cast<std::uint64_t>(ix) << 8) | (j % kChunkSamples)});
-    fan_union[static_cast<std::size_t>(iy) * wpr + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
-    t.reach.include(ix, iy);
-  };
-  for (std::size_t ti = 0; ti < fan.tentacles.size(); ++ti) {
-    const SampledPath sp = sample(fan.tentacles[ti].path, step);
+namespace {
+
+// A zone cell as one sortable key: chunk, row, column, then its offset in the chunk.
+struct ZoneCell {
+  std::uint64_t key;
+  std::uint32_t chunk() const { return static_cast<std::uint32_t>(key >> 40); }
+  int iy() const { return static_cast<int>((key >> 24) & 0xFFFF); }
+  int ix() const { return static_cast<int>((key >> 8) & 0xFFFF); }
+  std::uint8_t offset() const { return static_cast<std::uint8_t>(key & 0xFF); }
+};
+
+// The cells of a disk in row iy, as an interval [lo, hi] (lo > hi: none). |dx| is monotone
+// along the row, and so is its rounded square; the ends are found with the exact membership test.
+std::pair<int, int> disk_row(const GridSpec& g, const DiskBounds& box, int iy, double px, double py,
+                             double dc2) {
+  const double dy = g.centre_y(iy) - py;
+  if (dy * dy > dc2) return {1, 0};
+  const double half = std::sqrt(dc2 - dy * dy);
+  int lo =
+      std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5)));
+  int hi = std::min(box.ix1,
+                    static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)));
+  while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
+  while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
+  while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
+  while (hi + 1 <= box.ix1 && in_disk(g, hi + 1, iy, px, py, dc2)) ++hi;
+  return {lo, hi};
+}
+
+// Builds one fan's zone table tentacle by tentacle.
+class ZoneBuilder {
+ public:
+  ZoneBuilder(const Fan& fan, double step, const GridSpec& g)
+      : g_(g),
+        wpr_((g.nx + 63) / 64),
+        dc2_(fan.dc * fan.dc),
+        fan_union_(static_cast<std::size_t>(wpr_) * g.ny, 0),
+        cover_lo_(g.ny),
+        cover_hi_(g.ny, -2),
+        split_(g.ny, 0) {
+    t_.step = step;
+    t_.dc = fan.dc;
+  }
+
+  void add_tentacle(const SampledPath& sp) {
     if (sp.size() > 65535u * kChunkSamples)
       throw InputError("too many samples a tentacle for the table engines");
-    ++id;
-    for (const int iy : touched) {
-      cover_hi[iy] = -2;
-      split[iy] = 0;
-    }
-    touched.clear();
     TentacleZone tz;
     tz.sample_count = static_cast<std::uint32_t>(sp.size());
-    cells.clear();
-    // Each cell is kept once, with the first sample whose disk holds it (samples in order).
+    collect_cells(sp, tz);
+    sort_chunks();
+    emit_runs(tz);
+    t_.tentacles.push_back(tz);
+  }
+
+  ZoneTable finish() {
+    union_masks();
+    t_.tentacles.shrink_to_fit();
+    t_.chunks.shrink_to_fit();
+    t_.runs.shrink_to_fit();
+    t_.offsets.shrink_to_fit();
+    t_.union_rows.shrink_to_fit();
+    t_.union_masks.shrink_to_fit();
+    return std::move(t_);
+  }
+
+ private:
+  void add_cell(int ix, int iy, std::size_t j) {
+    cells_.push_back({(static_cast<std::uint64_t>(j / kChunkSamples) << 40) |
+                      (static_cast<std::uint64_t>(iy) << 24) |
+                      (static_cast<std::uint64_t>(ix) << 8) | (j % kChunkSamples)});
+    fan_union_[static_cast<std::size_t>(iy) * wpr_ + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
+    t_.reach.include(ix, iy);
+  }
+
+  // Each cell of the zone once, with the first sample whose disk holds it (samples in order).
+  void collect_cells(const SampledPath& sp, TentacleZone& tz) {
+    ++id_;
+    for (const int iy : touched_) {
+      cover_hi_[iy] = -2;
+      split_[iy] = 0;
+    }
+    touched_.clear();
+    cells_.clear();
     for (std::size_t j = 0; j < sp.size(); ++j) {
       const double px = sp.x[j], py = sp.y[j];
-      const DiskBounds box = disk_bounds(g, px, py, fan.dc);
+      const DiskBounds box = disk_bounds(g_, px, py, t_.dc);
       for (int iy = box.iy0; iy <= box.iy1; ++iy) {
-        // The disk meets a row in an interval of cells (|dx| is monotone along the row, and so is
-        // its rounded square); find its ends with the exact membership test.
-        const double dy = g.centre_y(iy) - py;
-        if (dy * dy > dc2) continue;
-        const double half = std::sqrt(dc2 - dy * dy);
-        int lo = std::max(
-            box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5)));
-        int hi = std::min(
-            box.ix1, static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)));
-        while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
-        while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
-        while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
-        while (hi + 1 <= box.ix1 && in_disk(g, hi + 1, iy, px, py, dc2)) ++hi;
+        auto [lo, hi] = disk_row(g_, box, iy, px, py, dc2_);
         if (lo > hi) continue;
-        if (iy < 0 || iy >= g.ny || lo < 0 || hi >= g.nx) tz.leaves_grid = true;
-        if (iy < 0 || iy >= g.ny) continue;
+        if (iy < 0 || iy >= g_.ny || lo < 0 || hi >= g_.nx) tz.leaves_grid = true;
+        if (iy < 0 || iy >= g_.ny) continue;
         lo = std::max(lo, 0);
-        hi = std::min(hi, g.nx - 1);
-        if (lo > hi) continue;
-        int& clo = cover_lo[iy];
-        int& chi = cover_hi[iy];
-        if (chi == -2) {  // first cover of this row
-          touched.push_back(iy);
-          clo = lo;
-          chi = hi;
-          for (int ix = lo; ix <= hi; ++ix) add_cell(ix, iy, j);
-        } else if (!split[iy] && lo <= chi + 1 && hi >= clo - 1) {  // overlaps or touches: grow
-          for (int ix = lo; ix < clo; ++ix) add_cell(ix, iy, j);
-          for (int ix = chi + 1; ix <= hi; ++ix) add_cell(ix, iy, j);
-          clo = std::min(clo, lo);
-          chi = std::max(chi, hi);
-        } else {
-          if (!split[iy]) {  // the cover splits: stamp what it holds, then go cell by cell
-            if (stamp.empty()) stamp.assign(g.cell_count(), 0);
-            split[iy] = 1;
-            for (int ix = clo; ix <= chi; ++ix)
-              stamp[static_cast<std::size_t>(iy) * g.nx + ix] = id;
-          }
-          for (int ix = lo; ix <= hi; ++ix) {
-            std::uint32_t& st = stamp[static_cast<std::size_t>(iy) * g.nx + ix];
-            if (st == id) continue;
-            st = id;
-            add_cell(ix, iy, j);
-          }
-        }
+        hi = std::min(hi, g_.nx - 1);
+        if (lo <= hi) cover_row(iy, lo, hi, j);
       }
     }
-    // Cells come in sample order, so already grouped by chunk: sort each chunk by row and column.
-    for (std::size_t c0 = 0; c0 < cells.size();) {
+  }
+
+  // What each row of the current zone already covers: one interval [lo, hi] while the disks met
+  // so far overlap in that row; a row whose cover splits falls back to per-cell stamps.
+  void cover_row(int iy, int lo, int hi, std::size_t j) {
+    int& clo = cover_lo_[iy];
+    int& chi = cover_hi_[iy];
+    if (chi == -2) {  // first cover of this row
+      touched_.push_back(iy);
+      clo = lo;
+      chi = hi;
+      for (int ix = lo; ix <= hi; ++ix) add_cell(ix, iy, j);
+    } else if (!split_[iy] && lo <= chi + 1 && hi >= clo - 1) {  // overlaps or touches: grow
+      for (int ix = lo; ix < clo; ++ix) add_cell(ix, iy, j);
+      for (int ix = chi + 1; ix <= hi; ++ix) add_cell(ix, iy, j);
+      clo = std::min(clo, lo);
+      chi = std::max(chi, hi);
+    } else {
+      if (!split_[iy]) {  // the cover splits: stamp what it holds, then go cell by cell
+        if (stamp_.empty()) stamp_.assign(g_.cell_count(), 0);
+        split_[iy] = 1;
+        for (int ix = clo; ix <= chi; ++ix) stamp_[static_cast<std::size_t>(iy) * g_.nx + ix] = id_;
+      }
+      for (int ix = lo; ix <= hi; ++ix) {
+        std::uint32_t& st = stamp_[static_cast<std::size_t>(iy) * g_.nx + ix];
+        if (st == id_) continue;
+        st = id_;
+        add_cell(ix, iy, j);
+      }
+    }
+  }
+
+  // Cells come in sample order, so already grouped by chunk: sort each chunk by row and column.
+  void sort_chunks() {
+    for (std::size_t c0 = 0; c0 < cells_.size();) {
       std::size_t c1 = c0;
-      while (c1 < cells.size() && cells[c1].chunk() == cells[c0].chunk()) ++c1;
-      std::sort(cells.begin() + static_cast<long>(c0), cells.begin() + static_cast<long>(c1),
+      while (c1 < cells_.size() && cells_[c1].chunk() == cells_[c0].chunk()) ++c1;
+      std::sort(cells_.begin() + static_cast<long>(c0), cells_.begin() + static_cast<long>(c1),
                 [](const ZoneCell& a, const ZoneCell& b) { return a.key < b.key; });
       c0 = c1;
     }
-    tz.first_chunk = static_cast<std::uint32_t>(t.chunks.size());
-    // Runs: consecutive cells of one chunk, one row and one 64-bit word.
+  }
+
+  // Runs: consecutive cells of one chunk, one row and one 64-bit word; then the offsets packed as
+  // nibbles, tentacle after tentacle.
+  void emit_runs(TentacleZone& tz) {
+    tz.first_chunk = static_cast<std::uint32_t>(t_.chunks.size());
     std::size_t k = 0;
     std::vector<std::uint8_t> nibbles;
-    while (k < cells.size()) {
-      ZoneChunk chunk{static_cast<std::uint32_t>(t.runs.size()), 0, 0,
-                      static_cast<std::uint16_t>(cells[k].chunk() * kChunkSamples)};
+    while (k < cells_.size()) {
+      ZoneChunk chunk{static_cast<std::uint32_t>(t_.runs.size()), 0, 0,
+                      static_cast<std::uint16_t>(cells_[k].chunk() * kChunkSamples)};
       chunk.first_cell = static_cast<std::uint32_t>(nibbles.size());
-      const std::uint32_t c = cells[k].chunk();
-      while (k < cells.size() && cells[k].chunk() == c) {
-        const int iy = cells[k].iy(), ix0 = cells[k].ix();
+      const std::uint32_t c = cells_[k].chunk();
+      while (k < cells_.size() && cells_[k].chunk() == c) {
+        const int iy = cells_[k].iy(), ix0 = cells_[k].ix();
         ZoneRun run{static_cast<std::uint16_t>(iy), static_cast<std::uint8_t>(ix0 >> 6),
                     static_cast<std::uint8_t>(ix0 & 63), 0};
         int expect = ix0;
-        while (k < cells.size() && cells[k].chunk() == c && cells[k].iy() == iy &&
-               cells[k].ix() == expect && (expect >> 6) == (ix0 >> 6)) {
-          nibbles.push_back(cells[k].offset());
+        while (k < cells_.size() && cells_[k].chunk() == c && cells_[k].iy() == iy &&
+               cells_[k].ix() == expect && (expect >> 6) == (ix0 >> 6)) {
+          nibbles.push_back(cells_[k].offset());
           ++run.len;
           ++expect;
           ++k;
         }
-        t.runs.push_back(run);
+        t_.runs.push_back(run);
         ++chunk.run_count;
         if (chunk.run_count == 65535)
           throw InputError("zone chunk too large for the table engines");
       }
-      t.chunks.push_back(chunk);
+      t_.chunks.push_back(chunk);
     }
-    // Pack the nibbles, tentacle after tentacle, and make first_cell absolute.
-    const auto base = static_cast<std::uint32_t>(t.offsets.size() * 2);
-    for (std::uint32_t ci = tz.first_chunk; ci < t.chunks.size(); ++ci)
-      t.chunks[ci].first_cell += base;
-    t.offsets.resize(t.offsets.size() + (nibbles.size() + 1) / 2, 0);
+    // Make first_cell absolute.
+    const auto base = static_cast<std::uint32_t>(t_.offsets.size() * 2);
+    for (std::uint32_t ci = tz.first_chunk; ci < t_.chunks.size(); ++ci)
+      t_.chunks[ci].first_cell += base;
+    t_.offsets.resize(t_.offsets.size() + (nibbles.size() + 1) / 2, 0);
     for (std::size_t n = 0; n < nibbles.size(); ++n)
-      t.offsets[(base + n) >> 1] |= static_cast<std::uint8_t>(nibbles[n] << (((base + n) & 1) * 4));
-    tz.chunk_count = static_cast<std::uint32_t>(t.chunks.size()) - tz.first_chunk;
-    t.tentacles.push_back(tz);
+      t_.offsets[(base + n) >> 1] |=
+          static_cast<std::uint8_t>(nibbles[n] << (((base + n) & 1) * 4));
+    tz.chunk_count = static_cast<std::uint32_t>(t_.chunks.size()) - tz.first_chunk;
   }
+
   // The fan's union as whole-word masks, row by row.
-  for (int iy = 0; iy < g.ny; ++iy) {
-    const std::uint64_t* row = &fan_union[static_cast<std::size_t>(iy) * wpr];
-    int w0 = 0, w1 = wpr - 1;
-    while (w0 < wpr && row[w0] == 0) ++w0;
-    if (w0 == wpr) continue;
-    while (row[w1] == 0) --w1;
-    t.union_rows.push_back({static_cast<std::uint16_t>(iy), static_cast<std::uint16_t>(w0),
-                            static_cast<std::uint16_t>(w1 - w0 + 1),
-                            static_cast<std::uint32_t>(t.union_masks.size())});
-    t.union_masks.insert(t.union_masks.end(), row + w0, row + w1 + 1);
+  void union_masks() {
+    for (int iy = 0; iy < g_.ny; ++iy) {
+      const std::uint64_t* row = &fan_union_[static_cast<std::size_t>(iy) * wpr_];
+      int w0 = 0, w1 = wpr_ - 1;
+      while (w0 < wpr_ && row[w0] == 0) ++w0;
+      if (w0 == wpr_) continue;
+      while (row[w1] == 0) --w1;
+      t_.union_rows.push_back({static_cast<std::uint16_t>(iy), static_cast<std::uint16_t>(w0),
+                               static_cast<std::uint16_t>(w1 - w0 + 1),
+                               static_cast<std::uint32_t>(t_.union_masks.size())});
+      t_.union_masks.insert(t_.union_masks.end(), row + w0, row + w1 + 1);
+    }
   }
-  t.tentacles.shrink_to_fit();
-  t.chunks.shrink_to_fit();
-  t.runs.shrink_to_fit();
-  t.offsets.shrink_to_fit();
-  t.union_rows.shrink_to_fit();
-  t.union_masks.shrink_to_fit();
-  return t;
+
+  const GridSpec& g_;
+  const int wpr_;  // 64-bit words per row
+  const double dc2_;
+  ZoneTable t_;
+  std::vector<std::uint64_t> fan_union_;
+  std::vector<ZoneCell> cells_;  // of the current tentacle
+  std::vector<int> cover_lo_, cover_hi_;
+  std::vector<std::uint8_t> split_;
+  std::vector<int> touched_;
+  std::vector<std::uint32_t> stamp_;  // per cell, only for split rows (allocated on first need)
+  std::uint32_t id_{0};
+};
+
+}  // namespace
+
+ZoneTable build_zone_table(const Fan& fan, double step, const GridSpec& g) {
+  if (g.ny > 65535 || (g.nx + 63) / 64 > 255)
+    throw InputError("grid of " + std::to_string(g.nx) + " x " + std::to_string(g.ny) +
+                     " cells is too large for the table engines (at most 16320 x 65535)");
+  ZoneBuilder b(fan, step, g);
+  for (const Tentacle& tentacle : fan.tentacles) b.add_tentacle(sample(tentacle.path, step));
+  return b.finish();
 }
 
 CellBox TableView::reach(const GridSpec& grid) const {

@@ -2,14 +2,15 @@
 // static and dynamic obstacles keep their recorded trajectories, the planning problem gives the
 // ego's initial state and goal, and a route over the lanelet graph gives the reference path.
 // What the importer cannot represent is refused with the file, line and value, never guessed.
+// By concern: this reader; the route (lanelet_route.hpp); the costs (commonroad_costs.hpp); the
+// solution writer (commonroad_solution.hpp).
 #pragma once
 
 #include <filesystem>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "tentacles/simulation.hpp"
+#include "tentacles/scenario.hpp"
 
 namespace tentacles {
 
@@ -47,22 +48,5 @@ struct CommonRoadOptions {
 Scenario load_commonroad(const std::filesystem::path& path, const CommonRoadOptions& opt = {});
 Scenario parse_commonroad(const std::string& text, const std::string& source,
                           const CommonRoadOptions& opt = {});
-
-// The CommonRoad cost functions JB1, SA1, SM1 and WX1 and their partial terms (T, A, J, SA, SR,
-// D, LC, V, O) for a run, integrated with Simpson's rule at the scenario's time step as
-// commonroad_dc does. Names come first, values in the same order.
-std::vector<std::pair<std::string, double>> commonroad_costs(const Scenario& s,
-                                                             const std::vector<TrajectoryRow>& rows,
-                                                             const VehicleParams& v);
-
-// Throws InputError unless `cost` names a CommonRoad cost function (JB1, SA1, SM1, SM2, SM3, WX1).
-void check_cost_function(const std::string& cost);
-
-// A CommonRoad solution file: benchmark id "KS2:<cost>:<scenario>:2020a" and one ksTrajectory
-// of the run sampled at the scenario's time step (rear-axle position, as the KS model defines).
-// A non-empty `note` (e.g. the run's provenance) goes into an XML comment before the root.
-std::string commonroad_solution_xml(const Scenario& s, const std::vector<TrajectoryRow>& rows,
-                                    const VehicleParams& v, const std::string& cost = "SM1",
-                                    const std::string& note = "");
 
 }  // namespace tentacles

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tentacles/clothoid.hpp"
+#include "tentacles/field_table.hpp"
 
 namespace tentacles {
 
@@ -42,6 +43,8 @@ struct FanParams {
   double vh_radius_ratio{1.15};  // ρ
 };
 
+// Every field: name, unit, help and rule (field_table.hpp).
+const FieldTable<FanParams>& fan_fields();
 // Throws InputError naming the first bad field and its value.
 void validate(const FanParams& p);
 

@@ -7,8 +7,10 @@
 
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
+#include "tentacles/field_table.hpp"
 #include "tentacles/zone_table.hpp"
 
 namespace tentacles {
@@ -19,12 +21,16 @@ struct BinSpec {
   double steer_step{0.02};  // [rad]
 };
 
+const FieldTable<BinSpec>& bin_fields();  // field_table.hpp
 void validate(const BinSpec& b);
 
 class FanTables {
  public:
   FanTables(Family family, const FanParams& fan, double sample_step, const GridSpec& grid,
             const BinSpec& bins);
+  // Tables built from the same arguments are the same: this key names them (a cache's key).
+  static std::string key(Family family, const FanParams& fan, double sample_step,
+                         const GridSpec& grid, const BinSpec& bins);
 
   int speed_bins() const { return K_ + 1; }
   int steer_bins() const { return 2 * M_ + 1; }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tentacles/field_table.hpp"
 #include "tentacles/world.hpp"
 
 namespace tentacles {
@@ -21,6 +22,7 @@ struct LidarParams {
   double noise_std{0.0};  // [m] Gaussian range noise, 0 for none
 };
 
+const FieldTable<LidarParams>& lidar_fields();  // field_table.hpp
 void validate(const LidarParams& p);
 
 // One scan (no accumulation between scans). Each cell takes the beam nearest its bearing, so
@@ -65,6 +67,7 @@ struct CloudParams {
 };
 
 CloudParams default_cloud_params(CloudFormat format);
+const FieldTable<CloudParams>& cloud_fields();  // field_table.hpp
 void validate(const CloudParams& p);
 
 // Obstacle returns occupy their cell; every ray, to the ground or to an obstacle, frees the cells

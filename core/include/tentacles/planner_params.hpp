@@ -1,6 +1,8 @@
 // Every tunable number of the planner's decision (§II-C, §II-D), in one place.
 #pragma once
 
+#include "tentacles/field_table.hpp"
+
 namespace tentacles {
 
 struct PlannerParams {
@@ -16,6 +18,7 @@ struct PlannerParams {
   double fallback_decel_max{9.0};  // [m/s²] about 0.9 g, a full emergency stop
 };
 
+const FieldTable<PlannerParams>& planner_fields();  // field_table.hpp
 void validate(const PlannerParams& p);
 
 }  // namespace tentacles

@@ -2,9 +2,10 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
-#include "tentacles/world.hpp"
+#include "tentacles/geometry.hpp"
 
 namespace tentacles {
 
@@ -19,7 +20,8 @@ struct ReferencePath {
     double heading;   // [rad] heading of the segment holding the nearest point
     Vec2 point;
   };
-  // Degenerate (zero-length) segments are skipped; validate() guarantees one remains.
+  // Polyline projection over every segment (nearest_on_segments); degenerate (zero-length)
+  // segments are skipped, and validate() guarantees one remains.
   Nearest nearest(const Vec2& p) const;
 };
 

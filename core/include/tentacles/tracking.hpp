@@ -6,8 +6,9 @@
 #include <vector>
 
 #include "tentacles/clothoid.hpp"
+#include "tentacles/field_table.hpp"
+#include "tentacles/geometry.hpp"
 #include "tentacles/vehicle.hpp"
-#include "tentacles/world.hpp"
 
 namespace tentacles {
 
@@ -25,11 +26,13 @@ struct ControllerParams {
   double period{0.01};         // [s] control period (the vehicle integrates at its own step)
 };
 
+const FieldTable<ControllerParams>& controller_fields();  // field_table.hpp
 void validate(const ControllerParams& p);
 
 // A path in the world frame, sampled densely: the selected tentacle, or any reference.
 struct TrackedPath {
-  std::vector<double> s, x, y, theta, kappa;
+  std::vector<Vec2> points;             // world frame [m]
+  std::vector<double> s, theta, kappa;  // arc length [m], heading [rad], curvature [1/m]
 
   static TrackedPath from_tentacle(const ClothoidPath& tentacle, const Pose2& at, double step);
   struct Projection {
@@ -39,8 +42,9 @@ struct TrackedPath {
     double s;        // arc length of the projection [m]
   };
   double kappa_at(double s) const;  // curvature at arc length s (the last value beyond the end)
-  // Beyond the end the path continues straight along its last tangent.
-  Projection project(double px, double py) const;
+  // The polyline projection (nearest_on_segments); beyond the end the path continues straight
+  // along its last segment. Heading, curvature and s are interpolated from the samples.
+  Projection project(const Vec2& p) const;
   Vec2 point_at(double s) const;
 };
 

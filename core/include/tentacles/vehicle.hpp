@@ -2,6 +2,8 @@
 // actuators, integrated by fixed-step RK4. A kinematic model serves very low speeds.
 #pragma once
 
+#include "tentacles/field_table.hpp"
+
 namespace tentacles {
 
 // Defaults describe a C-segment car like the paper's Peugeot 308. Sources: wheelbase 2.61 m,
@@ -31,6 +33,7 @@ struct VehicleParams {
   double wheelbase() const { return lf + lr; }
 };
 
+const FieldTable<VehicleParams>& vehicle_fields();  // field_table.hpp
 void validate(const VehicleParams& p);
 
 struct VehicleState {

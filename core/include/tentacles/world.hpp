@@ -3,24 +3,15 @@
 // Rasterising it at a vehicle pose gives the ego grid ("global map → local grid").
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "tentacles/geometry.hpp"
 #include "tentacles/grid.hpp"
 
 namespace tentacles {
-
-using Vec2 = Eigen::Vector2d;
-
-// A planar pose: position and heading ψ [rad] in the world frame.
-struct Pose2 {
-  double x{0.0}, y{0.0}, psi{0.0};
-  Vec2 to_world(const Vec2& local) const;  // vehicle frame → world
-  Vec2 to_local(const Vec2& world) const;  // world → vehicle frame
-};
 
 struct Obstacle {
   enum class Shape { circle, rectangle, polygon };
@@ -97,9 +88,5 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
 void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle);
 void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle,
                   const CellBox& region);
-
-// Geometry helpers shared by the rasteriser, the LIDAR and collision checks.
-bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p);
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 
 }  // namespace tentacles

@@ -1,0 +1,35 @@
+// A scenario: the world, the reference to follow, the ego's start, and how the run ends (the end
+// of the reference, a lap, or a goal region). Readers build it (scenario_reader.hpp, JSON;
+// commonroad.hpp, CommonRoad XML); the closed loop only reads it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "tentacles/goal.hpp"
+#include "tentacles/reference_path.hpp"
+#include "tentacles/vehicle.hpp"
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+struct CommonRoadInfo;  // commonroad.hpp: lanelets, route and ids of an imported scenario
+
+struct Scenario {
+  std::string name;
+  std::string source;     // the file it came from
+  double duration{60.0};  // [s]
+  World world;
+  ReferencePath reference;  // world frame
+  bool reference_closed{false};
+  VehicleState ego;
+  double target_speed{6.0};        // [m/s]
+  double goal_distance{0.0};       // [m] along a closed road; 0: one lap
+  std::optional<GoalRegion> goal;  // replaces "reach the end of the reference" when given
+  // Set for imported CommonRoad files; the closed loop never reads it (format-specific measures
+  // are added after the run, commonroad_costs.hpp).
+  std::shared_ptr<const CommonRoadInfo> commonroad;
+};
+
+}  // namespace tentacles

@@ -1,0 +1,57 @@
+// Stage 1 of the loop (simulation.hpp): the ego grid at plan time, rasterised from the world
+// ("map") or scanned by the simulated LIDAR ("lidar"), filled only inside the cells the planner
+// will read, with moving obstacles' predicted positions added where asked.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "tentacles/grid.hpp"
+#include "tentacles/lidar.hpp"
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+struct SensorParams {
+  std::string mode{"map"};  // "map": rasterised from the world; "lidar": the simulated scanner
+  LidarParams lidar;
+  int grid_size{800};       // cells per side of the ego grid
+  double resolution{0.25};  // [m]
+};
+
+const FieldTable<SensorParams>& sensor_fields();  // field_table.hpp; with the LIDAR's fields
+void validate(const SensorParams& p);
+
+struct PredictionParams {
+  bool enabled{false};  // project moving obstacles' predicted positions into the grid
+  double horizon{3.0};  // [s]
+  double step{0.5};     // [s]
+};
+
+const FieldTable<PredictionParams>& prediction_fields();
+void validate(const PredictionParams& p);
+
+class Sensor {
+ public:
+  // Keeps a copy of the static world (road, lanes, map); `source` names the scenario in errors
+  // (the LIDAR sees roads given by a centerline only).
+  Sensor(const World& world, const SensorParams& params, const std::string& source);
+
+  const GridSpec& spec() const { return spec_; }
+  // The grid at time t from `pose`: the cells of `region` filled, the rest unknown. `seed`
+  // drives the LIDAR's range noise.
+  OccupancyGrid sense(const World& world, double t, const Pose2& pose, const CellBox& region,
+                      std::uint64_t seed);
+
+ private:
+  SensorParams params_;
+  GridSpec spec_;
+  World now_;  // the static world with the obstacles present at the last plan time
+};
+
+// Marks, inside `region`, every moving obstacle where the recorded motion puts it at t + τ for
+// τ = step, 2·step, … up to the horizon.
+void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
+                             const CellBox& region, const PredictionParams& p);
+
+}  // namespace tentacles

@@ -1,0 +1,71 @@
+#include "tentacles/sensing.hpp"
+
+#include "tentacles/error.hpp"
+
+namespace tentacles {
+
+const FieldTable<SensorParams>& sensor_fields() {
+  using P = SensorParams;
+  using R = Rule;
+  static const FieldTable<P> t = [] {
+    FieldTable<P> t{
+        "sensor",
+        {field("mode", &P::mode, "", "map | lidar", R::one_of({"map", "lidar"})),
+         field("grid_size", &P::grid_size, "", "cells per side of the ego grid",
+               R::range(16, 4096)),
+         field("resolution", &P::resolution, "m", "ego grid cell size", R::positive())}};
+    for (auto& f : nested(&P::lidar, lidar_fields())) t.fields.push_back(std::move(f));
+    return t;
+  }();
+  return t;
+}
+
+const FieldTable<PredictionParams>& prediction_fields() {
+  using P = PredictionParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "prediction",
+      {field("enabled", &P::enabled, "", "project moving obstacles' predicted positions"),
+       field("horizon", &P::horizon, "s", "", R::positive()),
+       field("step", &P::step, "s", "", R::positive())}};
+  return t;
+}
+
+void validate(const SensorParams& p) {
+  check_fields(sensor_fields(), p);
+  validate(p.lidar);
+}
+
+void validate(const PredictionParams& p) {
+  check_fields(prediction_fields(), p);
+}
+
+Sensor::Sensor(const World& world, const SensorParams& params, const std::string& source)
+    : params_(params),
+      spec_(GridSpec::ego_centred(params.grid_size, params.grid_size, params.resolution)),
+      now_(world) {
+  if (params.mode == "lidar" && (!world.lanes.empty() || world.map))
+    throw InputError(source +
+                     ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet and "
+                     "occupancy maps run with sensor.mode \"map\"");
+}
+
+OccupancyGrid Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,
+                            std::uint64_t seed) {
+  now_.obstacles.clear();  // the obstacles present at t; the static world is not copied again
+  for (const Obstacle& o : world.obstacles)
+    if (o.present_at(t)) now_.obstacles.push_back(o.at(t));
+  return params_.mode == "lidar" ? simulate_lidar(now_, pose, spec_, params_.lidar, seed, region)
+                                 : rasterize(now_, pose, spec_, region);
+}
+
+void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
+                             const CellBox& region, const PredictionParams& p) {
+  if (!p.enabled) return;
+  for (const Obstacle& o : world.obstacles)
+    if (o.moving())
+      for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step)
+        if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose, region);
+}
+
+}  // namespace tentacles

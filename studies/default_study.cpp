@@ -1,0 +1,200 @@
+// The default study, step by step:
+//   1. fans/     the fan quantities and the Fig. 3-like figure data;
+//   2. engine/   the table engines: memory, build time, agreement;
+//   3. compare/  clothoid, circular and vh2008 on every shipped scenario, the claims;
+//   4. tune/     a short tuning run on shipped and generated scenarios; tune_200x10/ the measured
+//                200-evaluation tune on 10 scenarios;
+//   5. compare_predict_moving/  the scenarios with moving obstacles, plain and predicted;
+//   6. sweep_a0_a2/, sweep_dc_speed/  two parameter sweeps;
+//   7. real/     every CommonRoad scenario of the data root, with a run folder each;
+//   8. runs/     the paper's figures (Figs. 7 and 8, and the gate).
+#include "default_study.hpp"
+
+#include <chrono>
+#include <iostream>
+
+#include "run_output.hpp"
+#include "scenario_gen.hpp"
+#include "study_compare.hpp"
+#include "study_engine.hpp"
+#include "study_fans.hpp"
+#include "study_sweep.hpp"
+#include "study_tune.hpp"
+#include "tentacles/commonroad_solution.hpp"
+#include "tentacles/config_json.hpp"
+#include "tentacles/data_root.hpp"
+#include "tentacles/io.hpp"
+#include "tentacles/provenance.hpp"
+#include "tentacles/run.hpp"
+#include "tentacles/scenario_reader.hpp"
+
+namespace tentacles::studies {
+
+namespace {
+
+using Paths = std::vector<std::filesystem::path>;
+
+// What every step shares.
+struct Context {
+  const DefaultStudy& study;
+  SimConfig base;       // fast engine, nearest bin: the closed-loop commands' defaults
+  std::string shipped;  // the shipped scenarios' folder, with a trailing '/'
+  std::filesystem::path out(const std::string& sub) const { return study.out / sub; }
+  std::filesystem::path scenario(const std::string& name) const { return shipped + name + ".json"; }
+};
+
+void fans_and_engine(const Context& c) {
+  std::cout << "Fan quantities (clothoid and circular, delta0 = 0):\n"
+            << run_fan_study(c.out("fans"), c.study.fan);
+  const std::string engine = run_engine_study(c.out("engine"), c.study.fan);
+  write_file_atomic(c.out("engine") / "tables.md", engine);
+  std::cout << "\n" << engine;
+}
+
+void compare_shipped(const Context& c) {
+  const auto runs =
+      run_comparison(scenario_list(c.shipped), {Family::clothoid, Family::circular, Family::vh2008},
+                     c.base, c.study.data_root, 2);
+  std::cout << "\n" << write_comparison(c.out("compare"), runs, c.base, 2);
+}
+
+// Random roads from seeds 1–4 (the arguments of the `tentacles generate` call that writes the
+// same file are recorded in each).
+Paths random_roads(const Context& c) {
+  Paths out;
+  for (const int seed : {1, 2, 3, 4}) {
+    const std::filesystem::path f =
+        c.out("tune") / "scenarios" / ("random_road_seed" + std::to_string(seed) + ".json");
+    write_file_atomic(f, generated_scenario_json(random_road_scenario(seed, 6, 6.0),
+                                                 {{"generator", "random_road"},
+                                                  {"track", ""},
+                                                  {"obstacles", 6},
+                                                  {"seed", seed},
+                                                  {"speed", 6.0},
+                                                  {"duration", 0.0}})
+                                 .dump(1) +
+                             "\n");
+    out.push_back(f);
+  }
+  return out;
+}
+
+TuneOptions short_tune() {
+  TuneOptions tune;
+  tune.algorithm = "GN_DIRECT_L+LN_BOBYQA";
+  tune.budget = 30;
+  tune.seed = 1;
+  return tune;
+}
+
+// The paper's five parameters on a train/test split of shipped scenarios and random roads
+// (train: seeds 1, 2; test: 3, 4).
+void tune_short(const Context& c, const Paths& roads) {
+  Paths train = {c.scenario("obstacle_avoidance_6mps"), c.scenario("narrow_gate_10mps"),
+                 c.scenario("slalom_6mps"), roads[0], roads[1]};
+  Paths test = {c.scenario("winding_road_6mps"), c.scenario("narrow_gate_15mps"),
+                c.scenario("crossing_6mps"), roads[2], roads[3]};
+  std::cout << "\n"
+            << run_tuning(make_problem("a0,a1,a2,dc,Lc", ""), train, test, c.base, short_tune(),
+                          c.study.data_root, c.out("tune"));
+}
+
+// The tuning-speed target, measured rather than projected: 200 evaluations on 10 scenarios (the
+// shipped ones without the track laps, and the random roads of seeds 1 and 2).
+void tune_200x10(const Context& c, const Paths& roads) {
+  Paths ten;
+  for (const auto& f : scenario_list(c.shipped))
+    if (f.filename().string().rfind("track_", 0) != 0) ten.push_back(f);
+  ten.push_back(roads[0]);
+  ten.push_back(roads[1]);
+  TuneOptions bench = short_tune();
+  bench.budget = 200;
+  bench.plots = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  run_tuning(make_problem("a0,a1,a2,dc,Lc", ""), ten, {roads[2]}, c.base, bench, c.study.data_root,
+             c.out("tune_200x10"));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& f : ten) names.push_back(f.filename().string());
+  write_file_atomic(
+      c.out("tune_200x10") / "wall.json",
+      nlohmann::json{{"provenance", provenance(bench.jobs, bench.seed, sim_config_json(c.base))},
+                     {"algorithm", bench.algorithm},
+                     {"scenarios", names},
+                     {"evaluations", bench.budget},
+                     {"wall_seconds", wall},
+                     {"target_seconds", 180},
+                     {"jobs", bench.jobs}}
+              .dump(1) +
+          "\n");
+}
+
+// Prediction of moving obstacles against the plain grid, on the scenarios with moving ones.
+void predict_moving(const Context& c) {
+  SimConfig pm = c.base;
+  pm.prediction.enabled = true;
+  const Paths moving = {c.scenario("oncoming_6mps"), c.scenario("crossing_6mps")};
+  const std::vector<Family> fams = {Family::clothoid, Family::circular};
+  auto plain = run_comparison(moving, fams, c.base, c.study.data_root, 2);
+  auto predicted = run_comparison(moving, fams, pm, c.study.data_root, 2);
+  for (auto& r : predicted) r.scenario += " (predict_moving)";
+  plain.insert(plain.end(), predicted.begin(), predicted.end());
+  std::cout << "\n" << write_comparison(c.out("compare_predict_moving"), plain, pm, 2);
+}
+
+// The weights a0 × a2, and the dc scale × speed on the gate.
+void sweeps(const Context& c) {
+  std::cout << run_sweep({{"a0", 0.0, 1.0, 5}, {"a2", 0.0, 1.0, 5}},
+                         {c.scenario("obstacle_avoidance_6mps"), c.scenario("slalom_6mps")}, c.base,
+                         c.study.data_root, 2, c.out("sweep_a0_a2"), true);
+  std::cout << run_sweep({{"dc", 0.7, 1.5, 5}, {"speed", 6.0, 15.0, 4}},
+                         {c.scenario("narrow_gate_10mps")}, c.base, c.study.data_root, 2,
+                         c.out("sweep_dc_speed"), true);
+}
+
+// One run per family, written with its plots (and a solution file for CommonRoad scenarios).
+void write_runs(const Context& c, const std::filesystem::path& file,
+                const std::filesystem::path& dir, bool solution) {
+  for (const Family fam : {Family::clothoid, Family::circular, Family::vh2008}) {
+    SimConfig cfg = c.base;
+    cfg.family = fam;
+    const Scenario sc = load_scenario(file, cfg, c.study.data_root);
+    const RunResult r = run_scenario(sc, cfg);
+    const std::filesystem::path run = dir / (sc.name + "_" + to_string(fam));
+    write_run(run, sc, cfg, r, true);
+    if (solution) write_file_atomic(run / "solution.xml", solution_xml(sc, cfg, r, "SM1"));
+  }
+}
+
+// Every CommonRoad scenario of the data root, per family, with a figure and a solution file.
+void real_data(const Context& c) {
+  const auto files =
+      scenario_list(dataset_path("commonroad/scenarios", c.study.data_root).string());
+  const std::vector<Family> fams = {Family::clothoid, Family::circular, Family::vh2008};
+  std::cout << "\n"
+            << write_comparison(c.out("real") / "commonroad",
+                                run_comparison(files, fams, c.base, c.study.data_root, 2), c.base,
+                                2);
+  for (const auto& f : files) write_runs(c, f, c.out("real") / "commonroad_runs", true);
+}
+
+}  // namespace
+
+void run_default_study(const DefaultStudy& study) {
+  Context c{study, SimConfig{}, std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/"};
+  c.base.fan = study.fan;
+  c.base.engine.engine = Engine::fast;
+  c.base.engine.off_bin = OffBin::nearest;
+  fans_and_engine(c);
+  compare_shipped(c);
+  const Paths roads = random_roads(c);
+  tune_short(c, roads);
+  tune_200x10(c, roads);
+  predict_moving(c);
+  sweeps(c);
+  real_data(c);
+  for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
+    write_runs(c, c.scenario(name), c.out("runs"), false);
+}
+
+}  // namespace tentacles::studies

@@ -1,0 +1,43 @@
+// Command-line flags from a parameter struct's field table: --name (with '-' for '_') per
+// field, its help and unit, and the default shown. The flag names come from the table, so the
+// command line, the scenario files and the results spell a field the same way.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <map>
+#include <string>
+#include <type_traits>
+
+#include "tentacles/field_table.hpp"
+
+namespace tentacles::cli {
+
+inline std::string flag_name(const char* field) {
+  std::string f = std::string("--") + field;
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
+// Adds one flag per field of `table`, bound to `target`; returns them by field name.
+template <class T>
+std::map<std::string, CLI::Option*> add_field_flags(CLI::App& cmd, const FieldTable<T>& table,
+                                                    T& target) {
+  std::map<std::string, CLI::Option*> out;
+  for (const Field<T>& f : table.fields) {
+    std::string help = f.help;
+    if (*f.unit) help += std::string(help.empty() ? "" : " ") + "[" + f.unit + "]";
+    std::visit(
+        [&](auto* v) {
+          using V = std::remove_pointer_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, bool>)
+            out[f.name] = cmd.add_flag(flag_name(f.name), *v, help);
+          else
+            out[f.name] = cmd.add_option(flag_name(f.name), *v, help)->capture_default_str();
+        },
+        f.in(target));
+  }
+  return out;
+}
+
+}  // namespace tentacles::cli
