@@ -9,6 +9,9 @@ add_executable(tentacles_tests
   test_simulation.cpp
   test_studies.cpp
   test_commonroad.cpp
+  test_geometry.cpp
+  test_tracking.cpp
+  test_scenario_io.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})
@@ -68,3 +71,7 @@ if(TENTACLES_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
   endforeach()
 endif()
+# The codebase's shape: functions of a screen, core files of at most 600 lines, a closed loop
+# that includes no file format.
+add_test(NAME code_shape COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_shape.py
+                                 ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""The shape the codebase keeps (issue 14): no C++ function in core/ or studies/ longer than
+100 lines, no core source file longer than 600, and a closed loop that knows no file format.
+
+Usage: code_shape.py SOURCE_DIR. Prints each breach and exits 1 if there is one.
+"""
+import pathlib
+import re
+import sys
+
+MAX_FUNCTION = 100
+MAX_CORE_FILE = 600
+
+
+def strip(src):
+    """Comments and string literals blanked, line count kept (braces inside them do not count)."""
+    src = re.sub(r'R"\((.*?)\)"', lambda m: '""' + "\n" * m.group(0).count("\n"), src, flags=re.S)
+    src = re.sub(r"/\*.*?\*/", lambda m: "\n" * m.group(0).count("\n"), src, flags=re.S)
+    src = re.sub(r"//[^\n]*", "", src)
+    src = re.sub(r'"(\\.|[^"\\\n])*"', '""', src)
+    return re.sub(r"'(\\.|[^'\\\n])'", "''", src)
+
+
+FUNCTION_OPEN = re.compile(r"\)\s*(const|noexcept|override|final|->\s*[\w:<>&*, ]+|\s)*$")
+CONTROL = re.compile(r"\b(if|for|while|switch|catch)\s*\(.*\)\s*$")
+
+
+def long_functions(path):
+    """(first line, length) of every outermost function body longer than MAX_FUNCTION."""
+    text = strip(path.read_text())
+    stack, line, out = [], 1, []
+    for i, ch in enumerate(text):
+        if ch == "\n":
+            line += 1
+        elif ch == "{":
+            before = text[max(0, i - 300):i].rstrip()
+            last = before.split("\n")[-1]
+            stack.append((bool(FUNCTION_OPEN.search(before)) and not CONTROL.search(last), line))
+        elif ch == "}" and stack:
+            is_function, start = stack.pop()
+            if is_function and not any(f for f, _ in stack) and line - start + 1 > MAX_FUNCTION:
+                out.append((start, line - start + 1))
+    return out
+
+
+def main():
+    root = pathlib.Path(sys.argv[1])
+    breaches = []
+    sources = sorted(root.glob("core/**/*.[ch]pp")) + sorted(root.glob("studies/**/*.[ch]pp"))
+    for f in sources:
+        rel = f.relative_to(root)
+        lines = f.read_text().count("\n")
+        if rel.parts[0] == "core" and f.suffix == ".cpp" and lines > MAX_CORE_FILE:
+            breaches.append(f"{rel}: {lines} lines (at most {MAX_CORE_FILE})")
+        for start, n in long_functions(f):
+            breaches.append(f"{rel}:{start}: a function of {n} lines (at most {MAX_FUNCTION})")
+    for f in ("core/include/tentacles/simulation.hpp", "core/src/simulation.cpp"):
+        if re.search(r'#include "tentacles/commonroad', (root / f).read_text()):
+            breaches.append(f"{f}: the closed loop includes a CommonRoad header")
+    for b in breaches:
+        print(b)
+    print(f"code_shape: {len(sources)} files, {len(breaches)} breach(es)")
+    return 1 if breaches else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
