@@ -24,6 +24,7 @@ Subcommand add_compare(CLI::App& app) {
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "runs in parallel (OpenMP)")->capture_default_str();
   add_sim_options(*cmd, o->sim);
+  add_params_option(*cmd, o->sim.params_file);
   return {cmd, [o] {
             if (o->jobs < 1 || o->jobs > 64)
               throw InputError("jobs = " + std::to_string(o->jobs) + " must be in [1, 64]");
@@ -32,7 +33,7 @@ Subcommand add_compare(CLI::App& app) {
             const auto files = studies::scenario_list(o->scenarios);
             const auto families = studies::family_list(o->families);
             const auto runs =
-                studies::run_comparison(files, families, base, o->sim.data_root, o->jobs);
+                studies::run_comparison(files, families, base, scenario_load(o->sim), o->jobs);
             std::cout << studies::write_comparison(o->out, runs, base, o->jobs);
             return 0;
           }};

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "field_flags.hpp"
 #include "run_output.hpp"
+#include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/json_io.hpp"
 #include "tentacles/lidar.hpp"
@@ -13,6 +14,7 @@
 #include "tentacles/provenance.hpp"
 #include "tentacles/reference_path.hpp"
 #include "tentacles/ros_map.hpp"
+#include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::cli {
 
@@ -29,7 +31,9 @@ struct PlanOptions {
   FanParams fan;
   PlannerParams planner;
   CloudParams cloud;
+  std::string params_file;              // --params: its fan and planner sections
   CLI::Option* sensor_height{nullptr};  // unset: the format's height
+  std::map<std::string, CLI::Option*> fan_flags, planner_flags;
 };
 
 void add_plan_options(CLI::App& cmd, PlanOptions& o) {
@@ -59,8 +63,10 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
   cmd.add_option("--figure", o.figure,
                  "also draw the grid, the fan and the chosen tentacle's zone (PNG), like Fig. 10");
   cmd.add_option("--camera", o.camera, "with --figure: a camera image to show beside the grid");
-  add_fan_param_options(cmd, o.fan);
-  add_field_flags(cmd, planner_fields(), o.planner);
+  o.fan_flags = add_field_flags(cmd, fan_fields(), o.fan);
+  o.planner_flags = add_field_flags(cmd, planner_fields(), o.planner);
+  cmd.add_option("--params", o.params_file,
+                 "params file: its fan and planner sections (flags given here still win)");
   // Point clouds: the ground and obstacle model (the sensor height defaults by format).
   o.sensor_height = add_field_flags(cmd, cloud_fields(), o.cloud).at("sensor_height");
 }
@@ -120,9 +126,23 @@ void print_table(const Fan& fan, const Decision& d) {
   }
 }
 
-int run_plan(const PlanOptions& o) {
+// The params file's fan and planner sections, under the flags given on the command line.
+void apply_params_file(PlanOptions& o) {
+  if (o.params_file.empty()) return;
+  ScenarioLoad load;
+  read_params_file(o.params_file, load);
+  SimConfig file;
+  file.fan = o.fan;
+  file.planner = o.planner;
+  apply_sections(load.params, "", o.params_file, file);
+  take_unflagged(fan_fields(), o.fan_flags, file.fan, o.fan);
+  take_unflagged(planner_fields(), o.planner_flags, file.planner, o.planner);
+}
+
+int run_plan(PlanOptions& o) {
   if (o.grid.empty() && o.pointcloud.empty())
     throw InputError("plan needs --grid MAP.yaml or --pointcloud FILE");
+  apply_params_file(o);
   const Family family = parse_family(o.family);
   EngineConfig ec;
   ec.engine = parse_engine(o.engine);

@@ -43,6 +43,18 @@ SimConfig make_config(const SimOptions& o) {
   return c;
 }
 
+void add_params_option(CLI::App& cmd, std::string& file) {
+  cmd.add_option("--params", file,
+                 "params file: JSON override sections (fan, planner, vehicle, ...) applied on top "
+                 "of each scenario's own; tune writes one as best_params.json");
+}
+
+ScenarioLoad scenario_load(const SimOptions& o) {
+  ScenarioLoad load(o.data_root);
+  if (!o.params_file.empty()) read_params_file(o.params_file, load);
+  return load;
+}
+
 void apply_cli_overrides(const SimOptions& o, SimConfig& c) {
   if (!o.sensor.empty()) {
     if (o.sensor != "map" && o.sensor != "lidar")
@@ -73,10 +85,11 @@ Subcommand add_simulate(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "with --out, skip the PNG plots");
   add_sim_options(*cmd, o->sim);
+  add_params_option(*cmd, o->sim.params_file);
   return {
       cmd, [o] {
         SimConfig cfg = make_config(o->sim);
-        const Scenario sc = load_scenario(o->scenario, cfg, o->sim.data_root);
+        const Scenario sc = load_scenario(o->scenario, cfg, scenario_load(o->sim));
         apply_cli_overrides(o->sim, cfg);
         if (!o->solution.empty() && !sc.commonroad)
           throw InputError("--solution: " + o->scenario + " is not a CommonRoad scenario (.xml)");

@@ -29,6 +29,7 @@ Subcommand add_sweep(CLI::App& app) {
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_flag("--no-plots", o->no_plots, "skip the PNG");
   add_sim_options(*cmd, o->sim);
+  add_params_option(*cmd, o->sim.params_file);
   return {
       cmd, [o] {
         std::vector<studies::SweepAxis> axes = {studies::parse_axis(o->param, o->range, "--range")};
@@ -44,7 +45,7 @@ Subcommand add_sweep(CLI::App& app) {
         SimConfig base = make_config(o->sim);
         apply_cli_overrides(o->sim, base);
         std::cout << studies::run_sweep(axes, studies::scenario_list(o->scenarios), base,
-                                        o->sim.data_root, o->jobs, o->out, !o->no_plots);
+                                        scenario_load(o->sim), o->jobs, o->out, !o->no_plots);
         return 0;
       }};
 }

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "tentacles/fan.hpp"
+#include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 
 namespace tentacles::cli {
@@ -26,12 +27,17 @@ Subcommand add_sweep(CLI::App& app);
 // The options every closed-loop command shares (simulate, compare, tune).
 struct SimOptions {
   std::string family{"clothoid"}, engine{"fast"}, off_bin{"nearest"}, sensor, controller, data_root;
+  std::string params_file;  // --params (simulate, compare, sweep)
   int threads{1};
   bool predict_moving{false};
   std::uint64_t seed{1};
 };
 void add_sim_options(CLI::App& cmd, SimOptions& o);
 SimConfig make_config(const SimOptions& o);
+// --params FILE: a params file applied on top of each scenario's own overrides.
+void add_params_option(CLI::App& cmd, std::string& file);
+// The data root and the params file, read and checked.
+ScenarioLoad scenario_load(const SimOptions& o);
 void apply_cli_overrides(const SimOptions& o, SimConfig& c);
 
 // One flag per fan parameter (e.g. --wheelbase, --lateral-accel-max), shared by every command

@@ -40,4 +40,19 @@ std::map<std::string, CLI::Option*> add_field_flags(CLI::App& cmd, const FieldTa
   return out;
 }
 
+// Copies into `to` the fields of `from` whose flags the command line did not give (a params
+// file gives the values, a flag on the command line still wins).
+template <class T>
+void take_unflagged(const FieldTable<T>& table, const std::map<std::string, CLI::Option*>& flags,
+                    const T& from, T& to) {
+  for (const Field<T>& f : table.fields) {
+    if (flags.count(f.name) && flags.at(f.name)->count() > 0) continue;
+    std::visit(
+        [](auto* a, auto* b) {
+          if constexpr (std::is_same_v<decltype(a), decltype(b)>) *b = *a;
+        },
+        f.in(from), f.in(to));
+  }
+}
+
 }  // namespace tentacles::cli

@@ -83,7 +83,7 @@ std::vector<Family> family_list(const std::string& arg) {
 
 std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& files,
                                        const std::vector<Family>& families, const SimConfig& base,
-                                       const std::string& data_root, int threads) {
+                                       const ScenarioLoad& data_root, int threads) {
   // Load (and validate) every scenario first: a bad file stops the study before any run.
   std::vector<Scenario> scenarios;
   std::vector<SimConfig> configs;

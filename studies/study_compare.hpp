@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 
 namespace tentacles::studies {
@@ -20,7 +21,7 @@ struct CompareRun {
 // Runs every (scenario, family) pair, in parallel over `threads` (OpenMP, one run a thread).
 std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& scenarios,
                                        const std::vector<Family>& families, const SimConfig& base,
-                                       const std::string& data_root, int threads);
+                                       const ScenarioLoad& data_root, int threads);
 
 // The three claims of the paper, each with its figures and a verdict.
 nlohmann::json check_claims(const std::vector<CompareRun>& runs);

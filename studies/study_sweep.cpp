@@ -47,7 +47,7 @@ SweepAxis parse_axis(const std::string& name, const std::string& range, const st
 
 std::string run_sweep(const std::vector<SweepAxis>& axes,
                       const std::vector<std::filesystem::path>& files, const SimConfig& base,
-                      const std::string& root, int jobs, const std::filesystem::path& dir,
+                      const ScenarioLoad& root, int jobs, const std::filesystem::path& dir,
                       bool plots) {
   const ScenarioSet set0 = load_set(files, base, root);
   const ObjectiveWeights w;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 
 namespace tentacles::studies {
@@ -23,7 +24,7 @@ SweepAxis parse_axis(const std::string& name, const std::string& range, const st
 // Writes DIR/sweep.csv and DIR/sweep.json (and, with plots, DIR/sweep.png); returns a summary line.
 std::string run_sweep(const std::vector<SweepAxis>& axes,
                       const std::vector<std::filesystem::path>& scenarios, const SimConfig& base,
-                      const std::string& data_root, int jobs, const std::filesystem::path& dir,
+                      const ScenarioLoad& data_root, int jobs, const std::filesystem::path& dir,
                       bool plots);
 
 }  // namespace tentacles::studies

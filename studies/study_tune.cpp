@@ -114,7 +114,7 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
 }
 
 ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
-                     const std::string& root) {
+                     const ScenarioLoad& root) {
   ScenarioSet l;
   for (const auto& f : files) {
     SimConfig c = base;
@@ -352,6 +352,21 @@ json tune_json(const TuneReport& r, const SimConfig& base) {
   return out;
 }
 
+// The tuned values as a params file (the override sections of a scenario): what
+// `simulate --params best_params.json` runs, on top of each scenario's own overrides.
+json best_params_json(const TuneReport& r, const SimConfig& base) {
+  json j = {{"provenance", provenance(r.o.jobs, r.o.seed, sim_config_json(base))}};
+  for (const TuneParam& q : r.p.params) {
+    if (q.name == "dc") j["fan"]["dc_scale"] = r.tuned.fan.dc_scale;
+    if (q.name == "Lc") j["fan"]["lc_scale"] = r.tuned.fan.lc_scale;
+    if (q.name[0] == 'a')  // the weights are normalised together: all three are written
+      j["planner"] = {
+          {"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}};
+  }
+  j["provenance"]["note"] = "tune " + r.o.algorithm + ": the best point, as override sections";
+  return j;
+}
+
 std::string tune_markdown(const TuneReport& r) {
   const auto& params = r.p.params;
   std::string md = "Algorithm " + r.o.algorithm + ", budget " + std::to_string(r.o.budget) +
@@ -407,7 +422,7 @@ const FieldTable<ObjectiveWeights>& objective_fields() {
 
 std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
                        const std::vector<std::filesystem::path>& test_files, const SimConfig& base,
-                       const TuneOptions& o, const std::string& root,
+                       const TuneOptions& o, const ScenarioLoad& root,
                        const std::filesystem::path& dir) {
   if (o.budget < 1 || o.budget > 100000) fail_value("budget", o.budget, "must be in [1, 100000]");
   if (o.jobs < 1 || o.jobs > 64) fail_value("jobs", o.jobs, "must be in [1, 64]");
@@ -443,6 +458,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   const std::string md = tune_markdown(r);
   if (mpi::is_root()) {  // under MPI every rank computed the same; rank 0 writes
     write_file_atomic(dir / "tune.json", tune_json(r, base).dump(1) + "\n");
+    write_file_atomic(dir / "best_params.json", best_params_json(r, base).dump(1) + "\n");
     write_file_atomic(dir / "tune.md", md);
     if (o.plots) run_plot_script("plot_tune.py", {dir.string()});
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tentacles/field_table.hpp"
+#include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 
 namespace tentacles::studies {
@@ -53,7 +54,7 @@ struct ScenarioSet {
   std::vector<SimConfig> configs;  // each scenario's own overrides on top of the base
 };
 ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
-                     const std::string& data_root);
+                     const ScenarioLoad& data_root);
 double evaluate(const TuneProblem& p, const std::vector<double>& x, const ScenarioSet& set,
                 const ObjectiveWeights& w, int jobs, std::vector<ScenarioTerms>& terms);
 
@@ -68,10 +69,11 @@ struct TuneOptions {
 };
 
 // Runs the study: writes DIR/log.csv (one row an evaluation, appended as it completes),
-// DIR/tune.json and DIR/tune.md; returns the markdown.
+// DIR/tune.json, DIR/tune.md and DIR/best_params.json (the best point as a params file for
+// --params); returns the markdown.
 std::string run_tuning(const TuneProblem& problem, const std::vector<std::filesystem::path>& train,
                        const std::vector<std::filesystem::path>& test, const SimConfig& base,
-                       const TuneOptions& options, const std::string& data_root,
+                       const TuneOptions& options, const ScenarioLoad& data_root,
                        const std::filesystem::path& dir);
 
 }  // namespace tentacles::studies

@@ -233,6 +233,25 @@ targs2 = ["tune", "--train", short, "--test", short, "--params", "a0,a2,Lc", "--
 check(run(*targs2).returncode == 0, "tune again")
 t2 = json.load(open(os.path.join(tdir2, "tune.json")))
 check(t2["params"] == t["params"] and t2["train"] == t["train"] and t2["test"] == t["test"], "the same seed gives the same result twice")
+# best_params.json: the best point as a params file; simulate --params reproduces the objective.
+best = os.path.join(tdir2, "best_params.json")
+bp = json.load(open(best))
+check(set(bp) == {"provenance", "planner", "fan"} and set(bp["fan"]) == {"lc_scale"}, f"best_params sections: {sorted(bp)}")
+r = run("simulate", "--scenario", short, "--params", best, "--json")
+check(r.returncode == 0, f"simulate --params: {r.stderr}")
+m = json.loads(r.stdout)
+dur = json.load(open(short)).get("duration", 60.0)
+obj = (1000.0 if m["collision"] or not m["completed"] else 0.0) + m["rms_lateral_error"] + m["rms_steer"] + \
+    m["rms_steering_rate"] + 0.1 * m["rms_accel"] + 0.1 * m["rms_jerk"] + m["time"] / dur
+check(abs(obj - t2["train"]["best"]) <= 1e-9 * max(1.0, abs(obj)), f"simulate --params best_params.json gives the tuned objective: {obj} vs {t2['train']['best']}")
+check(m["provenance"]["config"]["fan"]["lc_scale"] == bp["fan"]["lc_scale"], "the params file's value is recorded")
+badp = os.path.join(tmp, "badparams.json")
+for text, frag in [('{"fan": {"nope": 1}}', "/fan/nope"), ('{"wheels": {}}', "/wheels"), ('{"planner": {"a0": -1}}', "/planner/a0"), ('[1]', "must be an object")]:
+    open(badp, "w").write(text)
+    r = run("simulate", "--scenario", short, "--params", badp)
+    check(r.returncode == 2 and "badparams.json" in r.stderr and frag in r.stderr, f"bad params file {text}: {r.stderr.strip()}")
+r = run("simulate", "--scenario", short, "--params", os.path.join(tmp, "missing.json"))
+check(r.returncode == 2 and "missing.json" in r.stderr, "missing params file")
 check(run("tune", "--train", short, "--test", short, "--algorithm", "NOPE", "--out", tdir).returncode == 2, "tune: bad algorithm")
 check(run("tune", "--train", short, "--test", short, "--params", "a9", "--out", tdir).returncode == 2, "tune: bad param")
 

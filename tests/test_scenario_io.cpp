@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "mpi_runs.hpp"
 #include "run_output.hpp"
@@ -227,6 +228,76 @@ TEST(Metrics, PercentileTakesTheElementAtTheQuantile) {
   EXPECT_EQ(percentile(v, 0.0), 1.0);
   EXPECT_EQ(percentile(v, 1.0), 10.0);
   EXPECT_EQ(percentile({}, 0.5), 0.0);
+}
+
+}  // namespace
+}  // namespace tentacles
+
+namespace tentacles {
+namespace {
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+// A short road with an obstacle; `sections` are written into the scenario itself.
+std::string short_scenario(const std::string& sections) {
+  return R"({"name": "p", "duration": 8, "road": {"centerline": [[0, 0], [80, 0]]},
+    "obstacles": [{"shape": "circle", "center": [25, 0.5], "radius": 1}],
+    "ego": {"speed": 6}, "target_speed": 6)" +
+         sections + "}";
+}
+
+TEST(ParamsFile, EqualsTheSameOverridesWrittenInTheScenario) {
+  const auto dir = testing::temp_dir("params");
+  const std::string sections = R"("planner": {"a0": 0.3, "a2": 0.6}, "fan": {"dc_scale": 1.1},
+    "controller": {"preview_time": 0.8})";
+  write_text(dir / "inside.json", short_scenario(", " + sections));
+  write_text(dir / "plain.json", short_scenario(R"(, "planner": {"a1": 0.4})"));
+  write_text(dir / "params.json", "{" + sections + "}");
+  ScenarioLoad load;
+  read_params_file((dir / "params.json").string(), load);
+  SimConfig inside, outside;
+  const Scenario a = load_scenario(dir / "inside.json", inside);
+  const Scenario b = load_scenario(dir / "plain.json", outside, load);
+  inside.planner.a1 = 0.4;  // the plain scenario's own override, kept under the file's
+  EXPECT_EQ(sim_config_json(inside), sim_config_json(outside));
+  inside.engine.engine = outside.engine.engine = Engine::fast;
+  const RunResult ra = simulate(a, inside), rb = simulate(b, outside);
+  ASSERT_EQ(ra.rows.size(), rb.rows.size());
+  for (std::size_t k = 0; k < ra.rows.size(); ++k) {
+    EXPECT_EQ(ra.rows[k].x, rb.rows[k].x);
+    EXPECT_EQ(ra.rows[k].selected, rb.rows[k].selected);
+  }
+}
+
+TEST(ParamsFile, ItsSectionsApplyOnTopOfTheScenarios) {
+  const auto dir = testing::temp_dir("params_top");
+  write_text(dir / "s.json", short_scenario(R"(, "planner": {"a0": 0.9, "a1": 0.05})"));
+  write_text(dir / "p.json", R"({"planner": {"a0": 0.2}, "provenance": {"git_sha": "x"}})");
+  ScenarioLoad load;
+  read_params_file((dir / "p.json").string(), load);
+  SimConfig c;
+  load_scenario(dir / "s.json", c, load);
+  EXPECT_EQ(c.planner.a0, 0.2);   // the file's
+  EXPECT_EQ(c.planner.a1, 0.05);  // the scenario's
+}
+
+TEST(ParamsFile, BadFilesNameTheFileAndThePlace) {
+  const auto dir = testing::temp_dir("params_bad");
+  auto refuse = [&](const std::string& text, const std::string& fragment) {
+    write_text(dir / "bad.json", text);
+    ScenarioLoad load;
+    testing::expect_input_error([&] { read_params_file((dir / "bad.json").string(), load); },
+                                fragment);
+  };
+  refuse(R"({"fan": {"t0": "7"}})", "bad.json: /fan/t0 = \"7\": must be a number");
+  refuse(R"({"fan": {"count": 0}})", "bad.json: /fan/count = 0: must be in [2, 10001]");
+  refuse(R"({"road": {}})", "bad.json: /road = {}: unknown key");
+  refuse("", "bad.json: empty file");
+  ScenarioLoad load;
+  testing::expect_input_error([&] { read_params_file((dir / "none.json").string(), load); },
+                              "none.json");
 }
 
 }  // namespace

@@ -38,6 +38,40 @@ TEST(ReferenceTracker, FollowsAMovingPointAroundAClosedReference) {
   EXPECT_NEAR(end.s, 399.5, 1e-9);
 }
 
+TEST(ReferenceTracker, LocalWindowIsInTheVehicleFrameAndWrapsForward) {
+  ReferenceTracker t(square(), true);
+  // Along the last side, heading −y, 20 m before the closing corner (0, 0).
+  for (double y = 99.5; y >= 20.0; y -= 0.5) t.project({0, y});
+  const Pose2 pose{0, 20, -std::numbers::pi / 2};
+  const ReferencePath w = t.local_window(pose, 10.0, 30.0);
+  ASSERT_GE(w.points.size(), 2u);
+  // The projection's segment starts at (0, 21), 1 m behind the car. The window starts 10 m
+  // before that and runs on across the corner onto the first side, to the first vertex more
+  // than 30 m past it.
+  EXPECT_NEAR(w.points.front().x(), -11.0, 1e-9);
+  EXPECT_NEAR(w.points.front().y(), 0.0, 1e-9);
+  EXPECT_NEAR(w.points.back().x(), 20.0, 1e-9);  // the corner, 20 m ahead ...
+  EXPECT_NEAR(w.points.back().y(), 10.0, 1e-9);  // ... and 10 m along the first side (left)
+  EXPECT_EQ(w.points.size(), 42u);  // every metre from 11 m behind to 30 m past the vertex
+}
+
+TEST(ReferenceTracker, LocalWindowOnAnOpenLineStopsAtItsEnds) {
+  ReferencePath r;
+  for (int k = 0; k <= 200; ++k) r.points.push_back({double(k), 0.0});
+  ReferenceTracker t(r, false);
+  t.project({50.3, 0.2});
+  ReferencePath w = t.local_window(Pose2{50.3, 0.2, 0}, 10.0, 30.0);
+  EXPECT_NEAR(w.points.front().x(), 40.0 - 50.3, 1e-9);  // 10 m before vertex 50
+  EXPECT_NEAR(w.points.back().x(), 81.0 - 50.3, 1e-9);   // the first vertex past 80
+  t.project({198.5, 0});
+  w = t.local_window(Pose2{198.5, 0, 0}, 10.0, 30.0);
+  EXPECT_NEAR(w.points.back().x(), 1.5, 1e-9);  // the line's end
+  t.project({2, 0});  // a hint far back: the window search runs from there
+  t.project({0.5, 0});
+  w = t.local_window(Pose2{0.5, 0, 0}, 10.0, 30.0);
+  EXPECT_NEAR(w.points.front().x(), -0.5, 1e-9);  // the line's start
+}
+
 TEST(TrackedPath, ProjectsWithSignAndInterpolatesBeyondTheEnd) {
   // A straight tentacle of 20 m from a pose heading +x at (5, 5).
   const TrackedPath path =

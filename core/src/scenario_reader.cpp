@@ -257,12 +257,39 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
   return s;
 }
 
+void read_params_file(const std::string& path, ScenarioLoad& load) {
+  const std::string text = read_file(path, std::size_t(1) << 24);
+  if (text.empty()) throw InputError(path + ": empty file");
+  json j = parse_json_strict(text, path);
+  std::set<std::string> keys = config_sections();
+  keys.insert("provenance");  // how the file was made (tune's best_params.json), not applied
+  JsonReader{path}.keys(j, "", keys);
+  j.erase("provenance");
+  SimConfig probe;  // refuses unknown fields and bad values now, before any run
+  apply_sections(j, "", path, probe);
+  load.params_file = path;
+  load.params = std::move(j);
+}
+
 Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
-                       const std::string& data_root_flag) {
-  if (path.extension() == ".xml") return load_commonroad(path);
-  const std::string text = read_file(path, std::size_t(1) << 28);
-  if (text.empty()) throw InputError(path.string() + ": empty file");
-  return parse_scenario(text, path.string(), config, path.parent_path(), data_root_flag);
+                       const ScenarioLoad& load) {
+  Scenario s;
+  if (path.extension() == ".xml") {
+    s = load_commonroad(path);
+  } else {
+    const std::string text = read_file(path, std::size_t(1) << 28);
+    if (text.empty()) throw InputError(path.string() + ": empty file");
+    s = parse_scenario(text, path.string(), config, path.parent_path(), load.data_root);
+  }
+  if (!load.params.is_null()) {
+    apply_sections(load.params, "", load.params_file, config);
+    try {
+      validate(config);
+    } catch (const InputError& e) {
+      throw InputError(load.params_file + " on " + path.string() + ": " + e.what());
+    }
+  }
+  return s;
 }
 
 }  // namespace tentacles

@@ -18,8 +18,9 @@ class ReferenceTracker {
   // The projection of p, searched within kWindow segments of the last one (everywhere the first
   // time); it becomes the new hint.
   Polyline::Projection project(const Vec2& p);
-  // The reference from `behind` metres before the last projection's vertex to `ahead` metres
-  // after it, in the frame of `pose`, wrapping on a closed reference.
+  // The reference from `behind` metres before the last projection's segment start to the first
+  // vertex more than `ahead` metres after it, in the frame of `pose`, wrapping on a closed
+  // reference.
   ReferencePath local_window(const Pose2& pose, double behind, double ahead) const;
 
   static constexpr std::size_t kWindow = 60;  // segments searched on either side of the hint

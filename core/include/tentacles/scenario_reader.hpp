@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "tentacles/scenario.hpp"
@@ -11,11 +12,25 @@
 
 namespace tentacles {
 
+// How scenario files are read: where the datasets are, and a params file whose sections
+// (config_json.hpp) apply on top of each scenario's own overrides.
+struct ScenarioLoad {
+  ScenarioLoad(std::string data_root_flag = "") : data_root(std::move(data_root_flag)) {}
+  ScenarioLoad(const char* data_root_flag) : data_root(data_root_flag) {}
+  std::string data_root;    // the --data-root flag (else the environment, else the default)
+  std::string params_file;  // empty: none
+  nlohmann::json params;    // its sections
+};
+
+// Reads a params file (a JSON object of override sections; unknown keys and values that break a
+// field's rule are errors naming the file and the JSON pointer) into `load`.
+void read_params_file(const std::string& path, ScenarioLoad& load);
+
 // Reads a scenario (.json, or CommonRoad .xml); its override sections (config_json.hpp)
-// override `config` by field name. Relative paths resolve against the scenario's folder, else
-// the data root ("track_csv", "map").
+// override `config` by field name, then the params file's. Relative paths resolve against the
+// scenario's folder, else the data root ("track_csv", "map").
 Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
-                       const std::string& data_root_flag = "");
+                       const ScenarioLoad& load = {});
 Scenario parse_scenario(const std::string& text, const std::string& source, SimConfig& config,
                         const std::filesystem::path& base_dir,
                         const std::string& data_root_flag = "");
