@@ -23,6 +23,7 @@ add_library(tentacles_core
   src/drivable_area.cpp
   src/collision.cpp
   src/run_metrics.cpp
+  src/speed_policy.cpp
   src/simulation.cpp
   src/run.cpp
   src/field_table.cpp

@@ -12,6 +12,7 @@ add_executable(tentacles_tests
   test_geometry.cpp
   test_tracking.cpp
   test_scenario_io.cpp
+  test_speed_policy.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})

@@ -7,8 +7,8 @@ namespace tentacles {
 using nlohmann::json;
 
 const std::set<std::string>& config_sections() {
-  static const std::set<std::string> s{"fan",    "planner",    "vehicle",   "controller",
-                                       "sensor", "prediction", "simulation"};
+  static const std::set<std::string> s{"fan",    "planner",    "vehicle",      "controller",
+                                       "sensor", "prediction", "speed_policy", "simulation"};
   return s;
 }
 
@@ -24,6 +24,7 @@ void apply_sections(const json& j, const std::string& ptr, const std::string& so
   section(controller_fields(), c.controller);
   section(sensor_fields(), c.sensor);
   section(prediction_fields(), c.prediction);
+  section(speed_fields(), c.speed);
   section(simulation_fields(), c);
 }
 
@@ -40,6 +41,7 @@ json sim_config_json(const SimConfig& c) {
   j["controller"] = to_json(controller_fields(), c.controller);
   j["sensor"] = to_json(sensor_fields(), c.sensor);
   j["prediction"] = to_json(prediction_fields(), c.prediction);
+  j["speed_policy"] = to_json(speed_fields(), c.speed);
   j["seed"] = c.seed;
   return j;
 }

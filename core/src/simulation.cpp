@@ -9,6 +9,7 @@
 #include "tentacles/error.hpp"
 #include "tentacles/fallback_brake.hpp"
 #include "tentacles/reference_tracker.hpp"
+#include "tentacles/speed_policy.hpp"
 
 namespace tentacles {
 
@@ -31,6 +32,7 @@ void validate(const SimConfig& c) {
   validate(c.controller);
   validate(c.sensor);
   validate(c.prediction);
+  validate(c.speed);
   check_fields(simulation_fields(), c);
   if (c.controller.period < c.vehicle.step)
     fail_value("controller period", c.controller.period,
@@ -77,8 +79,10 @@ Clock make_clock(const Scenario& sc, const SimConfig& cfg) {
 // What one planning cycle leaves for the control steps until the next.
 struct Plan {
   Decision decision;
-  TrackedPath path;   // the chosen tentacle, world frame
-  double brake{0.0};  // [m/s²]
+  TrackedPath path;      // the chosen tentacle, world frame
+  double brake{0.0};     // [m/s²]
+  SpeedCommand speed;    // what the speed command moves toward (the adaptive policy)
+  bool searched{false};  // the tentacle came from the speed search
 };
 
 PlannedSnapshot snapshot(double t, const Pose2& pose, const Decision& d, const Fan& fan) {
@@ -107,19 +111,63 @@ struct Cycle {
     // The grid is filled only where the planner reads it (the decision is the same, tested).
     const CellBox region =
         cfg.rasterize_full ? CellBox::all(sensor.spec()) : planner.reach(v, steer);
-    OccupancyGrid grid = sensor.sense(sc.world, t, pose, region, cfg.seed + c);
-    add_predicted_obstacles(grid, sc.world, t, pose, region, cfg.prediction);
-    const BitGrid bits = pack(grid);
     const ReferencePath local = ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0);
-    const auto t0 = std::chrono::steady_clock::now();
     Plan p;
-    p.decision = planner.plan(bits, v, steer, local);
+    const BitGrid bits = grid(c, t, pose, region);
+    p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
+    const bool adaptive = cfg.speed.mode == "adaptive";
+    if (adaptive && p.decision.fallback) search(c, t, pose, v, steer, region, local, acc, p);
+    p.path =
+        TrackedPath::from_tentacle(planner.fan().tentacles[p.decision.selected].path, pose, 0.25);
+    p.brake = fallback_brake(p.decision, cfg.vehicle);
+    if (!adaptive)
+      p.speed = {sc.target_speed, SpeedReason::target};
+    else if (p.decision.fallback)
+      p.speed = {0.0, SpeedReason::fallback};
+    else if (!p.searched)
+      p.speed = adaptive_speed(cfg.speed, sc.target_speed, p.decision, p.path, local, v);
+    return p;
+  }
+
+  // The packed ego grid at time t inside `region`, predicted obstacles added.
+  BitGrid grid(std::size_t c, double t, const Pose2& pose, const CellBox& region) {
+    OccupancyGrid g = sensor.sense(sc.world, t, pose, region, cfg.seed + c);
+    add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction);
+    return pack(g);
+  }
+
+  // Runs one planning call, its time added to the planning latency.
+  template <class F>
+  Decision timed(MetricsAccumulator& acc, F&& plan) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Decision d = plan();
     acc.add_latency(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-    const Tentacle& chosen = planner.fan().tentacles[p.decision.selected];
-    p.path = TrackedPath::from_tentacle(chosen.path, pose, 0.25);
-    p.brake = fallback_brake(p.decision, cfg.vehicle);
-    return p;
+    return d;
+  }
+
+  // Nothing navigable at v: the lower speeds, highest first, down to the creep speed, on a grid
+  // that holds every one of their reaches. The first navigable one is taken, and the speed
+  // command falls toward it; none leaves the fallback decision (the paper's brake).
+  void search(std::size_t c, double t, const Pose2& pose, double v, double steer, CellBox region,
+              const ReferencePath& local, MetricsAccumulator& acc, Plan& p) {
+    const SpeedPolicyParams& sp = cfg.speed;
+    std::vector<double> speeds;
+    for (double s = v - sp.search_step; s > sp.creep_speed + 1e-9; s -= sp.search_step)
+      speeds.push_back(s);
+    if (v > sp.creep_speed + 1e-9) speeds.push_back(sp.creep_speed);
+    if (speeds.empty()) return;
+    for (const double s : speeds) region.include(planner.reach(s, steer));
+    const BitGrid bits = grid(c, t, pose, region);
+    for (const double s : speeds) {
+      Decision d = timed(acc, [&] { return planner.plan(bits, s, steer, local); });
+      if (d.fallback) continue;
+      p.decision = std::move(d);
+      p.speed = {s, SpeedReason::search};
+      p.searched = true;
+      return;
+    }
+    p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });  // its fan again
   }
 };
 
@@ -187,12 +235,14 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   MetricsAccumulator acc(st, clock.dt);
   Cycle cycle{sc, cfg, sensor, planner, ref};
   Plan plan;
+  double v_cmd = st.vx;  // the adaptive policy's speed command, ramped at comfort rates
   for (std::size_t c = 0; c < clock.controls; ++c) {
     const double t = static_cast<double>(c) * clock.dt;
     const Pose2 pose{st.x, st.y, st.psi};
     if (c % static_cast<std::size_t>(clock.controls_per_plan) == 0) {  // 1, 2: sense, plan
       plan = cycle.run(c, t, st, acc);
       m.fallback_cycles += plan.decision.fallback;
+      m.search_cycles += plan.searched;
       ++m.plan_cycles;
       if (cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
         out.snapshots.push_back(snapshot(t, pose, plan.decision, planner.fan()));
@@ -216,8 +266,11 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     if (progress.over(t, st, m)) break;
     // 6. step
     const double x0 = st.x, y0 = st.y;
+    v_cmd =
+        plan.decision.fallback ? st.vx : ramp_speed(cfg.speed, v_cmd, plan.speed.speed, clock.dt);
+    const double v_target = cfg.speed.mode == "adaptive" ? v_cmd : sc.target_speed;
     for (int k = 0; k < clock.steps_per_control; ++k)
-      st = step_vehicle(st, cfg.vehicle, steer_cmd, sc.target_speed, plan.brake);
+      st = step_vehicle(st, cfg.vehicle, steer_cmd, v_target, plan.brake);
     m.distance += std::hypot(st.x - x0, st.y - y0);
     m.time = t + clock.dt;
   }

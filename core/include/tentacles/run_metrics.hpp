@@ -45,6 +45,7 @@ struct RunMetrics {
   double rms_accel{0};                                // [m/s²]
   double rms_steer{0};                                // [rad]
   int fallback_cycles{0};
+  int search_cycles{0};  // cycles whose tentacle came from the speed search (adaptive policy)
   int plan_cycles{0};
   double latency_p50_us{0}, latency_p99_us{0}, latency_max_us{0};  // planning only
   double wall_seconds{0};                                          // real time of the run
@@ -95,6 +96,7 @@ void for_each_metric(Metrics& m, F&& f) {
   f(MetricField{"rms_accel", nullptr, nullptr, S::always}, m.rms_accel);
   f(MetricField{"rms_steer", nullptr, nullptr, S::always}, m.rms_steer);
   f(MetricField{"fallback_cycles", "fallback_cycles", "%d", S::always}, m.fallback_cycles);
+  f(MetricField{"search_cycles", nullptr, nullptr, S::always}, m.search_cycles);
   f(MetricField{"plan_cycles", nullptr, nullptr, S::always}, m.plan_cycles);
   f(MetricField{"planning_latency_us/p50", "latency_p50_us", "%.1f", S::always}, m.latency_p50_us);
   f(MetricField{"planning_latency_us/p99", "latency_p99_us", "%.1f", S::always}, m.latency_p99_us);

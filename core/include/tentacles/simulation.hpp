@@ -2,8 +2,9 @@
 //   1. sense    every plan period (100 ms): the ego grid at time t, from the world or the
 //               simulated LIDAR, only inside the planner's reach (sensing.hpp);
 //   2. plan     on that grid, with the reference window around the car (planner.hpp,
-//               reference_tracker.hpp); the chosen tentacle is fixed in the world frame, and
-//               fallback brakes (fallback_brake.hpp);
+//               reference_tracker.hpp); the chosen tentacle is fixed in the world frame; the
+//               speed policy sets the speed, searching lower speeds where nothing is navigable
+//               (speed_policy.hpp), and fallback brakes (fallback_brake.hpp);
 //   3. track    the fixed tentacle: the steering command (tracking.hpp);
 //   4. check    the footprint against obstacles, road edge and map: one collision event
 //               (collision.hpp, drivable_area.hpp);
@@ -23,6 +24,7 @@
 #include "tentacles/run_metrics.hpp"
 #include "tentacles/scenario.hpp"
 #include "tentacles/sensing.hpp"
+#include "tentacles/speed_policy.hpp"
 #include "tentacles/tracking.hpp"
 #include "tentacles/vehicle.hpp"
 
@@ -37,6 +39,7 @@ struct SimConfig {
   ControllerParams controller;
   SensorParams sensor;
   PredictionParams prediction;
+  SpeedPolicyParams speed;
   double plan_period{0.1};  // [s] the paper's LIDAR period
   std::uint64_t seed{1};    // LIDAR noise
   int snapshot_every{20};   // keep every n-th planned fan for the plots (0: none)

@@ -1,0 +1,104 @@
+#include "tentacles/speed_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tentacles/error.hpp"
+
+namespace tentacles {
+
+const FieldTable<SpeedPolicyParams>& speed_fields() {
+  using P = SpeedPolicyParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "speed_policy",
+      {field("mode", &P::mode, "", "constant | adaptive", R::one_of({"constant", "adaptive"})),
+       field("lateral_accel_max", &P::lateral_accel_max, "m/s^2", "v_curve = sqrt(a/|kappa|)",
+             R::positive()),
+       field("comfort_decel", &P::comfort_decel, "m/s^2", "v_stop and the command's fall",
+             R::positive()),
+       field("comfort_accel", &P::comfort_accel, "m/s^2", "the command's rise", R::positive()),
+       field("stop_margin", &P::stop_margin, "m", "v_stop stops this far before an obstacle",
+             R::non_negative()),
+       field("creep_speed", &P::creep_speed, "m/s", "the lowest speed searched; restarts",
+             R::positive()),
+       field("search_step", &P::search_step, "m/s", "between the speeds searched",
+             R::range(0.05, 30.0)),
+       field("preview_time", &P::preview_time, "s",
+             "reference bends read out to the braking distance plus this", R::non_negative())}};
+  return t;
+}
+
+void validate(const SpeedPolicyParams& p) {
+  check_fields(speed_fields(), p);
+}
+
+std::string to_string(SpeedReason r) {
+  switch (r) {
+    case SpeedReason::target:
+      return "target";
+    case SpeedReason::curve:
+      return "curve";
+    case SpeedReason::stop:
+      return "stop";
+    case SpeedReason::creep:
+      return "creep";
+    case SpeedReason::search:
+      return "search";
+    case SpeedReason::fallback:
+      return "fallback";
+  }
+  return "?";
+}
+
+double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, double v) {
+  const std::vector<Vec2>& pts = ref.points;
+  const double reach = v * v / (2.0 * p.comfort_decel) + p.preview_time * v + kChord;
+  // From the first point ahead of the car; s is the distance driven to reach each point.
+  std::size_t i = 0;
+  while (i < pts.size() && pts[i].x() <= 0.0) ++i;
+  double limit = INFINITY, s = i < pts.size() ? pts[i].norm() : 0.0;
+  for (; i < pts.size() && s <= reach; ++i) {
+    // A chord back and a chord on from point i.
+    std::size_t a = i, c = i;
+    while (a > 0 && (pts[i] - pts[a]).norm() < kChord) --a;
+    while (c + 1 < pts.size() && (pts[c] - pts[i]).norm() < kChord) ++c;
+    const Vec2 u = pts[i] - pts[a], w = pts[c] - pts[i];
+    const double lu = u.norm(), lw = w.norm(), lc = (pts[c] - pts[a]).norm();
+    if (lu >= kChord && lw >= kChord && lc > 0.0) {
+      const double kappa = 2.0 * std::abs(u.x() * w.y() - u.y() * w.x()) / (lu * lw * lc);
+      if (kappa > 0.0)
+        limit = std::min(limit, std::sqrt(p.lateral_accel_max / kappa + 2.0 * p.comfort_decel * s));
+    }
+    if (i + 1 < pts.size()) s += (pts[i + 1] - pts[i]).norm();
+  }
+  return limit;
+}
+
+SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, const Decision& d,
+                            const TrackedPath& path, const ReferencePath& reference, double v) {
+  SpeedCommand c{target, SpeedReason::target};
+  const double v_bend = reference_speed(p, reference, v);
+  if (v_bend < c.speed) c = {v_bend, SpeedReason::curve};
+  double kappa = 0.0;
+  for (const double k : path.kappa) kappa = std::max(kappa, std::abs(k));
+  if (kappa > 0.0) {
+    const double v_curve = std::sqrt(p.lateral_accel_max / kappa);
+    if (v_curve < c.speed) c = {v_curve, SpeedReason::curve};
+  }
+  const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
+  if (free) {
+    const double v_stop = std::sqrt(2.0 * p.comfort_decel * std::max(0.0, *free - p.stop_margin));
+    if (v_stop < c.speed) c = {v_stop, SpeedReason::stop};
+  }
+  // The planner found this tentacle navigable: creeping along it is safe, and keeps a stopped
+  // car from waiting for ever in front of what it can drive around.
+  if (c.speed < p.creep_speed && target >= p.creep_speed) c = {p.creep_speed, SpeedReason::creep};
+  return c;
+}
+
+double ramp_speed(const SpeedPolicyParams& p, double now, double goal, double dt) {
+  return std::clamp(goal, now - p.comfort_decel * dt, now + p.comfort_accel * dt);
+}
+
+}  // namespace tentacles

@@ -1,0 +1,122 @@
+// The adaptive speed policy: its limits, the speed search in place of the dead stop, and the
+// restart once a way is free; the constant policy leaves the paper's runs as they were.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/simulation.hpp"
+#include "tentacles/speed_policy.hpp"
+#include "test_support.hpp"
+
+namespace tentacles {
+namespace {
+
+TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
+  SpeedPolicyParams p;
+  Decision d;
+  d.selected = 0;
+  d.records.resize(1);
+  TrackedPath straight;
+  straight.kappa = {0.0, 0.0};
+  const ReferencePath line{{{-10, 0}, {200, 0}}};
+  EXPECT_EQ(adaptive_speed(p, 8.0, d, straight, line, 8.0).speed, 8.0);  // nothing limits
+  d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = sqrt(2·2·9) = 6
+  SpeedCommand c = adaptive_speed(p, 8.0, d, straight, line, 8.0);
+  EXPECT_DOUBLE_EQ(c.speed, 6.0);
+  EXPECT_EQ(c.reason, SpeedReason::stop);
+  TrackedPath bend;
+  bend.kappa = {0.0, 0.12};  // v_curve = sqrt(3/0.12) = 5
+  c = adaptive_speed(p, 8.0, d, bend, line, 8.0);
+  EXPECT_DOUBLE_EQ(c.speed, 5.0);
+  EXPECT_EQ(c.reason, SpeedReason::curve);
+  d.records[0].obstacle_distance = 2.1;  // almost nothing free, but the tentacle is navigable
+  c = adaptive_speed(p, 8.0, d, straight, line, 8.0);
+  EXPECT_EQ(c.speed, p.creep_speed);
+  EXPECT_EQ(c.reason, SpeedReason::creep);
+}
+
+TEST(SpeedPolicy, ABendAheadLimitsTheSpeedByTheDistanceToIt) {
+  SpeedPolicyParams p;
+  // Straight for 40 m, then an arc of radius 12 m (a_lat 3: 6 m/s there).
+  ReferencePath r;
+  for (double x = -10; x <= 40; x += 1) r.points.push_back({x, 0});
+  for (int k = 1; k <= 40; ++k) {
+    const double a = k * 0.05;
+    r.points.push_back({40 + 12 * std::sin(a), 12 - 12 * std::cos(a)});
+  }
+  const double v = reference_speed(p, r, 10.0);
+  // Reachable from 6 m/s at the bend by braking at 2 m/s² over about 40 m: sqrt(36 + 160) = 14.
+  EXPECT_NEAR(v, 14.0, 0.7);
+  EXPECT_GT(reference_speed(p, r, 3.0), 6.0);  // at 3 m/s the bend lies beyond the look-ahead
+  EXPECT_EQ(reference_speed(p, ReferencePath{{{-10, 0}, {100, 0}}}, 10.0), INFINITY);
+}
+
+TEST(SpeedPolicy, TheCommandRampsAtComfortRates) {
+  SpeedPolicyParams p;
+  EXPECT_DOUBLE_EQ(ramp_speed(p, 10.0, 0.0, 0.1), 10.0 - 0.1 * p.comfort_decel);
+  EXPECT_DOUBLE_EQ(ramp_speed(p, 0.0, 10.0, 0.1), 0.1 * p.comfort_accel);
+  EXPECT_DOUBLE_EQ(ramp_speed(p, 5.0, 5.01, 0.1), 5.01);
+}
+
+// A 7 m road with a 2 m obstacle leaving a 3.3 m gap: narrower than the clothoid zone at 6 m/s
+// (3.44 m), wide enough below about 4 m/s.
+const char* kGapRoad = R"({"name": "gap", "duration": 60,
+  "road": {"centerline": [[0, 0], [150, 0]], "width_left": 3.5, "width_right": 3.5},
+  "obstacles": [{"shape": "circle", "center": [60, -0.8], "radius": 1.0}],
+  "ego": {"speed": 6}, "target_speed": 6})";
+
+RunResult run_text(const std::string& text, const std::string& mode) {
+  SimConfig c;
+  c.engine.engine = Engine::fast;
+  c.engine.off_bin = OffBin::nearest;
+  const Scenario s = parse_scenario(text, "gap.json", c, ".");
+  c.speed.mode = mode;
+  c.snapshot_every = 0;
+  return simulate(s, c);
+}
+
+TEST(SpeedSearch, SlowsToPassInsteadOfBrakingInFallback) {
+  const RunResult constant = run_text(kGapRoad, "constant");
+  EXPECT_GT(constant.metrics.fallback_cycles, 0);  // the paper's behaviour: it brakes to slow
+  const RunResult adaptive = run_text(kGapRoad, "adaptive");
+  EXPECT_TRUE(adaptive.metrics.completed);
+  EXPECT_FALSE(adaptive.metrics.collision);
+  EXPECT_EQ(adaptive.metrics.fallback_cycles, 0);  // the lower speeds always had a way
+  EXPECT_GT(adaptive.metrics.search_cycles, 0);
+  double v_min = INFINITY;  // it slowed down to pass, without stopping
+  for (const TrajectoryRow& r : adaptive.rows) v_min = std::min(v_min, r.v);
+  EXPECT_LT(v_min, 4.5);
+  EXPECT_GT(v_min, 1.0);
+}
+
+TEST(SpeedSearch, AStoppedCarRestartsOnceTheWayIsFree) {
+  // A box across the whole lane 6.5 m ahead until t = 6 s; then it leaves sideways.
+  const char* text = R"({"name": "restart", "duration": 40,
+    "road": {"centerline": [[0, 0], [120, 0]], "width_left": 2.5, "width_right": 2.5},
+    "obstacles": [{"shape": "rectangle", "center": [7.5, 0], "length": 2, "width": 5,
+                   "waypoints": [[0, 7.5, 0], [6, 7.5, 0], [9, 7.5, 30]]}],
+    "ego": {"speed": 0}, "target_speed": 5})";
+  const RunResult r = run_text(text, "adaptive");
+  EXPECT_TRUE(r.metrics.completed);
+  EXPECT_FALSE(r.metrics.collision);
+  bool stopped_while_blocked = false;
+  double x_at_6 = 0.0;
+  for (const TrajectoryRow& row : r.rows) {
+    if (row.t > 1.0 && row.t < 6.0 && row.v < 0.05 && row.fallback) stopped_while_blocked = true;
+    if (std::abs(row.t - 6.0) < 1e-6) x_at_6 = row.x;
+  }
+  EXPECT_TRUE(stopped_while_blocked);  // it crept up, then waited in front of the box ...
+  EXPECT_LT(x_at_6 + 1.86, 6.5);       // ... without touching it ...
+  EXPECT_GT(r.rows.back().x, 100.0);   // ... and went on once it had gone
+}
+
+TEST(SpeedPolicy, ConstantModeIsTheDefaultAndHoldsTheTarget) {
+  EXPECT_EQ(SimConfig{}.speed.mode, "constant");
+  const RunResult r = run_text(kGapRoad, "constant");
+  EXPECT_EQ(r.metrics.search_cycles, 0);
+  EXPECT_DOUBLE_EQ(r.rows[10].v, 6.0);  // before the obstacle, the target as given
+}
+
+}  // namespace
+}  // namespace tentacles
