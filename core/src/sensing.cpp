@@ -1,5 +1,7 @@
 #include "tentacles/sensing.hpp"
 
+#include <algorithm>
+
 #include "tentacles/error.hpp"
 
 namespace tentacles {
@@ -27,7 +29,9 @@ const FieldTable<PredictionParams>& prediction_fields() {
       "prediction",
       {field("enabled", &P::enabled, "", "project moving obstacles' predicted positions"),
        field("horizon", &P::horizon, "s", "", R::positive()),
-       field("step", &P::step, "s", "", R::positive())}};
+       field("step", &P::step, "s", "", R::positive()),
+       field("model", &P::model, "", "constant_velocity | recorded",
+             R::one_of({"constant_velocity", "recorded"}))}};
   return t;
 }
 
@@ -59,13 +63,36 @@ OccupancyGrid Sensor::sense(const World& world, double t, const Pose2& pose, con
                                  : rasterize(now_, pose, spec_, region);
 }
 
+Vec2 current_velocity(const Obstacle& o, double t) {
+  if (o.waypoints.empty()) return o.velocity;
+  const double h = std::min(kVelocityWindow, t);
+  if (h <= 0.0) return {0.0, 0.0};
+  return (o.at(t).center - o.at(t - h).center) / h;
+}
+
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p) {
   if (!p.enabled) return;
-  for (const Obstacle& o : world.obstacles)
-    if (o.moving())
-      for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step)
+  const bool recorded = p.model == "recorded";
+  for (const Obstacle& o : world.obstacles) {
+    if (!o.moving()) continue;
+    if (!recorded && !o.present_at(t)) continue;
+    const Obstacle now = recorded ? Obstacle{} : o.at(t);
+    const Vec2 v = recorded ? Vec2(0, 0) : current_velocity(o, t);
+    for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step) {
+      if (recorded) {
         if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose, region);
+        continue;
+      }
+      Obstacle ahead = now;  // moved along its current velocity, its shape as it is now
+      const Vec2 d = v * tau;
+      ahead.center += d;
+      for (Vec2& q : ahead.points) q += d;
+      ahead.waypoints.clear();
+      ahead.velocity = {0, 0};
+      add_obstacle(grid, ahead, pose, region);
+    }
+  }
 }
 
 }  // namespace tentacles

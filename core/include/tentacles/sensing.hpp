@@ -26,7 +26,12 @@ struct PredictionParams {
   bool enabled{false};  // project moving obstacles' predicted positions into the grid
   double horizon{3.0};  // [s]
   double step{0.5};     // [s]
+  // "constant_velocity": from each obstacle's state at t only (its position, and its velocity
+  // over the last kVelocityWindow); "recorded": where the recording puts it at t + τ, an oracle
+  // kept for comparison.
+  std::string model{"recorded"};
 };
+inline constexpr double kVelocityWindow = 0.1;  // [s] a velocity is estimated over the past
 
 const FieldTable<PredictionParams>& prediction_fields();
 void validate(const PredictionParams& p);
@@ -49,8 +54,12 @@ class Sensor {
   World now_;  // the static world with the obstacles present at the last plan time
 };
 
-// Marks, inside `region`, every moving obstacle where the recorded motion puts it at t + τ for
-// τ = step, 2·step, … up to the horizon.
+// Marks, inside `region`, every moving obstacle present at t where the model predicts it at
+// t + τ for τ = step, 2·step, … up to the horizon.
+// The obstacle's velocity at t from its past only: its constant velocity, or its displacement
+// over the last kVelocityWindow of its recording (zero at t = 0, where it has no past).
+Vec2 current_velocity(const Obstacle& o, double t);
+
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p);
 

@@ -1,0 +1,85 @@
+// Prediction of moving obstacles: the constant-velocity model reads only the present and the past
+// of a recording (no oracle); the "recorded" model reads its future, and the test can tell.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/simulation.hpp"
+#include "test_support.hpp"
+
+namespace tentacles {
+namespace {
+
+// A car crossing the road ahead along recorded waypoints; after t = 6 s the recording either
+// goes on straight or turns back into the lane.
+std::string crossing(bool turns_back) {
+  const std::string late = turns_back ? R"([8, 45, 2], [10, 45, -2], [14, 45, -2])"
+                                      : R"([8, 45, 8], [10, 45, 12], [14, 45, 20])";
+  return R"({"name": "crossing", "duration": 20,
+    "road": {"centerline": [[0, 0], [150, 0]], "width_left": 4, "width_right": 4},
+    "obstacles": [{"shape": "rectangle", "center": [45, -12], "length": 4, "width": 2,
+                   "waypoints": [[0, 45, -12], [2, 45, -8], [4, 45, -4], [6, 45, 0], )" +
+         late + R"(]}],
+    "ego": {"speed": 6}, "target_speed": 6})";
+}
+
+RunResult run(const std::string& text, const std::string& model) {
+  SimConfig c;
+  c.engine.engine = Engine::fast;
+  c.engine.off_bin = OffBin::nearest;
+  const Scenario s = parse_scenario(text, "p.json", c, ".");
+  c.prediction.enabled = true;
+  c.prediction.model = model;
+  c.snapshot_every = 0;
+  return simulate(s, c);
+}
+
+// The last row index at or before time t that both runs share identically; -1 if they differ
+// from the start.
+int identical_until(const RunResult& a, const RunResult& b) {
+  int last = -1;
+  for (std::size_t k = 0; k < std::min(a.rows.size(), b.rows.size()); ++k) {
+    const TrajectoryRow &p = a.rows[k], &q = b.rows[k];
+    if (p.x != q.x || p.y != q.y || p.v != q.v || p.selected != q.selected) break;
+    last = static_cast<int>(k);
+  }
+  return last;
+}
+
+TEST(Prediction, ConstantVelocityDecidesNothingFromTheFuture) {
+  const RunResult a = run(crossing(false), "constant_velocity");
+  const RunResult b = run(crossing(true), "constant_velocity");
+  // The recordings agree up to t = 6 s (the waypoint there is shared; the next differs), so
+  // every decision taken up to 6 s is the same.
+  const int same = identical_until(a, b);
+  ASSERT_GE(same, 0);
+  EXPECT_GE(a.rows[static_cast<std::size_t>(same)].t, 6.0);
+}
+
+TEST(Prediction, TheRecordedModelReadsTheFutureAndTheTestSeesIt) {
+  const RunResult a = run(crossing(false), "recorded");
+  const RunResult b = run(crossing(true), "recorded");
+  const int same = identical_until(a, b);
+  EXPECT_LT(a.rows[static_cast<std::size_t>(std::max(same, 0))].t, 6.0);
+}
+
+TEST(Prediction, VelocityComesFromThePast) {
+  Obstacle o;
+  o.shape = Obstacle::Shape::circle;
+  o.radius = 1;
+  o.waypoints = {{0, 0, 0}, {1, 2, 0}, {2, 2, 4}};
+  EXPECT_EQ(current_velocity(o, 0.0), Vec2(0, 0));  // no past yet
+  const Vec2 v = current_velocity(o, 0.5);
+  EXPECT_NEAR(v.x(), 2.0, 1e-9);
+  EXPECT_NEAR(v.y(), 0.0, 1e-9);
+  const Vec2 w = current_velocity(o, 1.05);  // half of the window on each segment
+  EXPECT_NEAR(w.x(), 1.0, 1e-9);
+  EXPECT_NEAR(w.y(), 2.0, 1e-9);
+  Obstacle c;
+  c.velocity = {3, -1};
+  EXPECT_EQ(current_velocity(c, 7.0), Vec2(3, -1));
+}
+
+}  // namespace
+}  // namespace tentacles
