@@ -81,6 +81,7 @@ json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
                        {"static_obstacles", cr.static_obstacles},
                        {"dynamic_obstacles", cr.dynamic_obstacles},
                        {"traffic_lights", cr.traffic_lights},
+                       {"set_based_obstacles", cr.set_based_obstacles},
                        {"route", cr.route},
                        {"target_speed", s.target_speed},
                        {"notes", cr.notes}};

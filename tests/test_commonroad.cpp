@@ -281,10 +281,48 @@ TEST_F(CommonRoadErrors, OtherVersions) {
   expect_error(replaced(base, "commonRoadVersion=\"2020a\"", "commonRoadVersion=\"2018b\""),
                "2018b");
 }
-TEST_F(CommonRoadErrors, SetBasedPredictions) {
+TEST_F(CommonRoadErrors, SetBasedPredictionsMalformed) {
   expect_error(
       replaced(base, "<trajectory>", "<occupancySet><occupancy/></occupancySet><trajectory>"),
-      "set-based prediction");
+      "holds both a <trajectory> and an <occupancySet>");
+  const std::size_t a = base.find("<trajectory>"), b = base.find("</trajectory>");
+  ASSERT_NE(b, std::string::npos);
+  std::string set = base;
+  set.replace(a, b + 13 - a,
+              "<occupancySet><occupancy><time><exact>3</exact></time></occupancy>"
+              "</occupancySet>");
+  expect_error(set, "<occupancy> needs a <shape> element");
+}
+
+// A set-based prediction: the obstacle's initial shape for one step, then one time-varying shape
+// per occupancy (what the S-1 scenarios hold).
+TEST_F(CommonRoadErrors, SetBasedPredictionsBecomeTimedShapes) {
+  const std::size_t a = base.find("<trajectory>"), b = base.find("</trajectory>");
+  std::string text = base;
+  text.replace(a, b + 13 - a,
+               "<occupancySet>"
+               "<occupancy><shape><circle><radius>2</radius><center><x>10</x><y>5</y></center>"
+               "</circle></shape><time><exact>1</exact></time></occupancy>"
+               "<occupancy><shape><rectangle><length>4</length><width>2</width><center><x>12</x>"
+               "<y>5</y></center></rectangle></shape><time><intervalStart>2</intervalStart>"
+               "<intervalEnd>4</intervalEnd></time></occupancy></occupancySet>");
+  const Scenario s = parse_commonroad(text, "set.xml");
+  std::vector<const Obstacle*> set;
+  for (const Obstacle& o : s.world.obstacles)
+    if (o.label.find("set-based") != std::string::npos) set.push_back(&o);
+  ASSERT_EQ(set.size(), 3u);
+  EXPECT_EQ(s.commonroad->set_based_obstacles, 1);
+  const double dt = s.commonroad->dt;
+  EXPECT_TRUE(set[1]->present_at(1.5 * dt));
+  EXPECT_FALSE(set[1]->present_at(2.5 * dt));
+  EXPECT_EQ(set[1]->shape, Obstacle::Shape::circle);
+  EXPECT_EQ(set[1]->center, Vec2(10, 5));
+  EXPECT_TRUE(set[2]->present_at(3.9 * dt));
+  EXPECT_FALSE(set[2]->present_at(4.5 * dt));
+  EXPECT_FALSE(set[2]->moving());  // the occupancies are the prediction: each shape stands still
+  SimConfig c;
+  c.snapshot_every = 0;
+  EXPECT_NO_THROW(simulate(s, c));
 }
 TEST_F(CommonRoadErrors, DanglingReferences) {
   expect_error(replaced(base, "<adjacentLeft ref=\"2\"", "<adjacentLeft ref=\"987654\""),

@@ -52,10 +52,36 @@ std::vector<std::array<double, 2>> stop_windows(const Reader& r, const pugi::xml
 }
 
 // One recorded vehicle (or other road user): its shape along the states of its trajectory.
+// A set-based prediction: the obstacle at its initial state for the first time step, then each
+// occupancy's shapes (world frame) while its time (a step k: [k·dt, (k+1)·dt]; an interval
+// [a, b]: [a·dt, max(b, a + 1)·dt]) lasts.
+std::vector<Obstacle> read_occupancies(const Reader& r, const pugi::xml_node& dn,
+                                       const pugi::xml_node& set, const std::string& label,
+                                       double dt) {
+  std::vector<Obstacle> out;
+  const pugi::xml_node init = r.child(dn, "initialState");
+  const pugi::xml_node pos = r.child(init, "position");
+  if (!pos.child("point")) r.fail(pos, "is not a point (an uncertain position is not supported)");
+  const double t0 = r.exact(r.child(init, "time")) * dt;
+  for (const Obstacle& s : read_shapes(r, r.child(dn, "shape"))) {
+    Obstacle o = placed(s, r.point(pos.child("point")), r.exact(r.child(init, "orientation")));
+    o.present = {{t0, t0 + dt}};
+    out.push_back(std::move(o));
+  }
+  for (const pugi::xml_node& occ : set.children("occupancy")) {
+    const auto steps = r.range(r.child(occ, "time"));
+    const std::array<double, 2> window = {steps[0] * dt, std::max(steps[1], steps[0] + 1) * dt};
+    for (Obstacle o : read_shapes(r, r.child(occ, "shape"))) {
+      o.present = {window};
+      out.push_back(std::move(o));
+    }
+  }
+  if (out.size() == 1) r.fail(set, "holds no <occupancy>");
+  for (Obstacle& o : out) o.label = label;
+  return out;
+}
+
 Obstacle read_dynamic(const Reader& r, const pugi::xml_node& dn, long id, double dt) {
-  if (dn.child("occupancySet"))
-    r.fail(dn.child("occupancySet"),
-           "is a set-based prediction; this importer runs recorded trajectories only");
   if (dn.child("probabilityDistribution"))
     r.fail(dn.child("probabilityDistribution"),
            "is a probabilistic prediction; this importer runs recorded trajectories only");
@@ -114,7 +140,20 @@ void read_obstacles(const Reader& r, const pugi::xml_node& root, double dt, Worl
     }
   }
   for (const pugi::xml_node& dn : root.children("dynamicObstacle")) {
-    world.obstacles.push_back(read_dynamic(r, dn, r.id(dn, "id"), dt));
+    const long id = r.id(dn, "id");
+    if (const pugi::xml_node set = dn.child("occupancySet")) {
+      if (dn.child("trajectory"))
+        r.fail(dn, "holds both a <trajectory> and an <occupancySet>; give one prediction");
+      const std::string type = dn.child("type").text().as_string();
+      for (Obstacle& o : read_occupancies(r, dn, set,
+                                          "dynamic obstacle " + std::to_string(id) + " (" +
+                                              (type.empty() ? "" : type + ", ") + "set-based)",
+                                          dt))
+        world.obstacles.push_back(std::move(o));
+      ++info.set_based_obstacles;
+    } else {
+      world.obstacles.push_back(read_dynamic(r, dn, id, dt));
+    }
     ++info.dynamic_obstacles;
   }
 }

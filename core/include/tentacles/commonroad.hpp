@@ -33,7 +33,8 @@ struct CommonRoadInfo {
   std::vector<Lanelet> lanelets;
   std::vector<long> route;  // lanelet ids along the reference, from the initial lanelet
   int static_obstacles{0}, dynamic_obstacles{0}, traffic_lights{0};
-  double goal_speed{NAN};  // [m/s] the goal's lowest speed, when the goal has one (cost V)
+  int set_based_obstacles{0};  // dynamic obstacles given as occupancy sets (time-varying shapes)
+  double goal_speed{NAN};      // [m/s] the goal's lowest speed, when the goal has one (cost V)
   // What the import approximated or left out (traffic signs, extra planning problems, ...).
   std::vector<std::string> notes;
 };
@@ -44,7 +45,8 @@ struct CommonRoadOptions {
 };
 
 // Reads a CommonRoad 2020a XML file. Throws InputError naming the file, line and value for
-// malformed or unsupported content (other versions, set-based predictions, dangling references).
+// malformed or unsupported content (other versions, probabilistic predictions, dangling
+// references). Set-based predictions become time-varying shapes, one obstacle per occupancy.
 Scenario load_commonroad(const std::filesystem::path& path, const CommonRoadOptions& opt = {});
 Scenario parse_commonroad(const std::string& text, const std::string& source,
                           const CommonRoadOptions& opt = {});
