@@ -81,5 +81,36 @@ TEST(Prediction, VelocityComesFromThePast) {
   EXPECT_EQ(current_velocity(c, 7.0), Vec2(3, -1));
 }
 
+// Occupied cells of the grid whose centres lie in x ∈ [x0, x1] (vehicle frame).
+int occupied_between(const OccupancyGrid& g, double x0, double x1) {
+  int n = 0;
+  for (int iy = 0; iy < g.spec.ny; ++iy)
+    for (int ix = 0; ix < g.spec.nx; ++ix) {
+      const double x = g.spec.origin_x + (ix + 0.5) * g.spec.resolution;
+      if (x >= x0 && x <= x1 && g.at(ix, iy) == Cell::occupied) ++n;
+    }
+  return n;
+}
+
+TEST(Prediction, ConstantVelocityProjectsTrafficAheadNotBehind) {
+  const GridSpec spec = GridSpec::ego_centred(200, 200, 0.5);
+  PredictionParams p;
+  p.enabled = true;
+  p.model = "constant_velocity";
+  World w;
+  Obstacle o;
+  o.radius = 1.0;
+  o.velocity = {5.0, 0.0};
+  o.center = {10.0, 0.0};  // ahead, driving away: predicted out to 10 + 5·3 = 25 m
+  w.obstacles = {o};
+  OccupancyGrid ahead(spec, Cell::free);
+  add_predicted_obstacles(ahead, w, 0.0, Pose2{}, CellBox::all(spec), p);
+  EXPECT_GT(occupied_between(ahead, 23.0, 26.0), 0);
+  w.obstacles[0].center = {-12.0, 0.0};  // behind, closing in
+  OccupancyGrid behind(spec, Cell::free);
+  add_predicted_obstacles(behind, w, 0.0, Pose2{}, CellBox::all(spec), p);
+  EXPECT_EQ(occupied_between(behind, -50.0, 50.0), 0);
+}
+
 }  // namespace
 }  // namespace tentacles

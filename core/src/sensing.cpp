@@ -78,6 +78,9 @@ void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, 
     if (!o.moving()) continue;
     if (!recorded && !o.present_at(t)) continue;
     const Obstacle now = recorded ? Obstacle{} : o.at(t);
+    // Traffic behind the car is not projected: its motion is the follower's to mind, and
+    // projected forward it would cover the car itself.
+    if (!recorded && pose.to_local(now.center).x() < 0.0) continue;
     const Vec2 v = recorded ? Vec2(0, 0) : current_velocity(o, t);
     for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step) {
       if (recorded) {
