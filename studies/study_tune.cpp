@@ -176,24 +176,28 @@ std::string fmt_md(double v) {
 // killed study loses at most the evaluation in flight.
 struct TuneLog {
   std::filesystem::path path;
-  std::size_t params;  // tuned parameters: the columns after "eval"
+  std::size_t params;   // tuned parameters: the columns after "eval"
+  std::size_t columns;  // eval, the parameters, the objective, one per training scenario
   std::string header;
   std::vector<std::vector<double>> x;  // logged points, in order
   std::vector<double> f;               // their objectives
 
   TuneLog(const std::filesystem::path& dir, const TuneProblem& p, const ScenarioSet& train)
-      : path(dir / "log.csv"), params(p.params.size()), header("eval") {
+      : path(dir / "log.csv"),
+        params(p.params.size()),
+        columns(p.params.size() + 2 + train.scenarios.size()),
+        header("eval") {
     for (const auto& q : p.params) header += "," + q.name;
     header += ",objective";
     for (const auto& sc : train.scenarios) header += "," + sc.name;
   }
-  void start(bool resume, std::size_t columns) {
+  void start(bool resume) {
     if (resume && std::filesystem::exists(path))
-      read(columns);
+      read();
     else if (mpi::is_root())
       std::ofstream(path, std::ios::trunc) << header << "\n";
   }
-  void read(std::size_t columns) {
+  void read() {
     // A study killed while writing leaves at most one partial last line: drop it (that
     // evaluation is computed again).
     std::string text = read_file(path);
@@ -436,7 +440,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   const ObjectiveWeights w;
   std::filesystem::create_directories(dir);
   TuneLog log(dir, p, train);
-  log.start(o.resume, p.params.size() + 2 + train.scenarios.size());
+  log.start(o.resume);
   Objective objective{p, train, w, o, log};
   nlopt::srand(o.seed);
   TuneReport r{p, o, w, train, test, objective, log.x.size(), {}, 0, 0, 0, 0, {}, {}, {}};

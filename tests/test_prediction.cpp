@@ -25,14 +25,10 @@ std::string crossing(bool turns_back) {
 }
 
 RunResult run(const std::string& text, const std::string& model) {
-  SimConfig c;
-  c.engine.engine = Engine::fast;
-  c.engine.off_bin = OffBin::nearest;
-  const Scenario s = parse_scenario(text, "p.json", c, ".");
-  c.prediction.enabled = true;
-  c.prediction.model = model;
-  c.snapshot_every = 0;
-  return simulate(s, c);
+  return testing::run_scenario_text(text, [&](SimConfig& c) {
+    c.prediction.enabled = true;
+    c.prediction.model = model;
+  });
 }
 
 // The last row index at or before time t that both runs share identically; -1 if they differ

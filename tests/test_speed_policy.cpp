@@ -67,13 +67,7 @@ const char* kGapRoad = R"({"name": "gap", "duration": 60,
   "ego": {"speed": 6}, "target_speed": 6})";
 
 RunResult run_text(const std::string& text, const std::string& mode) {
-  SimConfig c;
-  c.engine.engine = Engine::fast;
-  c.engine.off_bin = OffBin::nearest;
-  const Scenario s = parse_scenario(text, "gap.json", c, ".");
-  c.speed.mode = mode;
-  c.snapshot_every = 0;
-  return simulate(s, c);
+  return testing::run_scenario_text(text, [&](SimConfig& c) { c.speed.mode = mode; });
 }
 
 TEST(SpeedSearch, SlowsToPassInsteadOfBrakingInFallback) {

@@ -11,6 +11,8 @@
 
 #include "tentacles/error.hpp"
 #include "tentacles/grid.hpp"
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/simulation.hpp"
 
 namespace tentacles::testing {
 
@@ -63,6 +65,19 @@ inline OccupancyGrid random_grid(const GridSpec& spec, std::uint64_t seed, int b
     }
   }
   return g;
+}
+
+// A scenario given as JSON text, run on the fast engine at table speed (the closed-loop
+// commands' defaults) after `adjust` sets what the test varies, without snapshots.
+template <typename F>
+RunResult run_scenario_text(const std::string& text, F&& adjust) {
+  SimConfig c;
+  c.engine.engine = Engine::fast;
+  c.engine.off_bin = OffBin::nearest;
+  const Scenario s = parse_scenario(text, "test.json", c, ".");
+  adjust(c);
+  c.snapshot_every = 0;
+  return simulate(s, c);
 }
 
 }  // namespace tentacles::testing

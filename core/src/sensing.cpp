@@ -44,10 +44,12 @@ void validate(const PredictionParams& p) {
   check_fields(prediction_fields(), p);
 }
 
+GridSpec ego_grid(const SensorParams& p) {
+  return GridSpec::ego_centred(p.grid_size, p.grid_size, p.resolution);
+}
+
 Sensor::Sensor(const World& world, const SensorParams& params, const std::string& source)
-    : params_(params),
-      spec_(GridSpec::ego_centred(params.grid_size, params.grid_size, params.resolution)),
-      now_(world) {
+    : params_(params), spec_(ego_grid(params)), now_(world) {
   if (params.mode == "lidar" && (!world.lanes.empty() || world.map))
     throw InputError(source +
                      ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet and "
@@ -70,31 +72,44 @@ Vec2 current_velocity(const Obstacle& o, double t) {
   return (o.at(t).center - o.at(t - h).center) / h;
 }
 
+namespace {
+
+// Where the recording puts the obstacle at t + τ (an oracle).
+void add_recorded(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2& pose,
+                  const CellBox& region, const PredictionParams& p) {
+  for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step)
+    if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose, region);
+}
+
+// The obstacle as it is at t, moved along its current velocity. Traffic behind the car is not
+// projected: its motion is the follower's to mind, and projected forward it would cover the car.
+void add_constant_velocity(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2& pose,
+                           const CellBox& region, const PredictionParams& p) {
+  if (!o.present_at(t)) return;
+  Obstacle now = o.at(t);
+  if (pose.to_local(now.center).x() < 0.0) return;
+  const Vec2 v = current_velocity(o, t);
+  now.waypoints.clear();
+  now.velocity = {0, 0};
+  for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step) {
+    Obstacle ahead = now;
+    ahead.center += v * tau;
+    for (Vec2& q : ahead.points) q += v * tau;
+    add_obstacle(grid, ahead, pose, region);
+  }
+}
+
+}  // namespace
+
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p) {
   if (!p.enabled) return;
-  const bool recorded = p.model == "recorded";
   for (const Obstacle& o : world.obstacles) {
     if (!o.moving()) continue;
-    if (!recorded && !o.present_at(t)) continue;
-    const Obstacle now = recorded ? Obstacle{} : o.at(t);
-    // Traffic behind the car is not projected: its motion is the follower's to mind, and
-    // projected forward it would cover the car itself.
-    if (!recorded && pose.to_local(now.center).x() < 0.0) continue;
-    const Vec2 v = recorded ? Vec2(0, 0) : current_velocity(o, t);
-    for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step) {
-      if (recorded) {
-        if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose, region);
-        continue;
-      }
-      Obstacle ahead = now;  // moved along its current velocity, its shape as it is now
-      const Vec2 d = v * tau;
-      ahead.center += d;
-      for (Vec2& q : ahead.points) q += d;
-      ahead.waypoints.clear();
-      ahead.velocity = {0, 0};
-      add_obstacle(grid, ahead, pose, region);
-    }
+    if (p.model == "recorded")
+      add_recorded(grid, o, t, pose, region, p);
+    else
+      add_constant_velocity(grid, o, t, pose, region, p);
   }
 }
 

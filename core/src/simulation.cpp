@@ -41,17 +41,12 @@ void validate(const SimConfig& c) {
 
 std::shared_ptr<FanTables> make_tables(const SimConfig& c) {
   if (c.engine.engine == Engine::reference) return nullptr;
-  return std::make_shared<FanTables>(
-      c.family, c.fan, c.planner.sample_step,
-      GridSpec::ego_centred(c.sensor.grid_size, c.sensor.grid_size, c.sensor.resolution),
-      c.engine.bins);
+  return std::make_shared<FanTables>(c.family, c.fan, c.planner.sample_step, ego_grid(c.sensor),
+                                     c.engine.bins);
 }
 
 std::string tables_key(const SimConfig& c) {
-  return FanTables::key(
-      c.family, c.fan, c.planner.sample_step,
-      GridSpec::ego_centred(c.sensor.grid_size, c.sensor.grid_size, c.sensor.resolution),
-      c.engine.bins);
+  return FanTables::key(c.family, c.fan, c.planner.sample_step, ego_grid(c.sensor), c.engine.bins);
 }
 
 namespace {
@@ -116,9 +111,8 @@ struct Cycle {
     const BitGrid bits = grid(c, t, pose, region);
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";
+    p.path = chosen_path(pose, p.decision);
     if (adaptive && p.decision.fallback) search(c, t, pose, v, steer, region, local, acc, p);
-    p.path =
-        TrackedPath::from_tentacle(planner.fan().tentacles[p.decision.selected].path, pose, 0.25);
     p.brake = fallback_brake(p.decision, cfg.vehicle);
     if (!adaptive)
       p.speed = {sc.target_speed, SpeedReason::target};
@@ -148,7 +142,7 @@ struct Cycle {
 
   // Nothing navigable at v: the lower speeds, highest first, down to the creep speed, on a grid
   // that holds every one of their reaches. The first navigable one is taken, and the speed
-  // command falls toward it; none leaves the fallback decision (the paper's brake).
+  // command falls toward it; none leaves the fallback decision and its path (the paper's brake).
   void search(std::size_t c, double t, const Pose2& pose, double v, double steer, CellBox region,
               const ReferencePath& local, MetricsAccumulator& acc, Plan& p) {
     const SpeedPolicyParams& sp = cfg.speed;
@@ -163,11 +157,16 @@ struct Cycle {
       Decision d = timed(acc, [&] { return planner.plan(bits, s, steer, local); });
       if (d.fallback) continue;
       p.decision = std::move(d);
+      p.path = chosen_path(pose, p.decision);
       p.speed = {s, SpeedReason::search};
       p.searched = true;
       return;
     }
-    p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });  // its fan again
+  }
+
+  // The decision's tentacle, fixed in the world frame at `pose` (from the fan planned last).
+  TrackedPath chosen_path(const Pose2& pose, const Decision& d) const {
+    return TrackedPath::from_tentacle(planner.fan().tentacles[d.selected].path, pose, 0.25);
   }
 };
 

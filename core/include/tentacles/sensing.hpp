@@ -21,6 +21,8 @@ struct SensorParams {
 
 const FieldTable<SensorParams>& sensor_fields();  // field_table.hpp; with the LIDAR's fields
 void validate(const SensorParams& p);
+// The ego grid the sensor fills: grid_size² cells of `resolution`, centred on the vehicle.
+GridSpec ego_grid(const SensorParams& p);
 
 struct PredictionParams {
   bool enabled{false};  // project moving obstacles' predicted positions into the grid
@@ -60,6 +62,7 @@ class Sensor {
 // over the last kVelocityWindow of its recording (zero at t = 0, where it has no past).
 Vec2 current_velocity(const Obstacle& o, double t);
 
+// (The "recorded" model reads the recording's future: see the field's comment.)
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p);
 
