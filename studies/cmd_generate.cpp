@@ -33,7 +33,7 @@ Subcommand add_generate(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--speed", o->speed, "initial and target speed [m/s]")->capture_default_str();
   cmd->add_option("--duration", o->duration,
-                  "[s]; default: a lap or the road at the speed, plus 50 %");
+                  "[s]; default: a lap at half the speed, or the road at the speed plus 50 %");
   cmd->add_option("--out", o->out, "output file (default: stdout)");
   cmd->add_option("--data-root", o->data_root, "datasets folder");
   return {cmd, [o] {

@@ -110,12 +110,12 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
                const RunResult& r, bool plots) {
   std::filesystem::create_directories(dir);
   write_file_atomic(dir / "metrics.json", run_json(s, c, r).dump(1) + "\n");
-  std::string csv = "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback\n";
+  std::string csv = "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback,v_cmd,speed_reason\n";
   char line[256];
   for (const TrajectoryRow& row : r.rows) {
-    std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.5f,%.4f,%.5f,%.5f,%.5f,%.4f,%d,%d\n", row.t,
-                  row.x, row.y, row.psi, row.v, row.yaw_rate, row.beta, row.steer, row.e,
-                  row.selected, row.fallback ? 1 : 0);
+    std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.5f,%.4f,%.5f,%.5f,%.5f,%.4f,%d,%d,%.4f,%s\n",
+                  row.t, row.x, row.y, row.psi, row.v, row.yaw_rate, row.beta, row.steer, row.e,
+                  row.selected, row.fallback ? 1 : 0, row.v_cmd, to_string(row.reason).c_str());
     csv += line;
   }
   write_file_atomic(dir / "trajectory.csv", csv);

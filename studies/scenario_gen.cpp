@@ -43,7 +43,8 @@ void place_obstacles(Scenario& sc, int count, std::uint64_t seed) {
   }
 }
 
-void finish(Scenario& sc, int start, double speed, double duration) {
+// `laps_at` [-]: the default duration drives the road at this fraction of the speed.
+void finish(Scenario& sc, int start, double speed, double duration, double laps_at) {
   const Road& r = sc.world.road;
   sc.world.has_road = true;
   const Vec2 a = r.centerline[static_cast<std::size_t>(start)],
@@ -56,7 +57,7 @@ void finish(Scenario& sc, int start, double speed, double duration) {
   double length = 0;
   for (std::size_t i = 1; i < r.centerline.size(); ++i)
     length += (r.centerline[i] - r.centerline[i - 1]).norm();
-  sc.duration = duration > 0 ? duration : std::ceil(1.5 * length / speed);
+  sc.duration = duration > 0 ? duration : std::ceil(length / (laps_at * speed));
   sc.reference.points = r.centerline;
   sc.reference_closed = r.closed;
 }
@@ -80,7 +81,7 @@ Scenario random_road_scenario(std::uint64_t seed, int obstacles, double speed, d
   sc.name = "random_road_seed" + std::to_string(seed);
   sc.world.has_road = true;
   place_obstacles(sc, obstacles, seed);
-  finish(sc, 2, speed, duration);
+  finish(sc, 2, speed, duration, 1.0 / 1.5);
   return sc;
 }
 
@@ -91,7 +92,8 @@ Scenario track_scenario(const std::filesystem::path& csv, const std::string& nam
   sc.world.has_road = true;
   sc.name = name + "_" + std::to_string(obstacles) + "obs_seed" + std::to_string(seed);
   place_obstacles(sc, obstacles, seed);
-  finish(sc, 0, speed, duration);
+  // A lap may take twice as long as at the target: bends and obstacles slow an adaptive car.
+  finish(sc, 0, speed, duration, 0.5);
   return sc;
 }
 

@@ -163,7 +163,7 @@ for key in ["collision", "completed", "time", "distance", "min_clearance", "late
     check(key in m, f"metrics key {key}")
 for f in ["metrics.json", "trajectory.csv", "trajectory.png", "signals.png"]:
     check(os.path.exists(os.path.join(out, f)), f"simulate wrote {f}")
-check(open(os.path.join(out, "trajectory.csv")).readline().strip() == "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback",
+check(open(os.path.join(out, "trajectory.csv")).readline().strip() == "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback,v_cmd,speed_reason",
       "trajectory.csv columns")
 bad = os.path.join(tmp, "bad.json")
 open(bad, "w").write('{"road": {"centerline": [[0, 0], [10, 0]]}, "obstacles": [{"shape": "circle", "center": [5, 0], "radius": "big"}]}')

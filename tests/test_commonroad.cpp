@@ -11,6 +11,7 @@
 #include "tentacles/commonroad_solution.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/run.hpp"
+#include "tentacles/scenario_reader.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {
@@ -156,6 +157,24 @@ TEST(CommonRoad, TimeOnlyGoalIsReachedByLastingUntilIt) {
     EXPECT_TRUE(r.metrics.goal_reached);
     EXPECT_NEAR(r.metrics.goal_time, 3.3, 1e-6);
   }
+}
+
+// Loading a CommonRoad file predicts its traffic (constant velocity, from the present only) and
+// reads the route's speed limit from its MAX_SPEED signs; a params file can still turn it off.
+TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
+  SimConfig cfg;
+  const Scenario s = load_scenario(scenario_dir() / "FRA_Anglet-1_1_T-1.xml", cfg);
+  EXPECT_TRUE(cfg.prediction.enabled);
+  EXPECT_EQ(cfg.prediction.model, "constant_velocity");
+  ASSERT_TRUE(std::isfinite(s.speed_limit)) << "the route has 274 (MAX_SPEED) signs";
+  EXPECT_GT(s.speed_limit, 5.0);
+  EXPECT_LT(s.speed_limit, 40.0);
+  ScenarioLoad off;
+  off.params = nlohmann::json::parse(R"({"prediction": {"enabled": false}})");
+  off.params_file = "off.json";
+  SimConfig plain;
+  load_scenario(scenario_dir() / "FRA_Anglet-1_1_T-1.xml", plain, off);
+  EXPECT_FALSE(plain.prediction.enabled);
 }
 
 TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {

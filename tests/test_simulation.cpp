@@ -146,17 +146,27 @@ TEST_P(Shipped, RunsWithTheRecordedOutcome) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenarios, Shipped,
-    ::testing::Values(Outcome{"obstacle_avoidance_6mps.json", Family::clothoid, true, false},
-                      Outcome{"obstacle_avoidance_6mps.json", Family::circular, false, false},
-                      Outcome{"narrow_gate_10mps.json", Family::clothoid, true, false},
-                      Outcome{"narrow_gate_10mps.json", Family::circular, false, false},
-                      Outcome{"narrow_gate_15mps.json", Family::clothoid, true, false},
-                      Outcome{"narrow_gate_15mps.json", Family::circular, false, false},
-                      Outcome{"winding_road_6mps.json", Family::clothoid, true, false},
-                      Outcome{"slalom_6mps.json", Family::clothoid, false, false},
-                      Outcome{"crossing_6mps.json", Family::clothoid, true, false},
-                      Outcome{"oncoming_6mps.json", Family::clothoid, false, true},
-                      Outcome{"map_tsudanuma_corridor_robot.json", Family::clothoid, true, false}),
+    ::testing::Values(
+        Outcome{"obstacle_avoidance_6mps.json", Family::clothoid, true, false},
+        Outcome{"obstacle_avoidance_6mps.json", Family::circular, false, false},
+        Outcome{"narrow_gate_10mps.json", Family::clothoid, true, false},
+        Outcome{"narrow_gate_10mps.json", Family::circular, false, false},
+        Outcome{"narrow_gate_15mps.json", Family::clothoid, true, false},
+        Outcome{"narrow_gate_15mps.json", Family::circular, false, false},
+        Outcome{"winding_road_6mps.json", Family::clothoid, true, false},
+        // Adaptive (the default policy): every one completes but the oncoming block,
+        // which still ends in a collision (issue 15 asks it passed or stopped safely).
+        Outcome{"obstacle_avoidance_6mps_adaptive.json", Family::clothoid, true, false},
+        Outcome{"narrow_gate_10mps_adaptive.json", Family::clothoid, true, false},
+        Outcome{"narrow_gate_15mps_adaptive.json", Family::clothoid, true, false},
+        Outcome{"winding_road_6mps_adaptive.json", Family::clothoid, true, false},
+        Outcome{"slalom_6mps.json", Family::clothoid, true, false},
+        Outcome{"crossing_6mps.json", Family::clothoid, true, false},
+        Outcome{"oncoming_6mps.json", Family::clothoid, false, true},
+        Outcome{"s_bend_12mps.json", Family::clothoid, true, false},
+        Outcome{"stopped_car_two_lane_10mps.json", Family::clothoid, true, false},
+        Outcome{"slow_lead_car_10mps.json", Family::clothoid, true, false},
+        Outcome{"map_tsudanuma_corridor_robot.json", Family::clothoid, true, false}),
     [](const ::testing::TestParamInfo<Outcome>& i) {
       std::string n = std::string(i.param.file).substr(0, std::string(i.param.file).find('.')) +
                       "_" + to_string(i.param.family);

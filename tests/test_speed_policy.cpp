@@ -14,30 +14,57 @@ namespace {
 
 TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
   SpeedPolicyParams p;
+  p.lateral_accel_max = 3.0;
   Decision d;
   d.selected = 0;
   d.records.resize(1);
   TrackedPath straight;
   straight.kappa = {0.0, 0.0};
+  straight.s = {0.0, 10.0};
   const ReferencePath line{{{-10, 0}, {200, 0}}};
-  EXPECT_EQ(adaptive_speed(p, 8.0, d, straight, line, 8.0).speed, 8.0);  // nothing limits
+  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0).speed, 8.0);  // nothing limits
   d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = sqrt(2·2·9) = 6
-  SpeedCommand c = adaptive_speed(p, 8.0, d, straight, line, 8.0);
+  SpeedCommand c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0);
   EXPECT_DOUBLE_EQ(c.speed, 6.0);
   EXPECT_EQ(c.reason, SpeedReason::stop);
   TrackedPath bend;
   bend.kappa = {0.0, 0.12};  // v_curve = sqrt(3/0.12) = 5
-  c = adaptive_speed(p, 8.0, d, bend, line, 8.0);
+  bend.s = {0.0, 10.0};
+  c = adaptive_speed(p, 8.0, INFINITY, d, bend, line, 8.0);
   EXPECT_DOUBLE_EQ(c.speed, 5.0);
   EXPECT_EQ(c.reason, SpeedReason::curve);
   d.records[0].obstacle_distance = 2.1;  // almost nothing free, but the tentacle is navigable
-  c = adaptive_speed(p, 8.0, d, straight, line, 8.0);
+  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0);
   EXPECT_EQ(c.speed, p.creep_speed);
   EXPECT_EQ(c.reason, SpeedReason::creep);
+  d.records[0].obstacle_distance = 2.0 + 6.0;  // v_follow = 6/1.5 = 4 < v_stop = sqrt(24)
+  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0);
+  EXPECT_DOUBLE_EQ(c.speed, 4.0);
+  EXPECT_EQ(c.reason, SpeedReason::follow);
+  d.records[0].obstacle_distance.reset();
+  c = adaptive_speed(p, 8.0, 5.5, d, straight, line, 8.0);  // a speed limit
+  EXPECT_DOUBLE_EQ(c.speed, 5.5);
+  EXPECT_EQ(c.reason, SpeedReason::limit);
+}
+
+TEST(SpeedPolicy, OnlyTheTentacleWithinReachBoundsTheSpeed) {
+  SpeedPolicyParams p;
+  Decision d;
+  d.selected = 0;
+  d.records.resize(1);
+  const ReferencePath line{{{-10, 0}, {200, 0}}};
+  // Sharp only beyond 30 m; at 2 m/s the car reaches 1 + 4 = 5 m before it could stop.
+  TrackedPath outer;
+  outer.s = {0.0, 30.0, 31.0};
+  outer.kappa = {0.0, 0.0, 0.2};
+  EXPECT_EQ(adaptive_speed(p, 2.0, INFINITY, d, outer, line, 2.0).reason, SpeedReason::target);
+  // At 8 m/s the reach is 16 + 16 = 32 m: the sharp end counts.
+  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, outer, line, 8.0).reason, SpeedReason::curve);
 }
 
 TEST(SpeedPolicy, ABendAheadLimitsTheSpeedByTheDistanceToIt) {
   SpeedPolicyParams p;
+  p.lateral_accel_max = 3.0;
   // Straight for 40 m, then an arc of radius 12 m (a_lat 3: 6 m/s there).
   ReferencePath r;
   for (double x = -10; x <= 40; x += 1) r.points.push_back({x, 0});
@@ -105,11 +132,31 @@ TEST(SpeedSearch, AStoppedCarRestartsOnceTheWayIsFree) {
   EXPECT_GT(r.rows.back().x, 100.0);   // ... and went on once it had gone
 }
 
-TEST(SpeedPolicy, ConstantModeIsTheDefaultAndHoldsTheTarget) {
-  EXPECT_EQ(SimConfig{}.speed.mode, "constant");
+TEST(SpeedPolicy, AdaptiveIsTheDefaultAndConstantHoldsTheTarget) {
+  EXPECT_EQ(SimConfig{}.speed.mode, "adaptive");
+  EXPECT_EQ(SimConfig{}.controller.path_frame, "velocity");
   const RunResult r = run_text(kGapRoad, "constant");
   EXPECT_EQ(r.metrics.search_cycles, 0);
   EXPECT_DOUBLE_EQ(r.rows[10].v, 6.0);  // before the obstacle, the target as given
+}
+
+// The paper-figure scenarios state the paper's constant speed and body-axis tracking, and each
+// has an adaptive twin that differs only there.
+TEST(SpeedPolicy, PaperScenariosStateConstantAndHaveAdaptiveTwins) {
+  for (const char* name :
+       {"obstacle_avoidance_6mps", "narrow_gate_10mps", "narrow_gate_15mps", "winding_road_6mps"}) {
+    const std::string dir = std::string(TENTACLES_TEST_SOURCE_DIR) + "/datasets/scenarios/";
+    SimConfig paper, twin;
+    const Scenario a = load_scenario(dir + name + ".json", paper);
+    const Scenario b = load_scenario(dir + name + "_adaptive.json", twin);
+    EXPECT_EQ(paper.speed.mode, "constant") << name;
+    EXPECT_EQ(paper.controller.path_frame, "heading") << name;
+    EXPECT_EQ(twin.speed.mode, "adaptive") << name;
+    EXPECT_EQ(twin.controller.path_frame, "velocity") << name;
+    EXPECT_EQ(b.name, a.name + "_adaptive");
+    EXPECT_EQ(a.world.obstacles.size(), b.world.obstacles.size());
+    EXPECT_EQ(a.target_speed, b.target_speed);
+  }
 }
 
 }  // namespace

@@ -236,6 +236,45 @@ double target_speed(const Scenario& sc, const GoalRegion& goal, CommonRoadInfo& 
   return v;
 }
 
+// The least speed limit on the route: MAX_SPEED signs (274 in Germany, R2-1 in the US; the value
+// in m/s) that a route lanelet refers to, and the goal's speed interval, which a car arriving
+// faster would miss. INFINITY when neither bounds it.
+double speed_limit(const Reader& r, const pugi::xml_node& root,
+                   const std::map<long, pugi::xml_node>& lanelets, const GoalRegion& goal,
+                   CommonRoadInfo& info) {
+  std::map<long, double> limits;  // sign id -> limit [m/s]
+  for (const pugi::xml_node& sign : root.children("trafficSign"))
+    for (const pugi::xml_node& e : sign.children("trafficSignElement")) {
+      const std::string code = e.child("trafficSignID").text().as_string();
+      if (code != "274" && code != "R2-1" && code != "MAX_SPEED") continue;
+      const double v = r.number(e, "additionalValue");
+      if (!(v > 0.0)) r.fail(e.child("additionalValue"), "speed limit " + show(v) + " must be > 0");
+      const long id = r.id(sign, "id");
+      limits[id] = limits.count(id) ? std::min(limits[id], v) : v;
+    }
+  double limit = INFINITY;
+  for (const long l : info.route) {
+    const auto node = lanelets.find(l);
+    if (node == lanelets.end()) continue;
+    for (const pugi::xml_node& ref : node->second.children("trafficSignRef")) {
+      const auto it = limits.find(ref.attribute("ref").as_llong());
+      if (it != limits.end()) limit = std::min(limit, it->second);
+    }
+  }
+  if (std::isfinite(limit))
+    info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
+                         " m/s from the route's traffic signs");
+  double goal_hi = -INFINITY;  // the goal is met in any one of its states
+  for (const GoalState& g : goal.any_of)
+    goal_hi = std::max(goal_hi, g.has_speed ? g.speed_hi : INFINITY);
+  if (goal_hi < limit) {
+    limit = goal_hi;
+    info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
+                         " m/s: the goal's highest speed");
+  }
+  return limit;
+}
+
 }  // namespace
 
 double Lanelet::length() const {
@@ -278,7 +317,7 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   read_obstacles(r, root, info->dt, sc.world, *info);
   read_traffic_lights(r, root, net, lanelet_nodes, info->dt, sc.duration + 1.0, sc.world, *info);
   if (root.child("trafficSign"))
-    info->notes.push_back("traffic signs (speed limits, priorities) are not used");
+    info->notes.push_back("traffic signs other than speed limits (priorities) are not used");
   Route route = plan_route(net, {sc.ego.x, sc.ego.y}, sc.ego.psi, sc.ego.vx, goal_lanelets, goal,
                            sc.duration);
   info->notes.insert(info->notes.end(), route.notes.begin(), route.notes.end());
@@ -286,6 +325,7 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   sc.reference.points = std::move(route.reference);
   if (sc.reference.points.size() < 2) r.fail(pp, "gives a reference path of one point");
   sc.target_speed = target_speed(sc, goal, *info);
+  sc.speed_limit = speed_limit(r, root, lanelet_nodes, goal, *info);
   sc.goal = std::move(goal);
   info->lanelets = std::move(net.lanelets);
   sc.commonroad = info;

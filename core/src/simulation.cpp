@@ -111,15 +111,16 @@ struct Cycle {
     const BitGrid bits = grid(c, t, pose, region);
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";
-    p.path = chosen_path(pose, p.decision);
-    if (adaptive && p.decision.fallback) search(c, t, pose, v, steer, region, local, acc, p);
+    p.path = chosen_path(st, p.decision);
+    if (adaptive && p.decision.fallback) search(c, t, st, v, steer, region, local, acc, p);
     p.brake = fallback_brake(p.decision, cfg.vehicle);
     if (!adaptive)
       p.speed = {sc.target_speed, SpeedReason::target};
     else if (p.decision.fallback)
       p.speed = {0.0, SpeedReason::fallback};
     else if (!p.searched)
-      p.speed = adaptive_speed(cfg.speed, sc.target_speed, p.decision, p.path, local, v);
+      p.speed =
+          adaptive_speed(cfg.speed, sc.target_speed, sc.speed_limit, p.decision, p.path, local, v);
     return p;
   }
 
@@ -143,8 +144,9 @@ struct Cycle {
   // Nothing navigable at v: the lower speeds, highest first, down to the creep speed, on a grid
   // that holds every one of their reaches. The first navigable one is taken, and the speed
   // command falls toward it; none leaves the fallback decision and its path (the paper's brake).
-  void search(std::size_t c, double t, const Pose2& pose, double v, double steer, CellBox region,
-              const ReferencePath& local, MetricsAccumulator& acc, Plan& p) {
+  void search(std::size_t c, double t, const VehicleState& st, double v, double steer,
+              CellBox region, const ReferencePath& local, MetricsAccumulator& acc, Plan& p) {
+    const Pose2 pose{st.x, st.y, st.psi};
     const SpeedPolicyParams& sp = cfg.speed;
     std::vector<double> speeds;
     for (double s = v - sp.search_step; s > sp.creep_speed + 1e-9; s -= sp.search_step)
@@ -157,16 +159,18 @@ struct Cycle {
       Decision d = timed(acc, [&] { return planner.plan(bits, s, steer, local); });
       if (d.fallback) continue;
       p.decision = std::move(d);
-      p.path = chosen_path(pose, p.decision);
+      p.path = chosen_path(st, p.decision);
       p.speed = {s, SpeedReason::search};
       p.searched = true;
       return;
     }
   }
 
-  // The decision's tentacle, fixed in the world frame at `pose` (from the fan planned last).
-  TrackedPath chosen_path(const Pose2& pose, const Decision& d) const {
-    return TrackedPath::from_tentacle(planner.fan().tentacles[d.selected].path, pose, 0.25);
+  // The decision's tentacle, fixed in the world frame at the car (from the fan planned last).
+  TrackedPath chosen_path(const VehicleState& st, const Decision& d) const {
+    const double slip = cfg.controller.path_frame == "velocity" ? st.beta() : 0.0;
+    return TrackedPath::from_tentacle(planner.fan().tentacles[d.selected].path,
+                                      {st.x, st.y, st.psi + slip}, 0.25);
   }
 };
 
@@ -259,15 +263,16 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const Polyline::Projection near = ref.project({st.x, st.y});
     progress.advance(near.s, ref.length());
     acc.add({&st, near.distance}, m);
+    v_cmd =
+        plan.decision.fallback ? st.vx : ramp_speed(cfg.speed, v_cmd, plan.speed.speed, clock.dt);
+    const double v_target = cfg.speed.mode == "adaptive" ? v_cmd : sc.target_speed;
     out.rows.push_back({t, st.x, st.y, st.psi, st.vx, st.yaw_rate, st.beta(), st.steer, proj.e,
-                        plan.decision.selected, plan.decision.fallback});
+                        plan.decision.selected, plan.decision.fallback, v_target,
+                        plan.decision.fallback ? SpeedReason::fallback : plan.speed.reason});
     m.time = t;
     if (progress.over(t, st, m)) break;
     // 6. step
     const double x0 = st.x, y0 = st.y;
-    v_cmd =
-        plan.decision.fallback ? st.vx : ramp_speed(cfg.speed, v_cmd, plan.speed.speed, clock.dt);
-    const double v_target = cfg.speed.mode == "adaptive" ? v_cmd : sc.target_speed;
     for (int k = 0; k < clock.steps_per_control; ++k)
       st = step_vehicle(st, cfg.vehicle, steer_cmd, v_target, plan.brake);
     m.distance += std::hypot(st.x - x0, st.y - y0);

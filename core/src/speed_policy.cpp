@@ -20,6 +20,7 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
        field("comfort_accel", &P::comfort_accel, "m/s^2", "the command's rise", R::positive()),
        field("stop_margin", &P::stop_margin, "m", "v_stop stops this far before an obstacle",
              R::non_negative()),
+       field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
        field("creep_speed", &P::creep_speed, "m/s", "the lowest speed searched; restarts",
              R::positive()),
        field("search_step", &P::search_step, "m/s", "between the speeds searched",
@@ -41,6 +42,10 @@ std::string to_string(SpeedReason r) {
       return "curve";
     case SpeedReason::stop:
       return "stop";
+    case SpeedReason::follow:
+      return "follow";
+    case SpeedReason::limit:
+      return "limit";
     case SpeedReason::creep:
       return "creep";
     case SpeedReason::search:
@@ -51,9 +56,13 @@ std::string to_string(SpeedReason r) {
   return "?";
 }
 
+double preview_reach(const SpeedPolicyParams& p, double v) {
+  return v * v / (2.0 * p.comfort_decel) + p.preview_time * v;
+}
+
 double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, double v) {
   const std::vector<Vec2>& pts = ref.points;
-  const double reach = v * v / (2.0 * p.comfort_decel) + p.preview_time * v + kChord;
+  const double reach = preview_reach(p, v) + kChord;
   // From the first point ahead of the car; s is the distance driven to reach each point.
   std::size_t i = 0;
   while (i < pts.size() && pts[i].x() <= 0.0) ++i;
@@ -75,13 +84,19 @@ double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, dou
   return limit;
 }
 
-SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, const Decision& d,
-                            const TrackedPath& path, const ReferencePath& reference, double v) {
+SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double limit,
+                            const Decision& d, const TrackedPath& path,
+                            const ReferencePath& reference, double v) {
   SpeedCommand c{target, SpeedReason::target};
+  if (limit < c.speed) c = {limit, SpeedReason::limit};
   const double v_bend = reference_speed(p, reference, v);
   if (v_bend < c.speed) c = {v_bend, SpeedReason::curve};
+  // The tentacle is re-planned every cycle: only the part the car reaches before it could stop
+  // (plus the preview) bounds the speed, not the far end of an outer tentacle.
+  const double reach = preview_reach(p, std::max(v, p.creep_speed));
   double kappa = 0.0;
-  for (const double k : path.kappa) kappa = std::max(kappa, std::abs(k));
+  for (std::size_t i = 0; i < path.kappa.size() && path.s[i] <= reach; ++i)
+    kappa = std::max(kappa, std::abs(path.kappa[i]));
   if (kappa > 0.0) {
     const double v_curve = std::sqrt(p.lateral_accel_max / kappa);
     if (v_curve < c.speed) c = {v_curve, SpeedReason::curve};
@@ -90,6 +105,8 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, const Dec
   if (free) {
     const double v_stop = std::sqrt(2.0 * p.comfort_decel * std::max(0.0, *free - p.stop_margin));
     if (v_stop < c.speed) c = {v_stop, SpeedReason::stop};
+    const double v_follow = std::max(0.0, *free - p.stop_margin) / p.time_gap;
+    if (v_follow < c.speed) c = {v_follow, SpeedReason::follow};
   }
   // The planner found this tentacle navigable: creeping along it is safe, and keeps a stopped
   // car from waiting for ever in front of what it can drive around.

@@ -17,6 +17,8 @@ const FieldTable<ControllerParams>& controller_fields() {
        field("lambda", &P::lambda, "1/s", "I&I: convergence rate of e", R::positive()),
        field("preview_time", &P::preview_time, "s", "I&I: curvature read this far ahead",
              R::non_negative()),
+       field("path_frame", &P::path_frame, "", "heading | velocity: the tracked tentacle's start",
+             R::one_of({"heading", "velocity"})),
        field("lookahead_time", &P::lookahead_time, "s", "pure pursuit", R::positive()),
        field("lookahead_min", &P::lookahead_min, "m", "pure pursuit", R::positive()),
        field("period", &P::period, "s", "control period, <= 0.1 s", R::positive())}};

@@ -3,6 +3,7 @@
 // commonroad.hpp, CommonRoad XML); the closed loop only reads it.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,7 +25,10 @@ struct Scenario {
   ReferencePath reference;  // world frame
   bool reference_closed{false};
   VehicleState ego;
-  double target_speed{6.0};        // [m/s]
+  double target_speed{6.0};  // [m/s]
+  // [m/s] the adaptive speed policy never commands more (CommonRoad: the route's MAX_SPEED
+  // signs and the goal's speed interval); INFINITY: no limit.
+  double speed_limit{INFINITY};
   double goal_distance{0.0};       // [m] along a closed road; 0: one lap
   std::optional<GoalRegion> goal;  // replaces "reach the end of the reference" when given
   // Set for imported CommonRoad files; the closed loop never reads it (format-specific measures

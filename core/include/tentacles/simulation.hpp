@@ -56,6 +56,8 @@ struct TrajectoryRow {
   double t, x, y, psi, v, yaw_rate, beta, steer, e;
   int selected;
   bool fallback;
+  double v_cmd;        // [m/s] the speed the vehicle was told to track
+  SpeedReason reason;  // what bound it (speed_policy.hpp)
 };
 
 struct PlannedSnapshot {

@@ -21,6 +21,13 @@ struct ControllerParams {
   // for the steering lag and the yaw response, which a replan every 100 ms would otherwise reset
   // (measured: with 0, the Fig. 7 scenario ends stopped in front of the obstacle).
   double preview_time{1.0};
+  // Where the tracked tentacle leaves the car: "heading" (the paper: along the body axis) or
+  // "velocity" (along the CoG velocity, ψ + β). The fan is drawn for a car that moves along its
+  // axis; the CoG of a real one slides at the sideslip β (≈ lr·δ/ℓ at low speed, 0.07 rad in a
+  // 17 m bend), which eq. 12 reads as lateral error rate ė and steers out of the bend against.
+  // Measured on Budapest at 10 m/s, adaptive: "heading" stops in the first 17 m bend, running
+  // wide at δ = 0.117 while the tentacle asks for 0.13; "velocity" completes the lap.
+  std::string path_frame{"velocity"};
   double lookahead_time{0.8};  // [s] pure pursuit: look-ahead = max(min, time·v)
   double lookahead_min{3.0};   // [m]
   double period{0.01};         // [s] control period (the vehicle integrates at its own step)
