@@ -233,6 +233,13 @@ double target_speed(const Scenario& sc, const GoalRegion& goal, CommonRoadInfo& 
     }
   }
   if (g.has_speed && g.speed_hi < v && g.areas.empty()) v = g.speed_hi;
+  if (g.areas.empty() && !g.has_speed && std::isfinite(sc.speed_limit) && sc.speed_limit > v) {
+    // No place to reach: keep up with the traffic, which drives near the limit; the recording
+    // does not react, and a car much slower than it is rear-ended.
+    v = sc.speed_limit;
+    info.notes.push_back("target speed " + show(std::round(v * 100) / 100) +
+                         " m/s: the route's speed limit (the goal has no area)");
+  }
   return v;
 }
 
@@ -324,8 +331,8 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   info->route = std::move(route.lanelets);
   sc.reference.points = std::move(route.reference);
   if (sc.reference.points.size() < 2) r.fail(pp, "gives a reference path of one point");
-  sc.target_speed = target_speed(sc, goal, *info);
   sc.speed_limit = speed_limit(r, root, lanelet_nodes, goal, *info);
+  sc.target_speed = target_speed(sc, goal, *info);
   sc.goal = std::move(goal);
   info->lanelets = std::move(net.lanelets);
   sc.commonroad = info;
