@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -19,68 +19,52 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.371442</x>
-      <y>-413.526785</y>
-      <steeringAngle>-0.071315</steeringAngle>
-      <velocity>8.879567</velocity>
-      <orientation>2.917316</orientation>
+      <x>-270.371430</x>
+      <y>-413.526729</y>
+      <steeringAngle>-0.078995</steeringAngle>
+      <velocity>8.879943</velocity>
+      <orientation>2.916827</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.198433</x>
-      <y>-413.338474</y>
-      <steeringAngle>-0.074196</steeringAngle>
-      <velocity>8.080539</velocity>
-      <orientation>2.898305</orientation>
+      <x>-271.198290</x>
+      <y>-413.337821</y>
+      <steeringAngle>-0.091103</steeringAngle>
+      <velocity>8.081852</velocity>
+      <orientation>2.895591</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-271.944214</x>
-      <y>-413.154379</y>
-      <steeringAngle>-0.082318</steeringAngle>
-      <velocity>7.281505</velocity>
-      <orientation>2.877573</orientation>
+      <x>-271.943535</x>
+      <y>-413.151519</y>
+      <steeringAngle>-0.106623</steeringAngle>
+      <velocity>7.284079</velocity>
+      <orientation>2.870489</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-272.608674</x>
-      <y>-412.975336</y>
-      <steeringAngle>-0.086925</steeringAngle>
-      <velocity>6.482419</velocity>
-      <orientation>2.856545</orientation>
+      <x>-272.606683</x>
+      <y>-412.967622</y>
+      <steeringAngle>-0.118643</steeringAngle>
+      <velocity>6.486488</velocity>
+      <orientation>2.843352</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-273.192249</x>
-      <y>-412.804210</y>
-      <steeringAngle>-0.099797</steeringAngle>
-      <velocity>5.683872</velocity>
-      <orientation>2.835811</orientation>
+      <x>-273.187891</x>
+      <y>-412.788579</y>
+      <steeringAngle>-0.139553</steeringAngle>
+      <velocity>5.689930</velocity>
+      <orientation>2.815219</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-273.695641</x>
-      <y>-412.644440</y>
-      <steeringAngle>-0.119201</steeringAngle>
-      <velocity>4.886270</velocity>
-      <orientation>2.814765</orientation>
+      <x>-273.687762</x>
+      <y>-412.618087</y>
+      <steeringAngle>-0.169103</steeringAngle>
+      <velocity>4.895206</velocity>
+      <orientation>2.785792</orientation>
       <time>7</time>
-    </ksState>
-    <ksState>
-      <x>-274.119640</x>
-      <y>-412.499359</y>
-      <steeringAngle>-0.133931</steeringAngle>
-      <velocity>4.088377</velocity>
-      <orientation>2.793500</orientation>
-      <time>8</time>
-    </ksState>
-    <ksState>
-      <x>-274.465195</x>
-      <y>-412.372430</y>
-      <steeringAngle>-0.162064</steeringAngle>
-      <velocity>3.291313</velocity>
-      <orientation>2.772781</orientation>
-      <time>9</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

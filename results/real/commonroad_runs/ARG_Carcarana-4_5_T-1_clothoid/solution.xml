@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -11,267 +11,267 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-269.464205</x>
-      <y>-413.722659</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>9.677300</velocity>
-      <orientation>2.933900</orientation>
+      <x>-269.502604</x>
+      <y>-413.714626</y>
+      <steeringAngle>0.007103</steeringAngle>
+      <velocity>10.466680</velocity>
+      <orientation>2.934359</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.405651</x>
-      <y>-413.524325</y>
-      <steeringAngle>0.007372</steeringAngle>
-      <velocity>9.563790</velocity>
-      <orientation>2.934368</orientation>
+      <x>-270.525658</x>
+      <y>-413.499684</y>
+      <steeringAngle>0.010717</steeringAngle>
+      <velocity>10.438052</velocity>
+      <orientation>2.936258</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.335922</x>
-      <y>-413.328901</y>
-      <steeringAngle>0.009543</steeringAngle>
-      <velocity>9.446610</velocity>
-      <orientation>2.936163</orientation>
+      <x>-271.545465</x>
+      <y>-413.287220</y>
+      <steeringAngle>0.017790</steeringAngle>
+      <velocity>10.393142</velocity>
+      <orientation>2.939735</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-272.254915</x>
-      <y>-413.137366</y>
-      <steeringAngle>0.010030</steeringAngle>
-      <velocity>9.327087</velocity>
-      <orientation>2.938879</orientation>
+      <x>-272.560816</x>
+      <y>-413.079079</y>
+      <steeringAngle>0.021110</steeringAngle>
+      <velocity>10.333478</velocity>
+      <orientation>2.945037</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-273.162522</x>
-      <y>-412.950587</y>
-      <steeringAngle>0.015274</steeringAngle>
-      <velocity>9.204339</velocity>
-      <orientation>2.942245</orientation>
+      <x>-273.570657</x>
+      <y>-412.877190</y>
+      <steeringAngle>0.023348</steeringAngle>
+      <velocity>10.260441</velocity>
+      <orientation>2.951748</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-274.059172</x>
-      <y>-412.769168</y>
-      <steeringAngle>0.016305</steeringAngle>
-      <velocity>9.091089</velocity>
-      <orientation>2.946543</orientation>
+      <x>-274.573975</x>
+      <y>-412.683146</y>
+      <steeringAngle>0.019169</steeringAngle>
+      <velocity>10.175228</velocity>
+      <orientation>2.959049</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-274.945334</x>
-      <y>-412.593683</y>
-      <steeringAngle>0.016264</steeringAngle>
-      <velocity>8.975386</velocity>
-      <orientation>2.951349</orientation>
+      <x>-275.569706</x>
+      <y>-412.497753</y>
+      <steeringAngle>0.019266</steeringAngle>
+      <velocity>10.079102</velocity>
+      <orientation>2.965956</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-275.820783</x>
-      <y>-412.424577</y>
-      <steeringAngle>0.015991</steeringAngle>
-      <velocity>8.856268</velocity>
-      <orientation>2.956278</orientation>
+      <x>-276.556752</x>
+      <y>-412.321068</y>
+      <steeringAngle>0.020569</steeringAngle>
+      <velocity>9.973123</velocity>
+      <orientation>2.972678</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-276.685254</x>
-      <y>-412.261972</y>
-      <steeringAngle>0.015305</steeringAngle>
-      <velocity>8.735365</velocity>
-      <orientation>2.961124</orientation>
+      <x>-277.534093</x>
+      <y>-412.153017</y>
+      <steeringAngle>0.020937</steeringAngle>
+      <velocity>9.858196</velocity>
+      <orientation>2.979503</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-277.539129</x>
-      <y>-412.105654</y>
-      <steeringAngle>0.015113</steeringAngle>
-      <velocity>8.625055</velocity>
-      <orientation>2.965794</orientation>
+      <x>-278.500821</x>
+      <y>-411.993614</y>
+      <steeringAngle>0.019539</steeringAngle>
+      <velocity>9.735145</velocity>
+      <orientation>2.986317</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-278.382706</x>
-      <y>-411.955343</y>
-      <steeringAngle>0.015445</steeringAngle>
-      <velocity>8.511280</velocity>
-      <orientation>2.970356</orientation>
+      <x>-279.456095</x>
+      <y>-411.842789</y>
+      <steeringAngle>0.019061</steeringAngle>
+      <velocity>9.604767</velocity>
+      <orientation>2.992866</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-279.215577</x>
-      <y>-411.810912</y>
-      <steeringAngle>0.015415</steeringAngle>
-      <velocity>8.393805</velocity>
-      <orientation>2.974890</orientation>
+      <x>-280.399128</x>
+      <y>-411.700304</y>
+      <steeringAngle>0.018729</steeringAngle>
+      <velocity>9.467765</velocity>
+      <orientation>2.999159</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-280.037373</x>
-      <y>-411.672272</y>
-      <steeringAngle>0.015289</steeringAngle>
-      <velocity>8.273389</velocity>
-      <orientation>2.979377</orientation>
+      <x>-281.329194</x>
+      <y>-411.565850</y>
+      <steeringAngle>0.016745</steeringAngle>
+      <velocity>9.324747</velocity>
+      <orientation>3.005139</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-280.847854</x>
-      <y>-411.539302</y>
-      <steeringAngle>0.014262</steeringAngle>
-      <velocity>8.151950</velocity>
-      <orientation>2.983734</orientation>
+      <x>-282.245620</x>
+      <y>-411.439030</y>
+      <steeringAngle>0.016088</steeringAngle>
+      <velocity>9.176309</velocity>
+      <orientation>3.010646</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-281.647551</x>
-      <y>-411.411694</y>
-      <steeringAngle>0.013387</steeringAngle>
-      <velocity>8.043462</velocity>
-      <orientation>2.987829</orientation>
+      <x>-283.147788</x>
+      <y>-411.319371</y>
+      <steeringAngle>0.015804</steeringAngle>
+      <velocity>9.022971</velocity>
+      <orientation>3.015805</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-282.436864</x>
-      <y>-411.289092</y>
-      <steeringAngle>0.013061</steeringAngle>
-      <velocity>7.931174</velocity>
-      <orientation>2.991666</orientation>
+      <x>-284.035144</x>
+      <y>-411.206451</y>
+      <steeringAngle>0.015126</steeringAngle>
+      <velocity>8.865188</velocity>
+      <orientation>3.020714</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-283.215348</x>
-      <y>-411.171282</y>
-      <steeringAngle>0.013380</steeringAngle>
-      <velocity>7.814812</velocity>
-      <orientation>2.995359</orientation>
+      <x>-284.907189</x>
+      <y>-411.099899</y>
+      <steeringAngle>0.012825</steeringAngle>
+      <velocity>8.703367</velocity>
+      <orientation>3.025262</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-283.982651</x>
-      <y>-411.058109</y>
-      <steeringAngle>0.012914</steeringAngle>
-      <velocity>7.696292</velocity>
-      <orientation>2.998988</orientation>
+      <x>-285.763462</x>
+      <y>-410.999262</y>
+      <steeringAngle>0.010028</steeringAngle>
+      <velocity>8.537899</velocity>
+      <orientation>3.029161</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-284.739516</x>
-      <y>-410.949289</y>
-      <steeringAngle>0.010884</steeringAngle>
-      <velocity>7.595824</velocity>
-      <orientation>3.002396</orientation>
+      <x>-286.603535</x>
+      <y>-410.903993</y>
+      <steeringAngle>0.018431</steeringAngle>
+      <velocity>8.369245</velocity>
+      <orientation>3.032918</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-285.486709</x>
-      <y>-410.844450</y>
-      <steeringAngle>0.009667</steeringAngle>
-      <velocity>7.493531</velocity>
-      <orientation>3.005386</orientation>
+      <x>-287.427057</x>
+      <y>-410.813907</y>
+      <steeringAngle>0.007847</steeringAngle>
+      <velocity>8.197477</velocity>
+      <orientation>3.037002</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-286.223742</x>
-      <y>-410.743308</y>
-      <steeringAngle>0.007647</steeringAngle>
-      <velocity>7.384290</velocity>
-      <orientation>3.007979</orientation>
+      <x>-288.233706</x>
+      <y>-410.728783</y>
+      <steeringAngle>0.004675</steeringAngle>
+      <velocity>8.023030</velocity>
+      <orientation>3.039784</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-286.949939</x>
-      <y>-410.645595</y>
-      <steeringAngle>0.007948</steeringAngle>
-      <velocity>7.269489</velocity>
-      <orientation>3.010216</orientation>
+      <x>-289.023133</x>
+      <y>-410.647843</y>
+      <steeringAngle>0.011722</steeringAngle>
+      <velocity>7.846227</velocity>
+      <orientation>3.042010</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-287.664979</x>
-      <y>-410.551055</y>
-      <steeringAngle>0.006375</steeringAngle>
-      <velocity>7.154683</velocity>
-      <orientation>3.012250</orientation>
+      <x>-289.795063</x>
+      <y>-410.570743</y>
+      <steeringAngle>0.020714</steeringAngle>
+      <velocity>7.667315</velocity>
+      <orientation>3.045361</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-288.369396</x>
-      <y>-410.459367</y>
-      <steeringAngle>0.003697</steeringAngle>
-      <velocity>7.051507</velocity>
-      <orientation>3.013876</orientation>
+      <x>-290.549340</x>
+      <y>-410.498092</y>
+      <steeringAngle>0.024866</steeringAngle>
+      <velocity>7.486434</velocity>
+      <orientation>3.050442</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-289.063561</x>
-      <y>-410.370140</y>
-      <steeringAngle>0.001514</steeringAngle>
-      <velocity>6.944974</velocity>
-      <orientation>3.014915</orientation>
+      <x>-291.285829</x>
+      <y>-410.430624</y>
+      <steeringAngle>-0.010361</steeringAngle>
+      <velocity>7.303256</velocity>
+      <orientation>3.054541</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-289.747016</x>
-      <y>-410.283022</y>
-      <steeringAngle>0.000681</steeringAngle>
-      <velocity>6.833607</velocity>
-      <orientation>3.015448</orientation>
+      <x>-292.004257</x>
+      <y>-410.367386</y>
+      <steeringAngle>0.014893</steeringAngle>
+      <velocity>7.118821</velocity>
+      <orientation>3.055645</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-290.420025</x>
-      <y>-410.197590</y>
-      <steeringAngle>-0.006339</steeringAngle>
-      <velocity>6.733615</velocity>
-      <orientation>3.015329</orientation>
+      <x>-292.704341</x>
+      <y>-410.306943</y>
+      <steeringAngle>-0.030181</steeringAngle>
+      <velocity>6.933617</velocity>
+      <orientation>3.055800</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-291.083094</x>
-      <y>-410.113251</y>
-      <steeringAngle>-0.009495</steeringAngle>
-      <velocity>6.633649</velocity>
-      <orientation>3.014054</orientation>
+      <x>-293.386029</x>
+      <y>-410.247425</y>
+      <steeringAngle>-0.054610</steeringAngle>
+      <velocity>6.751468</velocity>
+      <orientation>3.049490</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-291.736137</x>
-      <y>-410.029350</y>
-      <steeringAngle>-0.011422</steeringAngle>
-      <velocity>6.533683</velocity>
-      <orientation>3.011939</orientation>
+      <x>-294.049064</x>
+      <y>-410.185194</y>
+      <steeringAngle>-0.074369</steeringAngle>
+      <velocity>6.569715</velocity>
+      <orientation>3.037200</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-292.379087</x>
-      <y>-409.945375</y>
-      <steeringAngle>-0.014531</steeringAngle>
-      <velocity>6.433726</velocity>
-      <orientation>3.009242</orientation>
+      <x>-294.693690</x>
+      <y>-410.116674</y>
+      <steeringAngle>-0.089379</steeringAngle>
+      <velocity>6.406521</velocity>
+      <orientation>3.020309</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-293.011893</x>
-      <y>-409.860965</y>
-      <steeringAngle>-0.016264</steeringAngle>
-      <velocity>6.333770</velocity>
-      <orientation>3.005982</orientation>
+      <x>-295.321543</x>
+      <y>-410.039107</y>
+      <steeringAngle>-0.106199</steeringAngle>
+      <velocity>6.255065</velocity>
+      <orientation>2.999779</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-293.634423</x>
-      <y>-409.775849</y>
-      <steeringAngle>-0.017522</steeringAngle>
-      <velocity>6.231998</velocity>
-      <orientation>3.002323</orientation>
+      <x>-295.932771</x>
+      <y>-409.950609</y>
+      <steeringAngle>-0.122810</steeringAngle>
+      <velocity>6.114272</velocity>
+      <orientation>2.975841</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-294.246642</x>
-      <y>-409.689849</y>
-      <steeringAngle>-0.018678</steeringAngle>
-      <velocity>6.132029</velocity>
-      <orientation>2.998390</orientation>
+      <x>-296.527909</x>
+      <y>-409.849604</y>
+      <steeringAngle>-0.137056</steeringAngle>
+      <velocity>5.978173</velocity>
+      <orientation>2.948789</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -27,251 +27,251 @@
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.202211</x>
-      <y>-413.356008</y>
-      <steeringAngle>-0.005761</steeringAngle>
-      <velocity>8.077317</velocity>
-      <orientation>2.932474</orientation>
+      <x>-271.202210</x>
+      <y>-413.356003</y>
+      <steeringAngle>-0.006474</steeringAngle>
+      <velocity>8.077320</velocity>
+      <orientation>2.932430</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-271.953597</x>
-      <y>-413.196495</y>
-      <steeringAngle>-0.014669</steeringAngle>
-      <velocity>7.277385</velocity>
-      <orientation>2.930507</orientation>
+      <x>-271.953585</x>
+      <y>-413.196440</y>
+      <steeringAngle>-0.016160</steeringAngle>
+      <velocity>7.277404</velocity>
+      <orientation>2.930271</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-272.626426</x>
-      <y>-413.052188</y>
-      <steeringAngle>-0.016028</steeringAngle>
-      <velocity>6.477459</velocity>
-      <orientation>2.927293</orientation>
+      <x>-272.626374</x>
+      <y>-413.051947</y>
+      <steeringAngle>-0.019358</steeringAngle>
+      <velocity>6.477519</velocity>
+      <orientation>2.926629</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-273.220616</x>
-      <y>-412.922728</y>
-      <steeringAngle>-0.024202</steeringAngle>
-      <velocity>5.677622</velocity>
-      <orientation>2.923324</orientation>
+      <x>-273.220468</x>
+      <y>-412.922043</y>
+      <steeringAngle>-0.029566</steeringAngle>
+      <velocity>5.677777</velocity>
+      <orientation>2.921882</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-273.736158</x>
-      <y>-412.808104</y>
-      <steeringAngle>-0.030146</steeringAngle>
-      <velocity>4.877845</velocity>
-      <orientation>2.918429</orientation>
+      <x>-273.735827</x>
+      <y>-412.806601</y>
+      <steeringAngle>-0.038489</steeringAngle>
+      <velocity>4.878168</velocity>
+      <orientation>2.915830</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-274.173098</x>
-      <y>-412.708586</y>
-      <steeringAngle>-0.035635</steeringAngle>
-      <velocity>4.078056</velocity>
-      <orientation>2.913053</orientation>
+      <x>-274.172482</x>
+      <y>-412.705837</y>
+      <steeringAngle>-0.047856</steeringAngle>
+      <velocity>4.078626</velocity>
+      <orientation>2.908892</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-274.531569</x>
-      <y>-412.624812</y>
-      <steeringAngle>-0.040901</steeringAngle>
-      <velocity>3.278214</velocity>
-      <orientation>2.907681</orientation>
+      <x>-274.530568</x>
+      <y>-412.620431</y>
+      <steeringAngle>-0.057830</steeringAngle>
+      <velocity>3.279078</velocity>
+      <orientation>2.901602</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-274.811771</x>
-      <y>-412.557687</y>
-      <steeringAngle>-0.046032</steeringAngle>
-      <velocity>2.478270</velocity>
-      <orientation>2.902752</orientation>
+      <x>-274.810319</x>
+      <y>-412.551454</y>
+      <steeringAngle>-0.068570</steeringAngle>
+      <velocity>2.479401</velocity>
+      <orientation>2.894547</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-275.013932</x>
-      <y>-412.508197</y>
-      <steeringAngle>-0.053567</steeringAngle>
-      <velocity>1.678247</velocity>
-      <orientation>2.898608</orientation>
+      <x>-275.012034</x>
+      <y>-412.500179</y>
+      <steeringAngle>-0.082675</steeringAngle>
+      <velocity>1.679528</velocity>
+      <orientation>2.888321</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-275.138198</x>
-      <y>-412.477254</y>
-      <steeringAngle>-0.059816</steeringAngle>
-      <velocity>0.877869</velocity>
-      <orientation>2.895663</orientation>
+      <x>-275.135942</x>
+      <y>-412.467888</y>
+      <steeringAngle>-0.096287</steeringAngle>
+      <velocity>0.878779</velocity>
+      <orientation>2.883708</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-275.184455</x>
-      <y>-412.465616</y>
-      <steeringAngle>-0.063543</steeringAngle>
-      <velocity>0.077357</velocity>
-      <orientation>2.894568</orientation>
+      <x>-275.182003</x>
+      <y>-412.455696</y>
+      <steeringAngle>-0.105471</steeringAngle>
+      <velocity>0.077457</velocity>
+      <orientation>2.881917</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.064683</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.120224</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.009768</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.027865</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.002190</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.004590</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.001185</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.001503</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.001051</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.001093</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.001034</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.001039</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
-      <steeringAngle>-0.001031</steeringAngle>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
+      <steeringAngle>-0.001032</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-275.187350</x>
-      <y>-412.464886</y>
+      <x>-275.184883</x>
+      <y>-412.454930</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.894488</orientation>
+      <orientation>2.881784</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

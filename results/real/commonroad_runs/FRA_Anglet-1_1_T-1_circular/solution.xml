@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -19,131 +19,131 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>429.085310</x>
-      <y>796.254742</y>
-      <steeringAngle>-0.089612</steeringAngle>
-      <velocity>5.412850</velocity>
-      <orientation>-3.006385</orientation>
+      <x>429.085304</x>
+      <y>796.254784</y>
+      <steeringAngle>-0.097604</steeringAngle>
+      <velocity>5.413427</velocity>
+      <orientation>-3.006808</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.588439</x>
-      <y>796.188367</y>
-      <steeringAngle>-0.108198</steeringAngle>
-      <velocity>4.615802</velocity>
-      <orientation>-3.023097</orientation>
+      <x>428.588380</x>
+      <y>796.188800</y>
+      <steeringAngle>-0.129042</steeringAngle>
+      <velocity>4.618239</velocity>
+      <orientation>-3.025403</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>428.169957</x>
-      <y>796.139853</y>
-      <steeringAngle>-0.135812</steeringAngle>
-      <velocity>3.819163</velocity>
-      <orientation>-3.041767</orientation>
+      <x>428.169752</x>
+      <y>796.141569</y>
+      <steeringAngle>-0.171468</steeringAngle>
+      <velocity>3.824753</velocity>
+      <orientation>-3.047831</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>427.830238</x>
-      <y>796.107230</y>
-      <steeringAngle>-0.158268</steeringAngle>
-      <velocity>3.021659</velocity>
-      <orientation>-3.060862</orientation>
+      <x>427.829805</x>
+      <y>796.111424</y>
+      <steeringAngle>-0.211821</steeringAngle>
+      <velocity>3.031116</velocity>
+      <orientation>-3.072248</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>427.569714</x>
-      <y>796.087354</y>
-      <steeringAngle>-0.173691</steeringAngle>
-      <velocity>2.221555</velocity>
-      <orientation>-3.078091</orientation>
+      <x>427.569045</x>
+      <y>796.094959</y>
+      <steeringAngle>-0.247717</steeringAngle>
+      <velocity>2.233974</velocity>
+      <orientation>-3.095692</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>427.388751</x>
-      <y>796.076614</y>
-      <steeringAngle>-0.185124</steeringAngle>
-      <velocity>1.418732</velocity>
-      <orientation>-3.091360</orientation>
+      <x>427.387908</x>
+      <y>796.087754</y>
+      <steeringAngle>-0.280747</steeringAngle>
+      <velocity>1.431126</velocity>
+      <orientation>-3.114969</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>427.288034</x>
-      <y>796.071862</y>
-      <steeringAngle>-0.191434</steeringAngle>
-      <velocity>0.612953</velocity>
-      <orientation>-3.099093</orientation>
+      <x>427.287509</x>
+      <y>796.085558</y>
+      <steeringAngle>-0.308398</steeringAngle>
+      <velocity>0.619907</velocity>
+      <orientation>-3.126961</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.193748</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.333839</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.093748</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.233839</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.016670</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.133839</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.003005</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.036327</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.001193</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.005612</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.000952</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.001539</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.000921</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.000998</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.000916</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.000927</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>427.265044</x>
-      <y>796.070904</y>
-      <steeringAngle>-0.000916</steeringAngle>
+      <x>427.264778</x>
+      <y>796.085257</y>
+      <steeringAngle>-0.000917</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.100814</orientation>
+      <orientation>-3.129803</orientation>
       <time>17</time>
     </ksState>
   </ksTrajectory>

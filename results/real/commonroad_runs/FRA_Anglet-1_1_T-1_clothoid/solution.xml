@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -11,267 +11,267 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>429.621406</x>
-      <y>796.332367</y>
+      <x>429.621132</x>
+      <y>796.332326</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
+      <velocity>7.016802</velocity>
       <orientation>-2.991735</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>428.928379</x>
-      <y>796.227727</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
+      <x>428.926368</x>
+      <y>796.227423</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.038297</velocity>
       <orientation>-2.991735</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.235351</x>
-      <y>796.123087</y>
+      <x>428.228871</x>
+      <y>796.122108</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
+      <velocity>7.072026</velocity>
       <orientation>-2.991735</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>427.542323</x>
-      <y>796.018447</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
+      <x>427.527487</x>
+      <y>796.016207</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.116826</velocity>
       <orientation>-2.991735</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>426.849295</x>
-      <y>795.913807</y>
+      <x>426.821175</x>
+      <y>795.909561</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
+      <velocity>7.171641</velocity>
       <orientation>-2.991735</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>426.156268</x>
-      <y>795.809167</y>
+      <x>426.108992</x>
+      <y>795.802029</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
+      <velocity>7.235518</velocity>
       <orientation>-2.991735</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>425.463240</x>
-      <y>795.704527</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
-      <orientation>-2.991735</orientation>
+      <x>425.390084</x>
+      <y>795.693485</y>
+      <steeringAngle>-0.000674</steeringAngle>
+      <velocity>7.307595</velocity>
+      <orientation>-2.991773</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>424.770212</x>
-      <y>795.599887</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
-      <orientation>-2.991735</orientation>
+      <x>424.664314</x>
+      <y>795.583946</y>
+      <steeringAngle>-0.001012</steeringAngle>
+      <velocity>7.368489</velocity>
+      <orientation>-2.991921</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>424.077185</x>
-      <y>795.495246</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.008830</velocity>
-      <orientation>-2.991735</orientation>
+      <x>423.933743</x>
+      <y>795.473791</y>
+      <steeringAngle>-0.001249</steeringAngle>
+      <velocity>7.404544</velocity>
+      <orientation>-2.992167</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>423.384155</x>
-      <y>795.390618</y>
-      <steeringAngle>-0.001824</steeringAngle>
-      <velocity>7.008831</velocity>
-      <orientation>-2.991836</orientation>
+      <x>423.200698</x>
+      <y>795.363452</y>
+      <steeringAngle>-0.002830</steeringAngle>
+      <velocity>7.418126</velocity>
+      <orientation>-2.992564</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>422.691115</x>
-      <y>795.286058</y>
-      <steeringAngle>0.002399</steeringAngle>
-      <velocity>7.008830</velocity>
-      <orientation>-2.991945</orientation>
+      <x>422.467278</x>
+      <y>795.253359</y>
+      <steeringAngle>-0.001468</steeringAngle>
+      <velocity>7.411371</velocity>
+      <orientation>-2.993122</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>421.998077</x>
-      <y>795.181486</y>
-      <steeringAngle>0.004430</steeringAngle>
-      <velocity>7.008838</velocity>
-      <orientation>-2.991471</orientation>
+      <x>421.735385</x>
+      <y>795.143875</y>
+      <steeringAngle>-0.001939</steeringAngle>
+      <velocity>7.386218</velocity>
+      <orientation>-2.993611</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>421.305090</x>
-      <y>795.076581</y>
-      <steeringAngle>0.005281</steeringAngle>
-      <velocity>7.008846</velocity>
-      <orientation>-2.990495</orientation>
+      <x>421.006755</x>
+      <y>795.035252</y>
+      <steeringAngle>-0.002041</steeringAngle>
+      <velocity>7.344419</velocity>
+      <orientation>-2.994120</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>420.617095</x>
-      <y>794.971765</y>
-      <steeringAngle>0.006794</steeringAngle>
-      <velocity>6.908856</velocity>
-      <orientation>-2.989171</orientation>
+      <x>420.282952</x>
+      <y>794.927735</y>
+      <steeringAngle>-0.003030</steeringAngle>
+      <velocity>7.287559</velocity>
+      <orientation>-2.994708</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>419.939124</x>
-      <y>794.867556</y>
-      <steeringAngle>0.007807</steeringAngle>
-      <velocity>6.808868</velocity>
-      <orientation>-2.987524</orientation>
+      <x>419.565388</x>
+      <y>794.821591</y>
+      <steeringAngle>-0.003488</steeringAngle>
+      <velocity>7.217072</velocity>
+      <orientation>-2.995462</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>419.271207</x>
-      <y>794.763766</y>
-      <steeringAngle>0.008642</steeringAngle>
-      <velocity>6.708878</velocity>
-      <orientation>-2.985625</orientation>
+      <x>418.854690</x>
+      <y>794.717013</y>
+      <steeringAngle>-0.004658</steeringAngle>
+      <velocity>7.152860</velocity>
+      <orientation>-2.996392</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>418.607052</x>
-      <y>794.659302</y>
-      <steeringAngle>0.002803</steeringAngle>
-      <velocity>6.737409</velocity>
-      <orientation>-2.983888</orientation>
+      <x>418.149871</x>
+      <y>794.613995</y>
+      <steeringAngle>-0.007395</steeringAngle>
+      <velocity>7.090450</velocity>
+      <orientation>-2.997665</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>417.940376</x>
-      <y>794.553362</y>
-      <steeringAngle>0.000659</steeringAngle>
-      <velocity>6.763238</velocity>
-      <orientation>-2.982967</orientation>
+      <x>417.451748</x>
+      <y>794.512895</y>
+      <steeringAngle>-0.008776</steeringAngle>
+      <velocity>7.014945</velocity>
+      <orientation>-2.999442</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>417.277427</x>
-      <y>794.447339</y>
-      <steeringAngle>0.007387</steeringAngle>
-      <velocity>6.663253</velocity>
-      <orientation>-2.982213</orientation>
+      <x>416.761512</x>
+      <y>794.414188</y>
+      <steeringAngle>-0.010784</steeringAngle>
+      <velocity>6.927655</velocity>
+      <orientation>-3.001655</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>416.624446</x>
-      <y>794.342312</y>
-      <steeringAngle>0.000059</steeringAngle>
-      <velocity>6.563239</velocity>
-      <orientation>-2.981172</orientation>
+      <x>416.080136</x>
+      <y>794.318301</y>
+      <steeringAngle>-0.013559</steeringAngle>
+      <velocity>6.833851</velocity>
+      <orientation>-3.004337</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>415.981424</x>
-      <y>794.238344</y>
-      <steeringAngle>-0.002321</steeringAngle>
-      <velocity>6.463236</velocity>
-      <orientation>-2.980936</orientation>
+      <x>415.407778</x>
+      <y>794.225546</y>
+      <steeringAngle>-0.015073</steeringAngle>
+      <velocity>6.740289</velocity>
+      <orientation>-3.007531</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>415.348296</x>
-      <y>794.135831</y>
-      <steeringAngle>-0.003417</steeringAngle>
-      <velocity>6.363241</velocity>
-      <orientation>-2.981325</orientation>
+      <x>414.744403</x>
+      <y>794.136192</y>
+      <steeringAngle>-0.016204</steeringAngle>
+      <velocity>6.646712</velocity>
+      <orientation>-3.011100</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>414.725003</x>
-      <y>794.035141</y>
-      <steeringAngle>-0.004522</steeringAngle>
-      <velocity>6.263247</velocity>
-      <orientation>-2.982073</orientation>
+      <x>414.089989</x>
+      <y>794.050458</y>
+      <steeringAngle>-0.022372</steeringAngle>
+      <velocity>6.553214</velocity>
+      <orientation>-3.015219</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>414.111509</x>
-      <y>793.936495</y>
-      <steeringAngle>-0.003772</steeringAngle>
-      <velocity>6.163246</velocity>
-      <orientation>-2.982992</orientation>
+      <x>413.444501</x>
+      <y>793.968702</y>
+      <steeringAngle>-0.026863</steeringAngle>
+      <velocity>6.459759</velocity>
+      <orientation>-3.020392</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>413.498914</x>
-      <y>793.838552</y>
-      <steeringAngle>-0.004187</steeringAngle>
-      <velocity>6.243754</velocity>
-      <orientation>-2.983896</orientation>
+      <x>412.807950</x>
+      <y>793.891460</y>
+      <steeringAngle>-0.029183</steeringAngle>
+      <velocity>6.362954</velocity>
+      <orientation>-3.026483</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>412.878659</x>
-      <y>793.739966</y>
-      <steeringAngle>-0.004379</steeringAngle>
-      <velocity>6.316598</velocity>
-      <orientation>-2.984849</orientation>
+      <x>412.181058</x>
+      <y>793.819276</y>
+      <steeringAngle>-0.032648</steeringAngle>
+      <velocity>6.256350</velocity>
+      <orientation>-3.033233</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>412.259627</x>
-      <y>793.642177</y>
-      <steeringAngle>-0.004380</steeringAngle>
-      <velocity>6.216598</velocity>
-      <orientation>-2.985844</orientation>
+      <x>411.564743</x>
+      <y>793.752569</y>
+      <steeringAngle>-0.035846</steeringAngle>
+      <velocity>6.140877</velocity>
+      <orientation>-3.040612</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>411.650376</x>
-      <y>793.546562</y>
-      <steeringAngle>-0.005983</steeringAngle>
-      <velocity>6.116605</velocity>
-      <orientation>-2.986929</orientation>
+      <x>410.959204</x>
+      <y>793.691656</y>
+      <steeringAngle>-0.048913</steeringAngle>
+      <velocity>6.036346</velocity>
+      <orientation>-3.049110</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>411.050898</x>
-      <y>793.453173</y>
-      <steeringAngle>-0.006523</steeringAngle>
-      <velocity>6.016612</velocity>
-      <orientation>-2.988224</orientation>
+      <x>410.363034</x>
+      <y>793.637053</y>
+      <steeringAngle>-0.063140</steeringAngle>
+      <velocity>5.937914</velocity>
+      <orientation>-3.059951</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>410.461181</x>
-      <y>793.362095</y>
-      <steeringAngle>-0.007440</steeringAngle>
-      <velocity>5.916620</velocity>
-      <orientation>-2.989677</orientation>
+      <x>409.776674</x>
+      <y>793.589962</y>
+      <steeringAngle>-0.075847</steeringAngle>
+      <velocity>5.830128</velocity>
+      <orientation>-3.073495</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>409.881215</x>
-      <y>793.273400</y>
-      <steeringAngle>-0.008429</steeringAngle>
-      <velocity>5.816630</velocity>
-      <orientation>-2.991304</orientation>
+      <x>409.201023</x>
+      <y>793.551748</y>
+      <steeringAngle>-0.090101</steeringAngle>
+      <velocity>5.713987</velocity>
+      <orientation>-3.089654</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>409.311203</x>
-      <y>793.187200</y>
-      <steeringAngle>-0.010725</steeringAngle>
-      <velocity>5.712305</velocity>
-      <orientation>-2.993180</orientation>
+      <x>408.636311</x>
+      <y>793.523678</y>
+      <steeringAngle>-0.112825</steeringAngle>
+      <velocity>5.609667</velocity>
+      <orientation>-3.108893</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>408.751132</x>
-      <y>793.103617</y>
-      <steeringAngle>-0.013124</steeringAngle>
-      <velocity>5.612338</velocity>
-      <orientation>-2.995436</orientation>
+      <x>408.081247</x>
+      <y>793.507190</y>
+      <steeringAngle>-0.141132</steeringAngle>
+      <velocity>5.512806</velocity>
+      <orientation>-3.132407</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -19,131 +19,131 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>429.085676</x>
-      <y>796.252279</y>
-      <steeringAngle>-0.021664</steeringAngle>
-      <velocity>5.409065</velocity>
-      <orientation>-2.995274</orientation>
+      <x>429.085675</x>
+      <y>796.252290</y>
+      <steeringAngle>-0.023594</steeringAngle>
+      <velocity>5.409098</velocity>
+      <orientation>-2.995376</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.589706</x>
-      <y>796.179489</y>
-      <steeringAngle>-0.027695</steeringAngle>
-      <velocity>4.609272</velocity>
-      <orientation>-2.999386</orientation>
+      <x>428.589691</x>
+      <y>796.179594</y>
+      <steeringAngle>-0.032736</steeringAngle>
+      <velocity>4.609420</velocity>
+      <orientation>-2.999944</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>428.172629</x>
-      <y>796.120108</y>
-      <steeringAngle>-0.033113</steeringAngle>
-      <velocity>3.809458</velocity>
-      <orientation>-3.004055</orientation>
+      <x>428.172570</x>
+      <y>796.120522</y>
+      <steeringAngle>-0.041961</steeringAngle>
+      <velocity>3.809800</velocity>
+      <orientation>-3.005530</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>427.834523</x>
-      <y>796.073652</y>
-      <steeringAngle>-0.038184</steeringAngle>
-      <velocity>3.009583</velocity>
-      <orientation>-3.008717</orientation>
+      <x>427.834381</x>
+      <y>796.074668</y>
+      <steeringAngle>-0.051523</steeringAngle>
+      <velocity>3.010158</velocity>
+      <orientation>-3.011511</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>427.575504</x>
-      <y>796.039331</y>
-      <steeringAngle>-0.045799</steeringAngle>
-      <velocity>2.209688</velocity>
-      <orientation>-3.013010</orientation>
+      <x>427.575253</x>
+      <y>796.041181</y>
+      <steeringAngle>-0.064355</steeringAngle>
+      <velocity>2.210495</velocity>
+      <orientation>-3.017354</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>427.395691</x>
-      <y>796.016290</y>
-      <steeringAngle>-0.052253</steeringAngle>
-      <velocity>1.409607</velocity>
-      <orientation>-3.016579</orientation>
+      <x>427.395332</x>
+      <y>796.019009</y>
+      <steeringAngle>-0.077022</steeringAngle>
+      <velocity>1.410495</velocity>
+      <orientation>-3.022446</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>427.295400</x>
-      <y>796.003777</y>
-      <steeringAngle>-0.055938</steeringAngle>
-      <velocity>0.609175</velocity>
-      <orientation>-3.018790</orientation>
+      <x>427.294992</x>
+      <y>796.007132</y>
+      <steeringAngle>-0.086357</steeringAngle>
+      <velocity>0.609655</velocity>
+      <orientation>-3.025761</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
-      <steeringAngle>-0.043264</steeringAngle>
+      <x>427.272011</x>
+      <y>796.004467</y>
+      <steeringAngle>-0.078165</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
-      <steeringAngle>-0.006632</steeringAngle>
+      <x>427.272011</x>
+      <y>796.004467</y>
+      <steeringAngle>-0.012503</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
-      <steeringAngle>-0.001774</steeringAngle>
+      <x>427.272011</x>
+      <y>796.004467</y>
+      <steeringAngle>-0.002552</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
-      <steeringAngle>-0.001129</steeringAngle>
+      <x>427.272011</x>
+      <y>796.004467</y>
+      <steeringAngle>-0.001233</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
-      <steeringAngle>-0.001044</steeringAngle>
+      <x>427.272011</x>
+      <y>796.004467</y>
+      <steeringAngle>-0.001058</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
-      <steeringAngle>-0.001033</steeringAngle>
+      <x>427.272011</x>
+      <y>796.004467</y>
+      <steeringAngle>-0.001034</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
+      <x>427.272011</x>
+      <y>796.004467</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
+      <x>427.272011</x>
+      <y>796.004467</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>427.272419</x>
-      <y>796.000946</y>
+      <x>427.272011</x>
+      <y>796.004467</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.019291</orientation>
+      <orientation>-3.026541</orientation>
       <time>17</time>
     </ksState>
   </ksTrajectory>

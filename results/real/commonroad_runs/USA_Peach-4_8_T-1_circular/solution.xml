@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_Peach-4_8_T-1:2020a">
   <ksTrajectory planningProblem="603">
     <ksState>
@@ -43,164 +43,140 @@
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-0.076556</x>
-      <y>-1.558046</y>
-      <steeringAngle>0.000947</steeringAngle>
-      <velocity>0.200000</velocity>
-      <orientation>1.521701</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-0.075084</x>
-      <y>-1.528082</y>
-      <steeringAngle>0.002983</steeringAngle>
-      <velocity>0.400001</velocity>
-      <orientation>1.521725</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-0.072633</x>
-      <y>-1.478142</y>
-      <steeringAngle>0.005082</steeringAngle>
-      <velocity>0.600003</velocity>
-      <orientation>1.521802</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-0.069211</x>
-      <y>-1.408227</y>
-      <steeringAngle>0.008612</steeringAngle>
-      <velocity>0.800011</velocity>
-      <orientation>1.521982</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-0.064835</x>
-      <y>-1.318335</y>
-      <steeringAngle>0.014243</steeringAngle>
-      <velocity>1.000037</velocity>
-      <orientation>1.522368</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-0.059547</x>
-      <y>-1.208562</y>
-      <steeringAngle>0.020663</steeringAngle>
-      <velocity>1.200080</velocity>
-      <orientation>1.523054</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-0.053408</x>
-      <y>-1.078808</y>
-      <steeringAngle>0.028629</steeringAngle>
-      <velocity>1.400177</velocity>
-      <orientation>1.524185</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-0.048781</x>
-      <y>-0.978714</y>
-      <steeringAngle>0.019303</steeringAngle>
-      <velocity>0.600040</velocity>
-      <orientation>1.525147</orientation>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>0.012732</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>0.000894</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000676</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000884</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000912</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000915</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
+      <orientation>1.521700</orientation>
       <time>21</time>
-    </ksState>
-    <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000916</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
-      <time>22</time>
-    </ksState>
-    <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000916</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
-      <time>23</time>
-    </ksState>
-    <ksState>
-      <x>-0.047756</x>
-      <y>-0.956238</y>
-      <steeringAngle>-0.000916</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.525308</orientation>
-      <time>24</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

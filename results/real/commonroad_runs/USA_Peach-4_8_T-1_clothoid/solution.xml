@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_Peach-4_8_T-1:2020a">
   <ksTrajectory planningProblem="603">
     <ksState>
@@ -11,420 +11,180 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.076500</x>
-      <y>-1.556902</y>
-      <steeringAngle>0.000096</steeringAngle>
-      <velocity>0.212192</velocity>
+      <x>-0.076977</x>
+      <y>-1.566609</y>
+      <steeringAngle>0.000015</steeringAngle>
+      <velocity>0.020165</velocity>
       <orientation>1.521700</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.074968</x>
-      <y>-1.525721</y>
-      <steeringAngle>0.000391</steeringAngle>
-      <velocity>0.412192</velocity>
-      <orientation>1.521703</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000003</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-0.072454</x>
-      <y>-1.474563</y>
-      <steeringAngle>0.000892</steeringAngle>
-      <velocity>0.612192</velocity>
-      <orientation>1.521715</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-0.068961</x>
-      <y>-1.403430</y>
-      <steeringAngle>0.002095</steeringAngle>
-      <velocity>0.812193</velocity>
-      <orientation>1.521755</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-0.064494</x>
-      <y>-1.312326</y>
-      <steeringAngle>0.004542</steeringAngle>
-      <velocity>1.012195</velocity>
-      <orientation>1.521867</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-0.059071</x>
-      <y>-1.201340</y>
-      <steeringAngle>0.008013</steeringAngle>
-      <velocity>1.212204</velocity>
-      <orientation>1.522109</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-0.052715</x>
-      <y>-1.070375</y>
-      <steeringAngle>0.013264</steeringAngle>
-      <velocity>1.412229</velocity>
-      <orientation>1.522591</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-0.045486</x>
-      <y>-0.919428</y>
-      <steeringAngle>0.020870</steeringAngle>
-      <velocity>1.612295</velocity>
-      <orientation>1.523481</orientation>
+      <x>-0.076967</x>
+      <y>-1.566406</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-0.037507</x>
-      <y>-0.748794</y>
-      <steeringAngle>0.030856</steeringAngle>
-      <velocity>1.803218</velocity>
-      <orientation>1.525012</orientation>
+      <x>-0.076953</x>
+      <y>-1.566125</y>
+      <steeringAngle>0.000002</steeringAngle>
+      <velocity>0.007973</velocity>
+      <orientation>1.521700</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-0.029023</x>
-      <y>-0.559999</y>
-      <steeringAngle>0.039085</steeringAngle>
-      <velocity>1.976040</velocity>
-      <orientation>1.527349</orientation>
+      <x>-0.076866</x>
+      <y>-1.564361</y>
+      <steeringAngle>0.000020</steeringAngle>
+      <velocity>0.029467</velocity>
+      <orientation>1.521700</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-0.020340</x>
-      <y>-0.354764</y>
-      <steeringAngle>0.049024</steeringAngle>
-      <velocity>2.132539</velocity>
-      <orientation>1.530569</orientation>
+      <x>-0.076643</x>
+      <y>-1.559829</y>
+      <steeringAngle>0.000071</steeringAngle>
+      <velocity>0.063197</velocity>
+      <orientation>1.521700</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-0.011813</x>
-      <y>-0.134640</y>
-      <steeringAngle>0.060147</steeringAngle>
-      <velocity>2.274320</velocity>
-      <orientation>1.534858</orientation>
+      <x>-0.076228</x>
+      <y>-1.551366</y>
+      <steeringAngle>0.000179</steeringAngle>
+      <velocity>0.107996</velocity>
+      <orientation>1.521700</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-0.003802</x>
-      <y>0.098966</y>
-      <steeringAngle>0.043592</steeringAngle>
-      <velocity>2.401806</velocity>
-      <orientation>1.539557</orientation>
+      <x>-0.075943</x>
+      <y>-1.545573</y>
+      <steeringAngle>0.000246</steeringAngle>
+      <velocity>0.007996</velocity>
+      <orientation>1.521701</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>0.003560</x>
-      <y>0.344771</y>
-      <steeringAngle>0.035659</steeringAngle>
-      <velocity>2.517204</velocity>
-      <orientation>1.543442</orientation>
+      <x>-0.075941</x>
+      <y>-1.545542</y>
+      <steeringAngle>0.000041</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521701</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>0.010330</x>
-      <y>0.601612</y>
-      <steeringAngle>0.020590</steeringAngle>
-      <velocity>2.621540</velocity>
-      <orientation>1.546474</orientation>
+      <x>-0.075941</x>
+      <y>-1.545542</y>
+      <steeringAngle>0.000005</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521701</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>0.015849</x>
-      <y>0.832738</y>
-      <steeringAngle>0.006063</steeringAngle>
-      <velocity>1.996316</velocity>
-      <orientation>1.547980</orientation>
+      <x>-0.075928</x>
+      <y>-1.545260</y>
+      <steeringAngle>0.000007</steeringAngle>
+      <velocity>0.007973</velocity>
+      <orientation>1.521701</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>0.020515</x>
-      <y>1.040076</y>
-      <steeringAngle>0.023207</steeringAngle>
-      <velocity>2.150638</velocity>
-      <orientation>1.548988</orientation>
+      <x>-0.075841</x>
+      <y>-1.543496</y>
+      <steeringAngle>0.000026</steeringAngle>
+      <velocity>0.029467</velocity>
+      <orientation>1.521701</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>0.025181</x>
-      <y>1.262099</y>
-      <steeringAngle>0.039180</steeringAngle>
-      <velocity>2.290502</velocity>
-      <orientation>1.551274</orientation>
+      <x>-0.075618</x>
+      <y>-1.538964</y>
+      <steeringAngle>0.000080</steeringAngle>
+      <velocity>0.063197</velocity>
+      <orientation>1.521701</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>0.029485</x>
-      <y>1.497417</y>
-      <steeringAngle>0.047248</steeringAngle>
-      <velocity>2.417079</velocity>
-      <orientation>1.554850</orientation>
+      <x>-0.075202</x>
+      <y>-1.530501</y>
+      <steeringAngle>0.000190</steeringAngle>
+      <velocity>0.107996</velocity>
+      <orientation>1.521701</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>0.033052</x>
-      <y>1.744767</y>
-      <steeringAngle>0.056089</steeringAngle>
-      <velocity>2.531696</velocity>
-      <orientation>1.559429</orientation>
+      <x>-0.074542</x>
+      <y>-1.517055</y>
+      <steeringAngle>0.000379</steeringAngle>
+      <velocity>0.162811</velocity>
+      <orientation>1.521703</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>0.035512</x>
-      <y>2.003006</y>
-      <steeringAngle>0.065552</steeringAngle>
-      <velocity>2.635554</velocity>
-      <orientation>1.565077</orientation>
+      <x>-0.073590</x>
+      <y>-1.497674</y>
+      <steeringAngle>0.000661</steeringAngle>
+      <velocity>0.226688</velocity>
+      <orientation>1.521707</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>0.036465</x>
-      <y>2.271095</y>
-      <steeringAngle>0.074669</steeringAngle>
-      <velocity>2.729665</velocity>
-      <orientation>1.571871</orientation>
+      <x>-0.072304</x>
+      <y>-1.471497</y>
+      <steeringAngle>0.001036</steeringAngle>
+      <velocity>0.298766</velocity>
+      <orientation>1.521715</orientation>
       <time>22</time>
-    </ksState>
-    <ksState>
-      <x>0.035477</x>
-      <y>2.548087</y>
-      <steeringAngle>0.084055</steeringAngle>
-      <velocity>2.814982</velocity>
-      <orientation>1.579844</orientation>
-      <time>23</time>
-    </ksState>
-    <ksState>
-      <x>0.032112</x>
-      <y>2.833116</y>
-      <steeringAngle>0.085748</steeringAngle>
-      <velocity>2.891882</velocity>
-      <orientation>1.588787</orientation>
-      <time>24</time>
-    </ksState>
-    <ksState>
-      <x>0.026020</x>
-      <y>3.125389</y>
-      <steeringAngle>0.088547</steeringAngle>
-      <velocity>2.961436</velocity>
-      <orientation>1.598265</orientation>
-      <time>25</time>
-    </ksState>
-    <ksState>
-      <x>0.016925</x>
-      <y>3.424182</y>
-      <steeringAngle>0.091557</steeringAngle>
-      <velocity>3.024425</velocity>
-      <orientation>1.608276</orientation>
-      <time>26</time>
-    </ksState>
-    <ksState>
-      <x>0.004561</x>
-      <y>3.728829</y>
-      <steeringAngle>0.095693</steeringAngle>
-      <velocity>3.081535</velocity>
-      <orientation>1.618866</orientation>
-      <time>27</time>
-    </ksState>
-    <ksState>
-      <x>-0.011350</x>
-      <y>4.038716</y>
-      <steeringAngle>0.099486</steeringAngle>
-      <velocity>3.133269</velocity>
-      <orientation>1.630100</orientation>
-      <time>28</time>
-    </ksState>
-    <ksState>
-      <x>-0.031090</x>
-      <y>4.353278</y>
-      <steeringAngle>0.103050</steeringAngle>
-      <velocity>3.180114</velocity>
-      <orientation>1.641955</orientation>
-      <time>29</time>
-    </ksState>
-    <ksState>
-      <x>-0.054926</x>
-      <y>4.671988</y>
-      <steeringAngle>0.106373</steeringAngle>
-      <velocity>3.222529</velocity>
-      <orientation>1.654400</orientation>
-      <time>30</time>
-    </ksState>
-    <ksState>
-      <x>-0.083111</x>
-      <y>4.994357</y>
-      <steeringAngle>0.109449</steeringAngle>
-      <velocity>3.260931</velocity>
-      <orientation>1.667401</orientation>
-      <time>31</time>
-    </ksState>
-    <ksState>
-      <x>-0.115864</x>
-      <y>5.319930</y>
-      <steeringAngle>0.106346</steeringAngle>
-      <velocity>3.295209</velocity>
-      <orientation>1.680699</orientation>
-      <time>32</time>
-    </ksState>
-    <ksState>
-      <x>-0.153289</x>
-      <y>5.648295</y>
-      <steeringAngle>0.104943</steeringAngle>
-      <velocity>3.326178</velocity>
-      <orientation>1.693901</orientation>
-      <time>33</time>
-    </ksState>
-    <ksState>
-      <x>-0.195405</x>
-      <y>5.979076</y>
-      <steeringAngle>0.104206</steeringAngle>
-      <velocity>3.354260</velocity>
-      <orientation>1.707057</orientation>
-      <time>34</time>
-    </ksState>
-    <ksState>
-      <x>-0.242237</x>
-      <y>6.311930</y>
-      <steeringAngle>0.103941</steeringAngle>
-      <velocity>3.379716</velocity>
-      <orientation>1.720233</orientation>
-      <time>35</time>
-    </ksState>
-    <ksState>
-      <x>-0.293818</x>
-      <y>6.646534</y>
-      <steeringAngle>0.104006</steeringAngle>
-      <velocity>3.402785</velocity>
-      <orientation>1.733476</orientation>
-      <time>36</time>
-    </ksState>
-    <ksState>
-      <x>-0.350190</x>
-      <y>6.982590</y>
-      <steeringAngle>0.104297</steeringAngle>
-      <velocity>3.423686</velocity>
-      <orientation>1.746815</orientation>
-      <time>37</time>
-    </ksState>
-    <ksState>
-      <x>-0.411398</x>
-      <y>7.319815</y>
-      <steeringAngle>0.104735</steeringAngle>
-      <velocity>3.442619</velocity>
-      <orientation>1.760273</orientation>
-      <time>38</time>
-    </ksState>
-    <ksState>
-      <x>-0.477488</x>
-      <y>7.657949</y>
-      <steeringAngle>0.105262</steeringAngle>
-      <velocity>3.459767</velocity>
-      <orientation>1.773858</orientation>
-      <time>39</time>
-    </ksState>
-    <ksState>
-      <x>-0.548505</x>
-      <y>7.996742</y>
-      <steeringAngle>0.105838</steeringAngle>
-      <velocity>3.475295</velocity>
-      <orientation>1.787578</orientation>
-      <time>40</time>
-    </ksState>
-    <ksState>
-      <x>-0.624386</x>
-      <y>8.335987</y>
-      <steeringAngle>0.073095</steeringAngle>
-      <velocity>3.486905</velocity>
-      <orientation>1.800133</orientation>
-      <time>41</time>
-    </ksState>
-    <ksState>
-      <x>-0.704485</x>
-      <y>8.675627</y>
-      <steeringAngle>0.049609</steeringAngle>
-      <velocity>3.497658</velocity>
-      <orientation>1.809348</orientation>
-      <time>42</time>
-    </ksState>
-    <ksState>
-      <x>-0.787739</x>
-      <y>9.015748</y>
-      <steeringAngle>0.030629</steeringAngle>
-      <velocity>3.508049</velocity>
-      <orientation>1.815602</orientation>
-      <time>43</time>
-    </ksState>
-    <ksState>
-      <x>-0.873177</x>
-      <y>9.356449</y>
-      <steeringAngle>0.015442</steeringAngle>
-      <velocity>3.517880</velocity>
-      <orientation>1.819430</orientation>
-      <time>44</time>
-    </ksState>
-    <ksState>
-      <x>-0.958603</x>
-      <y>9.692472</y>
-      <steeringAngle>-0.004936</steeringAngle>
-      <velocity>3.415566</velocity>
-      <orientation>1.820950</orientation>
-      <time>45</time>
-    </ksState>
-    <ksState>
-      <x>-1.041722</x>
-      <y>10.018074</y>
-      <steeringAngle>-0.010521</steeringAngle>
-      <velocity>3.304239</velocity>
-      <orientation>1.820451</orientation>
-      <time>46</time>
-    </ksState>
-    <ksState>
-      <x>-1.121778</x>
-      <y>10.332694</y>
-      <steeringAngle>-0.025322</steeringAngle>
-      <velocity>3.187769</velocity>
-      <orientation>1.818700</orientation>
-      <time>47</time>
-    </ksState>
-    <ksState>
-      <x>-1.200235</x>
-      <y>10.643759</y>
-      <steeringAngle>-0.025087</steeringAngle>
-      <velocity>3.228642</velocity>
-      <orientation>1.815849</orientation>
-      <time>48</time>
-    </ksState>
-    <ksState>
-      <x>-1.278730</x>
-      <y>10.958819</y>
-      <steeringAngle>-0.028726</steeringAngle>
-      <velocity>3.265635</velocity>
-      <orientation>1.812670</orientation>
-      <time>49</time>
-    </ksState>
-    <ksState>
-      <x>-1.354823</x>
-      <y>11.268553</y>
-      <steeringAngle>-0.031871</steeringAngle>
-      <velocity>3.112609</velocity>
-      <orientation>1.809107</orientation>
-      <time>50</time>
-    </ksState>
-    <ksState>
-      <x>-1.428483</x>
-      <y>11.573406</y>
-      <steeringAngle>-0.049997</steeringAngle>
-      <velocity>3.161112</velocity>
-      <orientation>1.804709</orientation>
-      <time>51</time>
-    </ksState>
-    <ksState>
-      <x>-1.499661</x>
-      <y>11.874256</y>
-      <steeringAngle>-0.046589</steeringAngle>
-      <velocity>3.022735</velocity>
-      <orientation>1.799183</orientation>
-      <time>52</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -19,107 +19,107 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.479639</x>
-      <y>0.457740</y>
-      <steeringAngle>-0.095678</steeringAngle>
-      <velocity>3.735174</velocity>
-      <orientation>-0.777300</orientation>
+      <x>-0.479659</x>
+      <y>0.457720</y>
+      <steeringAngle>-0.102905</steeringAngle>
+      <velocity>3.735711</velocity>
+      <orientation>-0.777623</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-0.242661</x>
-      <y>0.223085</y>
-      <steeringAngle>-0.130543</steeringAngle>
-      <velocity>2.938877</velocity>
-      <orientation>-0.790658</orientation>
+      <x>-0.242837</x>
+      <y>0.222908</y>
+      <steeringAngle>-0.150560</steeringAngle>
+      <velocity>2.941183</velocity>
+      <orientation>-0.792323</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-0.065044</x>
-      <y>0.042216</y>
-      <steeringAngle>-0.147804</steeringAngle>
-      <velocity>2.139799</velocity>
-      <orientation>-0.804385</orientation>
+      <x>-0.065650</x>
+      <y>0.041617</y>
+      <steeringAngle>-0.184317</steeringAngle>
+      <velocity>2.144271</velocity>
+      <orientation>-0.808529</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.054847</x>
-      <y>-0.083196</y>
-      <steeringAngle>-0.160396</steeringAngle>
-      <velocity>1.338026</velocity>
-      <orientation>-0.815242</orientation>
+      <x>0.053597</x>
+      <y>-0.084407</y>
+      <steeringAngle>-0.214318</steeringAngle>
+      <velocity>1.343298</velocity>
+      <orientation>-0.822362</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>0.118475</x>
-      <y>-0.151084</y>
-      <steeringAngle>-0.165202</steeringAngle>
-      <velocity>0.533664</velocity>
-      <orientation>-0.821375</orientation>
+      <x>0.116532</x>
+      <y>-0.152646</y>
+      <steeringAngle>-0.234518</steeringAngle>
+      <velocity>0.536456</velocity>
+      <orientation>-0.830749</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.154291</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.237639</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.054291</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.137639</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.008015</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.039154</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.001857</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.005987</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.001041</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.001588</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.000932</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.001005</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.000918</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.000928</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>0.130412</x>
-      <y>-0.163927</y>
-      <steeringAngle>-0.000916</steeringAngle>
+      <x>0.128279</x>
+      <y>-0.165531</y>
+      <steeringAngle>-0.000917</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.822507</orientation>
+      <orientation>-0.832379</orientation>
       <time>14</time>
     </ksState>
   </ksTrajectory>

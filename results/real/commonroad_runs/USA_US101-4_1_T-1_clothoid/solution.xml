@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -11,508 +11,804 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.776315</x>
-      <y>0.745779</y>
-      <steeringAngle>0.000366</steeringAngle>
-      <velocity>4.531000</velocity>
-      <orientation>-0.765272</orientation>
+      <x>-0.748012</x>
+      <y>0.718615</y>
+      <steeringAngle>0.000371</steeringAngle>
+      <velocity>5.320370</velocity>
+      <orientation>-0.765279</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.478081</x>
-      <y>0.459356</y>
-      <steeringAngle>0.000253</steeringAngle>
-      <velocity>3.731000</velocity>
-      <orientation>-0.765246</orientation>
+      <x>-0.365190</x>
+      <y>0.350983</y>
+      <steeringAngle>0.004126</steeringAngle>
+      <velocity>5.291716</velocity>
+      <orientation>-0.765062</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-0.212875</x>
-      <y>0.204641</y>
-      <steeringAngle>0.001581</steeringAngle>
-      <velocity>3.623999</velocity>
-      <orientation>-0.765154</orientation>
+      <x>0.015068</x>
+      <y>-0.013996</y>
+      <steeringAngle>0.006359</steeringAngle>
+      <velocity>5.246758</velocity>
+      <orientation>-0.764295</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.045015</x>
-      <y>-0.042984</y>
-      <steeringAngle>0.002308</steeringAngle>
-      <velocity>3.527185</velocity>
-      <orientation>-0.764933</orientation>
+      <x>0.391839</x>
+      <y>-0.375039</y>
+      <steeringAngle>0.008130</steeringAngle>
+      <velocity>5.187043</velocity>
+      <orientation>-0.763084</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.296315</x>
-      <y>-0.284163</y>
-      <steeringAngle>0.002789</steeringAngle>
-      <velocity>3.439589</velocity>
-      <orientation>-0.764622</orientation>
+      <x>0.764257</x>
+      <y>-0.731020</y>
+      <steeringAngle>0.009509</steeringAngle>
+      <velocity>5.113973</velocity>
+      <orientation>-0.761536</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>0.541675</x>
-      <y>-0.519488</y>
-      <steeringAngle>0.003103</steeringAngle>
-      <velocity>3.360333</velocity>
-      <orientation>-0.764257</orientation>
+      <x>1.131505</x>
+      <y>-1.080951</y>
+      <steeringAngle>0.010571</steeringAngle>
+      <velocity>5.028819</velocity>
+      <orientation>-0.759740</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>0.781675</x>
-      <y>-0.749500</y>
-      <steeringAngle>0.003300</steeringAngle>
-      <velocity>3.288623</velocity>
-      <orientation>-0.763861</orientation>
+      <x>1.492799</x>
+      <y>-1.423986</y>
+      <steeringAngle>0.007034</steeringAngle>
+      <velocity>4.932690</velocity>
+      <orientation>-0.757994</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>1.016835</x>
-      <y>-0.974693</y>
-      <steeringAngle>0.003415</steeringAngle>
-      <velocity>3.223739</velocity>
-      <orientation>-0.763450</orientation>
+      <x>1.847328</x>
+      <y>-1.759463</y>
+      <steeringAngle>0.009121</steeringAngle>
+      <velocity>4.826701</velocity>
+      <orientation>-0.756495</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>1.247627</x>
-      <y>-1.195518</y>
-      <steeringAngle>0.003815</steeringAngle>
-      <velocity>3.165034</velocity>
-      <orientation>-0.763021</orientation>
+      <x>2.194346</x>
+      <y>-2.086801</y>
+      <steeringAngle>0.009988</steeringAngle>
+      <velocity>4.711769</velocity>
+      <orientation>-0.754858</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>1.474475</x>
-      <y>-1.412378</y>
-      <steeringAngle>0.004047</steeringAngle>
-      <velocity>3.111917</velocity>
-      <orientation>-0.762561</orientation>
+      <x>2.533703</x>
+      <y>-2.405859</y>
+      <steeringAngle>0.007988</steeringAngle>
+      <velocity>4.607316</velocity>
+      <orientation>-0.753226</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>1.697768</x>
-      <y>-1.625640</y>
-      <steeringAngle>0.004194</steeringAngle>
-      <velocity>3.063858</velocity>
-      <orientation>-0.762082</orientation>
+      <x>2.866433</x>
+      <y>-2.717700</y>
+      <steeringAngle>0.006849</steeringAngle>
+      <velocity>4.513020</velocity>
+      <orientation>-0.751845</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>1.917852</x>
-      <y>-1.835635</y>
-      <steeringAngle>0.004280</steeringAngle>
-      <velocity>3.020374</velocity>
-      <orientation>-0.761595</orientation>
+      <x>3.192739</x>
+      <y>-3.022694</y>
+      <steeringAngle>0.005895</steeringAngle>
+      <velocity>4.419430</velocity>
+      <orientation>-0.750688</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>2.135043</x>
-      <y>-2.042666</y>
-      <steeringAngle>0.004323</steeringAngle>
-      <velocity>2.981030</velocity>
-      <orientation>-0.761105</orientation>
+      <x>3.512546</x>
+      <y>-3.320933</y>
+      <steeringAngle>0.005104</steeringAngle>
+      <velocity>4.325816</velocity>
+      <orientation>-0.749713</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>2.349623</x>
-      <y>-2.247008</y>
-      <steeringAngle>0.004335</steeringAngle>
-      <velocity>2.945432</velocity>
-      <orientation>-0.760617</orientation>
+      <x>3.825786</x>
+      <y>-3.612489</y>
+      <steeringAngle>0.004444</steeringAngle>
+      <velocity>4.232205</velocity>
+      <orientation>-0.748887</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>2.561847</x>
-      <y>-2.448908</y>
-      <steeringAngle>0.004326</steeringAngle>
-      <velocity>2.913223</velocity>
-      <orientation>-0.760134</orientation>
+      <x>4.132832</x>
+      <y>-3.897817</y>
+      <steeringAngle>0.003887</steeringAngle>
+      <velocity>4.153878</velocity>
+      <orientation>-0.748184</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>2.771945</x>
-      <y>-2.648593</y>
-      <steeringAngle>0.004301</steeringAngle>
-      <velocity>2.884080</velocity>
-      <orientation>-0.759657</orientation>
+      <x>4.435135</x>
+      <y>-4.178351</y>
+      <steeringAngle>0.003407</steeringAngle>
+      <velocity>4.097290</velocity>
+      <orientation>-0.747580</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>2.980127</x>
-      <y>-2.846268</y>
-      <steeringAngle>0.004267</steeringAngle>
-      <velocity>2.857712</velocity>
-      <orientation>-0.759187</orientation>
+      <x>4.733881</x>
+      <y>-4.455255</y>
+      <steeringAngle>0.002991</steeringAngle>
+      <velocity>4.049762</velocity>
+      <orientation>-0.747059</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>3.186579</x>
-      <y>-3.042118</y>
-      <steeringAngle>0.004227</steeringAngle>
-      <velocity>2.833854</velocity>
-      <orientation>-0.758726</orientation>
+      <x>5.029298</x>
+      <y>-4.728795</y>
+      <steeringAngle>0.002632</steeringAngle>
+      <velocity>4.002476</velocity>
+      <orientation>-0.746607</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>3.391473</x>
-      <y>-3.236310</y>
-      <steeringAngle>0.004184</steeringAngle>
-      <velocity>2.812268</velocity>
-      <orientation>-0.758272</orientation>
+      <x>5.321365</x>
+      <y>-4.998993</y>
+      <steeringAngle>0.002323</steeringAngle>
+      <velocity>3.955187</velocity>
+      <orientation>-0.746214</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>3.594963</x>
-      <y>-3.428997</y>
-      <steeringAngle>0.004138</steeringAngle>
-      <velocity>2.792736</velocity>
-      <orientation>-0.757827</orientation>
+      <x>5.609882</x>
+      <y>-5.265807</y>
+      <steeringAngle>-0.018595</steeringAngle>
+      <velocity>3.901540</velocity>
+      <orientation>-0.746744</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>3.797187</x>
-      <y>-3.620315</y>
-      <steeringAngle>0.004093</steeringAngle>
-      <velocity>2.775065</velocity>
-      <orientation>-0.757389</orientation>
+      <x>5.893636</x>
+      <y>-5.528827</y>
+      <steeringAngle>-0.031632</steeringAngle>
+      <velocity>3.834218</velocity>
+      <orientation>-0.749568</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>3.998272</x>
-      <y>-3.810390</y>
-      <steeringAngle>0.004048</steeringAngle>
-      <velocity>2.759076</velocity>
-      <orientation>-0.756959</orientation>
+      <x>6.171125</x>
+      <y>-5.787716</y>
+      <steeringAngle>-0.042713</steeringAngle>
+      <velocity>3.754411</velocity>
+      <orientation>-0.754245</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>4.198331</x>
-      <y>-3.999333</y>
-      <steeringAngle>0.004005</steeringAngle>
-      <velocity>2.744609</velocity>
-      <orientation>-0.756536</orientation>
+      <x>6.441054</x>
+      <y>-6.042095</y>
+      <steeringAngle>-0.051092</steeringAngle>
+      <velocity>3.663209</velocity>
+      <orientation>-0.760342</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>4.397473</x>
-      <y>-4.187241</y>
-      <steeringAngle>0.006749</steeringAngle>
-      <velocity>2.731529</velocity>
-      <orientation>-0.756026</orientation>
+      <x>6.702441</x>
+      <y>-6.291497</y>
+      <steeringAngle>-0.040518</steeringAngle>
+      <velocity>3.564172</velocity>
+      <orientation>-0.766739</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>4.595819</x>
-      <y>-4.374178</y>
-      <steeringAngle>0.008658</steeringAngle>
-      <velocity>2.719699</velocity>
-      <orientation>-0.755288</orientation>
+      <x>6.955435</x>
+      <y>-6.535850</y>
+      <steeringAngle>-0.034086</steeringAngle>
+      <velocity>3.472830</velocity>
+      <orientation>-0.772060</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>4.793482</x>
-      <y>-4.560194</y>
-      <steeringAngle>0.004258</steeringAngle>
-      <velocity>2.708966</velocity>
-      <orientation>-0.754562</orientation>
+      <x>7.200976</x>
+      <y>-6.775440</y>
+      <steeringAngle>-0.027470</steeringAngle>
+      <velocity>3.390225</velocity>
+      <orientation>-0.776371</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>4.990518</x>
-      <y>-4.745389</y>
-      <steeringAngle>0.003615</steeringAngle>
-      <velocity>2.699265</velocity>
-      <orientation>-0.754106</orientation>
+      <x>7.439943</x>
+      <y>-7.010536</y>
+      <steeringAngle>-0.021640</steeringAngle>
+      <velocity>3.315533</velocity>
+      <orientation>-0.779766</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>5.186961</x>
-      <y>-4.929866</y>
-      <steeringAngle>0.002899</steeringAngle>
-      <velocity>2.690490</velocity>
-      <orientation>-0.753749</orientation>
+      <x>7.673116</x>
+      <y>-7.241404</y>
+      <steeringAngle>-0.015631</steeringAngle>
+      <velocity>3.247980</velocity>
+      <orientation>-0.782338</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>5.382857</x>
-      <y>-5.113706</y>
-      <steeringAngle>0.002325</steeringAngle>
-      <velocity>2.682551</velocity>
-      <orientation>-0.753465</orientation>
+      <x>7.901198</x>
+      <y>-7.468289</y>
+      <steeringAngle>-0.005575</steeringAngle>
+      <velocity>3.186857</velocity>
+      <orientation>-0.783966</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>5.578251</x>
-      <y>-5.296977</y>
-      <steeringAngle>0.001866</steeringAngle>
-      <velocity>2.675369</velocity>
-      <orientation>-0.753237</orientation>
+      <x>8.124870</x>
+      <y>-7.691373</y>
+      <steeringAngle>0.002380</steeringAngle>
+      <velocity>3.131628</velocity>
+      <orientation>-0.784486</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>5.773185</x>
-      <y>-5.479738</y>
-      <steeringAngle>0.001499</steeringAngle>
-      <velocity>2.668870</velocity>
-      <orientation>-0.753055</orientation>
+      <x>8.344763</x>
+      <y>-7.910804</y>
+      <steeringAngle>0.009419</steeringAngle>
+      <velocity>3.081718</velocity>
+      <orientation>-0.784064</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>5.967699</x>
-      <y>-5.662043</y>
-      <steeringAngle>0.001204</steeringAngle>
-      <velocity>2.662991</velocity>
-      <orientation>-0.752909</orientation>
+      <x>8.561430</x>
+      <y>-8.126737</y>
+      <steeringAngle>0.015649</steeringAngle>
+      <velocity>3.036603</velocity>
+      <orientation>-0.782840</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>6.161829</x>
-      <y>-5.843938</y>
-      <steeringAngle>0.000968</steeringAngle>
-      <velocity>2.657671</velocity>
-      <orientation>-0.752792</orientation>
+      <x>8.775352</x>
+      <y>-8.339329</y>
+      <steeringAngle>0.021110</steeringAngle>
+      <velocity>2.995814</velocity>
+      <orientation>-0.780935</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>6.355610</x>
-      <y>-6.025466</y>
-      <steeringAngle>0.000778</steeringAngle>
-      <velocity>2.652858</velocity>
-      <orientation>-0.752698</orientation>
+      <x>8.986950</x>
+      <y>-8.548739</y>
+      <steeringAngle>0.025989</steeringAngle>
+      <velocity>2.958932</velocity>
+      <orientation>-0.778444</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>6.549073</x>
-      <y>-6.206664</y>
-      <steeringAngle>0.000626</steeringAngle>
-      <velocity>2.648504</velocity>
-      <orientation>-0.752623</orientation>
+      <x>9.196590</x>
+      <y>-8.755118</y>
+      <steeringAngle>0.030365</steeringAngle>
+      <velocity>2.925579</velocity>
+      <orientation>-0.775445</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>6.742245</x>
-      <y>-6.387565</y>
-      <steeringAngle>0.000503</steeringAngle>
-      <velocity>2.644563</velocity>
-      <orientation>-0.752562</orientation>
+      <x>9.404599</x>
+      <y>-8.958610</y>
+      <steeringAngle>0.034293</steeringAngle>
+      <velocity>2.895415</velocity>
+      <orientation>-0.772005</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>6.935160</x>
-      <y>-6.568192</y>
-      <steeringAngle>0.003691</steeringAngle>
-      <velocity>2.641002</velocity>
-      <orientation>-0.752405</orientation>
+      <x>9.611262</x>
+      <y>-9.159353</y>
+      <steeringAngle>0.036868</steeringAngle>
+      <velocity>2.868109</velocity>
+      <orientation>-0.768210</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>7.127871</x>
-      <y>-6.748541</y>
-      <steeringAngle>0.005968</steeringAngle>
-      <velocity>2.637786</velocity>
-      <orientation>-0.751988</orientation>
+      <x>9.816823</x>
+      <y>-9.357483</y>
+      <steeringAngle>0.039318</steeringAngle>
+      <velocity>2.843403</velocity>
+      <orientation>-0.764158</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>7.320445</x>
-      <y>-6.928585</y>
-      <steeringAngle>0.007791</steeringAngle>
-      <velocity>2.634878</velocity>
-      <orientation>-0.751352</orientation>
+      <x>10.021494</x>
+      <y>-9.553133</y>
+      <steeringAngle>0.041541</steeringAngle>
+      <velocity>2.821054</velocity>
+      <orientation>-0.759881</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>7.512940</x>
-      <y>-7.108307</y>
-      <steeringAngle>0.009252</steeringAngle>
-      <velocity>2.632248</velocity>
-      <orientation>-0.750542</orientation>
+      <x>10.225463</x>
+      <y>-9.746422</y>
+      <steeringAngle>0.043562</steeringAngle>
+      <velocity>2.800837</velocity>
+      <orientation>-0.755402</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>7.705405</x>
-      <y>-7.287694</y>
-      <steeringAngle>0.010422</steeringAngle>
-      <velocity>2.629870</velocity>
-      <orientation>-0.749593</orientation>
+      <x>10.428897</x>
+      <y>-9.937463</y>
+      <steeringAngle>0.044520</steeringAngle>
+      <velocity>2.782520</velocity>
+      <orientation>-0.750773</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>7.897880</x>
-      <y>-7.466736</y>
-      <steeringAngle>0.010918</steeringAngle>
-      <velocity>2.627714</velocity>
-      <orientation>-0.748549</orientation>
+      <x>10.631939</x>
+      <y>-10.126363</y>
+      <steeringAngle>0.045492</steeringAngle>
+      <velocity>2.765942</velocity>
+      <orientation>-0.746060</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>8.090392</x>
-      <y>-7.645435</y>
-      <steeringAngle>0.011345</steeringAngle>
-      <velocity>2.625762</velocity>
-      <orientation>-0.747453</orientation>
+      <x>10.834712</x>
+      <y>-10.313227</y>
+      <steeringAngle>0.046374</steeringAngle>
+      <velocity>2.750944</velocity>
+      <orientation>-0.741275</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>8.282967</x>
-      <y>-7.823793</y>
-      <steeringAngle>0.011687</steeringAngle>
-      <velocity>2.623996</velocity>
-      <orientation>-0.746318</orientation>
+      <x>11.037089</x>
+      <y>-10.497921</y>
+      <steeringAngle>0.051398</steeringAngle>
+      <velocity>2.729485</velocity>
+      <orientation>-0.736285</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>8.475621</x>
-      <y>-8.001817</y>
-      <steeringAngle>0.011960</steeringAngle>
-      <velocity>2.622398</velocity>
-      <orientation>-0.745150</orientation>
+      <x>11.238942</x>
+      <y>-10.680250</y>
+      <steeringAngle>0.053798</steeringAngle>
+      <velocity>2.715019</velocity>
+      <orientation>-0.730940</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>8.668373</x>
-      <y>-8.179510</y>
-      <steeringAngle>0.012177</steeringAngle>
-      <velocity>2.620952</velocity>
-      <orientation>-0.743957</orientation>
+      <x>11.440924</x>
+      <y>-10.860722</y>
+      <steeringAngle>0.055002</steeringAngle>
+      <velocity>2.704937</velocity>
+      <orientation>-0.725394</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>8.861236</x>
-      <y>-8.356879</y>
-      <steeringAngle>0.012351</steeringAngle>
-      <velocity>2.619643</velocity>
-      <orientation>-0.742744</orientation>
+      <x>11.643185</x>
+      <y>-11.039425</y>
+      <steeringAngle>0.055078</steeringAngle>
+      <velocity>2.695766</velocity>
+      <orientation>-0.719768</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>9.054223</x>
-      <y>-8.533929</y>
-      <steeringAngle>0.012489</steeringAngle>
-      <velocity>2.618458</velocity>
-      <orientation>-0.741515</orientation>
+      <x>11.845788</x>
+      <y>-11.216414</y>
+      <steeringAngle>0.054120</steeringAngle>
+      <velocity>2.687418</velocity>
+      <orientation>-0.714177</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>9.247345</x>
-      <y>-8.710664</y>
-      <steeringAngle>0.012600</steeringAngle>
-      <velocity>2.617386</velocity>
-      <orientation>-0.740273</orientation>
+      <x>12.048772</x>
+      <y>-11.391759</y>
+      <steeringAngle>0.052211</steeringAngle>
+      <velocity>2.679816</velocity>
+      <orientation>-0.708720</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>9.440612</x>
-      <y>-8.887089</y>
-      <steeringAngle>0.012687</steeringAngle>
-      <velocity>2.616416</velocity>
-      <orientation>-0.739022</orientation>
+      <x>12.252153</x>
+      <y>-11.565542</y>
+      <steeringAngle>0.049427</steeringAngle>
+      <velocity>2.672893</velocity>
+      <orientation>-0.703493</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>9.634031</x>
-      <y>-9.063210</y>
-      <steeringAngle>0.012756</steeringAngle>
-      <velocity>2.615539</velocity>
-      <orientation>-0.737762</orientation>
+      <x>12.455931</x>
+      <y>-11.737857</y>
+      <steeringAngle>0.047439</steeringAngle>
+      <velocity>2.666642</velocity>
+      <orientation>-0.698522</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>9.827610</x>
-      <y>-9.239031</y>
-      <steeringAngle>0.012811</steeringAngle>
-      <velocity>2.614745</velocity>
-      <orientation>-0.736496</orientation>
+      <x>12.660101</x>
+      <y>-11.908797</y>
+      <steeringAngle>0.044425</steeringAngle>
+      <velocity>2.660955</velocity>
+      <orientation>-0.693804</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>10.021356</x>
-      <y>-9.414555</y>
-      <steeringAngle>0.012854</steeringAngle>
-      <velocity>2.614026</velocity>
-      <orientation>-0.735226</orientation>
+      <x>12.864650</x>
+      <y>-12.078454</y>
+      <steeringAngle>0.040627</steeringAngle>
+      <velocity>2.655776</velocity>
+      <orientation>-0.689417</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>10.215275</x>
-      <y>-9.589786</y>
-      <steeringAngle>0.012888</steeringAngle>
-      <velocity>2.613376</velocity>
-      <orientation>-0.733951</orientation>
+      <x>13.069549</x>
+      <y>-12.246934</y>
+      <steeringAngle>0.036097</steeringAngle>
+      <velocity>2.651064</velocity>
+      <orientation>-0.685437</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>10.409370</x>
-      <y>-9.764729</y>
-      <steeringAngle>0.012914</steeringAngle>
-      <velocity>2.612787</velocity>
-      <orientation>-0.732674</orientation>
+      <x>13.274755</x>
+      <y>-12.414353</y>
+      <steeringAngle>0.030889</steeringAngle>
+      <velocity>2.646783</velocity>
+      <orientation>-0.681936</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>10.603648</x>
-      <y>-9.939386</y>
-      <steeringAngle>0.012935</steeringAngle>
-      <velocity>2.612255</velocity>
-      <orientation>-0.731395</orientation>
+      <x>13.480213</x>
+      <y>-12.580840</y>
+      <steeringAngle>0.025049</steeringAngle>
+      <velocity>2.642903</velocity>
+      <orientation>-0.678979</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>10.798109</x>
-      <y>-10.113762</y>
-      <steeringAngle>0.011891</steeringAngle>
-      <velocity>2.611764</velocity>
-      <orientation>-0.730148</orientation>
+      <x>13.685855</x>
+      <y>-12.746535</y>
+      <steeringAngle>0.019072</steeringAngle>
+      <velocity>2.639402</velocity>
+      <orientation>-0.676608</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>10.992748</x>
-      <y>-10.287871</y>
-      <steeringAngle>0.011137</steeringAngle>
-      <velocity>2.611320</velocity>
-      <orientation>-0.728987</orientation>
+      <x>13.891607</x>
+      <y>-12.911578</y>
+      <steeringAngle>0.013567</steeringAngle>
+      <velocity>2.636258</velocity>
+      <orientation>-0.674821</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>11.187554</x>
-      <y>-10.461731</y>
-      <steeringAngle>0.010529</steeringAngle>
-      <velocity>2.610919</velocity>
-      <orientation>-0.727897</orientation>
+      <x>14.097397</x>
+      <y>-13.076109</y>
+      <steeringAngle>0.007334</steeringAngle>
+      <velocity>2.633430</velocity>
+      <orientation>-0.673616</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>11.382519</x>
-      <y>-10.635356</y>
-      <steeringAngle>0.010039</steeringAngle>
-      <velocity>2.610557</velocity>
-      <orientation>-0.726866</orientation>
+      <x>14.303149</x>
+      <y>-13.240267</y>
+      <steeringAngle>0.002068</steeringAngle>
+      <velocity>2.630898</velocity>
+      <orientation>-0.672996</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>11.577634</x>
-      <y>-10.808761</y>
-      <steeringAngle>0.009643</steeringAngle>
-      <velocity>2.610230</velocity>
-      <orientation>-0.725881</orientation>
+      <x>14.508787</x>
+      <y>-13.404184</y>
+      <steeringAngle>-0.003977</steeringAngle>
+      <velocity>2.628632</velocity>
+      <orientation>-0.672936</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>11.772896</x>
-      <y>-10.981955</y>
-      <steeringAngle>0.009746</steeringAngle>
-      <velocity>2.609938</velocity>
-      <orientation>-0.724918</orientation>
+      <x>14.713982</x>
+      <y>-13.567790</y>
+      <steeringAngle>-0.009496</steeringAngle>
+      <velocity>2.618580</velocity>
+      <orientation>-0.673457</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>11.968304</x>
-      <y>-11.154941</y>
-      <steeringAngle>0.009800</steeringAngle>
-      <velocity>2.609674</velocity>
-      <orientation>-0.723950</orientation>
+      <x>14.917879</x>
+      <y>-13.730595</y>
+      <steeringAngle>-0.015657</steeringAngle>
+      <velocity>2.597185</velocity>
+      <orientation>-0.674550</orientation>
       <time>63</time>
+    </ksState>
+    <ksState>
+      <x>15.119637</x>
+      <y>-13.892113</y>
+      <steeringAngle>-0.020794</steeringAngle>
+      <velocity>2.572150</velocity>
+      <orientation>-0.676202</orientation>
+      <time>64</time>
+    </ksState>
+    <ksState>
+      <x>15.318950</x>
+      <y>-14.052266</y>
+      <steeringAngle>-0.025539</steeringAngle>
+      <velocity>2.538888</velocity>
+      <orientation>-0.678334</orientation>
+      <time>65</time>
+    </ksState>
+    <ksState>
+      <x>15.514683</x>
+      <y>-14.210274</y>
+      <steeringAngle>-0.029859</steeringAngle>
+      <velocity>2.489767</velocity>
+      <orientation>-0.680884</orientation>
+      <time>66</time>
+    </ksState>
+    <ksState>
+      <x>15.705651</x>
+      <y>-14.365281</y>
+      <steeringAngle>-0.033746</steeringAngle>
+      <velocity>2.429237</velocity>
+      <orientation>-0.683781</orientation>
+      <time>67</time>
+    </ksState>
+    <ksState>
+      <x>15.891274</x>
+      <y>-14.516874</y>
+      <steeringAngle>-0.036977</steeringAngle>
+      <velocity>2.362463</velocity>
+      <orientation>-0.686947</orientation>
+      <time>68</time>
+    </ksState>
+    <ksState>
+      <x>16.070870</x>
+      <y>-14.664519</y>
+      <steeringAngle>-0.039900</steeringAngle>
+      <velocity>2.286178</velocity>
+      <orientation>-0.690308</orientation>
+      <time>69</time>
+    </ksState>
+    <ksState>
+      <x>16.244027</x>
+      <y>-14.807866</y>
+      <steeringAngle>-0.042502</steeringAngle>
+      <velocity>2.211451</velocity>
+      <orientation>-0.693807</orientation>
+      <time>70</time>
+    </ksState>
+    <ksState>
+      <x>16.410917</x>
+      <y>-14.947038</y>
+      <steeringAngle>-0.049083</steeringAngle>
+      <velocity>2.133788</velocity>
+      <orientation>-0.697529</orientation>
+      <time>71</time>
+    </ksState>
+    <ksState>
+      <x>16.570984</x>
+      <y>-15.081573</y>
+      <steeringAngle>-0.054522</steeringAngle>
+      <velocity>2.047668</velocity>
+      <orientation>-0.701595</orientation>
+      <time>72</time>
+    </ksState>
+    <ksState>
+      <x>16.723892</x>
+      <y>-15.211181</y>
+      <steeringAngle>-0.057976</steeringAngle>
+      <velocity>1.963995</velocity>
+      <orientation>-0.705867</orientation>
+      <time>73</time>
+    </ksState>
+    <ksState>
+      <x>16.869897</x>
+      <y>-15.336027</y>
+      <steeringAngle>-0.060423</steeringAngle>
+      <velocity>1.878084</velocity>
+      <orientation>-0.710201</orientation>
+      <time>74</time>
+    </ksState>
+    <ksState>
+      <x>17.008833</x>
+      <y>-15.455878</y>
+      <steeringAngle>-0.062665</steeringAngle>
+      <velocity>1.794637</velocity>
+      <orientation>-0.714517</orientation>
+      <time>75</time>
+    </ksState>
+    <ksState>
+      <x>17.141253</x>
+      <y>-15.571110</y>
+      <steeringAngle>-0.064071</steeringAngle>
+      <velocity>1.719108</velocity>
+      <orientation>-0.718777</orientation>
+      <time>76</time>
+    </ksState>
+    <ksState>
+      <x>17.267777</x>
+      <y>-15.682161</y>
+      <steeringAngle>-0.066292</steeringAngle>
+      <velocity>1.650794</velocity>
+      <orientation>-0.722975</orientation>
+      <time>77</time>
+    </ksState>
+    <ksState>
+      <x>17.388960</x>
+      <y>-15.789430</y>
+      <steeringAngle>-0.067600</steeringAngle>
+      <velocity>1.588963</velocity>
+      <orientation>-0.727124</orientation>
+      <time>78</time>
+    </ksState>
+    <ksState>
+      <x>17.505306</x>
+      <y>-15.893278</y>
+      <steeringAngle>-0.068260</steeringAngle>
+      <velocity>1.532995</velocity>
+      <orientation>-0.731187</orientation>
+      <time>79</time>
+    </ksState>
+    <ksState>
+      <x>17.617273</x>
+      <y>-15.994032</y>
+      <steeringAngle>-0.067909</steeringAngle>
+      <velocity>1.482322</velocity>
+      <orientation>-0.735127</orientation>
+      <time>80</time>
+    </ksState>
+    <ksState>
+      <x>17.725277</x>
+      <y>-16.091982</y>
+      <steeringAngle>-0.067195</steeringAngle>
+      <velocity>1.436458</velocity>
+      <orientation>-0.738915</orientation>
+      <time>81</time>
+    </ksState>
+    <ksState>
+      <x>17.829694</x>
+      <y>-16.187394</y>
+      <steeringAngle>-0.065757</steeringAngle>
+      <velocity>1.394936</velocity>
+      <orientation>-0.742534</orientation>
+      <time>82</time>
+    </ksState>
+    <ksState>
+      <x>17.930868</x>
+      <y>-16.280504</y>
+      <steeringAngle>-0.064105</steeringAngle>
+      <velocity>1.357358</velocity>
+      <orientation>-0.745973</orientation>
+      <time>83</time>
+    </ksState>
+    <ksState>
+      <x>18.029109</x>
+      <y>-16.371529</y>
+      <steeringAngle>-0.061910</steeringAngle>
+      <velocity>1.323342</velocity>
+      <orientation>-0.749225</orientation>
+      <time>84</time>
+    </ksState>
+    <ksState>
+      <x>18.096683</x>
+      <y>-16.434508</y>
+      <steeringAngle>-0.064952</steeringAngle>
+      <velocity>0.522829</velocity>
+      <orientation>-0.751543</orientation>
+      <time>85</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.043402</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>86</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.005814</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>87</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000771</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>88</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000102</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>89</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000014</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>90</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000002</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>91</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>92</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>93</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>94</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>95</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>96</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>97</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>98</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>99</time>
+    </ksState>
+    <ksState>
+      <x>18.109135</x>
+      <y>-16.446149</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.751974</orientation>
+      <time>100</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

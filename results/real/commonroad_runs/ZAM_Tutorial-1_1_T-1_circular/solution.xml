@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -19,35 +19,35 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>17.670958</x>
-      <y>-0.010263</y>
-      <steeringAngle>-0.099910</steeringAngle>
-      <velocity>20.400366</velocity>
-      <orientation>-0.032094</orientation>
+      <x>17.670962</x>
+      <y>-0.010363</y>
+      <steeringAngle>-0.109081</steeringAngle>
+      <velocity>20.400473</velocity>
+      <orientation>-0.032815</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>19.671979</x>
-      <y>-0.050050</y>
-      <steeringAngle>-0.072962</steeringAngle>
-      <velocity>19.600451</velocity>
-      <orientation>-0.073078</orientation>
+      <x>19.672053</x>
+      <y>-0.051289</y>
+      <steeringAngle>-0.080687</steeringAngle>
+      <velocity>19.600395</velocity>
+      <orientation>-0.076513</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>21.592174</x>
-      <y>-0.141567</y>
-      <steeringAngle>-0.055060</steeringAngle>
-      <velocity>18.802941</velocity>
-      <orientation>-0.114165</orientation>
+      <x>21.592300</x>
+      <y>-0.146800</y>
+      <steeringAngle>-0.045061</steeringAngle>
+      <velocity>18.803743</velocity>
+      <orientation>-0.119996</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>23.428466</x>
-      <y>-0.293352</y>
-      <steeringAngle>-0.047741</steeringAngle>
-      <velocity>18.004012</velocity>
-      <orientation>-0.148778</orientation>
+      <x>23.428163</x>
+      <y>-0.305311</y>
+      <steeringAngle>-0.022461</steeringAngle>
+      <velocity>18.005872</velocity>
+      <orientation>-0.152258</orientation>
       <time>5</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":false,"horizon":3.0,"model":"recorded","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":3.0,"mode":"constant","preview_time":2.0,"search_step":0.5,"stop_margin":2.0},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"d30fac060d77e2054605acc1fbd8af9cf0448b65","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -11,108 +11,324 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>15.590400</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.200000</velocity>
-      <orientation>0.000000</orientation>
+      <x>15.629632</x>
+      <y>0.000691</y>
+      <steeringAngle>0.079129</steeringAngle>
+      <velocity>21.989758</velocity>
+      <orientation>0.005079</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>17.670800</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.400000</velocity>
-      <orientation>0.000000</orientation>
+      <x>17.827390</x>
+      <y>0.009189</y>
+      <steeringAngle>-0.020871</steeringAngle>
+      <velocity>21.960911</velocity>
+      <orientation>0.022488</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>19.671200</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>19.600000</velocity>
-      <orientation>0.000000</orientation>
+      <x>20.021462</x>
+      <y>0.037048</y>
+      <steeringAngle>0.071432</steeringAngle>
+      <velocity>21.916064</velocity>
+      <orientation>0.035536</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>21.591600</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>18.800000</velocity>
-      <orientation>0.000000</orientation>
+      <x>22.209967</x>
+      <y>0.090719</y>
+      <steeringAngle>-0.028568</steeringAngle>
+      <velocity>21.857747</velocity>
+      <orientation>0.053177</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>23.432000</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>18.000000</velocity>
-      <orientation>0.000000</orientation>
+      <x>24.390918</x>
+      <y>0.173418</y>
+      <steeringAngle>0.034077</steeringAngle>
+      <velocity>21.784295</velocity>
+      <orientation>0.062624</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>25.192400</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>17.200000</velocity>
-      <orientation>0.000000</orientation>
+      <x>26.562680</x>
+      <y>0.281947</y>
+      <steeringAngle>-0.065923</steeringAngle>
+      <velocity>21.700299</velocity>
+      <orientation>0.069182</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>26.872800</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>16.400000</velocity>
-      <orientation>0.000000</orientation>
+      <x>28.724209</x>
+      <y>0.407705</y>
+      <steeringAngle>0.034077</steeringAngle>
+      <velocity>21.602080</velocity>
+      <orientation>0.062433</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>28.473200</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>15.600000</velocity>
-      <orientation>0.000000</orientation>
+      <x>30.875274</x>
+      <y>0.537800</y>
+      <steeringAngle>-0.021173</steeringAngle>
+      <velocity>21.495708</velocity>
+      <orientation>0.058451</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>29.993600</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>14.800000</velocity>
-      <orientation>0.000000</orientation>
+      <x>33.015453</x>
+      <y>0.664985</y>
+      <steeringAngle>0.053699</steeringAngle>
+      <velocity>21.381061</velocity>
+      <orientation>0.056002</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>31.434000</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>14.000000</velocity>
-      <orientation>0.000000</orientation>
+      <x>35.143848</x>
+      <y>0.789725</y>
+      <steeringAngle>-0.035731</steeringAngle>
+      <velocity>21.257679</velocity>
+      <orientation>0.062448</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>32.794400</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>13.200000</velocity>
-      <orientation>0.000000</orientation>
+      <x>37.259402</x>
+      <y>0.916995</y>
+      <steeringAngle>0.054732</steeringAngle>
+      <velocity>21.127317</velocity>
+      <orientation>0.064526</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>34.074800</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>12.400000</velocity>
-      <orientation>0.000000</orientation>
+      <x>39.361263</x>
+      <y>1.049509</y>
+      <steeringAngle>-0.037464</steeringAngle>
+      <velocity>20.990510</velocity>
+      <orientation>0.072300</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>35.275200</x>
-      <y>0.000000</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>11.600000</velocity>
-      <orientation>0.000000</orientation>
+      <x>41.448587</x>
+      <y>1.189813</y>
+      <steeringAngle>0.042639</steeringAngle>
+      <velocity>20.847317</velocity>
+      <orientation>0.074333</orientation>
       <time>13</time>
+    </ksState>
+    <ksState>
+      <x>43.520791</x>
+      <y>1.337542</y>
+      <steeringAngle>-0.016841</steeringAngle>
+      <velocity>20.699090</velocity>
+      <orientation>0.079880</orientation>
+      <time>14</time>
+    </ksState>
+    <ksState>
+      <x>45.577331</x>
+      <y>1.492390</y>
+      <steeringAngle>-0.008685</steeringAngle>
+      <velocity>20.545753</velocity>
+      <orientation>0.080121</orientation>
+      <time>15</time>
+    </ksState>
+    <ksState>
+      <x>47.618634</x>
+      <y>1.650646</y>
+      <steeringAngle>-0.010841</steeringAngle>
+      <velocity>20.406445</velocity>
+      <orientation>0.077167</orientation>
+      <time>16</time>
+    </ksState>
+    <ksState>
+      <x>49.646847</x>
+      <y>1.807269</y>
+      <steeringAngle>-0.004520</steeringAngle>
+      <velocity>20.276120</velocity>
+      <orientation>0.072964</orientation>
+      <time>17</time>
+    </ksState>
+    <ksState>
+      <x>51.662720</x>
+      <y>1.958639</y>
+      <steeringAngle>-0.000966</steeringAngle>
+      <velocity>20.157870</velocity>
+      <orientation>0.069620</orientation>
+      <time>18</time>
+    </ksState>
+    <ksState>
+      <x>53.668475</x>
+      <y>2.103852</y>
+      <steeringAngle>0.000706</steeringAngle>
+      <velocity>20.065150</velocity>
+      <orientation>0.067667</orientation>
+      <time>19</time>
+    </ksState>
+    <ksState>
+      <x>55.666461</x>
+      <y>2.243897</y>
+      <steeringAngle>-0.000320</steeringAngle>
+      <velocity>19.995496</velocity>
+      <orientation>0.066926</orientation>
+      <time>20</time>
+    </ksState>
+    <ksState>
+      <x>57.658760</x>
+      <y>2.380451</y>
+      <steeringAngle>-0.001932</steeringAngle>
+      <velocity>19.946752</velocity>
+      <orientation>0.066584</orientation>
+      <time>21</time>
+    </ksState>
+    <ksState>
+      <x>59.647279</x>
+      <y>2.514785</y>
+      <steeringAngle>-0.003305</steeringAngle>
+      <velocity>19.916943</velocity>
+      <orientation>0.065957</orientation>
+      <time>22</time>
+    </ksState>
+    <ksState>
+      <x>61.633797</x>
+      <y>2.647316</y>
+      <steeringAngle>-0.003829</steeringAngle>
+      <velocity>19.904260</velocity>
+      <orientation>0.064758</orientation>
+      <time>23</time>
+    </ksState>
+    <ksState>
+      <x>63.619963</x>
+      <y>2.777767</y>
+      <steeringAngle>-0.003551</steeringAngle>
+      <velocity>19.907068</velocity>
+      <orientation>0.063094</orientation>
+      <time>24</time>
+    </ksState>
+    <ksState>
+      <x>65.607289</x>
+      <y>2.905610</y>
+      <steeringAngle>-0.002910</steeringAngle>
+      <velocity>19.923893</velocity>
+      <orientation>0.061267</orientation>
+      <time>25</time>
+    </ksState>
+    <ksState>
+      <x>67.597130</x>
+      <y>3.030472</y>
+      <steeringAngle>-0.002369</steeringAngle>
+      <velocity>19.953398</velocity>
+      <orientation>0.059547</orientation>
+      <time>26</time>
+    </ksState>
+    <ksState>
+      <x>69.590693</x>
+      <y>3.152296</y>
+      <steeringAngle>-0.002174</steeringAngle>
+      <velocity>19.994372</velocity>
+      <orientation>0.058049</orientation>
+      <time>27</time>
+    </ksState>
+    <ksState>
+      <x>71.589055</x>
+      <y>3.271290</y>
+      <steeringAngle>-0.001745</steeringAngle>
+      <velocity>20.045724</velocity>
+      <orientation>0.056771</orientation>
+      <time>28</time>
+    </ksState>
+    <ksState>
+      <x>73.593179</x>
+      <y>3.387796</y>
+      <steeringAngle>-0.002004</steeringAngle>
+      <velocity>20.106466</velocity>
+      <orientation>0.055676</orientation>
+      <time>29</time>
+    </ksState>
+    <ksState>
+      <x>75.603940</x>
+      <y>3.502159</y>
+      <steeringAngle>-0.002378</steeringAngle>
+      <velocity>20.175706</velocity>
+      <orientation>0.054606</orientation>
+      <time>30</time>
+    </ksState>
+    <ksState>
+      <x>77.622132</x>
+      <y>3.614580</y>
+      <steeringAngle>-0.002646</steeringAngle>
+      <velocity>20.252637</velocity>
+      <orientation>0.053436</orientation>
+      <time>31</time>
+    </ksState>
+    <ksState>
+      <x>79.648486</x>
+      <y>3.725073</y>
+      <steeringAngle>-0.002720</steeringAngle>
+      <velocity>20.336525</velocity>
+      <orientation>0.052130</orientation>
+      <time>32</time>
+    </ksState>
+    <ksState>
+      <x>81.683670</x>
+      <y>3.833522</y>
+      <steeringAngle>-0.002642</steeringAngle>
+      <velocity>20.426709</velocity>
+      <orientation>0.050727</orientation>
+      <time>33</time>
+    </ksState>
+    <ksState>
+      <x>83.728286</x>
+      <y>3.939777</y>
+      <steeringAngle>-0.002516</steeringAngle>
+      <velocity>20.522588</velocity>
+      <orientation>0.049296</orientation>
+      <time>34</time>
+    </ksState>
+    <ksState>
+      <x>85.782881</x>
+      <y>4.043737</y>
+      <steeringAngle>-0.002436</steeringAngle>
+      <velocity>20.623620</velocity>
+      <orientation>0.047888</orientation>
+      <time>35</time>
+    </ksState>
+    <ksState>
+      <x>87.847943</x>
+      <y>4.145369</y>
+      <steeringAngle>-0.002439</steeringAngle>
+      <velocity>20.729313</velocity>
+      <orientation>0.046516</orientation>
+      <time>36</time>
+    </ksState>
+    <ksState>
+      <x>89.923911</x>
+      <y>4.244682</y>
+      <steeringAngle>-0.002506</steeringAngle>
+      <velocity>20.839224</velocity>
+      <orientation>0.045163</orientation>
+      <time>37</time>
+    </ksState>
+    <ksState>
+      <x>92.011184</x>
+      <y>4.341691</y>
+      <steeringAngle>-0.002594</steeringAngle>
+      <velocity>20.952952</velocity>
+      <orientation>0.043800</orientation>
+      <time>38</time>
+    </ksState>
+    <ksState>
+      <x>94.110122</x>
+      <y>4.436386</y>
+      <steeringAngle>-0.002663</steeringAngle>
+      <velocity>21.070134</velocity>
+      <orientation>0.042404</orientation>
+      <time>39</time>
+    </ksState>
+    <ksState>
+      <x>96.221052</x>
+      <y>4.528716</y>
+      <steeringAngle>-0.002697</steeringAngle>
+      <velocity>21.190440</velocity>
+      <orientation>0.040968</orientation>
+      <time>40</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>
