@@ -99,12 +99,15 @@ void tune_short(const Context& c, const Paths& roads) {
                           c.study.data_root, c.out("tune"));
 }
 
-// The tuning-speed target, measured rather than projected: 200 evaluations on 10 scenarios (the
-// shipped ones without the track laps, and the random roads of seeds 1 and 2).
+// The tuning-speed target, measured rather than projected: 200 evaluations on 10 scenarios
+// (eight shipped ones, named so that new scenarios do not change the measure, and the random
+// roads of seeds 1 and 2).
 void tune_200x10(const Context& c, const Paths& roads) {
   Paths ten;
-  for (const auto& f : scenario_list(c.shipped))
-    if (f.filename().string().rfind("track_", 0) != 0) ten.push_back(f);
+  for (const char* name :
+       {"crossing_6mps", "map_tsudanuma_corridor_robot", "narrow_gate_10mps", "narrow_gate_15mps",
+        "obstacle_avoidance_6mps", "oncoming_6mps", "slalom_6mps", "winding_road_6mps"})
+    ten.push_back(c.scenario(name));
   ten.push_back(roads[0]);
   ten.push_back(roads[1]);
   TuneOptions bench = short_tune();
