@@ -166,6 +166,7 @@ TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
   const Scenario s = load_scenario(scenario_dir() / "FRA_Anglet-1_1_T-1.xml", cfg);
   EXPECT_TRUE(cfg.prediction.enabled);
   EXPECT_EQ(cfg.prediction.model, "constant_velocity");
+  EXPECT_EQ(cfg.prediction.gate, "reach");
   ASSERT_TRUE(std::isfinite(s.speed_limit)) << "the route has 274 (MAX_SPEED) signs";
   EXPECT_GT(s.speed_limit, 5.0);
   EXPECT_LT(s.speed_limit, 40.0);

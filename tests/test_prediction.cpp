@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "tentacles/error.hpp"
 #include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 #include "test_support.hpp"
@@ -106,6 +107,48 @@ TEST(Prediction, ConstantVelocityProjectsTrafficAheadNotBehind) {
   OccupancyGrid behind(spec, Cell::free);
   add_predicted_obstacles(behind, w, 0.0, Pose2{}, CellBox::all(spec), p);
   EXPECT_EQ(occupied_between(behind, -50.0, 50.0), 0);
+}
+
+// The "reach" gate draws a moving obstacle at t + τ only within the car's reach by then: a lead
+// car pulling away is not drawn, one the car would catch is drawn where it would be caught.
+TEST(Prediction, TheReachGateDrawsOnlyWhereTheCarCouldBe) {
+  const GridSpec spec = GridSpec::ego_centred(400, 400, 0.25);
+  PredictionParams p;
+  p.enabled = true;
+  p.model = "constant_velocity";
+  p.gate = "reach";
+  World w;
+  Obstacle o;
+  o.radius = 1.0;
+  o.center = {20.0, 0.0};
+  o.velocity = {10.0, 0.0};  // as fast as the car: never within its reach over 3 s
+  w.obstacles = {o};
+  const EgoReach reach{10.0, 0.0, 3.0};
+  OccupancyGrid away(spec, Cell::free);
+  add_predicted_obstacles(away, w, 0.0, Pose2{}, CellBox::all(spec), p, reach);
+  EXPECT_EQ(occupied_between(away, -50.0, 50.0), 0);
+  w.obstacles[0].velocity = {4.0,
+                             0.0};  // within reach from τ = 16/6 s: drawn at τ = 3, 20 + 4·3 = 32 m
+  OccupancyGrid caught(spec, Cell::free);
+  add_predicted_obstacles(caught, w, 0.0, Pose2{}, CellBox::all(spec), p, reach);
+  EXPECT_EQ(occupied_between(caught, 0.0, 28.0), 0);  // not at its present place
+  EXPECT_GT(occupied_between(caught, 28.0, 33.0), 0);
+  p.model = "recorded";
+  EXPECT_THROW(validate(p), InputError);  // the gate needs the constant-velocity model
+}
+
+TEST(Prediction, AFasterCarBehindInTheLaneIsClosingIn) {
+  World w;
+  Obstacle o;
+  o.radius = 1.0;
+  o.center = {-15.0, 0.5};
+  o.velocity = {12.0, 0.0};
+  w.obstacles = {o};
+  EXPECT_DOUBLE_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 30.0), 12.0);
+  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 13.0, 30.0), 0.0);  // slower than the car
+  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 10.0), 0.0);   // beyond the range
+  w.obstacles[0].center = {-15.0, 3.5};                              // the next lane
+  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 30.0), 0.0);
 }
 
 }  // namespace

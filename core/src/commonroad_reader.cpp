@@ -268,9 +268,15 @@ double speed_limit(const Reader& r, const pugi::xml_node& root,
       if (it != limits.end()) limit = std::min(limit, it->second);
     }
   }
-  if (std::isfinite(limit))
+  if (std::isfinite(limit)) {
     info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
                          " m/s from the route's traffic signs");
+  } else if (!limits.empty()) {
+    // No sign on the route itself: the area's, the least of the file's limits.
+    for (const auto& [id, v] : limits) limit = std::min(limit, v);
+    info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
+                         " m/s from the scenario's traffic signs (none on the route)");
+  }
   double goal_hi = -INFINITY;  // the goal is met in any one of its states
   for (const GoalState& g : goal.any_of)
     goal_hi = std::max(goal_hi, g.has_speed ? g.speed_hi : INFINITY);

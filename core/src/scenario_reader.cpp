@@ -279,6 +279,7 @@ Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
     // Recorded traffic does not react to the ego: predict it, from its present state only.
     config.prediction.enabled = true;
     config.prediction.model = "constant_velocity";
+    config.prediction.gate = "reach";
   } else {
     const std::string text = read_file(path, std::size_t(1) << 28);
     if (text.empty()) throw InputError(path.string() + ": empty file");

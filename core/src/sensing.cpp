@@ -1,6 +1,7 @@
 #include "tentacles/sensing.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "tentacles/error.hpp"
 
@@ -31,7 +32,11 @@ const FieldTable<PredictionParams>& prediction_fields() {
        field("horizon", &P::horizon, "s", "", R::positive()),
        field("step", &P::step, "s", "", R::positive()),
        field("model", &P::model, "", "constant_velocity | recorded",
-             R::one_of({"constant_velocity", "recorded"}))}};
+             R::one_of({"constant_velocity", "recorded"})),
+       field("gate", &P::gate, "", "none | reach: draw a shape only where the car could be",
+             R::one_of({"none", "reach"})),
+       field("reach_margin", &P::reach_margin, "m", "added to the car's reach",
+             R::non_negative())}};
   return t;
 }
 
@@ -42,6 +47,12 @@ void validate(const SensorParams& p) {
 
 void validate(const PredictionParams& p) {
   check_fields(prediction_fields(), p);
+  if (p.gate == "reach" && p.model != "constant_velocity")
+    throw InputError("prediction.gate = \"reach\" needs prediction.model = \"constant_velocity\"");
+}
+
+bool gates_moving(const PredictionParams& p, const SensorParams& s) {
+  return p.enabled && p.gate == "reach" && s.mode == "map";
 }
 
 GridSpec ego_grid(const SensorParams& p) {
@@ -57,10 +68,10 @@ Sensor::Sensor(const World& world, const SensorParams& params, const std::string
 }
 
 OccupancyGrid Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,
-                            std::uint64_t seed) {
+                            std::uint64_t seed, bool skip_moving) {
   now_.obstacles.clear();  // the obstacles present at t; the static world is not copied again
   for (const Obstacle& o : world.obstacles)
-    if (o.present_at(t)) now_.obstacles.push_back(o.at(t));
+    if (o.present_at(t) && !(skip_moving && o.moving())) now_.obstacles.push_back(o.at(t));
   return params_.mode == "lidar" ? simulate_lidar(now_, pose, spec_, params_.lidar, seed, region)
                                  : rasterize(now_, pose, spec_, region);
 }
@@ -70,6 +81,20 @@ Vec2 current_velocity(const Obstacle& o, double t) {
   const double h = std::min(kVelocityWindow, t);
   if (h <= 0.0) return {0.0, 0.0};
   return (o.at(t).center - o.at(t - h).center) / h;
+}
+
+double closing_from_behind(const World& world, double t, const Pose2& pose, double v,
+                           double range) {
+  const Vec2 heading(std::cos(pose.psi), std::sin(pose.psi));
+  double fastest = 0.0;
+  for (const Obstacle& o : world.obstacles) {
+    if (!o.moving() || !o.present_at(t)) continue;
+    const Vec2 q = pose.to_local(o.at(t).center);
+    if (q.x() > 0.0 || q.x() < -range || std::abs(q.y()) > kLaneHalfWidth) continue;
+    const double along = current_velocity(o, t).dot(heading);
+    if (along > v) fastest = std::max(fastest, along);
+  }
+  return fastest;
 }
 
 namespace {
@@ -83,33 +108,42 @@ void add_recorded(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2&
 
 // The obstacle as it is at t, moved along its current velocity. Traffic behind the car is not
 // projected: its motion is the follower's to mind, and projected forward it would cover the car.
+// With the "reach" gate the present shape (τ = 0) is drawn here too, and every shape only if
+// the car could reach it by then.
 void add_constant_velocity(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2& pose,
-                           const CellBox& region, const PredictionParams& p) {
+                           const CellBox& region, const PredictionParams& p,
+                           const EgoReach& reach) {
   if (!o.present_at(t)) return;
   Obstacle now = o.at(t);
-  if (pose.to_local(now.center).x() < 0.0) return;
+  const bool gated = p.gate == "reach";
+  const Vec2 car(pose.x, pose.y);
+  if (pose.to_local(now.center).x() < 0.0) {
+    if (gated && now.distance(car) <= reach.at(0.0)) add_obstacle(grid, now, pose, region);
+    return;
+  }
   const Vec2 v = current_velocity(o, t);
   now.waypoints.clear();
   now.velocity = {0, 0};
-  for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step) {
+  for (double tau = gated ? 0.0 : p.step; tau <= p.horizon + 1e-9; tau += p.step) {
     Obstacle ahead = now;
     ahead.center += v * tau;
     for (Vec2& q : ahead.points) q += v * tau;
-    add_obstacle(grid, ahead, pose, region);
+    if (!gated || ahead.distance(car) <= reach.at(tau)) add_obstacle(grid, ahead, pose, region);
   }
 }
 
 }  // namespace
 
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
-                             const CellBox& region, const PredictionParams& p) {
+                             const CellBox& region, const PredictionParams& p,
+                             const EgoReach& reach) {
   if (!p.enabled) return;
   for (const Obstacle& o : world.obstacles) {
     if (!o.moving()) continue;
     if (p.model == "recorded")
       add_recorded(grid, o, t, pose, region, p);
     else
-      add_constant_velocity(grid, o, t, pose, region, p);
+      add_constant_velocity(grid, o, t, pose, region, p, reach);
   }
 }
 

@@ -108,7 +108,7 @@ struct Cycle {
         cfg.rasterize_full ? CellBox::all(sensor.spec()) : planner.reach(v, steer);
     const ReferencePath local = ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0);
     Plan p;
-    const BitGrid bits = grid(c, t, pose, region);
+    const BitGrid bits = grid(c, t, pose, region, v);
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";
     p.path = chosen_path(st, p.decision);
@@ -119,15 +119,24 @@ struct Cycle {
     else if (p.decision.fallback)
       p.speed = {0.0, SpeedReason::fallback};
     else if (!p.searched)
-      p.speed =
-          adaptive_speed(cfg.speed, sc.target_speed, sc.speed_limit, p.decision, p.path, local, v);
+      p.speed = adaptive_speed(cfg.speed, target(t, pose, v), sc.speed_limit, p.decision, p.path,
+                               local, v);
     return p;
   }
 
+  // The scenario's target, raised to the speed of a faster car closing in from behind.
+  double target(double t, const Pose2& pose, double v) const {
+    if (cfg.speed.rear_range <= 0.0) return sc.target_speed;
+    const double flow = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
+    return std::max(sc.target_speed, std::min(flow, sc.speed_limit));
+  }
+
   // The packed ego grid at time t inside `region`, predicted obstacles added.
-  BitGrid grid(std::size_t c, double t, const Pose2& pose, const CellBox& region) {
-    OccupancyGrid g = sensor.sense(sc.world, t, pose, region, cfg.seed + c);
-    add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction);
+  BitGrid grid(std::size_t c, double t, const Pose2& pose, const CellBox& region, double v) {
+    OccupancyGrid g = sensor.sense(sc.world, t, pose, region, cfg.seed + c,
+                                   gates_moving(cfg.prediction, cfg.sensor));
+    const EgoReach reach{v, cfg.vehicle.accel_max, cfg.prediction.reach_margin};
+    add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction, reach);
     return pack(g);
   }
 
@@ -154,7 +163,7 @@ struct Cycle {
     if (v > sp.creep_speed + 1e-9) speeds.push_back(sp.creep_speed);
     if (speeds.empty()) return;
     for (const double s : speeds) region.include(planner.reach(s, steer));
-    const BitGrid bits = grid(c, t, pose, region);
+    const BitGrid bits = grid(c, t, pose, region, v);  // the reach of the fastest: a superset
     for (const double s : speeds) {
       Decision d = timed(acc, [&] { return planner.plan(bits, s, steer, local); });
       if (d.fallback) continue;

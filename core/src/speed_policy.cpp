@@ -21,6 +21,8 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
        field("stop_margin", &P::stop_margin, "m", "v_stop stops this far before an obstacle",
              R::non_negative()),
        field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
+       field("rear_range", &P::rear_range, "m",
+             "a faster car this close behind raises the target to its speed", R::non_negative()),
        field("creep_speed", &P::creep_speed, "m/s", "the lowest speed searched; restarts",
              R::positive()),
        field("search_step", &P::search_step, "m/s", "between the speeds searched",

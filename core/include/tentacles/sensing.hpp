@@ -32,6 +32,14 @@ struct PredictionParams {
   // over the last kVelocityWindow); "recorded": where the recording puts it at t + τ, an oracle
   // kept for comparison.
   std::string model{"recorded"};
+  // "reach" (constant_velocity): a moving obstacle is drawn at t + τ, τ = 0, step, …, only if
+  // the car could be there by then: its nearest point within v·τ + ½·a·τ² + reach_margin of the
+  // car (v the car's speed, a its accel_max). Its present shape is drawn the same way (the map
+  // sensor leaves moving obstacles to this stage). A lead car pulling away then does not block
+  // the collision distance Lc, which at speed is far longer than a following gap; one the car
+  // would catch shows where it would be caught. "none": every predicted shape, and the present.
+  std::string gate{"none"};
+  double reach_margin{3.0};  // [m]
 };
 inline constexpr double kVelocityWindow = 0.1;  // [s] a velocity is estimated over the past
 
@@ -47,8 +55,10 @@ class Sensor {
   const GridSpec& spec() const { return spec_; }
   // The grid at time t from `pose`: the cells of `region` filled, the rest unknown. `seed`
   // drives the LIDAR's range noise.
+  // With `skip_moving` (the map sensor only) moving obstacles are left out: the prediction
+  // stage draws them (PredictionParams::gate).
   OccupancyGrid sense(const World& world, double t, const Pose2& pose, const CellBox& region,
-                      std::uint64_t seed);
+                      std::uint64_t seed, bool skip_moving = false);
 
  private:
   SensorParams params_;
@@ -63,7 +73,24 @@ class Sensor {
 Vec2 current_velocity(const Obstacle& o, double t);
 
 // (The "recorded" model reads the recording's future: see the field's comment.)
+// `reach` is how far the car could be τ s from now, for the "reach" gate.
+struct EgoReach {
+  double speed{0.0};   // [m/s]
+  double accel{0.0};   // [m/s²]
+  double margin{0.0};  // [m]
+  double at(double tau) const { return speed * tau + 0.5 * accel * tau * tau + margin; }
+};
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
-                             const CellBox& region, const PredictionParams& p);
+                             const CellBox& region, const PredictionParams& p,
+                             const EgoReach& reach = {});
+// The speed [m/s] along the car's heading of the fastest vehicle closing in from behind in its
+// lane: a moving obstacle whose centre lies at most `range` [m] behind the car and within
+// kLaneHalfWidth of its axis, going the car's way faster than v [m/s] (velocity from its past
+// only); 0 when there is none.
+double closing_from_behind(const World& world, double t, const Pose2& pose, double v, double range);
+inline constexpr double kLaneHalfWidth = 2.0;  // [m]
+
+// Whether the sensor leaves the moving obstacles to the prediction stage.
+bool gates_moving(const PredictionParams& p, const SensorParams& s);
 
 }  // namespace tentacles

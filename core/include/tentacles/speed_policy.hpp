@@ -28,6 +28,9 @@ struct SpeedPolicyParams {
   // [s] v_follow = (d_free − margin)/time_gap: behind a car on the chosen tentacle the gap
   // settles at margin + time_gap·v, a constant-time-gap ACC (ISO 15622 asks at least 0.8 s).
   double time_gap{1.5};
+  // [m] a faster vehicle this close behind in the lane raises the target to its speed (up to the
+  // limit): recorded traffic does not react, and rear-ends a car slower than the flow. 0: off.
+  double rear_range{30.0};
   double creep_speed{1.0};   // [m/s] the lowest speed searched, and the least command on a
                              // navigable tentacle: a stopped car restarts at it
   double search_step{0.5};   // [m/s] between the speeds searched below the current one
