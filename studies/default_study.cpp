@@ -7,9 +7,11 @@
 //   5. compare_predict_moving/  the scenarios with moving obstacles, plain and predicted;
 //   6. sweep_a0_a2/, sweep_dc_speed/  two parameter sweeps;
 //   7. real/     every CommonRoad scenario of the data root, with a run folder each;
-//   8. runs/     the paper's figures (Figs. 7 and 8, and the gate).
+//   8. closed_loop/  every family on the 25 track laps and on the CommonRoad corpus;
+//   9. runs/     the paper's figures (Figs. 7 and 8, and the gate).
 #include "default_study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -181,6 +183,61 @@ void real_data(const Context& c) {
   for (const auto& f : files) write_runs(c, f, c.out("real") / "commonroad_runs", true);
 }
 
+// The 25 TUMFTM tracks as lap scenarios: 12 seeded obstacles each, target 15 m/s, one lap (the
+// `tentacles generate` arguments recorded in each file).
+Paths lap_scenarios(const Context& c) {
+  Paths out;
+  const std::filesystem::path dir = dataset_path("racetracks/tracks", c.study.data_root);
+  std::vector<std::filesystem::path> tracks;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".csv") tracks.push_back(e.path());
+  std::sort(tracks.begin(), tracks.end());
+  for (const auto& csv : tracks) {
+    const std::string name = csv.stem().string(), ref = "racetracks/tracks/" + name + ".csv";
+    const std::filesystem::path f = c.out("closed_loop") / "tracks" / (name + ".json");
+    const Scenario sc = track_scenario(csv, name, 12, 7, 15.0, 0.0);
+    write_file_atomic(f, generated_scenario_json(sc,
+                                                 {{"generator", "track"},
+                                                  {"track", ref},
+                                                  {"obstacles", 12},
+                                                  {"seed", 7},
+                                                  {"speed", 15.0},
+                                                  {"duration", 0.0}},
+                                                 ref)
+                                 .dump(1) +
+                             "\n");
+    out.push_back(f);
+  }
+  return out;
+}
+
+// Every .xml under the data root's commonroad/ (the shipped five and the corpus); a file that
+// does not load is recorded in the comparison and the rest run.
+Paths commonroad_corpus(const Context& c) {
+  Paths out;
+  const std::filesystem::path root = dataset_path("commonroad", c.study.data_root);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
+    if (e.path().extension() == ".xml") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The closed loop per family on the race tracks and on the CommonRoad corpus (REPORT.md's
+// closed-loop section reads both with compare/).
+void closed_loop(const Context& c) {
+  const std::vector<Family> fams = {Family::clothoid, Family::circular, Family::vh2008};
+  const Paths laps = lap_scenarios(c);
+  write_comparison(c.out("closed_loop") / "tracks",
+                   run_comparison(laps, fams, c.base, c.study.data_root, 2), c.base, 2);
+  std::vector<std::string> errors;
+  const auto corpus =
+      run_comparison(commonroad_corpus(c), fams, c.base, c.study.data_root, 2, &errors);
+  write_comparison(c.out("closed_loop") / "commonroad_corpus", corpus, c.base, 2, errors);
+  std::cout << "\nClosed loop: " << laps.size() << " track laps and " << corpus.size() / fams.size()
+            << " CommonRoad scenarios per family (" << errors.size()
+            << " file(s) did not load), in closed_loop/\n";
+}
+
 }  // namespace
 
 void run_default_study(const DefaultStudy& study) {
@@ -196,6 +253,7 @@ void run_default_study(const DefaultStudy& study) {
   predict_moving(c);
   sweeps(c);
   real_data(c);
+  closed_loop(c);
   for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
     write_runs(c, c.scenario(name), c.out("runs"), false);
 }

@@ -83,19 +83,27 @@ std::vector<Family> family_list(const std::string& arg) {
 
 std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& files,
                                        const std::vector<Family>& families, const SimConfig& base,
-                                       const ScenarioLoad& data_root, int threads) {
-  // Load (and validate) every scenario first: a bad file stops the study before any run.
+                                       const ScenarioLoad& data_root, int threads,
+                                       std::vector<std::string>* errors) {
+  // Load (and validate) every scenario first.
   std::vector<Scenario> scenarios;
   std::vector<SimConfig> configs;
+  std::vector<std::string> loaded;
   for (const auto& f : files) {
     SimConfig c = base;
-    scenarios.push_back(load_scenario(f, c, data_root));
+    try {
+      scenarios.push_back(load_scenario(f, c, data_root));
+    } catch (const InputError& e) {
+      if (!errors) throw;
+      errors->push_back(e.what());
+      continue;
+    }
     configs.push_back(c);
+    loaded.push_back(f.string());
   }
   std::vector<CompareRun> runs;
-  for (std::size_t s = 0; s < files.size(); ++s)
-    for (const Family fam : families)
-      runs.push_back({scenarios[s].name, files[s].string(), fam, {}});
+  for (std::size_t s = 0; s < scenarios.size(); ++s)
+    for (const Family fam : families) runs.push_back({scenarios[s].name, loaded[s], fam, {}});
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::size_t s = i / families.size();
@@ -263,7 +271,8 @@ json check_claims(const std::vector<CompareRun>& runs) {
 }
 
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
-                             const SimConfig& base, int threads) {
+                             const SimConfig& base, int threads,
+                             const std::vector<std::string>& errors) {
   json table = json::array();
   std::string csv = "scenario,family";
   const RunMetrics none;
@@ -306,9 +315,14 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     md += "- **" + c["verdict"].get<std::string>() + "**: " + c["claim"].get<std::string>() + " (" +
           std::to_string(c["scenarios_compared"].get<int>()) +
           " scenario(s) compared; figures in compare.json)\n";
+  if (!errors.empty()) {
+    md += "\n### Files that did not load (" + std::to_string(errors.size()) + ")\n\n";
+    for (const std::string& e : errors) md += "- " + e + "\n";
+  }
   json out = {{"provenance", provenance(threads, base.seed, sim_config_json(base))},
               {"runs", table},
-              {"claims", claims}};
+              {"claims", claims},
+              {"load_errors", errors}};
   if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
   if (!mpi::is_root()) return md;  // rank 0 writes
   write_file_atomic(dir / "compare.json", out.dump(1) + "\n");

@@ -19,16 +19,21 @@ struct CompareRun {
 };
 
 // Runs every (scenario, family) pair, in parallel over `threads` (OpenMP, one run a thread).
+// Every file is loaded first. Without `errors` a bad file stops the batch before any run; with
+// it, each bad file's message ("file: place: value") is recorded there and the rest run.
 std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& scenarios,
                                        const std::vector<Family>& families, const SimConfig& base,
-                                       const ScenarioLoad& data_root, int threads);
+                                       const ScenarioLoad& data_root, int threads,
+                                       std::vector<std::string>* errors = nullptr);
 
 // The three claims of the paper, each with its figures and a verdict.
 nlohmann::json check_claims(const std::vector<CompareRun>& runs);
 
 // Writes DIR/compare.{json,csv,md}; returns the markdown.
+// `errors`: the files that did not load, listed in compare.json ("load_errors") and the markdown.
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
-                             const SimConfig& base, int threads);
+                             const SimConfig& base, int threads,
+                             const std::vector<std::string>& errors = {});
 
 // Scenario files from a folder (sorted) or a comma-separated list.
 std::vector<std::filesystem::path> scenario_list(const std::string& arg);

@@ -24,10 +24,9 @@ def why(r):
         side = r.get("collision_side") or "?"
         if r.get("collision_moving") and (side in ("rear", "side") or v < 1.0):
             return (f"hit from the {side} by recorded traffic at ego speed {v:.1f} m/s: "
-                    "the planner has no prediction and the recording does not react")
+                    "the recording does not react to the ego")
         if r.get("collision_moving"):
-            return (f"drove into moving traffic ahead at {v:.1f} m/s: the planner has no prediction "
-                    "(the grid holds where traffic is, not where it will be)")
+            return f"drove into moving traffic ahead at {v:.1f} m/s"
         return f"hit a static obstacle at {v:.1f} m/s: the vehicle was too fast to stop"
     if not r.get("goal_reached"):
         share = r["fallback_cycles"] / max(1, r["plan_cycles"])
@@ -47,7 +46,7 @@ def real_data_section(results, w):
     w("Every CommonRoad file of the data root (`commonroad/scenarios/`), imported by `tentacles simulate --scenario FILE.xml`:\n"
       "lanelets are the drivable area, recorded vehicles follow their recordings without reacting, the ego starts from the\n"
       "planning problem's initial state and tracks the route over the lanelet graph at the route distance to the goal over\n"
-      "the middle of its time window (the initial speed for a goal in time only). Costs follow commonroad_dc's partial cost\n"
+      "the middle of its time window (for a goal in time only, the speed limit, else the initial speed). Costs follow commonroad_dc's partial cost\n"
       "functions at the scenario's time step (D uses the footprint distance to the nearest obstacle, not the in-lane\n"
       "longitudinal one; V is 0 when the goal has no speed). Per run: `results/real/commonroad_runs/<scenario>_<family>/`\n"
       "with `metrics.json`, `trajectory.png` and a CommonRoad `solution.xml` (KS2:SM1).\n")
@@ -82,6 +81,114 @@ def real_data_section(results, w):
                 out = ("collision: " + r["collision_with"]) if r["collision"] else ("lap completed" if r["completed"] else "stopped / lap not completed")
                 w(f"| {r['scenario']} | {r['family']} | {out} | {r['time']:.1f} | {r['distance']:.0f} | {r['fallback_cycles']} | {r['rms_lateral_error']:.2f} |")
             w("")
+
+
+def outcome(r):
+    return "collided" if r["collision"] else ("completed" if r["completed"] else "stopped")
+
+
+def counts(runs, key):
+    """Per family: how many runs fall in each class of key(run)."""
+    per = {}
+    for r in runs:
+        per.setdefault(r["family"], {}).setdefault(key(r), 0)
+        per[r["family"]][key(r)] += 1
+    return per
+
+
+def closed_loop(results):
+    """The closed-loop figures per family: shipped scenarios, track laps, CommonRoad corpus."""
+    out = {}
+    for name, sub in [("shipped", "compare"), ("tracks", "closed_loop/tracks"),
+                      ("corpus", "closed_loop/commonroad_corpus")]:
+        path = os.path.join(results, sub, "compare.json")
+        if os.path.exists(path):
+            out[name] = load(path)
+    return out
+
+
+def closed_loop_summary(cl):
+    lines = []
+    if "tracks" in cl:
+        parts = []
+        for fam, rs in group(cl["tracks"]["runs"]).items():
+            laps = [r for r in rs if r["completed"] and not r["collision"]]
+            speed = sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else 0.0
+            parts.append(f"{fam} {len(laps)}/{len(rs)} (mean lap speed {speed:.1f} m/s)")
+        lines.append("- **Track laps** (25 TUMFTM tracks, 12 obstacles, target 15 m/s): laps completed " +
+                     ", ".join(parts) + ".")
+    if "corpus" in cl:
+        parts = []
+        for fam, rs in group(cl["corpus"]["runs"]).items():
+            n = len(rs)
+            goal = sum(bool(r.get("goal_reached")) for r in rs)
+            col = sum(bool(r["collision"]) for r in rs)
+            rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
+            parts.append(f"{fam} goal {100 * goal / n:.1f} %, collision {100 * col / n:.1f} %, "
+                         f"rear-ended {100 * rear / n:.1f} %")
+        errs = len(cl["corpus"].get("load_errors", []))
+        lines.append(f"- **CommonRoad corpus** ({len(group(cl['corpus']['runs']).get('clothoid', []))} scenarios run, "
+                     f"{errs} did not load): " + "; ".join(parts) + ".")
+    return lines
+
+
+def group(runs):
+    g = {}
+    for r in runs:
+        g.setdefault(r["family"], []).append(r)
+    return g
+
+
+def closed_loop_section(cl, w):
+    if not cl:
+        return
+    w("\n## Closed loop\n")
+    w("The adaptive speed policy, velocity-frame tracking and (for CommonRoad) constant-velocity prediction with the reach "
+      "gate are the defaults, the same for every family; the paper-figure scenarios state the constant policy. "
+      "Outcome per run: completed (goal or end reached, no collision), collided, stopped (neither).\n")
+    if "shipped" in cl:
+        w("### Shipped scenarios (`results/compare/`)\n")
+        w("| family | completed | collided | stopped |\n|---|---:|---:|---:|")
+        for fam, c in counts(cl["shipped"]["runs"], outcome).items():
+            w(f"| {fam} | {c.get('completed', 0)} | {c.get('collided', 0)} | {c.get('stopped', 0)} |")
+    if "tracks" in cl:
+        w("\n### Track laps (`results/closed_loop/tracks/`)\n")
+        w("The 25 TUMFTM tracks, each with 12 seeded obstacles (seed 7), target 15 m/s, goal one lap within twice the "
+          "lap time at the target (the scenario files are written there).\n")
+        w("| family | laps completed | collided | stopped | mean lap speed [m/s] |\n|---|---:|---:|---:|---:|")
+        for fam, rs in group(cl["tracks"]["runs"]).items():
+            c = counts(rs, outcome)[fam]
+            laps = [r for r in rs if outcome(r) == "completed"]
+            speed = sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else float("nan")
+            w(f"| {fam} | {len(laps)}/{len(rs)} | {c.get('collided', 0)} | {c.get('stopped', 0)} | {speed:.2f} |")
+        missed = [f"{r['scenario']} ({r['family']}, {outcome(r)} after {r['distance']:.0f} m)"
+                  for r in cl["tracks"]["runs"] if r["family"] == "clothoid" and outcome(r) != "completed"]
+        if missed:
+            w("\nClothoid laps not completed: " + ", ".join(missed) + ".")
+    if "corpus" in cl:
+        w("\n### CommonRoad corpus (`results/closed_loop/commonroad_corpus/`)\n")
+        w("Every `.xml` under the data root's `commonroad/`. Causes of failure by the rules of *Real data* below.\n")
+        w("| family | scenarios | goal reached | collision | rear-ended | stopped or late |\n|---|---:|---:|---:|---:|---:|")
+        for fam, rs in group(cl["corpus"]["runs"]).items():
+            n = len(rs)
+            goal = sum(bool(r.get("goal_reached")) for r in rs)
+            col = sum(bool(r["collision"]) for r in rs)
+            rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
+            w(f"| {fam} | {n} | {100 * goal / n:.1f} % | {100 * col / n:.1f} % | {100 * rear / n:.1f} % | "
+              f"{100 * (n - goal - col) / n:.1f} % |")
+        for fam, rs in group(cl["corpus"]["runs"]).items():
+            causes = {}
+            for r in rs:
+                if r.get("goal_reached"):
+                    continue
+                k = why(r).split(" at ")[0].split(":")[0]
+                causes[k] = causes.get(k, 0) + 1
+            top = sorted(causes.items(), key=lambda kv: -kv[1])
+            w(f"\n{fam}, causes of failure: " + "; ".join(f"{k} ({v})" for k, v in top) + ".")
+        errs = cl["corpus"].get("load_errors", [])
+        if errs:
+            w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
+    w("")
 
 
 def main(results):
@@ -145,13 +252,15 @@ def main(results):
             per[r["family"]][0] += bool(r.get("goal_reached"))
         summary.append("- **Real data (CommonRoad 2020a)**: goal reached " +
                        ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in per.items()) +
-                       "; most failures are recorded traffic running into the ego, which has no prediction "
-                       "(section *Real data*).")
+                       " (the five files of `commonroad/scenarios/`; section *Real data*; the whole corpus in "
+                       "*Closed loop*).")
     mj = os.path.join(results, "mpi", "mpi_bench.json")
     if os.path.exists(mj):
         m = load(mj)
         summary.append(f"- **MPI**: `compare --mpi` speed-up from 1 to 2 ranks {m['speedup_1_to_2']:.2f} on this machine "
                        f"(median of 3); identical results to a single process.")
+    cl = closed_loop(results)
+    summary += closed_loop_summary(cl)
     w("## Summary\n")
     for line in summary:
         w(line)
@@ -293,6 +402,7 @@ def main(results):
               f"tentacle {pl['selected']} chosen{' (fallback)' if pl['fallback'] else ''}. Green free, red occupied, blue unknown "
               f"(counted as occupied); white: the fan, the chosen tentacle and its zone.\n")
             w(f"![{name}](real/{name}_plan.png)\n")
+    closed_loop_section(cl, w)
     real_data_section(results, w)
     for d, title in [("tune/convergence.png", "Tuning convergence"), ("sweep_a0_a2/sweep.png", "Sweep a0 × a2 (obstacle avoidance, slalom)"),
                      ("sweep_dc_speed/sweep.png", "Sweep dc scale × speed (narrow gate)")]:
