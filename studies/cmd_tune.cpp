@@ -5,6 +5,8 @@
 #include "commands.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::cli {
 
@@ -16,7 +18,10 @@ Subcommand add_tune(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("tune", "Tune planner weights and parameters offline (NLopt)");
-  cmd->add_option("--params", o->params, "comma-separated: a0, a1, a2, dc, Lc")
+  cmd->add_option("--params", o->params,
+                  "comma-separated: a0, a1, a2, dc, Lc; or a params file (.json, e.g. a "
+                  "best_params.json): all five tuned from its values, its sections applied to "
+                  "every scenario")
       ->capture_default_str();
   cmd->add_option("--bounds", o->bounds,
                   "name=lower:upper,... (defaults: weights [0,1], dc [0.7,1.5], Lc [0.5,1.5])");
@@ -39,10 +44,18 @@ Subcommand add_tune(CLI::App& app) {
             SimConfig base = make_config(o->sim);
             apply_cli_overrides(o->sim, base);
             o->tune.seed = o->sim.seed;
-            const auto problem = studies::make_problem(o->params, o->bounds);
+            ScenarioLoad load = o->sim.data_root;
+            std::string names = o->params;
+            const bool file = names.size() > 5 && names.substr(names.size() - 5) == ".json";
+            if (file) {
+              read_params_file(names, load);
+              names = "a0,a1,a2,dc,Lc";
+            }
+            auto problem = studies::make_problem(names, o->bounds);
+            if (file) studies::start_from(load.params, load.params_file, problem);
             std::cout << studies::run_tuning(problem, studies::scenario_list(o->train),
-                                             studies::scenario_list(o->test), base, o->tune,
-                                             o->sim.data_root, o->out);
+                                             studies::scenario_list(o->test), base, o->tune, load,
+                                             o->out);
             return 0;
           }};
 }

@@ -424,6 +424,21 @@ const FieldTable<ObjectiveWeights>& objective_fields() {
   return t;
 }
 
+void start_from(const nlohmann::json& params, const std::string& file, TuneProblem& problem) {
+  for (TuneParam& q : problem.params) {
+    const bool weight = q.name[0] == 'a';
+    const std::string section = weight ? "planner" : "fan";
+    const std::string key = weight ? q.name : (q.name == "dc" ? "dc_scale" : "lc_scale");
+    if (!params.contains(section) || !params[section].contains(key)) continue;
+    const double v = params[section][key].get<double>();  // read_params_file checked the type
+    if (!(v >= q.lower && v <= q.upper))
+      throw InputError(file + ": /" + section + "/" + key + " = " + show(v) +
+                       ": a start point outside the bounds [" + show(q.lower) + ", " +
+                       show(q.upper) + "] of " + q.name);
+    q.start = v;
+  }
+}
+
 std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
                        const std::vector<std::filesystem::path>& test_files, const SimConfig& base,
                        const TuneOptions& o, const ScenarioLoad& root,

@@ -68,6 +68,11 @@ struct TuneOptions {
   bool plots{true};     // DIR/convergence.png
 };
 
+// Starts the tuned parameters from a params file's values (tune's best_params.json format:
+// planner.a0/a1/a2, fan.dc_scale, fan.lc_scale); those it does not name keep their defaults. A
+// value outside the parameter's bounds is an input error naming `file` and the key.
+void start_from(const nlohmann::json& params, const std::string& file, TuneProblem& problem);
+
 // Runs the study: writes DIR/log.csv (one row an evaluation, appended as it completes),
 // DIR/tune.json, DIR/tune.md and DIR/best_params.json (the best point as a params file for
 // --params); returns the markdown.

@@ -254,6 +254,13 @@ obj = (1000.0 if m["collision"] or not m["completed"] else 0.0) + m["rms_lateral
     m["rms_steering_rate"] + 0.1 * m["rms_accel"] + 0.1 * m["rms_jerk"] + m["time"] / dur
 check(abs(obj - t2["train"]["best"]) <= 1e-9 * max(1.0, abs(obj)), f"simulate --params best_params.json gives the tuned objective: {obj} vs {t2['train']['best']}")
 check(m["provenance"]["config"]["fan"]["lc_scale"] == bp["fan"]["lc_scale"], "the params file's value is recorded")
+# tune --params best_params.json starts from the file's values.
+tdir3 = os.path.join(tmp, "tune3")
+r = run("tune", "--train", short, "--test", short, "--params", best, "--algorithm", "LN_BOBYQA", "--budget", "2", "--out", tdir3)
+check(r.returncode == 0, f"tune --params FILE: {r.stderr}")
+t3 = json.load(open(os.path.join(tdir3, "tune.json")))
+check(t3["params"]["Lc"]["start"] == bp["fan"]["lc_scale"] and t3["params"]["a0"]["start"] == bp["planner"]["a0"],
+      f"tune starts from the params file: {t3['params']}")
 badp = os.path.join(tmp, "badparams.json")
 for text, frag in [('{"fan": {"nope": 1}}', "/fan/nope"), ('{"wheels": {}}', "/wheels"), ('{"planner": {"a0": -1}}', "/planner/a0"), ('[1]', "must be an object")]:
     open(badp, "w").write(text)

@@ -100,6 +100,26 @@ TEST(Tune, ObjectiveIsDeterministic) {
             evaluate(p, {0.9}, set, ObjectiveWeights{}, 1, b));
 }
 
+// tune --params FILE starts from the file's values (best_params.json's sections); a value
+// outside the bounds is refused with the file and the key.
+TEST(Tune, StartsFromAParamsFile) {
+  TuneProblem p = make_problem("a0,a1,a2,dc,Lc", "");
+  const auto j = nlohmann::json::parse(
+      R"({"planner": {"a0": 0.3, "a1": 0.2, "a2": 0.5}, "fan": {"dc_scale": 1.2}})");
+  start_from(j, "best.json", p);
+  EXPECT_DOUBLE_EQ(p.params[0].start, 0.3);
+  EXPECT_DOUBLE_EQ(p.params[3].start, 1.2);
+  EXPECT_DOUBLE_EQ(p.params[4].start, 1.0);  // not in the file: the default
+  const auto out = nlohmann::json::parse(R"({"fan": {"lc_scale": 4.0}})");
+  try {
+    start_from(out, "best.json", p);
+    ADD_FAILURE() << "a start outside the bounds was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("best.json: /fan/lc_scale = 4"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Tune, ShortTuneImprovesAndResumes) {
   const auto dir = tentacles::testing::temp_dir("tune_short");
   SimConfig base;
