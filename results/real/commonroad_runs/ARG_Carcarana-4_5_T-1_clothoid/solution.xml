@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -19,259 +19,259 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.525658</x>
-      <y>-413.499684</y>
-      <steeringAngle>0.010717</steeringAngle>
-      <velocity>10.438052</velocity>
-      <orientation>2.936258</orientation>
+      <x>-270.525656</x>
+      <y>-413.499677</y>
+      <steeringAngle>0.009880</steeringAngle>
+      <velocity>10.438047</velocity>
+      <orientation>2.936204</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.545465</x>
-      <y>-413.287220</y>
-      <steeringAngle>0.017790</steeringAngle>
-      <velocity>10.393142</velocity>
-      <orientation>2.939735</orientation>
+      <x>-271.545440</x>
+      <y>-413.287104</y>
+      <steeringAngle>0.010290</steeringAngle>
+      <velocity>10.393086</velocity>
+      <orientation>2.939144</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-272.560816</x>
-      <y>-413.079079</y>
-      <steeringAngle>0.021110</steeringAngle>
-      <velocity>10.333478</velocity>
-      <orientation>2.945037</orientation>
+      <x>-272.560645</x>
+      <y>-413.078256</y>
+      <steeringAngle>0.013777</steeringAngle>
+      <velocity>10.333373</velocity>
+      <orientation>2.942724</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-273.570657</x>
-      <y>-412.877190</y>
-      <steeringAngle>0.023348</steeringAngle>
-      <velocity>10.260441</velocity>
-      <orientation>2.951748</orientation>
+      <x>-273.570047</x>
+      <y>-412.874203</y>
+      <steeringAngle>0.015391</steeringAngle>
+      <velocity>10.260310</velocity>
+      <orientation>2.947069</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-274.573975</x>
-      <y>-412.683146</y>
-      <steeringAngle>0.019169</steeringAngle>
-      <velocity>10.175228</velocity>
-      <orientation>2.959049</orientation>
+      <x>-274.572522</x>
+      <y>-412.675881</y>
+      <steeringAngle>0.014508</steeringAngle>
+      <velocity>10.175139</velocity>
+      <orientation>2.951913</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-275.569706</x>
-      <y>-412.497753</y>
-      <steeringAngle>0.019266</steeringAngle>
-      <velocity>10.079102</velocity>
-      <orientation>2.965956</orientation>
+      <x>-275.567008</x>
+      <y>-412.483952</y>
+      <steeringAngle>0.014128</steeringAngle>
+      <velocity>10.079030</velocity>
+      <orientation>2.956788</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-276.556752</x>
-      <y>-412.321068</y>
-      <steeringAngle>0.020569</steeringAngle>
-      <velocity>9.973123</velocity>
-      <orientation>2.972678</orientation>
+      <x>-276.552473</x>
+      <y>-412.298680</y>
+      <steeringAngle>0.012532</steeringAngle>
+      <velocity>9.973022</velocity>
+      <orientation>2.961464</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-277.534093</x>
-      <y>-412.153017</y>
-      <steeringAngle>0.020937</steeringAngle>
-      <velocity>9.858196</velocity>
-      <orientation>2.979503</orientation>
+      <x>-277.527924</x>
+      <y>-412.120010</y>
+      <steeringAngle>0.010397</steeringAngle>
+      <velocity>9.858057</velocity>
+      <orientation>2.965666</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-278.500821</x>
-      <y>-411.993614</y>
-      <steeringAngle>0.019539</steeringAngle>
-      <velocity>9.735145</velocity>
-      <orientation>2.986317</orientation>
+      <x>-278.492411</x>
+      <y>-411.947599</y>
+      <steeringAngle>0.008171</steeringAngle>
+      <velocity>9.734996</velocity>
+      <orientation>2.969198</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-279.456095</x>
-      <y>-411.842789</y>
-      <steeringAngle>0.019061</steeringAngle>
-      <velocity>9.604767</velocity>
-      <orientation>2.992866</orientation>
+      <x>-279.445039</x>
+      <y>-411.780909</y>
+      <steeringAngle>0.005502</steeringAngle>
+      <velocity>9.604613</velocity>
+      <orientation>2.972029</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-280.399128</x>
-      <y>-411.700304</y>
-      <steeringAngle>0.018729</steeringAngle>
-      <velocity>9.467765</velocity>
-      <orientation>2.999159</orientation>
+      <x>-280.384977</x>
+      <y>-411.619301</y>
+      <steeringAngle>0.001775</steeringAngle>
+      <velocity>9.467600</velocity>
+      <orientation>2.973998</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-281.329194</x>
-      <y>-411.565850</y>
-      <steeringAngle>0.016745</steeringAngle>
-      <velocity>9.324747</velocity>
-      <orientation>3.005139</orientation>
+      <x>-281.311454</x>
+      <y>-411.462047</y>
+      <steeringAngle>0.004188</steeringAngle>
+      <velocity>9.324604</velocity>
+      <orientation>2.975247</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-282.245620</x>
-      <y>-411.439030</y>
-      <steeringAngle>0.016088</steeringAngle>
-      <velocity>9.176309</velocity>
-      <orientation>3.010646</orientation>
+      <x>-282.223796</x>
+      <y>-411.308610</y>
+      <steeringAngle>0.003113</steeringAngle>
+      <velocity>9.176180</velocity>
+      <orientation>2.976443</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-283.147788</x>
-      <y>-411.319371</y>
-      <steeringAngle>0.015804</steeringAngle>
-      <velocity>9.022971</velocity>
-      <orientation>3.015805</orientation>
+      <x>-283.121458</x>
+      <y>-411.158875</y>
+      <steeringAngle>0.013075</steeringAngle>
+      <velocity>9.022891</velocity>
+      <orientation>2.978144</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-284.035144</x>
-      <y>-411.206451</y>
-      <steeringAngle>0.015126</steeringAngle>
-      <velocity>8.865188</velocity>
-      <orientation>3.020714</orientation>
+      <x>-284.004035</x>
+      <y>-411.013262</y>
+      <steeringAngle>0.001506</steeringAngle>
+      <velocity>8.865076</velocity>
+      <orientation>2.980548</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-284.907189</x>
-      <y>-411.099899</y>
-      <steeringAngle>0.012825</steeringAngle>
-      <velocity>8.703367</velocity>
-      <orientation>3.025262</orientation>
+      <x>-284.871125</x>
+      <y>-410.871962</y>
+      <steeringAngle>-0.003306</steeringAngle>
+      <velocity>8.703266</velocity>
+      <orientation>2.981513</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-285.763462</x>
-      <y>-410.999262</y>
-      <steeringAngle>0.010028</steeringAngle>
-      <velocity>8.537899</velocity>
-      <orientation>3.029161</orientation>
+      <x>-285.722206</x>
+      <y>-410.734160</y>
+      <steeringAngle>-0.007159</steeringAngle>
+      <velocity>8.537849</velocity>
+      <orientation>2.980950</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-286.603535</x>
-      <y>-410.903993</y>
-      <steeringAngle>0.018431</steeringAngle>
-      <velocity>8.369245</velocity>
-      <orientation>3.032918</orientation>
+      <x>-286.556744</x>
+      <y>-410.598728</y>
+      <steeringAngle>-0.008820</steeringAngle>
+      <velocity>8.369145</velocity>
+      <orientation>2.979215</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-287.427057</x>
-      <y>-410.813907</y>
-      <steeringAngle>0.007847</steeringAngle>
-      <velocity>8.197477</velocity>
-      <orientation>3.037002</orientation>
+      <x>-287.374274</x>
+      <y>-410.464766</y>
+      <steeringAngle>-0.010840</steeringAngle>
+      <velocity>8.197466</velocity>
+      <orientation>2.976741</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-288.233706</x>
-      <y>-410.728783</y>
-      <steeringAngle>0.004675</steeringAngle>
-      <velocity>8.023030</velocity>
-      <orientation>3.039784</orientation>
+      <x>-288.175051</x>
+      <y>-410.331592</y>
+      <steeringAngle>-0.013460</steeringAngle>
+      <velocity>8.041701</velocity>
+      <orientation>2.973693</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-289.023133</x>
-      <y>-410.647843</y>
-      <steeringAngle>0.011722</steeringAngle>
-      <velocity>7.846227</velocity>
-      <orientation>3.042010</orientation>
+      <x>-288.960867</x>
+      <y>-410.198457</y>
+      <steeringAngle>-0.015754</steeringAngle>
+      <velocity>7.896460</velocity>
+      <orientation>2.970041</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-289.795063</x>
-      <y>-410.570743</y>
-      <steeringAngle>0.020714</steeringAngle>
-      <velocity>7.667315</velocity>
-      <orientation>3.045361</orientation>
+      <x>-289.731620</x>
+      <y>-410.064989</y>
+      <steeringAngle>-0.016894</steeringAngle>
+      <velocity>7.746001</velocity>
+      <orientation>2.965854</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-290.549340</x>
-      <y>-410.498092</y>
-      <steeringAngle>0.024866</steeringAngle>
-      <velocity>7.486434</velocity>
-      <orientation>3.050442</orientation>
+      <x>-290.487209</x>
+      <y>-409.930908</y>
+      <steeringAngle>-0.017574</steeringAngle>
+      <velocity>7.603180</velocity>
+      <orientation>2.961344</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-291.285829</x>
-      <y>-410.430624</y>
-      <steeringAngle>-0.010361</steeringAngle>
-      <velocity>7.303256</velocity>
-      <orientation>3.054541</orientation>
+      <x>-291.228446</x>
+      <y>-409.795928</y>
+      <steeringAngle>-0.018075</steeringAngle>
+      <velocity>7.463355</velocity>
+      <orientation>2.956664</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-292.004257</x>
-      <y>-410.367386</y>
-      <steeringAngle>0.014893</steeringAngle>
-      <velocity>7.118821</velocity>
-      <orientation>3.055645</orientation>
+      <x>-291.955010</x>
+      <y>-409.660080</y>
+      <steeringAngle>-0.020206</steeringAngle>
+      <velocity>7.317826</velocity>
+      <orientation>2.951797</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-292.704341</x>
-      <y>-410.306943</y>
-      <steeringAngle>-0.030181</steeringAngle>
-      <velocity>6.933617</velocity>
-      <orientation>3.055800</orientation>
+      <x>-292.666339</x>
+      <y>-409.523430</y>
+      <steeringAngle>-0.022920</steeringAngle>
+      <velocity>7.167145</velocity>
+      <orientation>2.946520</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-293.386029</x>
-      <y>-410.247425</y>
-      <steeringAngle>-0.054610</steeringAngle>
-      <velocity>6.751468</velocity>
-      <orientation>3.049490</orientation>
+      <x>-293.361903</x>
+      <y>-409.385921</y>
+      <steeringAngle>-0.028452</steeringAngle>
+      <velocity>7.011854</velocity>
+      <orientation>2.940530</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-294.049064</x>
-      <y>-410.185194</y>
-      <steeringAngle>-0.074369</steeringAngle>
-      <velocity>6.569715</velocity>
-      <orientation>3.037200</orientation>
+      <x>-294.041171</x>
+      <y>-409.247299</y>
+      <steeringAngle>-0.033411</steeringAngle>
+      <velocity>6.852375</velocity>
+      <orientation>2.933467</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-294.693690</x>
-      <y>-410.116674</y>
-      <steeringAngle>-0.089379</steeringAngle>
-      <velocity>6.406521</velocity>
-      <orientation>3.020309</orientation>
+      <x>-294.703622</x>
+      <y>-409.107186</y>
+      <steeringAngle>-0.034802</steeringAngle>
+      <velocity>6.688975</velocity>
+      <orientation>2.925536</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-295.321543</x>
-      <y>-410.039107</y>
-      <steeringAngle>-0.106199</steeringAngle>
-      <velocity>6.255065</velocity>
-      <orientation>2.999779</orientation>
+      <x>-295.349430</x>
+      <y>-408.965221</y>
+      <steeringAngle>-0.037986</steeringAngle>
+      <velocity>6.540646</velocity>
+      <orientation>2.917128</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-295.932771</x>
-      <y>-409.950609</y>
-      <steeringAngle>-0.122810</steeringAngle>
-      <velocity>6.114272</velocity>
-      <orientation>2.975841</orientation>
+      <x>-295.980256</x>
+      <y>-408.820884</y>
+      <steeringAngle>-0.044423</steeringAngle>
+      <velocity>6.401628</velocity>
+      <orientation>2.907998</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-296.527909</x>
-      <y>-409.849604</y>
-      <steeringAngle>-0.137056</steeringAngle>
-      <velocity>5.978173</velocity>
-      <orientation>2.948789</orientation>
+      <x>-296.595866</x>
+      <y>-408.673932</y>
+      <steeringAngle>-0.055932</steeringAngle>
+      <velocity>6.257167</velocity>
+      <orientation>2.897446</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

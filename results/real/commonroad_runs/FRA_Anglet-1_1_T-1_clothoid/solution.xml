@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -67,211 +67,211 @@
       <time>7</time>
     </ksState>
     <ksState>
-      <x>424.664314</x>
-      <y>795.583946</y>
-      <steeringAngle>-0.001012</steeringAngle>
-      <velocity>7.368489</velocity>
-      <orientation>-2.991921</orientation>
+      <x>424.663674</x>
+      <y>795.583848</y>
+      <steeringAngle>-0.000846</steeringAngle>
+      <velocity>7.387092</velocity>
+      <orientation>-2.991912</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>423.933743</x>
-      <y>795.473791</y>
-      <steeringAngle>-0.001249</steeringAngle>
-      <velocity>7.404544</velocity>
-      <orientation>-2.992167</orientation>
+      <x>423.929055</x>
+      <y>795.473072</y>
+      <steeringAngle>-0.001007</steeringAngle>
+      <velocity>7.473300</velocity>
+      <orientation>-2.992122</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>423.200698</x>
-      <y>795.363452</y>
-      <steeringAngle>-0.002830</steeringAngle>
-      <velocity>7.418126</velocity>
-      <orientation>-2.992564</orientation>
+      <x>423.185586</x>
+      <y>795.361116</y>
+      <steeringAngle>-0.001121</steeringAngle>
+      <velocity>7.565582</velocity>
+      <orientation>-2.992381</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>422.467278</x>
-      <y>795.253359</y>
-      <steeringAngle>-0.001468</steeringAngle>
-      <velocity>7.411371</velocity>
-      <orientation>-2.993122</orientation>
+      <x>422.433330</x>
+      <y>795.248034</y>
+      <steeringAngle>-0.001386</steeringAngle>
+      <velocity>7.644757</velocity>
+      <orientation>-2.992688</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>421.735385</x>
-      <y>795.143875</y>
-      <steeringAngle>-0.001939</steeringAngle>
-      <velocity>7.386218</velocity>
-      <orientation>-2.993611</orientation>
+      <x>421.674531</x>
+      <y>795.134210</y>
+      <steeringAngle>-0.002313</steeringAngle>
+      <velocity>7.697354</velocity>
+      <orientation>-2.993098</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>421.006755</x>
-      <y>795.035252</y>
-      <steeringAngle>-0.002041</steeringAngle>
-      <velocity>7.344419</velocity>
-      <orientation>-2.994120</orientation>
+      <x>420.911680</x>
+      <y>795.020108</y>
+      <steeringAngle>-0.002776</steeringAngle>
+      <velocity>7.725901</velocity>
+      <orientation>-2.993686</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>420.282952</x>
-      <y>794.927735</y>
-      <steeringAngle>-0.003030</steeringAngle>
-      <velocity>7.287559</velocity>
-      <orientation>-2.994708</orientation>
+      <x>420.147024</x>
+      <y>794.906186</y>
+      <steeringAngle>-0.003079</steeringAngle>
+      <velocity>7.732690</velocity>
+      <orientation>-2.994417</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>419.565388</x>
-      <y>794.821591</y>
-      <steeringAngle>-0.003488</steeringAngle>
-      <velocity>7.217072</velocity>
-      <orientation>-2.995462</orientation>
+      <x>419.382594</x>
+      <y>794.792861</y>
+      <steeringAngle>-0.003816</steeringAngle>
+      <velocity>7.719791</velocity>
+      <orientation>-2.995277</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>418.854690</x>
-      <y>794.717013</y>
-      <steeringAngle>-0.004658</steeringAngle>
-      <velocity>7.152860</velocity>
-      <orientation>-2.996392</orientation>
+      <x>418.620229</x>
+      <y>794.680519</y>
+      <steeringAngle>-0.005233</steeringAngle>
+      <velocity>7.689083</velocity>
+      <orientation>-2.996353</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>418.149871</x>
-      <y>794.613995</y>
-      <steeringAngle>-0.007395</steeringAngle>
-      <velocity>7.090450</velocity>
-      <orientation>-2.997665</orientation>
+      <x>417.861582</x>
+      <y>794.569585</y>
+      <steeringAngle>-0.008550</steeringAngle>
+      <velocity>7.642271</velocity>
+      <orientation>-2.997867</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>417.451748</x>
-      <y>794.512895</y>
-      <steeringAngle>-0.008776</steeringAngle>
-      <velocity>7.014945</velocity>
-      <orientation>-2.999442</orientation>
+      <x>417.108125</x>
+      <y>794.460605</y>
+      <steeringAngle>-0.010122</steeringAngle>
+      <velocity>7.580880</velocity>
+      <orientation>-3.000026</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>416.761512</x>
-      <y>794.414188</y>
-      <steeringAngle>-0.010784</steeringAngle>
-      <velocity>6.927655</velocity>
-      <orientation>-3.001655</orientation>
+      <x>416.361176</x>
+      <y>794.354185</y>
+      <steeringAngle>-0.012388</steeringAngle>
+      <velocity>7.506297</velocity>
+      <orientation>-3.002691</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>416.080136</x>
-      <y>794.318301</y>
-      <steeringAngle>-0.013559</steeringAngle>
-      <velocity>6.833851</velocity>
-      <orientation>-3.004337</orientation>
+      <x>415.621929</x>
+      <y>794.250873</y>
+      <steeringAngle>-0.014858</steeringAngle>
+      <velocity>7.419790</velocity>
+      <orientation>-3.005902</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>415.407778</x>
-      <y>794.225546</y>
-      <steeringAngle>-0.015073</steeringAngle>
-      <velocity>6.740289</velocity>
-      <orientation>-3.007531</orientation>
+      <x>414.891468</x>
+      <y>794.151183</y>
+      <steeringAngle>-0.016188</steeringAngle>
+      <velocity>7.322476</velocity>
+      <orientation>-3.009651</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>414.744403</x>
-      <y>794.136192</y>
-      <steeringAngle>-0.016204</steeringAngle>
-      <velocity>6.646712</velocity>
-      <orientation>-3.011100</orientation>
+      <x>414.170777</x>
+      <y>794.055572</y>
+      <steeringAngle>-0.018896</steeringAngle>
+      <velocity>7.215407</velocity>
+      <orientation>-3.013870</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>414.089989</x>
-      <y>794.050458</y>
-      <steeringAngle>-0.022372</steeringAngle>
-      <velocity>6.553214</velocity>
-      <orientation>-3.015219</orientation>
+      <x>413.460749</x>
+      <y>793.964468</y>
+      <steeringAngle>-0.023650</steeringAngle>
+      <velocity>7.099549</velocity>
+      <orientation>-3.018789</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>413.444501</x>
-      <y>793.968702</y>
-      <steeringAngle>-0.026863</steeringAngle>
-      <velocity>6.459759</velocity>
-      <orientation>-3.020392</orientation>
+      <x>412.762182</x>
+      <y>793.878391</y>
+      <steeringAngle>-0.027674</steeringAngle>
+      <velocity>6.975723</velocity>
+      <orientation>-3.024676</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>412.807950</x>
-      <y>793.891460</y>
-      <steeringAngle>-0.029183</steeringAngle>
-      <velocity>6.362954</velocity>
-      <orientation>-3.026483</orientation>
+      <x>412.075789</x>
+      <y>793.797960</y>
+      <steeringAngle>-0.033022</steeringAngle>
+      <velocity>6.844714</velocity>
+      <orientation>-3.031590</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>412.181058</x>
-      <y>793.819276</y>
-      <steeringAngle>-0.032648</steeringAngle>
-      <velocity>6.256350</velocity>
-      <orientation>-3.033233</orientation>
+      <x>411.402219</x>
+      <y>793.723801</y>
+      <steeringAngle>-0.036657</steeringAngle>
+      <velocity>6.707148</velocity>
+      <orientation>-3.039528</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>411.564743</x>
-      <y>793.752569</y>
-      <steeringAngle>-0.035846</steeringAngle>
-      <velocity>6.140877</velocity>
-      <orientation>-3.040612</orientation>
+      <x>410.742027</x>
+      <y>793.656465</y>
+      <steeringAngle>-0.042931</steeringAngle>
+      <velocity>6.566579</velocity>
+      <orientation>-3.048435</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>410.959204</x>
-      <y>793.691656</y>
-      <steeringAngle>-0.048913</steeringAngle>
-      <velocity>6.036346</velocity>
-      <orientation>-3.049110</orientation>
+      <x>410.095136</x>
+      <y>793.596486</y>
+      <steeringAngle>-0.061695</steeringAngle>
+      <velocity>6.427485</velocity>
+      <orientation>-3.059243</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>410.363034</x>
-      <y>793.637053</y>
-      <steeringAngle>-0.063140</steeringAngle>
-      <velocity>5.937914</velocity>
-      <orientation>-3.059951</orientation>
+      <x>409.461850</x>
+      <y>793.544991</y>
+      <steeringAngle>-0.078207</steeringAngle>
+      <velocity>6.283198</velocity>
+      <orientation>-3.073396</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>409.776674</x>
-      <y>793.589962</y>
-      <steeringAngle>-0.075847</steeringAngle>
-      <velocity>5.830128</velocity>
-      <orientation>-3.073495</orientation>
+      <x>408.842681</x>
+      <y>793.503679</y>
+      <steeringAngle>-0.094796</steeringAngle>
+      <velocity>6.134143</velocity>
+      <orientation>-3.091027</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>409.201023</x>
-      <y>793.551748</y>
-      <steeringAngle>-0.090101</steeringAngle>
-      <velocity>5.713987</velocity>
-      <orientation>-3.089654</orientation>
+      <x>408.237702</x>
+      <y>793.474293</y>
+      <steeringAngle>-0.120822</steeringAngle>
+      <velocity>5.994397</velocity>
+      <orientation>-3.112512</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>408.636311</x>
-      <y>793.523678</y>
-      <steeringAngle>-0.112825</steeringAngle>
-      <velocity>5.609667</velocity>
-      <orientation>-3.108893</orientation>
+      <x>407.646165</x>
+      <y>793.458683</y>
+      <steeringAngle>-0.142186</steeringAngle>
+      <velocity>5.859481</velocity>
+      <orientation>-3.138574</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>408.081247</x>
-      <y>793.507190</y>
-      <steeringAngle>-0.141132</steeringAngle>
-      <velocity>5.512806</velocity>
-      <orientation>-3.132407</orientation>
+      <x>407.068325</x>
+      <y>793.458940</y>
+      <steeringAngle>-0.187257</steeringAngle>
+      <velocity>5.727011</velocity>
+      <orientation>-3.170068</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -19,795 +19,795 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.365190</x>
-      <y>0.350983</y>
-      <steeringAngle>0.004126</steeringAngle>
-      <velocity>5.291716</velocity>
-      <orientation>-0.765062</orientation>
+      <x>-0.365203</x>
+      <y>0.350969</y>
+      <steeringAngle>0.000287</steeringAngle>
+      <velocity>5.291711</velocity>
+      <orientation>-0.765251</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>0.015068</x>
-      <y>-0.013996</y>
-      <steeringAngle>0.006359</steeringAngle>
-      <velocity>5.246758</velocity>
-      <orientation>-0.764295</orientation>
+      <x>0.014931</x>
+      <y>-0.014138</y>
+      <steeringAngle>0.000233</steeringAngle>
+      <velocity>5.246738</velocity>
+      <orientation>-0.765199</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.391839</x>
-      <y>-0.375039</y>
-      <steeringAngle>0.008130</steeringAngle>
-      <velocity>5.187043</velocity>
-      <orientation>-0.763084</orientation>
+      <x>0.391302</x>
+      <y>-0.375598</y>
+      <steeringAngle>0.000190</steeringAngle>
+      <velocity>5.187006</velocity>
+      <orientation>-0.765153</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.764257</x>
-      <y>-0.731020</y>
-      <steeringAngle>0.009509</steeringAngle>
-      <velocity>5.113973</velocity>
-      <orientation>-0.761536</orientation>
+      <x>0.762896</x>
+      <y>-0.732440</y>
+      <steeringAngle>0.000156</steeringAngle>
+      <velocity>5.113919</velocity>
+      <orientation>-0.765116</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>1.131505</x>
-      <y>-1.080951</y>
-      <steeringAngle>0.010571</steeringAngle>
-      <velocity>5.028819</velocity>
-      <orientation>-0.759740</orientation>
+      <x>1.128803</x>
+      <y>-1.083772</y>
+      <steeringAngle>0.003514</steeringAngle>
+      <velocity>5.028753</velocity>
+      <orientation>-0.764922</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>1.492799</x>
-      <y>-1.423986</y>
-      <steeringAngle>0.007034</steeringAngle>
-      <velocity>4.932690</velocity>
-      <orientation>-0.757994</orientation>
+      <x>1.488271</x>
+      <y>-1.428720</y>
+      <steeringAngle>0.005490</steeringAngle>
+      <velocity>4.932660</velocity>
+      <orientation>-0.764288</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>1.847328</x>
-      <y>-1.759463</y>
-      <steeringAngle>0.009121</steeringAngle>
-      <velocity>4.826701</velocity>
-      <orientation>-0.756495</orientation>
+      <x>1.841140</x>
+      <y>-1.766880</y>
+      <steeringAngle>0.005306</steeringAngle>
+      <velocity>4.845272</velocity>
+      <orientation>-0.763375</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>2.194346</x>
-      <y>-2.086801</y>
-      <steeringAngle>0.009988</steeringAngle>
-      <velocity>4.711769</velocity>
-      <orientation>-0.754858</orientation>
+      <x>2.188351</x>
+      <y>-2.099022</y>
+      <steeringAngle>0.005051</steeringAngle>
+      <velocity>4.761879</velocity>
+      <orientation>-0.762436</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>2.533703</x>
-      <y>-2.405859</y>
-      <steeringAngle>0.007988</steeringAngle>
-      <velocity>4.607316</velocity>
-      <orientation>-0.753226</orientation>
+      <x>2.529437</x>
+      <y>-2.424694</y>
+      <steeringAngle>0.005685</steeringAngle>
+      <velocity>4.667386</velocity>
+      <orientation>-0.761500</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>2.866433</x>
-      <y>-2.717700</y>
-      <steeringAngle>0.006849</steeringAngle>
-      <velocity>4.513020</velocity>
-      <orientation>-0.751845</orientation>
+      <x>2.863627</x>
+      <y>-2.743171</y>
+      <steeringAngle>0.005683</steeringAngle>
+      <velocity>4.562847</velocity>
+      <orientation>-0.760525</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>3.192739</x>
-      <y>-3.022694</y>
-      <steeringAngle>0.005895</steeringAngle>
-      <velocity>4.419430</velocity>
-      <orientation>-0.750688</orientation>
+      <x>3.190222</x>
+      <y>-3.053803</y>
+      <steeringAngle>0.005734</steeringAngle>
+      <velocity>4.449219</velocity>
+      <orientation>-0.759554</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>3.512546</x>
-      <y>-3.320933</y>
-      <steeringAngle>0.005104</steeringAngle>
-      <velocity>4.325816</velocity>
-      <orientation>-0.749713</orientation>
+      <x>3.508578</x>
+      <y>-3.356008</y>
+      <steeringAngle>0.005758</steeringAngle>
+      <velocity>4.327368</velocity>
+      <orientation>-0.758599</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>3.825786</x>
-      <y>-3.612489</y>
-      <steeringAngle>0.004444</steeringAngle>
-      <velocity>4.232205</velocity>
-      <orientation>-0.748887</orientation>
+      <x>3.818169</x>
+      <y>-3.649328</y>
+      <steeringAngle>0.005761</steeringAngle>
+      <velocity>4.202130</velocity>
+      <orientation>-0.757664</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>4.132832</x>
-      <y>-3.897817</y>
-      <steeringAngle>0.003887</steeringAngle>
-      <velocity>4.153878</velocity>
-      <orientation>-0.748184</orientation>
+      <x>4.119297</x>
+      <y>-3.934093</y>
+      <steeringAngle>0.006245</steeringAngle>
+      <velocity>4.087681</velocity>
+      <orientation>-0.756734</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>4.435135</x>
-      <y>-4.178351</y>
-      <steeringAngle>0.003407</steeringAngle>
-      <velocity>4.097290</velocity>
-      <orientation>-0.747580</orientation>
+      <x>4.412771</x>
+      <y>-4.211092</y>
+      <steeringAngle>0.006536</steeringAngle>
+      <velocity>3.984130</velocity>
+      <orientation>-0.755772</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>4.733881</x>
-      <y>-4.455255</y>
-      <steeringAngle>0.002991</steeringAngle>
-      <velocity>4.049762</velocity>
-      <orientation>-0.747059</orientation>
+      <x>4.699338</x>
+      <y>-4.481046</y>
+      <steeringAngle>0.006761</steeringAngle>
+      <velocity>3.890437</velocity>
+      <orientation>-0.754791</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>5.029298</x>
-      <y>-4.728795</y>
-      <steeringAngle>0.002632</steeringAngle>
-      <velocity>4.002476</velocity>
-      <orientation>-0.746607</orientation>
+      <x>4.979672</x>
+      <y>-4.744605</y>
+      <steeringAngle>0.006932</steeringAngle>
+      <velocity>3.805664</velocity>
+      <orientation>-0.753799</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>5.321365</x>
-      <y>-4.998993</y>
-      <steeringAngle>0.002323</steeringAngle>
-      <velocity>3.955187</velocity>
-      <orientation>-0.746214</orientation>
+      <x>5.254383</x>
+      <y>-5.002362</y>
+      <steeringAngle>0.007060</steeringAngle>
+      <velocity>3.728962</velocity>
+      <orientation>-0.752804</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>5.609882</x>
-      <y>-5.265807</y>
-      <steeringAngle>-0.018595</steeringAngle>
-      <velocity>3.901540</velocity>
-      <orientation>-0.746744</orientation>
+      <x>5.524016</x>
+      <y>-5.254859</y>
+      <steeringAngle>0.004776</steeringAngle>
+      <velocity>3.659550</velocity>
+      <orientation>-0.751908</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>5.893636</x>
-      <y>-5.528827</y>
-      <steeringAngle>-0.031632</steeringAngle>
-      <velocity>3.834218</velocity>
-      <orientation>-0.749568</orientation>
+      <x>5.789034</x>
+      <y>-5.502617</y>
+      <steeringAngle>0.004518</steeringAngle>
+      <velocity>3.596753</velocity>
+      <orientation>-0.751218</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>6.171125</x>
-      <y>-5.787716</y>
-      <steeringAngle>-0.042713</steeringAngle>
-      <velocity>3.754411</velocity>
-      <orientation>-0.754245</orientation>
+      <x>6.049851</x>
+      <y>-5.746115</y>
+      <steeringAngle>0.004074</steeringAngle>
+      <velocity>3.539936</velocity>
+      <orientation>-0.750612</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>6.441054</x>
-      <y>-6.042095</y>
-      <steeringAngle>-0.051092</steeringAngle>
-      <velocity>3.663209</velocity>
-      <orientation>-0.760342</orientation>
+      <x>6.306855</x>
+      <y>-5.985770</y>
+      <steeringAngle>0.003687</steeringAngle>
+      <velocity>3.488529</velocity>
+      <orientation>-0.750074</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>6.702441</x>
-      <y>-6.291497</y>
-      <steeringAngle>-0.040518</steeringAngle>
-      <velocity>3.564172</velocity>
-      <orientation>-0.766739</orientation>
+      <x>6.560404</x>
+      <y>-6.221953</y>
+      <steeringAngle>0.003343</steeringAngle>
+      <velocity>3.442016</velocity>
+      <orientation>-0.749594</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>6.955435</x>
-      <y>-6.535850</y>
-      <steeringAngle>-0.034086</steeringAngle>
-      <velocity>3.472830</velocity>
-      <orientation>-0.772060</orientation>
+      <x>6.810823</x>
+      <y>-6.455001</y>
+      <steeringAngle>0.003036</steeringAngle>
+      <velocity>3.399932</velocity>
+      <orientation>-0.749165</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>7.200976</x>
-      <y>-6.775440</y>
-      <steeringAngle>-0.027470</steeringAngle>
-      <velocity>3.390225</velocity>
-      <orientation>-0.776371</orientation>
+      <x>7.058405</x>
+      <y>-6.685216</y>
+      <steeringAngle>0.002762</steeringAngle>
+      <velocity>3.361855</velocity>
+      <orientation>-0.748780</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>7.439943</x>
-      <y>-7.010536</y>
-      <steeringAngle>-0.021640</steeringAngle>
-      <velocity>3.315533</velocity>
-      <orientation>-0.779766</orientation>
+      <x>7.303417</x>
+      <y>-6.912870</y>
+      <steeringAngle>0.002516</steeringAngle>
+      <velocity>3.327403</velocity>
+      <orientation>-0.748433</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>7.673116</x>
-      <y>-7.241404</y>
-      <steeringAngle>-0.015631</steeringAngle>
-      <velocity>3.247980</velocity>
-      <orientation>-0.782338</orientation>
+      <x>7.546103</x>
+      <y>-7.138209</y>
+      <steeringAngle>0.002295</steeringAngle>
+      <velocity>3.296232</velocity>
+      <orientation>-0.748121</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>7.901198</x>
-      <y>-7.468289</y>
-      <steeringAngle>-0.005575</steeringAngle>
-      <velocity>3.186857</velocity>
-      <orientation>-0.783966</orientation>
+      <x>7.786687</x>
+      <y>-7.361450</y>
+      <steeringAngle>0.004130</steeringAngle>
+      <velocity>3.268032</velocity>
+      <orientation>-0.747761</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>8.124870</x>
-      <y>-7.691373</y>
-      <steeringAngle>0.002380</steeringAngle>
-      <velocity>3.131628</velocity>
-      <orientation>-0.784486</orientation>
+      <x>8.025394</x>
+      <y>-7.582767</y>
+      <steeringAngle>0.005488</steeringAngle>
+      <velocity>3.242521</velocity>
+      <orientation>-0.747225</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>8.344763</x>
-      <y>-7.910804</y>
-      <steeringAngle>0.009419</steeringAngle>
-      <velocity>3.081718</velocity>
-      <orientation>-0.784064</orientation>
+      <x>8.262444</x>
+      <y>-7.802298</y>
+      <steeringAngle>0.004759</steeringAngle>
+      <velocity>3.219431</velocity>
+      <orientation>-0.746601</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>8.561430</x>
-      <y>-8.126737</y>
-      <steeringAngle>0.015649</steeringAngle>
-      <velocity>3.036603</velocity>
-      <orientation>-0.782840</orientation>
+      <x>8.498017</x>
+      <y>-8.020187</y>
+      <steeringAngle>0.006965</steeringAngle>
+      <velocity>3.198549</velocity>
+      <orientation>-0.745931</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>8.775352</x>
-      <y>-8.339329</y>
-      <steeringAngle>0.021110</steeringAngle>
-      <velocity>2.995814</velocity>
-      <orientation>-0.780935</orientation>
+      <x>8.732289</x>
+      <y>-8.236554</y>
+      <steeringAngle>0.008594</steeringAngle>
+      <velocity>3.179661</velocity>
+      <orientation>-0.745057</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>8.986950</x>
-      <y>-8.548739</y>
-      <steeringAngle>0.025989</steeringAngle>
-      <velocity>2.958932</velocity>
-      <orientation>-0.778444</orientation>
+      <x>8.965442</x>
+      <y>-8.451481</y>
+      <steeringAngle>0.011326</steeringAngle>
+      <velocity>3.162582</velocity>
+      <orientation>-0.743946</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>9.196590</x>
-      <y>-8.755118</y>
-      <steeringAngle>0.030365</steeringAngle>
-      <velocity>2.925579</velocity>
-      <orientation>-0.775445</orientation>
+      <x>9.197650</x>
+      <y>-8.665029</y>
+      <steeringAngle>0.012212</steeringAngle>
+      <velocity>3.147123</velocity>
+      <orientation>-0.742600</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>9.404599</x>
-      <y>-8.958610</y>
-      <steeringAngle>0.034293</steeringAngle>
-      <velocity>2.895415</velocity>
-      <orientation>-0.772005</orientation>
+      <x>9.429066</x>
+      <y>-8.877262</y>
+      <steeringAngle>0.013189</steeringAngle>
+      <velocity>3.133135</velocity>
+      <orientation>-0.741131</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>9.611262</x>
-      <y>-9.159353</y>
-      <steeringAngle>0.036868</steeringAngle>
-      <velocity>2.868109</velocity>
-      <orientation>-0.768210</orientation>
+      <x>9.659817</x>
+      <y>-9.088248</y>
+      <steeringAngle>0.014074</steeringAngle>
+      <velocity>3.120479</velocity>
+      <orientation>-0.739554</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>9.816823</x>
-      <y>-9.357483</y>
-      <steeringAngle>0.039318</steeringAngle>
-      <velocity>2.843403</velocity>
-      <orientation>-0.764158</orientation>
+      <x>9.890014</x>
+      <y>-9.298051</y>
+      <steeringAngle>0.014879</steeringAngle>
+      <velocity>3.109030</velocity>
+      <orientation>-0.737880</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>10.021494</x>
-      <y>-9.553133</y>
-      <steeringAngle>0.041541</steeringAngle>
-      <velocity>2.821054</velocity>
-      <orientation>-0.759881</orientation>
+      <x>10.119761</x>
+      <y>-9.506729</y>
+      <steeringAngle>0.015612</steeringAngle>
+      <velocity>3.098670</velocity>
+      <orientation>-0.736118</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>10.225463</x>
-      <y>-9.746422</y>
-      <steeringAngle>0.043562</steeringAngle>
-      <velocity>2.800837</velocity>
-      <orientation>-0.755402</orientation>
+      <x>10.349147</x>
+      <y>-9.714334</y>
+      <steeringAngle>0.016280</steeringAngle>
+      <velocity>3.089298</velocity>
+      <orientation>-0.734277</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>10.428897</x>
-      <y>-9.937463</y>
-      <steeringAngle>0.044520</steeringAngle>
-      <velocity>2.782520</velocity>
-      <orientation>-0.750773</orientation>
+      <x>10.578256</x>
+      <y>-9.920912</y>
+      <steeringAngle>0.016890</steeringAngle>
+      <velocity>3.080818</velocity>
+      <orientation>-0.732365</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>10.631939</x>
-      <y>-10.126363</y>
-      <steeringAngle>0.045492</steeringAngle>
-      <velocity>2.765942</velocity>
-      <orientation>-0.746060</orientation>
+      <x>10.807163</x>
+      <y>-10.126508</y>
+      <steeringAngle>0.017446</steeringAngle>
+      <velocity>3.073147</velocity>
+      <orientation>-0.730387</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>10.834712</x>
-      <y>-10.313227</y>
-      <steeringAngle>0.046374</steeringAngle>
-      <velocity>2.750944</velocity>
-      <orientation>-0.741275</orientation>
+      <x>11.035656</x>
+      <y>-10.330915</y>
+      <steeringAngle>0.016815</steeringAngle>
+      <velocity>3.055561</velocity>
+      <orientation>-0.728393</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>11.037089</x>
-      <y>-10.497921</y>
-      <steeringAngle>0.051398</steeringAngle>
-      <velocity>2.729485</velocity>
-      <orientation>-0.736285</orientation>
+      <x>11.262587</x>
+      <y>-10.533119</y>
+      <steeringAngle>0.016420</steeringAngle>
+      <velocity>3.020676</velocity>
+      <orientation>-0.726462</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>11.238942</x>
-      <y>-10.680250</y>
-      <steeringAngle>0.053798</steeringAngle>
-      <velocity>2.715019</velocity>
-      <orientation>-0.730940</orientation>
+      <x>11.487215</x>
+      <y>-10.732500</y>
+      <steeringAngle>0.016076</steeringAngle>
+      <velocity>2.989280</velocity>
+      <orientation>-0.724596</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>11.440924</x>
-      <y>-10.860722</y>
-      <steeringAngle>0.055002</steeringAngle>
-      <velocity>2.704937</velocity>
-      <orientation>-0.725394</orientation>
+      <x>11.710512</x>
+      <y>-10.929960</y>
+      <steeringAngle>0.015743</steeringAngle>
+      <velocity>2.975156</velocity>
+      <orientation>-0.722787</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>11.643185</x>
-      <y>-11.039425</y>
-      <steeringAngle>0.055078</steeringAngle>
-      <velocity>2.695766</velocity>
-      <orientation>-0.719768</orientation>
+      <x>11.933680</x>
+      <y>-11.126592</y>
+      <steeringAngle>0.015415</steeringAngle>
+      <velocity>2.975291</velocity>
+      <orientation>-0.721021</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>11.845788</x>
-      <y>-11.216414</y>
-      <steeringAngle>0.054120</steeringAngle>
-      <velocity>2.687418</velocity>
-      <orientation>-0.714177</orientation>
+      <x>12.157344</x>
+      <y>-11.322965</y>
+      <steeringAngle>0.015103</steeringAngle>
+      <velocity>2.977650</velocity>
+      <orientation>-0.719293</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>12.048772</x>
-      <y>-11.391759</y>
-      <steeringAngle>0.052211</steeringAngle>
-      <velocity>2.679816</velocity>
-      <orientation>-0.708720</orientation>
+      <x>12.381512</x>
+      <y>-11.519103</y>
+      <steeringAngle>0.013756</steeringAngle>
+      <velocity>2.979773</velocity>
+      <orientation>-0.717635</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>12.252153</x>
-      <y>-11.565542</y>
-      <steeringAngle>0.049427</steeringAngle>
-      <velocity>2.672893</velocity>
-      <orientation>-0.703493</orientation>
+      <x>12.606150</x>
+      <y>-11.715012</y>
+      <steeringAngle>0.012640</steeringAngle>
+      <velocity>2.981693</velocity>
+      <orientation>-0.716109</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>12.455931</x>
-      <y>-11.737857</y>
-      <steeringAngle>0.047439</steeringAngle>
-      <velocity>2.666642</velocity>
-      <orientation>-0.698522</orientation>
+      <x>12.831219</x>
+      <y>-11.910707</y>
+      <steeringAngle>0.011606</steeringAngle>
+      <velocity>2.983431</velocity>
+      <orientation>-0.714706</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>12.660101</x>
-      <y>-11.908797</y>
-      <steeringAngle>0.044425</steeringAngle>
-      <velocity>2.660955</velocity>
-      <orientation>-0.693804</orientation>
+      <x>13.056681</x>
+      <y>-12.106203</y>
+      <steeringAngle>0.010650</steeringAngle>
+      <velocity>2.985004</velocity>
+      <orientation>-0.713418</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>12.864650</x>
-      <y>-12.078454</y>
-      <steeringAngle>0.040627</steeringAngle>
-      <velocity>2.655776</velocity>
-      <orientation>-0.689417</orientation>
+      <x>13.282504</x>
+      <y>-12.301515</y>
+      <steeringAngle>0.009766</steeringAngle>
+      <velocity>2.986428</velocity>
+      <orientation>-0.712236</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>13.069549</x>
-      <y>-12.246934</y>
-      <steeringAngle>0.036097</steeringAngle>
-      <velocity>2.651064</velocity>
-      <orientation>-0.685437</orientation>
+      <x>13.508655</x>
+      <y>-12.496654</y>
+      <steeringAngle>0.009005</steeringAngle>
+      <velocity>2.987718</velocity>
+      <orientation>-0.711146</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>13.274755</x>
-      <y>-12.414353</y>
-      <steeringAngle>0.030889</steeringAngle>
-      <velocity>2.646783</velocity>
-      <orientation>-0.681936</orientation>
+      <x>13.735107</x>
+      <y>-12.691633</y>
+      <steeringAngle>0.008310</steeringAngle>
+      <velocity>2.988885</velocity>
+      <orientation>-0.710140</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>13.480213</x>
-      <y>-12.580840</y>
-      <steeringAngle>0.025049</steeringAngle>
-      <velocity>2.642903</velocity>
-      <orientation>-0.678979</orientation>
+      <x>13.961834</x>
+      <y>-12.886463</y>
+      <steeringAngle>0.006599</steeringAngle>
+      <velocity>2.989936</velocity>
+      <orientation>-0.709249</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>13.685855</x>
-      <y>-12.746535</y>
-      <steeringAngle>0.019072</steeringAngle>
-      <velocity>2.639402</velocity>
-      <orientation>-0.676608</orientation>
+      <x>14.188801</x>
+      <y>-13.081170</y>
+      <steeringAngle>0.005151</steeringAngle>
+      <velocity>2.990887</velocity>
+      <orientation>-0.708530</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>13.891607</x>
-      <y>-12.911578</y>
-      <steeringAngle>0.013567</steeringAngle>
-      <velocity>2.636258</velocity>
-      <orientation>-0.674821</orientation>
+      <x>14.415968</x>
+      <y>-13.275784</y>
+      <steeringAngle>0.003812</steeringAngle>
+      <velocity>2.991750</velocity>
+      <orientation>-0.707974</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>14.097397</x>
-      <y>-13.076109</y>
-      <steeringAngle>0.007334</steeringAngle>
-      <velocity>2.633430</velocity>
-      <orientation>-0.673616</orientation>
+      <x>14.643297</x>
+      <y>-13.470335</y>
+      <steeringAngle>0.002575</steeringAngle>
+      <velocity>2.992531</velocity>
+      <orientation>-0.707567</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>14.303149</x>
-      <y>-13.240267</y>
-      <steeringAngle>0.002068</steeringAngle>
-      <velocity>2.630898</velocity>
-      <orientation>-0.672996</orientation>
+      <x>14.870753</x>
+      <y>-13.664853</y>
+      <steeringAngle>0.000360</steeringAngle>
+      <velocity>2.993239</velocity>
+      <orientation>-0.707337</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>14.508787</x>
-      <y>-13.404184</y>
-      <steeringAngle>-0.003977</steeringAngle>
-      <velocity>2.628632</velocity>
-      <orientation>-0.672936</orientation>
+      <x>15.098292</x>
+      <y>-13.859380</y>
+      <steeringAngle>-0.001552</steeringAngle>
+      <velocity>2.993883</velocity>
+      <orientation>-0.707336</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>14.713982</x>
-      <y>-13.567790</y>
-      <steeringAngle>-0.009496</steeringAngle>
-      <velocity>2.618580</velocity>
-      <orientation>-0.673457</orientation>
+      <x>15.325865</x>
+      <y>-14.053959</y>
+      <steeringAngle>-0.003320</steeringAngle>
+      <velocity>2.994469</velocity>
+      <orientation>-0.707550</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>14.917879</x>
-      <y>-13.730595</y>
-      <steeringAngle>-0.015657</steeringAngle>
-      <velocity>2.597185</velocity>
-      <orientation>-0.674550</orientation>
+      <x>15.553144</x>
+      <y>-14.248399</y>
+      <steeringAngle>-0.005889</steeringAngle>
+      <velocity>2.984375</velocity>
+      <orientation>-0.707995</orientation>
       <time>63</time>
     </ksState>
     <ksState>
-      <x>15.119637</x>
-      <y>-13.892113</y>
-      <steeringAngle>-0.020794</steeringAngle>
-      <velocity>2.572150</velocity>
-      <orientation>-0.676202</orientation>
+      <x>15.778861</x>
+      <y>-14.441711</y>
+      <steeringAngle>-0.009623</steeringAngle>
+      <velocity>2.956215</velocity>
+      <orientation>-0.708761</orientation>
       <time>64</time>
     </ksState>
     <ksState>
-      <x>15.318950</x>
-      <y>-14.052266</y>
-      <steeringAngle>-0.025539</steeringAngle>
-      <velocity>2.538888</velocity>
-      <orientation>-0.678334</orientation>
+      <x>16.001643</x>
+      <y>-14.632851</y>
+      <steeringAngle>-0.012971</steeringAngle>
+      <velocity>2.911708</velocity>
+      <orientation>-0.709911</orientation>
       <time>65</time>
     </ksState>
     <ksState>
-      <x>15.514683</x>
-      <y>-14.210274</y>
-      <steeringAngle>-0.029859</steeringAngle>
-      <velocity>2.489767</velocity>
-      <orientation>-0.680884</orientation>
+      <x>16.220243</x>
+      <y>-14.820880</y>
+      <steeringAngle>-0.016010</steeringAngle>
+      <velocity>2.852405</velocity>
+      <orientation>-0.711401</orientation>
       <time>66</time>
     </ksState>
     <ksState>
-      <x>15.705651</x>
-      <y>-14.365281</y>
-      <steeringAngle>-0.033746</steeringAngle>
-      <velocity>2.429237</velocity>
-      <orientation>-0.683781</orientation>
+      <x>16.433543</x>
+      <y>-15.004938</y>
+      <steeringAngle>-0.018685</steeringAngle>
+      <velocity>2.779713</velocity>
+      <orientation>-0.713180</orientation>
       <time>67</time>
     </ksState>
     <ksState>
-      <x>15.891274</x>
-      <y>-14.516874</y>
-      <steeringAngle>-0.036977</steeringAngle>
-      <velocity>2.362463</velocity>
-      <orientation>-0.686947</orientation>
+      <x>16.640542</x>
+      <y>-15.184229</y>
+      <steeringAngle>-0.021045</steeringAngle>
+      <velocity>2.694902</velocity>
+      <orientation>-0.715188</orientation>
       <time>68</time>
     </ksState>
     <ksState>
-      <x>16.070870</x>
-      <y>-14.664519</y>
-      <steeringAngle>-0.039900</steeringAngle>
-      <velocity>2.286178</velocity>
-      <orientation>-0.690308</orientation>
+      <x>16.840839</x>
+      <y>-15.358444</y>
+      <steeringAngle>-0.023108</steeringAngle>
+      <velocity>2.617727</velocity>
+      <orientation>-0.717372</orientation>
       <time>69</time>
     </ksState>
     <ksState>
-      <x>16.244027</x>
-      <y>-14.807866</y>
-      <steeringAngle>-0.042502</steeringAngle>
-      <velocity>2.211451</velocity>
-      <orientation>-0.693807</orientation>
+      <x>17.035750</x>
+      <y>-15.528743</y>
+      <steeringAngle>-0.024899</steeringAngle>
+      <velocity>2.562181</velocity>
+      <orientation>-0.719698</orientation>
       <time>70</time>
     </ksState>
     <ksState>
-      <x>16.410917</x>
-      <y>-14.947038</y>
-      <steeringAngle>-0.049083</steeringAngle>
-      <velocity>2.133788</velocity>
-      <orientation>-0.697529</orientation>
+      <x>17.226487</x>
+      <y>-15.696195</y>
+      <steeringAngle>-0.026481</steeringAngle>
+      <velocity>2.514773</velocity>
+      <orientation>-0.722147</orientation>
       <time>71</time>
     </ksState>
     <ksState>
-      <x>16.570984</x>
-      <y>-15.081573</y>
-      <steeringAngle>-0.054522</steeringAngle>
-      <velocity>2.047668</velocity>
-      <orientation>-0.701595</orientation>
+      <x>17.413260</x>
+      <y>-15.860993</y>
+      <steeringAngle>-0.027903</steeringAngle>
+      <velocity>2.467515</velocity>
+      <orientation>-0.724698</orientation>
       <time>72</time>
     </ksState>
     <ksState>
-      <x>16.723892</x>
-      <y>-15.211181</y>
-      <steeringAngle>-0.057976</steeringAngle>
-      <velocity>1.963995</velocity>
-      <orientation>-0.705867</orientation>
+      <x>17.596068</x>
+      <y>-16.023135</y>
+      <steeringAngle>-0.029185</steeringAngle>
+      <velocity>2.420252</velocity>
+      <orientation>-0.727333</orientation>
       <time>73</time>
     </ksState>
     <ksState>
-      <x>16.869897</x>
-      <y>-15.336027</y>
-      <steeringAngle>-0.060423</steeringAngle>
-      <velocity>1.878084</velocity>
-      <orientation>-0.710201</orientation>
+      <x>17.774786</x>
+      <y>-16.182499</y>
+      <steeringAngle>-0.029161</steeringAngle>
+      <velocity>2.366521</velocity>
+      <orientation>-0.729994</orientation>
       <time>74</time>
     </ksState>
     <ksState>
-      <x>17.008833</x>
-      <y>-15.455878</y>
-      <steeringAngle>-0.062665</steeringAngle>
-      <velocity>1.794637</velocity>
-      <orientation>-0.714517</orientation>
+      <x>17.948558</x>
+      <y>-16.338281</y>
+      <steeringAngle>-0.029297</steeringAngle>
+      <velocity>2.298858</velocity>
+      <orientation>-0.732605</orientation>
       <time>75</time>
     </ksState>
     <ksState>
-      <x>17.141253</x>
-      <y>-15.571110</y>
-      <steeringAngle>-0.064071</steeringAngle>
-      <velocity>1.719108</velocity>
-      <orientation>-0.718777</orientation>
+      <x>18.116429</x>
+      <y>-16.489559</y>
+      <steeringAngle>-0.027982</steeringAngle>
+      <velocity>2.218569</velocity>
+      <orientation>-0.735105</orientation>
       <time>76</time>
     </ksState>
     <ksState>
-      <x>17.267777</x>
-      <y>-15.682161</y>
-      <steeringAngle>-0.066292</steeringAngle>
-      <velocity>1.650794</velocity>
-      <orientation>-0.722975</orientation>
+      <x>18.251513</x>
+      <y>-16.611865</y>
+      <steeringAngle>-0.030394</steeringAngle>
+      <velocity>1.418528</velocity>
+      <orientation>-0.737237</orientation>
       <time>77</time>
     </ksState>
     <ksState>
-      <x>17.388960</x>
-      <y>-15.789430</y>
-      <steeringAngle>-0.067600</steeringAngle>
-      <velocity>1.588963</velocity>
-      <orientation>-0.727124</orientation>
+      <x>18.327013</x>
+      <y>-16.680494</y>
+      <steeringAngle>-0.032982</steeringAngle>
+      <velocity>0.618383</velocity>
+      <orientation>-0.738542</orientation>
       <time>78</time>
     </ksState>
     <ksState>
-      <x>17.505306</x>
-      <y>-15.893278</y>
-      <steeringAngle>-0.068260</steeringAngle>
-      <velocity>1.532995</velocity>
-      <orientation>-0.731187</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.024596</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>79</time>
     </ksState>
     <ksState>
-      <x>17.617273</x>
-      <y>-15.994032</y>
-      <steeringAngle>-0.067909</steeringAngle>
-      <velocity>1.482322</velocity>
-      <orientation>-0.735127</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.003291</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>80</time>
     </ksState>
     <ksState>
-      <x>17.725277</x>
-      <y>-16.091982</y>
-      <steeringAngle>-0.067195</steeringAngle>
-      <velocity>1.436458</velocity>
-      <orientation>-0.738915</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000436</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>81</time>
     </ksState>
     <ksState>
-      <x>17.829694</x>
-      <y>-16.187394</y>
-      <steeringAngle>-0.065757</steeringAngle>
-      <velocity>1.394936</velocity>
-      <orientation>-0.742534</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000058</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>82</time>
     </ksState>
     <ksState>
-      <x>17.930868</x>
-      <y>-16.280504</y>
-      <steeringAngle>-0.064105</steeringAngle>
-      <velocity>1.357358</velocity>
-      <orientation>-0.745973</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000008</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>83</time>
     </ksState>
     <ksState>
-      <x>18.029109</x>
-      <y>-16.371529</y>
-      <steeringAngle>-0.061910</steeringAngle>
-      <velocity>1.323342</velocity>
-      <orientation>-0.749225</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000001</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>84</time>
     </ksState>
     <ksState>
-      <x>18.096683</x>
-      <y>-16.434508</y>
-      <steeringAngle>-0.064952</steeringAngle>
-      <velocity>0.522829</velocity>
-      <orientation>-0.751543</orientation>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.738848</orientation>
       <time>85</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
-      <steeringAngle>-0.043402</steeringAngle>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>86</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
-      <steeringAngle>-0.005814</steeringAngle>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>87</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
-      <steeringAngle>-0.000771</steeringAngle>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>88</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
-      <steeringAngle>-0.000102</steeringAngle>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>89</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
-      <steeringAngle>-0.000014</steeringAngle>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>90</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
-      <steeringAngle>-0.000002</steeringAngle>
+      <x>18.344674</x>
+      <y>-16.696577</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>91</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>92</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>93</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>94</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>95</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>96</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>97</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>98</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>99</time>
     </ksState>
     <ksState>
-      <x>18.109135</x>
-      <y>-16.446149</y>
+      <x>18.344674</x>
+      <y>-16.696577</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.751974</orientation>
+      <orientation>-0.738848</orientation>
       <time>100</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"horizon":3.0,"model":"constant_velocity","step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"616c142c0f223765162d38d40e0f72a38d730284","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -28,306 +28,306 @@
     </ksState>
     <ksState>
       <x>20.021462</x>
-      <y>0.037048</y>
-      <steeringAngle>0.071432</steeringAngle>
-      <velocity>21.916064</velocity>
-      <orientation>0.035536</orientation>
+      <y>0.037040</y>
+      <steeringAngle>0.060216</steeringAngle>
+      <velocity>21.916123</velocity>
+      <orientation>0.035435</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>22.209967</x>
-      <y>0.090719</y>
-      <steeringAngle>-0.028568</steeringAngle>
-      <velocity>21.857747</velocity>
-      <orientation>0.053177</orientation>
+      <x>22.209947</x>
+      <y>0.090179</y>
+      <steeringAngle>-0.039784</steeringAngle>
+      <velocity>21.857977</velocity>
+      <orientation>0.050792</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>24.390918</x>
-      <y>0.173418</y>
-      <steeringAngle>0.034077</steeringAngle>
-      <velocity>21.784295</velocity>
-      <orientation>0.062624</orientation>
+      <x>24.390904</x>
+      <y>0.169653</y>
+      <steeringAngle>0.055730</steeringAngle>
+      <velocity>21.783807</velocity>
+      <orientation>0.056375</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>26.562680</x>
-      <y>0.281947</y>
-      <steeringAngle>-0.065923</steeringAngle>
-      <velocity>21.700299</velocity>
-      <orientation>0.069182</orientation>
+      <x>26.562934</x>
+      <y>0.270844</y>
+      <steeringAngle>-0.044270</steeringAngle>
+      <velocity>21.699085</velocity>
+      <orientation>0.064689</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>28.724209</x>
-      <y>0.407705</y>
-      <steeringAngle>0.034077</steeringAngle>
-      <velocity>21.602080</velocity>
-      <orientation>0.062433</orientation>
+      <x>28.724915</x>
+      <y>0.389173</y>
+      <steeringAngle>0.022706</steeringAngle>
+      <velocity>21.602078</velocity>
+      <orientation>0.064854</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>30.875274</x>
-      <y>0.537800</y>
-      <steeringAngle>-0.021173</steeringAngle>
-      <velocity>21.495708</velocity>
-      <orientation>0.058451</orientation>
+      <x>30.876105</x>
+      <y>0.517741</y>
+      <steeringAngle>-0.019605</steeringAngle>
+      <velocity>21.495997</velocity>
+      <orientation>0.065057</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>33.015453</x>
-      <y>0.664985</y>
-      <steeringAngle>0.053699</steeringAngle>
-      <velocity>21.381061</velocity>
-      <orientation>0.056002</orientation>
+      <x>33.015959</x>
+      <y>0.650184</y>
+      <steeringAngle>-0.026941</steeringAngle>
+      <velocity>21.380875</velocity>
+      <orientation>0.059500</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>35.143848</x>
-      <y>0.789725</y>
-      <steeringAngle>-0.035731</steeringAngle>
-      <velocity>21.257679</velocity>
-      <orientation>0.062448</orientation>
+      <x>35.144175</x>
+      <y>0.778413</y>
+      <steeringAngle>-0.017579</steeringAngle>
+      <velocity>21.257668</velocity>
+      <orientation>0.049711</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>37.259402</x>
-      <y>0.916995</y>
-      <steeringAngle>0.054732</steeringAngle>
-      <velocity>21.127317</velocity>
-      <orientation>0.064526</orientation>
+      <x>37.260461</x>
+      <y>0.894594</y>
+      <steeringAngle>-0.004432</steeringAngle>
+      <velocity>21.127593</velocity>
+      <orientation>0.040446</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>39.361263</x>
-      <y>1.049509</y>
-      <steeringAngle>-0.037464</steeringAngle>
-      <velocity>20.990510</velocity>
-      <orientation>0.072300</orientation>
+      <x>39.364803</x>
+      <y>0.995431</y>
+      <steeringAngle>0.010894</steeringAngle>
+      <velocity>21.009510</velocity>
+      <orientation>0.035453</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>41.448587</x>
-      <y>1.189813</y>
-      <steeringAngle>0.042639</steeringAngle>
-      <velocity>20.847317</velocity>
-      <orientation>0.074333</orientation>
+      <x>41.458429</x>
+      <y>1.083819</y>
+      <steeringAngle>0.033207</steeringAngle>
+      <velocity>20.898106</velocity>
+      <orientation>0.037414</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>43.520791</x>
-      <y>1.337542</y>
-      <steeringAngle>-0.016841</steeringAngle>
-      <velocity>20.699090</velocity>
-      <orientation>0.079880</orientation>
+      <x>43.540606</x>
+      <y>1.168123</y>
+      <steeringAngle>0.016330</steeringAngle>
+      <velocity>20.777636</velocity>
+      <orientation>0.045855</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>45.577331</x>
-      <y>1.492390</y>
-      <steeringAngle>-0.008685</steeringAngle>
-      <velocity>20.545753</velocity>
-      <orientation>0.080121</orientation>
+      <x>45.610209</x>
+      <y>1.258015</y>
+      <steeringAngle>0.008696</steeringAngle>
+      <velocity>20.650142</velocity>
+      <orientation>0.054659</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>47.618634</x>
-      <y>1.650646</y>
-      <steeringAngle>-0.010841</steeringAngle>
-      <velocity>20.406445</velocity>
-      <orientation>0.077167</orientation>
+      <x>47.666871</x>
+      <y>1.358859</y>
+      <steeringAngle>-0.015579</steeringAngle>
+      <velocity>20.534721</velocity>
+      <orientation>0.060058</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>49.646847</x>
-      <y>1.807269</y>
-      <steeringAngle>-0.004520</steeringAngle>
-      <velocity>20.276120</velocity>
-      <orientation>0.072964</orientation>
+      <x>49.712018</x>
+      <y>1.469425</y>
+      <steeringAngle>-0.037390</steeringAngle>
+      <velocity>20.425796</velocity>
+      <orientation>0.057449</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>51.662720</x>
-      <y>1.958639</y>
-      <steeringAngle>-0.000966</steeringAngle>
-      <velocity>20.157870</velocity>
-      <orientation>0.069620</orientation>
+      <x>51.745699</x>
+      <y>1.581457</y>
+      <steeringAngle>-0.014331</steeringAngle>
+      <velocity>20.307445</velocity>
+      <orientation>0.047991</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>53.668475</x>
-      <y>2.103852</y>
-      <steeringAngle>0.000706</steeringAngle>
-      <velocity>20.065150</velocity>
-      <orientation>0.067667</orientation>
+      <x>53.767695</x>
+      <y>1.685090</y>
+      <steeringAngle>-0.016654</steeringAngle>
+      <velocity>20.181886</velocity>
+      <orientation>0.038345</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>55.666461</x>
-      <y>2.243897</y>
-      <steeringAngle>-0.000320</steeringAngle>
-      <velocity>19.995496</velocity>
-      <orientation>0.066926</orientation>
+      <x>55.777482</x>
+      <y>1.774587</y>
+      <steeringAngle>-0.008099</steeringAngle>
+      <velocity>20.049428</velocity>
+      <orientation>0.029768</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>57.658760</x>
-      <y>2.380451</y>
-      <steeringAngle>-0.001932</steeringAngle>
-      <velocity>19.946752</velocity>
-      <orientation>0.066584</orientation>
+      <x>57.774939</x>
+      <y>1.848630</y>
+      <steeringAngle>0.010596</steeringAngle>
+      <velocity>19.929197</velocity>
+      <orientation>0.024728</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>59.647279</x>
-      <y>2.514785</y>
-      <steeringAngle>-0.003305</steeringAngle>
-      <velocity>19.916943</velocity>
-      <orientation>0.065957</orientation>
+      <x>59.761342</x>
+      <y>1.910612</y>
+      <steeringAngle>0.032808</steeringAngle>
+      <velocity>19.815962</velocity>
+      <orientation>0.026525</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>61.633797</x>
-      <y>2.647316</y>
-      <steeringAngle>-0.003829</steeringAngle>
-      <velocity>19.904260</velocity>
-      <orientation>0.064758</orientation>
+      <x>61.736070</x>
+      <y>1.968849</y>
+      <steeringAngle>0.021145</steeringAngle>
+      <velocity>19.693870</velocity>
+      <orientation>0.035114</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>63.619963</x>
-      <y>2.777767</y>
-      <steeringAngle>-0.003551</steeringAngle>
-      <velocity>19.907068</velocity>
-      <orientation>0.063094</orientation>
+      <x>63.698116</x>
+      <y>2.033146</y>
+      <steeringAngle>0.010804</steeringAngle>
+      <velocity>19.564761</velocity>
+      <orientation>0.044943</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>65.607289</x>
-      <y>2.905610</y>
-      <steeringAngle>-0.002910</steeringAngle>
-      <velocity>19.923893</velocity>
-      <orientation>0.061267</orientation>
+      <x>65.646513</x>
+      <y>2.109460</y>
+      <steeringAngle>0.003244</steeringAngle>
+      <velocity>19.429177</velocity>
+      <orientation>0.052394</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>67.597130</x>
-      <y>3.030472</y>
-      <steeringAngle>-0.002369</steeringAngle>
-      <velocity>19.953398</velocity>
-      <orientation>0.059547</orientation>
+      <x>67.581106</x>
+      <y>2.198256</y>
+      <steeringAngle>-0.017147</steeringAngle>
+      <velocity>19.306081</velocity>
+      <orientation>0.055254</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>69.590693</x>
-      <y>3.152296</y>
-      <steeringAngle>-0.002174</steeringAngle>
-      <velocity>19.994372</velocity>
-      <orientation>0.058049</orientation>
+      <x>69.503589</x>
+      <y>2.294837</y>
+      <steeringAngle>-0.036960</steeringAngle>
+      <velocity>19.190201</velocity>
+      <orientation>0.050650</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>71.589055</x>
-      <y>3.271290</y>
-      <steeringAngle>-0.001745</steeringAngle>
-      <velocity>20.045724</velocity>
-      <orientation>0.056771</orientation>
+      <x>71.414154</x>
+      <y>2.389788</y>
+      <steeringAngle>-0.026188</steeringAngle>
+      <velocity>19.065865</velocity>
+      <orientation>0.039354</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>73.593179</x>
-      <y>3.387796</y>
-      <steeringAngle>-0.002004</steeringAngle>
-      <velocity>20.106466</velocity>
-      <orientation>0.055676</orientation>
+      <x>73.312586</x>
+      <y>2.472915</y>
+      <steeringAngle>-0.016593</steeringAngle>
+      <velocity>18.934747</velocity>
+      <orientation>0.026831</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>75.603940</x>
-      <y>3.502159</y>
-      <steeringAngle>-0.002378</steeringAngle>
-      <velocity>20.175706</velocity>
-      <orientation>0.054606</orientation>
+      <x>75.198312</x>
+      <y>2.538245</y>
+      <steeringAngle>-0.006633</steeringAngle>
+      <velocity>18.797334</velocity>
+      <orientation>0.016742</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>77.622132</x>
-      <y>3.614580</y>
-      <steeringAngle>-0.002646</steeringAngle>
-      <velocity>20.252637</velocity>
-      <orientation>0.053436</orientation>
+      <x>77.071116</x>
+      <y>2.585539</y>
+      <steeringAngle>0.013707</steeringAngle>
+      <velocity>18.672570</velocity>
+      <orientation>0.011662</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>79.648486</x>
-      <y>3.725073</y>
-      <steeringAngle>-0.002720</steeringAngle>
-      <velocity>20.336525</velocity>
-      <orientation>0.052130</orientation>
+      <x>78.932283</x>
+      <y>2.620037</y>
+      <steeringAngle>0.033762</steeringAngle>
+      <velocity>18.555155</velocity>
+      <orientation>0.014304</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>81.683670</x>
-      <y>3.833522</y>
-      <steeringAngle>-0.002642</steeringAngle>
-      <velocity>20.426709</velocity>
-      <orientation>0.050727</orientation>
+      <x>80.781330</x>
+      <y>2.651533</y>
+      <steeringAngle>0.025515</steeringAngle>
+      <velocity>18.429329</velocity>
+      <orientation>0.023946</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>83.728286</x>
-      <y>3.939777</y>
-      <steeringAngle>-0.002516</steeringAngle>
-      <velocity>20.522588</velocity>
-      <orientation>0.049296</orientation>
+      <x>82.617397</x>
+      <y>2.690524</y>
+      <steeringAngle>0.012056</steeringAngle>
+      <velocity>18.296789</velocity>
+      <orientation>0.035096</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>85.782881</x>
-      <y>4.043737</y>
-      <steeringAngle>-0.002436</steeringAngle>
-      <velocity>20.623620</velocity>
-      <orientation>0.047888</orientation>
+      <x>84.439592</x>
+      <y>2.743043</y>
+      <steeringAngle>-0.001782</steeringAngle>
+      <velocity>18.158197</velocity>
+      <orientation>0.043048</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>87.847943</x>
-      <y>4.145369</y>
-      <steeringAngle>-0.002439</steeringAngle>
-      <velocity>20.729313</velocity>
-      <orientation>0.046516</orientation>
+      <x>86.247150</x>
+      <y>2.808142</y>
+      <steeringAngle>-0.080917</steeringAngle>
+      <velocity>18.014881</velocity>
+      <orientation>0.041324</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>89.923911</x>
-      <y>4.244682</y>
-      <steeringAngle>-0.002506</steeringAngle>
-      <velocity>20.839224</velocity>
-      <orientation>0.045163</orientation>
+      <x>88.039868</x>
+      <y>2.875066</y>
+      <steeringAngle>-0.001771</steeringAngle>
+      <velocity>17.863401</velocity>
+      <orientation>0.025255</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>92.011184</x>
-      <y>4.341691</y>
-      <steeringAngle>-0.002594</steeringAngle>
-      <velocity>20.952952</velocity>
-      <orientation>0.043800</orientation>
+      <x>89.817893</x>
+      <y>2.928939</y>
+      <steeringAngle>-0.101771</steeringAngle>
+      <velocity>17.708756</velocity>
+      <orientation>0.008993</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>94.110122</x>
-      <y>4.436386</y>
-      <steeringAngle>-0.002663</steeringAngle>
-      <velocity>21.070134</velocity>
-      <orientation>0.042404</orientation>
+      <x>91.581131</x>
+      <y>2.957249</y>
+      <steeringAngle>-0.201771</steeringAngle>
+      <velocity>17.551486</velocity>
+      <orientation>-0.027296</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>96.221052</x>
-      <y>4.528716</y>
-      <steeringAngle>-0.002697</steeringAngle>
-      <velocity>21.190440</velocity>
-      <orientation>0.040968</orientation>
+      <x>93.329825</x>
+      <y>2.934759</y>
+      <steeringAngle>-0.301771</steeringAngle>
+      <velocity>17.390167</velocity>
+      <orientation>-0.100083</orientation>
       <time>40</time>
     </ksState>
   </ksTrajectory>
