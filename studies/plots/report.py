@@ -107,23 +107,33 @@ def closed_loop(results):
     return out
 
 
+def lap_figures(rs):
+    """The completed laps of a family's runs, and their mean speed [m/s] (None without a lap)."""
+    laps = [r for r in rs if outcome(r) == "completed"]
+    return laps, (sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else None)
+
+
+def corpus_rates(rs):
+    """Runs, goals reached, collisions and rear-end collisions of a family's runs."""
+    goal = sum(bool(r.get("goal_reached")) for r in rs)
+    col = sum(bool(r["collision"]) for r in rs)
+    rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
+    return len(rs), goal, col, rear
+
+
 def closed_loop_summary(cl):
     lines = []
     if "tracks" in cl:
         parts = []
         for fam, rs in group(cl["tracks"]["runs"]).items():
-            laps = [r for r in rs if r["completed"] and not r["collision"]]
-            speed = sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else 0.0
-            parts.append(f"{fam} {len(laps)}/{len(rs)} (mean lap speed {speed:.1f} m/s)")
+            laps, speed = lap_figures(rs)
+            parts.append(f"{fam} {len(laps)}/{len(rs)} (mean lap speed {speed or 0.0:.1f} m/s)")
         lines.append("- **Track laps** (25 TUMFTM tracks, 12 obstacles, target 15 m/s): laps completed " +
                      ", ".join(parts) + ".")
     if "corpus" in cl:
         parts = []
         for fam, rs in group(cl["corpus"]["runs"]).items():
-            n = len(rs)
-            goal = sum(bool(r.get("goal_reached")) for r in rs)
-            col = sum(bool(r["collision"]) for r in rs)
-            rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
+            n, goal, col, rear = corpus_rates(rs)
             parts.append(f"{fam} goal {100 * goal / n:.1f} %, collision {100 * col / n:.1f} %, "
                          f"rear-ended {100 * rear / n:.1f} %")
         errs = len(cl["corpus"].get("load_errors", []))
@@ -158,8 +168,8 @@ def closed_loop_section(cl, w):
         w("| family | laps completed | collided | stopped | mean lap speed [m/s] |\n|---|---:|---:|---:|---:|")
         for fam, rs in group(cl["tracks"]["runs"]).items():
             c = counts(rs, outcome)[fam]
-            laps = [r for r in rs if outcome(r) == "completed"]
-            speed = sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else float("nan")
+            laps, speed = lap_figures(rs)
+            speed = float("nan") if speed is None else speed
             w(f"| {fam} | {len(laps)}/{len(rs)} | {c.get('collided', 0)} | {c.get('stopped', 0)} | {speed:.2f} |")
         missed = [f"{r['scenario']} ({r['family']}, {outcome(r)} after {r['distance']:.0f} m)"
                   for r in cl["tracks"]["runs"] if r["family"] == "clothoid" and outcome(r) != "completed"]
@@ -170,10 +180,7 @@ def closed_loop_section(cl, w):
         w("Every `.xml` under the data root's `commonroad/`. Causes of failure by the rules of *Real data* below.\n")
         w("| family | scenarios | goal reached | collision | rear-ended | stopped or late |\n|---|---:|---:|---:|---:|---:|")
         for fam, rs in group(cl["corpus"]["runs"]).items():
-            n = len(rs)
-            goal = sum(bool(r.get("goal_reached")) for r in rs)
-            col = sum(bool(r["collision"]) for r in rs)
-            rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
+            n, goal, col, rear = corpus_rates(rs)
             w(f"| {fam} | {n} | {100 * goal / n:.1f} % | {100 * col / n:.1f} % | {100 * rear / n:.1f} % | "
               f"{100 * (n - goal - col) / n:.1f} % |")
         for fam, rs in group(cl["corpus"]["runs"]).items():
