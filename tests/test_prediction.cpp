@@ -13,7 +13,8 @@ namespace tentacles {
 namespace {
 
 // A car crossing the road ahead along recorded waypoints; after t = 6 s the recording either
-// goes on straight or turns back into the lane.
+// goes on straight or turns back into the lane. The ego starts 5 m in, near enough that the
+// crossing car's future matters to its fan before 6 s (the oracle test needs that).
 std::string crossing(bool turns_back) {
   const std::string late = turns_back ? R"([8, 45, 2], [10, 45, -2], [14, 45, -2])"
                                       : R"([8, 45, 8], [10, 45, 12], [14, 45, 20])";
@@ -22,7 +23,7 @@ std::string crossing(bool turns_back) {
     "obstacles": [{"shape": "rectangle", "center": [45, -12], "length": 4, "width": 2,
                    "waypoints": [[0, 45, -12], [2, 45, -8], [4, 45, -4], [6, 45, 0], )" +
          late + R"(]}],
-    "ego": {"speed": 6}, "target_speed": 6})";
+    "ego": {"x": 5, "speed": 6}, "target_speed": 6})";
 }
 
 RunResult run(const std::string& text, const std::string& model) {

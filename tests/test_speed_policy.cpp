@@ -22,29 +22,44 @@ TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
   straight.kappa = {0.0, 0.0};
   straight.s = {0.0, 10.0};
   const ReferencePath line{{{-10, 0}, {200, 0}}};
-  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0).speed, 8.0);  // nothing limits
+  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0).speed,
+            8.0);                              // nothing limits
   d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = sqrt(2·2·9) = 6
-  SpeedCommand c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0);
+  SpeedCommand c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 6.0);
   EXPECT_EQ(c.reason, SpeedReason::stop);
   TrackedPath bend;
   bend.kappa = {0.0, 0.12};  // v_curve = sqrt(3/0.12) = 5
   bend.s = {0.0, 10.0};
-  c = adaptive_speed(p, 8.0, INFINITY, d, bend, line, 8.0);
+  c = adaptive_speed(p, 8.0, INFINITY, d, bend, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 5.0);
   EXPECT_EQ(c.reason, SpeedReason::curve);
   d.records[0].obstacle_distance = 2.1;  // almost nothing free, but the tentacle is navigable
-  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0);
+  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0);
   EXPECT_EQ(c.speed, p.creep_speed);
   EXPECT_EQ(c.reason, SpeedReason::creep);
   d.records[0].obstacle_distance = 2.0 + 6.0;  // v_follow = 6/1.5 = 4 < v_stop = sqrt(24)
-  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0);
+  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 4.0);
   EXPECT_EQ(c.reason, SpeedReason::follow);
   d.records[0].obstacle_distance.reset();
-  c = adaptive_speed(p, 8.0, 5.5, d, straight, line, 8.0);  // a speed limit
+  c = adaptive_speed(p, 8.0, 5.5, d, straight, line, 8.0, 3.0);  // a speed limit
   EXPECT_DOUBLE_EQ(c.speed, 5.5);
   EXPECT_EQ(c.reason, SpeedReason::limit);
+}
+
+TEST(SpeedPolicy, ATentacleWithinTheFansLimitDoesNotSlowTheCar) {
+  SpeedPolicyParams p;  // lateral_accel_max 2, below the fan's amax 3
+  Decision d;
+  d.selected = 0;
+  d.records.resize(1);
+  const ReferencePath line{{{-10, 0}, {200, 0}}};
+  TrackedPath sharpest;  // κmax(4 m/s) = 3/16
+  sharpest.s = {0.0, 10.0};
+  sharpest.kappa = {0.0, 3.0 / 16.0};
+  const SpeedCommand c = adaptive_speed(p, 6.0, INFINITY, d, sharpest, line, 4.0, 3.0);
+  EXPECT_DOUBLE_EQ(c.speed, 4.0);  // it holds 4 m/s on it, and does not speed up
+  EXPECT_EQ(c.reason, SpeedReason::curve);
 }
 
 TEST(SpeedPolicy, OnlyTheTentacleWithinReachBoundsTheSpeed) {
@@ -57,9 +72,9 @@ TEST(SpeedPolicy, OnlyTheTentacleWithinReachBoundsTheSpeed) {
   TrackedPath outer;
   outer.s = {0.0, 30.0, 31.0};
   outer.kappa = {0.0, 0.0, 0.2};
-  EXPECT_EQ(adaptive_speed(p, 2.0, INFINITY, d, outer, line, 2.0).reason, SpeedReason::target);
+  EXPECT_EQ(adaptive_speed(p, 2.0, INFINITY, d, outer, line, 2.0, 3.0).reason, SpeedReason::target);
   // At 8 m/s the reach is 16 + 16 = 32 m: the sharp end counts.
-  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, outer, line, 8.0).reason, SpeedReason::curve);
+  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, outer, line, 8.0, 3.0).reason, SpeedReason::curve);
 }
 
 TEST(SpeedPolicy, ABendAheadLimitsTheSpeedByTheDistanceToIt) {
@@ -79,11 +94,36 @@ TEST(SpeedPolicy, ABendAheadLimitsTheSpeedByTheDistanceToIt) {
   EXPECT_EQ(reference_speed(p, ReferencePath{{{-10, 0}, {100, 0}}}, 10.0), INFINITY);
 }
 
-TEST(SpeedPolicy, TheCommandRampsAtComfortRates) {
+TEST(SpeedPolicy, TheProfileKeepsComfortRatesAndJerkAndSettlesWithoutOvershoot) {
   SpeedPolicyParams p;
-  EXPECT_DOUBLE_EQ(ramp_speed(p, 10.0, 0.0, 0.1), 10.0 - 0.1 * p.comfort_decel);
-  EXPECT_DOUBLE_EQ(ramp_speed(p, 0.0, 10.0, 0.1), 0.1 * p.comfort_accel);
-  EXPECT_DOUBLE_EQ(ramp_speed(p, 5.0, 5.01, 0.1), 5.01);
+  const double dt = 0.05;
+  for (const double goal : {0.0, 3.0, 14.0}) {
+    const SpeedCommand cmd{goal, SpeedReason::target};
+    SpeedProfile prof{goal > 5.0 ? 2.0 : 10.0, 0.0};
+    const bool rising = goal > prof.speed;
+    double a_last = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      prof.step(p, cmd, dt);
+      ASSERT_LE(prof.accel, p.comfort_accel + 1e-12);
+      ASSERT_GE(prof.accel, -p.comfort_decel - 1e-12);
+      ASSERT_LE(std::abs(prof.accel - a_last), p.jerk_max * dt + 1e-12);
+      if (rising)
+        ASSERT_LE(prof.speed, goal + 1e-9) << "step " << k;
+      else
+        ASSERT_GE(prof.speed, goal - 1e-9) << "step " << k;
+      a_last = prof.accel;
+    }
+    EXPECT_NEAR(prof.speed, goal, 1e-6);
+    EXPECT_NEAR(prof.accel, 0.0, 1e-6);
+  }
+  // Braking for an obstacle starts at once; for a bend it builds up at jerk_max.
+  SpeedProfile follow{10.0, 0.0}, bend{10.0, 0.0};
+  follow.step(p, {5.0, SpeedReason::follow}, dt);
+  bend.step(p, {5.0, SpeedReason::curve}, dt);
+  EXPECT_DOUBLE_EQ(follow.accel, -p.comfort_decel);
+  EXPECT_DOUBLE_EQ(bend.accel, -p.jerk_max * dt);
+  // Fed forward, the target leads the profile by accel/gain.
+  EXPECT_DOUBLE_EQ((SpeedProfile{5.0, 1.5}.vehicle_target(0.5)), 8.0);
 }
 
 // A 7 m road with a 2 m obstacle leaving a 3.3 m gap: narrower than the clothoid zone at 6 m/s

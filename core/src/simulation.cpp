@@ -120,7 +120,7 @@ struct Cycle {
       p.speed = {0.0, SpeedReason::fallback};
     else if (!p.searched)
       p.speed = adaptive_speed(cfg.speed, target(t, pose, v), sc.speed_limit, p.decision, p.path,
-                               local, v);
+                               local, v, cfg.fan.lateral_accel_max);
     return p;
   }
 
@@ -247,7 +247,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   MetricsAccumulator acc(st, clock.dt);
   Cycle cycle{sc, cfg, sensor, planner, ref};
   Plan plan;
-  double v_cmd = st.vx;  // the adaptive policy's speed command, ramped at comfort rates
+  SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {
     const double t = static_cast<double>(c) * clock.dt;
     const Pose2 pose{st.x, st.y, st.psi};
@@ -272,11 +272,15 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const Polyline::Projection near = ref.project({st.x, st.y});
     progress.advance(near.s, ref.length());
     acc.add({&st, near.distance}, m);
-    v_cmd =
-        plan.decision.fallback ? st.vx : ramp_speed(cfg.speed, v_cmd, plan.speed.speed, clock.dt);
-    const double v_target = cfg.speed.mode == "adaptive" ? v_cmd : sc.target_speed;
+    if (plan.decision.fallback)
+      profile = {st.vx, 0.0};  // the brake leads; the profile restarts from where it leaves the car
+    else
+      profile.step(cfg.speed, plan.speed, clock.dt);
+    const bool adaptive = cfg.speed.mode == "adaptive";
+    const double v_cmd = adaptive ? profile.speed : sc.target_speed;
+    const double v_target = adaptive ? profile.vehicle_target(cfg.vehicle.speed_gain) : v_cmd;
     out.rows.push_back({t, st.x, st.y, st.psi, st.vx, st.yaw_rate, st.beta(), st.steer, proj.e,
-                        plan.decision.selected, plan.decision.fallback, v_target,
+                        plan.decision.selected, plan.decision.fallback, v_cmd,
                         plan.decision.fallback ? SpeedReason::fallback : plan.speed.reason});
     m.time = t;
     if (progress.over(t, st, m)) break;

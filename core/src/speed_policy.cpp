@@ -18,6 +18,8 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
        field("comfort_decel", &P::comfort_decel, "m/s^2", "v_stop and the command's fall",
              R::positive()),
        field("comfort_accel", &P::comfort_accel, "m/s^2", "the command's rise", R::positive()),
+       field("jerk_max", &P::jerk_max, "m/s^3", "the command's change of acceleration",
+             R::positive()),
        field("stop_margin", &P::stop_margin, "m", "v_stop stops this far before an obstacle",
              R::non_negative()),
        field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
@@ -88,7 +90,7 @@ double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, dou
 
 SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double limit,
                             const Decision& d, const TrackedPath& path,
-                            const ReferencePath& reference, double v) {
+                            const ReferencePath& reference, double v, double tentacle_accel) {
   SpeedCommand c{target, SpeedReason::target};
   if (limit < c.speed) c = {limit, SpeedReason::limit};
   const double v_bend = reference_speed(p, reference, v);
@@ -100,7 +102,7 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double li
   for (std::size_t i = 0; i < path.kappa.size() && path.s[i] <= reach; ++i)
     kappa = std::max(kappa, std::abs(path.kappa[i]));
   if (kappa > 0.0) {
-    const double v_curve = std::sqrt(p.lateral_accel_max / kappa);
+    const double v_curve = std::sqrt(std::max(p.lateral_accel_max, tentacle_accel) / kappa);
     if (v_curve < c.speed) c = {v_curve, SpeedReason::curve};
   }
   const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
@@ -116,8 +118,24 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double li
   return c;
 }
 
-double ramp_speed(const SpeedPolicyParams& p, double now, double goal, double dt) {
-  return std::clamp(goal, now - p.comfort_decel * dt, now + p.comfort_accel * dt);
+void SpeedProfile::step(const SpeedPolicyParams& p, const SpeedCommand& goal, double dt) {
+  const double e = goal.speed - speed;
+  // The largest acceleration that still eases to zero, at jerk_max in steps of dt, by the goal:
+  // a²/2j + a·dt = |e| (the discrete sum is at most that); and proportional within a step of it, so
+  // it settles, not chatters.
+  const double jd = p.jerk_max * dt;
+  const double ease =
+      std::min(0.5 * (std::sqrt(4.0 * jd * jd + 8.0 * p.jerk_max * std::abs(e)) - 2.0 * jd),
+               std::abs(e) / dt);
+  const double wanted = std::clamp(std::copysign(ease, e), -p.comfort_decel, p.comfort_accel);
+  const bool obstacle = goal.reason == SpeedReason::stop || goal.reason == SpeedReason::follow ||
+                        goal.reason == SpeedReason::search;
+  const double jd_fall = obstacle ? INFINITY : jd;
+  // A brake is let off at once: holding it while jerk-limited would slow the car below what the
+  // way needs, to where the fan is so short that the car creeps into what it slowed for.
+  const double rise_to = std::max(accel + jd, std::min(0.0, wanted));
+  accel = std::clamp(wanted, accel - jd_fall, rise_to);
+  speed = std::max(0.0, speed + accel * dt);
 }
 
 }  // namespace tentacles

@@ -56,7 +56,7 @@ struct TrajectoryRow {
   double t, x, y, psi, v, yaw_rate, beta, steer, e;
   int selected;
   bool fallback;
-  double v_cmd;        // [m/s] the speed the vehicle was told to track
+  double v_cmd;        // [m/s] the speed command (the adaptive profile, else the target)
   SpeedReason reason;  // what bound it (speed_policy.hpp)
 };
 

@@ -2,9 +2,9 @@
 // family. The paper fixes the path, not the speed: its runs hold a constant speed and brake only
 // in fallback ("constant", kept for reproducing them). "adaptive" commands
 // v = min(target, v_curve, v_stop, v_follow), at least the creep speed while a tentacle is
-// navigable, reached at comfort rates; and where nothing is navigable at the current speed the loop
-// plans the lower speeds too and slows toward the highest one with a navigable tentacle
-// (simulation.cpp) before falling back to the paper's brake.
+// navigable, reached within comfort rates and jerk (SpeedProfile); where nothing is navigable at
+// the current speed the loop plans the lower speeds too and slows toward the highest one with a
+// navigable tentacle (simulation.cpp) before falling back to the paper's brake.
 #pragma once
 
 #include <string>
@@ -24,7 +24,11 @@ struct SpeedPolicyParams {
   double comfort_decel{2.0};  // [m/s²] v_stop = sqrt(2 a (d_free − margin)); the speed
                               // command falls at most this fast
   double comfort_accel{1.5};  // [m/s²] the speed command rises at most this fast
-  double stop_margin{2.0};    // [m] v_stop stops this far before the first obstacle
+  // [m/s³] the command's acceleration changes at most this fast; except that braking for an
+  // obstacle (stop, follow, search) starts at once, as in ACC, where comfort yields to safety,
+  // and a brake is let off at once.
+  double jerk_max{3.0};
+  double stop_margin{2.0};  // [m] v_stop stops this far before the first obstacle
   // [s] v_follow = (d_free − margin)/time_gap: behind a car on the chosen tentacle the gap
   // settles at margin + time_gap·v, a constant-time-gap ACC (ISO 15622 asks at least 0.8 s).
   double time_gap{1.5};
@@ -54,10 +58,14 @@ struct SpeedCommand {
 // least creep.
 // `path` is the chosen tentacle (its record gives the free length); `reference` the reference
 // around the car in its frame, whose bends ahead limit v_curve too; v [m/s] the current speed.
-// `limit` [m/s] is the scenario's speed limit (INFINITY: none).
+// `limit` [m/s] is the scenario's speed limit (INFINITY: none). `tentacle_accel` [m/s²] is the
+// fan's amax, for which its tentacles at v are drawn (κ ≤ amax/v²): the chosen tentacle bounds
+// the speed by it, not by the lower lateral_accel_max. With the lower one every sharp tentacle
+// would slow the car, a slower fan is sharper still (κmax grows as 1/v²), and the car would
+// spiral down to the creep speed.
 SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double limit,
                             const Decision& d, const TrackedPath& path,
-                            const ReferencePath& reference, double v);
+                            const ReferencePath& reference, double v, double tentacle_accel);
 
 // [m] how far ahead bends bound the speed: the braking distance at comfort deceleration plus
 // preview_time of driving at v [m/s].
@@ -70,8 +78,19 @@ double preview_reach(const SpeedPolicyParams& p, double v);
 double reference_speed(const SpeedPolicyParams& p, const ReferencePath& reference, double v);
 inline constexpr double kChord = 4.0;  // [m]
 
-// The speed the vehicle is told to track, moved from `now` toward `goal` at the comfort rates
-// over dt [s].
-double ramp_speed(const SpeedPolicyParams& p, double now, double goal, double dt);
+// The speed profile the vehicle tracks: moved toward the commanded speed within the comfort
+// acceleration and deceleration, its acceleration changing at most jerk_max, and easing off so
+// that it reaches the command without overshoot.
+struct SpeedProfile {
+  double speed{0.0};  // [m/s]
+  double accel{0.0};  // [m/s²]
+
+  // One step of dt [s] toward the command (its reason says whether braking may start at once).
+  void step(const SpeedPolicyParams& p, const SpeedCommand& goal, double dt);
+  // The vehicle's speed target: the profile's speed with its acceleration fed forward through
+  // the vehicle's proportional speed loop (gain [1/s]). Without it the car lags the profile by
+  // accel/gain (1.5 m/s at 1.5 m/s² and gain 1) and recorded traffic behind it runs into it.
+  double vehicle_target(double gain) const { return speed + accel / gain; }
+};
 
 }  // namespace tentacles
