@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"f807a5873de8de046e071127f4a46294dd134214","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -11,267 +11,267 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-269.502604</x>
-      <y>-413.714626</y>
-      <steeringAngle>0.007103</steeringAngle>
-      <velocity>10.466680</velocity>
-      <orientation>2.934359</orientation>
+      <x>-269.493225</x>
+      <y>-413.716601</y>
+      <steeringAngle>0.006894</steeringAngle>
+      <velocity>10.276265</velocity>
+      <orientation>2.934352</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.525656</x>
-      <y>-413.499677</y>
-      <steeringAngle>0.009880</steeringAngle>
-      <velocity>10.438047</velocity>
-      <orientation>2.936204</orientation>
+      <x>-270.489154</x>
+      <y>-413.507338</y>
+      <steeringAngle>0.009317</steeringAngle>
+      <velocity>10.075343</velocity>
+      <orientation>2.936122</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.545440</x>
-      <y>-413.287104</y>
-      <steeringAngle>0.010290</steeringAngle>
-      <velocity>10.393086</velocity>
-      <orientation>2.939144</orientation>
+      <x>-271.465736</x>
+      <y>-413.303701</y>
+      <steeringAngle>0.009529</steeringAngle>
+      <velocity>9.874497</velocity>
+      <orientation>2.938853</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-272.560645</x>
-      <y>-413.078256</y>
-      <steeringAngle>0.013777</steeringAngle>
-      <velocity>10.333373</velocity>
-      <orientation>2.942724</orientation>
+      <x>-272.423146</x>
+      <y>-413.106512</y>
+      <steeringAngle>0.009308</steeringAngle>
+      <velocity>9.673723</velocity>
+      <orientation>2.941949</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-273.570047</x>
-      <y>-412.874203</y>
-      <steeringAngle>0.015391</steeringAngle>
-      <velocity>10.260310</velocity>
-      <orientation>2.947069</orientation>
+      <x>-273.361461</x>
+      <y>-412.916142</y>
+      <steeringAngle>0.008900</steeringAngle>
+      <velocity>9.473019</velocity>
+      <orientation>2.945067</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-274.572522</x>
-      <y>-412.675881</y>
-      <steeringAngle>0.014508</steeringAngle>
-      <velocity>10.175139</velocity>
-      <orientation>2.951913</orientation>
+      <x>-274.280681</x>
+      <y>-412.732595</y>
+      <steeringAngle>0.007476</steeringAngle>
+      <velocity>9.272376</velocity>
+      <orientation>2.947993</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-275.567008</x>
-      <y>-412.483952</y>
-      <steeringAngle>0.014128</steeringAngle>
-      <velocity>10.079030</velocity>
-      <orientation>2.956788</orientation>
+      <x>-275.180756</x>
+      <y>-412.555637</y>
+      <steeringAngle>0.007809</steeringAngle>
+      <velocity>9.071801</velocity>
+      <orientation>2.950630</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-276.552473</x>
-      <y>-412.298680</y>
-      <steeringAngle>0.012532</steeringAngle>
-      <velocity>9.973022</velocity>
-      <orientation>2.961464</orientation>
+      <x>-276.061624</x>
+      <y>-412.384963</y>
+      <steeringAngle>0.007986</steeringAngle>
+      <velocity>8.871285</velocity>
+      <orientation>2.953169</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-277.527924</x>
-      <y>-412.120010</y>
-      <steeringAngle>0.010397</steeringAngle>
-      <velocity>9.858057</velocity>
-      <orientation>2.965666</orientation>
+      <x>-276.923241</x>
+      <y>-412.220352</y>
+      <steeringAngle>0.007972</steeringAngle>
+      <velocity>8.670817</velocity>
+      <orientation>2.955674</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-278.492411</x>
-      <y>-411.947599</y>
-      <steeringAngle>0.008171</steeringAngle>
-      <velocity>9.734996</velocity>
-      <orientation>2.969198</orientation>
+      <x>-277.765575</x>
+      <y>-412.061642</y>
+      <steeringAngle>0.006820</steeringAngle>
+      <velocity>8.470387</velocity>
+      <orientation>2.958067</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-279.445039</x>
-      <y>-411.780909</y>
-      <steeringAngle>0.005502</steeringAngle>
-      <velocity>9.604613</velocity>
-      <orientation>2.972029</orientation>
+      <x>-278.588587</x>
+      <y>-411.908628</y>
+      <steeringAngle>0.006310</steeringAngle>
+      <velocity>8.269997</velocity>
+      <orientation>2.960211</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-280.384977</x>
-      <y>-411.619301</y>
-      <steeringAngle>0.001775</steeringAngle>
-      <velocity>9.467600</velocity>
-      <orientation>2.973998</orientation>
+      <x>-279.392231</x>
+      <y>-411.761068</y>
+      <steeringAngle>0.009677</steeringAngle>
+      <velocity>8.069669</velocity>
+      <orientation>2.962365</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-281.311454</x>
-      <y>-411.462047</y>
-      <steeringAngle>0.004188</steeringAngle>
-      <velocity>9.324604</velocity>
-      <orientation>2.975247</orientation>
+      <x>-280.176490</x>
+      <y>-411.618875</y>
+      <steeringAngle>0.004754</steeringAngle>
+      <velocity>7.869335</velocity>
+      <orientation>2.964618</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-282.223796</x>
-      <y>-411.308610</y>
-      <steeringAngle>0.003113</steeringAngle>
-      <velocity>9.176180</velocity>
-      <orientation>2.976443</orientation>
+      <x>-280.943136</x>
+      <y>-411.481556</y>
+      <steeringAngle>0.001760</steeringAngle>
+      <velocity>7.711016</velocity>
+      <orientation>2.966125</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-283.121458</x>
-      <y>-411.158875</y>
-      <steeringAngle>0.013075</steeringAngle>
-      <velocity>9.022891</velocity>
-      <orientation>2.978144</orientation>
+      <x>-281.702820</x>
+      <y>-411.346685</y>
+      <steeringAngle>0.000083</steeringAngle>
+      <velocity>7.725349</velocity>
+      <orientation>2.966850</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-284.004035</x>
-      <y>-411.013262</y>
-      <steeringAngle>0.001506</steeringAngle>
-      <velocity>8.865076</velocity>
-      <orientation>2.980548</orientation>
+      <x>-282.455610</x>
+      <y>-411.213656</y>
+      <steeringAngle>-0.001323</steeringAngle>
+      <velocity>7.567110</velocity>
+      <orientation>2.967008</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-284.871125</x>
-      <y>-410.871962</y>
-      <steeringAngle>-0.003306</steeringAngle>
-      <velocity>8.703266</velocity>
-      <orientation>2.981513</orientation>
+      <x>-283.192846</x>
+      <y>-411.083543</y>
+      <steeringAngle>-0.002070</steeringAngle>
+      <velocity>7.408862</velocity>
+      <orientation>2.966764</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-285.722206</x>
-      <y>-410.734160</y>
-      <steeringAngle>-0.007159</steeringAngle>
-      <velocity>8.537849</velocity>
-      <orientation>2.980950</orientation>
+      <x>-283.914472</x>
+      <y>-410.956038</y>
+      <steeringAngle>-0.002502</steeringAngle>
+      <velocity>7.250604</velocity>
+      <orientation>2.966276</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-286.556744</x>
-      <y>-410.598728</y>
-      <steeringAngle>-0.008820</steeringAngle>
-      <velocity>8.369145</velocity>
-      <orientation>2.979215</orientation>
+      <x>-284.620456</x>
+      <y>-410.830959</y>
+      <steeringAngle>-0.003391</steeringAngle>
+      <velocity>7.092339</velocity>
+      <orientation>2.965618</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-287.374274</x>
-      <y>-410.464766</y>
-      <steeringAngle>-0.010840</steeringAngle>
-      <velocity>8.197466</velocity>
-      <orientation>2.976741</orientation>
+      <x>-285.310773</x>
+      <y>-410.708180</y>
+      <steeringAngle>-0.004433</steeringAngle>
+      <velocity>6.934068</velocity>
+      <orientation>2.964754</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-288.175051</x>
-      <y>-410.331592</y>
-      <steeringAngle>-0.013460</steeringAngle>
-      <velocity>8.041701</velocity>
-      <orientation>2.973693</orientation>
+      <x>-285.985401</x>
+      <y>-410.587577</y>
+      <steeringAngle>-0.005724</steeringAngle>
+      <velocity>6.775793</velocity>
+      <orientation>2.963643</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-288.960867</x>
-      <y>-410.198457</y>
-      <steeringAngle>-0.015754</steeringAngle>
-      <velocity>7.896460</velocity>
-      <orientation>2.970041</orientation>
+      <x>-286.642509</x>
+      <y>-410.469342</y>
+      <steeringAngle>-0.006468</steeringAngle>
+      <velocity>6.575505</velocity>
+      <orientation>2.962282</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-289.731620</x>
-      <y>-410.064989</y>
-      <steeringAngle>-0.016894</steeringAngle>
-      <velocity>7.746001</velocity>
-      <orientation>2.965854</orientation>
+      <x>-287.281549</x>
+      <y>-410.353450</y>
+      <steeringAngle>-0.007815</steeringAngle>
+      <velocity>6.417203</velocity>
+      <orientation>2.960710</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-290.487209</x>
-      <y>-409.930908</y>
-      <steeringAngle>-0.017574</steeringAngle>
-      <velocity>7.603180</velocity>
-      <orientation>2.961344</orientation>
+      <x>-287.904830</x>
+      <y>-410.239390</y>
+      <steeringAngle>-0.007657</steeringAngle>
+      <velocity>6.258891</velocity>
+      <orientation>2.958964</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-291.228446</x>
-      <y>-409.795928</y>
-      <steeringAngle>-0.018075</steeringAngle>
-      <velocity>7.463355</velocity>
-      <orientation>2.956664</orientation>
+      <x>-288.512344</x>
+      <y>-410.127119</y>
+      <steeringAngle>-0.008470</steeringAngle>
+      <velocity>6.100578</velocity>
+      <orientation>2.957164</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-291.955010</x>
-      <y>-409.660080</y>
-      <steeringAngle>-0.020206</steeringAngle>
-      <velocity>7.317826</velocity>
-      <orientation>2.951797</orientation>
+      <x>-289.112490</x>
+      <y>-410.015071</y>
+      <steeringAngle>-0.008891</steeringAngle>
+      <velocity>6.114945</velocity>
+      <orientation>2.955269</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-292.666339</x>
-      <y>-409.523430</y>
-      <steeringAngle>-0.022920</steeringAngle>
-      <velocity>7.167145</velocity>
-      <orientation>2.946520</orientation>
+      <x>-289.715294</x>
+      <y>-409.901330</y>
+      <steeringAngle>-0.010003</steeringAngle>
+      <velocity>6.159393</velocity>
+      <orientation>2.953237</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-293.361903</x>
-      <y>-409.385921</y>
-      <steeringAngle>-0.028452</steeringAngle>
-      <velocity>7.011854</velocity>
-      <orientation>2.940530</orientation>
+      <x>-290.312376</x>
+      <y>-409.787396</y>
+      <steeringAngle>-0.012598</steeringAngle>
+      <velocity>6.001239</velocity>
+      <orientation>2.950937</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-294.041171</x>
-      <y>-409.247299</y>
-      <steeringAngle>-0.033411</steeringAngle>
-      <velocity>6.852375</velocity>
-      <orientation>2.933467</orientation>
+      <x>-290.893653</x>
+      <y>-409.675040</y>
+      <steeringAngle>-0.016056</steeringAngle>
+      <velocity>5.843095</velocity>
+      <orientation>2.948152</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-294.703622</x>
-      <y>-409.107186</y>
-      <steeringAngle>-0.034802</steeringAngle>
-      <velocity>6.688975</velocity>
-      <orientation>2.925536</orientation>
+      <x>-291.459080</x>
+      <y>-409.564061</y>
+      <steeringAngle>-0.018181</steeringAngle>
+      <velocity>5.684938</velocity>
+      <orientation>2.944810</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-295.349430</x>
-      <y>-408.965221</y>
-      <steeringAngle>-0.037986</steeringAngle>
-      <velocity>6.540646</velocity>
-      <orientation>2.917128</orientation>
+      <x>-292.016981</x>
+      <y>-409.452579</y>
+      <steeringAngle>-0.020724</steeringAngle>
+      <velocity>5.699243</velocity>
+      <orientation>2.941007</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-295.980256</x>
-      <y>-408.820884</y>
-      <steeringAngle>-0.044423</steeringAngle>
-      <velocity>6.401628</velocity>
-      <orientation>2.907998</orientation>
+      <x>-292.567481</x>
+      <y>-409.340364</y>
+      <steeringAngle>-0.023755</steeringAngle>
+      <velocity>5.541161</velocity>
+      <orientation>2.936684</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-296.595866</x>
-      <y>-408.673932</y>
-      <steeringAngle>-0.055932</steeringAngle>
-      <velocity>6.257167</velocity>
-      <orientation>2.897446</orientation>
+      <x>-293.101995</x>
+      <y>-409.228948</y>
+      <steeringAngle>-0.026915</steeringAngle>
+      <velocity>5.383078</velocity>
+      <orientation>2.931837</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"f807a5873de8de046e071127f4a46294dd134214","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -11,267 +11,267 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>429.621132</x>
-      <y>796.332326</y>
+      <x>429.620840</x>
+      <y>796.332282</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.016802</velocity>
+      <velocity>7.025417</velocity>
       <orientation>-2.991735</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>428.926368</x>
-      <y>796.227423</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>7.038297</velocity>
+      <x>428.924130</x>
+      <y>796.227085</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>7.072153</velocity>
       <orientation>-2.991735</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.228871</x>
-      <y>796.122108</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.072026</velocity>
+      <x>428.221324</x>
+      <y>796.120969</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.149024</velocity>
       <orientation>-2.991735</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>427.527487</x>
-      <y>796.016207</y>
+      <x>427.509442</x>
+      <y>796.013482</y>
       <steeringAngle>-0.000000</steeringAngle>
-      <velocity>7.116826</velocity>
+      <velocity>7.256016</velocity>
       <orientation>-2.991735</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>426.821175</x>
-      <y>795.909561</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.171641</velocity>
+      <x>426.785507</x>
+      <y>795.904175</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.393118</velocity>
       <orientation>-2.991735</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>426.108992</x>
-      <y>795.802029</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.235518</velocity>
-      <orientation>-2.991735</orientation>
+      <x>426.047107</x>
+      <y>795.792688</y>
+      <steeringAngle>-0.000552</steeringAngle>
+      <velocity>7.543732</velocity>
+      <orientation>-2.991766</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>425.390084</x>
-      <y>795.693485</y>
-      <steeringAngle>-0.000674</steeringAngle>
-      <velocity>7.307595</velocity>
-      <orientation>-2.991773</orientation>
+      <x>425.293812</x>
+      <y>795.678986</y>
+      <steeringAngle>-0.000836</steeringAngle>
+      <velocity>7.694288</velocity>
+      <orientation>-2.991890</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>424.663674</x>
-      <y>795.583848</y>
-      <steeringAngle>-0.000846</steeringAngle>
-      <velocity>7.387092</velocity>
-      <orientation>-2.991912</orientation>
+      <x>424.525619</x>
+      <y>795.563130</y>
+      <steeringAngle>-0.001043</steeringAngle>
+      <velocity>7.844791</velocity>
+      <orientation>-2.992099</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>423.929055</x>
-      <y>795.473072</y>
-      <steeringAngle>-0.001007</steeringAngle>
-      <velocity>7.473300</velocity>
-      <orientation>-2.992122</orientation>
+      <x>423.757839</x>
+      <y>795.447494</y>
+      <steeringAngle>-0.001161</steeringAngle>
+      <velocity>7.687390</velocity>
+      <orientation>-2.992372</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>423.185586</x>
-      <y>795.361116</y>
-      <steeringAngle>-0.001121</steeringAngle>
-      <velocity>7.565582</velocity>
-      <orientation>-2.992381</orientation>
+      <x>422.997236</x>
+      <y>795.333145</y>
+      <steeringAngle>-0.001232</steeringAngle>
+      <velocity>7.700741</velocity>
+      <orientation>-2.992683</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>422.433330</x>
-      <y>795.248034</y>
-      <steeringAngle>-0.001386</steeringAngle>
-      <velocity>7.644757</velocity>
-      <orientation>-2.992688</orientation>
+      <x>422.243640</x>
+      <y>795.220092</y>
+      <steeringAngle>-0.002213</steeringAngle>
+      <velocity>7.543239</velocity>
+      <orientation>-2.993072</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>421.674531</x>
-      <y>795.134210</y>
-      <steeringAngle>-0.002313</steeringAngle>
-      <velocity>7.697354</velocity>
-      <orientation>-2.993098</orientation>
+      <x>421.505579</x>
+      <y>795.109677</y>
+      <steeringAngle>-0.002612</steeringAngle>
+      <velocity>7.385656</velocity>
+      <orientation>-2.993623</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>420.911680</x>
-      <y>795.020108</y>
-      <steeringAngle>-0.002776</steeringAngle>
-      <velocity>7.725901</velocity>
-      <orientation>-2.993686</orientation>
+      <x>420.783047</x>
+      <y>795.001988</y>
+      <steeringAngle>-0.002846</steeringAngle>
+      <velocity>7.227999</velocity>
+      <orientation>-2.994289</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>420.147024</x>
-      <y>794.906186</y>
-      <steeringAngle>-0.003079</steeringAngle>
-      <velocity>7.732690</velocity>
-      <orientation>-2.994417</orientation>
+      <x>420.076042</x>
+      <y>794.897093</y>
+      <steeringAngle>-0.003411</steeringAngle>
+      <velocity>7.070277</velocity>
+      <orientation>-2.995043</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>419.382594</x>
-      <y>794.792861</y>
-      <steeringAngle>-0.003816</steeringAngle>
-      <velocity>7.719791</velocity>
-      <orientation>-2.995277</orientation>
+      <x>419.384564</x>
+      <y>794.795040</y>
+      <steeringAngle>-0.003661</steeringAngle>
+      <velocity>6.912495</velocity>
+      <orientation>-2.995893</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>418.620229</x>
-      <y>794.680519</y>
-      <steeringAngle>-0.005233</steeringAngle>
-      <velocity>7.689083</velocity>
-      <orientation>-2.996353</orientation>
+      <x>418.708613</x>
+      <y>794.695872</y>
+      <steeringAngle>-0.004561</steeringAngle>
+      <velocity>6.754662</velocity>
+      <orientation>-2.996842</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>417.861582</x>
-      <y>794.569585</y>
-      <steeringAngle>-0.008550</steeringAngle>
-      <velocity>7.642271</velocity>
-      <orientation>-2.997867</orientation>
+      <x>418.050043</x>
+      <y>794.599917</y>
+      <steeringAngle>-0.006733</steeringAngle>
+      <velocity>6.553884</velocity>
+      <orientation>-2.998030</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>417.108125</x>
-      <y>794.460605</y>
-      <steeringAngle>-0.010122</steeringAngle>
-      <velocity>7.580880</velocity>
-      <orientation>-3.000026</orientation>
+      <x>417.409371</x>
+      <y>794.507381</y>
+      <steeringAngle>-0.007790</steeringAngle>
+      <velocity>6.395949</velocity>
+      <orientation>-2.999569</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>416.361176</x>
-      <y>794.354185</y>
-      <steeringAngle>-0.012388</steeringAngle>
-      <velocity>7.506297</velocity>
-      <orientation>-3.002691</orientation>
+      <x>416.784195</x>
+      <y>794.418078</y>
+      <steeringAngle>-0.009320</steeringAngle>
+      <velocity>6.237979</velocity>
+      <orientation>-3.001394</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>415.621929</x>
-      <y>794.250873</y>
-      <steeringAngle>-0.014858</steeringAngle>
-      <velocity>7.419790</velocity>
-      <orientation>-3.005902</orientation>
+      <x>416.166068</x>
+      <y>794.330955</y>
+      <steeringAngle>-0.010258</steeringAngle>
+      <velocity>6.251986</velocity>
+      <orientation>-3.003494</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>414.891468</x>
-      <y>794.151183</y>
-      <steeringAngle>-0.016188</steeringAngle>
-      <velocity>7.322476</velocity>
-      <orientation>-3.009651</orientation>
+      <x>415.554803</x>
+      <y>794.246118</y>
+      <steeringAngle>-0.012797</steeringAngle>
+      <velocity>6.094032</velocity>
+      <orientation>-3.005878</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>414.170777</x>
-      <y>794.055572</y>
-      <steeringAngle>-0.018896</steeringAngle>
-      <velocity>7.215407</velocity>
-      <orientation>-3.013870</orientation>
+      <x>414.958987</x>
+      <y>794.164921</y>
+      <steeringAngle>-0.016342</steeringAngle>
+      <velocity>5.936072</velocity>
+      <orientation>-3.008750</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>413.460749</x>
-      <y>793.964468</y>
-      <steeringAngle>-0.023650</steeringAngle>
-      <velocity>7.099549</velocity>
-      <orientation>-3.018789</orientation>
+      <x>414.378596</x>
+      <y>794.087584</y>
+      <steeringAngle>-0.019446</steeringAngle>
+      <velocity>5.778097</velocity>
+      <orientation>-3.012247</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>412.762182</x>
-      <y>793.878391</y>
-      <steeringAngle>-0.027674</steeringAngle>
-      <velocity>6.975723</velocity>
-      <orientation>-3.024676</orientation>
+      <x>413.813607</x>
+      <y>794.014361</y>
+      <steeringAngle>-0.023311</steeringAngle>
+      <velocity>5.620119</velocity>
+      <orientation>-3.016377</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>412.075789</x>
-      <y>793.797960</y>
-      <steeringAngle>-0.033022</steeringAngle>
-      <velocity>6.844714</velocity>
-      <orientation>-3.031590</orientation>
+      <x>413.263999</x>
+      <y>793.945501</y>
+      <steeringAngle>-0.026602</steeringAngle>
+      <velocity>5.462128</velocity>
+      <orientation>-3.021157</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>411.402219</x>
-      <y>793.723801</y>
-      <steeringAngle>-0.036657</steeringAngle>
-      <velocity>6.707148</velocity>
-      <orientation>-3.039528</orientation>
+      <x>412.729759</x>
+      <y>793.881216</y>
+      <steeringAngle>-0.029982</steeringAngle>
+      <velocity>5.304126</velocity>
+      <orientation>-3.026512</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>410.742027</x>
-      <y>793.656465</y>
-      <steeringAngle>-0.042931</steeringAngle>
-      <velocity>6.566579</velocity>
-      <orientation>-3.048435</orientation>
+      <x>412.210886</x>
+      <y>793.821661</y>
+      <steeringAngle>-0.034320</steeringAngle>
+      <velocity>5.146143</velocity>
+      <orientation>-3.032445</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>410.095136</x>
-      <y>793.596486</y>
-      <steeringAngle>-0.061695</steeringAngle>
-      <velocity>6.427485</velocity>
-      <orientation>-3.059243</orientation>
+      <x>411.698899</x>
+      <y>793.766084</y>
+      <steeringAngle>-0.042743</steeringAngle>
+      <velocity>5.160635</velocity>
+      <orientation>-3.039235</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>409.461850</x>
-      <y>793.544991</y>
-      <steeringAngle>-0.078207</steeringAngle>
-      <velocity>6.283198</velocity>
-      <orientation>-3.073396</orientation>
+      <x>411.183639</x>
+      <y>793.713834</y>
+      <steeringAngle>-0.051575</steeringAngle>
+      <velocity>5.205393</velocity>
+      <orientation>-3.047474</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>408.842681</x>
-      <y>793.503679</y>
-      <steeringAngle>-0.094796</steeringAngle>
-      <velocity>6.134143</velocity>
-      <orientation>-3.091027</orientation>
+      <x>410.673520</x>
+      <y>793.666460</y>
+      <steeringAngle>-0.061235</steeringAngle>
+      <velocity>5.048023</velocity>
+      <orientation>-3.057378</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>408.237702</x>
-      <y>793.474293</y>
-      <steeringAngle>-0.120822</steeringAngle>
-      <velocity>5.994397</velocity>
-      <orientation>-3.112512</orientation>
+      <x>410.178698</x>
+      <y>793.625594</y>
+      <steeringAngle>-0.072158</steeringAngle>
+      <velocity>4.890812</velocity>
+      <orientation>-3.068912</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>407.646165</x>
-      <y>793.458683</y>
-      <steeringAngle>-0.142186</steeringAngle>
-      <velocity>5.859481</velocity>
-      <orientation>-3.138574</orientation>
+      <x>409.699194</x>
+      <y>793.591749</y>
+      <steeringAngle>-0.086402</steeringAngle>
+      <velocity>4.733963</velocity>
+      <orientation>-3.082224</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>407.068325</x>
-      <y>793.458940</y>
-      <steeringAngle>-0.187257</steeringAngle>
-      <velocity>5.727011</velocity>
-      <orientation>-3.170068</orientation>
+      <x>409.235053</x>
+      <y>793.565442</y>
+      <steeringAngle>-0.105207</steeringAngle>
+      <velocity>4.577801</velocity>
+      <orientation>-3.097766</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

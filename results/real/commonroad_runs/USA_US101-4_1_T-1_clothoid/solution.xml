@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"f807a5873de8de046e071127f4a46294dd134214","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -11,804 +11,724 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.748012</x>
-      <y>0.718615</y>
-      <steeringAngle>0.000371</steeringAngle>
-      <velocity>5.320370</velocity>
-      <orientation>-0.765279</orientation>
+      <x>-0.754926</x>
+      <y>0.725252</y>
+      <steeringAngle>0.000370</steeringAngle>
+      <velocity>5.129954</velocity>
+      <orientation>-0.765278</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.365203</x>
-      <y>0.350969</y>
-      <steeringAngle>0.000287</steeringAngle>
-      <velocity>5.291711</velocity>
-      <orientation>-0.765251</orientation>
+      <x>-0.392106</x>
+      <y>0.376802</y>
+      <steeringAngle>0.000290</steeringAngle>
+      <velocity>4.929008</velocity>
+      <orientation>-0.765249</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>0.014931</x>
-      <y>-0.014138</y>
-      <steeringAngle>0.000233</steeringAngle>
-      <velocity>5.246738</velocity>
+      <x>-0.043789</x>
+      <y>0.042255</y>
+      <steeringAngle>0.000244</steeringAngle>
+      <velocity>4.728152</velocity>
       <orientation>-0.765199</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.391302</x>
-      <y>-0.375598</y>
-      <steeringAngle>0.000190</steeringAngle>
-      <velocity>5.187006</velocity>
-      <orientation>-0.765153</orientation>
+      <x>0.290059</x>
+      <y>-0.278367</y>
+      <steeringAngle>0.000209</steeringAngle>
+      <velocity>4.527378</velocity>
+      <orientation>-0.765156</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.762896</x>
-      <y>-0.732440</y>
-      <steeringAngle>0.000156</steeringAngle>
-      <velocity>5.113919</velocity>
-      <orientation>-0.765116</orientation>
+      <x>0.609441</x>
+      <y>-0.585071</y>
+      <steeringAngle>0.000182</steeringAngle>
+      <velocity>4.326677</velocity>
+      <orientation>-0.765120</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>1.128803</x>
-      <y>-1.083772</y>
-      <steeringAngle>0.003514</steeringAngle>
-      <velocity>5.028753</velocity>
-      <orientation>-0.764922</orientation>
+      <x>0.914361</x>
+      <y>-0.877865</y>
+      <steeringAngle>0.000161</steeringAngle>
+      <velocity>4.126043</velocity>
+      <orientation>-0.765091</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>1.488271</x>
-      <y>-1.428720</y>
-      <steeringAngle>0.005490</steeringAngle>
-      <velocity>4.932660</velocity>
-      <orientation>-0.764288</orientation>
+      <x>1.206159</x>
+      <y>-1.158043</y>
+      <steeringAngle>0.000143</steeringAngle>
+      <velocity>3.967979</velocity>
+      <orientation>-0.765066</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>1.841140</x>
-      <y>-1.766880</y>
-      <steeringAngle>0.005306</steeringAngle>
-      <velocity>4.845272</velocity>
-      <orientation>-0.763375</orientation>
+      <x>1.486561</x>
+      <y>-1.427267</y>
+      <steeringAngle>0.000128</steeringAngle>
+      <velocity>3.809889</velocity>
+      <orientation>-0.765045</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>2.188351</x>
-      <y>-2.099022</y>
-      <steeringAngle>0.005051</steeringAngle>
-      <velocity>4.761879</velocity>
-      <orientation>-0.762436</orientation>
+      <x>1.755813</x>
+      <y>-1.685769</y>
+      <steeringAngle>0.001111</steeringAngle>
+      <velocity>3.648680</velocity>
+      <orientation>-0.764985</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>2.529437</x>
-      <y>-2.424694</y>
-      <steeringAngle>0.005685</steeringAngle>
-      <velocity>4.667386</velocity>
-      <orientation>-0.761500</orientation>
+      <x>2.012568</x>
+      <y>-1.932232</y>
+      <steeringAngle>0.000864</steeringAngle>
+      <velocity>3.469691</velocity>
+      <orientation>-0.764861</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>2.863627</x>
-      <y>-2.743171</y>
-      <steeringAngle>0.005683</steeringAngle>
-      <velocity>4.562847</velocity>
-      <orientation>-0.760525</orientation>
+      <x>2.257268</x>
+      <y>-2.167069</y>
+      <steeringAngle>0.000798</steeringAngle>
+      <velocity>3.316843</velocity>
+      <orientation>-0.764749</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>3.190222</x>
-      <y>-3.053803</y>
-      <steeringAngle>0.005734</steeringAngle>
-      <velocity>4.449219</velocity>
-      <orientation>-0.759554</orientation>
+      <x>2.492031</x>
+      <y>-2.392320</y>
+      <steeringAngle>0.000737</steeringAngle>
+      <velocity>3.193844</velocity>
+      <orientation>-0.764650</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>3.508578</x>
-      <y>-3.356008</y>
-      <steeringAngle>0.005758</steeringAngle>
-      <velocity>4.327368</velocity>
-      <orientation>-0.758599</orientation>
+      <x>2.719003</x>
+      <y>-2.610054</y>
+      <steeringAngle>0.000682</steeringAngle>
+      <velocity>3.100587</velocity>
+      <orientation>-0.764562</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>3.818169</x>
-      <y>-3.649328</y>
-      <steeringAngle>0.005761</steeringAngle>
-      <velocity>4.202130</velocity>
-      <orientation>-0.757664</orientation>
+      <x>2.940322</x>
+      <y>-2.822327</y>
+      <steeringAngle>0.000632</steeringAngle>
+      <velocity>3.036895</velocity>
+      <orientation>-0.764483</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>4.119297</x>
-      <y>-3.934093</y>
-      <steeringAngle>0.006245</steeringAngle>
-      <velocity>4.087681</velocity>
-      <orientation>-0.756734</orientation>
+      <x>3.158106</x>
+      <y>-3.031179</y>
+      <steeringAngle>0.000585</steeringAngle>
+      <velocity>3.002391</velocity>
+      <orientation>-0.764412</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>4.412771</x>
-      <y>-4.211092</y>
-      <steeringAngle>0.006536</steeringAngle>
-      <velocity>3.984130</velocity>
-      <orientation>-0.755772</orientation>
+      <x>3.374414</x>
+      <y>-3.238585</y>
+      <steeringAngle>0.000541</steeringAngle>
+      <velocity>2.994790</velocity>
+      <orientation>-0.764346</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>4.699338</x>
-      <y>-4.481046</y>
-      <steeringAngle>0.006761</steeringAngle>
-      <velocity>3.890437</velocity>
-      <orientation>-0.754791</orientation>
+      <x>3.590611</x>
+      <y>-3.445857</y>
+      <steeringAngle>0.000499</steeringAngle>
+      <velocity>2.995286</velocity>
+      <orientation>-0.764285</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>4.979672</x>
-      <y>-4.744605</y>
-      <steeringAngle>0.006932</steeringAngle>
-      <velocity>3.805664</velocity>
-      <orientation>-0.753799</orientation>
+      <x>3.806853</x>
+      <y>-3.653150</y>
+      <steeringAngle>0.000461</steeringAngle>
+      <velocity>2.995735</velocity>
+      <orientation>-0.764229</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>5.254383</x>
-      <y>-5.002362</y>
-      <steeringAngle>0.007060</steeringAngle>
-      <velocity>3.728962</velocity>
-      <orientation>-0.752804</orientation>
+      <x>4.023138</x>
+      <y>-3.860460</y>
+      <steeringAngle>0.000425</steeringAngle>
+      <velocity>2.996141</velocity>
+      <orientation>-0.764178</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>5.524016</x>
-      <y>-5.254859</y>
-      <steeringAngle>0.004776</steeringAngle>
-      <velocity>3.659550</velocity>
-      <orientation>-0.751908</orientation>
+      <x>4.239461</x>
+      <y>-4.067785</y>
+      <steeringAngle>0.000392</steeringAngle>
+      <velocity>2.996508</velocity>
+      <orientation>-0.764130</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>5.789034</x>
-      <y>-5.502617</y>
-      <steeringAngle>0.004518</steeringAngle>
-      <velocity>3.596753</velocity>
-      <orientation>-0.751218</orientation>
+      <x>4.455819</x>
+      <y>-4.275125</y>
+      <steeringAngle>0.000362</steeringAngle>
+      <velocity>2.996841</velocity>
+      <orientation>-0.764086</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>6.049851</x>
-      <y>-5.746115</y>
-      <steeringAngle>0.004074</steeringAngle>
-      <velocity>3.539936</velocity>
-      <orientation>-0.750612</orientation>
+      <x>4.672209</x>
+      <y>-4.482478</y>
+      <steeringAngle>0.000334</steeringAngle>
+      <velocity>2.997142</velocity>
+      <orientation>-0.764046</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>6.306855</x>
-      <y>-5.985770</y>
-      <steeringAngle>0.003687</steeringAngle>
-      <velocity>3.488529</velocity>
-      <orientation>-0.750074</orientation>
+      <x>4.888627</x>
+      <y>-4.689842</y>
+      <steeringAngle>0.000308</steeringAngle>
+      <velocity>2.997414</velocity>
+      <orientation>-0.764008</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>6.560404</x>
-      <y>-6.221953</y>
-      <steeringAngle>0.003343</steeringAngle>
-      <velocity>3.442016</velocity>
-      <orientation>-0.749594</orientation>
+      <x>5.105072</x>
+      <y>-4.897216</y>
+      <steeringAngle>0.000284</steeringAngle>
+      <velocity>2.997660</velocity>
+      <orientation>-0.763974</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>6.810823</x>
-      <y>-6.455001</y>
-      <steeringAngle>0.003036</steeringAngle>
-      <velocity>3.399932</velocity>
-      <orientation>-0.749165</orientation>
+      <x>5.321541</x>
+      <y>-5.104599</y>
+      <steeringAngle>0.000262</steeringAngle>
+      <velocity>2.997883</velocity>
+      <orientation>-0.763942</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>7.058405</x>
-      <y>-6.685216</y>
-      <steeringAngle>0.002762</steeringAngle>
-      <velocity>3.361855</velocity>
-      <orientation>-0.748780</orientation>
+      <x>5.538032</x>
+      <y>-5.311989</y>
+      <steeringAngle>0.000242</steeringAngle>
+      <velocity>2.998084</velocity>
+      <orientation>-0.763913</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>7.303417</x>
-      <y>-6.912870</y>
-      <steeringAngle>0.002516</steeringAngle>
-      <velocity>3.327403</velocity>
-      <orientation>-0.748433</orientation>
+      <x>5.754542</x>
+      <y>-5.519387</y>
+      <steeringAngle>0.000223</steeringAngle>
+      <velocity>2.998267</velocity>
+      <orientation>-0.763885</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>7.546103</x>
-      <y>-7.138209</y>
-      <steeringAngle>0.002295</steeringAngle>
-      <velocity>3.296232</velocity>
-      <orientation>-0.748121</orientation>
+      <x>5.971071</x>
+      <y>-5.726791</y>
+      <steeringAngle>0.000206</steeringAngle>
+      <velocity>2.998432</velocity>
+      <orientation>-0.763860</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>7.786687</x>
-      <y>-7.361450</y>
-      <steeringAngle>0.004130</steeringAngle>
-      <velocity>3.268032</velocity>
-      <orientation>-0.747761</orientation>
+      <x>6.187616</x>
+      <y>-5.934201</y>
+      <steeringAngle>0.000190</steeringAngle>
+      <velocity>2.998581</velocity>
+      <orientation>-0.763837</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>8.025394</x>
-      <y>-7.582767</y>
-      <steeringAngle>0.005488</steeringAngle>
-      <velocity>3.242521</velocity>
-      <orientation>-0.747225</orientation>
+      <x>6.404175</x>
+      <y>-6.141615</y>
+      <steeringAngle>0.000175</steeringAngle>
+      <velocity>2.998716</velocity>
+      <orientation>-0.763816</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>8.262444</x>
-      <y>-7.802298</y>
-      <steeringAngle>0.004759</steeringAngle>
-      <velocity>3.219431</velocity>
-      <orientation>-0.746601</orientation>
+      <x>6.620749</x>
+      <y>-6.349034</y>
+      <steeringAngle>0.000161</steeringAngle>
+      <velocity>2.998838</velocity>
+      <orientation>-0.763796</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>8.498017</x>
-      <y>-8.020187</y>
-      <steeringAngle>0.006965</steeringAngle>
-      <velocity>3.198549</velocity>
-      <orientation>-0.745931</orientation>
+      <x>6.837335</x>
+      <y>-6.556457</y>
+      <steeringAngle>0.000149</steeringAngle>
+      <velocity>2.998949</velocity>
+      <orientation>-0.763778</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>8.732289</x>
-      <y>-8.236554</y>
-      <steeringAngle>0.008594</steeringAngle>
-      <velocity>3.179661</velocity>
-      <orientation>-0.745057</orientation>
+      <x>7.053942</x>
+      <y>-6.763873</y>
+      <steeringAngle>0.005532</steeringAngle>
+      <velocity>2.999057</velocity>
+      <orientation>-0.763569</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>8.965442</x>
-      <y>-8.451481</y>
-      <steeringAngle>0.011326</steeringAngle>
-      <velocity>3.162582</velocity>
-      <orientation>-0.743946</orientation>
+      <x>7.270633</x>
+      <y>-6.971214</y>
+      <steeringAngle>0.009829</steeringAngle>
+      <velocity>2.999176</velocity>
+      <orientation>-0.762850</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>9.197650</x>
-      <y>-8.665029</y>
-      <steeringAngle>0.012212</steeringAngle>
-      <velocity>3.147123</velocity>
-      <orientation>-0.742600</orientation>
+      <x>7.487499</x>
+      <y>-7.178386</y>
+      <steeringAngle>0.008412</steeringAngle>
+      <velocity>2.999258</velocity>
+      <orientation>-0.761840</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>9.429066</x>
-      <y>-8.877262</y>
-      <steeringAngle>0.013189</steeringAngle>
-      <velocity>3.133135</velocity>
-      <orientation>-0.741131</orientation>
+      <x>7.704582</x>
+      <y>-7.385341</y>
+      <steeringAngle>0.013168</steeringAngle>
+      <velocity>2.999366</velocity>
+      <orientation>-0.760703</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>9.659817</x>
-      <y>-9.088248</y>
-      <steeringAngle>0.014074</steeringAngle>
-      <velocity>3.120479</velocity>
-      <orientation>-0.739554</orientation>
+      <x>7.921933</x>
+      <y>-7.592025</y>
+      <steeringAngle>0.015732</steeringAngle>
+      <velocity>2.999472</velocity>
+      <orientation>-0.759172</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>9.890014</x>
-      <y>-9.298051</y>
-      <steeringAngle>0.014879</steeringAngle>
-      <velocity>3.109030</velocity>
-      <orientation>-0.737880</orientation>
+      <x>8.139622</x>
+      <y>-7.798363</y>
+      <steeringAngle>0.018237</steeringAngle>
+      <velocity>2.999573</velocity>
+      <orientation>-0.757334</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>10.119761</x>
-      <y>-9.506729</y>
-      <steeringAngle>0.015612</steeringAngle>
-      <velocity>3.098670</velocity>
-      <orientation>-0.736118</orientation>
+      <x>8.357711</x>
+      <y>-8.004286</y>
+      <steeringAngle>0.020544</steeringAngle>
+      <velocity>2.999671</velocity>
+      <orientation>-0.755216</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>10.349147</x>
-      <y>-9.714334</y>
-      <steeringAngle>0.016280</steeringAngle>
-      <velocity>3.089298</velocity>
-      <orientation>-0.734277</orientation>
+      <x>8.576255</x>
+      <y>-8.209733</y>
+      <steeringAngle>0.022673</steeringAngle>
+      <velocity>2.999765</velocity>
+      <orientation>-0.752838</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>10.578256</x>
-      <y>-9.920912</y>
-      <steeringAngle>0.016890</steeringAngle>
-      <velocity>3.080818</velocity>
-      <orientation>-0.732365</orientation>
+      <x>8.795304</x>
+      <y>-8.414649</y>
+      <steeringAngle>0.024636</steeringAngle>
+      <velocity>2.999856</velocity>
+      <orientation>-0.750222</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>10.807163</x>
-      <y>-10.126508</y>
-      <steeringAngle>0.017446</steeringAngle>
-      <velocity>3.073147</velocity>
-      <orientation>-0.730387</orientation>
+      <x>9.014905</x>
+      <y>-8.618979</y>
+      <steeringAngle>0.026447</steeringAngle>
+      <velocity>2.999942</velocity>
+      <orientation>-0.747385</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>11.035656</x>
-      <y>-10.330915</y>
-      <steeringAngle>0.016815</steeringAngle>
-      <velocity>3.055561</velocity>
-      <orientation>-0.728393</orientation>
+      <x>9.235099</x>
+      <y>-8.822676</y>
+      <steeringAngle>0.028117</steeringAngle>
+      <velocity>3.000023</velocity>
+      <orientation>-0.744346</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>11.262587</x>
-      <y>-10.533119</y>
-      <steeringAngle>0.016420</steeringAngle>
-      <velocity>3.020676</velocity>
-      <orientation>-0.726462</orientation>
+      <x>9.455926</x>
+      <y>-9.025693</y>
+      <steeringAngle>0.029657</steeringAngle>
+      <velocity>3.000101</velocity>
+      <orientation>-0.741119</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>11.487215</x>
-      <y>-10.732500</y>
-      <steeringAngle>0.016076</steeringAngle>
-      <velocity>2.989280</velocity>
-      <orientation>-0.724596</orientation>
+      <x>9.677416</x>
+      <y>-9.227989</y>
+      <steeringAngle>0.029997</steeringAngle>
+      <velocity>3.000150</velocity>
+      <orientation>-0.737757</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>11.710512</x>
-      <y>-10.929960</y>
-      <steeringAngle>0.015743</steeringAngle>
-      <velocity>2.975156</velocity>
-      <orientation>-0.722787</orientation>
+      <x>9.899590</x>
+      <y>-9.429539</y>
+      <steeringAngle>0.030445</steeringAngle>
+      <velocity>3.000190</velocity>
+      <orientation>-0.734339</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>11.933680</x>
-      <y>-11.126592</y>
-      <steeringAngle>0.015415</steeringAngle>
-      <velocity>2.975291</velocity>
-      <orientation>-0.721021</orientation>
+      <x>10.122455</x>
+      <y>-9.630329</y>
+      <steeringAngle>0.029714</steeringAngle>
+      <velocity>3.000201</velocity>
+      <orientation>-0.730915</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>12.157344</x>
-      <y>-11.322965</y>
-      <steeringAngle>0.015103</steeringAngle>
-      <velocity>2.977650</velocity>
-      <orientation>-0.719293</orientation>
+      <x>10.346003</x>
+      <y>-9.830361</y>
+      <steeringAngle>0.029228</steeringAngle>
+      <velocity>3.000209</velocity>
+      <orientation>-0.727550</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>12.381512</x>
-      <y>-11.519103</y>
-      <steeringAngle>0.013756</steeringAngle>
-      <velocity>2.979773</velocity>
-      <orientation>-0.717635</orientation>
+      <x>10.570221</x>
+      <y>-10.029645</y>
+      <steeringAngle>0.028785</steeringAngle>
+      <velocity>3.000217</velocity>
+      <orientation>-0.724238</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>12.606150</x>
-      <y>-11.715012</y>
-      <steeringAngle>0.012640</steeringAngle>
-      <velocity>2.981693</velocity>
-      <orientation>-0.716109</orientation>
+      <x>10.795097</x>
+      <y>-10.228189</y>
+      <steeringAngle>0.028377</steeringAngle>
+      <velocity>3.000223</velocity>
+      <orientation>-0.720975</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>12.831219</x>
-      <y>-11.910707</y>
-      <steeringAngle>0.011606</steeringAngle>
-      <velocity>2.983431</velocity>
-      <orientation>-0.714706</orientation>
+      <x>11.020616</x>
+      <y>-10.426005</y>
+      <steeringAngle>0.026920</steeringAngle>
+      <velocity>3.000207</velocity>
+      <orientation>-0.717798</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>13.056681</x>
-      <y>-12.106203</y>
-      <steeringAngle>0.010650</steeringAngle>
-      <velocity>2.985004</velocity>
-      <orientation>-0.713418</orientation>
+      <x>11.246755</x>
+      <y>-10.623114</y>
+      <steeringAngle>0.025711</steeringAngle>
+      <velocity>3.000190</velocity>
+      <orientation>-0.714764</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>13.282504</x>
-      <y>-12.301515</y>
-      <steeringAngle>0.009766</steeringAngle>
-      <velocity>2.986428</velocity>
-      <orientation>-0.712236</orientation>
+      <x>11.473485</x>
+      <y>-10.819547</y>
+      <steeringAngle>0.024593</steeringAngle>
+      <velocity>3.000175</velocity>
+      <orientation>-0.711867</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>13.508655</x>
-      <y>-12.496654</y>
-      <steeringAngle>0.009005</steeringAngle>
-      <velocity>2.987718</velocity>
-      <orientation>-0.711146</orientation>
+      <x>11.700776</x>
+      <y>-11.015330</y>
+      <steeringAngle>0.023563</steeringAngle>
+      <velocity>3.000162</velocity>
+      <orientation>-0.709095</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>13.735107</x>
-      <y>-12.691633</y>
-      <steeringAngle>0.008310</steeringAngle>
-      <velocity>2.988885</velocity>
-      <orientation>-0.710140</orientation>
+      <x>11.928602</x>
+      <y>-11.210494</y>
+      <steeringAngle>0.021533</steeringAngle>
+      <velocity>3.000133</velocity>
+      <orientation>-0.706477</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>13.961834</x>
-      <y>-12.886463</y>
-      <steeringAngle>0.006599</steeringAngle>
-      <velocity>2.989936</velocity>
-      <orientation>-0.709249</orientation>
+      <x>12.156926</x>
+      <y>-11.405076</y>
+      <steeringAngle>0.019794</steeringAngle>
+      <velocity>3.000106</velocity>
+      <orientation>-0.704068</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>14.188801</x>
-      <y>-13.081170</y>
-      <steeringAngle>0.005151</steeringAngle>
-      <velocity>2.990887</velocity>
-      <orientation>-0.708530</orientation>
+      <x>12.385708</x>
+      <y>-11.599120</y>
+      <steeringAngle>0.018188</steeringAngle>
+      <velocity>3.000084</velocity>
+      <orientation>-0.701854</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>14.415968</x>
-      <y>-13.275784</y>
-      <steeringAngle>0.003812</steeringAngle>
-      <velocity>2.991750</velocity>
-      <orientation>-0.707974</orientation>
+      <x>12.614907</x>
+      <y>-11.792673</y>
+      <steeringAngle>0.015626</steeringAngle>
+      <velocity>3.000052</velocity>
+      <orientation>-0.699860</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>14.643297</x>
-      <y>-13.470335</y>
-      <steeringAngle>0.002575</steeringAngle>
-      <velocity>2.992531</velocity>
-      <orientation>-0.707567</orientation>
+      <x>12.844478</x>
+      <y>-11.985787</y>
+      <steeringAngle>0.013398</steeringAngle>
+      <velocity>3.000026</velocity>
+      <orientation>-0.698133</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>14.870753</x>
-      <y>-13.664853</y>
-      <steeringAngle>0.000360</steeringAngle>
-      <velocity>2.993239</velocity>
-      <orientation>-0.707337</orientation>
+      <x>13.074368</x>
+      <y>-12.178521</y>
+      <steeringAngle>0.011340</steeringAngle>
+      <velocity>3.000006</velocity>
+      <orientation>-0.696657</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>15.098292</x>
-      <y>-13.859380</y>
-      <steeringAngle>-0.001552</steeringAngle>
-      <velocity>2.993883</velocity>
-      <orientation>-0.707336</orientation>
+      <x>13.304527</x>
+      <y>-12.370935</y>
+      <steeringAngle>0.008361</steeringAngle>
+      <velocity>2.999983</velocity>
+      <orientation>-0.695451</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>15.325865</x>
-      <y>-14.053959</y>
-      <steeringAngle>-0.003320</steeringAngle>
-      <velocity>2.994469</velocity>
-      <orientation>-0.707550</orientation>
+      <x>13.534904</x>
+      <y>-12.563089</y>
+      <steeringAngle>0.006891</steeringAngle>
+      <velocity>2.999974</velocity>
+      <orientation>-0.694515</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>15.553144</x>
-      <y>-14.248399</y>
-      <steeringAngle>-0.005889</steeringAngle>
-      <velocity>2.984375</velocity>
-      <orientation>-0.707995</orientation>
+      <x>13.765449</x>
+      <y>-12.755042</y>
+      <steeringAngle>0.004326</steeringAngle>
+      <velocity>2.999965</velocity>
+      <orientation>-0.693800</orientation>
       <time>63</time>
     </ksState>
     <ksState>
-      <x>15.778861</x>
-      <y>-14.441711</y>
-      <steeringAngle>-0.009623</steeringAngle>
-      <velocity>2.956215</velocity>
-      <orientation>-0.708761</orientation>
+      <x>13.996116</x>
+      <y>-12.946850</y>
+      <steeringAngle>0.002096</steeringAngle>
+      <velocity>2.999961</velocity>
+      <orientation>-0.693355</orientation>
       <time>64</time>
     </ksState>
     <ksState>
-      <x>16.001643</x>
-      <y>-14.632851</y>
-      <steeringAngle>-0.012971</steeringAngle>
-      <velocity>2.911708</velocity>
-      <orientation>-0.709911</orientation>
+      <x>14.226855</x>
+      <y>-13.138571</y>
+      <steeringAngle>0.000036</steeringAngle>
+      <velocity>2.999961</velocity>
+      <orientation>-0.693159</orientation>
       <time>65</time>
     </ksState>
     <ksState>
-      <x>16.220243</x>
-      <y>-14.820880</y>
-      <steeringAngle>-0.016010</steeringAngle>
-      <velocity>2.852405</velocity>
-      <orientation>-0.711401</orientation>
+      <x>14.452638</x>
+      <y>-13.326129</y>
+      <steeringAngle>-0.002757</steeringAngle>
+      <velocity>2.874205</velocity>
+      <orientation>-0.693229</orientation>
       <time>66</time>
     </ksState>
     <ksState>
-      <x>16.433543</x>
-      <y>-15.004938</y>
-      <steeringAngle>-0.018685</steeringAngle>
-      <velocity>2.779713</velocity>
-      <orientation>-0.713180</orientation>
+      <x>14.672214</x>
+      <y>-13.508589</y>
+      <steeringAngle>-0.005052</steeringAngle>
+      <velocity>2.840046</velocity>
+      <orientation>-0.693578</orientation>
       <time>67</time>
     </ksState>
     <ksState>
-      <x>16.640542</x>
-      <y>-15.184229</y>
-      <steeringAngle>-0.021045</steeringAngle>
-      <velocity>2.694902</velocity>
-      <orientation>-0.715188</orientation>
+      <x>14.890898</x>
+      <y>-13.690463</y>
+      <steeringAngle>-0.007167</steeringAngle>
+      <velocity>2.853706</velocity>
+      <orientation>-0.694170</orientation>
       <time>68</time>
     </ksState>
     <ksState>
-      <x>16.840839</x>
-      <y>-15.358444</y>
-      <steeringAngle>-0.023108</steeringAngle>
-      <velocity>2.617727</velocity>
-      <orientation>-0.717372</orientation>
+      <x>15.111657</x>
+      <y>-13.874310</y>
+      <steeringAngle>-0.009175</steeringAngle>
+      <velocity>2.897511</velocity>
+      <orientation>-0.694993</orientation>
       <time>69</time>
     </ksState>
     <ksState>
-      <x>17.035750</x>
-      <y>-15.528743</y>
-      <steeringAngle>-0.024899</steeringAngle>
-      <velocity>2.562181</velocity>
-      <orientation>-0.719698</orientation>
+      <x>15.336531</x>
+      <y>-14.061927</y>
+      <steeringAngle>-0.012140</steeringAngle>
+      <velocity>2.958058</velocity>
+      <orientation>-0.696084</orientation>
       <time>70</time>
     </ksState>
     <ksState>
-      <x>17.226487</x>
-      <y>-15.696195</y>
-      <steeringAngle>-0.026481</steeringAngle>
-      <velocity>2.514773</velocity>
-      <orientation>-0.722147</orientation>
+      <x>15.558825</x>
+      <y>-14.247832</y>
+      <steeringAngle>-0.013780</steeringAngle>
+      <velocity>2.841562</velocity>
+      <orientation>-0.697446</orientation>
       <time>71</time>
     </ksState>
     <ksState>
-      <x>17.413260</x>
-      <y>-15.860993</y>
-      <steeringAngle>-0.027903</steeringAngle>
-      <velocity>2.467515</velocity>
-      <orientation>-0.724698</orientation>
+      <x>15.770363</x>
+      <y>-14.425254</y>
+      <steeringAngle>-0.017077</steeringAngle>
+      <velocity>2.683876</velocity>
+      <orientation>-0.699003</orientation>
       <time>72</time>
     </ksState>
     <ksState>
-      <x>17.596068</x>
-      <y>-16.023135</y>
-      <steeringAngle>-0.029185</steeringAngle>
-      <velocity>2.420252</velocity>
-      <orientation>-0.727333</orientation>
+      <x>15.969427</x>
+      <y>-14.592772</y>
+      <steeringAngle>-0.019632</steeringAngle>
+      <velocity>2.523185</velocity>
+      <orientation>-0.700773</orientation>
       <time>73</time>
     </ksState>
     <ksState>
-      <x>17.774786</x>
-      <y>-16.182499</y>
-      <steeringAngle>-0.029161</steeringAngle>
-      <velocity>2.366521</velocity>
-      <orientation>-0.729994</orientation>
+      <x>16.155865</x>
+      <y>-14.750250</y>
+      <steeringAngle>-0.022654</steeringAngle>
+      <velocity>2.361436</velocity>
+      <orientation>-0.702701</orientation>
       <time>74</time>
     </ksState>
     <ksState>
-      <x>17.948558</x>
-      <y>-16.338281</y>
-      <steeringAngle>-0.029297</steeringAngle>
-      <velocity>2.298858</velocity>
-      <orientation>-0.732605</orientation>
+      <x>16.329616</x>
+      <y>-14.897607</y>
+      <steeringAngle>-0.025072</steeringAngle>
+      <velocity>2.198806</velocity>
+      <orientation>-0.704753</orientation>
       <time>75</time>
     </ksState>
     <ksState>
-      <x>18.116429</x>
-      <y>-16.489559</y>
-      <steeringAngle>-0.027982</steeringAngle>
-      <velocity>2.218569</velocity>
-      <orientation>-0.735105</orientation>
+      <x>16.489426</x>
+      <y>-15.033720</y>
+      <steeringAngle>-0.030040</steeringAngle>
+      <velocity>1.998147</velocity>
+      <orientation>-0.706931</orientation>
       <time>76</time>
     </ksState>
     <ksState>
-      <x>18.251513</x>
-      <y>-16.611865</y>
-      <steeringAngle>-0.030394</steeringAngle>
-      <velocity>1.418528</velocity>
-      <orientation>-0.737237</orientation>
+      <x>16.633679</x>
+      <y>-15.157144</y>
+      <steeringAngle>-0.032661</steeringAngle>
+      <velocity>1.797519</velocity>
+      <orientation>-0.709202</orientation>
       <time>77</time>
     </ksState>
     <ksState>
-      <x>18.327013</x>
-      <y>-16.680494</y>
-      <steeringAngle>-0.032982</steeringAngle>
-      <velocity>0.618383</velocity>
-      <orientation>-0.738542</orientation>
+      <x>16.763048</x>
+      <y>-15.268345</y>
+      <steeringAngle>-0.034899</steeringAngle>
+      <velocity>1.618187</velocity>
+      <orientation>-0.711418</orientation>
       <time>78</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.024596</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>16.878667</x>
+      <y>-15.368173</y>
+      <steeringAngle>-0.037617</steeringAngle>
+      <velocity>1.440795</velocity>
+      <orientation>-0.713551</orientation>
       <time>79</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.003291</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>16.981791</x>
+      <y>-15.457594</y>
+      <steeringAngle>-0.039734</steeringAngle>
+      <velocity>1.293309</velocity>
+      <orientation>-0.715586</orientation>
       <time>80</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000436</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.074726</x>
+      <y>-15.538509</y>
+      <steeringAngle>-0.041404</steeringAngle>
+      <velocity>1.175656</velocity>
+      <orientation>-0.717513</orientation>
       <time>81</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000058</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.163557</x>
+      <y>-15.616153</y>
+      <steeringAngle>-0.042014</steeringAngle>
+      <velocity>1.189797</velocity>
+      <orientation>-0.719393</orientation>
       <time>82</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000008</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.254422</x>
+      <y>-15.695880</y>
+      <steeringAngle>-0.042355</steeringAngle>
+      <velocity>1.234045</velocity>
+      <orientation>-0.721333</orientation>
       <time>83</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000001</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.349566</x>
+      <y>-15.779696</y>
+      <steeringAngle>-0.042591</steeringAngle>
+      <velocity>1.308388</velocity>
+      <orientation>-0.723375</orientation>
       <time>84</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.450359</x>
+      <y>-15.868862</y>
+      <steeringAngle>-0.042568</steeringAngle>
+      <velocity>1.379634</velocity>
+      <orientation>-0.725546</orientation>
       <time>85</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.555162</x>
+      <y>-15.961987</y>
+      <steeringAngle>-0.042410</steeringAngle>
+      <velocity>1.420643</velocity>
+      <orientation>-0.727810</orientation>
       <time>86</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.661695</x>
+      <y>-16.057083</y>
+      <steeringAngle>-0.042464</steeringAngle>
+      <velocity>1.431442</velocity>
+      <orientation>-0.730121</orientation>
       <time>87</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.767699</x>
+      <y>-16.152147</y>
+      <steeringAngle>-0.042288</steeringAngle>
+      <velocity>1.412043</velocity>
+      <orientation>-0.732430</orientation>
       <time>88</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.870935</x>
+      <y>-16.245157</y>
+      <steeringAngle>-0.042335</steeringAngle>
+      <velocity>1.362472</velocity>
+      <orientation>-0.734687</orientation>
       <time>89</time>
     </ksState>
     <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
+      <x>17.969183</x>
+      <y>-16.334068</y>
+      <steeringAngle>-0.042264</steeringAngle>
+      <velocity>1.282738</velocity>
+      <orientation>-0.736846</orientation>
       <time>90</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>91</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>92</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>93</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>94</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>95</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>96</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>97</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>98</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>99</time>
-    </ksState>
-    <ksState>
-      <x>18.344674</x>
-      <y>-16.696577</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.738848</orientation>
-      <time>100</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"b57c697b2bab05d457dfa84f895095d11cdac710","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"f807a5873de8de046e071127f4a46294dd134214","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -11,323 +11,323 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>15.629632</x>
-      <y>0.000691</y>
-      <steeringAngle>0.079129</steeringAngle>
-      <velocity>21.989758</velocity>
-      <orientation>0.005079</orientation>
+      <x>15.620048</x>
+      <y>0.000684</y>
+      <steeringAngle>0.077938</steeringAngle>
+      <velocity>21.799341</velocity>
+      <orientation>0.005058</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>17.827390</x>
-      <y>0.009189</y>
-      <steeringAngle>-0.020871</steeringAngle>
-      <velocity>21.960911</velocity>
-      <orientation>0.022488</orientation>
+      <x>17.790089</x>
+      <y>0.008988</y>
+      <steeringAngle>-0.022062</steeringAngle>
+      <velocity>21.598198</velocity>
+      <orientation>0.022159</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>20.021462</x>
-      <y>0.037040</y>
-      <steeringAngle>0.060216</steeringAngle>
-      <velocity>21.916123</velocity>
-      <orientation>0.035435</orientation>
+      <x>19.940032</x>
+      <y>0.035900</y>
+      <steeringAngle>0.055252</steeringAngle>
+      <velocity>21.397501</velocity>
+      <orientation>0.034467</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>22.209947</x>
-      <y>0.090179</y>
-      <steeringAngle>-0.039784</steeringAngle>
-      <velocity>21.857977</velocity>
-      <orientation>0.050792</orientation>
+      <x>22.069549</x>
+      <y>0.086457</y>
+      <steeringAngle>-0.044748</steeringAngle>
+      <velocity>21.198182</velocity>
+      <orientation>0.048250</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>24.390904</x>
-      <y>0.169653</y>
-      <steeringAngle>0.055730</steeringAngle>
-      <velocity>21.783807</velocity>
-      <orientation>0.056375</orientation>
+      <x>24.178193</x>
+      <y>0.160279</y>
+      <steeringAngle>0.052205</steeringAngle>
+      <velocity>20.996333</velocity>
+      <orientation>0.051558</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>26.562934</x>
-      <y>0.270844</y>
-      <steeringAngle>-0.044270</steeringAngle>
-      <velocity>21.699085</velocity>
-      <orientation>0.064689</orientation>
+      <x>26.265969</x>
+      <y>0.251381</y>
+      <steeringAngle>-0.047795</steeringAngle>
+      <velocity>20.795958</velocity>
+      <orientation>0.057546</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>28.724915</x>
-      <y>0.389173</y>
-      <steeringAngle>0.022706</steeringAngle>
-      <velocity>21.602078</velocity>
-      <orientation>0.064854</orientation>
+      <x>28.333025</x>
+      <y>0.354462</y>
+      <steeringAngle>0.028002</steeringAngle>
+      <velocity>20.594623</velocity>
+      <orientation>0.055821</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>30.876105</x>
-      <y>0.517741</y>
-      <steeringAngle>-0.019605</steeringAngle>
-      <velocity>21.495997</velocity>
-      <orientation>0.065057</orientation>
+      <x>30.379673</x>
+      <y>0.463093</y>
+      <steeringAngle>-0.018934</steeringAngle>
+      <velocity>20.394088</velocity>
+      <orientation>0.055939</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>33.015959</x>
-      <y>0.650184</y>
-      <steeringAngle>-0.026941</steeringAngle>
-      <velocity>21.380875</velocity>
-      <orientation>0.059500</orientation>
+      <x>32.406177</x>
+      <y>0.572804</y>
+      <steeringAngle>-0.017421</steeringAngle>
+      <velocity>20.193544</velocity>
+      <orientation>0.051674</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>35.144175</x>
-      <y>0.778413</y>
-      <steeringAngle>-0.017579</steeringAngle>
-      <velocity>21.257668</velocity>
-      <orientation>0.049711</orientation>
+      <x>34.412847</x>
+      <y>0.678318</y>
+      <steeringAngle>-0.013200</steeringAngle>
+      <velocity>19.993056</velocity>
+      <orientation>0.045010</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>37.260461</x>
-      <y>0.894594</y>
-      <steeringAngle>-0.004432</steeringAngle>
-      <velocity>21.127593</velocity>
-      <orientation>0.040446</orientation>
+      <x>36.399933</x>
+      <y>0.774843</y>
+      <steeringAngle>-0.005943</steeringAngle>
+      <velocity>19.792764</velocity>
+      <orientation>0.038641</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>39.364803</x>
-      <y>0.995431</y>
-      <steeringAngle>0.010894</steeringAngle>
-      <velocity>21.009510</velocity>
-      <orientation>0.035453</orientation>
+      <x>38.377836</x>
+      <y>0.860869</y>
+      <steeringAngle>0.005894</steeringAngle>
+      <velocity>19.807160</velocity>
+      <orientation>0.034707</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>41.458429</x>
-      <y>1.083819</y>
-      <steeringAngle>0.033207</steeringAngle>
-      <velocity>20.898106</velocity>
-      <orientation>0.037414</orientation>
+      <x>40.358982</x>
+      <y>0.938478</y>
+      <steeringAngle>0.006605</steeringAngle>
+      <velocity>19.851465</velocity>
+      <orientation>0.034437</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>43.540606</x>
-      <y>1.168123</y>
-      <steeringAngle>0.016330</steeringAngle>
-      <velocity>20.777636</velocity>
-      <orientation>0.045855</orientation>
+      <x>42.346197</x>
+      <y>1.011857</y>
+      <steeringAngle>0.002796</steeringAngle>
+      <velocity>19.925760</velocity>
+      <orientation>0.036374</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>45.610209</x>
-      <y>1.258015</y>
-      <steeringAngle>0.008696</steeringAngle>
-      <velocity>20.650142</velocity>
-      <orientation>0.054659</orientation>
+      <x>44.342351</x>
+      <y>1.085134</y>
+      <steeringAngle>-0.002367</steeringAngle>
+      <velocity>20.030220</velocity>
+      <orientation>0.038293</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>47.666871</x>
-      <y>1.358859</y>
-      <steeringAngle>-0.015579</steeringAngle>
-      <velocity>20.534721</velocity>
-      <orientation>0.060058</orientation>
+      <x>46.350380</x>
+      <y>1.160352</y>
+      <steeringAngle>-0.005189</steeringAngle>
+      <velocity>20.164795</velocity>
+      <orientation>0.038698</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>49.712018</x>
-      <y>1.469425</y>
-      <steeringAngle>-0.037390</steeringAngle>
-      <velocity>20.425796</velocity>
-      <orientation>0.057449</orientation>
+      <x>48.372879</x>
+      <y>1.237146</y>
+      <steeringAngle>-0.005300</steeringAngle>
+      <velocity>20.315832</velocity>
+      <orientation>0.037428</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>51.745699</x>
-      <y>1.581457</y>
-      <steeringAngle>-0.014331</steeringAngle>
-      <velocity>20.307445</velocity>
-      <orientation>0.047991</orientation>
+      <x>50.410498</x>
+      <y>1.313725</y>
+      <steeringAngle>-0.003621</steeringAngle>
+      <velocity>20.466766</velocity>
+      <orientation>0.035221</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>53.767695</x>
-      <y>1.685090</y>
-      <steeringAngle>-0.016654</steeringAngle>
-      <velocity>20.181886</velocity>
-      <orientation>0.038345</orientation>
+      <x>52.463295</x>
+      <y>1.388298</y>
+      <steeringAngle>-0.001656</steeringAngle>
+      <velocity>20.617631</velocity>
+      <orientation>0.033021</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>55.777482</x>
-      <y>1.774587</y>
-      <steeringAngle>-0.008099</steeringAngle>
-      <velocity>20.049428</velocity>
-      <orientation>0.029768</orientation>
+      <x>54.531287</x>
+      <y>1.459957</y>
+      <steeringAngle>-0.000522</steeringAngle>
+      <velocity>20.768415</velocity>
+      <orientation>0.031422</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>57.774939</x>
-      <y>1.848630</y>
-      <steeringAngle>0.010596</steeringAngle>
-      <velocity>19.929197</velocity>
-      <orientation>0.024728</orientation>
+      <x>56.614455</x>
+      <y>1.528804</y>
+      <steeringAngle>0.000108</steeringAngle>
+      <velocity>20.919113</velocity>
+      <orientation>0.030545</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>59.761342</x>
-      <y>1.910612</y>
-      <steeringAngle>0.032808</steeringAngle>
-      <velocity>19.815962</velocity>
-      <orientation>0.026525</orientation>
+      <x>58.712762</x>
+      <y>1.595575</y>
+      <steeringAngle>-0.000621</steeringAngle>
+      <velocity>21.069735</velocity>
+      <orientation>0.030184</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>61.736070</x>
-      <y>1.968849</y>
-      <steeringAngle>0.021145</steeringAngle>
-      <velocity>19.693870</velocity>
-      <orientation>0.035114</orientation>
+      <x>60.826175</x>
+      <y>1.661107</y>
+      <steeringAngle>-0.001643</steeringAngle>
+      <velocity>21.220300</velocity>
+      <orientation>0.029889</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>63.698116</x>
-      <y>2.033146</y>
-      <steeringAngle>0.010804</steeringAngle>
-      <velocity>19.564761</velocity>
-      <orientation>0.044943</orientation>
+      <x>62.954673</x>
+      <y>1.725863</y>
+      <steeringAngle>-0.003013</steeringAngle>
+      <velocity>21.370816</velocity>
+      <orientation>0.029264</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>65.646513</x>
-      <y>2.109460</y>
-      <steeringAngle>0.003244</steeringAngle>
-      <velocity>19.429177</velocity>
-      <orientation>0.052394</orientation>
+      <x>65.098254</x>
+      <y>1.789733</y>
+      <steeringAngle>-0.003164</steeringAngle>
+      <velocity>21.521285</velocity>
+      <orientation>0.028114</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>67.581106</x>
-      <y>2.198256</y>
-      <steeringAngle>-0.017147</steeringAngle>
-      <velocity>19.306081</velocity>
-      <orientation>0.055254</orientation>
+      <x>67.256930</x>
+      <y>1.852161</y>
+      <steeringAngle>-0.001990</steeringAngle>
+      <velocity>21.671713</velocity>
+      <orientation>0.026673</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>69.503589</x>
-      <y>2.294837</y>
-      <steeringAngle>-0.036960</steeringAngle>
-      <velocity>19.190201</velocity>
-      <orientation>0.050650</orientation>
+      <x>69.430710</x>
+      <y>1.912589</y>
+      <steeringAngle>-0.001338</steeringAngle>
+      <velocity>21.822102</velocity>
+      <orientation>0.025350</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>71.414154</x>
-      <y>2.389788</y>
-      <steeringAngle>-0.026188</steeringAngle>
-      <velocity>19.065865</velocity>
-      <orientation>0.039354</orientation>
+      <x>71.619592</x>
+      <y>1.970815</y>
+      <steeringAngle>-0.001121</steeringAngle>
+      <velocity>21.972451</velocity>
+      <orientation>0.024303</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>73.312586</x>
-      <y>2.472915</y>
-      <steeringAngle>-0.016593</steeringAngle>
-      <velocity>18.934747</velocity>
-      <orientation>0.026831</orientation>
+      <x>73.823565</x>
+      <y>2.026982</y>
+      <steeringAngle>-0.001326</steeringAngle>
+      <velocity>22.122763</velocity>
+      <orientation>0.023479</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>75.198312</x>
-      <y>2.538245</y>
-      <steeringAngle>-0.006633</steeringAngle>
-      <velocity>18.797334</velocity>
-      <orientation>0.016742</orientation>
+      <x>76.042617</x>
+      <y>2.081363</y>
+      <steeringAngle>-0.001719</steeringAngle>
+      <velocity>22.273044</velocity>
+      <orientation>0.022716</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>77.071116</x>
-      <y>2.585539</y>
-      <steeringAngle>0.013707</steeringAngle>
-      <velocity>18.672570</velocity>
-      <orientation>0.011662</orientation>
+      <x>78.276738</x>
+      <y>2.134146</y>
+      <steeringAngle>-0.002043</steeringAngle>
+      <velocity>22.423299</velocity>
+      <orientation>0.021866</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>78.932283</x>
-      <y>2.620037</y>
-      <steeringAngle>0.033762</steeringAngle>
-      <velocity>18.555155</velocity>
-      <orientation>0.014304</orientation>
+      <x>80.525925</x>
+      <y>2.185329</y>
+      <steeringAngle>-0.002159</steeringAngle>
+      <velocity>22.573532</velocity>
+      <orientation>0.020866</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>80.781330</x>
-      <y>2.651533</y>
-      <steeringAngle>0.025515</steeringAngle>
-      <velocity>18.429329</velocity>
-      <orientation>0.023946</orientation>
+      <x>82.790009</x>
+      <y>2.234749</y>
+      <steeringAngle>-0.002079</steeringAngle>
+      <velocity>22.716414</velocity>
+      <orientation>0.019745</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>82.617397</x>
-      <y>2.690524</y>
-      <steeringAngle>0.012056</steeringAngle>
-      <velocity>18.296789</velocity>
-      <orientation>0.035096</orientation>
+      <x>85.067076</x>
+      <y>2.282151</y>
+      <steeringAngle>-0.001907</steeringAngle>
+      <velocity>22.830972</velocity>
+      <orientation>0.018581</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>84.439592</x>
-      <y>2.743043</y>
-      <steeringAngle>-0.001782</steeringAngle>
-      <velocity>18.158197</velocity>
-      <orientation>0.043048</orientation>
+      <x>87.354183</x>
+      <y>2.327309</y>
+      <steeringAngle>-0.001762</steeringAngle>
+      <velocity>22.915983</velocity>
+      <orientation>0.017448</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>86.247150</x>
-      <y>2.808142</y>
-      <steeringAngle>-0.080917</steeringAngle>
-      <velocity>18.014881</velocity>
-      <orientation>0.041324</orientation>
+      <x>89.648385</x>
+      <y>2.370099</y>
+      <steeringAngle>-0.001711</steeringAngle>
+      <velocity>22.971693</velocity>
+      <orientation>0.016379</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>88.039868</x>
-      <y>2.875066</y>
-      <steeringAngle>-0.001771</steeringAngle>
-      <velocity>17.863401</velocity>
-      <orientation>0.025255</orientation>
+      <x>91.946773</x>
+      <y>2.410491</y>
+      <steeringAngle>-0.001750</steeringAngle>
+      <velocity>22.998705</velocity>
+      <orientation>0.015364</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>89.817893</x>
-      <y>2.928939</y>
-      <steeringAngle>-0.101771</steeringAngle>
-      <velocity>17.708756</velocity>
-      <orientation>0.008993</orientation>
+      <x>94.246469</x>
+      <y>2.448495</y>
+      <steeringAngle>-0.001824</steeringAngle>
+      <velocity>22.996456</velocity>
+      <orientation>0.014367</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>91.581131</x>
-      <y>2.957249</y>
-      <steeringAngle>-0.201771</steeringAngle>
-      <velocity>17.551486</velocity>
-      <orientation>-0.027296</orientation>
+      <x>96.544487</x>
+      <y>2.484118</y>
+      <steeringAngle>-0.001875</steeringAngle>
+      <velocity>22.964101</velocity>
+      <orientation>0.013359</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>93.329825</x>
-      <y>2.934759</y>
-      <steeringAngle>-0.301771</steeringAngle>
-      <velocity>17.390167</velocity>
-      <orientation>-0.100083</orientation>
+      <x>98.837815</x>
+      <y>2.517344</y>
+      <steeringAngle>-0.001040</steeringAngle>
+      <velocity>22.901651</velocity>
+      <orientation>0.012395</orientation>
       <time>40</time>
     </ksState>
   </ksTrajectory>
