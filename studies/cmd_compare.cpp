@@ -32,13 +32,15 @@ Subcommand add_compare(CLI::App& app) {
             apply_cli_overrides(o->sim, base);
             const auto files = studies::scenario_list(o->scenarios);
             const auto families = studies::family_list(o->families);
-            // One bad file is reported and the batch goes on; the exit code tells.
+            // A bad file is reported once and the batch goes on (listed in compare.json); only
+            // when every file fails is the batch an error, with no output.
             std::vector<std::string> errors;
             const auto runs = studies::run_comparison(files, families, base, scenario_load(o->sim),
                                                       o->jobs, &errors);
-            std::cout << studies::write_comparison(o->out, runs, base, o->jobs, errors);
             for (const std::string& e : errors) std::cerr << "tentacles: error: " << e << "\n";
-            return errors.empty() ? 0 : 2;
+            if (errors.size() == files.size()) return 2;
+            std::cout << studies::write_comparison(o->out, runs, base, o->jobs, errors);
+            return 0;
           }};
 }
 

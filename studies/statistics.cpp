@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "tentacles/error.hpp"
@@ -94,9 +95,19 @@ PairedSummary summarize_pairs(const std::vector<double>& d, std::uint64_t seed, 
   return s;
 }
 
+namespace {
+
+std::string brief(double v) {  // four significant digits, for a reason a reader scans
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+}  // namespace
+
 Verdict verdict(const PairedSummary& s, Claimed claimed, int min_pairs) {
-  const std::string ci = "median " + show(s.median) + ", 95 % interval [" + show(s.interval.lo) +
-                         ", " + show(s.interval.hi) + "], n = " + std::to_string(s.n);
+  const std::string ci = "median " + brief(s.median) + ", 95 % interval [" + brief(s.interval.lo) +
+                         ", " + brief(s.interval.hi) + "], n = " + std::to_string(s.n);
   if (s.n == 0) return {"undetermined", "no comparable pairs"};
   const bool below = s.interval.hi<0.0, above = s.interval.lo> 0.0;
   const bool on_claimed = claimed == Claimed::negative ? below : above;

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "mpi_runs.hpp"
 #include "run_jobs.hpp"
 #include "run_output.hpp"
+#include "statistics.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
@@ -156,10 +158,35 @@ std::pair<const CompareRun*, const CompareRun*> pair_of(const Pairs& by, const s
           m.count(Family::circular) ? m.at(Family::circular) : nullptr};
 }
 
+// The paired differences d (clothoid − circular) of one metric, summarised, with the verdict
+// their bootstrap interval gives for the claimed sign.
+json paired_statistics(const std::vector<double>& d, Claimed claimed, std::uint64_t seed) {
+  const PairedSummary s = summarize_pairs(d, seed);
+  const Verdict v = verdict(s, claimed);
+  return {{"n", s.n},
+          {"positive", s.positive},
+          {"negative", s.negative},
+          {"ties", s.ties},
+          {"median_difference", s.n ? json(s.median) : json(nullptr)},
+          {"interval_95", s.n ? json::array({s.interval.lo, s.interval.hi}) : json(nullptr)},
+          {"sign_test_p", s.sign_p},
+          {"claimed_sign", claimed == Claimed::negative ? "negative" : "positive"},
+          {"verdict", v.verdict},
+          {"reason", v.reason}};
+}
+
+json claim(const std::string& text, json rows, json statistics, const std::string& verdict, int n) {
+  return {{"claim", text},
+          {"figures", std::move(rows)},
+          {"statistics", std::move(statistics)},
+          {"verdict", verdict},
+          {"scenarios_compared", n}};
+}
+
 // Smaller lateral security distance, collision-free: where both passed an obstacle.
-json claim_lateral_distance(const Pairs& by) {
+json claim_lateral_distance(const Pairs& by, std::uint64_t seed) {
   json rows = json::array();
-  int holds = 0, fails = 0;
+  std::vector<double> d;
   for (const auto& [s, m] : by) {
     const auto [c, r] = pair_of(by, s);
     if (!c || !r) continue;
@@ -172,72 +199,72 @@ json claim_lateral_distance(const Pairs& by) {
                 {"clothoid_collision", c->metrics.collision},
                 {"circular_collision", r->metrics.collision}};
     if (comparable) {
-      row["smaller"] = lc < lr;
-      (lc < lr ? holds : fails)++;
+      row["difference"] = lc - lr;
+      d.push_back(lc - lr);
     } else {
-      row["smaller"] = nullptr;
       row["why_not_compared"] = !std::isfinite(lr)   ? "circular never passed an obstacle"
                                 : !std::isfinite(lc) ? "clothoid never passed an obstacle"
                                                      : "a collision";
     }
     rows.push_back(row);
   }
-  return json(
-      {{"claim",
-        "the clothoid planner takes a smaller lateral security distance around "
-        "obstacles than the circular one, collision-free"},
-       {"figures", rows},
-       {"verdict", holds + fails == 0 ? "undetermined" : (fails == 0 ? "holds" : "does not hold")},
-       {"scenarios_compared", holds + fails}});
+  json st = paired_statistics(d, Claimed::negative, seed);
+  const std::string v = st["verdict"];
+  return claim(
+      "the clothoid planner takes a smaller lateral security distance around obstacles than the "
+      "circular one, collision-free",
+      std::move(rows), {{"lateral_security_distance", std::move(st)}}, v,
+      static_cast<int>(d.size()));
 }
 
-// Smoother motion: where both completed without collision.
-json claim_smoothness(const Pairs& by) {
+// Smoother motion: where both completed without collision and at least one steered. Each
+// metric has its own paired statistics; the claim holds only if all three do.
+json claim_smoothness(const Pairs& by, std::uint64_t seed) {
+  static const std::vector<std::pair<const char*, double RunMetrics::*>> kMetrics = {
+      {"rms_steering_rate", &RunMetrics::rms_steering_rate},
+      {"rms_yaw_accel", &RunMetrics::rms_yaw_accel},
+      {"max_sideslip", &RunMetrics::max_sideslip}};
   json rows = json::array();
-  int holds = 0, fails = 0;
+  std::vector<std::vector<double>> d(kMetrics.size());
   for (const auto& [s, m] : by) {
     const auto [c, r] = pair_of(by, s);
     if (!c || !r) continue;
     if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision &&
           !r->metrics.collision))
       continue;
-    const bool smoother = c->metrics.rms_steering_rate < r->metrics.rms_steering_rate &&
-                          c->metrics.rms_yaw_accel < r->metrics.rms_yaw_accel &&
-                          c->metrics.max_sideslip < r->metrics.max_sideslip;
-    rows.push_back(
-        {{"scenario", s},
-         {"rms_steering_rate",
-          {{"clothoid", c->metrics.rms_steering_rate}, {"circular", r->metrics.rms_steering_rate}}},
-         {"rms_yaw_accel",
-          {{"clothoid", c->metrics.rms_yaw_accel}, {"circular", r->metrics.rms_yaw_accel}}},
-         {"max_sideslip",
-          {{"clothoid", c->metrics.max_sideslip}, {"circular", r->metrics.max_sideslip}}},
-         {"smoother_on_all_three", smoother}});
+    json row = {{"scenario", s}};
+    bool identical = true;
+    for (const auto& [name, field] : kMetrics) {
+      row[name] = {{"clothoid", c->metrics.*field}, {"circular", r->metrics.*field}};
+      identical = identical && c->metrics.*field == r->metrics.*field;
+    }
     // Identical motion (neither steered at all, e.g. a straight corridor) says nothing either
     // way: listed, not counted.
-    const bool identical = c->metrics.rms_steering_rate == r->metrics.rms_steering_rate &&
-                           c->metrics.rms_yaw_accel == r->metrics.rms_yaw_accel &&
-                           c->metrics.max_sideslip == r->metrics.max_sideslip;
     if (identical) {
-      rows.back()["why_not_compared"] = "identical motion: neither family steered";
-      continue;
+      row["why_not_compared"] = "identical motion: neither family steered";
+    } else {
+      for (std::size_t k = 0; k < kMetrics.size(); ++k)
+        d[k].push_back(c->metrics.*kMetrics[k].second - r->metrics.*kMetrics[k].second);
     }
-    (smoother ? holds : fails)++;
+    rows.push_back(row);
   }
-  return json(
-      {{"claim",
-        "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip"},
-       {"figures", rows},
-       {"verdict", holds + fails == 0
-                       ? "undetermined (no scenario both families completed with different motion)"
-                       : (fails == 0 ? "holds" : "does not hold")},
-       {"scenarios_compared", holds + fails}});
+  json st = json::object();
+  int holds = 0, fails = 0;
+  for (std::size_t k = 0; k < kMetrics.size(); ++k) {
+    st[kMetrics[k].first] = paired_statistics(d[k], Claimed::negative, seed);
+    holds += st[kMetrics[k].first]["verdict"] == "holds";
+    fails += st[kMetrics[k].first]["verdict"] == "fails";
+  }
+  const std::string v = fails > 0 ? "fails" : (holds == 3 ? "holds" : "undetermined");
+  return claim("clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip",
+               std::move(rows), std::move(st), v, static_cast<int>(d[0].size()));
 }
 
-// The narrow gate at high speed: circular declares it impassable, clothoid passes.
-json claim_narrow_gate(const Pairs& by) {
+// The narrow gate at high speed: circular declares it impassable, clothoid passes. Per gate
+// scenario d = [clothoid passes] − [circular passes], 1 where the claim's picture holds.
+json claim_narrow_gate(const Pairs& by, std::uint64_t seed) {
   json rows = json::array();
-  int holds = 0, fails = 0;
+  std::vector<double> d;
   for (const auto& [s, m] : by) {
     if (s.find("narrow_gate") == std::string::npos) continue;
     const auto [c, r] = pair_of(by, s);
@@ -251,23 +278,51 @@ json claim_narrow_gate(const Pairs& by) {
                     {"circular_completed", r->metrics.completed},
                     {"circular_collision", r->metrics.collision},
                     {"circular_fallback_cycles", r->metrics.fallback_cycles}});
-    (clothoid_passes && circular_refuses ? holds : fails)++;
+    d.push_back((clothoid_passes ? 1.0 : 0.0) - (circular_refuses ? 0.0 : 1.0));
   }
-  return json({{"claim",
-                "the circular planner declares the narrow gate impassable at high speed, "
-                "while the clothoid planner passes it"},
-               {"figures", rows},
-               {"verdict", holds + fails == 0 ? "undetermined (no narrow_gate scenario)"
-                                              : (fails == 0 ? "holds" : "does not hold")},
-               {"scenarios_compared", holds + fails}});
+  json st = paired_statistics(d, Claimed::positive, seed);
+  const std::string v = st["verdict"];
+  return claim(
+      "the circular planner declares the narrow gate impassable at high speed, while the "
+      "clothoid planner passes it",
+      std::move(rows), {{"passes", std::move(st)}}, v, static_cast<int>(d.size()));
+}
+
+std::string brief_p(double p) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", p);
+  return b;
+}
+
+json family_outcomes(const std::vector<CompareRun>& runs) {
+  std::map<Family, std::array<int, 3>> count;  // runs, successes, collisions
+  for (const CompareRun& r : runs) {
+    auto& c = count[r.family];
+    ++c[0];
+    c[1] += r.metrics.completed && !r.metrics.collision;
+    c[2] += r.metrics.collision;
+  }
+  json out = json::array();
+  for (const auto& [family, c] : count) {
+    const Interval w = wilson_interval(c[1], c[0]);
+    out.push_back({{"family", to_string(family)},
+                   {"n", c[0]},
+                   {"successes", c[1]},
+                   {"success_rate", static_cast<double>(c[1]) / c[0]},
+                   {"success_wilson_95", {w.lo, w.hi}},
+                   {"collision_rate", static_cast<double>(c[2]) / c[0]},
+                   {"stop_rate", static_cast<double>(c[0] - c[1] - c[2]) / c[0]}});
+  }
+  return out;
 }
 
 }  // namespace
 
-json check_claims(const std::vector<CompareRun>& runs) {
+json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed) {
   Pairs by;
   for (const CompareRun& r : runs) by[r.scenario][r.family] = &r;
-  return json::array({claim_lateral_distance(by), claim_smoothness(by), claim_narrow_gate(by)});
+  return json::array(
+      {claim_lateral_distance(by, seed), claim_smoothness(by, seed), claim_narrow_gate(by, seed)});
 }
 
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
@@ -306,21 +361,41 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
         m.fallback_cycles, m.latency_p50_us);
     md += line;
   }
-  const json claims = check_claims(runs);
+  const json claims = check_claims(runs, base.seed);
+  const json outcomes = family_outcomes(runs);
   md +=
       "\nLSD: the smallest lateral security distance while passing an obstacle. Latency: planning "
       "only, per cycle "
       "(timing fields vary run to run).\n\n### The paper's claims\n\n";
-  for (const json& c : claims)
+  for (const json& c : claims) {
     md += "- **" + c["verdict"].get<std::string>() + "**: " + c["claim"].get<std::string>() + " (" +
           std::to_string(c["scenarios_compared"].get<int>()) +
-          " scenario(s) compared; figures in compare.json)\n";
+          " paired scenario(s); figures in compare.json)\n";
+    for (const auto& [metric, st] : c["statistics"].items())
+      md += "  - " + metric + ": " + st["verdict"].get<std::string>() + ", " +
+            st["reason"].get<std::string>() + "; sign test p = " + brief_p(st["sign_test_p"]) +
+            "\n";
+  }
+  md +=
+      "\n### Outcomes per family\n\nSuccess: completed (goal reached or end of the road) without "
+      "collision; the interval is Wilson's, 95 %.\n\n| family | n | successes | success rate | "
+      "95 % interval | collision rate | stop rate |\n|---|---:|---:|---:|---|---:|---:|\n";
+  for (const json& f : outcomes) {
+    std::snprintf(
+        line, sizeof line, "| %s | %d | %d | %.1f %% | [%.1f, %.1f] %% | %.1f %% | %.1f %% |\n",
+        f["family"].get<std::string>().c_str(), f["n"].get<int>(), f["successes"].get<int>(),
+        100 * f["success_rate"].get<double>(), 100 * f["success_wilson_95"][0].get<double>(),
+        100 * f["success_wilson_95"][1].get<double>(), 100 * f["collision_rate"].get<double>(),
+        100 * f["stop_rate"].get<double>());
+    md += line;
+  }
   if (!errors.empty()) {
     md += "\n### Files that did not load (" + std::to_string(errors.size()) + ")\n\n";
     for (const std::string& e : errors) md += "- " + e + "\n";
   }
   json out = {{"provenance", provenance(threads, base.seed, sim_config_json(base))},
               {"runs", table},
+              {"families", outcomes},
               {"claims", claims},
               {"load_errors", errors}};
   if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();

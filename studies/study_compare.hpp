@@ -26,8 +26,10 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
                                        const ScenarioLoad& data_root, int threads,
                                        std::vector<std::string>* errors = nullptr);
 
-// The three claims of the paper, each with its figures and a verdict.
-nlohmann::json check_claims(const std::vector<CompareRun>& runs);
+// The three claims of the paper, each with its figures, the paired statistics of its metrics
+// (clothoid − circular on the comparable scenarios, statistics.hpp) and the verdict their
+// bootstrap interval gives; `seed` seeds the bootstrap.
+nlohmann::json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed = 1);
 
 // Writes DIR/compare.{json,csv,md}; returns the markdown.
 // `errors`: the files that did not load, listed in compare.json ("load_errors") and the markdown.

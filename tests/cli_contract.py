@@ -216,15 +216,19 @@ c = json.load(open(os.path.join(cmp_dir, "compare.json")))
 check(len(c["runs"]) == 4 and len(c["claims"]) == 3, "compare: 2 scenarios x 2 families, 3 claims")
 check(all(k in c["provenance"] for k in ["git_sha", "build_type", "compiler", "cpu", "threads", "seed", "config"]), "provenance")
 check(run("compare", "--scenarios", tmp + "/nothing_here").returncode == 2, "compare: bad list")
-# In a batch one bad file is reported (exit 2) and the others still run.
+# In a batch one bad file is reported and the others still run (exit 0); all bad: exit 2, no output.
 bad_cmp = os.path.join(tmp, "bad_in_batch.json")
 open(bad_cmp, "w").write('{"name": 3}')
 cmp2 = os.path.join(tmp, "cmp2")
 r = run("compare", "--scenarios", short + "," + bad_cmp, "--families", "clothoid", "--out", cmp2)
 c2 = json.load(open(os.path.join(cmp2, "compare.json")))
-check(r.returncode == 2 and "bad_in_batch.json" in r.stderr and len(c2["runs"]) == 1
+check(r.returncode == 0 and "bad_in_batch.json" in r.stderr and len(c2["runs"]) == 1
       and len(c2["load_errors"]) == 1 and "bad_in_batch.json" in c2["load_errors"][0],
       f"compare: a bad file in a batch is reported and the rest run: {r.stderr}")
+cmp3 = os.path.join(tmp, "cmp3")
+r = run("compare", "--scenarios", bad_cmp, "--families", "clothoid", "--out", cmp3)
+check(r.returncode == 2 and "bad_in_batch.json" in r.stderr and not os.path.exists(cmp3),
+      f"compare: every file bad is an error, with no output: {r.stderr}")
 tdir = os.path.join(tmp, "tune")
 targs = ["tune", "--train", short, "--test", short, "--params", "a0,a2,Lc", "--algorithm", "LN_BOBYQA", "--out", tdir]
 r = run(*targs, "--budget", "4")

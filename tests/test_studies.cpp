@@ -1,5 +1,6 @@
 // The study drivers: the claim checks on either side of each threshold, the objective's
 // determinism, a short tune that improves on its start, and resume.
+#include <cmath>
 #include <fstream>
 
 #include "scenario_gen.hpp"
@@ -30,51 +31,101 @@ std::string verdict(const nlohmann::json& claims, int k) {
   return claims[k]["verdict"].get<std::string>();
 }
 
+// n scenarios "s0", "s1", …, each run by both families with the metrics `make` gives for scenario
+// i (a clothoid and a circular run).
+template <class Make>
+std::vector<CompareRun> paired_runs(int n, Make make, const std::string& prefix = "s") {
+  std::vector<CompareRun> runs;
+  for (int i = 0; i < n; ++i) {
+    const auto [c, r] = make(i);
+    runs.push_back({prefix + std::to_string(i), "", Family::clothoid, c});
+    runs.push_back({prefix + std::to_string(i), "", Family::circular, r});
+  }
+  return runs;
+}
+
+// The verdict comes from the bootstrap interval of the paired differences, and needs 30 pairs.
 TEST(Claims, LateralSecurityDistanceEitherSide) {
-  EXPECT_EQ(
-      verdict(check_claims({{"s", "", Family::clothoid, metrics(true, false, 1.0, 1, 1, 1, 0)},
-                            {"s", "", Family::circular, metrics(true, false, 1.1, 1, 1, 1, 0)}}),
-              0),
-      "holds");
-  EXPECT_EQ(
-      verdict(check_claims({{"s", "", Family::clothoid, metrics(true, false, 1.2, 1, 1, 1, 0)},
-                            {"s", "", Family::circular, metrics(true, false, 1.1, 1, 1, 1, 0)}}),
-              0),
-      "does not hold");
+  auto lsd = [](int n, double clothoid) {
+    return check_claims(paired_runs(n, [&](int i) {
+      const double jitter = 0.01 * (i % 7);
+      return std::pair{metrics(true, false, clothoid + jitter, 1, 1, 1, 0),
+                       metrics(true, false, 1.1 + jitter, 1, 1, 1, 0)};
+    }));
+  };
+  EXPECT_EQ(verdict(lsd(30, 1.0), 0), "holds");
+  EXPECT_EQ(verdict(lsd(30, 1.2), 0), "fails");
+  EXPECT_EQ(verdict(lsd(30, 1.1), 0), "undetermined");  // no difference
+  const nlohmann::json few = lsd(29, 1.0);              // clear, but too few pairs
+  EXPECT_EQ(verdict(few, 0), "undetermined");
+  const nlohmann::json& st = few[0]["statistics"]["lateral_security_distance"];
+  EXPECT_EQ(st["n"], 29);
+  EXPECT_NEAR(st["median_difference"].get<double>(), -0.1, 1e-12);
+  EXPECT_LT(st["interval_95"][1].get<double>(), 0.0);
+  EXPECT_NEAR(st["sign_test_p"].get<double>(), 2.0 / std::pow(2.0, 29), 1e-15);
   // A collision takes the scenario out of the comparison.
-  EXPECT_EQ(
-      verdict(check_claims({{"s", "", Family::clothoid, metrics(true, true, 0.5, 1, 1, 1, 0)},
-                            {"s", "", Family::circular, metrics(true, false, 1.1, 1, 1, 1, 0)}}),
-              0),
-      "undetermined");
+  const nlohmann::json hit = check_claims(paired_runs(30, [](int) {
+    return std::pair{metrics(true, true, 0.5, 1, 1, 1, 0), metrics(true, false, 1.1, 1, 1, 1, 0)};
+  }));
+  EXPECT_EQ(verdict(hit, 0), "undetermined");
+  EXPECT_EQ(hit[0]["scenarios_compared"], 0);
 }
 
 TEST(Claims, SmoothnessNeedsAllThree) {
   auto run = [](double sr, double ya, double ss) {
-    return check_claims({{"s", "", Family::clothoid, metrics(true, false, 1, sr, ya, ss, 0)},
-                         {"s", "", Family::circular, metrics(true, false, 1, 0.5, 0.5, 0.5, 0)}});
+    return check_claims(paired_runs(30, [&](int i) {
+      const double j = 0.001 * (i % 5);
+      return std::pair{metrics(true, false, 1, sr + j, ya + j, ss + j, 0),
+                       metrics(true, false, 1, 0.5 + j, 0.5 + j, 0.5 + j, 0)};
+    }));
   };
   EXPECT_EQ(verdict(run(0.4, 0.4, 0.4), 1), "holds");
-  EXPECT_EQ(verdict(run(0.6, 0.4, 0.4), 1), "does not hold");
-  EXPECT_EQ(verdict(run(0.4, 0.6, 0.4), 1), "does not hold");
-  EXPECT_EQ(verdict(run(0.4, 0.4, 0.6), 1), "does not hold");
-  // Equal on one metric is not smoother; identical on all three (neither steered) is no evidence.
-  EXPECT_EQ(verdict(run(0.5, 0.4, 0.4), 1), "does not hold");
+  EXPECT_EQ(verdict(run(0.6, 0.4, 0.4), 1), "fails");
+  EXPECT_EQ(verdict(run(0.4, 0.6, 0.4), 1), "fails");
+  EXPECT_EQ(verdict(run(0.4, 0.4, 0.6), 1), "fails");
+  // No difference on one metric leaves the claim open.
+  const nlohmann::json open = run(0.5, 0.4, 0.4);
+  EXPECT_EQ(verdict(open, 1), "undetermined");
+  EXPECT_EQ(open[1]["statistics"]["rms_steering_rate"]["verdict"], "undetermined");
+  EXPECT_EQ(open[1]["statistics"]["rms_yaw_accel"]["verdict"], "holds");
+  // Identical on all three (neither steered) is no evidence.
   const nlohmann::json same = run(0.5, 0.5, 0.5);
   EXPECT_EQ(same[1]["scenarios_compared"], 0);
   EXPECT_EQ(same[1]["figures"][0]["why_not_compared"], "identical motion: neither family steered");
 }
 
 TEST(Claims, NarrowGate) {
-  auto run = [](bool clothoid_completes, bool circular_completes) {
-    return check_claims({{"narrow_gate_15mps", "", Family::clothoid,
-                          metrics(clothoid_completes, false, 1, 1, 1, 1, 0)},
-                         {"narrow_gate_15mps", "", Family::circular,
-                          metrics(circular_completes, false, 1, 1, 1, 1, 50)}});
+  auto run = [](int n, bool clothoid_completes, bool circular_completes) {
+    return check_claims(paired_runs(
+        n,
+        [&](int) {
+          return std::pair{metrics(clothoid_completes, false, 1, 1, 1, 1, 0),
+                           metrics(circular_completes, false, 1, 1, 1, 1, 50)};
+        },
+        "narrow_gate_"));
   };
-  EXPECT_EQ(verdict(run(true, false), 2), "holds");
-  EXPECT_EQ(verdict(run(true, true), 2), "does not hold");
-  EXPECT_EQ(verdict(run(false, false), 2), "does not hold");
+  EXPECT_EQ(verdict(run(30, true, false), 2), "holds");
+  EXPECT_EQ(verdict(run(30, false, true), 2), "fails");
+  EXPECT_EQ(verdict(run(30, true, true), 2), "undetermined");  // both pass: no difference
+  EXPECT_EQ(verdict(run(2, true, false), 2), "undetermined");  // the two shipped gates: too few
+}
+
+TEST(Compare, OutcomesPerFamilyCarryTheirWilsonInterval) {
+  const auto dir = tentacles::testing::temp_dir("compare_outcomes");
+  const std::vector<CompareRun> runs = paired_runs(10, [](int i) {
+    return std::pair{metrics(i < 8, false, 1, 1, 1, 1, 0), metrics(true, i < 5, 1, 1, 1, 1, 0)};
+  });
+  write_comparison(dir, runs, SimConfig{}, 1);
+  nlohmann::json out;
+  std::ifstream(dir / "compare.json") >> out;
+  const nlohmann::json& f = out["families"];
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[0]["family"], "clothoid");
+  EXPECT_EQ(f[0]["successes"], 8);
+  EXPECT_NEAR(f[0]["success_wilson_95"][0].get<double>(), 0.49016, 1e-4);  // 8 of 10
+  EXPECT_NEAR(f[0]["stop_rate"].get<double>(), 0.2, 1e-12);
+  EXPECT_EQ(f[1]["successes"], 5);
+  EXPECT_NEAR(f[1]["collision_rate"].get<double>(), 0.5, 1e-12);
 }
 
 // A gate 3.6 m wide at 10 m/s: the paper's dc (1.88 m) makes a 3.76 m zone that does not fit, a
