@@ -19,7 +19,10 @@ Subcommand add_compare(CLI::App& app) {
   cmd->add_option("--scenarios", o->scenarios,
                   "a folder of scenario JSON files, or a comma-separated list")
       ->required();
-  cmd->add_option("--families", o->families, "comma-separated families")->capture_default_str();
+  cmd->add_option("--families", o->families,
+                  "comma-separated families, SHAPE or SHAPE/ZONE (circular/clothoid: circular "
+                  "arcs with the clothoid's dc; clothoid/circular: the reverse)")
+      ->capture_default_str();
   add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "runs in parallel (OpenMP)")->capture_default_str();

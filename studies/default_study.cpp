@@ -139,7 +139,7 @@ void predict_moving(const Context& c) {
   SimConfig pm = c.base;
   pm.prediction.enabled = true;
   const Paths moving = {c.scenario("oncoming_6mps"), c.scenario("crossing_6mps")};
-  const std::vector<Family> fams = {Family::clothoid, Family::circular};
+  const std::vector<FamilySpec> fams = {Family::clothoid, Family::circular};
   auto plain = run_comparison(moving, fams, c.base, c.study.data_root, 2);
   auto predicted = run_comparison(moving, fams, pm, c.study.data_root, 2);
   for (auto& r : predicted) r.scenario += " (predict_moving)";
@@ -175,7 +175,7 @@ void write_runs(const Context& c, const std::filesystem::path& file,
 void real_data(const Context& c) {
   const auto files =
       scenario_list(dataset_path("commonroad/scenarios", c.study.data_root).string());
-  const std::vector<Family> fams = {Family::clothoid, Family::circular, Family::vh2008};
+  const std::vector<FamilySpec> fams = {Family::clothoid, Family::circular, Family::vh2008};
   std::cout << "\n"
             << write_comparison(c.out("real") / "commonroad",
                                 run_comparison(files, fams, c.base, c.study.data_root, 2), c.base,
@@ -225,17 +225,20 @@ Paths commonroad_corpus(const Context& c) {
 // The closed loop per family on the race tracks and on the CommonRoad corpus (REPORT.md's
 // closed-loop section reads both with compare/).
 void closed_loop(const Context& c) {
-  const std::vector<Family> fams = {Family::clothoid, Family::circular, Family::vh2008};
+  const std::vector<FamilySpec> fams = {Family::clothoid, Family::circular, Family::vh2008};
   const Paths laps = lap_scenarios(c);
   write_comparison(c.out("closed_loop") / "tracks",
                    run_comparison(laps, fams, c.base, c.study.data_root, 2), c.base, 2);
+  // The corpus also runs the shape × zone ablation: which of the two carries each claim.
+  std::vector<FamilySpec> ablation = fams;
+  ablation.insert(ablation.end(), {{Family::circular, "clothoid"}, {Family::clothoid, "circular"}});
   std::vector<std::string> errors;
   const auto corpus =
-      run_comparison(commonroad_corpus(c), fams, c.base, c.study.data_root, 2, &errors);
+      run_comparison(commonroad_corpus(c), ablation, c.base, c.study.data_root, 2, &errors);
   write_comparison(c.out("closed_loop") / "commonroad_corpus", corpus, c.base, 2, errors);
-  std::cout << "\nClosed loop: " << laps.size() << " track laps and " << corpus.size() / fams.size()
-            << " CommonRoad scenarios per family (" << errors.size()
-            << " file(s) did not load), in closed_loop/\n";
+  std::cout << "\nClosed loop: " << laps.size() << " track laps and "
+            << corpus.size() / ablation.size() << " CommonRoad scenarios per family ("
+            << errors.size() << " file(s) did not load), in closed_loop/\n";
 }
 
 }  // namespace

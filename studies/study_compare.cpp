@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <type_traits>
 
@@ -73,20 +74,33 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
   return out;
 }
 
-std::vector<Family> family_list(const std::string& arg) {
-  std::vector<Family> out;
+std::string FamilySpec::label() const {
+  return zone == "own" ? to_string(shape) : to_string(shape) + "/" + zone;
+}
+
+FamilySpec parse_family_spec(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return {parse_family(text)};
+  const std::string zone = text.substr(slash + 1);
+  if (zone != "clothoid" && zone != "circular")
+    throw InputError("family '" + text + "': the zone after '/' must be clothoid or circular");
+  return {parse_family(text.substr(0, slash)), zone};
+}
+
+std::vector<FamilySpec> family_list(const std::string& arg) {
+  std::vector<FamilySpec> out;
   std::stringstream ss(arg);
   std::string item;
   while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(parse_family(item));
+    if (!item.empty()) out.push_back(parse_family_spec(item));
   if (out.empty()) throw InputError("families = '" + arg + "' names no family");
   return out;
 }
 
 std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& files,
-                                       const std::vector<Family>& families, const SimConfig& base,
-                                       const ScenarioLoad& data_root, int threads,
-                                       std::vector<std::string>* errors) {
+                                       const std::vector<FamilySpec>& families,
+                                       const SimConfig& base, const ScenarioLoad& data_root,
+                                       int threads, std::vector<std::string>* errors) {
   // Load (and validate) every scenario first.
   std::vector<Scenario> scenarios;
   std::vector<SimConfig> configs;
@@ -105,12 +119,13 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
   }
   std::vector<CompareRun> runs;
   for (std::size_t s = 0; s < scenarios.size(); ++s)
-    for (const Family fam : families) runs.push_back({scenarios[s].name, loaded[s], fam, {}});
+    for (const FamilySpec& fam : families) runs.push_back({scenarios[s].name, loaded[s], fam, {}});
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::size_t s = i / families.size();
     Job j{&scenarios[s], configs[s]};
-    j.config.family = runs[i].family;
+    j.config.family = runs[i].family.shape;
+    if (runs[i].family.zone != "own") j.config.fan.zone = runs[i].family.zone;
     j.config.engine.threads = 1;
     j.config.snapshot_every = 0;
     jobs.push_back(std::move(j));
@@ -128,7 +143,7 @@ double lsd_min(const RunMetrics& m) {
 
 // One compare.csv row: the scenario, the family and every metric with a CSV column.
 std::string csv_row(const CompareRun& r) {
-  std::string row = r.scenario + "," + to_string(r.family);
+  std::string row = r.scenario + "," + r.family.label();
   char cell[64];
   auto put = [&](const char* format, auto v) {
     std::snprintf(cell, sizeof cell, format, v);
@@ -148,14 +163,20 @@ json num(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-// Runs by scenario, then family.
-using Pairs = std::map<std::string, std::map<Family, const CompareRun*>>;
+// Runs by scenario, then family label.
+using Pairs = std::map<std::string, std::map<std::string, const CompareRun*>>;
 
-// The clothoid and the circular run of a scenario (null where missing).
-std::pair<const CompareRun*, const CompareRun*> pair_of(const Pairs& by, const std::string& s) {
+// The two families a claim compares, by label: the paper's clothoid against circular, or an
+// ablation pair.
+struct Duel {
+  std::string first{"clothoid"}, second{"circular"};
+};
+
+// The first and the second family's run of a scenario (null where missing).
+std::pair<const CompareRun*, const CompareRun*> pair_of(const Pairs& by, const std::string& s,
+                                                        const Duel& p) {
   const auto& m = by.at(s);
-  return {m.count(Family::clothoid) ? m.at(Family::clothoid) : nullptr,
-          m.count(Family::circular) ? m.at(Family::circular) : nullptr};
+  return {m.count(p.first) ? m.at(p.first) : nullptr, m.count(p.second) ? m.at(p.second) : nullptr};
 }
 
 // The paired differences d (clothoid − circular) of one metric, summarised, with the verdict
@@ -184,11 +205,11 @@ json claim(const std::string& text, json rows, json statistics, const std::strin
 }
 
 // Smaller lateral security distance, collision-free: where both passed an obstacle.
-json claim_lateral_distance(const Pairs& by, std::uint64_t seed) {
+json claim_lateral_distance(const Pairs& by, const Duel& p, std::uint64_t seed) {
   json rows = json::array();
   std::vector<double> d;
   for (const auto& [s, m] : by) {
-    const auto [c, r] = pair_of(by, s);
+    const auto [c, r] = pair_of(by, s, p);
     if (!c || !r) continue;
     const double lc = lsd_min(c->metrics), lr = lsd_min(r->metrics);
     const bool comparable =
@@ -219,7 +240,7 @@ json claim_lateral_distance(const Pairs& by, std::uint64_t seed) {
 
 // Smoother motion: where both completed without collision and at least one steered. Each
 // metric has its own paired statistics; the claim holds only if all three do.
-json claim_smoothness(const Pairs& by, std::uint64_t seed) {
+json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
   static const std::vector<std::pair<const char*, double RunMetrics::*>> kMetrics = {
       {"rms_steering_rate", &RunMetrics::rms_steering_rate},
       {"rms_yaw_accel", &RunMetrics::rms_yaw_accel},
@@ -227,7 +248,7 @@ json claim_smoothness(const Pairs& by, std::uint64_t seed) {
   json rows = json::array();
   std::vector<std::vector<double>> d(kMetrics.size());
   for (const auto& [s, m] : by) {
-    const auto [c, r] = pair_of(by, s);
+    const auto [c, r] = pair_of(by, s, p);
     if (!c || !r) continue;
     if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision &&
           !r->metrics.collision))
@@ -262,12 +283,12 @@ json claim_smoothness(const Pairs& by, std::uint64_t seed) {
 
 // The narrow gate at high speed: circular declares it impassable, clothoid passes. Per gate
 // scenario d = [clothoid passes] − [circular passes], 1 where the claim's picture holds.
-json claim_narrow_gate(const Pairs& by, std::uint64_t seed) {
+json claim_narrow_gate(const Pairs& by, const Duel& p, std::uint64_t seed) {
   json rows = json::array();
   std::vector<double> d;
   for (const auto& [s, m] : by) {
     if (s.find("narrow_gate") == std::string::npos) continue;
-    const auto [c, r] = pair_of(by, s);
+    const auto [c, r] = pair_of(by, s, p);
     if (!c || !r) continue;
     const bool clothoid_passes = c->metrics.completed && !c->metrics.collision;
     const bool circular_refuses =
@@ -295,9 +316,13 @@ std::string brief_p(double p) {
 }
 
 json family_outcomes(const std::vector<CompareRun>& runs) {
-  std::map<Family, std::array<int, 3>> count;  // runs, successes, collisions
+  std::vector<std::pair<std::string, std::array<int, 3>>> count;  // runs, successes, collisions
   for (const CompareRun& r : runs) {
-    auto& c = count[r.family];
+    const std::string family = r.family.label();
+    auto it =
+        std::find_if(count.begin(), count.end(), [&](const auto& e) { return e.first == family; });
+    if (it == count.end()) it = count.insert(count.end(), {family, {0, 0, 0}});
+    auto& c = it->second;
     ++c[0];
     c[1] += r.metrics.completed && !r.metrics.collision;
     c[2] += r.metrics.collision;
@@ -305,7 +330,7 @@ json family_outcomes(const std::vector<CompareRun>& runs) {
   json out = json::array();
   for (const auto& [family, c] : count) {
     const Interval w = wilson_interval(c[1], c[0]);
-    out.push_back({{"family", to_string(family)},
+    out.push_back({{"family", family},
                    {"n", c[0]},
                    {"successes", c[1]},
                    {"success_rate", static_cast<double>(c[1]) / c[0]},
@@ -318,11 +343,51 @@ json family_outcomes(const std::vector<CompareRun>& runs) {
 
 }  // namespace
 
+// The claims for one pair of families.
+std::vector<json> claims_for(const Pairs& by, const Duel& p, std::uint64_t seed) {
+  return {claim_lateral_distance(by, p, seed), claim_smoothness(by, p, seed),
+          claim_narrow_gate(by, p, seed)};
+}
+
+// Which factor carries claim k: the shape if it holds with the zone fixed at either rule, the
+// zone if it holds with the shape fixed at either; both, or neither.
+json ablation(const Pairs& by, std::size_t k, std::uint64_t seed) {
+  static const std::vector<std::pair<std::string, Duel>> kPairs = {
+      {"shape, clothoid zone", {"clothoid", "circular/clothoid"}},
+      {"shape, circular zone", {"clothoid/circular", "circular"}},
+      {"zone, clothoid shape", {"clothoid", "clothoid/circular"}},
+      {"zone, circular shape", {"circular/clothoid", "circular"}}};
+  json out = json::object(), pairs = json::array();
+  int shape = 0, zone = 0;
+  for (const auto& [factor, duel] : kPairs) {
+    const json c = claims_for(by, duel, seed)[k];
+    pairs.push_back({{"factor", factor},
+                     {"first", duel.first},
+                     {"second", duel.second},
+                     {"verdict", c["verdict"]},
+                     {"scenarios_compared", c["scenarios_compared"]},
+                     {"statistics", c["statistics"]}});
+    (factor.rfind("shape", 0) == 0 ? shape : zone) += c["verdict"] == "holds";
+  }
+  out["pairs"] = pairs;
+  out["carried_by"] = shape == 2 && zone == 2 ? "both"
+                      : shape == 2            ? "shape"
+                      : zone == 2             ? "zone"
+                                              : "neither factor alone";
+  return out;
+}
+
 json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed) {
   Pairs by;
-  for (const CompareRun& r : runs) by[r.scenario][r.family] = &r;
-  return json::array(
-      {claim_lateral_distance(by, seed), claim_smoothness(by, seed), claim_narrow_gate(by, seed)});
+  std::set<std::string> labels;
+  for (const CompareRun& r : runs) {
+    by[r.scenario][r.family.label()] = &r;
+    labels.insert(r.family.label());
+  }
+  std::vector<json> claims = claims_for(by, Duel{}, seed);
+  if (labels.count("circular/clothoid") && labels.count("clothoid/circular"))
+    for (std::size_t k = 0; k < claims.size(); ++k) claims[k]["ablation"] = ablation(by, k, seed);
+  return json(claims);
 }
 
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
@@ -345,7 +410,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     json j = metrics_json(m);
     j["scenario"] = r.scenario;
     j["file"] = r.file;
-    j["family"] = to_string(r.family);
+    j["family"] = r.family.label();
     j.erase("real_time_factor");  // wall_seconds stays: a timing field, like the latencies
     table.push_back(j);
     csv += csv_row(r);
@@ -355,7 +420,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     std::snprintf(
         line, sizeof line,
         "| %s | %s | %s | %.1f | %.2f | %s | %.2f | %.4f | %.4f | %.4f | %d | %.0f |\n",
-        r.scenario.c_str(), to_string(r.family).c_str(), outcome.c_str(), m.time, m.min_clearance,
+        r.scenario.c_str(), r.family.label().c_str(), outcome.c_str(), m.time, m.min_clearance,
         std::isfinite(lsd_min(m)) ? (std::to_string(lsd_min(m)).substr(0, 5)).c_str() : "–",
         m.rms_lateral_error, m.rms_steering_rate, m.rms_yaw_accel, m.max_sideslip,
         m.fallback_cycles, m.latency_p50_us);
@@ -375,6 +440,12 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
       md += "  - " + metric + ": " + st["verdict"].get<std::string>() + ", " +
             st["reason"].get<std::string>() + "; sign test p = " + brief_p(st["sign_test_p"]) +
             "\n";
+    if (!c.contains("ablation")) continue;
+    md += "  - ablation, carried by: " + c["ablation"]["carried_by"].get<std::string>() + "\n";
+    for (const json& a : c["ablation"]["pairs"])
+      md += "    - " + a["factor"].get<std::string>() + " (" + a["first"].get<std::string>() +
+            " against " + a["second"].get<std::string>() + "): " + a["verdict"].get<std::string>() +
+            ", " + std::to_string(a["scenarios_compared"].get<int>()) + " pairs\n";
   }
   md +=
       "\n### Outcomes per family\n\nSuccess: completed (goal reached or end of the road) without "

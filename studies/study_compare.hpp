@@ -12,9 +12,21 @@
 
 namespace tentacles::studies {
 
+// A compared family: the tentacles' shape, and whose dc rule classifies them (FanParams::zone).
+// Written "SHAPE" or "SHAPE/ZONE": circular/clothoid is circular arcs classified with the
+// clothoid's dc(v), clothoid/circular clothoids with the circular fan's 2 × width.
+struct FamilySpec {
+  FamilySpec(Family s, std::string z = "own") : shape(s), zone(std::move(z)) {}
+  Family shape;
+  std::string zone;
+  std::string label() const;  // "clothoid", "circular/clothoid", ...
+  bool operator<(const FamilySpec& o) const { return label() < o.label(); }
+};
+FamilySpec parse_family_spec(const std::string& text);  // throws InputError, naming the text
+
 struct CompareRun {
   std::string scenario, file;
-  Family family;
+  FamilySpec family;
   RunMetrics metrics;
 };
 
@@ -22,13 +34,15 @@ struct CompareRun {
 // Every file is loaded first. Without `errors` a bad file stops the batch before any run; with
 // it, each bad file's message ("file: place: value") is recorded there and the rest run.
 std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>& scenarios,
-                                       const std::vector<Family>& families, const SimConfig& base,
-                                       const ScenarioLoad& data_root, int threads,
-                                       std::vector<std::string>* errors = nullptr);
+                                       const std::vector<FamilySpec>& families,
+                                       const SimConfig& base, const ScenarioLoad& data_root,
+                                       int threads, std::vector<std::string>* errors = nullptr);
 
 // The three claims of the paper, each with its figures, the paired statistics of its metrics
 // (clothoid − circular on the comparable scenarios, statistics.hpp) and the verdict their
-// bootstrap interval gives; `seed` seeds the bootstrap.
+// bootstrap interval gives; `seed` seeds the bootstrap. Where the runs hold the ablation families
+// (circular/clothoid, clothoid/circular), each claim also gets "ablation": its verdict for the
+// shape at either zone and for the zone with either shape, and the factor that carries it.
 nlohmann::json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed = 1);
 
 // Writes DIR/compare.{json,csv,md}; returns the markdown.
@@ -39,6 +53,6 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
 
 // Scenario files from a folder (sorted) or a comma-separated list.
 std::vector<std::filesystem::path> scenario_list(const std::string& arg);
-std::vector<Family> family_list(const std::string& arg);
+std::vector<FamilySpec> family_list(const std::string& arg);
 
 }  // namespace tentacles::studies

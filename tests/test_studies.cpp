@@ -6,6 +6,8 @@
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/fan.hpp"
 #include "tentacles/scenario_reader.hpp"
 #include "test_support.hpp"
 
@@ -108,6 +110,45 @@ TEST(Claims, NarrowGate) {
   EXPECT_EQ(verdict(run(30, false, true), 2), "fails");
   EXPECT_EQ(verdict(run(30, true, true), 2), "undetermined");  // both pass: no difference
   EXPECT_EQ(verdict(run(2, true, false), 2), "undetermined");  // the two shipped gates: too few
+}
+
+TEST(Compare, FamilySpecsNameAShapeAndAZone) {
+  EXPECT_EQ(parse_family_spec("circular/clothoid").label(), "circular/clothoid");
+  EXPECT_EQ(parse_family_spec("circular/clothoid").shape, Family::circular);
+  EXPECT_EQ(parse_family_spec("clothoid").zone, "own");
+  EXPECT_THROW(parse_family_spec("clothoid/square"), InputError);
+  EXPECT_THROW(parse_family_spec("spline/clothoid"), InputError);
+  // The zone swaps only dc: circular arcs with the clothoid's dc(v), and the reverse.
+  FanParams p;
+  const Fan own = make_fan(Family::circular, p, 8.0, 0.0);
+  p.zone = "clothoid";
+  const Fan swapped = make_fan(Family::circular, p, 8.0, 0.0);
+  EXPECT_DOUBLE_EQ(swapped.dc, clothoid_dc(8.0));
+  EXPECT_EQ(swapped.tentacles.size(), own.tentacles.size());
+  EXPECT_EQ(swapped.tentacles.back().kappa0, own.tentacles.back().kappa0);
+  p.zone = "circular";
+  EXPECT_DOUBLE_EQ(make_fan(Family::clothoid, p, 8.0, 0.0).dc, own.dc);
+}
+
+// The ablation says which factor carries a claim: here the lateral distance shrinks with the
+// clothoid's zone, whatever the shape.
+TEST(Compare, TheAblationNamesTheFactorThatCarriesAClaim) {
+  std::vector<CompareRun> runs;
+  for (int i = 0; i < 30; ++i) {
+    const std::string s = "s" + std::to_string(i);
+    const double j = 0.01 * (i % 3);
+    runs.push_back({s, "", {Family::clothoid}, metrics(true, false, 1.0 + j, 1, 1, 1, 0)});
+    runs.push_back(
+        {s, "", {Family::circular, "clothoid"}, metrics(true, false, 1.0 + j, 1, 1, 1, 0)});
+    runs.push_back(
+        {s, "", {Family::clothoid, "circular"}, metrics(true, false, 1.5 + j, 1, 1, 1, 0)});
+    runs.push_back({s, "", {Family::circular}, metrics(true, false, 1.5 + j, 1, 1, 1, 0)});
+  }
+  const nlohmann::json claims = check_claims(runs);
+  EXPECT_EQ(verdict(claims, 0), "holds");
+  EXPECT_EQ(claims[0]["ablation"]["carried_by"], "zone");
+  EXPECT_EQ(claims[0]["ablation"]["pairs"][0]["verdict"], "undetermined");  // shape: no effect
+  EXPECT_EQ(claims[0]["ablation"]["pairs"][2]["verdict"], "holds");
 }
 
 TEST(Compare, OutcomesPerFamilyCarryTheirWilsonInterval) {

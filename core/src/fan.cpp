@@ -51,6 +51,8 @@ const FieldTable<FanParams>& fan_fields() {
        field("speed_max", &P::speed_max, "m/s", "higher speeds are refused", R::positive()),
        field("dc_scale", &P::dc_scale, "", "multiplies every family's dc", R::range(0.1, 10.0)),
        field("lc_scale", &P::lc_scale, "", "multiplies Lc(v)", R::range(0.1, 10.0)),
+       field("zone", &P::zone, "", "own | clothoid | circular: whose dc rule classifies",
+             R::one_of({"own", "clothoid", "circular"})),
        field("vh_speed_sets", &P::vh_speed_sets, "", "vh2008 speed sets", R::range(2, 1e9)),
        field("vh_count", &P::vh_count, "", "vh2008 arcs per set, odd", R::range(3, 10001)),
        field("vh_speed_start", &P::vh_speed_start, "m/s", "vh2008 speed of set 0",
@@ -211,6 +213,8 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
       break;
     }
   }
+  if (p.zone == "clothoid") fan.dc = p.dc_scale * clothoid_dc(speed);
+  if (p.zone == "circular") fan.dc = p.dc_scale * p.circular_dc_factor * p.vehicle_width;
   return fan;
 }
 

@@ -195,7 +195,24 @@ def closed_loop_section(cl, w):
         errs = cl["corpus"].get("load_errors", [])
         if errs:
             w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
+        claims_with_statistics(cl["corpus"]["claims"], w)
     w("")
+
+
+def claims_with_statistics(claims, w):
+    """Each claim's verdict from the paired statistics (clothoid - circular), and the ablation."""
+    w("\nThe paper's claims on the corpus, judged from the paired differences clothoid − circular "
+      "(median, bootstrap 95 % interval, sign test; `holds` needs the interval to exclude 0 as "
+      "claimed and n ≥ 30):\n")
+    for cl in claims:
+        w(f"- **{cl['verdict']}**: {cl['claim']} ({cl['scenarios_compared']} pairs).")
+        for metric, st in cl.get("statistics", {}).items():
+            w(f"  - {metric}: {st['verdict']}, {st['reason']}; sign test p = {st['sign_test_p']:.3g}.")
+        ab = cl.get("ablation")
+        if ab:
+            w(f"  - Ablation (shape × zone), carried by: **{ab['carried_by']}**. " + "; ".join(
+                f"{a['factor']} ({a['first']} against {a['second']}): {a['verdict']}, "
+                f"{a['scenarios_compared']} pairs" for a in ab["pairs"]) + ".")
 
 
 def main(results):

@@ -32,6 +32,10 @@ struct FanParams {
   double speed_max{30.0};              // [m/s] speeds above are refused as input errors
   double dc_scale{1.0};                // multiplies every family's dc (tuning; 1 = the paper's)
   double lc_scale{1.0};                // multiplies Lc(v) (tuning; 1 = the paper's eq. 6)
+  // Whose dc rule classifies the tentacles: "own" (the family's), "clothoid" (dc(v) of §II-C) or
+  // "circular" (circular_dc_factor × width). The circular baseline differs from the clothoid
+  // fan in shape and in zone at once; swapping the zone separates the two (the ablation).
+  std::string zone{"own"};
 
   // von Hundelshausen 2008 speed sets, as restated in NOTES.md (not verified against the original).
   int vh_speed_sets{16};
