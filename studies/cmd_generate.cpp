@@ -1,6 +1,8 @@
 // tentacles generate: seeded scenarios for the studies: obstacles on a real race track, or a
 // random winding road with obstacles.
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <random>
@@ -15,13 +17,42 @@
 
 namespace tentacles::cli {
 
+namespace {
+
+struct Options {
+  std::string track, out, data_root;
+  int obstacles{8}, count{0};
+  std::uint64_t seed{1};
+  double speed{10.0}, duration{0.0};
+};
+
+// generate --count N: N roads of a suite, each file named by the seed and its index and recording
+// its generator arguments and drawn difficulty.
+int write_suite(const Options& o) {
+  if (o.count < 0 || o.count > 100000) fail_value("count", o.count, "must be in [1, 100000]");
+  if (!o.track.empty()) throw InputError("--count writes a road suite; it takes no --track");
+  if (o.out.empty()) throw InputError("--count needs --out, the folder to write the suite into");
+  std::filesystem::create_directories(o.out);
+  for (int i = 0; i < o.count; ++i) {
+    const studies::RoadDifficulty d = studies::road_difficulty(o.seed, i);
+    char name[64];
+    std::snprintf(name, sizeof name, "road_s%llu_%04d", static_cast<unsigned long long>(o.seed), i);
+    const Scenario sc = studies::suite_road_scenario(d, name);
+    const nlohmann::json generator = {{"generator", "road_suite"},
+                                      {"seed", o.seed},
+                                      {"count", o.count},
+                                      {"index", i},
+                                      {"difficulty", studies::to_json(d)}};
+    write_file_atomic(std::filesystem::path(o.out) / (std::string(name) + ".json"),
+                      studies::generated_scenario_json(sc, generator).dump(1) + "\n");
+  }
+  std::cout << "generate: wrote " << o.count << " roads to " << o.out << "\n";
+  return 0;
+}
+
+}  // namespace
+
 Subcommand add_generate(CLI::App& app) {
-  struct Options {
-    std::string track, out, data_root;
-    int obstacles{8};
-    std::uint64_t seed{1};
-    double speed{10.0}, duration{0.0};
-  };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "generate", "Write a seeded scenario: obstacles on a race track, or a random road");
@@ -34,13 +65,17 @@ Subcommand add_generate(CLI::App& app) {
   cmd->add_option("--speed", o->speed, "initial and target speed [m/s]")->capture_default_str();
   cmd->add_option("--duration", o->duration,
                   "[s]; default: a lap at half the speed, or the road at the speed plus 50 %");
-  cmd->add_option("--out", o->out, "output file (default: stdout)");
+  cmd->add_option("--count", o->count,
+                  "write a road suite: this many roads, difficulty spread by --seed, into the "
+                  "folder --out");
+  cmd->add_option("--out", o->out, "output file (default: stdout); with --count, a folder");
   cmd->add_option("--data-root", o->data_root, "datasets folder");
   return {cmd, [o] {
             if (o->obstacles < 0 || o->obstacles > 10000)
               fail_value("obstacles", o->obstacles, "must be in [0, 10000]");
             require_range("speed", o->speed, 0.5, 30.0);
             require_non_negative("duration", o->duration);
+            if (o->count != 0) return write_suite(*o);
             Scenario sc;
             std::string track_ref;
             if (!o->track.empty()) {

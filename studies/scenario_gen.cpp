@@ -13,9 +13,9 @@ namespace tentacles::studies {
 
 namespace {
 
-// Obstacles at seeded arc positions (none in the first 60 m), offsets within the road less a
-// 2.5 m margin on each side so that a car can pass, radii 0.5-1.2 m.
-void place_obstacles(Scenario& sc, int count, std::uint64_t seed) {
+// Obstacles at seeded arc positions (none in the first 60 m), offsets within the road less
+// `margin` [m] on each side so that a car can pass, radii 0.5-1.2 m.
+void place_obstacles(Scenario& sc, int count, std::uint64_t seed, double margin = 2.5) {
   const Road& road = sc.world.road;
   std::vector<double> s{0.0};
   for (std::size_t i = 1; i < road.centerline.size(); ++i)
@@ -36,7 +36,7 @@ void place_obstacles(Scenario& sc, int count, std::uint64_t seed) {
     const double wl = road.width_left[i], wr = road.width_right[i];
     Obstacle o;
     o.radius = 0.5 + 0.7 * u(rng);
-    const double lo = -(wr - 2.5), hi = wl - 2.5;
+    const double lo = -(wr - margin), hi = wl - margin;
     const double off = hi > lo ? lo + (hi - lo) * u(rng) : 0.0;
     o.center = a + t * (b - a) + off * normal;
     sc.world.obstacles.push_back(o);
@@ -62,26 +62,77 @@ void finish(Scenario& sc, int start, double speed, double duration, double laps_
   sc.reference_closed = r.closed;
 }
 
+// A 620 m road of the given half-width whose heading wanders by seeded steps of up to `turn`
+// [rad] every 10 m.
+Road wandering_road(std::mt19937_64& rng, double turn, double half_width) {
+  Road road;
+  std::uniform_real_distribution<double> step(-turn, turn);
+  Vec2 p(-20, 0);
+  double heading = 0.0;
+  for (int i = 0; i < 63; ++i) {
+    road.centerline.push_back(p);
+    if (i > 2) heading = std::clamp(heading + step(rng), -0.8, 0.8);
+    p += 10.0 * Vec2(std::cos(heading), std::sin(heading));
+  }
+  road.width_left.assign(road.centerline.size(), half_width);
+  road.width_right.assign(road.centerline.size(), half_width);
+  return road;
+}
+
 }  // namespace
 
 Scenario random_road_scenario(std::uint64_t seed, int obstacles, double speed, double duration) {
   Scenario sc;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> turn(-0.12, 0.12);
-  Vec2 p(-20, 0);
-  double heading = 0.0;
-  for (int i = 0; i < 63; ++i) {
-    sc.world.road.centerline.push_back(p);
-    if (i > 2) heading = std::clamp(heading + turn(rng), -0.8, 0.8);
-    p += 10.0 * Vec2(std::cos(heading), std::sin(heading));
-  }
-  const std::size_t n = sc.world.road.centerline.size();
-  sc.world.road.width_left.assign(n, 5.25);
-  sc.world.road.width_right.assign(n, 5.25);
+  sc.world.road = wandering_road(rng, 0.12, 5.25);
   sc.name = "random_road_seed" + std::to_string(seed);
   sc.world.has_road = true;
   place_obstacles(sc, obstacles, seed);
   finish(sc, 2, speed, duration, 1.0 / 1.5);
+  return sc;
+}
+
+RoadDifficulty road_difficulty(std::uint64_t seed, int index) {
+  std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(index));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  RoadDifficulty d;
+  d.turn = 0.03 + 0.17 * u(rng);
+  d.half_width = 2.6 + (5.25 - 2.6) * u(rng);
+  d.pass_margin = 1.6 + 1.4 * u(rng);
+  d.obstacles = static_cast<int>(std::floor(17.0 * u(rng)));
+  d.moving_share = u(rng) < 0.3 ? 0.25 + 0.5 * u(rng) : 0.0;
+  d.speed = 4.0 + 11.0 * u(rng);
+  d.seed = rng();
+  return d;
+}
+
+nlohmann::json to_json(const RoadDifficulty& d) {
+  return {{"turn", d.turn},
+          {"half_width", d.half_width},
+          {"pass_margin", d.pass_margin},
+          {"obstacles", d.obstacles},
+          {"moving_share", d.moving_share},
+          {"speed", d.speed},
+          {"seed", d.seed}};
+}
+
+Scenario suite_road_scenario(const RoadDifficulty& d, const std::string& name) {
+  Scenario sc;
+  std::mt19937_64 rng(d.seed);
+  sc.world.road = wandering_road(rng, d.turn, d.half_width);
+  sc.name = name;
+  sc.world.has_road = true;
+  // A narrow road leaves no room beside an obstacle for the usual margin: keep what fits.
+  place_obstacles(sc, d.obstacles, d.seed, std::min(d.pass_margin, d.half_width - 0.6));
+  // A share of them drive along the road, either way, at 1-4 m/s.
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (Obstacle& o : sc.world.obstacles) {
+    if (u(rng) >= d.moving_share) continue;
+    const Polyline::Projection near = Polyline{sc.world.road.centerline}.project(o.center);
+    const double v = (1.0 + 3.0 * u(rng)) * (u(rng) < 0.5 ? -1.0 : 1.0);
+    o.velocity = v * Vec2(std::cos(near.heading), std::sin(near.heading));
+  }
+  finish(sc, 2, d.speed, 0.0, 1.0 / 1.5);
   return sc;
 }
 

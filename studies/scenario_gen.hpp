@@ -13,6 +13,22 @@ namespace tentacles::studies {
 // A 620 m three-lane road whose heading wanders by seeded steps, with `obstacles` seeded circles.
 Scenario random_road_scenario(std::uint64_t seed, int obstacles, double speed,
                               double duration = 0.0);
+// One road of a generated suite: its difficulty drawn from the suite's seed and its index, spread
+// over curvature, road width, the room beside obstacles, their number, the share that move, and
+// the target speed (4-15 m/s).
+struct RoadDifficulty {
+  double turn{0.12};        // [rad] largest heading step every 10 m
+  double half_width{5.25};  // [m] each side of the centerline
+  double pass_margin{2.5};  // [m] obstacles keep this much room to the road edge, each side
+  int obstacles{8};
+  double moving_share{0.0};  // [-] of the obstacles, drive along the road at 1-4 m/s
+  double speed{10.0};        // [m/s] initial and target speed
+  std::uint64_t seed{1};     // the road's own seed (shape, obstacles)
+};
+RoadDifficulty road_difficulty(std::uint64_t seed, int index);
+nlohmann::json to_json(const RoadDifficulty& d);
+Scenario suite_road_scenario(const RoadDifficulty& d, const std::string& name);
+
 // A closed road from a TUMFTM CSV with `obstacles` seeded circles.
 Scenario track_scenario(const std::filesystem::path& csv, const std::string& name, int obstacles,
                         std::uint64_t seed, double speed, double duration = 0.0);

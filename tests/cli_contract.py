@@ -209,6 +209,21 @@ check(json.loads(r2.stdout) == json.load(open(gen)), "generate is deterministic 
 check(json.load(open(gen))["provenance"]["config"] == {"generator": "random_road", "track": "", "obstacles": 3, "seed": 5,
                                                        "speed": 10.0, "duration": 0.0}, "generate records its provenance")
 check(run("generate", "--track", "racetracks/tracks/NoSuchTrack.csv").returncode == 2, "generate: missing track")
+# generate --count writes a reproducible road suite; each file records its generator arguments.
+suite_a, suite_b = os.path.join(tmp, "suite_a"), os.path.join(tmp, "suite_b")
+check(run("generate", "--count", "6", "--seed", "4", "--out", suite_a).returncode == 0, "generate --count")
+run("generate", "--count", "6", "--seed", "4", "--out", suite_b)
+names = sorted(os.listdir(suite_a))
+check(len(names) == 6 and names == sorted(os.listdir(suite_b))
+      and all(open(os.path.join(suite_a, n)).read() == open(os.path.join(suite_b, n)).read() for n in names),
+      "generate --count is reproducible for a seed")
+g0 = json.load(open(os.path.join(suite_a, names[0])))["provenance"]["config"]
+check(g0["generator"] == "road_suite" and g0["seed"] == 4 and g0["index"] == 0 and "speed" in g0["difficulty"]
+      and 4.0 <= g0["difficulty"]["speed"] <= 15.0, f"a suite file records its generator: {g0}")
+speeds = {json.load(open(os.path.join(suite_a, n)))["target_speed"] for n in names}
+check(len(speeds) == 6, "the suite's roads differ in difficulty")
+r = run("generate", "--count", "3")
+check(r.returncode == 2 and "--out" in r.stderr and not r.stdout, f"generate --count without --out: {r.stderr}")
 cmp_dir = os.path.join(tmp, "cmp")
 r = run("compare", "--scenarios", short + "," + gen, "--families", "clothoid,circular", "--out", cmp_dir)
 check(r.returncode == 0, f"compare: {r.stderr}")
