@@ -12,6 +12,7 @@ add_library(tentacles_studies STATIC
   mpi_runs.cpp
   default_study.cpp
   statistics.cpp
+  suites.cpp
 )
 target_include_directories(tentacles_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacles_studies PUBLIC tentacles::core NLopt::nlopt PRIVATE tentacles_warnings)

@@ -10,15 +10,15 @@ namespace tentacles::cli {
 
 Subcommand add_compare(CLI::App& app) {
   struct Options {
-    std::string scenarios, families{"clothoid,circular,vh2008"}, out{"results/compare"};
+    std::string scenarios, suite, families{"clothoid,circular,vh2008"}, out{"results/compare"};
     int jobs{2};
     SimOptions sim;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("compare", "Compare tentacle families on a set of scenarios");
   cmd->add_option("--scenarios", o->scenarios,
-                  "a folder of scenario JSON files, or a comma-separated list")
-      ->required();
+                  "a folder of scenario JSON files, or a comma-separated list");
+  cmd->add_option("--suite", o->suite, "a named suite instead: paper, tracks, roads, commonroad");
   cmd->add_option("--families", o->families,
                   "comma-separated families, SHAPE or SHAPE/ZONE (circular/clothoid: circular "
                   "arcs with the clothoid's dc; clothoid/circular: the reverse)")
@@ -33,7 +33,7 @@ Subcommand add_compare(CLI::App& app) {
               throw InputError("jobs = " + std::to_string(o->jobs) + " must be in [1, 64]");
             SimConfig base = make_config(o->sim);
             apply_cli_overrides(o->sim, base);
-            const auto files = studies::scenario_list(o->scenarios);
+            const auto files = scenario_set(o->scenarios, o->suite, o->sim, o->out);
             const auto families = studies::family_list(o->families);
             // A bad file is reported once and the batch goes on (listed in compare.json); only
             // when every file fails is the batch an error, with no output.

@@ -5,6 +5,8 @@
 
 #include "commands.hpp"
 #include "run_output.hpp"
+#include "study_compare.hpp"
+#include "suites.hpp"
 #include "tentacles/commonroad.hpp"
 #include "tentacles/commonroad_solution.hpp"
 #include "tentacles/error.hpp"
@@ -47,6 +49,16 @@ void add_params_option(CLI::App& cmd, std::string& file) {
   cmd.add_option("--params", file,
                  "params file: JSON override sections (fan, planner, vehicle, ...) applied on top "
                  "of each scenario's own; tune writes one as best_params.json");
+}
+
+std::vector<std::filesystem::path> scenario_set(const std::string& scenarios,
+                                                const std::string& suite, const SimOptions& o,
+                                                const std::string& out) {
+  if (scenarios.empty() == suite.empty())
+    throw InputError("give either --scenarios or --suite (paper, tracks, roads, commonroad)");
+  if (!suite.empty())
+    return studies::suite_files(suite, o.data_root, std::filesystem::path(out) / "suite");
+  return studies::scenario_list(scenarios);
 }
 
 ScenarioLoad scenario_load(const SimOptions& o) {

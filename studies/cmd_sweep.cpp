@@ -11,7 +11,7 @@ namespace tentacles::cli {
 
 Subcommand add_sweep(CLI::App& app) {
   struct Options {
-    std::string param, range, param2, range2, scenarios, out{"results/sweep"};
+    std::string param, range, param2, range2, scenarios, suite, out{"results/sweep"};
     int jobs{2};
     bool no_plots{false};
     SimOptions sim;
@@ -22,8 +22,8 @@ Subcommand add_sweep(CLI::App& app) {
   cmd->add_option("--range", o->range, "LO:HI:N")->required();
   cmd->add_option("--param2", o->param2, "a second parameter (2-D sweep)");
   cmd->add_option("--range2", o->range2, "LO:HI:N of the second parameter");
-  cmd->add_option("--scenarios", o->scenarios, "a folder, a .txt list or a comma-separated list")
-      ->required();
+  cmd->add_option("--scenarios", o->scenarios, "a folder, a .txt list or a comma-separated list");
+  cmd->add_option("--suite", o->suite, "a named suite instead: paper, tracks, roads, commonroad");
   cmd->add_option("--jobs", o->jobs, "scenario runs in parallel")->capture_default_str();
   add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
@@ -44,8 +44,8 @@ Subcommand add_sweep(CLI::App& app) {
           throw InputError("jobs = " + std::to_string(o->jobs) + " must be in [1, 64]");
         SimConfig base = make_config(o->sim);
         apply_cli_overrides(o->sim, base);
-        std::cout << studies::run_sweep(axes, studies::scenario_list(o->scenarios), base,
-                                        scenario_load(o->sim), o->jobs, o->out, !o->no_plots);
+        std::cout << studies::run_sweep(axes, scenario_set(o->scenarios, o->suite, o->sim, o->out),
+                                        base, scenario_load(o->sim), o->jobs, o->out, !o->no_plots);
         return 0;
       }};
 }

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
+#include <string>
+#include <vector>
 
 #include "tentacles/fan.hpp"
 #include "tentacles/scenario_reader.hpp"
@@ -39,6 +42,11 @@ void add_params_option(CLI::App& cmd, std::string& file);
 // The data root and the params file, read and checked.
 ScenarioLoad scenario_load(const SimOptions& o);
 void apply_cli_overrides(const SimOptions& o, SimConfig& c);
+// The scenario files of --scenarios or of --suite NAME (exactly one of the two is given); a
+// generated suite is written under OUT/suite/.
+std::vector<std::filesystem::path> scenario_set(const std::string& scenarios,
+                                                const std::string& suite, const SimOptions& o,
+                                                const std::string& out);
 
 // One flag per fan parameter (e.g. --wheelbase, --lateral-accel-max), shared by every command
 // that builds fans.

@@ -22,6 +22,7 @@
 #include "study_fans.hpp"
 #include "study_sweep.hpp"
 #include "study_tune.hpp"
+#include "suites.hpp"
 #include "tentacles/commonroad_solution.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/data_root.hpp"
@@ -33,8 +34,6 @@
 namespace tentacles::studies {
 
 namespace {
-
-using Paths = std::vector<std::filesystem::path>;
 
 // What every step shares.
 struct Context {
@@ -187,38 +186,10 @@ void real_data(const Context& c) {
 // `tentacles generate` arguments recorded in each file).
 Paths lap_scenarios(const Context& c) {
   Paths out;
-  const std::filesystem::path dir = dataset_path("racetracks/tracks", c.study.data_root);
-  std::vector<std::filesystem::path> tracks;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".csv") tracks.push_back(e.path());
-  std::sort(tracks.begin(), tracks.end());
-  for (const auto& csv : tracks) {
-    const std::string name = csv.stem().string(), ref = "racetracks/tracks/" + name + ".csv";
-    const std::filesystem::path f = c.out("closed_loop") / "tracks" / (name + ".json");
-    const Scenario sc = track_scenario(csv, name, 12, 7, 15.0, 0.0);
-    write_file_atomic(f, generated_scenario_json(sc,
-                                                 {{"generator", "track"},
-                                                  {"track", ref},
-                                                  {"obstacles", 12},
-                                                  {"seed", 7},
-                                                  {"speed", 15.0},
-                                                  {"duration", 0.0}},
-                                                 ref)
-                                 .dump(1) +
-                             "\n");
-    out.push_back(f);
+  for (const auto& csv : track_csvs(c.study.data_root)) {
+    out.push_back(c.out("closed_loop") / "tracks" / (csv.stem().string() + ".json"));
+    write_track_lap(csv, 7, csv.stem().string(), out.back());
   }
-  return out;
-}
-
-// Every .xml under the data root's commonroad/ (the shipped five and the corpus); a file that
-// does not load is recorded in the comparison and the rest run.
-Paths commonroad_corpus(const Context& c) {
-  Paths out;
-  const std::filesystem::path root = dataset_path("commonroad", c.study.data_root);
-  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
-    if (e.path().extension() == ".xml") out.push_back(e.path());
-  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -233,8 +204,8 @@ void closed_loop(const Context& c) {
   std::vector<FamilySpec> ablation = fams;
   ablation.insert(ablation.end(), {{Family::circular, "clothoid"}, {Family::clothoid, "circular"}});
   std::vector<std::string> errors;
-  const auto corpus =
-      run_comparison(commonroad_corpus(c), ablation, c.base, c.study.data_root, 2, &errors);
+  const auto corpus = run_comparison(commonroad_files(c.study.data_root), ablation, c.base,
+                                     c.study.data_root, 2, &errors);
   write_comparison(c.out("closed_loop") / "commonroad_corpus", corpus, c.base, 2, errors);
   std::cout << "\nClosed loop: " << laps.size() << " track laps and "
             << corpus.size() / ablation.size() << " CommonRoad scenarios per family ("

@@ -1,0 +1,34 @@
+// Named scenario sets (--suite NAME), so that a comparison, a sweep or a default study speaks of
+// "the tracks" or "the CommonRoad corpus" rather than of a list of files:
+//   paper       the shipped scenarios (datasets/scenarios/);
+//   tracks      the 25 TUMFTM tracks × 4 obstacle seeds, one lap each, target 15 m/s;
+//   roads       200 generated roads spread over difficulty (generate --count);
+//   commonroad  every CommonRoad .xml under the data root's commonroad/.
+// Generated suites are written into a folder; each file records its generator arguments.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tentacles::studies {
+
+using Paths = std::vector<std::filesystem::path>;
+
+// The suite's scenario files, sorted; generated ones are written under `dir`/NAME/. Throws
+// InputError for an unknown name or a missing dataset.
+Paths suite_files(const std::string& name, const std::string& data_root,
+                  const std::filesystem::path& dir);
+
+// One lap of a TUMFTM track with 12 seeded obstacles at 15 m/s, written to `file` (the tracks
+// suite and the default study's closed loop).
+void write_track_lap(const std::filesystem::path& csv, std::uint64_t seed, const std::string& name,
+                     const std::filesystem::path& file);
+
+// The TUMFTM track CSVs of the data root, sorted.
+Paths track_csvs(const std::string& data_root);
+// Every CommonRoad .xml under the data root's commonroad/, sorted.
+Paths commonroad_files(const std::string& data_root);
+
+}  // namespace tentacles::studies
