@@ -242,11 +242,8 @@ c2 = json.load(open(os.path.join(cmp2, "compare.json")))
 check(r.returncode == 0 and "bad_in_batch.json" in r.stderr and len(c2["runs"]) == 1
       and len(c2["load_errors"]) == 1 and "bad_in_batch.json" in c2["load_errors"][0],
       f"compare: a bad file in a batch is reported and the rest run: {r.stderr}")
-# --suite NAME names a scenario set; exactly one of --scenarios and --suite.
-r = run("compare", "--suite", "paper", "--families", "clothoid", "--out", os.path.join(tmp, "cmp_paper"))
-shipped = len([f for f in os.listdir(os.path.join(SRC, "datasets", "scenarios")) if f.endswith(".json")])
-check(r.returncode == 0 and len(json.load(open(os.path.join(tmp, "cmp_paper", "compare.json")))["runs"]) == shipped,
-      f"compare --suite paper runs every shipped scenario: {r.stderr}")
+# --suite NAME names a scenario set (resolution tested in test_studies.cpp: running the whole
+# paper suite here would take minutes under the sanitizers); exactly one of --scenarios and --suite.
 r = run("compare", "--suite", "nope", "--out", os.path.join(tmp, "cmp_nope"))
 check(r.returncode == 2 and "nope" in r.stderr and not os.path.exists(os.path.join(tmp, "cmp_nope", "compare.json")),
       "compare: an unknown suite")

@@ -1,11 +1,13 @@
 // The study drivers: the claim checks on either side of each threshold, the objective's
 // determinism, a short tune that improves on its start, and resume.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
+#include "suites.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/fan.hpp"
 #include "tentacles/scenario_reader.hpp"
@@ -149,6 +151,19 @@ TEST(Compare, TheAblationNamesTheFactorThatCarriesAClaim) {
   EXPECT_EQ(claims[0]["ablation"]["carried_by"], "zone");
   EXPECT_EQ(claims[0]["ablation"]["pairs"][0]["verdict"], "undetermined");  // shape: no effect
   EXPECT_EQ(claims[0]["ablation"]["pairs"][2]["verdict"], "holds");
+}
+
+TEST(Suites, PaperIsTheShippedScenariosAndAnUnknownNameIsRefused) {
+  const std::filesystem::path shipped =
+      std::filesystem::path(TENTACLES_TEST_SOURCE_DIR) / "datasets" / "scenarios";
+  std::size_t count = 0;
+  for (const auto& e : std::filesystem::directory_iterator(shipped))
+    count += e.path().extension() == ".json";
+  const auto dir = tentacles::testing::temp_dir("suites");
+  const auto files = suite_files("paper", "", dir);
+  EXPECT_EQ(files.size(), count);
+  EXPECT_TRUE(std::is_sorted(files.begin(), files.end()));
+  EXPECT_THROW(suite_files("nope", "", dir), InputError);
 }
 
 TEST(Compare, OutcomesPerFamilyCarryTheirWilsonInterval) {
