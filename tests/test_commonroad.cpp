@@ -160,16 +160,22 @@ TEST(CommonRoad, TimeOnlyGoalIsReachedByLastingUntilIt) {
 }
 
 // Loading a CommonRoad file predicts its traffic (constant velocity, from the present only) and
-// reads the route's speed limit from its MAX_SPEED signs; a params file can still turn it off.
+// reads the speed limits of the route's lanelets from their MAX_SPEED signs, as zones of the
+// reference; a params file can still turn the prediction off.
 TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
   SimConfig cfg;
   const Scenario s = load_scenario(scenario_dir() / "FRA_Anglet-1_1_T-1.xml", cfg);
   EXPECT_TRUE(cfg.prediction.enabled);
   EXPECT_EQ(cfg.prediction.model, "constant_velocity");
   EXPECT_EQ(cfg.prediction.gate, "reach");
-  ASSERT_TRUE(std::isfinite(s.speed_limit)) << "the route has 274 (MAX_SPEED) signs";
-  EXPECT_GT(s.speed_limit, 5.0);
-  EXPECT_LT(s.speed_limit, 40.0);
+  ASSERT_FALSE(s.speed_zones.empty()) << "the route has 274 (MAX_SPEED) signs";
+  EXPECT_EQ(s.speed_limit, INFINITY) << "the goal has no speed interval";
+  for (const SpeedZone& z : s.speed_zones) {
+    EXPECT_GT(z.limit, 5.0);
+    EXPECT_LT(z.limit, 40.0);
+    EXPECT_LE(z.s_start, z.s_end);
+    EXPECT_GE(z.s_start, 0.0);
+  }
   ScenarioLoad off;
   off.params = nlohmann::json::parse(R"({"prediction": {"enabled": false}})");
   off.params_file = "off.json";

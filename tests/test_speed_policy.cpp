@@ -12,40 +12,82 @@
 namespace tentacles {
 namespace {
 
-TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
-  SpeedPolicyParams p;
-  p.lateral_accel_max = 3.0;
+Decision one_tentacle() {
   Decision d;
   d.selected = 0;
   d.records.resize(1);
-  TrackedPath straight;
-  straight.kappa = {0.0, 0.0};
-  straight.s = {0.0, 10.0};
+  return d;
+}
+
+TrackedPath straight_path() {
+  TrackedPath p;
+  p.kappa = {0.0, 0.0};
+  p.s = {0.0, 10.0};
+  return p;
+}
+
+TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
+  SpeedPolicyParams p;
+  p.lateral_accel_max = 3.0;
+  Decision d = one_tentacle();
+  const TrackedPath straight = straight_path();
   const ReferencePath line{{{-10, 0}, {200, 0}}};
-  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0).speed,
+  EXPECT_EQ(adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0).speed,
             8.0);                              // nothing limits
   d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = sqrt(2·2·9) = 6
-  SpeedCommand c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0);
+  SpeedCommand c = adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 6.0);
   EXPECT_EQ(c.reason, SpeedReason::stop);
   TrackedPath bend;
   bend.kappa = {0.0, 0.12};  // v_curve = sqrt(3/0.12) = 5
   bend.s = {0.0, 10.0};
-  c = adaptive_speed(p, 8.0, INFINITY, d, bend, line, 8.0, 3.0);
+  c = adaptive_speed(p, {8.0, INFINITY}, d, bend, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 5.0);
   EXPECT_EQ(c.reason, SpeedReason::curve);
   d.records[0].obstacle_distance = 2.1;  // almost nothing free, but the tentacle is navigable
-  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0);
+  c = adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0);
   EXPECT_EQ(c.speed, p.creep_speed);
   EXPECT_EQ(c.reason, SpeedReason::creep);
   d.records[0].obstacle_distance = 2.0 + 6.0;  // v_follow = 6/1.5 = 4 < v_stop = sqrt(24)
-  c = adaptive_speed(p, 8.0, INFINITY, d, straight, line, 8.0, 3.0);
+  c = adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 4.0);
   EXPECT_EQ(c.reason, SpeedReason::follow);
   d.records[0].obstacle_distance.reset();
-  c = adaptive_speed(p, 8.0, 5.5, d, straight, line, 8.0, 3.0);  // a speed limit
+  c = adaptive_speed(p, {8.0, 5.5}, d, straight, line, 8.0, 3.0);  // a speed limit
   EXPECT_DOUBLE_EQ(c.speed, 5.5);
   EXPECT_EQ(c.reason, SpeedReason::limit);
+}
+
+TEST(SpeedPolicy, AClosingCarLiftsTheComfortBoundsButNotTheLimitsOrObstacles) {
+  SpeedPolicyParams p;  // rear_horizon 6 s
+  // A car at 9 m/s, 3 m behind: the command is at least 9 − 3/6 = 8.5 m/s.
+  EXPECT_DOUBLE_EQ(rear_floor(p, 9.0, 3.0), 8.5);
+  EXPECT_EQ(rear_floor(p, 0.0, 3.0), 0.0);  // none closing
+  Decision d = one_tentacle();
+  const TrackedPath straight = straight_path();
+  const ReferencePath line{{{-10, 0}, {200, 0}}};
+  SpeedCommand c = adaptive_speed(p, {6.0, INFINITY, 8.5}, d, straight, line, 6.0, 3.0);
+  EXPECT_DOUBLE_EQ(c.speed, 8.5);  // above the target
+  EXPECT_EQ(c.reason, SpeedReason::rear);
+  c = adaptive_speed(p, {6.0, 7.0, 8.5}, d, straight, line, 6.0, 3.0);
+  EXPECT_EQ(c.reason, SpeedReason::limit);     // never above the limit
+  d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = 6
+  c = adaptive_speed(p, {6.0, INFINITY, 8.5}, d, straight, line, 6.0, 3.0);
+  EXPECT_DOUBLE_EQ(c.speed, 6.0);  // nor faster than it can stop for what is ahead
+  EXPECT_EQ(c.reason, SpeedReason::stop);
+  // After a speed search the floor lifts the speed found, within the limit.
+  EXPECT_EQ(searched_speed({4.0, INFINITY, 0.0}).reason, SpeedReason::search);
+  EXPECT_DOUBLE_EQ(searched_speed({4.0, INFINITY, 8.5}).speed, 8.5);
+  EXPECT_DOUBLE_EQ(searched_speed({4.0, 7.0, 8.5}).speed, 7.0);
+}
+
+TEST(SpeedPolicy, ALimitZoneAheadIsEnteredAtItsLimit) {
+  SpeedPolicyParams p;  // comfort_decel 2
+  const std::vector<SpeedZone> zones{{100.0, 150.0, 4.0}};
+  EXPECT_DOUBLE_EQ(zone_limit(p, zones, 120.0), 4.0);                           // inside
+  EXPECT_DOUBLE_EQ(zone_limit(p, zones, 100.0 - 9.0), std::sqrt(16.0 + 36.0));  // 9 m before
+  EXPECT_EQ(zone_limit(p, zones, 150.5), INFINITY);                             // past it
+  EXPECT_EQ(zone_limit(p, {}, 0.0), INFINITY);
 }
 
 TEST(SpeedPolicy, ATentacleWithinTheFansLimitDoesNotSlowTheCar) {
@@ -57,7 +99,7 @@ TEST(SpeedPolicy, ATentacleWithinTheFansLimitDoesNotSlowTheCar) {
   TrackedPath sharpest;  // κmax(4 m/s) = 3/16
   sharpest.s = {0.0, 10.0};
   sharpest.kappa = {0.0, 3.0 / 16.0};
-  const SpeedCommand c = adaptive_speed(p, 6.0, INFINITY, d, sharpest, line, 4.0, 3.0);
+  const SpeedCommand c = adaptive_speed(p, {6.0, INFINITY}, d, sharpest, line, 4.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 4.0);  // it holds 4 m/s on it, and does not speed up
   EXPECT_EQ(c.reason, SpeedReason::curve);
 }
@@ -72,9 +114,11 @@ TEST(SpeedPolicy, OnlyTheTentacleWithinReachBoundsTheSpeed) {
   TrackedPath outer;
   outer.s = {0.0, 30.0, 31.0};
   outer.kappa = {0.0, 0.0, 0.2};
-  EXPECT_EQ(adaptive_speed(p, 2.0, INFINITY, d, outer, line, 2.0, 3.0).reason, SpeedReason::target);
+  EXPECT_EQ(adaptive_speed(p, {2.0, INFINITY}, d, outer, line, 2.0, 3.0).reason,
+            SpeedReason::target);
   // At 8 m/s the reach is 16 + 16 = 32 m: the sharp end counts.
-  EXPECT_EQ(adaptive_speed(p, 8.0, INFINITY, d, outer, line, 8.0, 3.0).reason, SpeedReason::curve);
+  EXPECT_EQ(adaptive_speed(p, {8.0, INFINITY}, d, outer, line, 8.0, 3.0).reason,
+            SpeedReason::curve);
 }
 
 TEST(SpeedPolicy, ABendAheadLimitsTheSpeedByTheDistanceToIt) {

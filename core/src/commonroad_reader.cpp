@@ -216,6 +216,14 @@ void add_drivable_area(const LaneletNetwork& net, const CommonRoadOptions& opt, 
   }
 }
 
+// The least limit of the route (its zones and the goal's): what the target is raised to when the
+// goal has no area.
+double route_limit(const Scenario& sc) {
+  double v = sc.speed_limit;
+  for (const SpeedZone& z : sc.speed_zones) v = std::min(v, z.limit);
+  return v;
+}
+
 // The route distance to the goal over the middle of its time window, for a goal with an area;
 // otherwise the initial speed (capped by the goal's speed range for a goal without an area).
 double target_speed(const Scenario& sc, const GoalRegion& goal, CommonRoadInfo& info) {
@@ -233,23 +241,20 @@ double target_speed(const Scenario& sc, const GoalRegion& goal, CommonRoadInfo& 
     }
   }
   if (g.has_speed && g.speed_hi < v && g.areas.empty()) v = g.speed_hi;
-  if (g.areas.empty() && !g.has_speed && std::isfinite(sc.speed_limit) && sc.speed_limit > v) {
+  const double limit = route_limit(sc);
+  if (g.areas.empty() && !g.has_speed && std::isfinite(limit) && limit > v) {
     // No place to reach: keep up with the traffic, which drives near the limit; the recording
     // does not react, and a car much slower than it is rear-ended.
-    v = sc.speed_limit;
+    v = limit;
     info.notes.push_back("target speed " + show(std::round(v * 100) / 100) +
                          " m/s: the route's speed limit (the goal has no area)");
   }
   return v;
 }
 
-// The least speed limit on the route: MAX_SPEED signs (274 in Germany, R2-1 in the US; the value
-// in m/s) that a route lanelet refers to, and the goal's speed interval, which a car arriving
-// faster would miss. INFINITY when neither bounds it.
-double speed_limit(const Reader& r, const pugi::xml_node& root,
-                   const std::map<long, pugi::xml_node>& lanelets, const GoalRegion& goal,
-                   CommonRoadInfo& info) {
-  std::map<long, double> limits;  // sign id -> limit [m/s]
+// The MAX_SPEED signs (274 in Germany, R2-1 in the US; the value in m/s) by sign id.
+std::map<long, double> sign_limits(const Reader& r, const pugi::xml_node& root) {
+  std::map<long, double> limits;
   for (const pugi::xml_node& sign : root.children("trafficSign"))
     for (const pugi::xml_node& e : sign.children("trafficSignElement")) {
       const std::string code = e.child("trafficSignID").text().as_string();
@@ -259,33 +264,49 @@ double speed_limit(const Reader& r, const pugi::xml_node& root,
       const long id = r.id(sign, "id");
       limits[id] = limits.count(id) ? std::min(limits[id], v) : v;
     }
-  double limit = INFINITY;
+  return limits;
+}
+
+// Each route lanelet that refers to a MAX_SPEED sign becomes a zone of the reference: a sign
+// binds on its own lanelets, not on the whole route (an urban file's 7 km/h sign on a side
+// street said nothing about the main road, and the car crawled there until traffic hit it).
+// Signs on no route lanelet do not bind the car.
+void speed_zones(const Reader& r, const pugi::xml_node& root,
+                 const std::map<long, pugi::xml_node>& lanelets, const LaneletNetwork& net,
+                 Scenario& sc, CommonRoadInfo& info) {
+  const std::map<long, double> limits = sign_limits(r, root);
+  const Polyline ref(sc.reference.points);
+  double least = INFINITY;
   for (const long l : info.route) {
     const auto node = lanelets.find(l);
     if (node == lanelets.end()) continue;
-    for (const pugi::xml_node& ref : node->second.children("trafficSignRef")) {
-      const auto it = limits.find(ref.attribute("ref").as_llong());
+    double limit = INFINITY;
+    for (const pugi::xml_node& sign : node->second.children("trafficSignRef")) {
+      const auto it = limits.find(sign.attribute("ref").as_llong());
       if (it != limits.end()) limit = std::min(limit, it->second);
     }
+    const std::vector<Vec2>& c = net.at(l).center;
+    if (!std::isfinite(limit) || c.size() < 2) continue;
+    const double s0 = ref.project(c.front()).s, s1 = ref.project(c.back()).s;
+    sc.speed_zones.push_back({std::min(s0, s1), std::max(s0, s1), limit});
+    least = std::min(least, limit);
   }
-  if (std::isfinite(limit)) {
-    info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
-                         " m/s from the route's traffic signs");
-  } else if (!limits.empty()) {
-    // No sign on the route itself: the area's, the least of the file's limits.
-    for (const auto& [id, v] : limits) limit = std::min(limit, v);
-    info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
-                         " m/s from the scenario's traffic signs (none on the route)");
-  }
-  double goal_hi = -INFINITY;  // the goal is met in any one of its states
-  for (const GoalState& g : goal.any_of)
-    goal_hi = std::max(goal_hi, g.has_speed ? g.speed_hi : INFINITY);
-  if (goal_hi < limit) {
-    limit = goal_hi;
-    info.notes.push_back("speed limit " + show(std::round(limit * 100) / 100) +
+  if (std::isfinite(least))
+    info.notes.push_back(std::to_string(sc.speed_zones.size()) +
+                         " speed-limit zones from the route's traffic signs, the least " +
+                         show(std::round(least * 100) / 100) + " m/s");
+  else if (!limits.empty())
+    info.notes.push_back("speed-limit signs, but none on the route: the route is not limited");
+}
+
+// The goal's highest speed, which a car arriving faster would miss; INFINITY when it has none.
+double goal_speed_limit(const GoalRegion& goal, CommonRoadInfo& info) {
+  double hi = -INFINITY;  // the goal is met in any one of its states
+  for (const GoalState& g : goal.any_of) hi = std::max(hi, g.has_speed ? g.speed_hi : INFINITY);
+  if (std::isfinite(hi))
+    info.notes.push_back("speed limit " + show(std::round(hi * 100) / 100) +
                          " m/s: the goal's highest speed");
-  }
-  return limit;
+  return hi;
 }
 
 }  // namespace
@@ -337,7 +358,8 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   info->route = std::move(route.lanelets);
   sc.reference.points = std::move(route.reference);
   if (sc.reference.points.size() < 2) r.fail(pp, "gives a reference path of one point");
-  sc.speed_limit = speed_limit(r, root, lanelet_nodes, goal, *info);
+  speed_zones(r, root, lanelet_nodes, net, sc, *info);
+  sc.speed_limit = goal_speed_limit(goal, *info);
   sc.target_speed = target_speed(sc, goal, *info);
   sc.goal = std::move(goal);
   info->lanelets = std::move(net.lanelets);

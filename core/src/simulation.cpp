@@ -99,7 +99,8 @@ struct Cycle {
   Planner& planner;
   const ReferenceTracker& ref;
 
-  Plan run(std::size_t c, double t, const VehicleState& st, MetricsAccumulator& acc) {
+  // s [m]: the car's place along the reference.
+  Plan run(std::size_t c, double t, double s, const VehicleState& st, MetricsAccumulator& acc) {
     const Pose2 pose{st.x, st.y, st.psi};
     const double v = std::clamp(st.vx, 0.0, cfg.fan.speed_max);
     const double steer = std::clamp(st.steer, -cfg.fan.steer_max, cfg.fan.steer_max);
@@ -112,23 +113,35 @@ struct Cycle {
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";
     p.path = chosen_path(st, p.decision);
-    if (adaptive && p.decision.fallback) search(c, t, st, v, steer, region, local, acc, p);
+    double searched = INFINITY;  // the speed the search found navigable
+    if (adaptive && p.decision.fallback)
+      searched = search(c, t, st, v, steer, region, local, acc, p);
     p.brake = fallback_brake(p.decision, cfg.vehicle);
     if (!adaptive)
       p.speed = {sc.target_speed, SpeedReason::target};
     else if (p.decision.fallback)
       p.speed = {0.0, SpeedReason::fallback};
-    else if (!p.searched)
-      p.speed = adaptive_speed(cfg.speed, target(t, pose, v), sc.speed_limit, p.decision, p.path,
+    else if (p.searched)
+      p.speed = searched_speed(bounds(t, s, pose, v, searched));
+    else
+      p.speed = adaptive_speed(cfg.speed, bounds(t, s, pose, v, INFINITY), p.decision, p.path,
                                local, v, cfg.fan.lateral_accel_max);
     return p;
   }
 
-  // The scenario's target, raised to the speed of a faster car closing in from behind.
-  double target(double t, const Pose2& pose, double v) const {
-    if (cfg.speed.rear_range <= 0.0) return sc.target_speed;
-    const double flow = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
-    return std::max(sc.target_speed, std::min(flow, sc.speed_limit));
+  // The target (raised to the speed of a faster car closing in from behind, lowered to the
+  // speed searched), the limit at s and the floor that car sets.
+  SpeedBounds bounds(double t, double s, const Pose2& pose, double v, double searched) const {
+    SpeedBounds b;
+    b.limit = std::min(sc.speed_limit, zone_limit(cfg.speed, sc.speed_zones, s));
+    b.target = sc.target_speed;
+    if (cfg.speed.rear_range > 0.0) {
+      const Follower f = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
+      b.target = std::max(b.target, std::min(f.speed, b.limit));
+      b.rear = rear_floor(cfg.speed, f.speed, f.distance - 0.5 * cfg.vehicle.length);
+    }
+    b.target = std::min(b.target, searched);
+    return b;
   }
 
   // The packed ego grid at time t inside `region`, predicted obstacles added.
@@ -152,16 +165,17 @@ struct Cycle {
 
   // Nothing navigable at v: the lower speeds, highest first, down to the creep speed, on a grid
   // that holds every one of their reaches. The first navigable one is taken, and the speed
-  // command falls toward it; none leaves the fallback decision and its path (the paper's brake).
-  void search(std::size_t c, double t, const VehicleState& st, double v, double steer,
-              CellBox region, const ReferencePath& local, MetricsAccumulator& acc, Plan& p) {
+  // command falls toward it (the speed returned); none leaves the fallback decision and its path
+  // (the paper's brake) and returns INFINITY.
+  double search(std::size_t c, double t, const VehicleState& st, double v, double steer,
+                CellBox region, const ReferencePath& local, MetricsAccumulator& acc, Plan& p) {
     const Pose2 pose{st.x, st.y, st.psi};
     const SpeedPolicyParams& sp = cfg.speed;
     std::vector<double> speeds;
     for (double s = v - sp.search_step; s > sp.creep_speed + 1e-9; s -= sp.search_step)
       speeds.push_back(s);
     if (v > sp.creep_speed + 1e-9) speeds.push_back(sp.creep_speed);
-    if (speeds.empty()) return;
+    if (speeds.empty()) return INFINITY;
     for (const double s : speeds) region.include(planner.reach(s, steer));
     const BitGrid bits = grid(c, t, pose, region, v);  // the reach of the fastest: a superset
     for (const double s : speeds) {
@@ -169,10 +183,10 @@ struct Cycle {
       if (d.fallback) continue;
       p.decision = std::move(d);
       p.path = chosen_path(st, p.decision);
-      p.speed = {s, SpeedReason::search};
       p.searched = true;
-      return;
+      return s;
     }
+    return INFINITY;
   }
 
   // The decision's tentacle, fixed in the world frame at the car (from the fan planned last).
@@ -252,7 +266,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const double t = static_cast<double>(c) * clock.dt;
     const Pose2 pose{st.x, st.y, st.psi};
     if (c % static_cast<std::size_t>(clock.controls_per_plan) == 0) {  // 1, 2: sense, plan
-      plan = cycle.run(c, t, st, acc);
+      plan = cycle.run(c, t, ref.project({st.x, st.y}).s, st, acc);
       m.fallback_cycles += plan.decision.fallback;
       m.search_cycles += plan.searched;
       ++m.plan_cycles;

@@ -25,6 +25,10 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
        field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
        field("rear_range", &P::rear_range, "m",
              "a faster car this close behind raises the target to its speed", R::non_negative()),
+       field("rear_horizon", &P::rear_horizon, "s",
+             "the command keeps a closing car from closing the gap within this", R::positive()),
+       field("rear_accel", &P::rear_accel, "m/s^2", "the command's rise to that floor",
+             R::positive()),
        field("creep_speed", &P::creep_speed, "m/s", "the lowest speed searched; restarts",
              R::positive()),
        field("search_step", &P::search_step, "m/s", "between the speeds searched",
@@ -56,6 +60,8 @@ std::string to_string(SpeedReason r) {
       return "search";
     case SpeedReason::fallback:
       return "fallback";
+    case SpeedReason::rear:
+      return "rear";
   }
   return "?";
 }
@@ -88,13 +94,30 @@ double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, dou
   return limit;
 }
 
-SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double limit,
-                            const Decision& d, const TrackedPath& path,
-                            const ReferencePath& reference, double v, double tentacle_accel) {
-  SpeedCommand c{target, SpeedReason::target};
-  if (limit < c.speed) c = {limit, SpeedReason::limit};
+double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zones, double s) {
+  double v = INFINITY;
+  for (const SpeedZone& z : zones) {
+    if (s > z.s_end) continue;
+    const double ahead = std::max(0.0, z.s_start - s);
+    v = std::min(v, std::sqrt(z.limit * z.limit + 2.0 * p.comfort_decel * ahead));
+  }
+  return v;
+}
+
+double rear_floor(const SpeedPolicyParams& p, double speed, double gap) {
+  return speed > 0.0 ? speed - std::max(0.0, gap) / p.rear_horizon : 0.0;
+}
+
+SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, const Decision& d,
+                            const TrackedPath& path, const ReferencePath& reference, double v,
+                            double tentacle_accel) {
+  SpeedCommand c{b.target, SpeedReason::target};
   const double v_bend = reference_speed(p, reference, v);
   if (v_bend < c.speed) c = {v_bend, SpeedReason::curve};
+  // Recorded traffic does not react: slowing for comfort in front of a closing car gets the car
+  // hit. The floor lifts only the comfort bounds; the limit, grip and obstacles still bind.
+  if (b.rear > c.speed) c = {b.rear, SpeedReason::rear};
+  if (b.limit < c.speed) c = {b.limit, SpeedReason::limit};
   // The tentacle is re-planned every cycle: only the part the car reaches before it could stop
   // (plus the preview) bounds the speed, not the far end of an outer tentacle.
   const double reach = preview_reach(p, std::max(v, p.creep_speed));
@@ -114,7 +137,14 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double li
   }
   // The planner found this tentacle navigable: creeping along it is safe, and keeps a stopped
   // car from waiting for ever in front of what it can drive around.
-  if (c.speed < p.creep_speed && target >= p.creep_speed) c = {p.creep_speed, SpeedReason::creep};
+  if (c.speed < p.creep_speed && b.target >= p.creep_speed) c = {p.creep_speed, SpeedReason::creep};
+  return c;
+}
+
+SpeedCommand searched_speed(const SpeedBounds& b) {
+  SpeedCommand c{b.target, SpeedReason::search};
+  if (b.rear > c.speed) c = {b.rear, SpeedReason::rear};
+  if (b.limit < c.speed) c = {b.limit, SpeedReason::limit};
   return c;
 }
 
@@ -127,7 +157,8 @@ void SpeedProfile::step(const SpeedPolicyParams& p, const SpeedCommand& goal, do
   const double ease =
       std::min(0.5 * (std::sqrt(4.0 * jd * jd + 8.0 * p.jerk_max * std::abs(e)) - 2.0 * jd),
                std::abs(e) / dt);
-  const double wanted = std::clamp(std::copysign(ease, e), -p.comfort_decel, p.comfort_accel);
+  const double up = goal.reason == SpeedReason::rear ? p.rear_accel : p.comfort_accel;
+  const double wanted = std::clamp(std::copysign(ease, e), -p.comfort_decel, up);
   const bool obstacle = goal.reason == SpeedReason::stop || goal.reason == SpeedReason::follow ||
                         goal.reason == SpeedReason::search;
   const double jd_fall = obstacle ? INFINITY : jd;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tentacles/goal.hpp"
 #include "tentacles/reference_path.hpp"
@@ -16,6 +17,13 @@
 namespace tentacles {
 
 struct CommonRoadInfo;  // commonroad.hpp: lanelets, route and ids of an imported scenario
+
+// A stretch of the reference with a speed limit; the adaptive policy slows at its comfort
+// deceleration to enter it at the limit (speed_policy.hpp).
+struct SpeedZone {
+  double s_start{0.0}, s_end{0.0};  // [m] along the reference
+  double limit{INFINITY};           // [m/s]
+};
 
 struct Scenario {
   std::string name;
@@ -29,6 +37,8 @@ struct Scenario {
   // [m/s] the adaptive speed policy never commands more (CommonRoad: the route's MAX_SPEED
   // signs and the goal's speed interval); INFINITY: no limit.
   double speed_limit{INFINITY};
+  // Stretches of the reference with a lower limit (CommonRoad: a lanelet's MAX_SPEED sign).
+  std::vector<SpeedZone> speed_zones;
   double goal_distance{0.0};       // [m] along a closed road; 0: one lap
   std::optional<GoalRegion> goal;  // replaces "reach the end of the reference" when given
   // Set for imported CommonRoad files; the closed loop never reads it (format-specific measures

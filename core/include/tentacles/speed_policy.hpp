@@ -1,9 +1,9 @@
 // The longitudinal layer the closed loop adds around the paper's planner, the same for every
 // family. The paper fixes the path, not the speed: its runs hold a constant speed and brake only
 // in fallback ("constant", kept for reproducing them). "adaptive" commands
-// v = min(target, v_curve, v_stop, v_follow), at least the creep speed while a tentacle is
-// navigable, reached within comfort rates and jerk (SpeedProfile); where nothing is navigable at
-// the current speed the loop plans the lower speeds too and slows toward the highest one with a
+// v = min(target, v_curve, v_stop, v_follow, v_limit), lifted to keep a faster car behind off
+// (rear_floor), at least the creep speed while a tentacle is navigable, reached within comfort
+// rates and jerk (SpeedProfile); where nothing is navigable at the current speed the loop plans the lower speeds too and slows toward the highest one with a
 // navigable tentacle (simulation.cpp) before falling back to the paper's brake.
 #pragma once
 
@@ -11,6 +11,7 @@
 
 #include "tentacles/field_table.hpp"
 #include "tentacles/reference_path.hpp"
+#include "tentacles/scenario.hpp"
 #include "tentacles/select.hpp"
 #include "tentacles/tracking.hpp"
 
@@ -35,6 +36,13 @@ struct SpeedPolicyParams {
   // [m] a faster vehicle this close behind in the lane raises the target to its speed (up to the
   // limit): recorded traffic does not react, and rear-ends a car slower than the flow. 0: off.
   double rear_range{30.0};
+  // [s] such a car, at its present speed, should not close the gap to the car within this time:
+  // the command is at least its speed − gap/rear_horizon (rear_floor), above the target and the
+  // comfort bends, never above the limit, the tentacle's bend or an obstacle's stop.
+  double rear_horizon{6.0};
+  // [m/s²] how fast the command may rise to that floor, above comfort_accel (the vehicle's
+  // accel_max bounds it still).
+  double rear_accel{2.0};
   double creep_speed{1.0};   // [m/s] the lowest speed searched, and the least command on a
                              // navigable tentacle: a stopped car restarts at it
   double search_step{0.5};   // [m/s] between the speeds searched below the current one
@@ -46,7 +54,7 @@ const FieldTable<SpeedPolicyParams>& speed_fields();  // field_table.hpp
 void validate(const SpeedPolicyParams& p);
 
 // Why the command is what it is (the binding limit).
-enum class SpeedReason { target, curve, stop, follow, limit, creep, search, fallback };
+enum class SpeedReason { target, curve, stop, follow, limit, creep, search, fallback, rear };
 std::string to_string(SpeedReason r);
 
 struct SpeedCommand {
@@ -54,18 +62,34 @@ struct SpeedCommand {
   SpeedReason reason{SpeedReason::target};
 };
 
-// The adaptive command on a navigable decision: min(target, v_curve, v_stop, v_follow), at
-// least creep.
+// What bounds the adaptive command besides the decision [m/s].
+struct SpeedBounds {
+  double target{0.0};      // the scenario's target, or the speed the search found navigable
+  double limit{INFINITY};  // the legal limit here (the scenario's and its zones')
+  double rear{0.0};        // rear_floor: the least speed that keeps a closing car off
+};
+
+// [m/s] the least speed that keeps a car closing in from behind at `speed` [m/s], `gap` [m] off
+// the car's rear, from closing the gap within rear_horizon; 0 without one (speed 0).
+double rear_floor(const SpeedPolicyParams& p, double speed, double gap);
+
+// The adaptive command on a navigable decision: min(target, v_curve, v_stop, v_follow), lifted
+// to the rear floor over the target and the reference's bends, at least creep.
 // `path` is the chosen tentacle (its record gives the free length); `reference` the reference
 // around the car in its frame, whose bends ahead limit v_curve too; v [m/s] the current speed.
-// `limit` [m/s] is the scenario's speed limit (INFINITY: none). `tentacle_accel` [m/s²] is the
+// `tentacle_accel` [m/s²] is the
 // fan's amax, for which its tentacles at v are drawn (κ ≤ amax/v²): the chosen tentacle bounds
 // the speed by it, not by the lower lateral_accel_max. With the lower one every sharp tentacle
 // would slow the car, a slower fan is sharper still (κmax grows as 1/v²), and the car would
 // spiral down to the creep speed.
-SpeedCommand adaptive_speed(const SpeedPolicyParams& p, double target, double limit,
-                            const Decision& d, const TrackedPath& path,
-                            const ReferencePath& reference, double v, double tentacle_accel);
+SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, const Decision& d,
+                            const TrackedPath& path, const ReferencePath& reference, double v,
+                            double tentacle_accel);
+
+// The command after a speed search (b.target: the speed found navigable), lifted to the rear
+// floor and bounded by the limit. The searched tentacle's own free length and bends do not bind:
+// it was drawn for the lower speed, and the search is what slows the car toward it.
+SpeedCommand searched_speed(const SpeedBounds& b);
 
 // [m] how far ahead bends bound the speed: the braking distance at comfort deceleration plus
 // preview_time of driving at v [m/s].
@@ -77,6 +101,11 @@ double preview_reach(const SpeedPolicyParams& p, double v);
 // small kinks where lanelets join do not read as bends. INFINITY on a straight reference.
 double reference_speed(const SpeedPolicyParams& p, const ReferencePath& reference, double v);
 inline constexpr double kChord = 4.0;  // [m]
+
+// [m/s] the speed limit at arc length s [m] of the reference: a zone's limit inside it, and
+// before a zone the highest speed from which the car still enters it at its limit, slowing at
+// the comfort deceleration; INFINITY where no zone binds.
+double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zones, double s);
 
 // The speed profile the vehicle tracks: moved toward the commanded speed within the comfort
 // acceleration and deceleration, its acceleration changing at most jerk_max, and easing off so
