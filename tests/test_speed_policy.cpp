@@ -90,6 +90,16 @@ TEST(SpeedPolicy, ALimitZoneAheadIsEnteredAtItsLimit) {
   EXPECT_EQ(zone_limit(p, {}, 0.0), INFINITY);
 }
 
+TEST(SpeedPolicy, TheGoalScheduleMakesUpLostTime) {
+  // 80 m to a goal whose window is [10, 12] s: 8 m/s at t = 1, 10 m/s at t = 3 after a delay.
+  EXPECT_DOUBLE_EQ(schedule_speed(80.0, 1.0, 10.0, 12.0, 0.1), 8.0);
+  EXPECT_DOUBLE_EQ(schedule_speed(80.0, 3.0, 10.0, 12.0, 0.1), 10.0);
+  // Past the middle of the window it aims at the end.
+  EXPECT_DOUBLE_EQ(schedule_speed(3.0, 10.95, 10.0, 12.0, 0.1), 3.0 / 1.05);
+  EXPECT_TRUE(std::isnan(schedule_speed(-1.0, 1.0, 10.0, 12.0, 0.1)));  // behind
+  EXPECT_TRUE(std::isnan(schedule_speed(80.0, 1.0, 10.0, INFINITY, 0.1)));
+}
+
 TEST(SpeedPolicy, ATentacleWithinTheFansLimitDoesNotSlowTheCar) {
   SpeedPolicyParams p;  // lateral_accel_max 2, below the fan's amax 3
   Decision d;

@@ -98,6 +98,7 @@ struct Cycle {
   Sensor& sensor;
   Planner& planner;
   const ReferenceTracker& ref;
+  double goal_s;  // [m] the goal area's centroid along the reference; NAN: no goal area
 
   // s [m]: the car's place along the reference.
   Plan run(std::size_t c, double t, double s, const VehicleState& st, MetricsAccumulator& acc) {
@@ -135,6 +136,11 @@ struct Cycle {
     SpeedBounds b;
     b.limit = std::min(sc.speed_limit, zone_limit(cfg.speed, sc.speed_zones, s));
     b.target = sc.target_speed;
+    if (std::isfinite(goal_s)) {  // a goal area: the target re-timed to reach it in its window
+      const GoalState& g = sc.goal->any_of.front();
+      const double v_goal = schedule_speed(goal_s - s, t, g.t_start, g.t_end, cfg.plan_period);
+      if (std::isfinite(v_goal)) b.target = v_goal;
+    }
     if (cfg.speed.rear_range > 0.0) {
       const Follower f = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
       b.target = std::max(b.target, std::min(f.speed, b.limit));
@@ -231,6 +237,14 @@ struct Progress {
   }
 };
 
+// [m] where the first goal state's first area lies along the reference (NAN: none), for the
+// adaptive policy's schedule. The goal's other states and areas are met as well, but the
+// schedule aims at one.
+double goal_place(const Scenario& sc) {
+  if (!sc.goal || sc.goal->any_of.empty() || sc.goal->any_of.front().areas.empty()) return NAN;
+  return Polyline(sc.reference.points).project(centroid(sc.goal->any_of.front().areas.front())).s;
+}
+
 void record(const CollisionEvent& e, RunMetrics& m) {
   m.collision = true;
   m.collision_with = e.with;
@@ -259,7 +273,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   Progress progress{sc, sc.goal_distance > 0 ? sc.goal_distance : ref.length(), 0.0,
                     ref.project({st.x, st.y}).s};
   MetricsAccumulator acc(st, clock.dt);
-  Cycle cycle{sc, cfg, sensor, planner, ref};
+  Cycle cycle{sc, cfg, sensor, planner, ref, goal_place(sc)};
   Plan plan;
   SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {

@@ -108,6 +108,13 @@ double rear_floor(const SpeedPolicyParams& p, double speed, double gap) {
   return speed > 0.0 ? speed - std::max(0.0, gap) / p.rear_horizon : 0.0;
 }
 
+double schedule_speed(double remaining, double t, double t_start, double t_end, double period) {
+  if (!(remaining > 0.0) || !std::isfinite(t_end)) return NAN;
+  const double mid = 0.5 * (t_start + t_end);
+  const double aim = mid - t >= period ? mid : t_end;
+  return remaining / std::max(aim - t, period);
+}
+
 SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, const Decision& d,
                             const TrackedPath& path, const ReferencePath& reference, double v,
                             double tentacle_accel) {

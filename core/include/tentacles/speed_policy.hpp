@@ -3,8 +3,9 @@
 // in fallback ("constant", kept for reproducing them). "adaptive" commands
 // v = min(target, v_curve, v_stop, v_follow, v_limit), lifted to keep a faster car behind off
 // (rear_floor), at least the creep speed while a tentacle is navigable, reached within comfort
-// rates and jerk (SpeedProfile); where nothing is navigable at the current speed the loop plans the lower speeds too and slows toward the highest one with a
-// navigable tentacle (simulation.cpp) before falling back to the paper's brake.
+// rates and jerk (SpeedProfile); where nothing is navigable at the current speed the loop plans the
+// lower speeds too and slows toward the highest one with a navigable tentacle (simulation.cpp)
+// before falling back to the paper's brake.
 #pragma once
 
 #include <string>
@@ -106,6 +107,13 @@ inline constexpr double kChord = 4.0;  // [m]
 // before a zone the highest speed from which the car still enters it at its limit, slowing at
 // the comfort deceleration; INFINITY where no zone binds.
 double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zones, double s);
+
+// [m/s] the speed that reaches a goal `remaining` [m] further along the reference at the middle
+// of its window [t_start, t_end] [s] from time t [s] (at its end once the middle is less than
+// `period` [s] away): the target re-timed every cycle, so that time lost slowing or searching is
+// made up and time gained is given back. NAN when the goal lies behind (remaining <= 0) or its
+// window has no end.
+double schedule_speed(double remaining, double t, double t_start, double t_end, double period);
 
 // The speed profile the vehicle tracks: moved toward the commanded speed within the comfort
 // acceleration and deceleration, its acceleration changing at most jerk_max, and easing off so
