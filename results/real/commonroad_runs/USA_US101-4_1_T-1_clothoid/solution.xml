@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"300395d34fd96c91ba64c25207a6a49fb90a260d","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -59,675 +59,675 @@
       <time>6</time>
     </ksState>
     <ksState>
-      <x>1.206159</x>
-      <y>-1.158043</y>
+      <x>1.204818</x>
+      <y>-1.156756</y>
       <steeringAngle>0.000143</steeringAngle>
-      <velocity>3.967979</velocity>
+      <velocity>3.925469</velocity>
       <orientation>-0.765066</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>1.486561</x>
-      <y>-1.427267</y>
-      <steeringAngle>0.000128</steeringAngle>
-      <velocity>3.809889</velocity>
+      <x>1.480817</x>
+      <y>-1.421751</y>
+      <steeringAngle>0.000129</steeringAngle>
+      <velocity>3.724950</velocity>
       <orientation>-0.765045</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>1.755813</x>
-      <y>-1.685769</y>
-      <steeringAngle>0.001111</steeringAngle>
-      <velocity>3.648680</velocity>
-      <orientation>-0.764985</orientation>
+      <x>1.742494</x>
+      <y>-1.672986</y>
+      <steeringAngle>0.000118</steeringAngle>
+      <velocity>3.532403</velocity>
+      <orientation>-0.765027</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>2.012568</x>
-      <y>-1.932232</y>
-      <steeringAngle>0.000864</steeringAngle>
-      <velocity>3.469691</velocity>
-      <orientation>-0.764861</orientation>
+      <x>1.991286</x>
+      <y>-1.911841</y>
+      <steeringAngle>0.000108</steeringAngle>
+      <velocity>3.368708</velocity>
+      <orientation>-0.765012</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>2.257268</x>
-      <y>-2.167069</y>
-      <steeringAngle>0.000798</steeringAngle>
-      <velocity>3.316843</velocity>
-      <orientation>-0.764749</orientation>
+      <x>2.229340</x>
+      <y>-2.140379</y>
+      <steeringAngle>0.000100</steeringAngle>
+      <velocity>3.234889</velocity>
+      <orientation>-0.764998</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>2.492031</x>
-      <y>-2.392320</y>
-      <steeringAngle>0.000737</steeringAngle>
-      <velocity>3.193844</velocity>
-      <orientation>-0.764650</orientation>
+      <x>2.458808</x>
+      <y>-2.360670</y>
+      <steeringAngle>0.000092</steeringAngle>
+      <velocity>3.130853</velocity>
+      <orientation>-0.764986</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>2.719003</x>
-      <y>-2.610054</y>
-      <steeringAngle>0.000682</steeringAngle>
-      <velocity>3.100587</velocity>
-      <orientation>-0.764562</orientation>
+      <x>2.681833</x>
+      <y>-2.574769</y>
+      <steeringAngle>0.000086</steeringAngle>
+      <velocity>3.056457</velocity>
+      <orientation>-0.764975</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>2.940322</x>
-      <y>-2.822327</y>
-      <steeringAngle>0.000632</steeringAngle>
-      <velocity>3.036895</velocity>
-      <orientation>-0.764483</orientation>
+      <x>2.900544</x>
+      <y>-2.784724</y>
+      <steeringAngle>0.000079</steeringAngle>
+      <velocity>3.011429</velocity>
+      <orientation>-0.764966</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>3.158106</x>
-      <y>-3.031179</y>
-      <steeringAngle>0.000585</steeringAngle>
-      <velocity>3.002391</velocity>
-      <orientation>-0.764412</orientation>
+      <x>3.117037</x>
+      <y>-2.992545</y>
+      <steeringAngle>0.000073</steeringAngle>
+      <velocity>2.994877</velocity>
+      <orientation>-0.764957</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>3.374414</x>
-      <y>-3.238585</y>
-      <steeringAngle>0.000541</steeringAngle>
-      <velocity>2.994790</velocity>
-      <orientation>-0.764346</orientation>
+      <x>3.333082</x>
+      <y>-3.199932</y>
+      <steeringAngle>0.000068</steeringAngle>
+      <velocity>2.994966</velocity>
+      <orientation>-0.764948</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>3.590611</x>
-      <y>-3.445857</y>
-      <steeringAngle>0.000499</steeringAngle>
-      <velocity>2.995286</velocity>
-      <orientation>-0.764285</orientation>
+      <x>3.549162</x>
+      <y>-3.407350</y>
+      <steeringAngle>0.000062</steeringAngle>
+      <velocity>2.995445</velocity>
+      <orientation>-0.764941</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>3.806853</x>
-      <y>-3.653150</y>
-      <steeringAngle>0.000461</steeringAngle>
-      <velocity>2.995735</velocity>
-      <orientation>-0.764229</orientation>
+      <x>3.765277</x>
+      <y>-3.614797</y>
+      <steeringAngle>0.000058</steeringAngle>
+      <velocity>2.995879</velocity>
+      <orientation>-0.764934</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>4.023138</x>
-      <y>-3.860460</y>
-      <steeringAngle>0.000425</steeringAngle>
-      <velocity>2.996141</velocity>
-      <orientation>-0.764178</orientation>
+      <x>3.981423</x>
+      <y>-3.822272</y>
+      <steeringAngle>0.000053</steeringAngle>
+      <velocity>2.996271</velocity>
+      <orientation>-0.764927</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>4.239461</x>
-      <y>-4.067785</y>
-      <steeringAngle>0.000392</steeringAngle>
-      <velocity>2.996508</velocity>
-      <orientation>-0.764130</orientation>
+      <x>4.197597</x>
+      <y>-4.029771</y>
+      <steeringAngle>0.000049</steeringAngle>
+      <velocity>2.996626</velocity>
+      <orientation>-0.764922</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>4.455819</x>
-      <y>-4.275125</y>
-      <steeringAngle>0.000362</steeringAngle>
-      <velocity>2.996841</velocity>
-      <orientation>-0.764086</orientation>
+      <x>4.413796</x>
+      <y>-4.237292</y>
+      <steeringAngle>0.000045</steeringAngle>
+      <velocity>2.996947</velocity>
+      <orientation>-0.764916</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>4.672209</x>
-      <y>-4.482478</y>
-      <steeringAngle>0.000334</steeringAngle>
-      <velocity>2.997142</velocity>
-      <orientation>-0.764046</orientation>
+      <x>4.630019</x>
+      <y>-4.444834</y>
+      <steeringAngle>0.000042</steeringAngle>
+      <velocity>2.997238</velocity>
+      <orientation>-0.764911</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>4.888627</x>
-      <y>-4.689842</y>
-      <steeringAngle>0.000308</steeringAngle>
-      <velocity>2.997414</velocity>
-      <orientation>-0.764008</orientation>
+      <x>4.846263</x>
+      <y>-4.652393</y>
+      <steeringAngle>0.000038</steeringAngle>
+      <velocity>2.997501</velocity>
+      <orientation>-0.764906</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>5.105072</x>
-      <y>-4.897216</y>
-      <steeringAngle>0.000284</steeringAngle>
-      <velocity>2.997660</velocity>
-      <orientation>-0.763974</orientation>
+      <x>5.062526</x>
+      <y>-4.859969</y>
+      <steeringAngle>0.000035</steeringAngle>
+      <velocity>2.997739</velocity>
+      <orientation>-0.764902</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>5.321541</x>
-      <y>-5.104599</y>
-      <steeringAngle>0.000262</steeringAngle>
-      <velocity>2.997883</velocity>
-      <orientation>-0.763942</orientation>
+      <x>5.278806</x>
+      <y>-5.067560</y>
+      <steeringAngle>0.000033</steeringAngle>
+      <velocity>2.997954</velocity>
+      <orientation>-0.764898</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>5.538032</x>
-      <y>-5.311989</y>
-      <steeringAngle>0.000242</steeringAngle>
-      <velocity>2.998084</velocity>
-      <orientation>-0.763913</orientation>
+      <x>5.495101</x>
+      <y>-5.275163</y>
+      <steeringAngle>0.000030</steeringAngle>
+      <velocity>2.998149</velocity>
+      <orientation>-0.764894</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>5.754542</x>
-      <y>-5.519387</y>
-      <steeringAngle>0.000223</steeringAngle>
-      <velocity>2.998267</velocity>
-      <orientation>-0.763885</orientation>
+      <x>5.711411</x>
+      <y>-5.482779</y>
+      <steeringAngle>0.000028</steeringAngle>
+      <velocity>2.998325</velocity>
+      <orientation>-0.764891</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>5.971071</x>
-      <y>-5.726791</y>
-      <steeringAngle>0.000206</steeringAngle>
-      <velocity>2.998432</velocity>
-      <orientation>-0.763860</orientation>
+      <x>5.927733</x>
+      <y>-5.690406</y>
+      <steeringAngle>0.000026</steeringAngle>
+      <velocity>2.998485</velocity>
+      <orientation>-0.764888</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>6.187616</x>
-      <y>-5.934201</y>
-      <steeringAngle>0.000190</steeringAngle>
-      <velocity>2.998581</velocity>
-      <orientation>-0.763837</orientation>
+      <x>6.144067</x>
+      <y>-5.898043</y>
+      <steeringAngle>0.000024</steeringAngle>
+      <velocity>2.998629</velocity>
+      <orientation>-0.764885</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>6.404175</x>
-      <y>-6.141615</y>
-      <steeringAngle>0.000175</steeringAngle>
-      <velocity>2.998716</velocity>
-      <orientation>-0.763816</orientation>
+      <x>6.360412</x>
+      <y>-6.105689</y>
+      <steeringAngle>0.000022</steeringAngle>
+      <velocity>2.998759</velocity>
+      <orientation>-0.764882</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>6.620749</x>
-      <y>-6.349034</y>
-      <steeringAngle>0.000161</steeringAngle>
-      <velocity>2.998838</velocity>
-      <orientation>-0.763796</orientation>
+      <x>6.576766</x>
+      <y>-6.313342</y>
+      <steeringAngle>0.000020</steeringAngle>
+      <velocity>2.998878</velocity>
+      <orientation>-0.764880</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>6.837335</x>
-      <y>-6.556457</y>
-      <steeringAngle>0.000149</steeringAngle>
-      <velocity>2.998949</velocity>
-      <orientation>-0.763778</orientation>
+      <x>6.793129</x>
+      <y>-6.521003</y>
+      <steeringAngle>0.000019</steeringAngle>
+      <velocity>2.998984</velocity>
+      <orientation>-0.764878</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>7.053942</x>
-      <y>-6.763873</y>
-      <steeringAngle>0.005532</steeringAngle>
-      <velocity>2.999057</velocity>
-      <orientation>-0.763569</orientation>
+      <x>7.009499</x>
+      <y>-6.728671</y>
+      <steeringAngle>0.000017</steeringAngle>
+      <velocity>2.999081</velocity>
+      <orientation>-0.764875</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>7.270633</x>
-      <y>-6.971214</y>
-      <steeringAngle>0.009829</steeringAngle>
-      <velocity>2.999176</velocity>
-      <orientation>-0.762850</orientation>
+      <x>7.225887</x>
+      <y>-6.936334</y>
+      <steeringAngle>0.005411</steeringAngle>
+      <velocity>2.999177</velocity>
+      <orientation>-0.764681</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>7.487499</x>
-      <y>-7.178386</y>
-      <steeringAngle>0.008412</steeringAngle>
-      <velocity>2.999258</velocity>
-      <orientation>-0.761840</orientation>
+      <x>7.442345</x>
+      <y>-7.143935</y>
+      <steeringAngle>0.004323</steeringAngle>
+      <velocity>2.999257</velocity>
+      <orientation>-0.764168</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>7.704582</x>
-      <y>-7.385341</y>
-      <steeringAngle>0.013168</steeringAngle>
-      <velocity>2.999366</velocity>
-      <orientation>-0.760703</orientation>
+      <x>7.658920</x>
+      <y>-7.351426</y>
+      <steeringAngle>0.009396</steeringAngle>
+      <velocity>2.999352</velocity>
+      <orientation>-0.763489</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>7.921933</x>
-      <y>-7.592025</y>
-      <steeringAngle>0.015732</steeringAngle>
-      <velocity>2.999472</velocity>
-      <orientation>-0.759172</orientation>
+      <x>7.875673</x>
+      <y>-7.558740</y>
+      <steeringAngle>0.013395</steeringAngle>
+      <velocity>2.999457</velocity>
+      <orientation>-0.762337</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>8.139622</x>
-      <y>-7.798363</y>
-      <steeringAngle>0.018237</steeringAngle>
-      <velocity>2.999573</velocity>
-      <orientation>-0.757334</orientation>
+      <x>8.092695</x>
+      <y>-7.765782</y>
+      <steeringAngle>0.017034</steeringAngle>
+      <velocity>2.999567</velocity>
+      <orientation>-0.760740</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>8.357711</x>
-      <y>-8.004286</y>
-      <steeringAngle>0.020544</steeringAngle>
-      <velocity>2.999671</velocity>
-      <orientation>-0.755216</orientation>
+      <x>8.310076</x>
+      <y>-7.972454</y>
+      <steeringAngle>0.020383</steeringAngle>
+      <velocity>2.999680</velocity>
+      <orientation>-0.758737</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>8.576255</x>
-      <y>-8.209733</y>
-      <steeringAngle>0.022673</steeringAngle>
-      <velocity>2.999765</velocity>
-      <orientation>-0.752838</orientation>
+      <x>8.527897</x>
+      <y>-8.178671</y>
+      <steeringAngle>0.023473</steeringAngle>
+      <velocity>2.999793</velocity>
+      <orientation>-0.756357</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>8.795304</x>
-      <y>-8.414649</y>
-      <steeringAngle>0.024636</steeringAngle>
-      <velocity>2.999856</velocity>
-      <orientation>-0.750222</orientation>
+      <x>8.746232</x>
+      <y>-8.384350</y>
+      <steeringAngle>0.026322</steeringAngle>
+      <velocity>2.999905</velocity>
+      <orientation>-0.753632</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>9.014905</x>
-      <y>-8.618979</y>
-      <steeringAngle>0.026447</steeringAngle>
-      <velocity>2.999942</velocity>
-      <orientation>-0.747385</orientation>
+      <x>8.965149</x>
+      <y>-8.589415</y>
+      <steeringAngle>0.028949</steeringAngle>
+      <velocity>3.000015</velocity>
+      <orientation>-0.750586</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>9.235099</x>
-      <y>-8.822676</y>
-      <steeringAngle>0.028117</steeringAngle>
-      <velocity>3.000023</velocity>
-      <orientation>-0.744346</orientation>
+      <x>9.184707</x>
+      <y>-8.793799</y>
+      <steeringAngle>0.030293</steeringAngle>
+      <velocity>3.000098</velocity>
+      <orientation>-0.747284</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>9.455926</x>
-      <y>-9.025693</y>
-      <steeringAngle>0.029657</steeringAngle>
-      <velocity>3.000101</velocity>
-      <orientation>-0.741119</orientation>
+      <x>9.404951</x>
+      <y>-8.997450</y>
+      <steeringAngle>0.031604</steeringAngle>
+      <velocity>3.000170</velocity>
+      <orientation>-0.743819</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>9.677416</x>
-      <y>-9.227989</y>
-      <steeringAngle>0.029997</steeringAngle>
-      <velocity>3.000150</velocity>
-      <orientation>-0.737757</orientation>
+      <x>9.625909</x>
+      <y>-9.200328</y>
+      <steeringAngle>0.032803</steeringAngle>
+      <velocity>3.000237</velocity>
+      <orientation>-0.740208</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>9.899590</x>
-      <y>-9.429539</y>
-      <steeringAngle>0.030445</steeringAngle>
-      <velocity>3.000190</velocity>
-      <orientation>-0.734339</orientation>
+      <x>9.847607</x>
+      <y>-9.402403</y>
+      <steeringAngle>0.032829</steeringAngle>
+      <velocity>3.000274</velocity>
+      <orientation>-0.736500</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>10.122455</x>
-      <y>-9.630329</y>
-      <steeringAngle>0.029714</steeringAngle>
-      <velocity>3.000201</velocity>
-      <orientation>-0.730915</orientation>
+      <x>10.070055</x>
+      <y>-9.603656</y>
+      <steeringAngle>0.032986</steeringAngle>
+      <velocity>3.000303</velocity>
+      <orientation>-0.732772</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>10.346003</x>
-      <y>-9.830361</y>
-      <steeringAngle>0.029228</steeringAngle>
-      <velocity>3.000209</velocity>
-      <orientation>-0.727550</orientation>
+      <x>10.293254</x>
+      <y>-9.804078</y>
+      <steeringAngle>0.033129</steeringAngle>
+      <velocity>3.000329</velocity>
+      <orientation>-0.729025</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>10.570221</x>
-      <y>-10.029645</y>
-      <steeringAngle>0.028785</steeringAngle>
-      <velocity>3.000217</velocity>
-      <orientation>-0.724238</orientation>
+      <x>10.517204</x>
+      <y>-10.003665</y>
+      <steeringAngle>0.032181</steeringAngle>
+      <velocity>3.000327</velocity>
+      <orientation>-0.725302</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>10.795097</x>
-      <y>-10.228189</y>
-      <steeringAngle>0.028377</steeringAngle>
-      <velocity>3.000223</velocity>
-      <orientation>-0.720975</orientation>
+      <x>10.741890</x>
+      <y>-10.202424</y>
+      <steeringAngle>0.031441</steeringAngle>
+      <velocity>3.000321</velocity>
+      <orientation>-0.721665</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>11.020616</x>
-      <y>-10.426005</y>
-      <steeringAngle>0.026920</steeringAngle>
-      <velocity>3.000207</velocity>
-      <orientation>-0.717798</orientation>
+      <x>10.967293</x>
+      <y>-10.400374</y>
+      <steeringAngle>0.029676</steeringAngle>
+      <velocity>3.000291</velocity>
+      <orientation>-0.718151</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>11.246755</x>
-      <y>-10.623114</y>
-      <steeringAngle>0.025711</steeringAngle>
-      <velocity>3.000190</velocity>
-      <orientation>-0.714764</orientation>
+      <x>11.193380</x>
+      <y>-10.597544</y>
+      <steeringAngle>0.028245</steeringAngle>
+      <velocity>3.000264</velocity>
+      <orientation>-0.714809</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>11.473485</x>
-      <y>-10.819547</y>
-      <steeringAngle>0.024593</steeringAngle>
-      <velocity>3.000175</velocity>
-      <orientation>-0.711867</orientation>
+      <x>11.420117</x>
+      <y>-10.793968</y>
+      <steeringAngle>0.026930</steeringAngle>
+      <velocity>3.000240</velocity>
+      <orientation>-0.711628</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>11.700776</x>
-      <y>-11.015330</y>
-      <steeringAngle>0.023563</steeringAngle>
-      <velocity>3.000162</velocity>
-      <orientation>-0.709095</orientation>
+      <x>11.647470</x>
+      <y>-10.989680</y>
+      <steeringAngle>0.025718</steeringAngle>
+      <velocity>3.000220</velocity>
+      <orientation>-0.708594</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>11.928602</x>
-      <y>-11.210494</y>
-      <steeringAngle>0.021533</steeringAngle>
-      <velocity>3.000133</velocity>
-      <orientation>-0.706477</orientation>
+      <x>11.875407</x>
+      <y>-11.184714</y>
+      <steeringAngle>0.023520</steeringAngle>
+      <velocity>3.000183</velocity>
+      <orientation>-0.705734</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>12.156926</x>
-      <y>-11.405076</y>
-      <steeringAngle>0.019794</steeringAngle>
-      <velocity>3.000106</velocity>
-      <orientation>-0.704068</orientation>
+      <x>12.103889</x>
+      <y>-11.379112</y>
+      <steeringAngle>0.021627</steeringAngle>
+      <velocity>3.000148</velocity>
+      <orientation>-0.703102</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>12.385708</x>
-      <y>-11.599120</y>
-      <steeringAngle>0.018188</steeringAngle>
-      <velocity>3.000084</velocity>
-      <orientation>-0.701854</orientation>
+      <x>12.332870</x>
+      <y>-11.572922</y>
+      <steeringAngle>0.019878</steeringAngle>
+      <velocity>3.000120</velocity>
+      <orientation>-0.700683</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>12.614907</x>
-      <y>-11.792673</y>
-      <steeringAngle>0.015626</steeringAngle>
-      <velocity>3.000052</velocity>
-      <orientation>-0.699860</orientation>
+      <x>12.562307</x>
+      <y>-11.766193</y>
+      <steeringAngle>0.017186</steeringAngle>
+      <velocity>3.000082</velocity>
+      <orientation>-0.698498</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>12.844478</x>
-      <y>-11.985787</y>
-      <steeringAngle>0.013398</steeringAngle>
-      <velocity>3.000026</velocity>
-      <orientation>-0.698133</orientation>
+      <x>12.792150</x>
+      <y>-11.958983</y>
+      <steeringAngle>0.014836</steeringAngle>
+      <velocity>3.000049</velocity>
+      <orientation>-0.696597</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>13.074368</x>
-      <y>-12.178521</y>
-      <steeringAngle>0.011340</steeringAngle>
-      <velocity>3.000006</velocity>
-      <orientation>-0.696657</orientation>
+      <x>13.022345</x>
+      <y>-12.151354</y>
+      <steeringAngle>0.012666</steeringAngle>
+      <velocity>3.000024</velocity>
+      <orientation>-0.694960</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>13.304527</x>
-      <y>-12.370935</y>
-      <steeringAngle>0.008361</steeringAngle>
-      <velocity>2.999983</velocity>
-      <orientation>-0.695451</orientation>
+      <x>13.252841</x>
+      <y>-12.343364</y>
+      <steeringAngle>0.010665</steeringAngle>
+      <velocity>3.000006</velocity>
+      <orientation>-0.693566</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>13.534904</x>
-      <y>-12.563089</y>
-      <steeringAngle>0.006891</steeringAngle>
-      <velocity>2.999974</velocity>
-      <orientation>-0.694515</orientation>
+      <x>13.483591</x>
+      <y>-12.535070</y>
+      <steeringAngle>0.007739</steeringAngle>
+      <velocity>2.999985</velocity>
+      <orientation>-0.692435</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>13.765449</x>
-      <y>-12.755042</y>
-      <steeringAngle>0.004326</steeringAngle>
-      <velocity>2.999965</velocity>
-      <orientation>-0.693800</orientation>
+      <x>13.714541</x>
+      <y>-12.726536</y>
+      <steeringAngle>0.005237</steeringAngle>
+      <velocity>2.999972</velocity>
+      <orientation>-0.691607</orientation>
       <time>63</time>
     </ksState>
     <ksState>
-      <x>13.996116</x>
-      <y>-12.946850</y>
-      <steeringAngle>0.002096</steeringAngle>
-      <velocity>2.999961</velocity>
-      <orientation>-0.693355</orientation>
+      <x>13.945633</x>
+      <y>-12.917831</y>
+      <steeringAngle>0.002934</steeringAngle>
+      <velocity>2.999965</velocity>
+      <orientation>-0.691060</orientation>
       <time>64</time>
     </ksState>
     <ksState>
-      <x>14.226855</x>
-      <y>-13.138571</y>
-      <steeringAngle>0.000036</steeringAngle>
-      <velocity>2.999961</velocity>
-      <orientation>-0.693159</orientation>
+      <x>14.176817</x>
+      <y>-13.109016</y>
+      <steeringAngle>0.000809</steeringAngle>
+      <velocity>2.999964</velocity>
+      <orientation>-0.690771</orientation>
       <time>65</time>
     </ksState>
     <ksState>
-      <x>14.452638</x>
-      <y>-13.326129</y>
-      <steeringAngle>-0.002757</steeringAngle>
-      <velocity>2.874205</velocity>
-      <orientation>-0.693229</orientation>
+      <x>14.404639</x>
+      <y>-13.297341</y>
+      <steeringAngle>-0.002096</steeringAngle>
+      <velocity>2.915757</velocity>
+      <orientation>-0.690756</orientation>
       <time>66</time>
     </ksState>
     <ksState>
-      <x>14.672214</x>
-      <y>-13.508589</y>
-      <steeringAngle>-0.005052</steeringAngle>
-      <velocity>2.840046</velocity>
-      <orientation>-0.693578</orientation>
+      <x>14.627086</x>
+      <y>-13.481250</y>
+      <steeringAngle>-0.004504</steeringAngle>
+      <velocity>2.861094</velocity>
+      <orientation>-0.691037</orientation>
       <time>67</time>
     </ksState>
     <ksState>
-      <x>14.890898</x>
-      <y>-13.690463</y>
-      <steeringAngle>-0.007167</steeringAngle>
-      <velocity>2.853706</velocity>
-      <orientation>-0.694170</orientation>
+      <x>14.847856</x>
+      <y>-13.663906</y>
+      <steeringAngle>-0.006703</steeringAngle>
+      <velocity>2.874744</velocity>
+      <orientation>-0.691575</orientation>
       <time>68</time>
     </ksState>
     <ksState>
-      <x>15.111657</x>
-      <y>-13.874310</y>
-      <steeringAngle>-0.009175</steeringAngle>
-      <velocity>2.897511</velocity>
-      <orientation>-0.694993</orientation>
+      <x>15.070712</x>
+      <y>-13.848520</y>
+      <steeringAngle>-0.009767</steeringAngle>
+      <velocity>2.918547</velocity>
+      <orientation>-0.692388</orientation>
       <time>69</time>
     </ksState>
     <ksState>
-      <x>15.336531</x>
-      <y>-14.061927</y>
-      <steeringAngle>-0.012140</steeringAngle>
-      <velocity>2.958058</velocity>
-      <orientation>-0.696084</orientation>
+      <x>15.297490</x>
+      <y>-14.036732</y>
+      <steeringAngle>-0.012625</steeringAngle>
+      <velocity>2.972104</velocity>
+      <orientation>-0.693536</orientation>
       <time>70</time>
     </ksState>
     <ksState>
-      <x>15.558825</x>
-      <y>-14.247832</y>
-      <steeringAngle>-0.013780</steeringAngle>
-      <velocity>2.841562</velocity>
-      <orientation>-0.697446</orientation>
+      <x>15.522898</x>
+      <y>-14.224275</y>
+      <steeringAngle>-0.014250</steeringAngle>
+      <velocity>2.896712</velocity>
+      <orientation>-0.694963</orientation>
       <time>71</time>
     </ksState>
     <ksState>
-      <x>15.770363</x>
-      <y>-14.425254</y>
-      <steeringAngle>-0.017077</steeringAngle>
-      <velocity>2.683876</velocity>
-      <orientation>-0.699003</orientation>
+      <x>15.739104</x>
+      <y>-14.404712</y>
+      <steeringAngle>-0.018973</steeringAngle>
+      <velocity>2.739065</velocity>
+      <orientation>-0.696650</orientation>
       <time>72</time>
     </ksState>
     <ksState>
-      <x>15.969427</x>
-      <y>-14.592772</y>
-      <steeringAngle>-0.019632</steeringAngle>
-      <velocity>2.523185</velocity>
-      <orientation>-0.700773</orientation>
+      <x>15.942431</x>
+      <y>-14.575026</y>
+      <steeringAngle>-0.022526</steeringAngle>
+      <velocity>2.569227</velocity>
+      <orientation>-0.698668</orientation>
       <time>73</time>
     </ksState>
     <ksState>
-      <x>16.155865</x>
-      <y>-14.750250</y>
-      <steeringAngle>-0.022654</steeringAngle>
-      <velocity>2.361436</velocity>
-      <orientation>-0.702701</orientation>
+      <x>16.132416</x>
+      <y>-14.734845</y>
+      <steeringAngle>-0.025461</steeringAngle>
+      <velocity>2.399852</velocity>
+      <orientation>-0.700896</orientation>
       <time>74</time>
     </ksState>
     <ksState>
-      <x>16.329616</x>
-      <y>-14.897607</y>
-      <steeringAngle>-0.025072</steeringAngle>
-      <velocity>2.198806</velocity>
-      <orientation>-0.704753</orientation>
+      <x>16.309109</x>
+      <y>-14.884176</y>
+      <steeringAngle>-0.027888</steeringAngle>
+      <velocity>2.230867</velocity>
+      <orientation>-0.703232</orientation>
       <time>75</time>
     </ksState>
     <ksState>
-      <x>16.489426</x>
-      <y>-15.033720</y>
-      <steeringAngle>-0.030040</steeringAngle>
-      <velocity>1.998147</velocity>
-      <orientation>-0.706931</orientation>
+      <x>16.471689</x>
+      <y>-15.022247</y>
+      <steeringAngle>-0.032976</steeringAngle>
+      <velocity>2.037837</velocity>
+      <orientation>-0.705680</orientation>
       <time>76</time>
     </ksState>
     <ksState>
-      <x>16.633679</x>
-      <y>-15.157144</y>
-      <steeringAngle>-0.032661</steeringAngle>
-      <velocity>1.797519</velocity>
-      <orientation>-0.709202</orientation>
+      <x>16.619100</x>
+      <y>-15.148076</y>
+      <steeringAngle>-0.035627</steeringAngle>
+      <velocity>1.837205</velocity>
+      <orientation>-0.708218</orientation>
       <time>77</time>
     </ksState>
     <ksState>
-      <x>16.763048</x>
-      <y>-15.268345</y>
-      <steeringAngle>-0.034899</steeringAngle>
-      <velocity>1.618187</velocity>
-      <orientation>-0.711418</orientation>
+      <x>16.751348</x>
+      <y>-15.261545</y>
+      <steeringAngle>-0.037936</steeringAngle>
+      <velocity>1.651855</velocity>
+      <orientation>-0.710685</orientation>
       <time>78</time>
     </ksState>
     <ksState>
-      <x>16.878667</x>
-      <y>-15.368173</y>
-      <steeringAngle>-0.037617</steeringAngle>
-      <velocity>1.440795</velocity>
-      <orientation>-0.713551</orientation>
+      <x>16.869383</x>
+      <y>-15.363325</y>
+      <steeringAngle>-0.040770</steeringAngle>
+      <velocity>1.469297</velocity>
+      <orientation>-0.713049</orientation>
       <time>79</time>
     </ksState>
     <ksState>
-      <x>16.981791</x>
-      <y>-15.457594</y>
-      <steeringAngle>-0.039734</steeringAngle>
-      <velocity>1.293309</velocity>
-      <orientation>-0.715586</orientation>
+      <x>16.973640</x>
+      <y>-15.453650</y>
+      <steeringAngle>-0.043098</steeringAngle>
+      <velocity>1.283633</velocity>
+      <orientation>-0.715284</orientation>
       <time>80</time>
     </ksState>
     <ksState>
-      <x>17.074726</x>
-      <y>-15.538509</y>
-      <steeringAngle>-0.041404</steeringAngle>
-      <velocity>1.175656</velocity>
-      <orientation>-0.717513</orientation>
+      <x>17.065941</x>
+      <y>-15.533974</y>
+      <steeringAngle>-0.044818</steeringAngle>
+      <velocity>1.168156</velocity>
+      <orientation>-0.717361</orientation>
       <time>81</time>
     </ksState>
     <ksState>
-      <x>17.163557</x>
-      <y>-15.616153</y>
-      <steeringAngle>-0.042014</steeringAngle>
-      <velocity>1.189797</velocity>
-      <orientation>-0.719393</orientation>
+      <x>17.154210</x>
+      <y>-15.611113</y>
+      <steeringAngle>-0.045362</steeringAngle>
+      <velocity>1.182312</velocity>
+      <orientation>-0.719381</orientation>
       <time>82</time>
     </ksState>
     <ksState>
-      <x>17.254422</x>
-      <y>-15.695880</y>
-      <steeringAngle>-0.042355</steeringAngle>
-      <velocity>1.234045</velocity>
-      <orientation>-0.721333</orientation>
+      <x>17.244505</x>
+      <y>-15.690347</y>
+      <steeringAngle>-0.045612</steeringAngle>
+      <velocity>1.226575</velocity>
+      <orientation>-0.721460</orientation>
       <time>83</time>
     </ksState>
     <ksState>
-      <x>17.349566</x>
-      <y>-15.779696</y>
-      <steeringAngle>-0.042591</steeringAngle>
-      <velocity>1.308388</velocity>
-      <orientation>-0.723375</orientation>
+      <x>17.339069</x>
+      <y>-15.773683</y>
+      <steeringAngle>-0.045452</steeringAngle>
+      <velocity>1.300926</velocity>
+      <orientation>-0.723639</orientation>
       <time>84</time>
     </ksState>
     <ksState>
-      <x>17.450359</x>
-      <y>-15.868862</y>
-      <steeringAngle>-0.042568</steeringAngle>
-      <velocity>1.379634</velocity>
-      <orientation>-0.725546</orientation>
+      <x>17.439271</x>
+      <y>-15.862384</y>
+      <steeringAngle>-0.045341</steeringAngle>
+      <velocity>1.372184</velocity>
+      <orientation>-0.725942</orientation>
       <time>85</time>
     </ksState>
     <ksState>
-      <x>17.555162</x>
-      <y>-15.961987</y>
-      <steeringAngle>-0.042410</steeringAngle>
-      <velocity>1.420643</velocity>
-      <orientation>-0.727810</orientation>
+      <x>17.543471</x>
+      <y>-15.955057</y>
+      <steeringAngle>-0.045099</steeringAngle>
+      <velocity>1.413203</velocity>
+      <orientation>-0.728340</orientation>
       <time>86</time>
     </ksState>
     <ksState>
-      <x>17.661695</x>
-      <y>-16.057083</y>
-      <steeringAngle>-0.042464</steeringAngle>
-      <velocity>1.431442</velocity>
-      <orientation>-0.730121</orientation>
+      <x>17.649390</x>
+      <y>-16.049716</y>
+      <steeringAngle>-0.044676</steeringAngle>
+      <velocity>1.424003</velocity>
+      <orientation>-0.730774</orientation>
       <time>87</time>
     </ksState>
     <ksState>
-      <x>17.767699</x>
-      <y>-16.152147</y>
-      <steeringAngle>-0.042288</steeringAngle>
-      <velocity>1.412043</velocity>
-      <orientation>-0.732430</orientation>
+      <x>17.754772</x>
+      <y>-16.144354</y>
+      <steeringAngle>-0.044477</steeringAngle>
+      <velocity>1.404610</velocity>
+      <orientation>-0.733191</orientation>
       <time>88</time>
     </ksState>
     <ksState>
-      <x>17.870935</x>
-      <y>-16.245157</y>
-      <steeringAngle>-0.042335</steeringAngle>
-      <velocity>1.362472</velocity>
-      <orientation>-0.734687</orientation>
+      <x>17.857378</x>
+      <y>-16.236946</y>
+      <steeringAngle>-0.044115</steeringAngle>
+      <velocity>1.355037</velocity>
+      <orientation>-0.735544</orientation>
       <time>89</time>
     </ksState>
     <ksState>
-      <x>17.969183</x>
-      <y>-16.334068</y>
-      <steeringAngle>-0.042264</steeringAngle>
-      <velocity>1.282738</velocity>
-      <orientation>-0.736846</orientation>
+      <x>17.954993</x>
+      <y>-16.325443</y>
+      <steeringAngle>-0.043720</steeringAngle>
+      <velocity>1.275302</velocity>
+      <orientation>-0.737775</orientation>
       <time>90</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"300395d34fd96c91ba64c25207a6a49fb90a260d","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -75,259 +75,259 @@
       <time>8</time>
     </ksState>
     <ksState>
-      <x>32.406177</x>
-      <y>0.572804</y>
-      <steeringAngle>-0.017421</steeringAngle>
-      <velocity>20.193544</velocity>
-      <orientation>0.051674</orientation>
+      <x>32.412449</x>
+      <y>0.573147</y>
+      <steeringAngle>-0.017314</steeringAngle>
+      <velocity>20.325328</velocity>
+      <orientation>0.051676</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>34.412847</x>
-      <y>0.678318</y>
-      <steeringAngle>-0.013200</steeringAngle>
-      <velocity>19.993056</velocity>
-      <orientation>0.045010</orientation>
+      <x>34.442640</x>
+      <y>0.679891</y>
+      <steeringAngle>-0.012860</steeringAngle>
+      <velocity>20.339394</velocity>
+      <orientation>0.045036</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>36.399933</x>
-      <y>0.774843</y>
-      <steeringAngle>-0.005943</steeringAngle>
-      <velocity>19.792764</velocity>
-      <orientation>0.038641</orientation>
+      <x>36.476166</x>
+      <y>0.778716</y>
+      <steeringAngle>-0.005147</steeringAngle>
+      <velocity>20.383725</velocity>
+      <orientation>0.038765</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>38.377836</x>
-      <y>0.860869</y>
-      <steeringAngle>0.005894</steeringAngle>
-      <velocity>19.807160</velocity>
-      <orientation>0.034707</orientation>
+      <x>38.516065</x>
+      <y>0.867743</y>
+      <steeringAngle>0.005851</steeringAngle>
+      <velocity>20.458165</velocity>
+      <orientation>0.034990</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>40.358982</x>
-      <y>0.938478</y>
-      <steeringAngle>0.006605</steeringAngle>
-      <velocity>19.851465</velocity>
-      <orientation>0.034437</orientation>
+      <x>40.565206</x>
+      <y>0.948625</y>
+      <steeringAngle>0.006373</steeringAngle>
+      <velocity>20.562497</velocity>
+      <orientation>0.034793</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>42.346197</x>
-      <y>1.011857</y>
-      <steeringAngle>0.002796</steeringAngle>
-      <velocity>19.925760</velocity>
-      <orientation>0.036374</orientation>
+      <x>42.626418</x>
+      <y>1.025496</y>
+      <steeringAngle>0.002412</steeringAngle>
+      <velocity>20.696821</velocity>
+      <orientation>0.036722</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>44.342351</x>
-      <y>1.085134</y>
-      <steeringAngle>-0.002367</steeringAngle>
-      <velocity>20.030220</velocity>
-      <orientation>0.038293</orientation>
+      <x>44.702146</x>
+      <y>1.102430</y>
+      <steeringAngle>-0.002880</steeringAngle>
+      <velocity>20.847743</velocity>
+      <orientation>0.038553</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>46.350380</x>
-      <y>1.160352</y>
-      <steeringAngle>-0.005189</steeringAngle>
-      <velocity>20.164795</velocity>
-      <orientation>0.038698</orientation>
+      <x>46.792903</x>
+      <y>1.181326</y>
+      <steeringAngle>-0.005637</steeringAngle>
+      <velocity>20.998624</velocity>
+      <orientation>0.038783</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>48.372879</x>
-      <y>1.237146</y>
-      <steeringAngle>-0.005300</steeringAngle>
-      <velocity>20.315832</velocity>
-      <orientation>0.037428</orientation>
+      <x>48.898699</x>
+      <y>1.261616</y>
+      <steeringAngle>-0.005552</steeringAngle>
+      <velocity>21.149398</velocity>
+      <orientation>0.037284</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>50.410498</x>
-      <y>1.313725</y>
-      <steeringAngle>-0.003621</steeringAngle>
-      <velocity>20.466766</velocity>
-      <orientation>0.035221</orientation>
+      <x>51.019604</x>
+      <y>1.341359</y>
+      <steeringAngle>-0.003646</steeringAngle>
+      <velocity>21.300100</velocity>
+      <orientation>0.034862</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>52.463295</x>
-      <y>1.388298</y>
-      <steeringAngle>-0.001656</steeringAngle>
-      <velocity>20.617631</velocity>
-      <orientation>0.033021</orientation>
+      <x>53.155681</x>
+      <y>1.418673</y>
+      <steeringAngle>-0.001538</steeringAngle>
+      <velocity>21.450758</velocity>
+      <orientation>0.032515</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>54.531287</x>
-      <y>1.459957</y>
-      <steeringAngle>-0.000522</steeringAngle>
-      <velocity>20.768415</velocity>
-      <orientation>0.031422</orientation>
+      <x>55.306946</x>
+      <y>1.492648</y>
+      <steeringAngle>-0.000405</steeringAngle>
+      <velocity>21.601352</velocity>
+      <orientation>0.030861</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>56.614455</x>
-      <y>1.528804</y>
-      <steeringAngle>0.000108</steeringAngle>
-      <velocity>20.919113</velocity>
-      <orientation>0.030545</orientation>
+      <x>57.473380</x>
+      <y>1.563464</y>
+      <steeringAngle>0.000177</steeringAngle>
+      <velocity>21.751874</velocity>
+      <orientation>0.029994</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>58.712762</x>
-      <y>1.595575</y>
-      <steeringAngle>-0.000621</steeringAngle>
-      <velocity>21.069735</velocity>
-      <orientation>0.030184</orientation>
+      <x>59.654942</x>
+      <y>1.631973</y>
+      <steeringAngle>-0.000721</steeringAngle>
+      <velocity>21.902334</velocity>
+      <orientation>0.029665</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>60.826175</x>
-      <y>1.661107</y>
-      <steeringAngle>-0.001643</steeringAngle>
-      <velocity>21.220300</velocity>
-      <orientation>0.029889</orientation>
+      <x>61.851597</x>
+      <y>1.699104</y>
+      <steeringAngle>-0.001884</steeringAngle>
+      <velocity>22.052754</velocity>
+      <orientation>0.029367</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>62.954673</x>
-      <y>1.725863</y>
-      <steeringAngle>-0.003013</steeringAngle>
-      <velocity>21.370816</velocity>
-      <orientation>0.029264</orientation>
+      <x>64.063327</x>
+      <y>1.765347</y>
+      <steeringAngle>-0.003376</steeringAngle>
+      <velocity>22.203141</velocity>
+      <orientation>0.028667</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>65.098254</x>
-      <y>1.789733</y>
-      <steeringAngle>-0.003164</steeringAngle>
-      <velocity>21.521285</velocity>
-      <orientation>0.028114</orientation>
+      <x>66.290133</x>
+      <y>1.830532</y>
+      <steeringAngle>-0.003460</steeringAngle>
+      <velocity>22.353493</velocity>
+      <orientation>0.027367</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>67.256930</x>
-      <y>1.852161</y>
-      <steeringAngle>-0.001990</steeringAngle>
-      <velocity>21.671713</velocity>
-      <orientation>0.026673</orientation>
+      <x>68.532030</x>
+      <y>1.893995</y>
+      <steeringAngle>-0.002066</steeringAngle>
+      <velocity>22.503818</velocity>
+      <orientation>0.025753</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>69.430710</x>
-      <y>1.912589</y>
-      <steeringAngle>-0.001338</steeringAngle>
-      <velocity>21.822102</velocity>
-      <orientation>0.025350</orientation>
+      <x>70.789029</x>
+      <y>1.955093</y>
+      <steeringAngle>-0.001303</steeringAngle>
+      <velocity>22.654115</velocity>
+      <orientation>0.024305</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>71.619592</x>
-      <y>1.970815</y>
-      <steeringAngle>-0.001121</steeringAngle>
-      <velocity>21.972451</velocity>
-      <orientation>0.024303</orientation>
+      <x>73.061129</x>
+      <y>2.013616</y>
+      <steeringAngle>-0.001082</steeringAngle>
+      <velocity>22.804377</velocity>
+      <orientation>0.023197</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>73.823565</x>
-      <y>2.026982</y>
-      <steeringAngle>-0.001326</steeringAngle>
-      <velocity>22.122763</velocity>
-      <orientation>0.023479</orientation>
+      <x>75.348318</x>
+      <y>2.069764</y>
+      <steeringAngle>-0.001368</steeringAngle>
+      <velocity>22.954609</velocity>
+      <orientation>0.022353</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>76.042617</x>
-      <y>2.081363</y>
-      <steeringAngle>-0.001719</steeringAngle>
-      <velocity>22.273044</velocity>
-      <orientation>0.022716</orientation>
+      <x>77.650581</x>
+      <y>2.123884</y>
+      <steeringAngle>-0.001865</steeringAngle>
+      <velocity>23.104817</velocity>
+      <orientation>0.021572</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>78.276738</x>
-      <y>2.134146</y>
-      <steeringAngle>-0.002043</steeringAngle>
-      <velocity>22.423299</velocity>
-      <orientation>0.021866</orientation>
+      <x>79.967909</x>
+      <y>2.176209</y>
+      <steeringAngle>-0.002252</steeringAngle>
+      <velocity>23.255008</velocity>
+      <orientation>0.020671</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>80.525925</x>
-      <y>2.185329</y>
-      <steeringAngle>-0.002159</steeringAngle>
-      <velocity>22.573532</velocity>
-      <orientation>0.020866</orientation>
+      <x>82.300300</x>
+      <y>2.226729</y>
+      <steeringAngle>-0.002365</steeringAngle>
+      <velocity>23.405183</velocity>
+      <orientation>0.019581</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>82.790009</x>
-      <y>2.234749</y>
-      <steeringAngle>-0.002079</steeringAngle>
-      <velocity>22.716414</velocity>
-      <orientation>0.019745</orientation>
+      <x>84.647754</x>
+      <y>2.275240</y>
+      <steeringAngle>-0.002236</steeringAngle>
+      <velocity>23.555344</velocity>
+      <orientation>0.018346</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>85.067076</x>
-      <y>2.282151</y>
-      <steeringAngle>-0.001907</steeringAngle>
-      <velocity>22.830972</velocity>
-      <orientation>0.018581</orientation>
+      <x>87.010272</x>
+      <y>2.321472</y>
+      <steeringAngle>-0.002018</steeringAngle>
+      <velocity>23.705491</velocity>
+      <orientation>0.017069</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>87.354183</x>
-      <y>2.327309</y>
-      <steeringAngle>-0.001762</steeringAngle>
-      <velocity>22.915983</velocity>
-      <orientation>0.017448</orientation>
+      <x>89.387854</x>
+      <y>2.365221</y>
+      <steeringAngle>-0.001867</steeringAngle>
+      <velocity>23.855623</velocity>
+      <orientation>0.015837</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>89.648385</x>
-      <y>2.370099</y>
-      <steeringAngle>-0.001711</steeringAngle>
-      <velocity>22.971693</velocity>
-      <orientation>0.016379</orientation>
+      <x>91.780497</x>
+      <y>2.406404</y>
+      <steeringAngle>-0.001859</steeringAngle>
+      <velocity>24.005741</velocity>
+      <orientation>0.014679</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>91.946773</x>
-      <y>2.410491</y>
-      <steeringAngle>-0.001750</steeringAngle>
-      <velocity>22.998705</velocity>
-      <orientation>0.015364</orientation>
+      <x>94.188195</x>
+      <y>2.445040</y>
+      <steeringAngle>-0.001011</steeringAngle>
+      <velocity>24.155848</velocity>
+      <orientation>0.013644</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>94.246469</x>
-      <y>2.448495</y>
-      <steeringAngle>-0.001824</steeringAngle>
-      <velocity>22.996456</velocity>
-      <orientation>0.014367</orientation>
+      <x>96.610370</x>
+      <y>2.481271</y>
+      <steeringAngle>-0.001171</steeringAngle>
+      <velocity>24.289353</velocity>
+      <orientation>0.012832</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>96.544487</x>
-      <y>2.484118</y>
-      <steeringAngle>-0.001875</steeringAngle>
-      <velocity>22.964101</velocity>
-      <orientation>0.013359</orientation>
+      <x>99.044433</x>
+      <y>2.515334</y>
+      <steeringAngle>-0.001555</steeringAngle>
+      <velocity>24.392700</velocity>
+      <orientation>0.012114</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>98.837815</x>
-      <y>2.517344</y>
-      <steeringAngle>-0.001040</steeringAngle>
-      <velocity>22.901651</velocity>
-      <orientation>0.012395</orientation>
+      <x>101.487367</x>
+      <y>2.547422</y>
+      <steeringAngle>-0.001891</steeringAngle>
+      <velocity>24.465905</velocity>
+      <orientation>0.011331</orientation>
       <time>40</time>
     </ksState>
   </ksTrajectory>
