@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "scenario_gen.hpp"
+#include "suites.hpp"
 #include "tentacles/data_root.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
@@ -32,20 +33,7 @@ int write_suite(const Options& o) {
   if (o.count < 0 || o.count > 100000) fail_value("count", o.count, "must be in [1, 100000]");
   if (!o.track.empty()) throw InputError("--count writes a road suite; it takes no --track");
   if (o.out.empty()) throw InputError("--count needs --out, the folder to write the suite into");
-  std::filesystem::create_directories(o.out);
-  for (int i = 0; i < o.count; ++i) {
-    const studies::RoadDifficulty d = studies::road_difficulty(o.seed, i);
-    char name[64];
-    std::snprintf(name, sizeof name, "road_s%llu_%04d", static_cast<unsigned long long>(o.seed), i);
-    const Scenario sc = studies::suite_road_scenario(d, name);
-    const nlohmann::json generator = {{"generator", "road_suite"},
-                                      {"seed", o.seed},
-                                      {"count", o.count},
-                                      {"index", i},
-                                      {"difficulty", studies::to_json(d)}};
-    write_file_atomic(std::filesystem::path(o.out) / (std::string(name) + ".json"),
-                      studies::generated_scenario_json(sc, generator).dump(1) + "\n");
-  }
+  studies::write_road_suite(o.out, o.seed, o.count);
   std::cout << "generate: wrote " << o.count << " roads to " << o.out << "\n";
   return 0;
 }

@@ -95,15 +95,11 @@ PairedSummary summarize_pairs(const std::vector<double>& d, std::uint64_t seed, 
   return s;
 }
 
-namespace {
-
-std::string brief(double v) {  // four significant digits, for a reason a reader scans
+std::string brief(double v, int digits) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
   return b;
 }
-
-}  // namespace
 
 Verdict verdict(const PairedSummary& s, Claimed claimed, int min_pairs) {
   const std::string ci = "median " + brief(s.median) + ", 95 % interval [" + brief(s.interval.lo) +

@@ -58,4 +58,7 @@ inline constexpr int kMinPairs = 30;
 // excludes 0 on the other side; "undetermined" otherwise.
 Verdict verdict(const PairedSummary& s, Claimed claimed, int min_pairs = kMinPairs);
 
+// v with `digits` significant digits, for a figure a reader scans in a reason or a table.
+std::string brief(double v, int digits = 4);
+
 }  // namespace tentacles::studies

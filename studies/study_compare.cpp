@@ -309,12 +309,6 @@ json claim_narrow_gate(const Pairs& by, const Duel& p, std::uint64_t seed) {
       std::move(rows), {{"passes", std::move(st)}}, v, static_cast<int>(d.size()));
 }
 
-std::string brief_p(double p) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", p);
-  return b;
-}
-
 json family_outcomes(const std::vector<CompareRun>& runs) {
   std::vector<std::pair<std::string, std::array<int, 3>>> count;  // runs, successes, collisions
   for (const CompareRun& r : runs) {
@@ -438,7 +432,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
           " paired scenario(s); figures in compare.json)\n";
     for (const auto& [metric, st] : c["statistics"].items())
       md += "  - " + metric + ": " + st["verdict"].get<std::string>() + ", " +
-            st["reason"].get<std::string>() + "; sign test p = " + brief_p(st["sign_test_p"]) +
+            st["reason"].get<std::string>() + "; sign test p = " + brief(st["sign_test_p"], 3) +
             "\n";
     if (!c.contains("ablation")) continue;
     md += "  - ablation, carried by: " + c["ablation"]["carried_by"].get<std::string>() + "\n";

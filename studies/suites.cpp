@@ -1,6 +1,7 @@
 #include "suites.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
@@ -32,15 +33,19 @@ Paths files_with(const std::filesystem::path& root, const std::string& ext, bool
   return out;
 }
 
-Paths road_suite(const std::filesystem::path& dir) {
+}  // namespace
+
+Paths write_road_suite(const std::filesystem::path& dir, std::uint64_t seed, int count) {
+  std::filesystem::create_directories(dir);
   Paths out;
-  for (int i = 0; i < kRoads; ++i) {
-    const RoadDifficulty d = road_difficulty(kRoadsSeed, i);
-    const std::string name = "road_s" + std::to_string(kRoadsSeed) + "_" + std::to_string(i);
-    const std::filesystem::path f = dir / (name + ".json");
+  for (int i = 0; i < count; ++i) {
+    const RoadDifficulty d = road_difficulty(seed, i);
+    char name[64];
+    std::snprintf(name, sizeof name, "road_s%llu_%04d", static_cast<unsigned long long>(seed), i);
+    const std::filesystem::path f = dir / (std::string(name) + ".json");
     const nlohmann::json generator = {{"generator", "road_suite"},
-                                      {"seed", kRoadsSeed},
-                                      {"count", kRoads},
+                                      {"seed", seed},
+                                      {"count", count},
                                       {"index", i},
                                       {"difficulty", to_json(d)}};
     write_file_atomic(
@@ -49,8 +54,6 @@ Paths road_suite(const std::filesystem::path& dir) {
   }
   return out;
 }
-
-}  // namespace
 
 Paths track_csvs(const std::string& data_root) {
   return files_with(dataset_path("racetracks/tracks", data_root), ".csv", false);
@@ -75,7 +78,7 @@ Paths suite_files(const std::string& name, const std::string& data_root,
   if (name == "paper")
     return scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios");
   if (name == "commonroad") return commonroad_files(data_root);
-  if (name == "roads") return road_suite(dir / "roads");
+  if (name == "roads") return write_road_suite(dir / "roads", kRoadsSeed, kRoads);
   if (name == "tracks") {
     Paths out;
     for (const auto& csv : track_csvs(data_root))

@@ -28,6 +28,10 @@ void write_track_lap(const std::filesystem::path& csv, std::uint64_t seed, const
 
 // The TUMFTM track CSVs of the data root, sorted.
 Paths track_csvs(const std::string& data_root);
+// Writes roads road_s<seed>_<index>.json, index 0 .. count−1, into dir (created): each road's
+// difficulty drawn from the seed and its index and recorded, with the arguments, in the file's
+// provenance. Returns the files in index order.
+Paths write_road_suite(const std::filesystem::path& dir, std::uint64_t seed, int count);
 // Every CommonRoad .xml under the data root's commonroad/, sorted.
 Paths commonroad_files(const std::string& data_root);
 
