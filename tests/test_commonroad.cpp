@@ -12,6 +12,7 @@
 #include "tentacles/io.hpp"
 #include "tentacles/run.hpp"
 #include "tentacles/scenario_reader.hpp"
+#include "tentacles/sensing.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {
@@ -121,6 +122,32 @@ TEST(CommonRoad, DynamicObstacleFollowsItsRecordedStates) {
               0);
   }
   EXPECT_GT(checked, 500);
+}
+
+// The initial state's velocity belongs to the present: the prediction has it at the first state,
+// where the recording has no past yet.
+TEST(CommonRoad, TheFirstStatesVelocityIsKnownAtOnce) {
+  const fs::path f = scenario_dir() / "USA_US101-4_1_T-1.xml";
+  const Scenario s = load_commonroad(f);
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_file(f.c_str()));
+  const double dt = doc.child("commonRoad").attribute("timeStepSize").as_double();
+  int checked = 0;
+  for (const pugi::xml_node& dn : doc.child("commonRoad").children("dynamicObstacle")) {
+    const std::string label = "dynamic obstacle " + std::string(dn.attribute("id").value());
+    const auto it = std::find_if(s.world.obstacles.begin(), s.world.obstacles.end(),
+                                 [&](const Obstacle& o) { return o.label.rfind(label, 0) == 0; });
+    ASSERT_NE(it, s.world.obstacles.end()) << label;
+    const pugi::xml_node init = dn.child("initialState");
+    const double v = init.child("velocity").child("exact").text().as_double();
+    const double psi = init.child("orientation").child("exact").text().as_double();
+    const double t0 = init.child("time").child("exact").text().as_double() * dt;
+    const Vec2 now = current_velocity(*it, t0);
+    EXPECT_NEAR(now.x(), v * std::cos(psi), 1e-9) << label;
+    EXPECT_NEAR(now.y(), v * std::sin(psi), 1e-9) << label;
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
 }
 
 TEST(CommonRoad, EveryFileRunsToItsEndWithGoalAndCosts) {

@@ -103,7 +103,14 @@ Obstacle read_dynamic(const Reader& r, const pugi::xml_node& dn, long id, double
     o.waypoints.push_back({t, p.x(), p.y()});
     o.waypoint_headings.push_back(psi + shape_heading);
   };
-  add_state(r.child(dn, "initialState"));
+  const pugi::xml_node init = r.child(dn, "initialState");
+  add_state(init);
+  // The initial state's velocity is part of the present: the prediction uses it until the
+  // recording has a past (sensing.hpp, current_velocity). A negative speed drives backwards.
+  if (const pugi::xml_node v = init.child("velocity")) {
+    const double speed = r.exact(v), psi = o.waypoint_headings.front() - shape_heading;
+    o.velocity = speed * Vec2(std::cos(psi), std::sin(psi));
+  }
   if (const pugi::xml_node tr = dn.child("trajectory"))
     for (const pugi::xml_node& st : tr.children("state")) add_state(st);
   o.center = {o.waypoints.front()[1], o.waypoints.front()[2]};

@@ -78,8 +78,8 @@ OccupancyGrid Sensor::sense(const World& world, double t, const Pose2& pose, con
 
 Vec2 current_velocity(const Obstacle& o, double t) {
   if (o.waypoints.empty()) return o.velocity;
-  const double h = std::min(kVelocityWindow, t);
-  if (h <= 0.0) return {0.0, 0.0};
+  const double h = std::min(kVelocityWindow, t - o.waypoints.front()[0]);
+  if (h <= 0.0) return o.velocity;  // no past yet: the first state's velocity, if recorded
   return (o.at(t).center - o.at(t - h).center) / h;
 }
 

@@ -70,7 +70,8 @@ class Sensor {
 // Marks, inside `region`, every moving obstacle present at t where the model predicts it at
 // t + τ for τ = step, 2·step, … up to the horizon.
 // The obstacle's velocity at t from its past only: its constant velocity, or its displacement
-// over the last kVelocityWindow of its recording (zero at t = 0, where it has no past).
+// over the last kVelocityWindow of its recording (at its first state, where it has no past, the
+// velocity recorded with that state; zero when none was).
 Vec2 current_velocity(const Obstacle& o, double t);
 
 // (The "recorded" model reads the recording's future: see the field's comment.)

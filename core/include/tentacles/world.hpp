@@ -22,7 +22,9 @@ struct Obstacle {
   double width{0.0};         // rectangle [m]
   double heading{0.0};       // rectangle [rad]
   std::vector<Vec2> points;  // polygon, in order
-  Vec2 velocity{0.0, 0.0};   // constant velocity [m/s]
+  // [m/s] the constant velocity; with waypoints, the velocity of the first (a recorded initial
+  // state's, else zero), which the prediction uses until the recording has a past.
+  Vec2 velocity{0.0, 0.0};
   // Timed waypoints (t [s], x, y [m]) of the centre (a polygon: of its first point); when given
   // they replace the velocity. Before the first time the obstacle holds its first position, after
   // the last its last.
