@@ -79,48 +79,58 @@ TEST(CommonRoad, EveryFileImportsWithTheFilesCountsAndInitialState) {
   }
 }
 
-TEST(CommonRoad, DynamicObstacleFollowsItsRecordedStates) {
-  const fs::path f = scenario_dir() / "USA_US101-4_1_T-1.xml";
+// Each <dynamicObstacle> of file f with the obstacle the reader made of it and the time step.
+template <class F>
+void for_each_dynamic(const fs::path& f, F&& check) {
   const Scenario s = load_commonroad(f);
   pugi::xml_document doc;
   ASSERT_TRUE(doc.load_file(f.c_str()));
   const double dt = doc.child("commonRoad").attribute("timeStepSize").as_double();
-  int checked = 0;
   for (const pugi::xml_node& dn : doc.child("commonRoad").children("dynamicObstacle")) {
     const std::string label = "dynamic obstacle " + std::string(dn.attribute("id").value());
     const auto it = std::find_if(s.world.obstacles.begin(), s.world.obstacles.end(),
                                  [&](const Obstacle& o) { return o.label.rfind(label, 0) == 0; });
     ASSERT_NE(it, s.world.obstacles.end()) << label;
-    std::vector<std::array<double, 4>> states;  // t, x, y, heading
-    auto read = [&](const pugi::xml_node& st) {
-      const pugi::xml_node p = st.child("position").child("point");
-      states.push_back({st.child("time").child("exact").text().as_double() * dt,
-                        p.child("x").text().as_double(), p.child("y").text().as_double(),
-                        st.child("orientation").child("exact").text().as_double()});
-    };
-    read(dn.child("initialState"));
-    for (const pugi::xml_node& st : dn.child("trajectory").children("state")) read(st);
-    for (std::size_t k = 0; k < states.size(); ++k) {
-      const auto& [t, x, y, h] = states[k];
-      EXPECT_TRUE(it->present_at(t));
-      const Obstacle o = it->at(t);
-      EXPECT_NEAR(o.center.x(), x, 1e-9);
-      EXPECT_NEAR(o.center.y(), y, 1e-9);
-      EXPECT_NEAR(std::remainder(o.heading - h, 2 * M_PI), 0.0, 1e-9);
-      if (k + 1 < states.size()) {  // half-way: the mean of the neighbours
-        const Obstacle mid = it->at(0.5 * (t + states[k + 1][0]));
-        EXPECT_NEAR(mid.center.x(), 0.5 * (x + states[k + 1][1]), 1e-9);
-        EXPECT_NEAR(mid.center.y(), 0.5 * (y + states[k + 1][2]), 1e-9);
-      }
-      ++checked;
-    }
-    // Absent after its last recorded state.
-    EXPECT_FALSE(it->present_at(states.back()[0] + dt));
-    const World w = s.world.at(states.back()[0] + dt);
-    EXPECT_EQ(std::count_if(w.obstacles.begin(), w.obstacles.end(),
-                            [&](const Obstacle& o) { return o.label == it->label; }),
-              0);
+    check(dn, *it, dt, s.world);
   }
+}
+
+TEST(CommonRoad, DynamicObstacleFollowsItsRecordedStates) {
+  const fs::path f = scenario_dir() / "USA_US101-4_1_T-1.xml";
+  int checked = 0;
+  for_each_dynamic(
+      f, [&](const pugi::xml_node& dn, const Obstacle& ob, double dt, const World& world) {
+        const Obstacle* it = &ob;
+        std::vector<std::array<double, 4>> states;  // t, x, y, heading
+        auto read = [&](const pugi::xml_node& st) {
+          const pugi::xml_node p = st.child("position").child("point");
+          states.push_back({st.child("time").child("exact").text().as_double() * dt,
+                            p.child("x").text().as_double(), p.child("y").text().as_double(),
+                            st.child("orientation").child("exact").text().as_double()});
+        };
+        read(dn.child("initialState"));
+        for (const pugi::xml_node& st : dn.child("trajectory").children("state")) read(st);
+        for (std::size_t k = 0; k < states.size(); ++k) {
+          const auto& [t, x, y, h] = states[k];
+          EXPECT_TRUE(it->present_at(t));
+          const Obstacle o = it->at(t);
+          EXPECT_NEAR(o.center.x(), x, 1e-9);
+          EXPECT_NEAR(o.center.y(), y, 1e-9);
+          EXPECT_NEAR(std::remainder(o.heading - h, 2 * M_PI), 0.0, 1e-9);
+          if (k + 1 < states.size()) {  // half-way: the mean of the neighbours
+            const Obstacle mid = it->at(0.5 * (t + states[k + 1][0]));
+            EXPECT_NEAR(mid.center.x(), 0.5 * (x + states[k + 1][1]), 1e-9);
+            EXPECT_NEAR(mid.center.y(), 0.5 * (y + states[k + 1][2]), 1e-9);
+          }
+          ++checked;
+        }
+        // Absent after its last recorded state.
+        EXPECT_FALSE(it->present_at(states.back()[0] + dt));
+        const World w = world.at(states.back()[0] + dt);
+        EXPECT_EQ(std::count_if(w.obstacles.begin(), w.obstacles.end(),
+                                [&](const Obstacle& o) { return o.label == it->label; }),
+                  0);
+      });
   EXPECT_GT(checked, 500);
 }
 
@@ -128,25 +138,18 @@ TEST(CommonRoad, DynamicObstacleFollowsItsRecordedStates) {
 // where the recording has no past yet.
 TEST(CommonRoad, TheFirstStatesVelocityIsKnownAtOnce) {
   const fs::path f = scenario_dir() / "USA_US101-4_1_T-1.xml";
-  const Scenario s = load_commonroad(f);
-  pugi::xml_document doc;
-  ASSERT_TRUE(doc.load_file(f.c_str()));
-  const double dt = doc.child("commonRoad").attribute("timeStepSize").as_double();
   int checked = 0;
-  for (const pugi::xml_node& dn : doc.child("commonRoad").children("dynamicObstacle")) {
-    const std::string label = "dynamic obstacle " + std::string(dn.attribute("id").value());
-    const auto it = std::find_if(s.world.obstacles.begin(), s.world.obstacles.end(),
-                                 [&](const Obstacle& o) { return o.label.rfind(label, 0) == 0; });
-    ASSERT_NE(it, s.world.obstacles.end()) << label;
+  for_each_dynamic(f, [&](const pugi::xml_node& dn, const Obstacle& ob, double dt, const World&) {
+    const std::string label = ob.label;
     const pugi::xml_node init = dn.child("initialState");
     const double v = init.child("velocity").child("exact").text().as_double();
     const double psi = init.child("orientation").child("exact").text().as_double();
     const double t0 = init.child("time").child("exact").text().as_double() * dt;
-    const Vec2 now = current_velocity(*it, t0);
+    const Vec2 now = current_velocity(ob, t0);
     EXPECT_NEAR(now.x(), v * std::cos(psi), 1e-9) << label;
     EXPECT_NEAR(now.y(), v * std::sin(psi), 1e-9) << label;
     ++checked;
-  }
+  });
   EXPECT_GT(checked, 10);
 }
 
