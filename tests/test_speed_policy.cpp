@@ -59,10 +59,7 @@ TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
 }
 
 TEST(SpeedPolicy, AClosingCarLiftsTheComfortBoundsButNotTheLimitsOrObstacles) {
-  SpeedPolicyParams p;  // rear_horizon 6 s
-  // A car at 9 m/s, 3 m behind: the command is at least 9 − 3/6 = 8.5 m/s.
-  EXPECT_DOUBLE_EQ(rear_floor(p, 9.0, 3.0), 8.5);
-  EXPECT_EQ(rear_floor(p, 0.0, 3.0), 0.0);  // none closing
+  SpeedPolicyParams p;  // a car at 8.5 m/s closes in from behind
   Decision d = one_tentacle();
   const TrackedPath straight = straight_path();
   const ReferencePath line{{{-10, 0}, {200, 0}}};

@@ -130,8 +130,8 @@ struct Cycle {
     return p;
   }
 
-  // The target (raised to the speed of a faster car closing in from behind, lowered to the
-  // speed searched), the limit at s and the floor that car sets.
+  // The target (lowered to the speed searched), the limit at s, and the speed of a faster car
+  // closing in from behind, which the command keeps up with.
   SpeedBounds bounds(double t, double s, const Pose2& pose, double v, double searched) const {
     SpeedBounds b;
     b.limit = std::min(sc.speed_limit, zone_limit(cfg.speed, sc.speed_zones, s));
@@ -143,8 +143,7 @@ struct Cycle {
     }
     if (cfg.speed.rear_range > 0.0) {
       const Follower f = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
-      b.target = std::max(b.target, std::min(f.speed, b.limit));
-      b.rear = rear_floor(cfg.speed, f.speed, f.distance - 0.5 * cfg.vehicle.length);
+      b.rear = f.speed;
     }
     b.target = std::min(b.target, searched);
     return b;

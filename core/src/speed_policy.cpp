@@ -24,10 +24,8 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
              R::non_negative()),
        field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
        field("rear_range", &P::rear_range, "m",
-             "a faster car this close behind raises the target to its speed", R::non_negative()),
-       field("rear_horizon", &P::rear_horizon, "s",
-             "the command keeps a closing car from closing the gap within this", R::positive()),
-       field("rear_accel", &P::rear_accel, "m/s^2", "the command's rise to that floor",
+             "the command keeps up with a faster car this close behind", R::non_negative()),
+       field("rear_accel", &P::rear_accel, "m/s^2", "the command's rise to keep up with it",
              R::positive()),
        field("creep_speed", &P::creep_speed, "m/s", "the lowest speed searched; restarts",
              R::positive()),
@@ -102,10 +100,6 @@ double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zone
     v = std::min(v, std::sqrt(z.limit * z.limit + 2.0 * p.comfort_decel * ahead));
   }
   return v;
-}
-
-double rear_floor(const SpeedPolicyParams& p, double speed, double gap) {
-  return speed > 0.0 ? speed - std::max(0.0, gap) / p.rear_horizon : 0.0;
 }
 
 double schedule_speed(double remaining, double t, double t_start, double t_end, double period) {

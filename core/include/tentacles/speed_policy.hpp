@@ -1,11 +1,11 @@
 // The longitudinal layer the closed loop adds around the paper's planner, the same for every
 // family. The paper fixes the path, not the speed: its runs hold a constant speed and brake only
 // in fallback ("constant", kept for reproducing them). "adaptive" commands
-// v = min(target, v_curve, v_stop, v_follow, v_limit), lifted to keep a faster car behind off
-// (rear_floor), at least the creep speed while a tentacle is navigable, reached within comfort
-// rates and jerk (SpeedProfile); where nothing is navigable at the current speed the loop plans the
-// lower speeds too and slows toward the highest one with a navigable tentacle (simulation.cpp)
-// before falling back to the paper's brake.
+// v = min(target, v_curve, v_stop, v_follow, v_limit), lifted to the speed of a faster car
+// closing from behind, at least the creep speed while a tentacle is navigable, reached within
+// comfort rates and jerk (SpeedProfile); where nothing is navigable at the current speed the loop
+// plans the lower speeds too and slows toward the highest one with a navigable tentacle
+// (simulation.cpp) before falling back to the paper's brake.
 #pragma once
 
 #include <string>
@@ -34,13 +34,11 @@ struct SpeedPolicyParams {
   // [s] v_follow = (d_free − margin)/time_gap: behind a car on the chosen tentacle the gap
   // settles at margin + time_gap·v, a constant-time-gap ACC (ISO 15622 asks at least 0.8 s).
   double time_gap{1.5};
-  // [m] a faster vehicle this close behind in the lane raises the target to its speed (up to the
-  // limit): recorded traffic does not react, and rear-ends a car slower than the flow. 0: off.
+  // [m] a faster vehicle this close behind in the lane sets a floor: the command keeps up with its
+  // speed, above the target, the reference's comfort bends and a searched speed, but never above
+  // the limit, the chosen tentacle's bend or an obstacle's stop. Recorded traffic does not react,
+  // and rear-ends a car slower than the flow. 0: off.
   double rear_range{30.0};
-  // [s] such a car, at its present speed, should not close the gap to the car within this time:
-  // the command is at least its speed − gap/rear_horizon (rear_floor), above the target and the
-  // comfort bends, never above the limit, the tentacle's bend or an obstacle's stop.
-  double rear_horizon{6.0};
   // [m/s²] how fast the command may rise to that floor, above comfort_accel (the vehicle's
   // accel_max bounds it still).
   double rear_accel{2.0};
@@ -67,15 +65,11 @@ struct SpeedCommand {
 struct SpeedBounds {
   double target{0.0};      // the scenario's target, or the speed the search found navigable
   double limit{INFINITY};  // the legal limit here (the scenario's and its zones')
-  double rear{0.0};        // rear_floor: the least speed that keeps a closing car off
+  double rear{0.0};        // the speed of a faster car closing in from behind; 0: none
 };
 
-// [m/s] the least speed that keeps a car closing in from behind at `speed` [m/s], `gap` [m] off
-// the car's rear, from closing the gap within rear_horizon; 0 without one (speed 0).
-double rear_floor(const SpeedPolicyParams& p, double speed, double gap);
-
 // The adaptive command on a navigable decision: min(target, v_curve, v_stop, v_follow), lifted
-// to the rear floor over the target and the reference's bends, at least creep.
+// to b.rear over the target and the reference's bends, at least creep.
 // `path` is the chosen tentacle (its record gives the free length); `reference` the reference
 // around the car in its frame, whose bends ahead limit v_curve too; v [m/s] the current speed.
 // `tentacle_accel` [m/s²] is the
@@ -87,8 +81,8 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
                             const TrackedPath& path, const ReferencePath& reference, double v,
                             double tentacle_accel);
 
-// The command after a speed search (b.target: the speed found navigable), lifted to the rear
-// floor and bounded by the limit. The searched tentacle's own free length and bends do not bind:
+// The command after a speed search (b.target: the speed found navigable), lifted to b.rear and
+// bounded by the limit. The searched tentacle's own free length and bends do not bind:
 // it was drawn for the lower speed, and the search is what slows the car toward it.
 SpeedCommand searched_speed(const SpeedBounds& b);
 
