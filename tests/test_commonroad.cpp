@@ -318,6 +318,28 @@ TEST(CommonRoad, FeaturesBeyondTheShippedFilesImportAndRun) {
   EXPECT_GT(r.rows.back().y, 0.0);
 }
 
+// A goal area's speed interval binds over the area's stretch of the route, not from the start.
+TEST(CommonRoad, AGoalAreasSpeedBindsWhereTheAreaIs) {
+  std::string text = lane_change_file();
+  const std::string first = "<intervalEnd>400</intervalEnd></time>";
+  text.replace(text.find(first), first.size(),
+               first +
+                   "<velocity><intervalStart>0</intervalStart><intervalEnd>4</intervalEnd>"
+                   "</velocity>");
+  const Scenario s = parse_commonroad(text, "slow_goal.xml");
+  EXPECT_EQ(s.speed_limit, INFINITY) << "the other goal state has no speed interval";
+  ASSERT_EQ(s.speed_zones.size(), 1u);
+  const SpeedZone& z = s.speed_zones.front();
+  EXPECT_EQ(z.limit, 4.0);
+  const Polyline ref(s.reference.points);
+  const double at_goal = ref.project({200.0, 4.5}).s;
+  EXPECT_LE(z.s_start, at_goal);
+  EXPECT_GE(z.s_end, at_goal);
+  EXPECT_GT(z.s_start, ref.project({10.0, 0.0}).s + 100.0) << "the start is not limited";
+  const RunResult r = run_scenario(s, SimConfig{});
+  EXPECT_TRUE(r.metrics.goal_reached);
+}
+
 // Errors: one message with the file, the line and the value.
 class CommonRoadErrors : public ::testing::Test {
  protected:

@@ -79,10 +79,10 @@ TEST(SpeedPolicy, AClosingCarLiftsTheComfortBoundsButNotTheLimitsOrObstacles) {
 }
 
 TEST(SpeedPolicy, ALimitZoneAheadIsEnteredAtItsLimit) {
-  SpeedPolicyParams p;  // comfort_decel 2
+  SpeedPolicyParams p;  // comfort_decel 2: zones are approached at 1 m/s²
   const std::vector<SpeedZone> zones{{100.0, 150.0, 4.0}};
   EXPECT_DOUBLE_EQ(zone_limit(p, zones, 120.0), 4.0);                           // inside
-  EXPECT_DOUBLE_EQ(zone_limit(p, zones, 100.0 - 9.0), std::sqrt(16.0 + 36.0));  // 9 m before
+  EXPECT_DOUBLE_EQ(zone_limit(p, zones, 100.0 - 9.0), std::sqrt(16.0 + 18.0));  // 9 m before
   EXPECT_EQ(zone_limit(p, zones, 150.5), INFINITY);                             // past it
   EXPECT_EQ(zone_limit(p, {}, 0.0), INFINITY);
 }

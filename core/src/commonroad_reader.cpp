@@ -299,14 +299,36 @@ void speed_zones(const Reader& r, const pugi::xml_node& root,
     info.notes.push_back("speed-limit signs, but none on the route: the route is not limited");
 }
 
-// The goal's highest speed, which a car arriving faster would miss; INFINITY when it has none.
-double goal_speed_limit(const GoalRegion& goal, CommonRoadInfo& info) {
+// The goal's highest speed, which a car arriving faster would miss. A goal area's binds as a zone
+// over the stretch of the reference the area spans, entered at that speed (crawling to it from
+// the start got the car stuck in traffic); a goal state without an area binds everywhere and is
+// returned (INFINITY when none does).
+double goal_speed_limit(const GoalRegion& goal, Scenario& sc, CommonRoadInfo& info) {
+  const Polyline ref(sc.reference.points);
   double hi = -INFINITY;  // the goal is met in any one of its states
-  for (const GoalState& g : goal.any_of) hi = std::max(hi, g.has_speed ? g.speed_hi : INFINITY);
+  bool zoned = false;
+  for (const GoalState& g : goal.any_of) {
+    if (!g.has_speed || g.areas.empty()) {
+      hi = std::max(hi, g.has_speed ? g.speed_hi : INFINITY);
+      continue;
+    }
+    for (const std::vector<Vec2>& area : g.areas) {
+      double s0 = INFINITY, s1 = -INFINITY;
+      for (const Vec2& q : area) {
+        const double s_q = ref.project(q).s;
+        s0 = std::min(s0, s_q);
+        s1 = std::max(s1, s_q);
+      }
+      sc.speed_zones.push_back({s0, s1, g.speed_hi});
+      zoned = true;
+    }
+  }
+  if (zoned)
+    info.notes.push_back("the goal's highest speed binds over its areas' stretch of the route");
   if (std::isfinite(hi))
     info.notes.push_back("speed limit " + show(std::round(hi * 100) / 100) +
                          " m/s: the goal's highest speed");
-  return hi;
+  return zoned && !std::isfinite(hi) ? INFINITY : hi;
 }
 
 }  // namespace
@@ -359,7 +381,7 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   sc.reference.points = std::move(route.reference);
   if (sc.reference.points.size() < 2) r.fail(pp, "gives a reference path of one point");
   speed_zones(r, root, lanelet_nodes, net, sc, *info);
-  sc.speed_limit = goal_speed_limit(goal, *info);
+  sc.speed_limit = goal_speed_limit(goal, sc, *info);
   sc.target_speed = target_speed(sc, goal, *info);
   sc.goal = std::move(goal);
   info->lanelets = std::move(net.lanelets);

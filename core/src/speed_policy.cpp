@@ -97,7 +97,9 @@ double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zone
   for (const SpeedZone& z : zones) {
     if (s > z.s_end) continue;
     const double ahead = std::max(0.0, z.s_start - s);
-    v = std::min(v, std::sqrt(z.limit * z.limit + 2.0 * p.comfort_decel * ahead));
+    // At half the comfort deceleration: the jerk-limited profile eases into braking, and lags a
+    // command planned at the full rate.
+    v = std::min(v, std::sqrt(z.limit * z.limit + p.comfort_decel * ahead));
   }
   return v;
 }

@@ -99,7 +99,7 @@ inline constexpr double kChord = 4.0;  // [m]
 
 // [m/s] the speed limit at arc length s [m] of the reference: a zone's limit inside it, and
 // before a zone the highest speed from which the car still enters it at its limit, slowing at
-// the comfort deceleration; INFINITY where no zone binds.
+// half the comfort deceleration; INFINITY where no zone binds.
 double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zones, double s);
 
 // [m/s] the speed that reaches a goal `remaining` [m] further along the reference at the middle
