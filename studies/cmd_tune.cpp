@@ -1,6 +1,9 @@
 // tentacles tune: NLopt over a0, a1, a2, dc and Lc on a training set, reported on a test set.
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "study_compare.hpp"
@@ -10,9 +13,37 @@
 
 namespace tentacles::cli {
 
+namespace {
+
+using Paths = std::vector<std::filesystem::path>;
+
+// --train and --test, or a suite split alternately (the first file to training), so that both
+// halves sample the whole suite.
+std::pair<Paths, Paths> tuning_sets(const std::string& train, const std::string& test,
+                                    const std::string& suite, const SimOptions& sim,
+                                    const std::string& out) {
+  if (suite.empty()) {
+    if (train.empty() || test.empty())
+      throw InputError("tune needs --train and --test, or --suite NAME");
+    return {studies::scenario_list(train), studies::scenario_list(test)};
+  }
+  if (!train.empty() || !test.empty())
+    throw InputError("--suite splits the suite into training and test; give no --train or --test");
+  const Paths files = scenario_set("", suite, sim, out);
+  if (files.size() < 2)
+    throw InputError("suite '" + suite + "' has " + std::to_string(files.size()) +
+                     " scenario(s); tuning needs at least 2 (one to train, one to test)");
+  std::pair<Paths, Paths> sets;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    (i % 2 ? sets.second : sets.first).push_back(files[i]);
+  return sets;
+}
+
+}  // namespace
+
 Subcommand add_tune(CLI::App& app) {
   struct Options {
-    std::string params{"a0,a1,a2,dc,Lc"}, bounds, train, test, out{"results/tune"};
+    std::string params{"a0,a1,a2,dc,Lc"}, bounds, train, test, suite, out{"results/tune"};
     studies::TuneOptions tune;
     SimOptions sim;
   };
@@ -29,10 +60,11 @@ Subcommand add_tune(CLI::App& app) {
                   "NLopt algorithm, or GLOBAL+LOCAL (e.g. GN_DIRECT_L+LN_BOBYQA)")
       ->capture_default_str();
   cmd->add_option("--budget", o->tune.budget, "objective evaluations")->capture_default_str();
-  cmd->add_option("--train", o->train, "training scenarios: a folder or a comma-separated list")
-      ->required();
-  cmd->add_option("--test", o->test, "test scenarios: a folder or a comma-separated list")
-      ->required();
+  cmd->add_option("--train", o->train, "training scenarios: a folder or a comma-separated list");
+  cmd->add_option("--test", o->test, "test scenarios: a folder or a comma-separated list");
+  cmd->add_option("--suite", o->suite,
+                  "a named suite (paper, tracks, roads, commonroad) in place of --train and "
+                  "--test: its files in order, alternately to training (the first) and test");
   cmd->add_option("--jobs", o->tune.jobs, "scenario runs in parallel inside an evaluation")
       ->capture_default_str();
   add_mpi_flag(*cmd);
@@ -53,9 +85,8 @@ Subcommand add_tune(CLI::App& app) {
             }
             auto problem = studies::make_problem(names, o->bounds);
             if (file) studies::start_from(load.params, load.params_file, problem);
-            std::cout << studies::run_tuning(problem, studies::scenario_list(o->train),
-                                             studies::scenario_list(o->test), base, o->tune, load,
-                                             o->out);
+            const auto [train, test] = tuning_sets(o->train, o->test, o->suite, o->sim, o->out);
+            std::cout << studies::run_tuning(problem, train, test, base, o->tune, load, o->out);
             return 0;
           }};
 }

@@ -248,6 +248,14 @@ r = run("compare", "--suite", "nope", "--out", os.path.join(tmp, "cmp_nope"))
 check(r.returncode == 2 and "nope" in r.stderr and not os.path.exists(os.path.join(tmp, "cmp_nope", "compare.json")),
       "compare: an unknown suite")
 check(run("compare", "--suite", "paper", "--scenarios", short).returncode == 2, "compare: --suite and --scenarios")
+# tune takes --train and --test, or --suite alone (split alternately).
+r = run("tune", "--out", os.path.join(tmp, "tune_none"))
+check(r.returncode == 2 and "--suite" in r.stderr, f"tune: no scenario set: {r.stderr}")
+r = run("tune", "--suite", "paper", "--train", short, "--out", os.path.join(tmp, "tune_both"))
+check(r.returncode == 2 and not os.path.exists(os.path.join(tmp, "tune_both")),
+      f"tune: --suite with --train: {r.stderr}")
+r = run("tune", "--suite", "nope", "--out", os.path.join(tmp, "tune_nope"))
+check(r.returncode == 2 and "nope" in r.stderr, f"tune: an unknown suite: {r.stderr}")
 cmp3 = os.path.join(tmp, "cmp3")
 r = run("compare", "--scenarios", bad_cmp, "--families", "clothoid", "--out", cmp3)
 check(r.returncode == 2 and "bad_in_batch.json" in r.stderr and not os.path.exists(cmp3),
