@@ -238,13 +238,18 @@ json claim_lateral_distance(const Pairs& by, const Duel& p, std::uint64_t seed) 
       static_cast<int>(d.size()));
 }
 
-// Smoother motion: where both completed without collision and at least one steered. Each
-// metric has its own paired statistics; the claim holds only if all three do.
+// Smoother motion: where both completed without collision and at least one steered (rms
+// steering angle above kSteered; a straight run on which neither steered says nothing either way:
+// listed, not counted). Each metric has its own paired statistics; the claim holds only if all
+// of them do.
+constexpr double kSteered = 1e-3;  // [rad]
+
 json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
   static const std::vector<std::pair<const char*, double RunMetrics::*>> kMetrics = {
       {"rms_steering_rate", &RunMetrics::rms_steering_rate},
       {"rms_yaw_accel", &RunMetrics::rms_yaw_accel},
-      {"max_sideslip", &RunMetrics::max_sideslip}};
+      {"max_sideslip", &RunMetrics::max_sideslip},
+      {"rms_jerk", &RunMetrics::rms_jerk}};
   json rows = json::array();
   std::vector<std::vector<double>> d(kMetrics.size());
   for (const auto& [s, m] : by) {
@@ -254,15 +259,10 @@ json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
           !r->metrics.collision))
       continue;
     json row = {{"scenario", s}};
-    bool identical = true;
-    for (const auto& [name, field] : kMetrics) {
+    for (const auto& [name, field] : kMetrics)
       row[name] = {{"clothoid", c->metrics.*field}, {"circular", r->metrics.*field}};
-      identical = identical && c->metrics.*field == r->metrics.*field;
-    }
-    // Identical motion (neither steered at all, e.g. a straight corridor) says nothing either
-    // way: listed, not counted.
-    if (identical) {
-      row["why_not_compared"] = "identical motion: neither family steered";
+    if (std::max(c->metrics.rms_steer, r->metrics.rms_steer) <= kSteered) {
+      row["why_not_compared"] = "neither family steered";
     } else {
       for (std::size_t k = 0; k < kMetrics.size(); ++k)
         d[k].push_back(c->metrics.*kMetrics[k].second - r->metrics.*kMetrics[k].second);
@@ -270,15 +270,17 @@ json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
     rows.push_back(row);
   }
   json st = json::object();
-  int holds = 0, fails = 0;
+  std::size_t holds = 0, fails = 0;
   for (std::size_t k = 0; k < kMetrics.size(); ++k) {
     st[kMetrics[k].first] = paired_statistics(d[k], Claimed::negative, seed);
     holds += st[kMetrics[k].first]["verdict"] == "holds";
     fails += st[kMetrics[k].first]["verdict"] == "fails";
   }
-  const std::string v = fails > 0 ? "fails" : (holds == 3 ? "holds" : "undetermined");
-  return claim("clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip",
-               std::move(rows), std::move(st), v, static_cast<int>(d[0].size()));
+  const std::string v = fails > 0 ? "fails" : (holds == kMetrics.size() ? "holds" : "undetermined");
+  return claim(
+      "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip, rms "
+      "jerk",
+      std::move(rows), std::move(st), v, static_cast<int>(d[0].size()));
 }
 
 // The narrow gate at high speed: circular declares it impassable, clothoid passes. Per gate

@@ -75,27 +75,34 @@ TEST(Claims, LateralSecurityDistanceEitherSide) {
   EXPECT_EQ(hit[0]["scenarios_compared"], 0);
 }
 
-TEST(Claims, SmoothnessNeedsAllThree) {
-  auto run = [](double sr, double ya, double ss) {
+TEST(Claims, SmoothnessNeedsAllFour) {
+  // Both steered (rms 0.01 rad) unless `steered` is false; jerk as the fourth metric.
+  auto run = [](double sr, double ya, double ss, double jk, bool steered = true) {
     return check_claims(paired_runs(30, [&](int i) {
       const double j = 0.001 * (i % 5);
-      return std::pair{metrics(true, false, 1, sr + j, ya + j, ss + j, 0),
-                       metrics(true, false, 1, 0.5 + j, 0.5 + j, 0.5 + j, 0)};
+      RunMetrics c = metrics(true, false, 1, sr + j, ya + j, ss + j, 0);
+      RunMetrics r = metrics(true, false, 1, 0.5 + j, 0.5 + j, 0.5 + j, 0);
+      c.rms_jerk = jk + j;
+      r.rms_jerk = 0.5 + j;
+      c.rms_steer = r.rms_steer = steered ? 0.01 : 0.0;
+      return std::pair{c, r};
     }));
   };
-  EXPECT_EQ(verdict(run(0.4, 0.4, 0.4), 1), "holds");
-  EXPECT_EQ(verdict(run(0.6, 0.4, 0.4), 1), "fails");
-  EXPECT_EQ(verdict(run(0.4, 0.6, 0.4), 1), "fails");
-  EXPECT_EQ(verdict(run(0.4, 0.4, 0.6), 1), "fails");
+  EXPECT_EQ(verdict(run(0.4, 0.4, 0.4, 0.4), 1), "holds");
+  EXPECT_EQ(verdict(run(0.6, 0.4, 0.4, 0.4), 1), "fails");
+  EXPECT_EQ(verdict(run(0.4, 0.6, 0.4, 0.4), 1), "fails");
+  EXPECT_EQ(verdict(run(0.4, 0.4, 0.6, 0.4), 1), "fails");
+  EXPECT_EQ(verdict(run(0.4, 0.4, 0.4, 0.6), 1), "fails");
   // No difference on one metric leaves the claim open.
-  const nlohmann::json open = run(0.5, 0.4, 0.4);
+  const nlohmann::json open = run(0.5, 0.4, 0.4, 0.4);
   EXPECT_EQ(verdict(open, 1), "undetermined");
   EXPECT_EQ(open[1]["statistics"]["rms_steering_rate"]["verdict"], "undetermined");
   EXPECT_EQ(open[1]["statistics"]["rms_yaw_accel"]["verdict"], "holds");
-  // Identical on all three (neither steered) is no evidence.
-  const nlohmann::json same = run(0.5, 0.5, 0.5);
-  EXPECT_EQ(same[1]["scenarios_compared"], 0);
-  EXPECT_EQ(same[1]["figures"][0]["why_not_compared"], "identical motion: neither family steered");
+  EXPECT_EQ(open[1]["statistics"]["rms_jerk"]["verdict"], "holds");
+  // Where neither steered the motion says nothing either way: listed, not counted.
+  const nlohmann::json straight = run(0.4, 0.4, 0.4, 0.4, false);
+  EXPECT_EQ(straight[1]["scenarios_compared"], 0);
+  EXPECT_EQ(straight[1]["figures"][0]["why_not_compared"], "neither family steered");
 }
 
 TEST(Claims, NarrowGate) {
