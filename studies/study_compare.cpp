@@ -456,6 +456,8 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
         100 * f["stop_rate"].get<double>());
     md += line;
   }
+  md += "\nPlots: `compare_success.png` (success rate per family, Wilson 95 % interval), "
+        "`compare_pairs.png` (paired differences per claim and metric).\n";
   if (!errors.empty()) {
     md += "\n### Files that did not load (" + std::to_string(errors.size()) + ")\n\n";
     for (const std::string& e : errors) md += "- " + e + "\n";
@@ -470,6 +472,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
   write_file_atomic(dir / "compare.json", out.dump(1) + "\n");
   write_file_atomic(dir / "compare.csv", csv);
   write_file_atomic(dir / "compare.md", md);
+  run_plot_script("plot_compare.py", {dir.string()});  // compare_success.png, compare_pairs.png
   return md;
 }
 

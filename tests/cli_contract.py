@@ -231,6 +231,8 @@ r = run("compare", "--scenarios", short + "," + gen, "--families", "clothoid,cir
 check(r.returncode == 0, f"compare: {r.stderr}")
 c = json.load(open(os.path.join(cmp_dir, "compare.json")))
 check(len(c["runs"]) == 4 and len(c["claims"]) == 3, "compare: 2 scenarios x 2 families, 3 claims")
+check(all(os.path.getsize(os.path.join(cmp_dir, p)) > 0 for p in ["compare_success.png", "compare_pairs.png"]),
+      "compare: the success and paired-difference plots")
 check(all(k in c["provenance"] for k in ["git_sha", "build_type", "compiler", "cpu", "threads", "seed", "config"]), "provenance")
 check(run("compare", "--scenarios", tmp + "/nothing_here").returncode == 2, "compare: bad list")
 # In a batch one bad file is reported and the others still run (exit 0); all bad: exit 2, no output.
