@@ -196,6 +196,8 @@ def closed_loop_section(cl, w):
         if errs:
             w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
         claims_with_statistics(cl["corpus"]["claims"], w)
+        w("\n![success per family](closed_loop/commonroad_corpus/compare_success.png)\n")
+        w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")
     w("")
 
 
