@@ -16,8 +16,9 @@ def success(d, out):
     fams = d["families"]
     fig, ax = plt.subplots(figsize=(1.4 * len(fams) + 2, 4))
     rates = [100 * f["success_rate"] for f in fams]
-    lo = [100 * (f["success_rate"] - f["success_wilson_95"][0]) for f in fams]
-    hi = [100 * (f["success_wilson_95"][1] - f["success_rate"]) for f in fams]
+    # Clamped at 0: at a rate of 0 or 1 the interval's end equals the rate up to rounding.
+    lo = [max(0.0, 100 * (f["success_rate"] - f["success_wilson_95"][0])) for f in fams]
+    hi = [max(0.0, 100 * (f["success_wilson_95"][1] - f["success_rate"])) for f in fams]
     x = range(len(fams))
     ax.bar(x, rates, yerr=[lo, hi], capsize=5, color="#4c72b0")
     ax.set_xticks(list(x), [f"{f['family']}\n(n = {f['n']})" for f in fams], fontsize=8)
