@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -11,267 +11,267 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-269.493225</x>
-      <y>-413.716601</y>
-      <steeringAngle>0.006894</steeringAngle>
-      <velocity>10.276265</velocity>
-      <orientation>2.934352</orientation>
+      <x>-269.493224</x>
+      <y>-413.716597</y>
+      <steeringAngle>0.006391</steeringAngle>
+      <velocity>10.276263</velocity>
+      <orientation>2.934319</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.489154</x>
-      <y>-413.507338</y>
-      <steeringAngle>0.009317</steeringAngle>
-      <velocity>10.075343</velocity>
-      <orientation>2.936122</orientation>
+      <x>-270.489145</x>
+      <y>-413.507296</y>
+      <steeringAngle>0.009151</steeringAngle>
+      <velocity>10.075341</velocity>
+      <orientation>2.935993</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.465736</x>
-      <y>-413.303701</y>
-      <steeringAngle>0.009529</steeringAngle>
-      <velocity>9.874497</velocity>
-      <orientation>2.938853</orientation>
+      <x>-271.465704</x>
+      <y>-413.303550</y>
+      <steeringAngle>0.009457</steeringAngle>
+      <velocity>9.874496</velocity>
+      <orientation>2.938651</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-272.423146</x>
-      <y>-413.106512</y>
-      <steeringAngle>0.009308</steeringAngle>
-      <velocity>9.673723</velocity>
-      <orientation>2.941949</orientation>
+      <x>-272.423078</x>
+      <y>-413.106187</y>
+      <steeringAngle>0.009289</steeringAngle>
+      <velocity>9.673722</velocity>
+      <orientation>2.941707</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-273.361461</x>
-      <y>-412.916142</y>
-      <steeringAngle>0.008900</steeringAngle>
+      <x>-273.361351</x>
+      <y>-412.915603</y>
+      <steeringAngle>0.008903</steeringAngle>
       <velocity>9.473019</velocity>
-      <orientation>2.945067</orientation>
+      <orientation>2.944809</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-274.280681</x>
-      <y>-412.732595</y>
-      <steeringAngle>0.007476</steeringAngle>
+      <x>-274.280524</x>
+      <y>-412.731827</y>
+      <steeringAngle>0.007485</steeringAngle>
       <velocity>9.272376</velocity>
-      <orientation>2.947993</orientation>
+      <orientation>2.947730</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-275.180756</x>
-      <y>-412.555637</y>
-      <steeringAngle>0.007809</steeringAngle>
+      <x>-275.180553</x>
+      <y>-412.554635</y>
+      <steeringAngle>0.007817</steeringAngle>
       <velocity>9.071801</velocity>
-      <orientation>2.950630</orientation>
+      <orientation>2.950369</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-276.061624</x>
-      <y>-412.384963</y>
-      <steeringAngle>0.007986</steeringAngle>
+      <x>-276.061376</x>
+      <y>-412.383731</y>
+      <steeringAngle>0.007991</steeringAngle>
       <velocity>8.871285</velocity>
-      <orientation>2.953169</orientation>
+      <orientation>2.952909</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-276.923241</x>
-      <y>-412.220352</y>
-      <steeringAngle>0.007972</steeringAngle>
+      <x>-276.922951</x>
+      <y>-412.218896</y>
+      <steeringAngle>0.007975</steeringAngle>
       <velocity>8.670817</velocity>
-      <orientation>2.955674</orientation>
+      <orientation>2.955416</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-277.765575</x>
-      <y>-412.061642</y>
-      <steeringAngle>0.006820</steeringAngle>
+      <x>-277.765244</x>
+      <y>-412.059969</y>
+      <steeringAngle>0.006822</steeringAngle>
       <velocity>8.470387</velocity>
-      <orientation>2.958067</orientation>
+      <orientation>2.957810</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-278.588587</x>
-      <y>-411.908628</y>
-      <steeringAngle>0.006310</steeringAngle>
+      <x>-278.588216</x>
+      <y>-411.906743</y>
+      <steeringAngle>0.006311</steeringAngle>
       <velocity>8.269997</velocity>
-      <orientation>2.960211</orientation>
+      <orientation>2.959955</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-279.392231</x>
-      <y>-411.761068</y>
-      <steeringAngle>0.009677</steeringAngle>
+      <x>-279.391822</x>
+      <y>-411.758977</y>
+      <steeringAngle>0.009678</steeringAngle>
       <velocity>8.069669</velocity>
-      <orientation>2.962365</orientation>
+      <orientation>2.962109</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-280.176490</x>
-      <y>-411.618875</y>
+      <x>-280.176045</x>
+      <y>-411.616583</y>
       <steeringAngle>0.004754</steeringAngle>
       <velocity>7.869335</velocity>
-      <orientation>2.964618</orientation>
+      <orientation>2.964362</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-280.943136</x>
-      <y>-411.481556</y>
+      <x>-280.942656</x>
+      <y>-411.479069</y>
       <steeringAngle>0.001760</steeringAngle>
       <velocity>7.711016</velocity>
-      <orientation>2.966125</orientation>
+      <orientation>2.965869</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-281.702820</x>
-      <y>-411.346685</y>
+      <x>-281.702305</x>
+      <y>-411.344003</y>
       <steeringAngle>0.000083</steeringAngle>
       <velocity>7.725349</velocity>
-      <orientation>2.966850</orientation>
+      <orientation>2.966594</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-282.455610</x>
-      <y>-411.213656</y>
+      <x>-282.455062</x>
+      <y>-411.210782</y>
       <steeringAngle>-0.001323</steeringAngle>
       <velocity>7.567110</velocity>
-      <orientation>2.967008</orientation>
+      <orientation>2.966753</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-283.192846</x>
-      <y>-411.083543</y>
+      <x>-283.192264</x>
+      <y>-411.080480</y>
       <steeringAngle>-0.002070</steeringAngle>
       <velocity>7.408862</velocity>
-      <orientation>2.966764</orientation>
+      <orientation>2.966509</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-283.914472</x>
-      <y>-410.956038</y>
+      <x>-283.913858</x>
+      <y>-410.952791</y>
       <steeringAngle>-0.002502</steeringAngle>
       <velocity>7.250604</velocity>
-      <orientation>2.966276</orientation>
+      <orientation>2.966021</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-284.620456</x>
-      <y>-410.830959</y>
+      <x>-284.619809</x>
+      <y>-410.827531</y>
       <steeringAngle>-0.003391</steeringAngle>
       <velocity>7.092339</velocity>
-      <orientation>2.965618</orientation>
+      <orientation>2.965362</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-285.310773</x>
-      <y>-410.708180</y>
+      <x>-285.310095</x>
+      <y>-410.704576</y>
       <steeringAngle>-0.004433</steeringAngle>
       <velocity>6.934068</velocity>
-      <orientation>2.964754</orientation>
+      <orientation>2.964498</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-285.985401</x>
-      <y>-410.587577</y>
+      <x>-285.984692</x>
+      <y>-410.583802</y>
       <steeringAngle>-0.005724</steeringAngle>
       <velocity>6.775793</velocity>
-      <orientation>2.963643</orientation>
+      <orientation>2.963388</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-286.642509</x>
-      <y>-410.469342</y>
+      <x>-286.641770</x>
+      <y>-410.465398</y>
       <steeringAngle>-0.006468</steeringAngle>
       <velocity>6.575505</velocity>
-      <orientation>2.962282</orientation>
+      <orientation>2.962027</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-287.281549</x>
-      <y>-410.353450</y>
-      <steeringAngle>-0.007815</steeringAngle>
-      <velocity>6.417203</velocity>
-      <orientation>2.960710</orientation>
+      <x>-287.289190</x>
+      <y>-410.347819</y>
+      <steeringAngle>-0.006883</steeringAngle>
+      <velocity>6.589859</velocity>
+      <orientation>2.960501</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-287.904830</x>
-      <y>-410.239390</y>
-      <steeringAngle>-0.007657</steeringAngle>
-      <velocity>6.258891</velocity>
-      <orientation>2.958964</orientation>
+      <x>-287.929438</x>
+      <y>-410.230535</y>
+      <steeringAngle>-0.007233</steeringAngle>
+      <velocity>6.431617</velocity>
+      <orientation>2.958866</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-288.512344</x>
-      <y>-410.127119</y>
-      <steeringAngle>-0.008470</steeringAngle>
-      <velocity>6.100578</velocity>
-      <orientation>2.957164</orientation>
+      <x>-288.553931</x>
+      <y>-410.115075</y>
+      <steeringAngle>-0.008266</steeringAngle>
+      <velocity>6.273369</velocity>
+      <orientation>2.957128</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-289.112490</x>
-      <y>-410.015071</y>
-      <steeringAngle>-0.008891</steeringAngle>
-      <velocity>6.114945</velocity>
-      <orientation>2.955269</orientation>
+      <x>-289.162661</x>
+      <y>-410.001413</y>
+      <steeringAngle>-0.008760</steeringAngle>
+      <velocity>6.115111</velocity>
+      <orientation>2.955252</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-289.715294</x>
-      <y>-409.901330</y>
-      <steeringAngle>-0.010003</steeringAngle>
-      <velocity>6.159393</velocity>
-      <orientation>2.953237</orientation>
+      <x>-289.764015</x>
+      <y>-409.887942</y>
+      <steeringAngle>-0.009898</steeringAngle>
+      <velocity>6.129424</velocity>
+      <orientation>2.953244</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-290.312376</x>
-      <y>-409.787396</y>
-      <steeringAngle>-0.012598</steeringAngle>
-      <velocity>6.001239</velocity>
-      <orientation>2.950937</orientation>
+      <x>-290.358152</x>
+      <y>-409.774574</y>
+      <steeringAngle>-0.012066</steeringAngle>
+      <velocity>5.971239</velocity>
+      <orientation>2.950971</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-290.893653</x>
-      <y>-409.675040</y>
-      <steeringAngle>-0.016056</steeringAngle>
-      <velocity>5.843095</velocity>
-      <orientation>2.948152</orientation>
+      <x>-290.936488</x>
+      <y>-409.662813</y>
+      <steeringAngle>-0.015763</steeringAngle>
+      <velocity>5.813067</velocity>
+      <orientation>2.948262</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-291.459080</x>
-      <y>-409.564061</y>
-      <steeringAngle>-0.018181</steeringAngle>
-      <velocity>5.684938</velocity>
-      <orientation>2.944810</orientation>
+      <x>-291.498980</x>
+      <y>-409.552475</y>
+      <steeringAngle>-0.017922</steeringAngle>
+      <velocity>5.654886</velocity>
+      <orientation>2.944997</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-292.016981</x>
-      <y>-409.452579</y>
-      <steeringAngle>-0.020724</steeringAngle>
-      <velocity>5.699243</velocity>
-      <orientation>2.941007</orientation>
+      <x>-292.053956</x>
+      <y>-409.441685</y>
+      <steeringAngle>-0.020485</steeringAngle>
+      <velocity>5.669216</velocity>
+      <orientation>2.941267</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-292.567481</x>
-      <y>-409.340364</y>
-      <steeringAngle>-0.023755</steeringAngle>
-      <velocity>5.541161</velocity>
-      <orientation>2.936684</orientation>
+      <x>-292.601543</x>
+      <y>-409.330211</y>
+      <steeringAngle>-0.023521</steeringAngle>
+      <velocity>5.511115</velocity>
+      <orientation>2.937015</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-293.101995</x>
-      <y>-409.228948</y>
-      <steeringAngle>-0.026915</steeringAngle>
-      <velocity>5.383078</velocity>
-      <orientation>2.931837</orientation>
+      <x>-293.133152</x>
+      <y>-409.219584</y>
+      <steeringAngle>-0.026677</steeringAngle>
+      <velocity>5.353013</velocity>
+      <orientation>2.932240</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

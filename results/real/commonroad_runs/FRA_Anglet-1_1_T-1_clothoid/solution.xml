@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -139,139 +139,139 @@
       <time>16</time>
     </ksState>
     <ksState>
-      <x>418.050043</x>
-      <y>794.599917</y>
-      <steeringAngle>-0.006733</steeringAngle>
-      <velocity>6.553884</velocity>
-      <orientation>-2.998030</orientation>
+      <x>418.039773</x>
+      <y>794.598425</y>
+      <steeringAngle>-0.006885</steeringAngle>
+      <velocity>6.768502</velocity>
+      <orientation>-2.998040</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>417.409371</x>
-      <y>794.507381</y>
-      <steeringAngle>-0.007790</steeringAngle>
-      <velocity>6.395949</velocity>
-      <orientation>-2.999569</orientation>
+      <x>417.367968</x>
+      <y>794.501401</y>
+      <steeringAngle>-0.008207</steeringAngle>
+      <velocity>6.812471</velocity>
+      <orientation>-2.999654</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>416.784195</x>
-      <y>794.418078</y>
-      <steeringAngle>-0.009320</steeringAngle>
-      <velocity>6.237979</velocity>
-      <orientation>-3.001394</orientation>
+      <x>416.690178</x>
+      <y>794.404637</y>
+      <steeringAngle>-0.010272</steeringAngle>
+      <velocity>6.886560</velocity>
+      <orientation>-3.001681</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>416.166068</x>
-      <y>794.330955</y>
-      <steeringAngle>-0.010258</steeringAngle>
-      <velocity>6.251986</velocity>
-      <orientation>-3.003494</orientation>
+      <x>416.003388</x>
+      <y>794.308025</y>
+      <steeringAngle>-0.013285</steeringAngle>
+      <velocity>6.989765</velocity>
+      <orientation>-3.004225</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>415.546028</x>
-      <y>794.244905</y>
-      <steeringAngle>-0.012871</steeringAngle>
-      <velocity>6.262941</velocity>
-      <orientation>-3.005892</orientation>
+      <x>415.305041</x>
+      <y>794.211616</y>
+      <steeringAngle>-0.015047</steeringAngle>
+      <velocity>7.116060</velocity>
+      <orientation>-3.007395</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>414.926176</x>
-      <y>794.160441</y>
-      <steeringAngle>-0.016747</steeringAngle>
-      <velocity>6.243733</velocity>
-      <orientation>-3.008854</orientation>
+      <x>414.592535</x>
+      <y>794.115542</y>
+      <steeringAngle>-0.018133</steeringAngle>
+      <velocity>7.264700</velocity>
+      <orientation>-3.011193</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>414.307066</x>
-      <y>794.078003</y>
-      <steeringAngle>-0.020328</steeringAngle>
-      <velocity>6.247523</velocity>
-      <orientation>-3.012593</orientation>
+      <x>413.864708</x>
+      <y>794.020244</y>
+      <steeringAngle>-0.025466</steeringAngle>
+      <velocity>7.420559</velocity>
+      <orientation>-3.016019</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>413.686911</x>
-      <y>793.997831</y>
-      <steeringAngle>-0.025122</steeringAngle>
-      <velocity>6.264521</velocity>
-      <orientation>-3.017214</orientation>
+      <x>413.120290</x>
+      <y>793.926489</y>
+      <steeringAngle>-0.031650</steeringAngle>
+      <velocity>7.592195</velocity>
+      <orientation>-3.022484</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>413.063231</x>
-      <y>793.920189</y>
-      <steeringAngle>-0.029484</steeringAngle>
-      <velocity>6.311671</velocity>
-      <orientation>-3.022859</orientation>
+      <x>412.357149</x>
+      <y>793.835305</y>
+      <steeringAngle>-0.031617</steeringAngle>
+      <velocity>7.785472</velocity>
+      <orientation>-3.030351</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>412.432969</x>
-      <y>793.845389</y>
-      <steeringAngle>-0.036191</steeringAngle>
-      <velocity>6.389020</velocity>
-      <orientation>-3.029677</orientation>
+      <x>411.573638</x>
+      <y>793.747758</y>
+      <steeringAngle>-0.038750</steeringAngle>
+      <velocity>7.985618</velocity>
+      <orientation>-3.039226</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>411.793061</x>
-      <y>793.773932</y>
-      <steeringAngle>-0.041734</steeringAngle>
-      <velocity>6.496505</velocity>
-      <orientation>-3.037913</orientation>
+      <x>410.769487</x>
+      <y>793.665100</y>
+      <steeringAngle>-0.045832</steeringAngle>
+      <velocity>8.185711</velocity>
+      <orientation>-3.049842</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>411.140432</x>
-      <y>793.706553</y>
-      <steeringAngle>-0.053596</steeringAngle>
-      <velocity>6.634365</velocity>
-      <orientation>-3.047923</orientation>
+      <x>409.944619</x>
+      <y>793.589259</y>
+      <steeringAngle>-0.084117</steeringAngle>
+      <velocity>8.385424</velocity>
+      <orientation>-3.064397</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>410.471991</x>
-      <y>793.644462</y>
-      <steeringAngle>-0.071076</steeringAngle>
-      <velocity>6.802856</velocity>
-      <orientation>-3.060861</orientation>
+      <x>409.099981</x>
+      <y>793.524263</y>
+      <steeringAngle>-0.101584</steeringAngle>
+      <velocity>8.561351</velocity>
+      <orientation>-3.086422</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>409.785762</x>
-      <y>793.589776</y>
-      <steeringAngle>-0.080284</steeringAngle>
-      <velocity>6.968221</velocity>
-      <orientation>-3.077411</orientation>
+      <x>408.255583</x>
+      <y>793.477020</y>
+      <steeringAngle>-0.103906</steeringAngle>
+      <velocity>8.361112</velocity>
+      <orientation>-3.113972</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>409.083816</x>
-      <y>793.545482</y>
-      <steeringAngle>-0.105616</steeringAngle>
-      <velocity>7.104514</velocity>
-      <orientation>-3.097870</orientation>
+      <x>407.430322</x>
+      <y>793.453175</y>
+      <steeringAngle>-0.176420</steeringAngle>
+      <velocity>8.167233</velocity>
+      <orientation>-3.147570</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>408.369189</x>
-      <y>793.515316</y>
-      <steeringAngle>-0.144021</steeringAngle>
-      <velocity>7.213159</velocity>
-      <orientation>-3.124856</orientation>
+      <x>406.624795</x>
+      <y>793.458056</y>
+      <steeringAngle>-0.230018</steeringAngle>
+      <velocity>7.979134</velocity>
+      <orientation>-3.195027</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>407.645087</x>
-      <y>793.504712</y>
-      <steeringAngle>-0.199894</steeringAngle>
-      <velocity>7.296511</velocity>
-      <orientation>-3.161870</orientation>
+      <x>405.840384</x>
+      <y>793.499934</y>
+      <steeringAngle>-0.261025</steeringAngle>
+      <velocity>7.790159</velocity>
+      <orientation>-3.255526</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

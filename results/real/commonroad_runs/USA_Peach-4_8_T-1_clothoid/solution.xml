@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_Peach-4_8_T-1:2020a">
   <ksTrajectory planningProblem="603">
     <ksState>
@@ -11,176 +11,176 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.076962</x>
-      <y>-1.566310</y>
-      <steeringAngle>0.000017</steeringAngle>
-      <velocity>0.028780</velocity>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
-      <steeringAngle>0.000005</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
-      <steeringAngle>0.000001</steeringAngle>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-0.076942</x>
-      <y>-1.565897</y>
+      <x>-0.077047</x>
+      <y>-1.568034</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521700</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-0.076913</x>
-      <y>-1.565317</y>
+      <x>-0.077018</x>
+      <y>-1.567454</y>
       <steeringAngle>0.000005</steeringAngle>
       <velocity>0.016588</velocity>
       <orientation>1.521700</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-0.076729</x>
-      <y>-1.561574</y>
+      <x>-0.076834</x>
+      <y>-1.563711</y>
       <steeringAngle>0.000041</steeringAngle>
       <velocity>0.063324</velocity>
       <orientation>1.521700</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-0.076242</x>
-      <y>-1.551658</y>
+      <x>-0.076347</x>
+      <y>-1.553795</y>
       <steeringAngle>0.000149</steeringAngle>
       <velocity>0.140194</velocity>
       <orientation>1.521700</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-0.075304</x>
-      <y>-1.532559</y>
+      <x>-0.075409</x>
+      <y>-1.534697</y>
       <steeringAngle>0.000367</steeringAngle>
       <velocity>0.247186</velocity>
       <orientation>1.521702</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-0.074336</x>
-      <y>-1.512865</y>
+      <x>-0.074441</x>
+      <y>-1.515002</y>
       <steeringAngle>0.000456</steeringAngle>
       <velocity>0.147186</velocity>
       <orientation>1.521705</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-0.073859</x>
-      <y>-1.503158</y>
+      <x>-0.073964</x>
+      <y>-1.505295</y>
       <steeringAngle>0.000610</steeringAngle>
       <velocity>0.047186</velocity>
       <orientation>1.521707</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-0.073804</x>
-      <y>-1.502046</y>
+      <x>-0.073909</x>
+      <y>-1.504183</y>
       <steeringAngle>0.000264</steeringAngle>
       <velocity>0.000000</velocity>
       <orientation>1.521708</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-0.073776</x>
-      <y>-1.501466</y>
+      <x>-0.073881</x>
+      <y>-1.503603</y>
       <steeringAngle>0.000254</steeringAngle>
       <velocity>0.016588</velocity>
       <orientation>1.521708</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-0.073592</x>
-      <y>-1.497723</y>
+      <x>-0.073697</x>
+      <y>-1.499860</y>
       <steeringAngle>0.000391</steeringAngle>
       <velocity>0.063324</velocity>
       <orientation>1.521708</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-0.073105</x>
-      <y>-1.487807</y>
+      <x>-0.073210</x>
+      <y>-1.489944</y>
       <steeringAngle>0.000619</steeringAngle>
       <velocity>0.140194</velocity>
       <orientation>1.521710</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-0.072167</x>
-      <y>-1.468709</y>
+      <x>-0.072272</x>
+      <y>-1.470846</y>
       <steeringAngle>0.000958</steeringAngle>
       <velocity>0.247186</velocity>
       <orientation>1.521716</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-0.070630</x>
-      <y>-1.437420</y>
+      <x>-0.070735</x>
+      <y>-1.439557</y>
       <steeringAngle>0.001390</steeringAngle>
       <velocity>0.384288</velocity>
       <orientation>1.521730</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-0.068376</x>
-      <y>-1.391514</y>
+      <x>-0.068481</x>
+      <y>-1.393651</y>
       <steeringAngle>0.001855</steeringAngle>
       <velocity>0.534903</velocity>
       <orientation>1.521759</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-0.065387</x>
-      <y>-1.330567</y>
+      <x>-0.065492</x>
+      <y>-1.332705</y>
       <steeringAngle>0.002650</steeringAngle>
       <velocity>0.685459</velocity>
       <orientation>1.521811</orientation>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -11,724 +11,804 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.754926</x>
-      <y>0.725252</y>
-      <steeringAngle>0.000370</steeringAngle>
-      <velocity>5.129954</velocity>
-      <orientation>-0.765278</orientation>
+      <x>-0.747332</x>
+      <y>0.717962</y>
+      <steeringAngle>0.000371</steeringAngle>
+      <velocity>5.347588</velocity>
+      <orientation>-0.765280</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.392106</x>
-      <y>0.376802</y>
-      <steeringAngle>0.000290</steeringAngle>
-      <velocity>4.929008</velocity>
-      <orientation>-0.765249</orientation>
+      <x>-0.360149</x>
+      <y>0.346116</y>
+      <steeringAngle>0.000285</steeringAngle>
+      <velocity>5.394324</velocity>
+      <orientation>-0.765251</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-0.043789</x>
-      <y>0.042255</y>
-      <steeringAngle>0.000244</steeringAngle>
-      <velocity>4.728152</velocity>
-      <orientation>-0.765199</orientation>
+      <x>0.031465</x>
+      <y>-0.030017</y>
+      <steeringAngle>0.000228</steeringAngle>
+      <velocity>5.471194</velocity>
+      <orientation>-0.765198</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.290059</x>
-      <y>-0.278367</y>
-      <steeringAngle>0.000209</steeringAngle>
-      <velocity>4.527378</velocity>
-      <orientation>-0.765156</orientation>
+      <x>0.429715</x>
+      <y>-0.412490</y>
+      <steeringAngle>0.000180</steeringAngle>
+      <velocity>5.578186</velocity>
+      <orientation>-0.765152</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.609441</x>
-      <y>-0.585071</y>
-      <steeringAngle>0.000182</steeringAngle>
-      <velocity>4.326677</velocity>
-      <orientation>-0.765120</orientation>
+      <x>0.836775</x>
+      <y>-0.803390</y>
+      <steeringAngle>0.000141</steeringAngle>
+      <velocity>5.715288</velocity>
+      <orientation>-0.765114</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>0.914361</x>
-      <y>-0.877865</y>
-      <steeringAngle>0.000161</steeringAngle>
-      <velocity>4.126043</velocity>
-      <orientation>-0.765091</orientation>
+      <x>1.254006</x>
+      <y>-1.203990</y>
+      <steeringAngle>0.004996</steeringAngle>
+      <velocity>5.849322</velocity>
+      <orientation>-0.764838</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>1.204818</x>
-      <y>-1.156756</y>
-      <steeringAngle>0.000143</steeringAngle>
-      <velocity>3.925469</velocity>
-      <orientation>-0.765066</orientation>
+      <x>1.680059</x>
+      <y>-1.612722</y>
+      <steeringAngle>0.008014</steeringAngle>
+      <velocity>5.955030</velocity>
+      <orientation>-0.763842</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>1.480817</x>
-      <y>-1.421751</y>
-      <steeringAngle>0.000129</steeringAngle>
-      <velocity>3.724950</velocity>
-      <orientation>-0.765045</orientation>
+      <x>2.113090</x>
+      <y>-2.027386</y>
+      <steeringAngle>-0.004409</steeringAngle>
+      <velocity>6.031892</velocity>
+      <orientation>-0.762927</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>1.742494</x>
-      <y>-1.672986</y>
-      <steeringAngle>0.000118</steeringAngle>
-      <velocity>3.532403</velocity>
-      <orientation>-0.765027</orientation>
+      <x>2.551595</x>
+      <y>-2.446855</y>
+      <steeringAngle>-0.011957</steeringAngle>
+      <velocity>6.106425</velocity>
+      <orientation>-0.763707</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>1.991286</x>
-      <y>-1.911841</y>
-      <steeringAngle>0.000108</steeringAngle>
-      <velocity>3.368708</velocity>
-      <orientation>-0.765012</orientation>
+      <x>2.994565</x>
+      <y>-2.871391</y>
+      <steeringAngle>-0.018962</steeringAngle>
+      <velocity>6.160515</velocity>
+      <orientation>-0.766202</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>2.229340</x>
-      <y>-2.140379</y>
-      <steeringAngle>0.000100</steeringAngle>
-      <velocity>3.234889</velocity>
-      <orientation>-0.764998</orientation>
+      <x>3.439244</x>
+      <y>-3.299784</y>
+      <steeringAngle>-0.025612</steeringAngle>
+      <velocity>6.184509</velocity>
+      <orientation>-0.770309</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>2.458808</x>
-      <y>-2.360670</y>
-      <steeringAngle>0.000092</steeringAngle>
-      <velocity>3.130853</velocity>
-      <orientation>-0.764986</orientation>
+      <x>3.882764</x>
+      <y>-3.730654</y>
+      <steeringAngle>-0.031110</steeringAngle>
+      <velocity>6.178394</velocity>
+      <orientation>-0.775905</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>2.681833</x>
-      <y>-2.574769</y>
-      <steeringAngle>0.000086</steeringAngle>
-      <velocity>3.056457</velocity>
-      <orientation>-0.764975</orientation>
+      <x>4.322332</x>
+      <y>-4.162529</y>
+      <steeringAngle>-0.035382</steeringAngle>
+      <velocity>6.142140</velocity>
+      <orientation>-0.782727</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>2.900544</x>
-      <y>-2.784724</y>
-      <steeringAngle>0.000079</steeringAngle>
-      <velocity>3.011429</velocity>
-      <orientation>-0.764966</orientation>
+      <x>4.755295</x>
+      <y>-4.593777</y>
+      <steeringAngle>-0.037647</steeringAngle>
+      <velocity>6.075718</velocity>
+      <orientation>-0.790439</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>3.117037</x>
-      <y>-2.992545</y>
-      <steeringAngle>0.000073</steeringAngle>
-      <velocity>2.994877</velocity>
-      <orientation>-0.764957</orientation>
+      <x>5.179179</x>
+      <y>-5.022569</y>
+      <steeringAngle>-0.041692</steeringAngle>
+      <velocity>5.979232</velocity>
+      <orientation>-0.798802</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>3.333082</x>
-      <y>-3.199932</y>
-      <steeringAngle>0.000068</steeringAngle>
-      <velocity>2.994966</velocity>
-      <orientation>-0.764948</orientation>
+      <x>5.591645</x>
+      <y>-5.446929</y>
+      <steeringAngle>-0.044180</steeringAngle>
+      <velocity>5.852633</velocity>
+      <orientation>-0.807800</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>3.549162</x>
-      <y>-3.407350</y>
-      <steeringAngle>0.000062</steeringAngle>
-      <velocity>2.995445</velocity>
-      <orientation>-0.764941</orientation>
+      <x>5.990462</x>
+      <y>-5.864765</y>
+      <steeringAngle>-0.046650</steeringAngle>
+      <velocity>5.695933</velocity>
+      <orientation>-0.817233</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>3.765277</x>
-      <y>-3.614797</y>
-      <steeringAngle>0.000058</steeringAngle>
-      <velocity>2.995879</velocity>
-      <orientation>-0.764934</orientation>
+      <x>6.373550</x>
+      <y>-6.273837</y>
+      <steeringAngle>-0.045868</steeringAngle>
+      <velocity>5.509017</velocity>
+      <orientation>-0.826810</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>3.981423</x>
-      <y>-3.822272</y>
-      <steeringAngle>0.000053</steeringAngle>
-      <velocity>2.996271</velocity>
-      <orientation>-0.764927</orientation>
+      <x>6.739412</x>
+      <y>-6.672106</y>
+      <steeringAngle>-0.044272</steeringAngle>
+      <velocity>5.308046</velocity>
+      <orientation>-0.836046</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>4.197597</x>
-      <y>-4.029771</y>
-      <steeringAngle>0.000049</steeringAngle>
-      <velocity>2.996626</velocity>
-      <orientation>-0.764922</orientation>
+      <x>7.088138</x>
+      <y>-7.058814</y>
+      <steeringAngle>-0.037157</steeringAngle>
+      <velocity>5.106924</velocity>
+      <orientation>-0.844439</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>4.413796</x>
-      <y>-4.237292</y>
-      <steeringAngle>0.000045</steeringAngle>
-      <velocity>2.996947</velocity>
-      <orientation>-0.764916</orientation>
+      <x>7.420320</x>
+      <y>-7.433382</y>
+      <steeringAngle>-0.035328</steeringAngle>
+      <velocity>4.906005</velocity>
+      <orientation>-0.851643</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>4.630019</x>
-      <y>-4.444834</y>
-      <steeringAngle>0.000042</steeringAngle>
-      <velocity>2.997238</velocity>
-      <orientation>-0.764911</orientation>
+      <x>7.736572</x>
+      <y>-7.795235</y>
+      <steeringAngle>-0.033592</steeringAngle>
+      <velocity>4.705233</velocity>
+      <orientation>-0.858091</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>4.846263</x>
-      <y>-4.652393</y>
-      <steeringAngle>0.000038</steeringAngle>
-      <velocity>2.997501</velocity>
-      <orientation>-0.764906</orientation>
+      <x>8.037427</x>
+      <y>-8.143887</y>
+      <steeringAngle>-0.015665</steeringAngle>
+      <velocity>4.504152</velocity>
+      <orientation>-0.863183</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>5.062526</x>
-      <y>-4.859969</y>
-      <steeringAngle>0.000035</steeringAngle>
-      <velocity>2.997739</velocity>
-      <orientation>-0.764902</orientation>
+      <x>8.323634</x>
+      <y>-8.478681</y>
+      <steeringAngle>-0.005614</steeringAngle>
+      <velocity>4.303366</velocity>
+      <orientation>-0.865858</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>5.278806</x>
-      <y>-5.067560</y>
-      <steeringAngle>0.000033</steeringAngle>
-      <velocity>2.997954</velocity>
-      <orientation>-0.764898</orientation>
+      <x>8.596038</x>
+      <y>-8.798894</y>
+      <steeringAngle>0.002839</steeringAngle>
+      <velocity>4.102817</velocity>
+      <orientation>-0.866718</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>5.495101</x>
-      <y>-5.275163</y>
-      <steeringAngle>0.000030</steeringAngle>
-      <velocity>2.998149</velocity>
-      <orientation>-0.764894</orientation>
+      <x>8.855279</x>
+      <y>-9.103984</y>
+      <steeringAngle>0.016670</steeringAngle>
+      <velocity>3.902463</velocity>
+      <orientation>-0.865922</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>5.711411</x>
-      <y>-5.482779</y>
-      <steeringAngle>0.000028</steeringAngle>
-      <velocity>2.998325</velocity>
-      <orientation>-0.764891</orientation>
+      <x>9.101889</x>
+      <y>-9.393507</y>
+      <steeringAngle>0.025990</steeringAngle>
+      <velocity>3.702276</velocity>
+      <orientation>-0.863417</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>5.927733</x>
-      <y>-5.690406</y>
-      <steeringAngle>0.000026</steeringAngle>
-      <velocity>2.998485</velocity>
-      <orientation>-0.764888</orientation>
+      <x>9.336296</x>
+      <y>-9.667100</y>
+      <steeringAngle>0.044299</steeringAngle>
+      <velocity>3.502465</velocity>
+      <orientation>-0.859274</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>6.144067</x>
-      <y>-5.898043</y>
-      <steeringAngle>0.000024</steeringAngle>
-      <velocity>2.998629</velocity>
-      <orientation>-0.764885</orientation>
+      <x>9.558874</x>
+      <y>-9.924440</y>
+      <steeringAngle>0.056239</steeringAngle>
+      <velocity>3.302778</velocity>
+      <orientation>-0.853315</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>6.360412</x>
-      <y>-6.105689</y>
-      <steeringAngle>0.000022</steeringAngle>
-      <velocity>2.998759</velocity>
-      <orientation>-0.764882</orientation>
+      <x>9.769874</x>
+      <y>-10.165302</y>
+      <steeringAngle>0.066285</steeringAngle>
+      <velocity>3.103068</velocity>
+      <orientation>-0.846187</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>6.576766</x>
-      <y>-6.313342</y>
-      <steeringAngle>0.000020</steeringAngle>
-      <velocity>2.998878</velocity>
-      <orientation>-0.764880</orientation>
+      <x>9.976280</x>
+      <y>-10.397347</y>
+      <steeringAngle>0.086020</steeringAngle>
+      <velocity>3.118592</velocity>
+      <orientation>-0.837776</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>6.793129</x>
-      <y>-6.521003</y>
-      <steeringAngle>0.000019</steeringAngle>
-      <velocity>2.998984</velocity>
-      <orientation>-0.764878</orientation>
+      <x>10.186607</x>
+      <y>-10.629532</y>
+      <steeringAngle>0.103631</steeringAngle>
+      <velocity>3.154380</velocity>
+      <orientation>-0.827241</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>7.009499</x>
-      <y>-6.728671</y>
-      <steeringAngle>0.000017</steeringAngle>
-      <velocity>2.999081</velocity>
-      <orientation>-0.764875</orientation>
+      <x>10.397755</x>
+      <y>-10.857499</y>
+      <steeringAngle>0.119550</steeringAngle>
+      <velocity>3.075818</velocity>
+      <orientation>-0.814680</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>7.225887</x>
-      <y>-6.936334</y>
-      <steeringAngle>0.005411</steeringAngle>
-      <velocity>2.999177</velocity>
-      <orientation>-0.764681</orientation>
+      <x>10.607330</x>
+      <y>-11.077930</y>
+      <steeringAngle>0.132274</steeringAngle>
+      <velocity>3.026472</velocity>
+      <orientation>-0.800597</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>7.442345</x>
-      <y>-7.143935</y>
-      <steeringAngle>0.004323</steeringAngle>
-      <velocity>2.999257</velocity>
-      <orientation>-0.764168</orientation>
+      <x>10.817518</x>
+      <y>-11.292695</y>
+      <steeringAngle>0.141251</steeringAngle>
+      <velocity>3.005613</velocity>
+      <orientation>-0.785353</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>7.658920</x>
-      <y>-7.351426</y>
-      <steeringAngle>0.009396</steeringAngle>
-      <velocity>2.999352</velocity>
-      <orientation>-0.763489</orientation>
+      <x>11.030708</x>
+      <y>-11.503864</y>
+      <steeringAngle>0.147190</steeringAngle>
+      <velocity>3.020620</velocity>
+      <orientation>-0.769223</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>7.875673</x>
-      <y>-7.558740</y>
-      <steeringAngle>0.013395</steeringAngle>
-      <velocity>2.999457</velocity>
-      <orientation>-0.762337</orientation>
+      <x>11.249411</x>
+      <y>-11.713530</y>
+      <steeringAngle>0.150448</steeringAngle>
+      <velocity>3.065453</velocity>
+      <orientation>-0.752372</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>8.092695</x>
-      <y>-7.765782</y>
-      <steeringAngle>0.017034</steeringAngle>
-      <velocity>2.999567</velocity>
-      <orientation>-0.760740</orientation>
+      <x>11.475977</x>
+      <y>-11.923470</y>
+      <steeringAngle>0.151124</steeringAngle>
+      <velocity>3.140087</velocity>
+      <orientation>-0.734938</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>8.310076</x>
-      <y>-7.972454</y>
-      <steeringAngle>0.020383</steeringAngle>
-      <velocity>2.999680</velocity>
-      <orientation>-0.758737</orientation>
+      <x>11.710438</x>
+      <y>-12.133246</y>
+      <steeringAngle>0.149856</steeringAngle>
+      <velocity>3.170319</velocity>
+      <orientation>-0.717125</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>8.527897</x>
-      <y>-8.178671</y>
-      <steeringAngle>0.023473</steeringAngle>
-      <velocity>2.999793</velocity>
-      <orientation>-0.756357</orientation>
+      <x>11.950648</x>
+      <y>-12.340595</y>
+      <steeringAngle>0.148184</steeringAngle>
+      <velocity>3.204078</velocity>
+      <orientation>-0.699255</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>8.746232</x>
-      <y>-8.384350</y>
-      <steeringAngle>0.026322</steeringAngle>
-      <velocity>2.999905</velocity>
-      <orientation>-0.753632</orientation>
+      <x>12.194853</x>
+      <y>-12.543935</y>
+      <steeringAngle>0.144689</steeringAngle>
+      <velocity>3.178006</velocity>
+      <orientation>-0.681557</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>8.965149</x>
-      <y>-8.589415</y>
-      <steeringAngle>0.028949</steeringAngle>
-      <velocity>3.000015</velocity>
-      <orientation>-0.750586</orientation>
+      <x>12.442104</x>
+      <y>-12.742562</y>
+      <steeringAngle>0.138032</steeringAngle>
+      <velocity>3.190946</velocity>
+      <orientation>-0.664410</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>9.184707</x>
-      <y>-8.793799</y>
-      <steeringAngle>0.030293</steeringAngle>
-      <velocity>3.000098</velocity>
-      <orientation>-0.747284</orientation>
+      <x>12.694952</x>
+      <y>-12.938734</y>
+      <steeringAngle>0.129366</steeringAngle>
+      <velocity>3.233810</velocity>
+      <orientation>-0.647997</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>9.404951</x>
-      <y>-8.997450</y>
-      <steeringAngle>0.031604</steeringAngle>
-      <velocity>3.000170</velocity>
-      <orientation>-0.743819</orientation>
+      <x>12.955638</x>
+      <y>-13.134332</y>
+      <steeringAngle>0.118696</steeringAngle>
+      <velocity>3.306648</velocity>
+      <orientation>-0.632437</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>9.625909</x>
-      <y>-9.200328</y>
-      <steeringAngle>0.032803</steeringAngle>
-      <velocity>3.000237</velocity>
-      <orientation>-0.740208</orientation>
+      <x>13.226464</x>
+      <y>-13.331172</y>
+      <steeringAngle>0.105591</steeringAngle>
+      <velocity>3.409437</velocity>
+      <orientation>-0.617898</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>9.847607</x>
-      <y>-9.402403</y>
-      <steeringAngle>0.032829</steeringAngle>
-      <velocity>3.000274</velocity>
-      <orientation>-0.736500</orientation>
+      <x>13.509766</x>
+      <y>-13.531038</y>
+      <steeringAngle>0.090152</steeringAngle>
+      <velocity>3.542224</velocity>
+      <orientation>-0.604625</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>10.070055</x>
-      <y>-9.603656</y>
-      <steeringAngle>0.032986</steeringAngle>
-      <velocity>3.000303</velocity>
-      <orientation>-0.732772</orientation>
+      <x>13.806939</x>
+      <y>-13.735078</y>
+      <steeringAngle>0.071792</steeringAngle>
+      <velocity>3.671858</velocity>
+      <orientation>-0.592979</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>10.293254</x>
-      <y>-9.804078</y>
-      <steeringAngle>0.033129</steeringAngle>
-      <velocity>3.000329</velocity>
-      <orientation>-0.729025</orientation>
+      <x>14.115992</x>
+      <y>-13.942303</y>
+      <steeringAngle>0.055509</steeringAngle>
+      <velocity>3.771559</velocity>
+      <orientation>-0.583319</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>10.517204</x>
-      <y>-10.003665</y>
-      <steeringAngle>0.032181</steeringAngle>
-      <velocity>3.000327</velocity>
-      <orientation>-0.725302</orientation>
+      <x>14.434087</x>
+      <y>-14.151454</y>
+      <steeringAngle>0.033798</steeringAngle>
+      <velocity>3.841151</velocity>
+      <orientation>-0.575956</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>10.741890</x>
-      <y>-10.202424</y>
-      <steeringAngle>0.031441</steeringAngle>
-      <velocity>3.000321</velocity>
-      <orientation>-0.721665</orientation>
+      <x>14.758233</x>
+      <y>-14.361543</y>
+      <steeringAngle>0.008311</steeringAngle>
+      <velocity>3.880902</velocity>
+      <orientation>-0.571634</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>10.967293</x>
-      <y>-10.400374</y>
-      <steeringAngle>0.029676</steeringAngle>
-      <velocity>3.000291</velocity>
-      <orientation>-0.718151</orientation>
+      <x>15.085262</x>
+      <y>-14.571891</y>
+      <steeringAngle>-0.014420</steeringAngle>
+      <velocity>3.891151</velocity>
+      <orientation>-0.570760</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>11.193380</x>
-      <y>-10.597544</y>
-      <steeringAngle>0.028245</steeringAngle>
-      <velocity>3.000264</velocity>
-      <orientation>-0.714809</orientation>
+      <x>15.404168</x>
+      <y>-14.776962</y>
+      <steeringAngle>-0.036188</steeringAngle>
+      <velocity>3.690420</velocity>
+      <orientation>-0.573207</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>11.420117</x>
-      <y>-10.793968</y>
-      <steeringAngle>0.026930</steeringAngle>
-      <velocity>3.000240</velocity>
-      <orientation>-0.711628</orientation>
+      <x>15.705555</x>
+      <y>-14.972087</y>
+      <steeringAngle>-0.052040</steeringAngle>
+      <velocity>3.490086</velocity>
+      <orientation>-0.578378</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>11.647470</x>
-      <y>-10.989680</y>
-      <steeringAngle>0.025718</steeringAngle>
-      <velocity>3.000220</velocity>
-      <orientation>-0.708594</orientation>
+      <x>15.989016</x>
+      <y>-15.157898</y>
+      <steeringAngle>-0.067853</steeringAngle>
+      <velocity>3.290027</velocity>
+      <orientation>-0.585485</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>11.875407</x>
-      <y>-11.184714</y>
-      <steeringAngle>0.023520</steeringAngle>
-      <velocity>3.000183</velocity>
-      <orientation>-0.705734</orientation>
+      <x>16.254333</x>
+      <y>-15.334722</y>
+      <steeringAngle>-0.085782</steeringAngle>
+      <velocity>3.090361</velocity>
+      <orientation>-0.594266</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>12.103889</x>
-      <y>-11.379112</y>
-      <steeringAngle>0.021627</steeringAngle>
-      <velocity>3.000148</velocity>
-      <orientation>-0.703102</orientation>
+      <x>16.501387</x>
+      <y>-15.502709</y>
+      <steeringAngle>-0.099334</steeringAngle>
+      <velocity>2.890675</velocity>
+      <orientation>-0.604432</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>12.332870</x>
-      <y>-11.572922</y>
-      <steeringAngle>0.019878</steeringAngle>
-      <velocity>3.000120</velocity>
-      <orientation>-0.700683</orientation>
+      <x>16.738685</x>
+      <y>-15.667766</y>
+      <steeringAngle>-0.107929</steeringAngle>
+      <velocity>2.905357</velocity>
+      <orientation>-0.615518</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>12.562307</x>
-      <y>-11.766193</y>
-      <steeringAngle>0.017186</steeringAngle>
-      <velocity>3.000082</velocity>
-      <orientation>-0.698498</orientation>
+      <x>16.966789</x>
+      <y>-15.830266</y>
+      <steeringAngle>-0.114240</steeringAngle>
+      <velocity>2.705199</velocity>
+      <orientation>-0.627247</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>12.792150</x>
-      <y>-11.958983</y>
-      <steeringAngle>0.014836</steeringAngle>
-      <velocity>3.000049</velocity>
-      <orientation>-0.696597</orientation>
+      <x>17.176750</x>
+      <y>-15.983608</y>
+      <steeringAngle>-0.117273</steeringAngle>
+      <velocity>2.504549</velocity>
+      <orientation>-0.638793</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>13.022345</x>
-      <y>-12.151354</y>
-      <steeringAngle>0.012666</steeringAngle>
-      <velocity>3.000024</velocity>
-      <orientation>-0.694960</orientation>
+      <x>17.370353</x>
+      <y>-16.128457</y>
+      <steeringAngle>-0.118790</steeringAngle>
+      <velocity>2.346343</velocity>
+      <orientation>-0.649793</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>13.252841</x>
-      <y>-12.343364</y>
-      <steeringAngle>0.010665</steeringAngle>
-      <velocity>3.000006</velocity>
-      <orientation>-0.693566</orientation>
+      <x>17.556568</x>
+      <y>-16.270995</y>
+      <steeringAngle>-0.113579</steeringAngle>
+      <velocity>2.359875</velocity>
+      <orientation>-0.660267</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>13.483591</x>
-      <y>-12.535070</y>
-      <steeringAngle>0.007739</steeringAngle>
-      <velocity>2.999985</velocity>
-      <orientation>-0.692435</orientation>
+      <x>17.743582</x>
+      <y>-16.417230</y>
+      <steeringAngle>-0.104702</steeringAngle>
+      <velocity>2.403351</velocity>
+      <orientation>-0.670251</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>13.714541</x>
-      <y>-12.726536</y>
-      <steeringAngle>0.005237</steeringAngle>
-      <velocity>2.999972</velocity>
-      <orientation>-0.691607</orientation>
+      <x>17.900191</x>
+      <y>-16.542069</y>
+      <steeringAngle>-0.113186</steeringAngle>
+      <velocity>1.602899</velocity>
+      <orientation>-0.678969</orientation>
       <time>63</time>
     </ksState>
     <ksState>
-      <x>13.945633</x>
-      <y>-12.917831</y>
-      <steeringAngle>0.002934</steeringAngle>
-      <velocity>2.999965</velocity>
-      <orientation>-0.691060</orientation>
+      <x>17.993503</x>
+      <y>-16.617701</y>
+      <steeringAngle>-0.124989</steeringAngle>
+      <velocity>0.801057</velocity>
+      <orientation>-0.684780</orientation>
       <time>64</time>
     </ksState>
     <ksState>
-      <x>14.176817</x>
-      <y>-13.109016</y>
-      <steeringAngle>0.000809</steeringAngle>
-      <velocity>2.999964</velocity>
-      <orientation>-0.690771</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.139249</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>65</time>
     </ksState>
     <ksState>
-      <x>14.404639</x>
-      <y>-13.297341</y>
-      <steeringAngle>-0.002096</steeringAngle>
-      <velocity>2.915757</velocity>
-      <orientation>-0.690756</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.040283</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>66</time>
     </ksState>
     <ksState>
-      <x>14.627086</x>
-      <y>-13.481250</y>
-      <steeringAngle>-0.004504</steeringAngle>
-      <velocity>2.861094</velocity>
-      <orientation>-0.691037</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.005400</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>67</time>
     </ksState>
     <ksState>
-      <x>14.847856</x>
-      <y>-13.663906</y>
-      <steeringAngle>-0.006703</steeringAngle>
-      <velocity>2.874744</velocity>
-      <orientation>-0.691575</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000716</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>68</time>
     </ksState>
     <ksState>
-      <x>15.070712</x>
-      <y>-13.848520</y>
-      <steeringAngle>-0.009767</steeringAngle>
-      <velocity>2.918547</velocity>
-      <orientation>-0.692388</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000095</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>69</time>
     </ksState>
     <ksState>
-      <x>15.297490</x>
-      <y>-14.036732</y>
-      <steeringAngle>-0.012625</steeringAngle>
-      <velocity>2.972104</velocity>
-      <orientation>-0.693536</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000013</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>70</time>
     </ksState>
     <ksState>
-      <x>15.522898</x>
-      <y>-14.224275</y>
-      <steeringAngle>-0.014250</steeringAngle>
-      <velocity>2.896712</velocity>
-      <orientation>-0.694963</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000002</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>71</time>
     </ksState>
     <ksState>
-      <x>15.739104</x>
-      <y>-14.404712</y>
-      <steeringAngle>-0.018973</steeringAngle>
-      <velocity>2.739065</velocity>
-      <orientation>-0.696650</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>72</time>
     </ksState>
     <ksState>
-      <x>15.942431</x>
-      <y>-14.575026</y>
-      <steeringAngle>-0.022526</steeringAngle>
-      <velocity>2.569227</velocity>
-      <orientation>-0.698668</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>73</time>
     </ksState>
     <ksState>
-      <x>16.132416</x>
-      <y>-14.734845</y>
-      <steeringAngle>-0.025461</steeringAngle>
-      <velocity>2.399852</velocity>
-      <orientation>-0.700896</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>74</time>
     </ksState>
     <ksState>
-      <x>16.309109</x>
-      <y>-14.884176</y>
-      <steeringAngle>-0.027888</steeringAngle>
-      <velocity>2.230867</velocity>
-      <orientation>-0.703232</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>75</time>
     </ksState>
     <ksState>
-      <x>16.471689</x>
-      <y>-15.022247</y>
-      <steeringAngle>-0.032976</steeringAngle>
-      <velocity>2.037837</velocity>
-      <orientation>-0.705680</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>76</time>
     </ksState>
     <ksState>
-      <x>16.619100</x>
-      <y>-15.148076</y>
-      <steeringAngle>-0.035627</steeringAngle>
-      <velocity>1.837205</velocity>
-      <orientation>-0.708218</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>77</time>
     </ksState>
     <ksState>
-      <x>16.751348</x>
-      <y>-15.261545</y>
-      <steeringAngle>-0.037936</steeringAngle>
-      <velocity>1.651855</velocity>
-      <orientation>-0.710685</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>78</time>
     </ksState>
     <ksState>
-      <x>16.869383</x>
-      <y>-15.363325</y>
-      <steeringAngle>-0.040770</steeringAngle>
-      <velocity>1.469297</velocity>
-      <orientation>-0.713049</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>79</time>
     </ksState>
     <ksState>
-      <x>16.973640</x>
-      <y>-15.453650</y>
-      <steeringAngle>-0.043098</steeringAngle>
-      <velocity>1.283633</velocity>
-      <orientation>-0.715284</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>80</time>
     </ksState>
     <ksState>
-      <x>17.065941</x>
-      <y>-15.533974</y>
-      <steeringAngle>-0.044818</steeringAngle>
-      <velocity>1.168156</velocity>
-      <orientation>-0.717361</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>81</time>
     </ksState>
     <ksState>
-      <x>17.154210</x>
-      <y>-15.611113</y>
-      <steeringAngle>-0.045362</steeringAngle>
-      <velocity>1.182312</velocity>
-      <orientation>-0.719381</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>82</time>
     </ksState>
     <ksState>
-      <x>17.244505</x>
-      <y>-15.690347</y>
-      <steeringAngle>-0.045612</steeringAngle>
-      <velocity>1.226575</velocity>
-      <orientation>-0.721460</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>83</time>
     </ksState>
     <ksState>
-      <x>17.339069</x>
-      <y>-15.773683</y>
-      <steeringAngle>-0.045452</steeringAngle>
-      <velocity>1.300926</velocity>
-      <orientation>-0.723639</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>84</time>
     </ksState>
     <ksState>
-      <x>17.439271</x>
-      <y>-15.862384</y>
-      <steeringAngle>-0.045341</steeringAngle>
-      <velocity>1.372184</velocity>
-      <orientation>-0.725942</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>85</time>
     </ksState>
     <ksState>
-      <x>17.543471</x>
-      <y>-15.955057</y>
-      <steeringAngle>-0.045099</steeringAngle>
-      <velocity>1.413203</velocity>
-      <orientation>-0.728340</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>86</time>
     </ksState>
     <ksState>
-      <x>17.649390</x>
-      <y>-16.049716</y>
-      <steeringAngle>-0.044676</steeringAngle>
-      <velocity>1.424003</velocity>
-      <orientation>-0.730774</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>87</time>
     </ksState>
     <ksState>
-      <x>17.754772</x>
-      <y>-16.144354</y>
-      <steeringAngle>-0.044477</steeringAngle>
-      <velocity>1.404610</velocity>
-      <orientation>-0.733191</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>88</time>
     </ksState>
     <ksState>
-      <x>17.857378</x>
-      <y>-16.236946</y>
-      <steeringAngle>-0.044115</steeringAngle>
-      <velocity>1.355037</velocity>
-      <orientation>-0.735544</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>89</time>
     </ksState>
     <ksState>
-      <x>17.954993</x>
-      <y>-16.325443</y>
-      <steeringAngle>-0.043720</steeringAngle>
-      <velocity>1.275302</velocity>
-      <orientation>-0.737775</orientation>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
       <time>90</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>91</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>92</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>93</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>94</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>95</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>96</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>97</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>98</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>99</time>
+    </ksState>
+    <ksState>
+      <x>18.024278</x>
+      <y>-16.642881</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.686713</orientation>
+      <time>100</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_horizon":6.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"59385d565c0fee7e4ea2b4107f1a7de800503a4e","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -11,324 +11,284 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>15.620048</x>
-      <y>0.000684</y>
-      <steeringAngle>0.077938</steeringAngle>
-      <velocity>21.799341</velocity>
-      <orientation>0.005058</orientation>
+      <x>15.620046</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.798954</velocity>
+      <orientation>0.000000</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>17.790089</x>
-      <y>0.008988</y>
-      <steeringAngle>-0.022062</steeringAngle>
-      <velocity>21.598198</velocity>
-      <orientation>0.022159</orientation>
+      <x>17.789992</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.598008</velocity>
+      <orientation>0.000000</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>19.940032</x>
-      <y>0.035900</y>
-      <steeringAngle>0.055252</steeringAngle>
-      <velocity>21.397501</velocity>
-      <orientation>0.034467</orientation>
+      <x>19.939848</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.397152</velocity>
+      <orientation>0.000000</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>22.069549</x>
-      <y>0.086457</y>
-      <steeringAngle>-0.044748</steeringAngle>
-      <velocity>21.198182</velocity>
-      <orientation>0.048250</orientation>
+      <x>22.069623</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.196377</velocity>
+      <orientation>0.000000</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>24.178193</x>
-      <y>0.160279</y>
-      <steeringAngle>0.052205</steeringAngle>
-      <velocity>20.996333</velocity>
-      <orientation>0.051558</orientation>
+      <x>24.179323</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.995677</velocity>
+      <orientation>0.000000</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>26.265969</x>
-      <y>0.251381</y>
-      <steeringAngle>-0.047795</steeringAngle>
-      <velocity>20.795958</velocity>
-      <orientation>0.057546</orientation>
+      <x>26.268957</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.795043</velocity>
+      <orientation>0.000000</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>28.333025</x>
-      <y>0.354462</y>
-      <steeringAngle>0.028002</steeringAngle>
-      <velocity>20.594623</velocity>
-      <orientation>0.055821</orientation>
+      <x>28.338531</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.594469</velocity>
+      <orientation>0.000000</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>30.379673</x>
-      <y>0.463093</y>
-      <steeringAngle>-0.018934</steeringAngle>
-      <velocity>20.394088</velocity>
-      <orientation>0.055939</orientation>
+      <x>30.398428</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.608567</velocity>
+      <orientation>0.000000</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>32.412449</x>
-      <y>0.573147</y>
-      <steeringAngle>-0.017314</steeringAngle>
-      <velocity>20.325328</velocity>
-      <orientation>0.051676</orientation>
+      <x>32.461224</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.652766</velocity>
+      <orientation>0.000000</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>34.442640</x>
-      <y>0.679891</y>
-      <steeringAngle>-0.012860</steeringAngle>
-      <velocity>20.339394</velocity>
-      <orientation>0.045036</orientation>
+      <x>34.529931</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.727054</velocity>
+      <orientation>0.000000</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>36.476166</x>
-      <y>0.778716</y>
-      <steeringAngle>-0.005147</steeringAngle>
-      <velocity>20.383725</velocity>
-      <orientation>0.038765</orientation>
+      <x>36.607555</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.831425</velocity>
+      <orientation>0.000000</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>38.516065</x>
-      <y>0.867743</y>
-      <steeringAngle>0.005851</steeringAngle>
-      <velocity>20.458165</velocity>
-      <orientation>0.034990</orientation>
+      <x>38.697106</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>20.965869</velocity>
+      <orientation>0.000000</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>40.565206</x>
-      <y>0.948625</y>
-      <steeringAngle>0.006373</steeringAngle>
-      <velocity>20.562497</velocity>
-      <orientation>0.034793</orientation>
+      <x>40.801589</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.130381</velocity>
+      <orientation>0.000000</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>42.626418</x>
-      <y>1.025496</y>
-      <steeringAngle>0.002412</steeringAngle>
-      <velocity>20.696821</velocity>
-      <orientation>0.036722</orientation>
+      <x>42.923996</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.323425</velocity>
+      <orientation>0.000000</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>44.702146</x>
-      <y>1.102430</y>
-      <steeringAngle>-0.002880</steeringAngle>
-      <velocity>20.847743</velocity>
-      <orientation>0.038553</orientation>
+      <x>45.066238</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.523425</velocity>
+      <orientation>0.000000</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>46.792903</x>
-      <y>1.181326</y>
-      <steeringAngle>-0.005637</steeringAngle>
-      <velocity>20.998624</velocity>
-      <orientation>0.038783</orientation>
+      <x>47.228481</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.723425</velocity>
+      <orientation>0.000000</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>48.898699</x>
-      <y>1.261616</y>
-      <steeringAngle>-0.005552</steeringAngle>
-      <velocity>21.149398</velocity>
-      <orientation>0.037284</orientation>
+      <x>49.410723</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>21.923425</velocity>
+      <orientation>0.000000</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>51.019604</x>
-      <y>1.341359</y>
-      <steeringAngle>-0.003646</steeringAngle>
-      <velocity>21.300100</velocity>
-      <orientation>0.034862</orientation>
+      <x>51.612966</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.123425</velocity>
+      <orientation>0.000000</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>53.155681</x>
-      <y>1.418673</y>
-      <steeringAngle>-0.001538</steeringAngle>
-      <velocity>21.450758</velocity>
-      <orientation>0.032515</orientation>
+      <x>53.835208</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.323425</velocity>
+      <orientation>0.000000</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>55.306946</x>
-      <y>1.492648</y>
-      <steeringAngle>-0.000405</steeringAngle>
-      <velocity>21.601352</velocity>
-      <orientation>0.030861</orientation>
+      <x>56.076932</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.507871</velocity>
+      <orientation>0.000000</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>57.473380</x>
-      <y>1.563464</y>
-      <steeringAngle>0.000177</steeringAngle>
-      <velocity>21.751874</velocity>
-      <orientation>0.029994</orientation>
+      <x>58.335603</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.662071</velocity>
+      <orientation>0.000000</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>59.654942</x>
-      <y>1.631973</y>
-      <steeringAngle>-0.000721</steeringAngle>
-      <velocity>21.902334</velocity>
-      <orientation>0.029665</orientation>
+      <x>60.591847</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.460856</velocity>
+      <orientation>0.000000</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>61.851597</x>
-      <y>1.699104</y>
-      <steeringAngle>-0.001884</steeringAngle>
-      <velocity>22.052754</velocity>
-      <orientation>0.029367</orientation>
+      <x>62.838353</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.474375</velocity>
+      <orientation>0.000000</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>64.063327</x>
-      <y>1.765347</y>
-      <steeringAngle>-0.003376</steeringAngle>
-      <velocity>22.203141</velocity>
-      <orientation>0.028667</orientation>
+      <x>65.087704</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.518049</velocity>
+      <orientation>0.000000</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>66.290133</x>
-      <y>1.830532</y>
-      <steeringAngle>-0.003460</steeringAngle>
-      <velocity>22.353493</velocity>
-      <orientation>0.027367</orientation>
+      <x>67.342915</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.591864</velocity>
+      <orientation>0.000000</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>68.532030</x>
-      <y>1.893995</y>
-      <steeringAngle>-0.002066</steeringAngle>
-      <velocity>22.503818</velocity>
-      <orientation>0.025753</orientation>
+      <x>69.606999</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.695805</velocity>
+      <orientation>0.000000</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>70.789029</x>
-      <y>1.955093</y>
-      <steeringAngle>-0.001303</steeringAngle>
-      <velocity>22.654115</velocity>
-      <orientation>0.024305</orientation>
+      <x>71.882642</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.815565</velocity>
+      <orientation>0.000000</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>73.061129</x>
-      <y>2.013616</y>
-      <steeringAngle>-0.001082</steeringAngle>
-      <velocity>22.804377</velocity>
-      <orientation>0.023197</orientation>
+      <x>74.169032</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.908160</velocity>
+      <orientation>0.000000</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>75.348318</x>
-      <y>2.069764</y>
-      <steeringAngle>-0.001368</steeringAngle>
-      <velocity>22.954609</velocity>
-      <orientation>0.022353</orientation>
+      <x>76.463187</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.970570</velocity>
+      <orientation>0.000000</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>77.650581</x>
-      <y>2.123884</y>
-      <steeringAngle>-0.001865</steeringAngle>
-      <velocity>23.104817</velocity>
-      <orientation>0.021572</orientation>
+      <x>78.762089</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>23.002813</velocity>
+      <orientation>0.000000</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>79.967909</x>
-      <y>2.176209</y>
-      <steeringAngle>-0.002252</steeringAngle>
-      <velocity>23.255008</velocity>
-      <orientation>0.020671</orientation>
+      <x>81.052405</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.801546</velocity>
+      <orientation>0.000000</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>82.300300</x>
-      <y>2.226729</y>
-      <steeringAngle>-0.002365</steeringAngle>
-      <velocity>23.405183</velocity>
-      <orientation>0.019581</orientation>
+      <x>83.332977</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.815017</velocity>
+      <orientation>0.000000</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>84.647754</x>
-      <y>2.275240</y>
-      <steeringAngle>-0.002236</steeringAngle>
-      <velocity>23.555344</velocity>
-      <orientation>0.018346</orientation>
+      <x>85.616390</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.858648</velocity>
+      <orientation>0.000000</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>87.010272</x>
-      <y>2.321472</y>
-      <steeringAngle>-0.002018</steeringAngle>
-      <velocity>23.705491</velocity>
-      <orientation>0.017069</orientation>
+      <x>87.905598</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.927756</velocity>
+      <orientation>0.000000</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>89.387854</x>
-      <y>2.365221</y>
-      <steeringAngle>-0.001867</steeringAngle>
-      <velocity>23.855623</velocity>
-      <orientation>0.015837</orientation>
+      <x>90.201118</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>22.978320</velocity>
+      <orientation>0.000000</orientation>
       <time>35</time>
-    </ksState>
-    <ksState>
-      <x>91.780497</x>
-      <y>2.406404</y>
-      <steeringAngle>-0.001859</steeringAngle>
-      <velocity>24.005741</velocity>
-      <orientation>0.014679</orientation>
-      <time>36</time>
-    </ksState>
-    <ksState>
-      <x>94.188195</x>
-      <y>2.445040</y>
-      <steeringAngle>-0.001011</steeringAngle>
-      <velocity>24.155848</velocity>
-      <orientation>0.013644</orientation>
-      <time>37</time>
-    </ksState>
-    <ksState>
-      <x>96.610370</x>
-      <y>2.481271</y>
-      <steeringAngle>-0.001171</steeringAngle>
-      <velocity>24.289353</velocity>
-      <orientation>0.012832</orientation>
-      <time>38</time>
-    </ksState>
-    <ksState>
-      <x>99.044433</x>
-      <y>2.515334</y>
-      <steeringAngle>-0.001555</steeringAngle>
-      <velocity>24.392700</velocity>
-      <orientation>0.012114</orientation>
-      <time>39</time>
-    </ksState>
-    <ksState>
-      <x>101.487367</x>
-      <y>2.547422</y>
-      <steeringAngle>-0.001891</steeringAngle>
-      <velocity>24.465905</velocity>
-      <orientation>0.011331</orientation>
-      <time>40</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>
