@@ -145,14 +145,11 @@ TEST(Prediction, AFasterCarBehindInTheLaneIsClosingIn) {
   o.center = {-15.0, 0.5};
   o.velocity = {12.0, 0.0};
   w.obstacles = {o};
-  const Follower f = closing_from_behind(w, 0.0, Pose2{}, 8.0, 30.0);
-  EXPECT_DOUBLE_EQ(f.speed, 12.0);
-  EXPECT_DOUBLE_EQ(f.distance, std::hypot(15.0, 0.5) - 1.0);  // its outline to the car's centre
-  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 13.0, 30.0).speed, 0.0);  // slower than the car
-  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 10.0).speed, 0.0);   // beyond the range
-  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 10.0).distance, INFINITY);
-  w.obstacles[0].center = {-15.0, 3.5};  // the next lane
-  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 30.0).speed, 0.0);
+  EXPECT_DOUBLE_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 30.0), 12.0);
+  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 13.0, 30.0), 0.0);  // slower than the car
+  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 10.0), 0.0);   // beyond the range
+  w.obstacles[0].center = {-15.0, 3.5};                              // the next lane
+  EXPECT_EQ(closing_from_behind(w, 0.0, Pose2{}, 8.0, 30.0), 0.0);
 }
 
 }  // namespace

@@ -83,22 +83,18 @@ Vec2 current_velocity(const Obstacle& o, double t) {
   return (o.at(t).center - o.at(t - h).center) / h;
 }
 
-Follower closing_from_behind(const World& world, double t, const Pose2& pose, double v,
-                             double range) {
+double closing_from_behind(const World& world, double t, const Pose2& pose, double v,
+                           double range) {
   const Vec2 heading(std::cos(pose.psi), std::sin(pose.psi));
-  const Vec2 car(pose.x, pose.y);
-  Follower f;
+  double fastest = 0.0;
   for (const Obstacle& o : world.obstacles) {
     if (!o.moving() || !o.present_at(t)) continue;
-    const Obstacle now = o.at(t);
-    const Vec2 q = pose.to_local(now.center);
+    const Vec2 q = pose.to_local(o.at(t).center);
     if (q.x() > 0.0 || q.x() < -range || std::abs(q.y()) > kLaneHalfWidth) continue;
     const double along = current_velocity(o, t).dot(heading);
-    if (along <= v) continue;
-    f.speed = std::max(f.speed, along);
-    f.distance = std::min(f.distance, now.distance(car));
+    if (along > v) fastest = std::max(fastest, along);
   }
-  return f;
+  return fastest;
 }
 
 namespace {

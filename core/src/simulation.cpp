@@ -141,10 +141,8 @@ struct Cycle {
       const double v_goal = schedule_speed(goal_s - s, t, g.t_start, g.t_end, cfg.plan_period);
       if (std::isfinite(v_goal)) b.target = v_goal;
     }
-    if (cfg.speed.rear_range > 0.0) {
-      const Follower f = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
-      b.rear = f.speed;
-    }
+    if (cfg.speed.rear_range > 0.0)
+      b.rear = closing_from_behind(sc.world, t, pose, v, cfg.speed.rear_range);
     b.target = std::min(b.target, searched);
     return b;
   }

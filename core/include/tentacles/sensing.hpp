@@ -3,7 +3,6 @@
 // will read, with moving obstacles' predicted positions added where asked.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -88,13 +87,8 @@ void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, 
 // The speed [m/s] along the car's heading of the fastest vehicle closing in from behind in its
 // lane: a moving obstacle whose centre lies at most `range` [m] behind the car and within
 // kLaneHalfWidth of its axis, going the car's way faster than v [m/s] (velocity from its past
-// only). Its speed is 0 and its distance INFINITY when there is none.
-struct Follower {
-  double speed{0.0};          // [m/s] the fastest one's, along the car's heading
-  double distance{INFINITY};  // [m] from the nearest one's outline to the car's centre
-};
-Follower closing_from_behind(const World& world, double t, const Pose2& pose, double v,
-                             double range);
+// only); 0 when there is none.
+double closing_from_behind(const World& world, double t, const Pose2& pose, double v, double range);
 inline constexpr double kLaneHalfWidth = 2.0;  // [m]
 
 // Whether the sensor leaves the moving obstacles to the prediction stage.
