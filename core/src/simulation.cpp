@@ -276,8 +276,10 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   for (std::size_t c = 0; c < clock.controls; ++c) {
     const double t = static_cast<double>(c) * clock.dt;
     const Pose2 pose{st.x, st.y, st.psi};
+    // Where the car is along the reference: for the speed policy's limits and for progress.
+    const Polyline::Projection near = ref.project({st.x, st.y});
     if (c % static_cast<std::size_t>(clock.controls_per_plan) == 0) {  // 1, 2: sense, plan
-      plan = cycle.run(c, t, ref.project({st.x, st.y}).s, st, acc);
+      plan = cycle.run(c, t, near.s, st, acc);
       m.fallback_cycles += plan.decision.fallback;
       m.search_cycles += plan.searched;
       ++m.plan_cycles;
@@ -294,7 +296,6 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     if (const auto hit = first_collision(gaps, area, sc.world, fp, st, t, cfg.vehicle))
       record(*hit, m);
     // 5. measure
-    const Polyline::Projection near = ref.project({st.x, st.y});
     progress.advance(near.s, ref.length());
     acc.add({&st, near.distance}, m);
     if (plan.decision.fallback)
