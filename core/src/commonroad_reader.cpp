@@ -267,15 +267,25 @@ std::map<long, double> sign_limits(const Reader& r, const pugi::xml_node& root) 
   return limits;
 }
 
+// A zone of the reference at `limit` over the stretch the points project onto.
+SpeedZone zone_over(const Polyline& ref, const std::vector<Vec2>& points, double limit) {
+  SpeedZone z{INFINITY, -INFINITY, limit};
+  for (const Vec2& q : points) {
+    const double s = ref.project(q).s;
+    z.s_start = std::min(z.s_start, s);
+    z.s_end = std::max(z.s_end, s);
+  }
+  return z;
+}
+
 // Each route lanelet that refers to a MAX_SPEED sign becomes a zone of the reference: a sign
 // binds on its own lanelets, not on the whole route (an urban file's 7 km/h sign on a side
 // street said nothing about the main road, and the car crawled there until traffic hit it).
 // Signs on no route lanelet do not bind the car.
 void speed_zones(const Reader& r, const pugi::xml_node& root,
                  const std::map<long, pugi::xml_node>& lanelets, const LaneletNetwork& net,
-                 Scenario& sc, CommonRoadInfo& info) {
+                 const Polyline& ref, Scenario& sc, CommonRoadInfo& info) {
   const std::map<long, double> limits = sign_limits(r, root);
-  const Polyline ref(sc.reference.points);
   double least = INFINITY;
   for (const long l : info.route) {
     const auto node = lanelets.find(l);
@@ -287,8 +297,7 @@ void speed_zones(const Reader& r, const pugi::xml_node& root,
     }
     const std::vector<Vec2>& c = net.at(l).center;
     if (!std::isfinite(limit) || c.size() < 2) continue;
-    const double s0 = ref.project(c.front()).s, s1 = ref.project(c.back()).s;
-    sc.speed_zones.push_back({std::min(s0, s1), std::max(s0, s1), limit});
+    sc.speed_zones.push_back(zone_over(ref, {c.front(), c.back()}, limit));
     least = std::min(least, limit);
   }
   if (std::isfinite(least))
@@ -303,8 +312,8 @@ void speed_zones(const Reader& r, const pugi::xml_node& root,
 // over the stretch of the reference the area spans, entered at that speed (crawling to it from
 // the start got the car stuck in traffic); a goal state without an area binds everywhere and is
 // returned (INFINITY when none does).
-double goal_speed_limit(const GoalRegion& goal, Scenario& sc, CommonRoadInfo& info) {
-  const Polyline ref(sc.reference.points);
+double goal_speed_limit(const GoalRegion& goal, const Polyline& ref, Scenario& sc,
+                        CommonRoadInfo& info) {
   double hi = -INFINITY;  // the goal is met in any one of its states
   bool zoned = false;
   for (const GoalState& g : goal.any_of) {
@@ -312,16 +321,9 @@ double goal_speed_limit(const GoalRegion& goal, Scenario& sc, CommonRoadInfo& in
       hi = std::max(hi, g.has_speed ? g.speed_hi : INFINITY);
       continue;
     }
-    for (const std::vector<Vec2>& area : g.areas) {
-      double s0 = INFINITY, s1 = -INFINITY;
-      for (const Vec2& q : area) {
-        const double s_q = ref.project(q).s;
-        s0 = std::min(s0, s_q);
-        s1 = std::max(s1, s_q);
-      }
-      sc.speed_zones.push_back({s0, s1, g.speed_hi});
-      zoned = true;
-    }
+    for (const std::vector<Vec2>& area : g.areas)
+      sc.speed_zones.push_back(zone_over(ref, area, g.speed_hi));
+    zoned = true;
   }
   if (zoned)
     info.notes.push_back("the goal's highest speed binds over its areas' stretch of the route");
@@ -380,8 +382,9 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   info->route = std::move(route.lanelets);
   sc.reference.points = std::move(route.reference);
   if (sc.reference.points.size() < 2) r.fail(pp, "gives a reference path of one point");
-  speed_zones(r, root, lanelet_nodes, net, sc, *info);
-  sc.speed_limit = goal_speed_limit(goal, sc, *info);
+  const Polyline route_line(sc.reference.points);
+  speed_zones(r, root, lanelet_nodes, net, route_line, sc, *info);
+  sc.speed_limit = goal_speed_limit(goal, route_line, sc, *info);
   sc.target_speed = target_speed(sc, goal, *info);
   sc.goal = std::move(goal);
   info->lanelets = std::move(net.lanelets);

@@ -92,6 +92,19 @@ double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, dou
   return limit;
 }
 
+namespace {
+
+// A command from the comfort bounds, lifted to the speed of a closing car and then bounded by the
+// limit. Recorded traffic does not react: slowing for comfort in front of a closing car gets the
+// car hit. The floor lifts only the comfort bounds; the limit, grip and obstacles still bind.
+SpeedCommand lifted(SpeedCommand c, const SpeedBounds& b) {
+  if (b.rear > c.speed) c = {b.rear, SpeedReason::rear};
+  if (b.limit < c.speed) c = {b.limit, SpeedReason::limit};
+  return c;
+}
+
+}  // namespace
+
 double zone_limit(const SpeedPolicyParams& p, const std::vector<SpeedZone>& zones, double s) {
   double v = INFINITY;
   for (const SpeedZone& z : zones) {
@@ -117,10 +130,7 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
   SpeedCommand c{b.target, SpeedReason::target};
   const double v_bend = reference_speed(p, reference, v);
   if (v_bend < c.speed) c = {v_bend, SpeedReason::curve};
-  // Recorded traffic does not react: slowing for comfort in front of a closing car gets the car
-  // hit. The floor lifts only the comfort bounds; the limit, grip and obstacles still bind.
-  if (b.rear > c.speed) c = {b.rear, SpeedReason::rear};
-  if (b.limit < c.speed) c = {b.limit, SpeedReason::limit};
+  c = lifted(c, b);
   // The tentacle is re-planned every cycle: only the part the car reaches before it could stop
   // (plus the preview) bounds the speed, not the far end of an outer tentacle.
   const double reach = preview_reach(p, std::max(v, p.creep_speed));
@@ -145,10 +155,7 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
 }
 
 SpeedCommand searched_speed(const SpeedBounds& b) {
-  SpeedCommand c{b.target, SpeedReason::search};
-  if (b.rear > c.speed) c = {b.rear, SpeedReason::rear};
-  if (b.limit < c.speed) c = {b.limit, SpeedReason::limit};
-  return c;
+  return lifted({b.target, SpeedReason::search}, b);
 }
 
 void SpeedProfile::step(const SpeedPolicyParams& p, const SpeedCommand& goal, double dt) {
