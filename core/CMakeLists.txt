@@ -20,6 +20,7 @@ add_library(tentacles_core
   src/goal.cpp
   src/reference_tracker.cpp
   src/sensing.cpp
+  src/lane_prediction.cpp
   src/drivable_area.cpp
   src/collision.cpp
   src/run_metrics.cpp

@@ -14,6 +14,7 @@ add_executable(tentacles_tests
   test_scenario_io.cpp
   test_speed_policy.cpp
   test_prediction.cpp
+  test_lane_prediction.cpp
   test_statistics.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.

@@ -177,6 +177,28 @@ TEST(SpeedPolicy, TheProfileKeepsComfortRatesAndJerkAndSettlesWithoutOvershoot) 
   EXPECT_DOUBLE_EQ((SpeedProfile{5.0, 1.5}.vehicle_target(0.5)), 8.0);
 }
 
+// With a faster car closing in, the command rises at rear_accel at once, whatever binds it (here
+// the limit); without one, at comfort_accel after the jerk ramp.
+TEST(SpeedPolicy, AClosingCarMakesTheCommandRiseAtOnce) {
+  SpeedPolicyParams p;
+  Decision d = one_tentacle();
+  const TrackedPath straight = straight_path();
+  const ReferencePath line{{{-10, 0}, {200, 0}}};
+  const SpeedCommand pressed = adaptive_speed(p, {6.0, 9.0, 12.0}, d, straight, line, 6.0, 3.0);
+  EXPECT_EQ(pressed.reason, SpeedReason::limit);
+  EXPECT_TRUE(pressed.pressed);
+  const SpeedCommand free = adaptive_speed(p, {9.0, 9.0, 0.0}, d, straight, line, 6.0, 3.0);
+  EXPECT_FALSE(free.pressed);
+  EXPECT_TRUE(searched_speed({4.0, 9.0, 12.0}).pressed);
+  SpeedProfile a{6.0, 0.0}, b{6.0, 0.0};
+  a.step(p, pressed, 0.05);
+  b.step(p, free, 0.05);
+  EXPECT_DOUBLE_EQ(a.accel, p.rear_accel);
+  EXPECT_DOUBLE_EQ(b.accel, p.jerk_max * 0.05);
+  for (int k = 0; k < 40; ++k) a.step(p, pressed, 0.05);
+  EXPECT_LE(a.speed, 9.0 + 1e-9);  // and settles at the command without overshoot
+}
+
 // A 7 m road with a 2 m obstacle leaving a 3.3 m gap: narrower than the clothoid zone at 6 m/s
 // (3.44 m), wide enough below about 4 m/s.
 const char* kGapRoad = R"({"name": "gap", "duration": 60,

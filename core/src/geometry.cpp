@@ -111,6 +111,19 @@ double Polyline::length() const {
   return closed_ ? arc_.back() + (points_.front() - points_.back()).norm() : arc_.back();
 }
 
+Pose2 Polyline::pose_at(double s) const {
+  if (points_.size() < 2) return points_.empty() ? Pose2{} : Pose2{points_[0].x(), points_[0].y()};
+  if (closed_) s = std::fmod(std::fmod(s, length()) + length(), length());
+  const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
+  std::size_t i = it == arc_.begin() ? 0 : static_cast<std::size_t>(it - arc_.begin()) - 1;
+  if (!closed_) i = std::min(i, points_.size() - 2);
+  while (i > 0 && point(i + 1) == points_[i]) --i;  // a zero-length segment has no heading
+  const Vec2 a = points_[i], d = point(i + 1) - a;
+  const double len = d.norm();
+  const Vec2 q = len > 0.0 ? Vec2(a + d * ((s - arc_[i]) / len)) : a;
+  return {q.x(), q.y(), std::atan2(d.y(), d.x())};
+}
+
 Polyline::Projection Polyline::finish(const Vec2& p, const SegmentHit& hit) const {
   Projection out;
   out.segment = hit.segment;

@@ -278,7 +278,7 @@ Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
     s = load_commonroad(path);
     // Recorded traffic does not react to the ego: predict it, from its present state only.
     config.prediction.enabled = true;
-    config.prediction.model = "constant_velocity";
+    config.prediction.model = "lane_following";
     config.prediction.gate = "reach";
   } else {
     const std::string text = read_file(path, std::size_t(1) << 28);

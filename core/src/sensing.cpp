@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tentacles/error.hpp"
+#include "tentacles/lane_prediction.hpp"
 
 namespace tentacles {
 
@@ -31,8 +32,8 @@ const FieldTable<PredictionParams>& prediction_fields() {
       {field("enabled", &P::enabled, "", "project moving obstacles' predicted positions"),
        field("horizon", &P::horizon, "s", "", R::positive()),
        field("step", &P::step, "s", "", R::positive()),
-       field("model", &P::model, "", "constant_velocity | recorded",
-             R::one_of({"constant_velocity", "recorded"})),
+       field("model", &P::model, "", "constant_velocity | lane_following | recorded",
+             R::one_of({"constant_velocity", "lane_following", "recorded"})),
        field("gate", &P::gate, "", "none | reach: draw a shape only where the car could be",
              R::one_of({"none", "reach"})),
        field("reach_margin", &P::reach_margin, "m", "added to the car's reach",
@@ -47,8 +48,10 @@ void validate(const SensorParams& p) {
 
 void validate(const PredictionParams& p) {
   check_fields(prediction_fields(), p);
-  if (p.gate == "reach" && p.model != "constant_velocity")
-    throw InputError("prediction.gate = \"reach\" needs prediction.model = \"constant_velocity\"");
+  if (p.gate == "reach" && p.model == "recorded")
+    throw InputError(
+        "prediction.gate = \"reach\" needs prediction.model = \"constant_velocity\" or "
+        "\"lane_following\"");
 }
 
 bool gates_moving(const PredictionParams& p, const SensorParams& s) {
@@ -111,8 +114,8 @@ void add_recorded(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2&
 // With the "reach" gate the present shape (τ = 0) is drawn here too, and every shape only if
 // the car could reach it by then.
 void add_constant_velocity(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2& pose,
-                           const CellBox& region, const PredictionParams& p,
-                           const EgoReach& reach) {
+                           const CellBox& region, const PredictionParams& p, const EgoReach& reach,
+                           const LanePredictor* lanes) {
   if (!o.present_at(t)) return;
   Obstacle now = o.at(t);
   const bool gated = p.gate == "reach";
@@ -124,11 +127,18 @@ void add_constant_velocity(OccupancyGrid& grid, const Obstacle& o, double t, con
   const Vec2 v = current_velocity(o, t);
   now.waypoints.clear();
   now.velocity = {0, 0};
+  LaneTrack lane;
+  if (p.model == "lane_following" && lanes)
+    lane = lanes->track(now.center, v, v.norm() * p.horizon);
   for (double tau = gated ? 0.0 : p.step; tau <= p.horizon + 1e-9; tau += p.step) {
-    Obstacle ahead = now;
-    ahead.center += v * tau;
-    for (Vec2& q : ahead.points) q += v * tau;
-    if (!gated || ahead.distance(car) <= reach.at(tau)) add_obstacle(grid, ahead, pose, region);
+    std::vector<Obstacle> ahead = lane.at(now, tau);
+    if (lane.branches.empty()) {  // straight on
+      ahead.assign(1, now);
+      ahead[0].center += v * tau;
+      for (Vec2& q : ahead[0].points) q += v * tau;
+    }
+    for (const Obstacle& a : ahead)
+      if (!gated || a.distance(car) <= reach.at(tau)) add_obstacle(grid, a, pose, region);
   }
 }
 
@@ -136,14 +146,14 @@ void add_constant_velocity(OccupancyGrid& grid, const Obstacle& o, double t, con
 
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p,
-                             const EgoReach& reach) {
+                             const EgoReach& reach, const LanePredictor* lanes) {
   if (!p.enabled) return;
   for (const Obstacle& o : world.obstacles) {
     if (!o.moving()) continue;
     if (p.model == "recorded")
       add_recorded(grid, o, t, pose, region, p);
     else
-      add_constant_velocity(grid, o, t, pose, region, p, reach);
+      add_constant_velocity(grid, o, t, pose, region, p, reach, lanes);
   }
 }
 

@@ -8,6 +8,7 @@
 #include "tentacles/drivable_area.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/fallback_brake.hpp"
+#include "tentacles/lane_prediction.hpp"
 #include "tentacles/reference_tracker.hpp"
 #include "tentacles/speed_policy.hpp"
 
@@ -98,6 +99,7 @@ struct Cycle {
   Sensor& sensor;
   Planner& planner;
   const ReferenceTracker& ref;
+  const LanePredictor& lanes;  // the "lane_following" prediction's lanelets
   double goal_s;  // [m] the goal area's centroid along the reference; NAN: no goal area
 
   // s [m]: the car's place along the reference.
@@ -152,7 +154,7 @@ struct Cycle {
     OccupancyGrid g = sensor.sense(sc.world, t, pose, region, cfg.seed + c,
                                    gates_moving(cfg.prediction, cfg.sensor));
     const EgoReach reach{v, cfg.vehicle.accel_max, cfg.prediction.reach_margin};
-    add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction, reach);
+    add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction, reach, &lanes);
     return pack(g);
   }
 
@@ -270,7 +272,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   Progress progress{sc, sc.goal_distance > 0 ? sc.goal_distance : ref.length(), 0.0,
                     ref.project({st.x, st.y}).s};
   MetricsAccumulator acc(st, clock.dt);
-  Cycle cycle{sc, cfg, sensor, planner, ref, goal_place(sc)};
+  const LanePredictor lanes(sc.commonroad ? sc.commonroad->lanelets : std::vector<Lanelet>{});
+  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc)};
   Plan plan;
   SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {

@@ -25,7 +25,7 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
        field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
        field("rear_range", &P::rear_range, "m",
              "the command keeps up with a faster car this close behind", R::non_negative()),
-       field("rear_accel", &P::rear_accel, "m/s^2", "the command's rise to keep up with it",
+       field("rear_accel", &P::rear_accel, "m/s^2", "the command's rise while such a car closes in",
              R::positive()),
        field("creep_speed", &P::creep_speed, "m/s", "the lowest speed searched; restarts",
              R::positive()),
@@ -100,6 +100,7 @@ namespace {
 SpeedCommand lifted(SpeedCommand c, const SpeedBounds& b) {
   if (b.rear > c.speed) c = {b.rear, SpeedReason::rear};
   if (b.limit < c.speed) c = {b.limit, SpeedReason::limit};
+  c.pressed = b.rear > 0.0;
   return c;
 }
 
@@ -151,6 +152,7 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
   // The planner found this tentacle navigable: creeping along it is safe, and keeps a stopped
   // car from waiting for ever in front of what it can drive around.
   if (c.speed < p.creep_speed && b.target >= p.creep_speed) c = {p.creep_speed, SpeedReason::creep};
+  c.pressed = b.rear > 0.0;
   return c;
 }
 
@@ -167,14 +169,14 @@ void SpeedProfile::step(const SpeedPolicyParams& p, const SpeedCommand& goal, do
   const double ease =
       std::min(0.5 * (std::sqrt(4.0 * jd * jd + 8.0 * p.jerk_max * std::abs(e)) - 2.0 * jd),
                std::abs(e) / dt);
-  const double up = goal.reason == SpeedReason::rear ? p.rear_accel : p.comfort_accel;
+  const double up = goal.pressed ? p.rear_accel : p.comfort_accel;
   const double wanted = std::clamp(std::copysign(ease, e), -p.comfort_decel, up);
   const bool obstacle = goal.reason == SpeedReason::stop || goal.reason == SpeedReason::follow ||
                         goal.reason == SpeedReason::search;
   const double jd_fall = obstacle ? INFINITY : jd;
   // A brake is let off at once: holding it while jerk-limited would slow the car below what the
   // way needs, to where the fan is so short that the car creeps into what it slowed for.
-  const double rise_to = std::max(accel + jd, std::min(0.0, wanted));
+  const double rise_to = goal.pressed ? INFINITY : std::max(accel + jd, std::min(0.0, wanted));
   accel = std::clamp(wanted, accel - jd_fall, rise_to);
   speed = std::max(0.0, speed + accel * dt);
 }

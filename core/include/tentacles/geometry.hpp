@@ -70,6 +70,9 @@ class Polyline {
     double heading{0.0};   // of the segment [rad]
     Vec2 point{0.0, 0.0};
   };
+  // The point at arc length s [m] and the heading of its segment; an open line goes on straight
+  // beyond its ends.
+  Pose2 pose_at(double s) const;
   // Over every segment.
   Projection project(const Vec2& p) const;
   // Over the `window` segments on either side of segment `hint` (every segment when the line has

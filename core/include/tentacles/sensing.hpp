@@ -12,6 +12,8 @@
 
 namespace tentacles {
 
+class LanePredictor;  // lane_prediction.hpp
+
 struct SensorParams {
   std::string mode{"map"};  // "map": rasterised from the world; "lidar": the simulated scanner
   LidarParams lidar;
@@ -30,12 +32,13 @@ struct PredictionParams {
   double step{0.5};     // [s]
   // "constant_velocity": from each obstacle's state at t only (its position, and its velocity
   // over the last kVelocityWindow); "recorded": where the recording puts it at t + τ, an oracle
-  // kept for comparison.
+  // kept for comparison; "lane_following": constant speed along the obstacle's lane where it is
+  // on a lanelet heading its way, else straight on (lane_prediction.hpp).
   std::string model{"recorded"};
-  // "reach" (constant_velocity): a moving obstacle is drawn at t + τ, τ = 0, step, …, only if
-  // the car could be there by then: its nearest point within v·τ + ½·a·τ² + reach_margin of the
-  // car (v the car's speed, a its accel_max). Its present shape is drawn the same way (the map
-  // sensor leaves moving obstacles to this stage). A lead car pulling away then does not block
+  // "reach" (constant_velocity, lane_following): a moving obstacle is drawn at t + τ, τ = 0, step,
+  // …, only if the car could be there by then: its nearest point within v·τ + ½·a·τ² + reach_margin
+  // of the car (v the car's speed, a its accel_max). Its present shape is drawn the same way (the
+  // map sensor leaves moving obstacles to this stage). A lead car pulling away then does not block
   // the collision distance Lc, which at speed is far longer than a following gap; one the car
   // would catch shows where it would be caught. "none": every predicted shape, and the present.
   std::string gate{"none"};
@@ -81,9 +84,10 @@ struct EgoReach {
   double margin{0.0};  // [m]
   double at(double tau) const { return speed * tau + 0.5 * accel * tau * tau + margin; }
 };
+// `lanes` holds the lanelets the "lane_following" model follows (none: every obstacle straight on).
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p,
-                             const EgoReach& reach = {});
+                             const EgoReach& reach = {}, const LanePredictor* lanes = nullptr);
 // The speed [m/s] along the car's heading of the fastest vehicle closing in from behind in its
 // lane: a moving obstacle whose centre lies at most `range` [m] behind the car and within
 // kLaneHalfWidth of its axis, going the car's way faster than v [m/s] (velocity from its past

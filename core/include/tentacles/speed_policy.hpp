@@ -25,10 +25,12 @@ struct SpeedPolicyParams {
   double lateral_accel_max{2.0};
   double comfort_decel{2.0};  // [m/s²] v_stop = sqrt(2 a (d_free − margin)); the speed
                               // command falls at most this fast
-  double comfort_accel{1.5};  // [m/s²] the speed command rises at most this fast
+  double comfort_accel{1.5};  // [m/s²] the speed command rises at most this fast (but
+                              // rear_accel)
   // [m/s³] the command's acceleration changes at most this fast; except that braking for an
   // obstacle (stop, follow, search) starts at once, as in ACC, where comfort yields to safety,
-  // and a brake is let off at once.
+  // a brake is let off at once, and the rise while a faster car closes in (rear_accel) starts at
+  // once.
   double jerk_max{3.0};
   double stop_margin{2.0};  // [m] v_stop stops this far before the first obstacle
   // [s] v_follow = (d_free − margin)/time_gap: behind a car on the chosen tentacle the gap
@@ -39,9 +41,10 @@ struct SpeedPolicyParams {
   // the limit, the chosen tentacle's bend or an obstacle's stop. Recorded traffic does not react,
   // and rear-ends a car slower than the flow. 0: off.
   double rear_range{30.0};
-  // [m/s²] how fast the command may rise to that floor, above comfort_accel (the vehicle's
-  // accel_max bounds it still).
-  double rear_accel{2.0};
+  // [m/s²] how fast the command rises while such a car closes in, whatever binds it, above
+  // comfort_accel, and at once, without the jerk limit: comfort yields to safety, as in braking
+  // for an obstacle (the vehicle's accel_max bounds it still).
+  double rear_accel{3.0};
   double creep_speed{1.0};   // [m/s] the lowest speed searched, and the least command on a
                              // navigable tentacle: a stopped car restarts at it
   double search_step{0.5};   // [m/s] between the speeds searched below the current one
@@ -59,6 +62,8 @@ std::string to_string(SpeedReason r);
 struct SpeedCommand {
   double speed{0.0};  // [m/s] what the speed tracking should reach
   SpeedReason reason{SpeedReason::target};
+  // A faster car closes from behind: the command rises at rear_accel, whatever binds it.
+  bool pressed{false};
 };
 
 // What bounds the adaptive command besides the decision [m/s].

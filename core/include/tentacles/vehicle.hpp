@@ -23,12 +23,14 @@ struct VehicleParams {
   double steer_max{0.5};             // [rad] road-wheel angle limit
   double steer_rate_max{1.0};        // [rad/s]
   double steer_time_constant{0.05};  // [s] first-order lag of the steering actuator
-  double accel_max{2.0};             // [m/s²]
-  double decel_max{8.0};             // [m/s²]
-  double speed_gain{1.0};            // [1/s] speed tracking: a = gain·(v_target − v), limited
-  double kinematic_below{1.0};       // [m/s] the kinematic model runs below this speed
-  bool kinematic_only{false};        // use the kinematic model at every speed
-  double step{0.001};                // [s] RK4 step
+  // [m/s²] a mid-size car's at urban speeds; recorded CommonRoad traffic pulls away at up to
+  // 2.5 m/s², and a slower ego in front of it is rear-ended. The paper's runs pin 2.0.
+  double accel_max{3.0};
+  double decel_max{8.0};        // [m/s²]
+  double speed_gain{1.0};       // [1/s] speed tracking: a = gain·(v_target − v), limited
+  double kinematic_below{1.0};  // [m/s] the kinematic model runs below this speed
+  bool kinematic_only{false};   // use the kinematic model at every speed
+  double step{0.001};           // [s] RK4 step
 
   double wheelbase() const { return lf + lr; }
 };
