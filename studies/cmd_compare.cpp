@@ -18,7 +18,8 @@ Subcommand add_compare(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("compare", "Compare tentacle families on a set of scenarios");
   cmd->add_option("--scenarios", o->scenarios,
                   "a folder of scenario JSON files, or a comma-separated list");
-  cmd->add_option("--suite", o->suite, "a named suite instead: paper, tracks, roads, commonroad");
+  cmd->add_option("--suite", o->suite,
+                  "a named suite instead: paper, tracks, roads, gates, commonroad");
   cmd->add_option("--families", o->families,
                   "comma-separated families, SHAPE or SHAPE/ZONE (circular/clothoid: circular "
                   "arcs with the clothoid's dc; clothoid/circular: the reverse)")

@@ -55,7 +55,8 @@ std::vector<std::filesystem::path> scenario_set(const std::string& scenarios,
                                                 const std::string& suite, const SimOptions& o,
                                                 const std::string& out) {
   if (scenarios.empty() == suite.empty())
-    throw InputError("give either --scenarios or --suite (paper, tracks, roads, commonroad)");
+    throw InputError(
+        "give either --scenarios or --suite (paper, tracks, roads, gates, commonroad)");
   if (!suite.empty())
     return studies::suite_files(suite, o.data_root, std::filesystem::path(out) / "suite");
   return studies::scenario_list(scenarios);

@@ -23,7 +23,8 @@ Subcommand add_sweep(CLI::App& app) {
   cmd->add_option("--param2", o->param2, "a second parameter (2-D sweep)");
   cmd->add_option("--range2", o->range2, "LO:HI:N of the second parameter");
   cmd->add_option("--scenarios", o->scenarios, "a folder, a .txt list or a comma-separated list");
-  cmd->add_option("--suite", o->suite, "a named suite instead: paper, tracks, roads, commonroad");
+  cmd->add_option("--suite", o->suite,
+                  "a named suite instead: paper, tracks, roads, gates, commonroad");
   cmd->add_option("--jobs", o->jobs, "scenario runs in parallel")->capture_default_str();
   add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();

@@ -63,7 +63,7 @@ Subcommand add_tune(CLI::App& app) {
   cmd->add_option("--train", o->train, "training scenarios: a folder or a comma-separated list");
   cmd->add_option("--test", o->test, "test scenarios: a folder or a comma-separated list");
   cmd->add_option("--suite", o->suite,
-                  "a named suite (paper, tracks, roads, commonroad) in place of --train and "
+                  "a named suite (paper, tracks, roads, gates, commonroad) in place of --train and "
                   "--test: its files in order, alternately to training (the first) and test");
   cmd->add_option("--jobs", o->tune.jobs, "scenario runs in parallel inside an evaluation")
       ->capture_default_str();

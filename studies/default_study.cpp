@@ -7,7 +7,8 @@
 //   5. compare_predict_moving/  the scenarios with moving obstacles, plain and predicted;
 //   6. sweep_a0_a2/, sweep_dc_speed/  two parameter sweeps;
 //   7. real/     every CommonRoad scenario of the data root, with a run folder each;
-//   8. closed_loop/  every family on the 25 track laps and on the CommonRoad corpus;
+//   8. closed_loop/  the five family specs on the 25 track laps, the CommonRoad corpus, 100 roads
+//                and 40 gates, and pooled;
 //   9. runs/     the paper's figures (Figs. 7 and 8, and the gate).
 #include "default_study.hpp"
 
@@ -193,23 +194,35 @@ Paths lap_scenarios(const Context& c) {
   return out;
 }
 
-// The closed loop per family on the race tracks and on the CommonRoad corpus (REPORT.md's
-// closed-loop section reads both with compare/).
+// The closed loop with the five family specs (the shape × zone ablation: which of the two carries
+// each claim) on the race tracks, the CommonRoad corpus, a 100-road slice of the roads suite and
+// the gates suite; each suite's comparison in its folder, and all of them pooled in all/, whose
+// claims count every comparable pair (REPORT.md's closed-loop section reads them).
+constexpr int kRoadsSlice = 100;  // roads of the roads suite the default study runs
+
 void closed_loop(const Context& c) {
-  const std::vector<FamilySpec> fams = {Family::clothoid, Family::circular, Family::vh2008};
-  const Paths laps = lap_scenarios(c);
-  write_comparison(c.out("closed_loop") / "tracks",
-                   run_comparison(laps, fams, c.base, c.study.data_root, 2), c.base, 2);
-  // The corpus also runs the shape × zone ablation: which of the two carries each claim.
-  std::vector<FamilySpec> ablation = fams;
-  ablation.insert(ablation.end(), {{Family::circular, "clothoid"}, {Family::clothoid, "circular"}});
-  std::vector<std::string> errors;
-  const auto corpus = run_comparison(commonroad_files(c.study.data_root), ablation, c.base,
-                                     c.study.data_root, 2, &errors);
-  write_comparison(c.out("closed_loop") / "commonroad_corpus", corpus, c.base, 2, errors);
-  std::cout << "\nClosed loop: " << laps.size() << " track laps and "
-            << corpus.size() / ablation.size() << " CommonRoad scenarios per family ("
-            << errors.size() << " file(s) did not load), in closed_loop/\n";
+  const std::vector<FamilySpec> fams = {Family::clothoid,
+                                        Family::circular,
+                                        Family::vh2008,
+                                        {Family::circular, "clothoid"},
+                                        {Family::clothoid, "circular"}};
+  const std::filesystem::path dir = c.out("closed_loop");
+  std::vector<CompareRun> all;
+  std::vector<std::string> all_errors;
+  auto suite = [&](const std::string& name, const Paths& files) {
+    std::vector<std::string> errors;
+    const auto runs = run_comparison(files, fams, c.base, c.study.data_root, 2, &errors);
+    write_comparison(dir / name, runs, c.base, 2, errors);
+    all.insert(all.end(), runs.begin(), runs.end());
+    all_errors.insert(all_errors.end(), errors.begin(), errors.end());
+    std::cout << "Closed loop, " << name << ": " << runs.size() / fams.size()
+              << " scenarios per family (" << errors.size() << " did not load)\n";
+  };
+  suite("tracks", lap_scenarios(c));
+  suite("commonroad_corpus", commonroad_files(c.study.data_root));
+  suite("roads", write_road_suite(dir / "roads" / "scenarios", kRoadsSeed, kRoadsSlice));
+  suite("gates", write_gate_suite(dir / "gates" / "scenarios", kGatesSeed, kGates));
+  write_comparison(dir / "all", all, c.base, 2, all_errors);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "scenario_gen.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -42,6 +43,8 @@ void place_obstacles(Scenario& sc, int count, std::uint64_t seed, double margin 
     sc.world.obstacles.push_back(o);
   }
 }
+
+constexpr double kGateRoad = 5.25;  // [m] half-width of the gates' three-lane road
 
 // `laps_at` [-]: the default duration drives the road at this fraction of the speed.
 void finish(Scenario& sc, int start, double speed, double duration, double laps_at) {
@@ -133,6 +136,41 @@ Scenario suite_road_scenario(const RoadDifficulty& d, const std::string& name) {
     o.velocity = v * Vec2(std::cos(near.heading), std::sin(near.heading));
   }
   finish(sc, 2, d.speed, 0.0, 1.0 / 1.5);
+  return sc;
+}
+
+GateDifficulty gate_difficulty(std::uint64_t seed, int index) {
+  std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(index));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  GateDifficulty g;
+  g.speed = 6.0 + 9.0 * u(rng);
+  g.gap = kGateGaps[0] + (kGateGaps[1] - kGateGaps[0]) * u(rng);
+  const double room = std::max(0.0, kGateRoad - 1.0 - 0.5 * g.gap);  // a block at least 1 m wide
+  g.offset = std::min(1.0, room) * (2.0 * u(rng) - 1.0);
+  g.at = 80.0 + 80.0 * u(rng);
+  return g;
+}
+
+nlohmann::json to_json(const GateDifficulty& g) {
+  return {{"speed", g.speed}, {"gap", g.gap}, {"offset", g.offset}, {"at", g.at}};
+}
+
+Scenario suite_gate_scenario(const GateDifficulty& g, const std::string& name) {
+  Scenario sc;
+  sc.name = name;
+  sc.world.road.centerline = {{-20, 0}, {250, 0}};
+  sc.world.road.width_left = {kGateRoad, kGateRoad};
+  sc.world.road.width_right = {kGateRoad, kGateRoad};
+  for (const double side : {1.0, -1.0}) {  // each block from the gap's edge to the road's
+    const double inner = g.offset + side * 0.5 * g.gap, outer = side * kGateRoad;
+    Obstacle o;
+    o.shape = Obstacle::Shape::rectangle;
+    o.center = {g.at, 0.5 * (inner + outer)};
+    o.length = 2.0;
+    o.width = std::abs(outer - inner);
+    sc.world.obstacles.push_back(o);
+  }
+  finish(sc, 0, g.speed, 0.0, 1.0 / 1.5);
   return sc;
 }
 

@@ -29,6 +29,21 @@ RoadDifficulty road_difficulty(std::uint64_t seed, int index);
 nlohmann::json to_json(const RoadDifficulty& d);
 Scenario suite_road_scenario(const RoadDifficulty& d, const std::string& name);
 
+// One gate of the gates suite: the paper's narrow gate (two blocks across a 10.5 m three-lane road,
+// as narrow_gate_10mps) at a seeded speed, gap and place. The gaps span kGateGaps: from narrower
+// than the clothoid zone at any speed (2·dc(v) = 3.2-4.2 m) to wider than the circular one (2·dc =
+// four car widths, 7.2 m), so the data, not the draw, say which family passes.
+struct GateDifficulty {
+  double speed{10.0};  // [m/s] 6-15, initial and target
+  double gap{4.4};     // [m] between the blocks
+  double offset{0.0};  // [m] of the gap's middle from the reference, left positive
+  double at{120.0};    // [m] the gate's place along the road
+};
+inline constexpr double kGateGaps[2] = {2.4, 8.0};  // [m]
+GateDifficulty gate_difficulty(std::uint64_t seed, int index);
+nlohmann::json to_json(const GateDifficulty& g);
+Scenario suite_gate_scenario(const GateDifficulty& g, const std::string& name);
+
 // A closed road from a TUMFTM CSV with `obstacles` seeded circles.
 Scenario track_scenario(const std::filesystem::path& csv, const std::string& name, int obstacles,
                         std::uint64_t seed, double speed, double duration = 0.0);

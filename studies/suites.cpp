@@ -16,8 +16,6 @@ namespace {
 constexpr int kTrackObstacles = 12;
 constexpr double kTrackSpeed = 15.0;  // [m/s]
 constexpr int kTrackSeeds = 4;        // obstacle seeds per track
-constexpr int kRoads = 200;           // roads in the roads suite
-constexpr std::uint64_t kRoadsSeed = 1;
 
 Paths files_with(const std::filesystem::path& root, const std::string& ext, bool recursive) {
   Paths out;
@@ -35,24 +33,55 @@ Paths files_with(const std::filesystem::path& root, const std::string& ext, bool
 
 }  // namespace
 
-Paths write_road_suite(const std::filesystem::path& dir, std::uint64_t seed, int count) {
+namespace {
+
+// Writes files <prefix>_s<seed>_<index>.json, index 0 .. count−1, into dir (created): make(i, name)
+// gives file i's scenario JSON, with `difficulty` of index i recorded in its provenance.
+template <class Make>
+Paths write_indexed(const std::filesystem::path& dir, const char* prefix, std::uint64_t seed,
+                    int count, Make&& make) {
   std::filesystem::create_directories(dir);
   Paths out;
   for (int i = 0; i < count; ++i) {
-    const RoadDifficulty d = road_difficulty(seed, i);
     char name[64];
-    std::snprintf(name, sizeof name, "road_s%llu_%04d", static_cast<unsigned long long>(seed), i);
-    const std::filesystem::path f = dir / (std::string(name) + ".json");
-    const nlohmann::json generator = {{"generator", "road_suite"},
-                                      {"seed", seed},
-                                      {"count", count},
-                                      {"index", i},
-                                      {"difficulty", to_json(d)}};
-    write_file_atomic(
-        f, generated_scenario_json(suite_road_scenario(d, name), generator).dump(1) + "\n");
-    out.push_back(f);
+    std::snprintf(name, sizeof name, "%s_s%llu_%04d", prefix, static_cast<unsigned long long>(seed),
+                  i);
+    out.push_back(dir / (std::string(name) + ".json"));
+    write_file_atomic(out.back(), make(i, std::string(name)).dump(1) + "\n");
   }
   return out;
+}
+
+nlohmann::json suite_generator(const char* generator, std::uint64_t seed, int count, int index,
+                               nlohmann::json difficulty) {
+  return {{"generator", generator},
+          {"seed", seed},
+          {"count", count},
+          {"index", index},
+          {"difficulty", std::move(difficulty)}};
+}
+
+}  // namespace
+
+Paths write_road_suite(const std::filesystem::path& dir, std::uint64_t seed, int count) {
+  return write_indexed(dir, "road", seed, count, [&](int i, const std::string& name) {
+    const RoadDifficulty d = road_difficulty(seed, i);
+    return generated_scenario_json(suite_road_scenario(d, name),
+                                   suite_generator("road_suite", seed, count, i, to_json(d)));
+  });
+}
+
+Paths write_gate_suite(const std::filesystem::path& dir, std::uint64_t seed, int count) {
+  return write_indexed(dir, "narrow_gate", seed, count, [&](int i, const std::string& name) {
+    const GateDifficulty g = gate_difficulty(seed, i);
+    nlohmann::json j = generated_scenario_json(
+        suite_gate_scenario(g, name), suite_generator("gate_suite", seed, count, i, to_json(g)));
+    // The paper's gate runs: constant speed, the tentacle along the body axis, their vehicle.
+    j["speed_policy"] = {{"mode", "constant"}};
+    j["controller"] = {{"path_frame", "heading"}};
+    j["vehicle"] = {{"accel_max", 2.0}};
+    return j;
+  });
 }
 
 Paths track_csvs(const std::string& data_root) {
@@ -79,6 +108,7 @@ Paths suite_files(const std::string& name, const std::string& data_root,
     return scenario_list(std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios");
   if (name == "commonroad") return commonroad_files(data_root);
   if (name == "roads") return write_road_suite(dir / "roads", kRoadsSeed, kRoads);
+  if (name == "gates") return write_gate_suite(dir / "gates", kGatesSeed, kGates);
   if (name == "tracks") {
     Paths out;
     for (const auto& csv : track_csvs(data_root))
@@ -89,7 +119,7 @@ Paths suite_files(const std::string& name, const std::string& data_root,
       }
     return out;
   }
-  throw InputError("suite = '" + name + "': not a suite (paper, tracks, roads, commonroad)");
+  throw InputError("suite = '" + name + "': not a suite (paper, tracks, roads, gates, commonroad)");
 }
 
 }  // namespace tentacles::studies

@@ -173,6 +173,43 @@ TEST(Suites, PaperIsTheShippedScenariosAndAnUnknownNameIsRefused) {
   EXPECT_THROW(suite_files("nope", "", dir), InputError);
 }
 
+// The gates suite: reproducible, named for the gate claim, its gaps spread over kGateGaps, each
+// gap the room the two blocks leave, loaded under the paper's gate conditions.
+TEST(Suites, GatesAreReproducibleAndLeaveTheirDrawnGap) {
+  const auto a = write_gate_suite(tentacles::testing::temp_dir("gates_a"), 3, 12);
+  const auto b = write_gate_suite(tentacles::testing::temp_dir("gates_b"), 3, 12);
+  ASSERT_EQ(a.size(), 12u);
+  double narrowest = INFINITY, widest = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].filename(), b[i].filename());
+    EXPECT_NE(a[i].filename().string().find("narrow_gate_s3_"), std::string::npos);
+    std::ifstream fa(a[i]), fb(b[i]);
+    const std::string ta((std::istreambuf_iterator<char>(fa)), {}),
+        tb((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_EQ(ta, tb);
+    SimConfig cfg;
+    const Scenario sc = load_scenario(a[i], cfg, "");
+    EXPECT_EQ(cfg.speed.mode, "constant");
+    EXPECT_EQ(cfg.controller.path_frame, "heading");
+    EXPECT_EQ(cfg.vehicle.accel_max, 2.0);
+    ASSERT_EQ(sc.world.obstacles.size(), 2u);
+    const Obstacle &l = sc.world.obstacles[0], &r = sc.world.obstacles[1];
+    const double gap = (l.center.y() - 0.5 * l.width) - (r.center.y() + 0.5 * r.width);
+    const GateDifficulty g = gate_difficulty(3, static_cast<int>(i));
+    EXPECT_NEAR(gap, g.gap, 1e-9);
+    EXPECT_NEAR(l.center.y() + 0.5 * l.width, 5.25, 1e-9);  // the blocks reach the road's edges
+    EXPECT_GE(std::min(l.width, r.width), 1.0 - 1e-9);
+    EXPECT_GE(g.speed, 6.0);
+    EXPECT_LE(g.speed, 15.0);
+    narrowest = std::min(narrowest, gap);
+    widest = std::max(widest, gap);
+  }
+  EXPECT_GE(narrowest, kGateGaps[0]);
+  EXPECT_LE(widest, kGateGaps[1]);
+  EXPECT_LT(narrowest, 2.0 * clothoid_dc(6.0));  // some admit no zone, some every one
+  EXPECT_GT(widest, 2.0 * 2.0 * 1.8);
+}
+
 TEST(Compare, OutcomesPerFamilyCarryTheirWilsonInterval) {
   const auto dir = tentacles::testing::temp_dir("compare_outcomes");
   const std::vector<CompareRun> runs = paired_runs(10, [](int i) {

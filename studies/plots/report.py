@@ -100,7 +100,8 @@ def closed_loop(results):
     """The closed-loop figures per family: shipped scenarios, track laps, CommonRoad corpus."""
     out = {}
     for name, sub in [("shipped", "compare"), ("tracks", "closed_loop/tracks"),
-                      ("corpus", "closed_loop/commonroad_corpus")]:
+                      ("corpus", "closed_loop/commonroad_corpus"), ("roads", "closed_loop/roads"),
+                      ("gates", "closed_loop/gates"), ("all", "closed_loop/all")]:
         path = os.path.join(results, sub, "compare.json")
         if os.path.exists(path):
             out[name] = load(path)
@@ -139,7 +140,21 @@ def closed_loop_summary(cl):
         errs = len(cl["corpus"].get("load_errors", []))
         lines.append(f"- **CommonRoad corpus** ({len(group(cl['corpus']['runs']).get('clothoid', []))} scenarios run, "
                      f"{errs} did not load): " + "; ".join(parts) + ".")
+    if "all" in cl:
+        lines.append("- **The paper's claims, every closed-loop suite pooled** (clothoid − circular, paired): " +
+                     "; ".join(f"{c['claim'].split(':')[0].split(',')[0]}: **{c['verdict']}** "
+                               f"({c['scenarios_compared']} pairs, carried by "
+                               f"{(c.get('ablation') or {}).get('carried_by', '?')})" for c in cl["all"]["claims"]) + ".")
     return lines
+
+
+def family_table(compare, w):
+    """Success per family with its Wilson interval, collision and stop rates (compare.json)."""
+    w("| family | n | successes | success rate | Wilson 95 % | collision | stopped |\n|---|---:|---:|---:|---:|---:|---:|")
+    for f in compare["families"]:
+        lo, hi = f["success_wilson_95"]
+        w(f"| {f['family']} | {f['n']} | {f['successes']} | {100 * f['success_rate']:.1f} % | "
+          f"[{100 * lo:.1f}, {100 * hi:.1f}] % | {100 * f['collision_rate']:.1f} % | {100 * f['stop_rate']:.1f} % |")
 
 
 def group(runs):
@@ -153,8 +168,8 @@ def closed_loop_section(cl, w):
     if not cl:
         return
     w("\n## Closed loop\n")
-    w("The adaptive speed policy, velocity-frame tracking and (for CommonRoad) constant-velocity prediction with the reach "
-      "gate are the defaults, the same for every family; the paper-figure scenarios state the constant policy. "
+    w("The adaptive speed policy, velocity-frame tracking and (for CommonRoad) lane-following prediction with the reach "
+      "gate are the defaults, the same for every family; the paper-figure scenarios and the gates state the constant policy. "
       "Outcome per run: completed (goal or end reached, no collision), collided, stopped (neither).\n")
     if "shipped" in cl:
         w("### Shipped scenarios (`results/compare/`)\n")
@@ -195,15 +210,34 @@ def closed_loop_section(cl, w):
         errs = cl["corpus"].get("load_errors", [])
         if errs:
             w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
-        claims_with_statistics(cl["corpus"]["claims"], w)
+        claims_with_statistics(cl["corpus"]["claims"], w, "the corpus")
         w("\n![success per family](closed_loop/commonroad_corpus/compare_success.png)\n")
         w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")
+    if "roads" in cl:
+        w("\n### Generated roads (`results/closed_loop/roads/`)\n")
+        w("The first 100 roads of the `roads` suite (seed 1): curvature, road width, room beside obstacles, their "
+          "number, the share that move and the target speed (4–15 m/s) drawn per road and recorded in each file.\n")
+        family_table(cl["roads"], w)
+        claims_with_statistics(cl["roads"]["claims"], w, "the roads")
+    if "gates" in cl:
+        w("\n### Narrow gates (`results/closed_loop/gates/`)\n")
+        w("The 40 gates of the `gates` suite (seed 1): the paper's gate (two blocks across the 10.5 m road) at "
+          "6–15 m/s with gaps of 2.4–8.0 m, from narrower than the clothoid zone to wider than the circular one, "
+          "run as the paper's (constant speed, path frame heading).\n")
+        family_table(cl["gates"], w)
+        claims_with_statistics(cl["gates"]["claims"], w, "the gates")
+    if "all" in cl:
+        w("\n### Every closed-loop suite pooled (`results/closed_loop/all/`)\n")
+        w("Tracks, corpus, roads and gates together: each claim counts every comparable pair of them.\n")
+        family_table(cl["all"], w)
+        claims_with_statistics(cl["all"]["claims"], w, "every suite pooled")
+        w("\n![paired differences per claim](closed_loop/all/compare_pairs.png)")
     w("")
 
 
-def claims_with_statistics(claims, w):
+def claims_with_statistics(claims, w, where):
     """Each claim's verdict from the paired statistics (clothoid - circular), and the ablation."""
-    w("\nThe paper's claims on the corpus, judged from the paired differences clothoid − circular "
+    w(f"\nThe paper's claims on {where}, judged from the paired differences clothoid − circular "
       "(median, bootstrap 95 % interval, sign test; `holds` needs the interval to exclude 0 as "
       "claimed and n ≥ 30):\n")
     for cl in claims:
