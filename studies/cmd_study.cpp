@@ -12,6 +12,8 @@ Subcommand add_study(CLI::App& app) {
   cmd->add_option("--out", o->out, "results folder")->capture_default_str();
   cmd->add_option("--data-root", o->data_root,
                   "datasets folder (else $TENTACLES_DATA_ROOT, else ../shared/datasets)");
+  cmd->add_flag("--full", o->full,
+                "every closed-loop suite whole: the tracks x 4 obstacle seeds, all 200 roads");
   add_fan_param_options(*cmd, o->fan);
   return {cmd, [o] {
             studies::run_default_study(*o);

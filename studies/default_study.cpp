@@ -218,9 +218,12 @@ void closed_loop(const Context& c) {
     std::cout << "Closed loop, " << name << ": " << runs.size() / fams.size()
               << " scenarios per family (" << errors.size() << " did not load)\n";
   };
-  suite("tracks", lap_scenarios(c));
+  const bool full = c.study.full;
+  suite("tracks",
+        full ? suite_files("tracks", c.study.data_root, dir / "tracks") : lap_scenarios(c));
   suite("commonroad_corpus", commonroad_files(c.study.data_root));
-  suite("roads", write_road_suite(dir / "roads" / "scenarios", kRoadsSeed, kRoadsSlice));
+  suite("roads",
+        write_road_suite(dir / "roads" / "scenarios", kRoadsSeed, full ? kRoads : kRoadsSlice));
   suite("gates", write_gate_suite(dir / "gates" / "scenarios", kGatesSeed, kGates));
   write_comparison(dir / "all", all, c.base, 2, all_errors);
 }
@@ -232,17 +235,37 @@ void run_default_study(const DefaultStudy& study) {
   c.base.fan = study.fan;
   c.base.engine.engine = Engine::fast;
   c.base.engine.off_bin = OffBin::nearest;
-  fans_and_engine(c);
-  compare_shipped(c);
-  const Paths roads = random_roads(c);
-  tune_short(c, roads);
-  tune_200x10(c, roads);
-  predict_moving(c);
-  sweeps(c);
-  real_data(c);
-  closed_loop(c);
-  for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
-    write_runs(c, c.scenario(name), c.out("runs"), false);
+  nlohmann::json steps = nlohmann::json::object();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto timed = [&](const char* name, auto&& step) {
+    const auto t = std::chrono::steady_clock::now();
+    step();
+    steps[name] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  Paths roads;
+  timed("fans_engine", [&] { fans_and_engine(c); });
+  timed("compare", [&] { compare_shipped(c); });
+  timed("tune", [&] {
+    roads = random_roads(c);
+    tune_short(c, roads);
+  });
+  timed("tune_200x10", [&] { tune_200x10(c, roads); });
+  timed("compare_predict_moving", [&] { predict_moving(c); });
+  timed("sweeps", [&] { sweeps(c); });
+  timed("real", [&] { real_data(c); });
+  timed("closed_loop", [&] { closed_loop(c); });
+  timed("runs", [&] {
+    for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
+      write_runs(c, c.scenario(name), c.out("runs"), false);
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_file_atomic(c.out("study.json"),
+                    nlohmann::json{{"provenance", provenance(2, 1, sim_config_json(c.base))},
+                                   {"full", study.full},
+                                   {"wall_seconds", wall},
+                                   {"step_seconds", steps}}
+                            .dump(1) +
+                        "\n");
 }
 
 }  // namespace tentacles::studies

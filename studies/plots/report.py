@@ -215,7 +215,8 @@ def closed_loop_section(cl, w):
         w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")
     if "roads" in cl:
         w("\n### Generated roads (`results/closed_loop/roads/`)\n")
-        w("The first 100 roads of the `roads` suite (seed 1): curvature, road width, room beside obstacles, their "
+        n_roads = len(group(cl["roads"]["runs"]).get("clothoid", []))
+        w(f"The first {n_roads} roads of the `roads` suite (seed 1): curvature, road width, room beside obstacles, their "
           "number, the share that move and the target speed (4–15 m/s) drawn per road and recorded in each file.\n")
         family_table(cl["roads"], w)
         claims_with_statistics(cl["roads"]["claims"], w, "the roads")
@@ -261,6 +262,13 @@ def main(results):
     w("# tentacles: results of the default study\n")
     w("Produced by `scripts/study`; never edited by hand. Timings come from one short benchmark run on a shared,")
     w("noisy machine: compare ratios within this run, and read medians (p50) and p99 rather than means.\n")
+    study = os.path.join(results, "study.json")
+    if os.path.exists(study):
+        st = load(study)
+        steps = ", ".join(f"{k} {v:.0f} s" for k, v in st["step_seconds"].items())
+        w(f"This run ({'`scripts/study --full`: every suite whole' if st['full'] else '`scripts/study`: the default slices'}) "
+          f"took {st['wall_seconds'] / 60:.1f} min on {st['provenance']['threads']} threads of {st['provenance']['cpu']} "
+          f"(`results/study.json`): {steps}; the benchmarks and plots after it are not counted.\n")
     # The summary a reader can act on, from the files below.
     summary = []
     f15 = runs.get("PlanCycle/fast/empty/v15/t1", {}).get("p50_us")
