@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"54532e8c6a19b4ebc8a2b32d12acc81d51436c18","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -27,251 +27,251 @@
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.465704</x>
-      <y>-413.303550</y>
-      <steeringAngle>0.009457</steeringAngle>
-      <velocity>9.874496</velocity>
-      <orientation>2.938651</orientation>
+      <x>-271.465706</x>
+      <y>-413.303560</y>
+      <steeringAngle>0.010691</steeringAngle>
+      <velocity>9.874504</velocity>
+      <orientation>2.938731</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-272.423078</x>
-      <y>-413.106187</y>
-      <steeringAngle>0.009289</steeringAngle>
-      <velocity>9.673722</velocity>
-      <orientation>2.941707</orientation>
+      <x>-272.423103</x>
+      <y>-413.106303</y>
+      <steeringAngle>0.013183</steeringAngle>
+      <velocity>9.673750</velocity>
+      <orientation>2.942157</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-273.361351</x>
-      <y>-412.915603</y>
-      <steeringAngle>0.008903</steeringAngle>
-      <velocity>9.473019</velocity>
-      <orientation>2.944809</orientation>
+      <x>-273.361470</x>
+      <y>-412.916185</y>
+      <steeringAngle>0.014898</steeringAngle>
+      <velocity>9.473075</velocity>
+      <orientation>2.946208</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-274.280524</x>
-      <y>-412.731827</y>
-      <steeringAngle>0.007485</steeringAngle>
-      <velocity>9.272376</velocity>
-      <orientation>2.947730</orientation>
+      <x>-274.280900</x>
+      <y>-412.733686</y>
+      <steeringAngle>0.015455</steeringAngle>
+      <velocity>9.272459</velocity>
+      <orientation>2.950741</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-275.180553</x>
-      <y>-412.554635</y>
-      <steeringAngle>0.007817</steeringAngle>
-      <velocity>9.071801</velocity>
-      <orientation>2.950369</orientation>
+      <x>-275.181439</x>
+      <y>-412.559096</y>
+      <steeringAngle>0.014677</steeringAngle>
+      <velocity>9.071885</velocity>
+      <orientation>2.955439</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-276.061376</x>
-      <y>-412.383731</y>
-      <steeringAngle>0.007991</steeringAngle>
-      <velocity>8.871285</velocity>
-      <orientation>2.952909</orientation>
+      <x>-276.063075</x>
+      <y>-412.392425</y>
+      <steeringAngle>0.013441</steeringAngle>
+      <velocity>8.871353</velocity>
+      <orientation>2.959957</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-276.922951</x>
-      <y>-412.218896</y>
-      <steeringAngle>0.007975</steeringAngle>
-      <velocity>8.670817</velocity>
-      <orientation>2.955416</orientation>
+      <x>-276.925742</x>
+      <y>-412.233397</y>
+      <steeringAngle>0.011860</steeringAngle>
+      <velocity>8.670865</velocity>
+      <orientation>2.964079</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-277.765244</x>
-      <y>-412.059969</y>
-      <steeringAngle>0.006822</steeringAngle>
-      <velocity>8.470387</velocity>
-      <orientation>2.957810</orientation>
+      <x>-277.769339</x>
+      <y>-412.081540</y>
+      <steeringAngle>0.010241</steeringAngle>
+      <velocity>8.470421</velocity>
+      <orientation>2.967690</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-278.588216</x>
-      <y>-411.906743</y>
-      <steeringAngle>0.006311</steeringAngle>
-      <velocity>8.269997</velocity>
-      <orientation>2.959955</orientation>
+      <x>-278.593756</x>
+      <y>-411.936282</y>
+      <steeringAngle>0.007683</steeringAngle>
+      <velocity>8.270013</velocity>
+      <orientation>2.970700</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-279.391822</x>
-      <y>-411.758977</y>
-      <steeringAngle>0.009678</steeringAngle>
-      <velocity>8.069669</velocity>
-      <orientation>2.962109</orientation>
+      <x>-279.398881</x>
+      <y>-411.797030</y>
+      <steeringAngle>0.010370</steeringAngle>
+      <velocity>8.069680</velocity>
+      <orientation>2.973349</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-280.176045</x>
-      <y>-411.616583</y>
-      <steeringAngle>0.004754</steeringAngle>
-      <velocity>7.869335</velocity>
-      <orientation>2.964362</orientation>
+      <x>-280.184643</x>
+      <y>-411.663385</y>
+      <steeringAngle>0.006366</steeringAngle>
+      <velocity>7.869344</velocity>
+      <orientation>2.975896</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-280.942656</x>
-      <y>-411.479069</y>
-      <steeringAngle>0.001760</steeringAngle>
-      <velocity>7.711016</velocity>
-      <orientation>2.965869</orientation>
+      <x>-280.950976</x>
+      <y>-411.534990</y>
+      <steeringAngle>0.000448</steeringAngle>
+      <velocity>7.669028</velocity>
+      <orientation>2.977588</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-281.702305</x>
-      <y>-411.344003</y>
-      <steeringAngle>0.000083</steeringAngle>
-      <velocity>7.725349</velocity>
-      <orientation>2.966594</orientation>
+      <x>-281.697766</x>
+      <y>-411.411149</y>
+      <steeringAngle>-0.002193</steeringAngle>
+      <velocity>7.468766</velocity>
+      <orientation>2.978083</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-282.455062</x>
-      <y>-411.210782</y>
-      <steeringAngle>-0.001323</steeringAngle>
-      <velocity>7.567110</velocity>
-      <orientation>2.966753</orientation>
+      <x>-282.424872</x>
+      <y>-411.291023</y>
+      <steeringAngle>-0.003768</steeringAngle>
+      <velocity>7.268538</velocity>
+      <orientation>2.977728</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-283.192264</x>
-      <y>-411.080480</y>
-      <steeringAngle>-0.002070</steeringAngle>
-      <velocity>7.408862</velocity>
-      <orientation>2.966509</orientation>
+      <x>-283.132194</x>
+      <y>-411.173974</y>
+      <steeringAngle>-0.005543</steeringAngle>
+      <velocity>7.068337</velocity>
+      <orientation>2.976820</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-283.913858</x>
-      <y>-410.952791</y>
-      <steeringAngle>-0.002502</steeringAngle>
-      <velocity>7.250604</velocity>
-      <orientation>2.966021</orientation>
+      <x>-283.821463</x>
+      <y>-411.059287</y>
+      <steeringAngle>-0.007250</steeringAngle>
+      <velocity>6.909976</velocity>
+      <orientation>2.975455</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-284.619809</x>
-      <y>-410.827531</y>
-      <steeringAngle>-0.003391</steeringAngle>
-      <velocity>7.092339</velocity>
-      <orientation>2.965362</orientation>
+      <x>-284.494955</x>
+      <y>-410.946278</y>
+      <steeringAngle>-0.008911</steeringAngle>
+      <velocity>6.751621</velocity>
+      <orientation>2.973679</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-285.310095</x>
-      <y>-410.704576</y>
-      <steeringAngle>-0.004433</steeringAngle>
-      <velocity>6.934068</velocity>
-      <orientation>2.964498</orientation>
+      <x>-285.150833</x>
+      <y>-410.835029</y>
+      <steeringAngle>-0.008464</steeringAngle>
+      <velocity>6.551429</velocity>
+      <orientation>2.971638</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-285.984692</x>
-      <y>-410.583802</y>
-      <steeringAngle>-0.005724</steeringAngle>
-      <velocity>6.775793</velocity>
-      <orientation>2.963388</orientation>
+      <x>-285.788551</x>
+      <y>-410.725534</y>
+      <steeringAngle>-0.009278</steeringAngle>
+      <velocity>6.393050</velocity>
+      <orientation>2.969555</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-286.641770</x>
-      <y>-410.465398</y>
-      <steeringAngle>-0.006468</steeringAngle>
-      <velocity>6.575505</velocity>
-      <orientation>2.962027</orientation>
+      <x>-286.410430</x>
+      <y>-410.617395</y>
+      <steeringAngle>-0.011263</steeringAngle>
+      <velocity>6.234688</velocity>
+      <orientation>2.967308</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-287.289190</x>
-      <y>-410.347819</y>
-      <steeringAngle>-0.006883</steeringAngle>
-      <velocity>6.589859</velocity>
-      <orientation>2.960501</orientation>
+      <x>-287.024882</x>
+      <y>-410.509067</y>
+      <steeringAngle>-0.015076</steeringAngle>
+      <velocity>6.249168</velocity>
+      <orientation>2.964650</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-287.929438</x>
-      <y>-410.230535</y>
-      <steeringAngle>-0.007233</steeringAngle>
-      <velocity>6.431617</velocity>
-      <orientation>2.958866</orientation>
+      <x>-287.641918</x>
+      <y>-410.398527</y>
+      <steeringAngle>-0.018177</steeringAngle>
+      <velocity>6.293735</velocity>
+      <orientation>2.961298</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-288.553931</x>
-      <y>-410.115075</y>
-      <steeringAngle>-0.008266</steeringAngle>
-      <velocity>6.273369</velocity>
-      <orientation>2.957128</orientation>
+      <x>-288.251274</x>
+      <y>-410.287239</y>
+      <steeringAngle>-0.020139</steeringAngle>
+      <velocity>6.093432</velocity>
+      <orientation>2.957292</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-289.162661</x>
-      <y>-410.001413</y>
-      <steeringAngle>-0.008760</steeringAngle>
-      <velocity>6.115111</velocity>
-      <orientation>2.955252</orientation>
+      <x>-288.842285</x>
+      <y>-410.176826</y>
+      <steeringAngle>-0.023637</steeringAngle>
+      <velocity>5.935262</velocity>
+      <orientation>2.952775</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-289.764015</x>
-      <y>-409.887942</y>
-      <steeringAngle>-0.009898</steeringAngle>
-      <velocity>6.129424</velocity>
-      <orientation>2.953244</orientation>
+      <x>-289.417235</x>
+      <y>-410.066661</y>
+      <steeringAngle>-0.026658</steeringAngle>
+      <velocity>5.777099</velocity>
+      <orientation>2.947678</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-290.358152</x>
-      <y>-409.774574</y>
-      <steeringAngle>-0.012066</steeringAngle>
-      <velocity>5.971239</velocity>
-      <orientation>2.950971</orientation>
+      <x>-289.976078</x>
+      <y>-409.956571</y>
+      <steeringAngle>-0.029529</steeringAngle>
+      <velocity>5.618934</velocity>
+      <orientation>2.942049</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-290.936488</x>
-      <y>-409.662813</y>
-      <steeringAngle>-0.015763</steeringAngle>
-      <velocity>5.813067</velocity>
-      <orientation>2.948262</orientation>
+      <x>-290.518770</x>
+      <y>-409.846436</y>
+      <steeringAngle>-0.031413</steeringAngle>
+      <velocity>5.460742</velocity>
+      <orientation>2.935999</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-291.498980</x>
-      <y>-409.552475</y>
-      <steeringAngle>-0.017922</steeringAngle>
-      <velocity>5.654886</velocity>
-      <orientation>2.944997</orientation>
+      <x>-291.045283</x>
+      <y>-409.736214</y>
+      <steeringAngle>-0.035334</steeringAngle>
+      <velocity>5.302590</velocity>
+      <orientation>2.929593</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-292.053956</x>
-      <y>-409.441685</y>
-      <steeringAngle>-0.020485</steeringAngle>
-      <velocity>5.669216</velocity>
-      <orientation>2.941267</orientation>
+      <x>-291.555590</x>
+      <y>-409.625888</y>
+      <steeringAngle>-0.038807</steeringAngle>
+      <velocity>5.144461</velocity>
+      <orientation>2.922689</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-292.601543</x>
-      <y>-409.330211</y>
-      <steeringAngle>-0.023521</steeringAngle>
-      <velocity>5.511115</velocity>
-      <orientation>2.937015</orientation>
+      <x>-292.057994</x>
+      <y>-409.513542</y>
+      <steeringAngle>-0.043312</steeringAngle>
+      <velocity>5.159001</velocity>
+      <orientation>2.915207</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-293.133152</x>
-      <y>-409.219584</y>
-      <steeringAngle>-0.026677</steeringAngle>
-      <velocity>5.353013</velocity>
-      <orientation>2.932240</orientation>
+      <x>-292.562373</x>
+      <y>-409.396699</y>
+      <steeringAngle>-0.048581</steeringAngle>
+      <velocity>5.203703</velocity>
+      <orientation>2.906880</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

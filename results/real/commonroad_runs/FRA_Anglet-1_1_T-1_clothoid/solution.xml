@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"54532e8c6a19b4ebc8a2b32d12acc81d51436c18","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -43,235 +43,235 @@
       <time>4</time>
     </ksState>
     <ksState>
-      <x>426.785507</x>
-      <y>795.904175</y>
+      <x>426.799931</x>
+      <y>795.906353</y>
       <steeringAngle>-0.000000</steeringAngle>
-      <velocity>7.393118</velocity>
+      <velocity>7.098435</velocity>
       <orientation>-2.991735</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>426.047107</x>
-      <y>795.792688</y>
-      <steeringAngle>-0.000552</steeringAngle>
-      <velocity>7.543732</velocity>
-      <orientation>-2.991766</orientation>
+      <x>426.097626</x>
+      <y>795.800312</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.111982</velocity>
+      <orientation>-2.991735</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>425.293812</x>
-      <y>795.678986</y>
-      <steeringAngle>-0.000836</steeringAngle>
-      <velocity>7.694288</velocity>
-      <orientation>-2.991890</orientation>
+      <x>425.392504</x>
+      <y>795.693854</y>
+      <steeringAngle>-0.001277</steeringAngle>
+      <velocity>7.155682</velocity>
+      <orientation>-2.991806</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>424.525619</x>
-      <y>795.563130</y>
-      <steeringAngle>-0.001043</steeringAngle>
-      <velocity>7.844791</velocity>
-      <orientation>-2.992099</orientation>
+      <x>424.681574</x>
+      <y>795.586602</y>
+      <steeringAngle>-0.003232</steeringAngle>
+      <velocity>7.229524</velocity>
+      <orientation>-2.992158</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>423.757839</x>
-      <y>795.447494</y>
-      <steeringAngle>-0.001161</steeringAngle>
-      <velocity>7.687390</velocity>
-      <orientation>-2.992372</orientation>
+      <x>423.961826</x>
+      <y>795.478300</y>
+      <steeringAngle>-0.004383</steeringAngle>
+      <velocity>7.333492</velocity>
+      <orientation>-2.992907</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>422.997236</x>
-      <y>795.333145</y>
-      <steeringAngle>-0.001232</steeringAngle>
-      <velocity>7.700741</velocity>
-      <orientation>-2.992683</orientation>
+      <x>423.244522</x>
+      <y>795.370903</y>
+      <steeringAngle>-0.005111</steeringAngle>
+      <velocity>7.175926</velocity>
+      <orientation>-2.993981</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>422.243640</x>
-      <y>795.220092</y>
-      <steeringAngle>-0.002213</steeringAngle>
-      <velocity>7.543239</velocity>
-      <orientation>-2.993072</orientation>
+      <x>422.542695</x>
+      <y>795.266571</y>
+      <steeringAngle>-0.004703</steeringAngle>
+      <velocity>7.018280</velocity>
+      <orientation>-2.995211</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>421.505579</x>
-      <y>795.109677</y>
-      <steeringAngle>-0.002612</steeringAngle>
-      <velocity>7.385656</velocity>
-      <orientation>-2.993623</orientation>
+      <x>421.856341</x>
+      <y>795.165392</y>
+      <steeringAngle>-0.006147</steeringAngle>
+      <velocity>6.860572</velocity>
+      <orientation>-2.996507</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>420.783047</x>
-      <y>795.001988</y>
-      <steeringAngle>-0.002846</steeringAngle>
-      <velocity>7.227999</velocity>
-      <orientation>-2.994289</orientation>
+      <x>421.185461</x>
+      <y>795.067413</y>
+      <steeringAngle>-0.007473</steeringAngle>
+      <velocity>6.702810</velocity>
+      <orientation>-2.998035</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>420.076042</x>
-      <y>794.897093</y>
-      <steeringAngle>-0.003411</steeringAngle>
-      <velocity>7.070277</velocity>
-      <orientation>-2.995043</orientation>
+      <x>420.521640</x>
+      <y>794.971528</y>
+      <steeringAngle>-0.008983</steeringAngle>
+      <velocity>6.716583</velocity>
+      <orientation>-2.999857</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>419.384564</x>
-      <y>794.795040</y>
-      <steeringAngle>-0.003661</steeringAngle>
-      <velocity>6.912495</velocity>
-      <orientation>-2.995893</orientation>
+      <x>419.864693</x>
+      <y>794.877842</y>
+      <steeringAngle>-0.005625</steeringAngle>
+      <velocity>6.558758</velocity>
+      <orientation>-3.001752</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>418.708613</x>
-      <y>794.695872</y>
-      <steeringAngle>-0.004561</steeringAngle>
-      <velocity>6.754662</velocity>
-      <orientation>-2.996842</orientation>
+      <x>419.210040</x>
+      <y>794.785714</y>
+      <steeringAngle>-0.008904</steeringAngle>
+      <velocity>6.659474</velocity>
+      <orientation>-3.003464</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>418.039773</x>
-      <y>794.598425</y>
-      <steeringAngle>-0.006885</steeringAngle>
-      <velocity>6.768502</velocity>
-      <orientation>-2.998040</orientation>
+      <x>418.544950</x>
+      <y>794.693364</y>
+      <steeringAngle>-0.012396</steeringAngle>
+      <velocity>6.766182</velocity>
+      <orientation>-3.005662</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>417.367968</x>
-      <y>794.501401</y>
-      <steeringAngle>-0.008207</steeringAngle>
-      <velocity>6.812471</velocity>
-      <orientation>-2.999654</orientation>
+      <x>417.869629</x>
+      <y>794.601165</y>
+      <steeringAngle>-0.017448</steeringAngle>
+      <velocity>6.861815</velocity>
+      <orientation>-3.008702</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>416.690178</x>
-      <y>794.404637</y>
-      <steeringAngle>-0.010272</steeringAngle>
-      <velocity>6.886560</velocity>
-      <orientation>-3.001681</orientation>
+      <x>417.184710</x>
+      <y>794.509823</y>
+      <steeringAngle>-0.021614</steeringAngle>
+      <velocity>6.954234</velocity>
+      <orientation>-3.012839</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>416.003388</x>
-      <y>794.308025</y>
-      <steeringAngle>-0.013285</steeringAngle>
-      <velocity>6.989765</velocity>
-      <orientation>-3.004225</orientation>
+      <x>416.489758</x>
+      <y>794.420071</y>
+      <steeringAngle>-0.024834</steeringAngle>
+      <velocity>7.056945</velocity>
+      <orientation>-3.018041</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>415.305041</x>
-      <y>794.211616</y>
-      <steeringAngle>-0.015047</steeringAngle>
-      <velocity>7.116060</velocity>
-      <orientation>-3.007395</orientation>
+      <x>415.782560</x>
+      <y>794.332453</y>
+      <steeringAngle>-0.028847</steeringAngle>
+      <velocity>7.192370</velocity>
+      <orientation>-3.024243</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>414.592535</x>
-      <y>794.115542</y>
-      <steeringAngle>-0.018133</steeringAngle>
-      <velocity>7.264700</velocity>
-      <orientation>-3.011193</orientation>
+      <x>415.061158</x>
+      <y>794.247613</y>
+      <steeringAngle>-0.035032</steeringAngle>
+      <velocity>7.332688</velocity>
+      <orientation>-3.031660</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>413.864708</x>
-      <y>794.020244</y>
-      <steeringAngle>-0.025466</steeringAngle>
-      <velocity>7.420559</velocity>
-      <orientation>-3.016019</orientation>
+      <x>414.324498</x>
+      <y>794.166519</y>
+      <steeringAngle>-0.041384</steeringAngle>
+      <velocity>7.487678</velocity>
+      <orientation>-3.040634</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>413.120290</x>
-      <y>793.926489</y>
-      <steeringAngle>-0.031650</steeringAngle>
-      <velocity>7.592195</velocity>
-      <orientation>-3.022484</orientation>
+      <x>413.570633</x>
+      <y>794.089945</y>
+      <steeringAngle>0.012477</steeringAngle>
+      <velocity>7.664907</velocity>
+      <orientation>-3.047995</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>412.357149</x>
-      <y>793.835305</y>
-      <steeringAngle>-0.031617</steeringAngle>
-      <velocity>7.785472</velocity>
-      <orientation>-3.030351</orientation>
+      <x>412.797691</x>
+      <y>794.015990</y>
+      <steeringAngle>0.042187</steeringAngle>
+      <velocity>7.861982</velocity>
+      <orientation>-3.046837</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>411.573638</x>
-      <y>793.747758</y>
-      <steeringAngle>-0.038750</steeringAngle>
-      <velocity>7.985618</velocity>
-      <orientation>-3.039226</orientation>
+      <x>412.004867</x>
+      <y>793.939250</y>
+      <steeringAngle>0.062567</steeringAngle>
+      <velocity>8.067823</velocity>
+      <orientation>-3.037446</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>410.769487</x>
-      <y>793.665100</y>
-      <steeringAngle>-0.045832</steeringAngle>
-      <velocity>8.185711</velocity>
-      <orientation>-3.049842</orientation>
+      <x>411.192659</x>
+      <y>793.853517</y>
+      <steeringAngle>0.077844</steeringAngle>
+      <velocity>8.268102</velocity>
+      <orientation>-3.021510</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>409.944619</x>
-      <y>793.589259</y>
-      <steeringAngle>-0.084117</steeringAngle>
-      <velocity>8.385424</velocity>
-      <orientation>-3.064397</orientation>
+      <x>410.362331</x>
+      <y>793.753278</y>
+      <steeringAngle>0.076106</steeringAngle>
+      <velocity>8.461859</velocity>
+      <orientation>-3.001209</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>409.099981</x>
-      <y>793.524263</y>
-      <steeringAngle>-0.101584</steeringAngle>
-      <velocity>8.561351</velocity>
-      <orientation>-3.086422</orientation>
+      <x>409.516382</x>
+      <y>793.634671</y>
+      <steeringAngle>0.076587</steeringAngle>
+      <velocity>8.625124</velocity>
+      <orientation>-2.979274</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>408.255583</x>
-      <y>793.477020</y>
-      <steeringAngle>-0.103906</steeringAngle>
-      <velocity>8.361112</velocity>
-      <orientation>-3.113972</orientation>
+      <x>408.675049</x>
+      <y>793.498738</y>
+      <steeringAngle>0.050627</steeringAngle>
+      <velocity>8.422217</velocity>
+      <orientation>-2.958288</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>407.430322</x>
-      <y>793.453175</y>
-      <steeringAngle>-0.176420</steeringAngle>
-      <velocity>8.167233</velocity>
-      <orientation>-3.147570</orientation>
+      <x>407.856519</x>
+      <y>793.349204</y>
+      <steeringAngle>0.064596</steeringAngle>
+      <velocity>8.220866</velocity>
+      <orientation>-2.940360</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>406.624795</x>
-      <y>793.458056</y>
-      <steeringAngle>-0.230018</steeringAngle>
-      <velocity>7.979134</velocity>
-      <orientation>-3.195027</orientation>
+      <x>407.060622</x>
+      <y>793.188670</y>
+      <steeringAngle>-0.011616</steeringAngle>
+      <velocity>8.017473</velocity>
+      <orientation>-2.926415</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>405.840384</x>
-      <y>793.499934</y>
-      <steeringAngle>-0.261025</steeringAngle>
-      <velocity>7.790159</velocity>
-      <orientation>-3.255526</orientation>
+      <x>406.286663</x>
+      <y>793.021637</y>
+      <steeringAngle>0.080166</steeringAngle>
+      <velocity>7.817400</velocity>
+      <orientation>-2.919223</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"54532e8c6a19b4ebc8a2b32d12acc81d51436c18","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_Peach-4_8_T-1:2020a">
   <ksTrajectory planningProblem="603">
     <ksState>
@@ -11,180 +11,332 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
+      <x>-0.076254</x>
+      <y>-1.551909</y>
+      <steeringAngle>-0.000048</steeringAngle>
+      <velocity>0.312192</velocity>
       <orientation>1.521700</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <x>-0.074010</x>
+      <y>-1.506243</y>
+      <steeringAngle>-0.000435</steeringAngle>
+      <velocity>0.597173</velocity>
+      <orientation>1.521696</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000326</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <orientation>1.521692</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000043</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <orientation>1.521692</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000006</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <orientation>1.521692</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000001</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <orientation>1.521692</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <orientation>1.521692</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-0.077047</x>
-      <y>-1.568034</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521700</orientation>
+      <orientation>1.521692</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-0.077018</x>
-      <y>-1.567454</y>
-      <steeringAngle>0.000005</steeringAngle>
-      <velocity>0.016588</velocity>
-      <orientation>1.521700</orientation>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521692</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-0.076834</x>
-      <y>-1.563711</y>
-      <steeringAngle>0.000041</steeringAngle>
-      <velocity>0.063324</velocity>
-      <orientation>1.521700</orientation>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521692</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-0.076347</x>
-      <y>-1.553795</y>
-      <steeringAngle>0.000149</steeringAngle>
-      <velocity>0.140194</velocity>
-      <orientation>1.521700</orientation>
+      <x>-0.072916</x>
+      <y>-1.483980</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521692</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-0.075409</x>
-      <y>-1.534697</y>
-      <steeringAngle>0.000367</steeringAngle>
-      <velocity>0.247186</velocity>
-      <orientation>1.521702</orientation>
+      <x>-0.072180</x>
+      <y>-1.468998</y>
+      <steeringAngle>0.000125</steeringAngle>
+      <velocity>0.300000</velocity>
+      <orientation>1.521692</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-0.074441</x>
-      <y>-1.515002</y>
-      <steeringAngle>0.000456</steeringAngle>
-      <velocity>0.147186</velocity>
-      <orientation>1.521705</orientation>
+      <x>-0.069971</x>
+      <y>-1.424053</y>
+      <steeringAngle>0.000551</steeringAngle>
+      <velocity>0.600000</velocity>
+      <orientation>1.521698</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-0.073964</x>
-      <y>-1.505295</y>
-      <steeringAngle>0.000610</steeringAngle>
-      <velocity>0.047186</velocity>
-      <orientation>1.521707</orientation>
+      <x>-0.066291</x>
+      <y>-1.349143</y>
+      <steeringAngle>-0.000768</steeringAngle>
+      <velocity>0.900000</velocity>
+      <orientation>1.521697</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-0.073909</x>
-      <y>-1.504183</y>
-      <steeringAngle>0.000264</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.521708</orientation>
+      <x>-0.061143</x>
+      <y>-1.244368</y>
+      <steeringAngle>0.002791</steeringAngle>
+      <velocity>1.200001</velocity>
+      <orientation>1.521723</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-0.073881</x>
-      <y>-1.503603</y>
-      <steeringAngle>0.000254</steeringAngle>
-      <velocity>0.016588</velocity>
-      <orientation>1.521708</orientation>
+      <x>-0.054541</x>
+      <y>-1.109680</y>
+      <steeringAngle>0.009395</steeringAngle>
+      <velocity>1.500017</velocity>
+      <orientation>1.521974</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-0.073697</x>
-      <y>-1.499860</y>
-      <steeringAngle>0.000391</steeringAngle>
-      <velocity>0.063324</velocity>
-      <orientation>1.521708</orientation>
+      <x>-0.046533</x>
+      <y>-0.945025</y>
+      <steeringAngle>0.009564</steeringAngle>
+      <velocity>1.800026</velocity>
+      <orientation>1.522530</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-0.073210</x>
-      <y>-1.489944</y>
-      <steeringAngle>0.000619</steeringAngle>
-      <velocity>0.140194</velocity>
-      <orientation>1.521710</orientation>
+      <x>-0.037190</x>
+      <y>-0.750399</y>
+      <steeringAngle>0.014613</steeringAngle>
+      <velocity>2.100062</velocity>
+      <orientation>1.523337</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-0.072272</x>
-      <y>-1.470846</y>
-      <steeringAngle>0.000958</steeringAngle>
-      <velocity>0.247186</velocity>
-      <orientation>1.521716</orientation>
+      <x>-0.026632</x>
+      <y>-0.525797</y>
+      <steeringAngle>0.021897</steeringAngle>
+      <velocity>2.400155</velocity>
+      <orientation>1.524714</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-0.070735</x>
-      <y>-1.439557</y>
-      <steeringAngle>0.001390</steeringAngle>
-      <velocity>0.384288</velocity>
-      <orientation>1.521730</orientation>
+      <x>-0.015125</x>
+      <y>-0.271698</y>
+      <steeringAngle>0.039305</steeringAngle>
+      <velocity>2.685493</velocity>
+      <orientation>1.527223</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-0.068481</x>
-      <y>-1.393651</y>
-      <steeringAngle>0.001855</steeringAngle>
-      <velocity>0.534903</velocity>
-      <orientation>1.521759</orientation>
+      <x>-0.003277</x>
+      <y>0.009409</y>
+      <steeringAngle>0.060560</steeringAngle>
+      <velocity>2.941025</velocity>
+      <orientation>1.531805</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-0.065492</x>
-      <y>-1.332705</y>
-      <steeringAngle>0.002650</steeringAngle>
-      <velocity>0.685459</velocity>
-      <orientation>1.521811</orientation>
+      <x>0.007966</x>
+      <y>0.314528</y>
+      <steeringAngle>0.076778</steeringAngle>
+      <velocity>3.166583</velocity>
+      <orientation>1.538910</orientation>
       <time>22</time>
+    </ksState>
+    <ksState>
+      <x>0.017457</x>
+      <y>0.640659</y>
+      <steeringAngle>0.096761</steeringAngle>
+      <velocity>3.362449</velocity>
+      <orientation>1.548627</orientation>
+      <time>23</time>
+    </ksState>
+    <ksState>
+      <x>0.023614</x>
+      <y>0.968388</y>
+      <steeringAngle>0.116986</steeringAngle>
+      <velocity>3.207360</velocity>
+      <orientation>1.561084</orientation>
+      <time>24</time>
+    </ksState>
+    <ksState>
+      <x>0.025377</x>
+      <y>1.280431</y>
+      <steeringAngle>0.143190</steeringAngle>
+      <velocity>3.052834</velocity>
+      <orientation>1.575780</orientation>
+      <time>25</time>
+    </ksState>
+    <ksState>
+      <x>0.022476</x>
+      <y>1.576717</y>
+      <steeringAngle>0.164010</steeringAngle>
+      <velocity>2.898121</velocity>
+      <orientation>1.592531</orientation>
+      <time>26</time>
+    </ksState>
+    <ksState>
+      <x>0.014912</x>
+      <y>1.855248</y>
+      <steeringAngle>0.189359</steeringAngle>
+      <velocity>2.700317</velocity>
+      <orientation>1.610853</orientation>
+      <time>27</time>
+    </ksState>
+    <ksState>
+      <x>0.002909</x>
+      <y>2.115396</y>
+      <steeringAngle>0.210081</steeringAngle>
+      <velocity>2.545450</velocity>
+      <orientation>1.630388</orientation>
+      <time>28</time>
+    </ksState>
+    <ksState>
+      <x>-0.013104</x>
+      <y>2.357628</y>
+      <steeringAngle>0.224203</steeringAngle>
+      <velocity>2.346149</velocity>
+      <orientation>1.650442</orientation>
+      <time>29</time>
+    </ksState>
+    <ksState>
+      <x>-0.029559</x>
+      <y>2.549941</y>
+      <steeringAngle>0.239801</steeringAngle>
+      <velocity>1.543881</velocity>
+      <orientation>1.668333</orientation>
+      <time>30</time>
+    </ksState>
+    <ksState>
+      <x>-0.041005</x>
+      <y>2.661869</y>
+      <steeringAngle>0.261934</steeringAngle>
+      <velocity>0.735558</velocity>
+      <orientation>1.679821</orientation>
+      <time>31</time>
+    </ksState>
+    <ksState>
+      <x>-0.044597</x>
+      <y>2.694192</y>
+      <steeringAngle>0.306699</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.683224</orientation>
+      <time>32</time>
+    </ksState>
+    <ksState>
+      <x>-0.044597</x>
+      <y>2.694192</y>
+      <steeringAngle>0.206699</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.683224</orientation>
+      <time>33</time>
+    </ksState>
+    <ksState>
+      <x>-0.044597</x>
+      <y>2.694192</y>
+      <steeringAngle>0.106699</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.683224</orientation>
+      <time>34</time>
+    </ksState>
+    <ksState>
+      <x>-0.044597</x>
+      <y>2.694192</y>
+      <steeringAngle>0.020946</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.683224</orientation>
+      <time>35</time>
+    </ksState>
+    <ksState>
+      <x>-0.044597</x>
+      <y>2.694192</y>
+      <steeringAngle>0.002807</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.683224</orientation>
+      <time>36</time>
+    </ksState>
+    <ksState>
+      <x>-0.044597</x>
+      <y>2.694192</y>
+      <steeringAngle>0.000372</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.683224</orientation>
+      <time>37</time>
+    </ksState>
+    <ksState>
+      <x>-0.046280</x>
+      <y>2.709098</y>
+      <steeringAngle>0.000504</steeringAngle>
+      <velocity>0.300000</velocity>
+      <orientation>1.683227</orientation>
+      <time>38</time>
+    </ksState>
+    <ksState>
+      <x>-0.051329</x>
+      <y>2.753814</y>
+      <steeringAngle>0.000951</steeringAngle>
+      <velocity>0.600000</velocity>
+      <orientation>1.683239</orientation>
+      <time>39</time>
+    </ksState>
+    <ksState>
+      <x>-0.059746</x>
+      <y>2.828340</y>
+      <steeringAngle>0.002415</steeringAngle>
+      <velocity>0.900001</velocity>
+      <orientation>1.683285</orientation>
+      <time>40</time>
+    </ksState>
+    <ksState>
+      <x>-0.071528</x>
+      <y>2.932577</y>
+      <steeringAngle>0.005871</steeringAngle>
+      <velocity>1.200006</velocity>
+      <orientation>1.683435</orientation>
+      <time>41</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"54532e8c6a19b4ebc8a2b32d12acc81d51436c18","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -11,804 +11,444 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.747332</x>
-      <y>0.717962</y>
-      <steeringAngle>0.000371</steeringAngle>
-      <velocity>5.347588</velocity>
-      <orientation>-0.765280</orientation>
+      <x>-0.737031</x>
+      <y>0.708076</y>
+      <steeringAngle>0.000374</steeringAngle>
+      <velocity>5.631000</velocity>
+      <orientation>-0.765282</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.360149</x>
-      <y>0.346116</y>
-      <steeringAngle>0.000285</steeringAngle>
-      <velocity>5.394324</velocity>
-      <orientation>-0.765251</orientation>
+      <x>-0.320186</x>
+      <y>0.307743</y>
+      <steeringAngle>0.000282</steeringAngle>
+      <velocity>5.930998</velocity>
+      <orientation>-0.765254</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>0.031465</x>
-      <y>-0.030017</y>
-      <steeringAngle>0.000228</steeringAngle>
-      <velocity>5.471194</velocity>
-      <orientation>-0.765198</orientation>
+      <x>0.117883</x>
+      <y>-0.113052</y>
+      <steeringAngle>-0.005402</steeringAngle>
+      <velocity>6.215443</velocity>
+      <orientation>-0.765480</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.429715</x>
-      <y>-0.412490</y>
-      <steeringAngle>0.000180</steeringAngle>
-      <velocity>5.578186</velocity>
-      <orientation>-0.765152</orientation>
+      <x>0.575258</x>
+      <y>-0.552644</y>
+      <steeringAngle>0.003502</steeringAngle>
+      <velocity>6.469577</velocity>
+      <orientation>-0.765943</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.836775</x>
-      <y>-0.803390</y>
-      <steeringAngle>0.000141</steeringAngle>
-      <velocity>5.715288</velocity>
-      <orientation>-0.765114</orientation>
+      <x>1.034441</x>
+      <y>-0.994128</y>
+      <steeringAngle>0.007591</steeringAngle>
+      <velocity>6.268296</velocity>
+      <orientation>-0.765330</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>1.254006</x>
-      <y>-1.203990</y>
-      <steeringAngle>0.004996</steeringAngle>
-      <velocity>5.849322</velocity>
-      <orientation>-0.764838</orientation>
+      <x>1.479405</x>
+      <y>-1.421364</y>
+      <steeringAngle>0.010317</steeringAngle>
+      <velocity>6.067153</velocity>
+      <orientation>-0.763753</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>1.680059</x>
-      <y>-1.612722</y>
-      <steeringAngle>0.008014</steeringAngle>
-      <velocity>5.955030</velocity>
-      <orientation>-0.763842</orientation>
+      <x>1.918737</x>
+      <y>-1.841887</y>
+      <steeringAngle>0.008218</steeringAngle>
+      <velocity>6.091613</velocity>
+      <orientation>-0.761769</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>2.113090</x>
-      <y>-2.027386</y>
-      <steeringAngle>-0.004409</steeringAngle>
-      <velocity>6.031892</velocity>
-      <orientation>-0.762927</orientation>
+      <x>2.359825</x>
+      <y>-2.262589</y>
+      <steeringAngle>-0.004024</steeringAngle>
+      <velocity>6.096618</velocity>
+      <orientation>-0.760517</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>2.551595</x>
-      <y>-2.446855</y>
-      <steeringAngle>-0.011957</steeringAngle>
-      <velocity>6.106425</velocity>
-      <orientation>-0.763707</orientation>
+      <x>2.803621</x>
+      <y>-2.685099</y>
+      <steeringAngle>-0.011097</steeringAngle>
+      <velocity>6.154241</velocity>
+      <orientation>-0.761138</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>2.994565</x>
-      <y>-2.871391</y>
-      <steeringAngle>-0.018962</steeringAngle>
-      <velocity>6.160515</velocity>
-      <orientation>-0.766202</orientation>
+      <x>3.241790</x>
+      <y>-3.102942</y>
+      <steeringAngle>-0.028052</steeringAngle>
+      <velocity>5.953417</velocity>
+      <orientation>-0.763995</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>3.439244</x>
-      <y>-3.299784</y>
-      <steeringAngle>-0.025612</steeringAngle>
-      <velocity>6.184509</velocity>
-      <orientation>-0.770309</orientation>
+      <x>3.664135</x>
+      <y>-3.508244</y>
+      <steeringAngle>-0.031713</steeringAngle>
+      <velocity>5.752704</velocity>
+      <orientation>-0.769367</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>3.882764</x>
-      <y>-3.730654</y>
-      <steeringAngle>-0.031110</steeringAngle>
-      <velocity>6.178394</velocity>
-      <orientation>-0.775905</orientation>
+      <x>4.069885</x>
+      <y>-3.901805</y>
+      <steeringAngle>-0.035598</steeringAngle>
+      <velocity>5.552000</velocity>
+      <orientation>-0.775902</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>4.322332</x>
-      <y>-4.162529</y>
-      <steeringAngle>-0.035382</steeringAngle>
-      <velocity>6.142140</velocity>
-      <orientation>-0.782727</orientation>
+      <x>4.458704</x>
+      <y>-4.283955</y>
+      <steeringAngle>-0.038042</steeringAngle>
+      <velocity>5.351331</velocity>
+      <orientation>-0.783057</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>4.755295</x>
-      <y>-4.593777</y>
-      <steeringAngle>-0.037647</steeringAngle>
-      <velocity>6.075718</velocity>
-      <orientation>-0.790439</orientation>
+      <x>4.830530</x>
+      <y>-4.654733</y>
+      <steeringAngle>-0.039245</steeringAngle>
+      <velocity>5.150677</velocity>
+      <orientation>-0.790481</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>5.179179</x>
-      <y>-5.022569</y>
-      <steeringAngle>-0.041692</steeringAngle>
-      <velocity>5.979232</velocity>
-      <orientation>-0.798802</orientation>
+      <x>5.185465</x>
+      <y>-5.014005</y>
+      <steeringAngle>-0.038294</steeringAngle>
+      <velocity>4.949991</velocity>
+      <orientation>-0.797838</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>5.591645</x>
-      <y>-5.446929</y>
-      <steeringAngle>-0.044180</steeringAngle>
-      <velocity>5.852633</velocity>
-      <orientation>-0.807800</orientation>
+      <x>5.523743</x>
+      <y>-5.361510</y>
+      <steeringAngle>-0.038047</steeringAngle>
+      <velocity>4.749353</velocity>
+      <orientation>-0.804869</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>5.990462</x>
-      <y>-5.864765</y>
-      <steeringAngle>-0.046650</steeringAngle>
-      <velocity>5.695933</velocity>
-      <orientation>-0.817233</orientation>
+      <x>5.845701</x>
+      <y>-5.696896</y>
+      <steeringAngle>-0.026491</steeringAngle>
+      <velocity>4.548432</velocity>
+      <orientation>-0.811041</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>6.373550</x>
-      <y>-6.273837</y>
-      <steeringAngle>-0.045868</steeringAngle>
-      <velocity>5.509017</velocity>
-      <orientation>-0.826810</orientation>
+      <x>6.159371</x>
+      <y>-6.027631</y>
+      <steeringAngle>-0.033678</steeringAngle>
+      <velocity>4.564963</velocity>
+      <orientation>-0.816244</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>6.739412</x>
-      <y>-6.672106</y>
-      <steeringAngle>-0.044272</steeringAngle>
-      <velocity>5.308046</velocity>
-      <orientation>-0.836046</orientation>
+      <x>6.471564</x>
+      <y>-6.360401</y>
+      <steeringAngle>-0.034230</steeringAngle>
+      <velocity>4.562598</velocity>
+      <orientation>-0.821844</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>7.088138</x>
-      <y>-7.058814</y>
-      <steeringAngle>-0.037157</steeringAngle>
-      <velocity>5.106924</velocity>
-      <orientation>-0.844439</orientation>
+      <x>6.783932</x>
+      <y>-6.697048</y>
+      <steeringAngle>-0.020859</steeringAngle>
+      <velocity>4.619115</velocity>
+      <orientation>-0.827028</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>7.420320</x>
-      <y>-7.433382</y>
-      <steeringAngle>-0.035328</steeringAngle>
-      <velocity>4.906005</velocity>
-      <orientation>-0.851643</orientation>
+      <x>7.097550</x>
+      <y>-7.038275</y>
+      <steeringAngle>-0.010219</steeringAngle>
+      <velocity>4.645839</velocity>
+      <orientation>-0.830522</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>7.736572</x>
-      <y>-7.795235</y>
-      <steeringAngle>-0.033592</steeringAngle>
-      <velocity>4.705233</velocity>
-      <orientation>-0.858091</orientation>
+      <x>7.410899</x>
+      <y>-7.381381</y>
+      <steeringAngle>-0.001516</steeringAngle>
+      <velocity>4.642511</velocity>
+      <orientation>-0.832274</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>8.037427</x>
-      <y>-8.143887</y>
-      <steeringAngle>-0.015665</steeringAngle>
-      <velocity>4.504152</velocity>
-      <orientation>-0.863183</orientation>
+      <x>7.722511</x>
+      <y>-7.723615</y>
+      <steeringAngle>0.006205</steeringAngle>
+      <velocity>4.609105</velocity>
+      <orientation>-0.832509</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>8.323634</x>
-      <y>-8.478681</y>
-      <steeringAngle>-0.005614</steeringAngle>
-      <velocity>4.303366</velocity>
-      <orientation>-0.865858</orientation>
+      <x>8.030865</x>
+      <y>-8.062278</y>
+      <steeringAngle>0.013507</steeringAngle>
+      <velocity>4.545609</velocity>
+      <orientation>-0.831393</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>8.596038</x>
-      <y>-8.798894</y>
-      <steeringAngle>0.002839</steeringAngle>
-      <velocity>4.102817</velocity>
-      <orientation>-0.866718</orientation>
+      <x>8.334374</x>
+      <y>-8.394736</y>
+      <steeringAngle>0.019771</steeringAngle>
+      <velocity>4.452012</velocity>
+      <orientation>-0.829083</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>8.855279</x>
-      <y>-9.103984</y>
-      <steeringAngle>0.016670</steeringAngle>
-      <velocity>3.902463</velocity>
-      <orientation>-0.865922</orientation>
+      <x>8.631365</x>
+      <y>-8.718433</y>
+      <steeringAngle>0.024705</steeringAngle>
+      <velocity>4.328296</velocity>
+      <orientation>-0.825800</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>9.101889</x>
-      <y>-9.393507</y>
-      <steeringAngle>0.025990</steeringAngle>
-      <velocity>3.702276</velocity>
-      <orientation>-0.863417</orientation>
+      <x>8.933026</x>
+      <y>-9.044943</y>
+      <steeringAngle>0.029070</steeringAngle>
+      <velocity>4.560438</velocity>
+      <orientation>-0.821713</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>9.336296</x>
-      <y>-9.667100</y>
-      <steeringAngle>0.044299</steeringAngle>
-      <velocity>3.502465</velocity>
-      <orientation>-0.859274</orientation>
+      <x>9.250877</x>
+      <y>-9.386041</y>
+      <steeringAngle>0.039633</steeringAngle>
+      <velocity>4.762577</velocity>
+      <orientation>-0.816450</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>9.558874</x>
-      <y>-9.924440</y>
-      <steeringAngle>0.056239</steeringAngle>
-      <velocity>3.302778</velocity>
-      <orientation>-0.853315</orientation>
+      <x>9.583406</x>
+      <y>-9.738985</y>
+      <steeringAngle>0.040425</steeringAngle>
+      <velocity>4.934290</velocity>
+      <orientation>-0.809773</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>9.769874</x>
-      <y>-10.165302</y>
-      <steeringAngle>0.066285</steeringAngle>
-      <velocity>3.103068</velocity>
-      <orientation>-0.846187</orientation>
+      <x>9.917189</x>
+      <y>-10.088612</y>
+      <steeringAngle>0.042597</steeringAngle>
+      <velocity>4.733377</velocity>
+      <orientation>-0.802490</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>9.976280</x>
-      <y>-10.397347</y>
-      <steeringAngle>0.086020</steeringAngle>
-      <velocity>3.118592</velocity>
-      <orientation>-0.837776</orientation>
+      <x>10.239486</x>
+      <y>-10.421397</y>
+      <steeringAngle>0.027581</steeringAngle>
+      <velocity>4.531944</velocity>
+      <orientation>-0.795812</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>10.186607</x>
-      <y>-10.629532</y>
-      <steeringAngle>0.103631</steeringAngle>
-      <velocity>3.154380</velocity>
-      <orientation>-0.827241</orientation>
+      <x>10.558018</x>
+      <y>-10.746208</y>
+      <steeringAngle>0.012413</steeringAngle>
+      <velocity>4.563200</velocity>
+      <orientation>-0.791362</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>10.397755</x>
-      <y>-10.857499</y>
-      <steeringAngle>0.119550</steeringAngle>
-      <velocity>3.075818</velocity>
-      <orientation>-0.814680</orientation>
+      <x>10.879270</x>
+      <y>-11.070937</y>
+      <steeringAngle>0.040028</steeringAngle>
+      <velocity>4.570148</velocity>
+      <orientation>-0.787478</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>10.607330</x>
-      <y>-11.077930</y>
-      <steeringAngle>0.132274</steeringAngle>
-      <velocity>3.026472</velocity>
-      <orientation>-0.800597</orientation>
+      <x>11.202256</x>
+      <y>-11.394146</y>
+      <steeringAngle>0.086777</steeringAngle>
+      <velocity>4.572479</velocity>
+      <orientation>-0.779264</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>10.817518</x>
-      <y>-11.292695</y>
-      <steeringAngle>0.141251</steeringAngle>
-      <velocity>3.005613</velocity>
-      <orientation>-0.785353</orientation>
+      <x>11.528166</x>
+      <y>-11.714591</y>
+      <steeringAngle>0.030531</steeringAngle>
+      <velocity>4.572202</velocity>
+      <orientation>-0.768528</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>11.030708</x>
-      <y>-11.503864</y>
-      <steeringAngle>0.147190</steeringAngle>
-      <velocity>3.020620</velocity>
-      <orientation>-0.769223</orientation>
+      <x>11.856516</x>
+      <y>-12.031752</y>
+      <steeringAngle>-0.009648</steeringAngle>
+      <velocity>4.554352</velocity>
+      <orientation>-0.763769</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>11.249411</x>
-      <y>-11.713530</y>
-      <steeringAngle>0.150448</steeringAngle>
-      <velocity>3.065453</velocity>
-      <orientation>-0.752372</orientation>
+      <x>12.183714</x>
+      <y>-12.345581</y>
+      <steeringAngle>-0.040597</steeringAngle>
+      <velocity>4.508188</velocity>
+      <orientation>-0.765415</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>11.475977</x>
-      <y>-11.923470</y>
-      <steeringAngle>0.151124</steeringAngle>
-      <velocity>3.140087</velocity>
-      <orientation>-0.734938</orientation>
+      <x>12.505683</x>
+      <y>-12.655964</y>
+      <steeringAngle>-0.067534</steeringAngle>
+      <velocity>4.433059</velocity>
+      <orientation>-0.772340</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>11.710438</x>
-      <y>-12.133246</y>
-      <steeringAngle>0.149856</steeringAngle>
-      <velocity>3.170319</velocity>
-      <orientation>-0.717125</orientation>
+      <x>12.818858</x>
+      <y>-12.962510</y>
+      <steeringAngle>-0.083012</steeringAngle>
+      <velocity>4.336592</velocity>
+      <orientation>-0.783271</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>11.950648</x>
-      <y>-12.340595</y>
-      <steeringAngle>0.148184</steeringAngle>
-      <velocity>3.204078</velocity>
-      <orientation>-0.699255</orientation>
+      <x>13.118003</x>
+      <y>-13.262062</y>
+      <steeringAngle>-0.099920</steeringAngle>
+      <velocity>4.137528</velocity>
+      <orientation>-0.796836</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>12.194853</x>
-      <y>-12.543935</y>
-      <steeringAngle>0.144689</steeringAngle>
-      <velocity>3.178006</velocity>
-      <orientation>-0.681557</orientation>
+      <x>13.398930</x>
+      <y>-13.551369</y>
+      <steeringAngle>-0.105986</steeringAngle>
+      <velocity>3.937744</velocity>
+      <orientation>-0.812025</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>12.442104</x>
-      <y>-12.742562</y>
-      <steeringAngle>0.138032</steeringAngle>
-      <velocity>3.190946</velocity>
-      <orientation>-0.664410</orientation>
+      <x>13.661596</x>
+      <y>-13.830363</y>
+      <steeringAngle>-0.115225</steeringAngle>
+      <velocity>3.737961</velocity>
+      <orientation>-0.827792</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>12.694952</x>
-      <y>-12.938734</y>
-      <steeringAngle>0.129366</steeringAngle>
-      <velocity>3.233810</velocity>
-      <orientation>-0.647997</orientation>
+      <x>13.906223</x>
+      <y>-14.098713</y>
+      <steeringAngle>-0.122632</steeringAngle>
+      <velocity>3.538104</velocity>
+      <orientation>-0.843970</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>12.955638</x>
-      <y>-13.134332</y>
-      <steeringAngle>0.118696</steeringAngle>
-      <velocity>3.306648</velocity>
-      <orientation>-0.632437</orientation>
+      <x>14.133158</x>
+      <y>-14.355983</y>
+      <steeringAngle>-0.121774</steeringAngle>
+      <velocity>3.337398</velocity>
+      <orientation>-0.859980</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>13.226464</x>
-      <y>-13.331172</y>
-      <steeringAngle>0.105591</steeringAngle>
-      <velocity>3.409437</velocity>
-      <orientation>-0.617898</orientation>
+      <x>14.342922</x>
+      <y>-14.601601</y>
+      <steeringAngle>-0.124411</steeringAngle>
+      <velocity>3.136768</velocity>
+      <orientation>-0.875247</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>13.509766</x>
-      <y>-13.531038</y>
-      <steeringAngle>0.090152</steeringAngle>
-      <velocity>3.542224</velocity>
-      <orientation>-0.604625</orientation>
+      <x>14.536127</x>
+      <y>-14.834947</y>
+      <steeringAngle>-0.121202</steeringAngle>
+      <velocity>2.935675</velocity>
+      <orientation>-0.889654</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>13.806939</x>
-      <y>-13.735078</y>
-      <steeringAngle>0.071792</steeringAngle>
-      <velocity>3.671858</velocity>
-      <orientation>-0.592979</orientation>
+      <x>14.721539</x>
+      <y>-15.065582</y>
+      <steeringAngle>-0.122490</steeringAngle>
+      <velocity>2.993089</velocity>
+      <orientation>-0.903363</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>14.115992</x>
-      <y>-13.942303</y>
-      <steeringAngle>0.055509</steeringAngle>
-      <velocity>3.771559</velocity>
-      <orientation>-0.583319</orientation>
+      <x>14.906414</x>
+      <y>-15.302109</y>
+      <steeringAngle>-0.115891</steeringAngle>
+      <velocity>3.020311</velocity>
+      <orientation>-0.916991</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>14.434087</x>
-      <y>-14.151454</y>
-      <steeringAngle>0.033798</steeringAngle>
-      <velocity>3.841151</velocity>
-      <orientation>-0.575956</orientation>
+      <x>15.088874</x>
+      <y>-15.542116</y>
+      <steeringAngle>-0.110936</steeringAngle>
+      <velocity>3.018179</velocity>
+      <orientation>-0.930100</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>14.758233</x>
-      <y>-14.361543</y>
-      <steeringAngle>0.008311</steeringAngle>
-      <velocity>3.880902</velocity>
-      <orientation>-0.571634</orientation>
+      <x>15.267447</x>
+      <y>-15.783427</y>
+      <steeringAngle>-0.106681</steeringAngle>
+      <velocity>2.992469</velocity>
+      <orientation>-0.942635</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>15.085262</x>
-      <y>-14.571891</y>
-      <steeringAngle>-0.014420</steeringAngle>
-      <velocity>3.891151</velocity>
-      <orientation>-0.570760</orientation>
+      <x>15.442446</x>
+      <y>-16.026257</y>
+      <steeringAngle>-0.125657</steeringAngle>
+      <velocity>3.002978</velocity>
+      <orientation>-0.955458</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>15.404168</x>
-      <y>-14.776962</y>
-      <steeringAngle>-0.036188</steeringAngle>
-      <velocity>3.690420</velocity>
-      <orientation>-0.573207</orientation>
+      <x>15.614109</x>
+      <y>-16.271111</y>
+      <steeringAngle>-0.100217</steeringAngle>
+      <velocity>2.985197</velocity>
+      <orientation>-0.968565</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>15.705555</x>
-      <y>-14.972087</y>
-      <steeringAngle>-0.052040</steeringAngle>
-      <velocity>3.490086</velocity>
-      <orientation>-0.578378</orientation>
+      <x>15.778608</x>
+      <y>-16.511996</y>
+      <steeringAngle>-0.080000</steeringAngle>
+      <velocity>2.861406</velocity>
+      <orientation>-0.979276</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>15.989016</x>
-      <y>-15.157898</y>
-      <steeringAngle>-0.067853</steeringAngle>
-      <velocity>3.290027</velocity>
-      <orientation>-0.585485</orientation>
+      <x>15.939380</x>
+      <y>-16.752606</y>
+      <steeringAngle>-0.060014</steeringAngle>
+      <velocity>2.927537</velocity>
+      <orientation>-0.987594</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>16.254333</x>
-      <y>-15.334722</y>
-      <steeringAngle>-0.085782</steeringAngle>
-      <velocity>3.090361</velocity>
-      <orientation>-0.594266</orientation>
+      <x>16.078305</x>
+      <y>-16.963989</y>
+      <steeringAngle>-0.066064</steeringAngle>
+      <velocity>2.127293</velocity>
+      <orientation>-0.994082</orientation>
       <time>55</time>
-    </ksState>
-    <ksState>
-      <x>16.501387</x>
-      <y>-15.502709</y>
-      <steeringAngle>-0.099334</steeringAngle>
-      <velocity>2.890675</velocity>
-      <orientation>-0.604432</orientation>
-      <time>56</time>
-    </ksState>
-    <ksState>
-      <x>16.738685</x>
-      <y>-15.667766</y>
-      <steeringAngle>-0.107929</steeringAngle>
-      <velocity>2.905357</velocity>
-      <orientation>-0.615518</orientation>
-      <time>57</time>
-    </ksState>
-    <ksState>
-      <x>16.966789</x>
-      <y>-15.830266</y>
-      <steeringAngle>-0.114240</steeringAngle>
-      <velocity>2.705199</velocity>
-      <orientation>-0.627247</orientation>
-      <time>58</time>
-    </ksState>
-    <ksState>
-      <x>17.176750</x>
-      <y>-15.983608</y>
-      <steeringAngle>-0.117273</steeringAngle>
-      <velocity>2.504549</velocity>
-      <orientation>-0.638793</orientation>
-      <time>59</time>
-    </ksState>
-    <ksState>
-      <x>17.370353</x>
-      <y>-16.128457</y>
-      <steeringAngle>-0.118790</steeringAngle>
-      <velocity>2.346343</velocity>
-      <orientation>-0.649793</orientation>
-      <time>60</time>
-    </ksState>
-    <ksState>
-      <x>17.556568</x>
-      <y>-16.270995</y>
-      <steeringAngle>-0.113579</steeringAngle>
-      <velocity>2.359875</velocity>
-      <orientation>-0.660267</orientation>
-      <time>61</time>
-    </ksState>
-    <ksState>
-      <x>17.743582</x>
-      <y>-16.417230</y>
-      <steeringAngle>-0.104702</steeringAngle>
-      <velocity>2.403351</velocity>
-      <orientation>-0.670251</orientation>
-      <time>62</time>
-    </ksState>
-    <ksState>
-      <x>17.900191</x>
-      <y>-16.542069</y>
-      <steeringAngle>-0.113186</steeringAngle>
-      <velocity>1.602899</velocity>
-      <orientation>-0.678969</orientation>
-      <time>63</time>
-    </ksState>
-    <ksState>
-      <x>17.993503</x>
-      <y>-16.617701</y>
-      <steeringAngle>-0.124989</steeringAngle>
-      <velocity>0.801057</velocity>
-      <orientation>-0.684780</orientation>
-      <time>64</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.139249</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>65</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.040283</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>66</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.005400</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>67</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000716</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>68</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000095</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>69</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000013</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>70</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000002</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>71</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>72</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>73</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>74</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>75</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>76</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>77</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>78</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>79</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>80</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>81</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>82</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>83</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>84</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>85</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>86</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>87</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>88</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>89</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>90</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>91</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>92</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>93</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>94</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>95</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>96</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>97</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>98</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>99</time>
-    </ksState>
-    <ksState>
-      <x>18.024278</x>
-      <y>-16.642881</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.686713</orientation>
-      <time>100</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

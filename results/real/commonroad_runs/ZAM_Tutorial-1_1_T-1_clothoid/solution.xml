@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"constant_velocity","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":2.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":2.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"3552f3d6564f1a5088444f6058700a2de5c6bf23","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"54532e8c6a19b4ebc8a2b32d12acc81d51436c18","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -67,226 +67,226 @@
       <time>7</time>
     </ksState>
     <ksState>
-      <x>30.398428</x>
+      <x>30.410877</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.608567</velocity>
+      <velocity>20.849975</velocity>
       <orientation>0.000000</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>32.461224</x>
+      <x>32.507276</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.652766</velocity>
+      <velocity>21.075230</velocity>
       <orientation>0.000000</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>34.529931</x>
+      <x>34.629353</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.727054</velocity>
+      <velocity>21.364495</velocity>
       <orientation>0.000000</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>36.607555</x>
+      <x>36.780652</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.831425</velocity>
+      <velocity>21.664495</velocity>
       <orientation>0.000000</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>38.697106</x>
+      <x>38.961952</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.965869</velocity>
+      <velocity>21.964495</velocity>
       <orientation>0.000000</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>40.801589</x>
+      <x>41.173251</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.130381</velocity>
+      <velocity>22.264495</velocity>
       <orientation>0.000000</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>42.923996</x>
+      <x>43.414551</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.323425</velocity>
+      <velocity>22.564495</velocity>
       <orientation>0.000000</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>45.066238</x>
+      <x>45.685844</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.523425</velocity>
+      <velocity>22.863679</velocity>
       <orientation>0.000000</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>47.228481</x>
+      <x>47.986216</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.723425</velocity>
+      <velocity>23.141492</velocity>
       <orientation>0.000000</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>49.410723</x>
+      <x>50.312869</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.923425</velocity>
+      <velocity>23.389009</velocity>
       <orientation>0.000000</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>51.612966</x>
+      <x>52.662775</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.123425</velocity>
+      <velocity>23.606258</velocity>
       <orientation>0.000000</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>53.835208</x>
+      <x>55.013431</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.323425</velocity>
+      <velocity>23.404897</velocity>
       <orientation>0.000000</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>56.076932</x>
+      <x>57.343957</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.507871</velocity>
+      <velocity>23.203667</velocity>
       <orientation>0.000000</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>58.335603</x>
+      <x>59.654366</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.662071</velocity>
+      <velocity>23.002553</velocity>
       <orientation>0.000000</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>60.591847</x>
+      <x>61.944669</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.460856</velocity>
+      <velocity>22.801545</velocity>
       <orientation>0.000000</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>62.838353</x>
+      <x>64.214876</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.474375</velocity>
+      <velocity>22.600634</velocity>
       <orientation>0.000000</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>65.087704</x>
+      <x>66.479175</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.518049</velocity>
+      <velocity>22.681246</velocity>
       <orientation>0.000000</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>67.342915</x>
+      <x>68.752448</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.591864</velocity>
+      <velocity>22.780261</velocity>
       <orientation>0.000000</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>69.606999</x>
+      <x>71.035434</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.695805</velocity>
+      <velocity>22.875500</velocity>
       <orientation>0.000000</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>71.882642</x>
+      <x>73.326903</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.815565</velocity>
+      <velocity>22.949719</velocity>
       <orientation>0.000000</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>74.169032</x>
+      <x>75.624317</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.908160</velocity>
+      <velocity>22.994028</velocity>
       <orientation>0.000000</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>76.463187</x>
+      <x>77.924669</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.970570</velocity>
+      <velocity>23.008158</velocity>
       <orientation>0.000000</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>78.762089</x>
+      <x>80.215529</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.002813</velocity>
+      <velocity>22.807086</velocity>
       <orientation>0.000000</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>81.052405</x>
+      <x>82.501009</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.801546</velocity>
+      <velocity>22.898500</velocity>
       <orientation>0.000000</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>83.332977</x>
+      <x>84.794184</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.815017</velocity>
+      <velocity>22.960749</velocity>
       <orientation>0.000000</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>85.616390</x>
+      <x>87.092121</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.858648</velocity>
+      <velocity>22.993558</velocity>
       <orientation>0.000000</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>87.905598</x>
+      <x>89.391980</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.927756</velocity>
+      <velocity>23.000304</velocity>
       <orientation>0.000000</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>90.201118</x>
+      <x>91.682055</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.978320</velocity>
+      <velocity>22.799232</velocity>
       <orientation>0.000000</orientation>
       <time>35</time>
     </ksState>
