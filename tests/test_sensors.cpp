@@ -1,9 +1,12 @@
 // The grid sources: world rasterisation, the simulated LIDAR, and the real KITTI frame.
 #include <cmath>
+#include <numbers>
+#include <random>
 
 #include "tentacles/classify.hpp"
 #include "tentacles/lidar.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/sensing.hpp"
 #include "tentacles/world.hpp"
 #include "test_support.hpp"
 
@@ -275,3 +278,35 @@ TEST(Rasterise, RegionMatchesTheFullGridInsideAndIsUnknownOutside) {
 
 }  // namespace
 }  // namespace tentacles
+
+// The map sensor fills a road's quads as lanelets, skipping those beyond the grid: its grid is
+// the world rasterised directly, cell for cell, on a closed winding road at seeded poses.
+TEST(Rasterise, TheMapSensorMatchesTheWorldRasterised) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  World w;
+  w.has_road = true;
+  w.road.closed = true;
+  for (int i = 0; i < 360; ++i) {  // a 300 m-radius loop with wobbles
+    const double a = 2.0 * std::numbers::pi * i / 360.0;
+    const double r = 300.0 + 20.0 * std::sin(7.0 * a);
+    w.road.centerline.push_back({r * std::cos(a), r * std::sin(a)});
+    w.road.width_left.push_back(3.0 + 2.0 * u(rng));
+    w.road.width_right.push_back(3.0 + 2.0 * u(rng));
+  }
+  Obstacle o;
+  o.radius = 1.5;
+  o.center = {300.0, 5.0};
+  w.obstacles = {o};
+  SensorParams p;
+  p.grid_size = 200;
+  Sensor sensor(w, p, "loop");
+  for (int trial = 0; trial < 20; ++trial) {
+    const double a = 2.0 * std::numbers::pi * u(rng);
+    const Pose2 pose{300.0 * std::cos(a), 300.0 * std::sin(a), a + 1.5 + u(rng)};
+    const CellBox region = CellBox::all(sensor.spec());
+    const OccupancyGrid got = sensor.sense(w, 0.0, pose, region, 1);
+    const OccupancyGrid want = rasterize(w, pose, sensor.spec(), region);
+    ASSERT_EQ(got.cells, want.cells) << "trial " << trial;
+  }
+}

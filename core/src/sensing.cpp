@@ -68,6 +68,14 @@ Sensor::Sensor(const World& world, const SensorParams& params, const std::string
     throw InputError(source +
                      ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet and "
                      "occupancy maps run with sensor.mode \"map\"");
+  // The map sensor fills the road's quads as it fills lanelets: only those that can reach the
+  // grid, not every quad of a long road, offset and turned into the car's frame, each cycle (the
+  // same cells: a quad beyond the grid's corners fills none).
+  if (params.mode != "map" || !world.has_road) return;
+  std::vector<std::vector<Vec2>> quads = world.road.quads();
+  if (quads.empty()) return;  // a road without a segment: everything stays off-road
+  for (auto& q : quads) now_.lanes.push_back(std::move(q));
+  now_.has_road = false;
 }
 
 OccupancyGrid Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,

@@ -310,7 +310,7 @@ void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle) 
 std::vector<std::vector<Vec2>> Road::quads() const {
   const std::vector<Vec2> left = left_boundary(), right = right_boundary();
   std::vector<std::vector<Vec2>> out;
-  const std::size_t segments = closed ? left.size() : left.size() - 1;  // of the extended road
+  const std::size_t segments = extended(*this).segment_count();
   for (std::size_t i = 0; i < segments; ++i) {
     const std::size_t j = (i + 1) % left.size();
     out.push_back({left[i], left[j], right[j], right[i]});
@@ -340,7 +340,7 @@ OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec
     const std::vector<Vec2> left = local(world.road.left_boundary());
     const std::vector<Vec2> right = local(world.road.right_boundary());
     const std::size_t n = left.size();
-    const std::size_t segments = world.road.closed ? n : n - 1;  // of the extended road
+    const std::size_t segments = extended(world.road).segment_count();
     for (std::size_t i = 0; i < segments; ++i) {
       const std::size_t j = (i + 1) % n;
       fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free, roi);
