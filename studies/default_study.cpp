@@ -1,7 +1,7 @@
 // The default study, step by step:
 //   1. fans/     the fan quantities and the Fig. 3-like figure data;
 //   2. engine/   the table engines: memory, build time, agreement;
-//   3. compare/  clothoid, circular and vh2008 on every shipped scenario, the claims;
+//   3. compare/  the five family specs on every shipped scenario, the claims;
 //   4. tune/     a short tuning run on shipped and generated scenarios; tune_200x10/ the measured
 //                200-evaluation tune on 10 scenarios;
 //   5. compare_predict_moving/  the scenarios with moving obstacles, plain and predicted;
@@ -53,11 +53,18 @@ void fans_and_engine(const Context& c) {
   std::cout << "\n" << engine;
 }
 
-void compare_shipped(const Context& c) {
-  const auto runs =
-      run_comparison(scenario_list(c.shipped), {Family::clothoid, Family::circular, Family::vh2008},
-                     c.base, c.study.data_root, 2);
+// The three families and the shape × zone ablation: which of the two carries each claim.
+const std::vector<FamilySpec> kFamilySpecs = {Family::clothoid,
+                                              Family::circular,
+                                              Family::vh2008,
+                                              {Family::circular, "clothoid"},
+                                              {Family::clothoid, "circular"}};
+
+// Returns the runs, which the closed loop's pooled comparison counts too.
+std::vector<CompareRun> compare_shipped(const Context& c) {
+  auto runs = run_comparison(scenario_list(c.shipped), kFamilySpecs, c.base, c.study.data_root, 2);
   std::cout << "\n" << write_comparison(c.out("compare"), runs, c.base, 2);
+  return runs;
 }
 
 // Random roads from seeds 1–4 (the arguments of the `tentacles generate` call that writes the
@@ -194,20 +201,16 @@ Paths lap_scenarios(const Context& c) {
   return out;
 }
 
-// The closed loop with the five family specs (the shape × zone ablation: which of the two carries
-// each claim) on the race tracks, the CommonRoad corpus, a 100-road slice of the roads suite and
-// the gates suite; each suite's comparison in its folder, and all of them pooled in all/, whose
-// claims count every comparable pair (REPORT.md's closed-loop section reads them).
+// The closed loop with the five family specs on the race tracks, the CommonRoad corpus, a 100-road
+// slice of the roads suite and the gates suite; each suite's comparison in its folder, and all of
+// them with the shipped scenarios' `shipped` pooled in all/, whose claims count every comparable
+// pair (REPORT.md's closed-loop section reads them).
 constexpr int kRoadsSlice = 100;  // roads of the roads suite the default study runs
 
-void closed_loop(const Context& c) {
-  const std::vector<FamilySpec> fams = {Family::clothoid,
-                                        Family::circular,
-                                        Family::vh2008,
-                                        {Family::circular, "clothoid"},
-                                        {Family::clothoid, "circular"}};
+void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
+  const std::vector<FamilySpec>& fams = kFamilySpecs;
   const std::filesystem::path dir = c.out("closed_loop");
-  std::vector<CompareRun> all;
+  std::vector<CompareRun> all = std::move(shipped);
   std::vector<std::string> all_errors;
   auto suite = [&](const std::string& name, const Paths& files) {
     std::vector<std::string> errors;
@@ -243,8 +246,9 @@ void run_default_study(const DefaultStudy& study) {
     steps[name] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   Paths roads;
+  std::vector<CompareRun> shipped;
   timed("fans_engine", [&] { fans_and_engine(c); });
-  timed("compare", [&] { compare_shipped(c); });
+  timed("compare", [&] { shipped = compare_shipped(c); });
   timed("tune", [&] {
     roads = random_roads(c);
     tune_short(c, roads);
@@ -253,7 +257,7 @@ void run_default_study(const DefaultStudy& study) {
   timed("compare_predict_moving", [&] { predict_moving(c); });
   timed("sweeps", [&] { sweeps(c); });
   timed("real", [&] { real_data(c); });
-  timed("closed_loop", [&] { closed_loop(c); });
+  timed("closed_loop", [&] { closed_loop(c, std::move(shipped)); });
   timed("runs", [&] {
     for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
       write_runs(c, c.scenario(name), c.out("runs"), false);

@@ -229,7 +229,8 @@ def closed_loop_section(cl, w):
         claims_with_statistics(cl["gates"]["claims"], w, "the gates")
     if "all" in cl:
         w("\n### Every closed-loop suite pooled (`results/closed_loop/all/`)\n")
-        w("Tracks, corpus, roads and gates together: each claim counts every comparable pair of them.\n")
+        w("The shipped scenarios, tracks, corpus, roads and gates together: each claim counts every comparable pair "
+          "of them.\n")
         family_table(cl["all"], w)
         claims_with_statistics(cl["all"]["claims"], w, "every suite pooled")
         w("\n![paired differences per claim](closed_loop/all/compare_pairs.png)")
@@ -286,11 +287,11 @@ def main(results):
             done.setdefault(r["family"], [0, 0])
             done[r["family"]][1] += 1
             done[r["family"]][0] += bool(r["completed"]) and not r["collision"]
-        summary.append("- **Closed loop**: scenarios completed without collision: " +
-                       ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in done.items()) +
-                       ". The circular fan's 3.6 m classification radius blocks it on every road here.")
+        summary.append("- **Shipped scenarios** (`results/compare/`): completed without collision: " +
+                       ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in done.items()) + ".")
         for cl in c["claims"]:
-            summary.append(f"- **Claim** — {cl['claim']}: **{cl['verdict']}** ({cl['scenarios_compared']} scenario(s) compared).")
+            summary.append(f"- **Claim on the shipped scenarios** — {cl['claim']}: **{cl['verdict']}** "
+                           f"({cl['scenarios_compared']} scenario(s) compared; every suite pooled below).")
     tj = os.path.join(results, "tune", "tune.json")
     if os.path.exists(tj):
         t = load(tj)
