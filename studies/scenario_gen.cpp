@@ -44,6 +44,12 @@ void place_obstacles(Scenario& sc, int count, std::uint64_t seed, double margin 
   }
 }
 
+// The generator of a suite's file `index`: drawn from the suite's seed and the index alone, so
+// that a slice of a suite holds the same files as the whole.
+std::mt19937_64 suite_rng(std::uint64_t seed, int index) {
+  return std::mt19937_64(seed * 1000003ULL + static_cast<std::uint64_t>(index));
+}
+
 constexpr double kGateRoad = 5.25;  // [m] half-width of the gates' three-lane road
 
 // `laps_at` [-]: the default duration drives the road at this fraction of the speed.
@@ -96,7 +102,7 @@ Scenario random_road_scenario(std::uint64_t seed, int obstacles, double speed, d
 }
 
 RoadDifficulty road_difficulty(std::uint64_t seed, int index) {
-  std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(index));
+  std::mt19937_64 rng = suite_rng(seed, index);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   RoadDifficulty d;
   d.turn = 0.03 + 0.17 * u(rng);
@@ -140,7 +146,7 @@ Scenario suite_road_scenario(const RoadDifficulty& d, const std::string& name) {
 }
 
 GateDifficulty gate_difficulty(std::uint64_t seed, int index) {
-  std::mt19937_64 rng(seed * 1000003ULL + static_cast<std::uint64_t>(index));
+  std::mt19937_64 rng = suite_rng(seed, index);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   GateDifficulty g;
   g.speed = 6.0 + 9.0 * u(rng);

@@ -214,27 +214,30 @@ def closed_loop_section(cl, w):
         w("\n![success per family](closed_loop/commonroad_corpus/compare_success.png)\n")
         w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")
     if "roads" in cl:
-        w("\n### Generated roads (`results/closed_loop/roads/`)\n")
         n_roads = len(group(cl["roads"]["runs"]).get("clothoid", []))
-        w(f"The first {n_roads} roads of the `roads` suite (seed 1): curvature, road width, room beside obstacles, their "
-          "number, the share that move and the target speed (4–15 m/s) drawn per road and recorded in each file.\n")
-        family_table(cl["roads"], w)
-        claims_with_statistics(cl["roads"]["claims"], w, "the roads")
+        suite_section(cl["roads"], w, "Generated roads", "roads", "the roads",
+                      f"The first {n_roads} roads of the `roads` suite (seed 1): curvature, road width, room beside "
+                      "obstacles, their number, the share that move and the target speed (4–15 m/s) drawn per road "
+                      "and recorded in each file.")
     if "gates" in cl:
-        w("\n### Narrow gates (`results/closed_loop/gates/`)\n")
-        w("The 40 gates of the `gates` suite (seed 1): the paper's gate (two blocks across the 10.5 m road) at "
-          "6–15 m/s with gaps of 2.4–8.0 m, from narrower than the clothoid zone to wider than the circular one, "
-          "run as the paper's (constant speed, path frame heading).\n")
-        family_table(cl["gates"], w)
-        claims_with_statistics(cl["gates"]["claims"], w, "the gates")
+        suite_section(cl["gates"], w, "Narrow gates", "gates", "the gates",
+                      "The 40 gates of the `gates` suite (seed 1): the paper's gate (two blocks across the 10.5 m "
+                      "road) at 6–15 m/s with gaps of 2.4–8.0 m, from narrower than the clothoid zone to wider than "
+                      "the circular one, run as the paper's (constant speed, path frame heading).")
     if "all" in cl:
-        w("\n### Every closed-loop suite pooled (`results/closed_loop/all/`)\n")
-        w("The shipped scenarios, tracks, corpus, roads and gates together: each claim counts every comparable pair "
-          "of them.\n")
-        family_table(cl["all"], w)
-        claims_with_statistics(cl["all"]["claims"], w, "every suite pooled")
+        suite_section(cl["all"], w, "Every closed-loop suite pooled", "all", "every suite pooled",
+                      "The shipped scenarios, tracks, corpus, roads and gates together: each claim counts every "
+                      "comparable pair of them.")
         w("\n![paired differences per claim](closed_loop/all/compare_pairs.png)")
     w("")
+
+
+def suite_section(compare, w, title, folder, where, text):
+    """One closed-loop suite: its heading, what it holds, the family table and the claims."""
+    w(f"\n### {title} (`results/closed_loop/{folder}/`)\n")
+    w(text + "\n")
+    family_table(compare, w)
+    claims_with_statistics(compare["claims"], w, where)
 
 
 def claims_with_statistics(claims, w, where):
