@@ -17,6 +17,9 @@
 #include "tentacles/lidar.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/provenance.hpp"
+#include "tentacles/rasterize.hpp"
+#include "tentacles/scenario_reader.hpp"
+#include "tentacles/simulation.hpp"
 #include "tentacles/world.hpp"
 
 namespace {
@@ -280,6 +283,31 @@ void scoring_and_selection(benchmark::State& state, bool select_only) {
   timer.report(state);
 }
 
+// The closed loop on a shipped scenario, its zone tables warm (built by the first run, as a batch
+// shares them); the real-time factor is the simulated time over the wall time.
+void simulate_run(benchmark::State& state, std::string name, std::string sensor) {
+  SimConfig config;  // the command line's defaults: the fast engine, nearest bins
+  config.engine.engine = Engine::fast;
+  config.engine.off_bin = OffBin::nearest;
+  const Scenario sc = load_scenario(
+      std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/" + name + ".json", config);
+  config.sensor.mode = sensor;
+  validate(config);
+  const std::shared_ptr<FanTables> tables = make_tables(config);
+  (void)simulate(sc, config, tables);  // warm-up: builds the bins the run reads
+  CallTimer timer;
+  double simulated = 0.0;
+  for (auto _ : state)
+    timer.time([&] {
+      const RunResult r = simulate(sc, config, tables);
+      simulated = r.metrics.time;
+      benchmark::DoNotOptimize(r.metrics.distance);
+    });
+  timer.report(state);
+  state.counters["simulated_s"] = simulated;
+  state.counters["real_time_factor"] = simulated / (state.counters["p50_us"] * 1e-6);
+}
+
 template <typename F, typename... Args>
 void add(const std::string& name, F f, Args... args) {
   benchmark::RegisterBenchmark(name.c_str(), f, args...)->Unit(benchmark::kMicrosecond);
@@ -314,6 +342,12 @@ const bool registered = [] {
       add("Stage/Classify/" + to_string(e) + "/" + scene + "/v10", classification, e,
           std::string(scene), 10.0);
   add("Stage/Score/v10", scoring_and_selection, false);
+  for (const char* name : {"obstacle_avoidance_6mps", "winding_road_6mps"})
+    for (const char* sensor : {"map", "lidar"})
+      benchmark::RegisterBenchmark(("Simulate/" + std::string(name) + "/" + sensor).c_str(),
+                                   simulate_run, std::string(name), std::string(sensor))
+          ->Unit(benchmark::kMillisecond)
+          ->MinTime(1.0);
   add("Stage/Select/v10", scoring_and_selection, true);
 
   for (const int n : {800, 400})

@@ -6,6 +6,7 @@ add_library(tentacles_core
   src/ros_map.cpp
   src/geometry.cpp
   src/world.cpp
+  src/rasterize.cpp
   src/lidar.cpp
   src/csv.cpp
   src/reference_path.cpp

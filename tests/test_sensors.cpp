@@ -6,6 +6,7 @@
 #include "tentacles/classify.hpp"
 #include "tentacles/lidar.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/rasterize.hpp"
 #include "tentacles/sensing.hpp"
 #include "tentacles/world.hpp"
 #include "test_support.hpp"
@@ -279,34 +280,126 @@ TEST(Rasterise, RegionMatchesTheFullGridInsideAndIsUnknownOutside) {
 }  // namespace
 }  // namespace tentacles
 
-// The map sensor fills a road's quads as lanelets, skipping those beyond the grid: its grid is
-// the world rasterised directly, cell for cell, on a closed winding road at seeded poses.
-TEST(Rasterise, TheMapSensorMatchesTheWorldRasterised) {
-  std::mt19937_64 rng(11);
+namespace {
+
+// The world rasterised with no index and no culling: the background, every road quad and lane,
+// then the obstacles, inside `region`.
+OccupancyGrid rasterise_everything(const World& w, const Pose2& pose, const GridSpec& spec,
+                                   const CellBox& region) {
+  OccupancyGrid g(spec, Cell::unknown);
+  const CellBox roi = region.clipped(spec);
+  for (int iy = roi.iy0; iy <= roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix <= roi.ix1; ++ix)
+      g.at(ix, iy) = w.bounded() ? Cell::occupied : Cell::free;
+  if (roi.empty()) return g;
+  for (const auto& poly : w.free_area()) {
+    std::vector<Vec2> local;
+    for (const Vec2& q : poly) local.push_back(pose.to_local(q));
+    fill_polygon(g, local, Cell::free, roi);
+  }
+  for (const Obstacle& o : w.obstacles) add_obstacle(g, o, pose, roi);
+  return g;
+}
+
+// A closed winding road of 300 m radius, lanelet quads scattered along it, one disc on it.
+World winding_loop(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   World w;
   w.has_road = true;
   w.road.closed = true;
-  for (int i = 0; i < 360; ++i) {  // a 300 m-radius loop with wobbles
+  for (int i = 0; i < 360; ++i) {
     const double a = 2.0 * std::numbers::pi * i / 360.0;
     const double r = 300.0 + 20.0 * std::sin(7.0 * a);
     w.road.centerline.push_back({r * std::cos(a), r * std::sin(a)});
     w.road.width_left.push_back(3.0 + 2.0 * u(rng));
     w.road.width_right.push_back(3.0 + 2.0 * u(rng));
   }
+  for (int k = 0; k < 200; ++k) {  // 8 m × 4 m quads beside the road, some far out
+    const double a = 2.0 * std::numbers::pi * u(rng), r = 280.0 + 80.0 * u(rng);
+    const Vec2 c(r * std::cos(a), r * std::sin(a)), t(-std::sin(a), std::cos(a));
+    const Vec2 n(std::cos(a), std::sin(a));
+    w.lanes.push_back({c - 4.0 * t - 2.0 * n, c + 4.0 * t - 2.0 * n, c + 4.0 * t + 2.0 * n,
+                       c - 4.0 * t + 2.0 * n});
+  }
   Obstacle o;
   o.radius = 1.5;
   o.center = {300.0, 5.0};
   w.obstacles = {o};
+  return w;
+}
+
+}  // namespace
+
+// The map sensor indexes the road's quads and the lanes by their boxes and keeps its grid from
+// call to call, refilling only the last region and the new one: at seeded poses, with regions of
+// every size (empty, partial, beyond the grid), its grid equals the world rasterised with no index.
+TEST(Rasterise, TheMapSensorMatchesTheWorldRasterisedWithoutAnIndex) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const World w = winding_loop(rng);
   SensorParams p;
   p.grid_size = 200;
   Sensor sensor(w, p, "loop");
-  for (int trial = 0; trial < 20; ++trial) {
+  std::uniform_int_distribution<int> cell(-30, 230);
+  for (int trial = 0; trial < 40; ++trial) {
     const double a = 2.0 * std::numbers::pi * u(rng);
     const Pose2 pose{300.0 * std::cos(a), 300.0 * std::sin(a), a + 1.5 + u(rng)};
-    const CellBox region = CellBox::all(sensor.spec());
-    const OccupancyGrid got = sensor.sense(w, 0.0, pose, region, 1);
-    const OccupancyGrid want = rasterize(w, pose, sensor.spec(), region);
+    CellBox region = CellBox::all(sensor.spec());
+    if (trial % 4 == 1) region = {};  // empty
+    if (trial % 4 >= 2) {
+      region = {};
+      region.include(cell(rng), cell(rng));
+      region.include(cell(rng), cell(rng));
+    }
+    const OccupancyGrid& got = sensor.sense(w, 0.0, pose, region, 1);
+    const OccupancyGrid want = rasterise_everything(w, pose, sensor.spec(), region);
     ASSERT_EQ(got.cells, want.cells) << "trial " << trial;
+    ASSERT_EQ(rasterize(w, pose, sensor.spec(), region).cells, want.cells) << "trial " << trial;
+  }
+}
+
+// The LIDAR sensor computes each cell's beam and range once for the whole grid; its scans of
+// changing regions equal scans that compute them afresh for the region.
+TEST(Lidar, TheSensorsPrecomputedCellsGiveTheSameScans) {
+  World w = straight_road();
+  Obstacle o;
+  o.radius = 1.0;
+  o.center = {12.0, 1.0};
+  w.obstacles = {o};
+  SensorParams p;
+  p.mode = "lidar";
+  p.grid_size = 240;
+  p.lidar.noise_std = 0.05;
+  p.lidar.range = 25.0;
+  Sensor sensor(w, p, "road");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> cell(-20, 260);
+  for (int trial = 0; trial < 12; ++trial) {
+    const Pose2 pose{10.0 * u(rng), u(rng), 0.2 * u(rng)};
+    CellBox region;
+    region.include(cell(rng), cell(rng));
+    region.include(cell(rng), cell(rng));
+    const OccupancyGrid& got = sensor.sense(w, 0.0, pose, region, 3 + trial);
+    const OccupancyGrid want = simulate_lidar(w, pose, sensor.spec(), p.lidar, 3 + trial, region);
+    ASSERT_EQ(got.cells, want.cells) << "trial " << trial;
+  }
+}
+
+// Repacking the rows that changed gives the grid packed whole.
+TEST(GridPack, RepackedRowsEqualAFreshPack) {
+  const GridSpec spec{130, 70, 0.25, -16.25, -8.75};  // rows of 2 words and a part
+  OccupancyGrid g = tentacles::testing::random_grid(spec, 3, 30);
+  BitGrid bits = pack(g);
+  std::mt19937_64 rng(8);
+  std::uniform_int_distribution<int> row(0, spec.ny - 1), col(0, spec.nx - 1), value(0, 2);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int a = row(rng), b = row(rng);
+    const int y0 = std::min(a, b), y1 = std::max(a, b);
+    for (int k = 0; k < 200; ++k)
+      g.at(col(rng), y0 + (k % (y1 - y0 + 1))) = static_cast<Cell>(value(rng));
+    repack_rows(g, y0, y1, bits);
+    ASSERT_EQ(bits.words, pack(g).words) << "trial " << trial;
+    ASSERT_EQ(bits.words, pack_portable(g).words) << "trial " << trial;
   }
 }

@@ -5,6 +5,7 @@
 
 #include "tentacles/collision.hpp"
 #include "tentacles/drivable_area.hpp"
+#include "tentacles/rasterize.hpp"
 #include "tentacles/scenario_reader.hpp"
 #include "tentacles/simulation.hpp"
 #include "test_support.hpp"

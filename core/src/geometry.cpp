@@ -5,15 +5,13 @@
 
 namespace tentacles {
 
-Vec2 Pose2::to_world(const Vec2& l) const {
-  const double c = std::cos(psi), s = std::sin(psi);
-  return {x + c * l.x() - s * l.y(), y + s * l.x() + c * l.y()};
-}
+PoseFrame::PoseFrame(const Pose2& p) : x(p.x), y(p.y), c(std::cos(p.psi)), s(std::sin(p.psi)) {}
 
+Vec2 Pose2::to_world(const Vec2& l) const {
+  return PoseFrame(*this).to_world(l);
+}
 Vec2 Pose2::to_local(const Vec2& w) const {
-  const double c = std::cos(psi), s = std::sin(psi);
-  const double dx = w.x() - x, dy = w.y() - y;
-  return {c * dx + s * dy, -s * dx + c * dy};
+  return PoseFrame(*this).to_local(w);
 }
 
 bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
@@ -86,7 +84,9 @@ SegmentHit nearest_on_segments(const std::vector<Vec2>& points, const Vec2& p,
     const Vec2 q = a + t * ab;
     // Compared as distances, not squares: at a shared vertex the two segments' squares differ
     // by rounding, and the distance keeps the earlier one.
-    const double d2 = (q - p).squaredNorm(), d = std::sqrt(d2);
+    const double d2 = (q - p).squaredNorm();
+    if (d2 > best.distance2) continue;  // then sqrt(d2) >= best_d too: the root is not needed
+    const double d = std::sqrt(d2);
     if (d < best_d) {
       best = {i, t, d2, q};
       best_d = d;

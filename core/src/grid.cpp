@@ -109,11 +109,17 @@ BitGrid pack(const OccupancyGrid& grid) {
   bits.spec = grid.spec;
   bits.words_per_row = (grid.spec.nx + 63) / 64;
   bits.words.assign(static_cast<std::size_t>(bits.words_per_row) * grid.spec.ny, 0);
-  const PackRow kernel = pack_kernel();
-  for (int iy = 0; iy < grid.spec.ny; ++iy)
-    kernel(&grid.cells[static_cast<std::size_t>(iy) * grid.spec.nx], grid.spec.nx,
-           &bits.words[static_cast<std::size_t>(iy) * bits.words_per_row]);
+  repack_rows(grid, 0, grid.spec.ny - 1, bits);
   return bits;
+}
+
+void repack_rows(const OccupancyGrid& grid, int iy0, int iy1, BitGrid& bits) {
+  const PackRow kernel = pack_kernel();
+  for (int iy = std::max(0, iy0); iy <= std::min(iy1, grid.spec.ny - 1); ++iy) {
+    std::uint64_t* out = &bits.words[static_cast<std::size_t>(iy) * bits.words_per_row];
+    std::fill_n(out, bits.words_per_row, 0);  // the portable kernel sets bits only
+    kernel(&grid.cells[static_cast<std::size_t>(iy) * grid.spec.nx], grid.spec.nx, out);
+  }
 }
 
 BitGrid pack_portable(const OccupancyGrid& grid) {

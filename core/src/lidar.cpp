@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
@@ -35,6 +36,10 @@ double ray_circle(const Vec2& o, const Vec2& d, const Vec2& c, double r) {
 struct Segment {
   Vec2 a, b;
 };
+
+int beam_count(const LidarParams& p) {
+  return static_cast<int>(std::floor(p.fov / p.angular_resolution + 1e-9)) + 1;
+}
 
 }  // namespace
 
@@ -79,7 +84,7 @@ std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const L
   for (const Obstacle& o : world.obstacles)
     if (o.shape != Obstacle::Shape::circle) add_polyline(o.outline(), true);
 
-  const int beams = static_cast<int>(std::floor(p.fov / p.angular_resolution + 1e-9)) + 1;
+  const int beams = beam_count(p);
   std::vector<double> ranges(beams, INFINITY);
   for (int k = 0; k < beams; ++k) {
     const double a = vehicle.psi - 0.5 * p.fov + k * p.angular_resolution;
@@ -99,23 +104,19 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Gri
   return simulate_lidar(world, vehicle, spec, p, seed, CellBox::all(spec));
 }
 
-OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
-                             const LidarParams& p, std::uint64_t seed, const CellBox& region) {
-  const CellBox roi = region.clipped(spec);
-  std::vector<double> ranges = cast_beams(world, vehicle, p);
-  if (p.noise_std > 0.0) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> noise(0.0, p.noise_std);
-    for (double& r : ranges)
-      if (std::isfinite(r)) r = std::max(0.0, r + noise(rng));
-  }
-  OccupancyGrid grid(spec, Cell::unknown);
+LidarCells::LidarCells(const GridSpec& spec, const LidarParams& p, const CellBox& box)
+    : box_(box.clipped(spec)) {
   const double half_cell = 0.5 * spec.resolution * std::numbers::sqrt2;
   const double full_circle = 2.0 * std::numbers::pi;
   const bool wraps = p.fov >= full_circle - 1e-9;
-  const int beams = static_cast<int>(ranges.size());
-  for (int iy = roi.iy0; iy <= roi.iy1; ++iy) {
-    for (int ix = roi.ix0; ix <= roi.ix1; ++ix) {
+  const int beams = beam_count(p);
+  const std::size_t n =
+      box_.empty() ? 0
+                   : static_cast<std::size_t>(box_.ix1 - box_.ix0 + 1) * (box_.iy1 - box_.iy0 + 1);
+  beam_.assign(n, -1);
+  range_.assign(n, INFINITY);
+  for (int iy = box_.iy0; iy <= box_.iy1; ++iy)
+    for (int ix = box_.ix0; ix <= box_.ix1; ++ix) {
       const Vec2 c(spec.centre_x(ix) - p.mount_x, spec.centre_y(iy) - p.mount_y);
       const double r = c.norm();
       if (r > p.range + half_cell) continue;
@@ -132,16 +133,45 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Gri
         else
           continue;
       }
-      const double hit = ranges[k];
+      beam_[index(ix, iy)] = k;
+      range_[index(ix, iy)] = r;
+    }
+}
+
+OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
+                             const LidarParams& p, std::uint64_t seed, const CellBox& region) {
+  return simulate_lidar(world, vehicle, LidarCells(spec, p, region), spec, p, seed, region);
+}
+
+OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const LidarCells& cells,
+                             const GridSpec& spec, const LidarParams& p, std::uint64_t seed,
+                             const CellBox& region) {
+  const CellBox roi = region.clipped(spec);
+  if (!roi.empty() &&
+      !(cells.box().contains(roi.ix0, roi.iy0) && cells.box().contains(roi.ix1, roi.iy1)))
+    throw std::logic_error("simulate_lidar: the region is outside the cells computed");
+  std::vector<double> ranges = cast_beams(world, vehicle, p);
+  if (p.noise_std > 0.0) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, p.noise_std);
+    for (double& r : ranges)
+      if (std::isfinite(r)) r = std::max(0.0, r + noise(rng));
+  }
+  OccupancyGrid grid(spec, Cell::unknown);
+  const double half_cell = 0.5 * spec.resolution * std::numbers::sqrt2;
+  for (int iy = roi.iy0; iy <= roi.iy1; ++iy)
+    for (int ix = roi.ix0; ix <= roi.ix1; ++ix) {
+      const int k = cells.beam(ix, iy);
+      if (k < 0) continue;
+      const double r = cells.range(ix, iy), hit = ranges[k];
       if (r < hit - half_cell)
         grid.at(ix, iy) = r <= p.range ? Cell::free : Cell::unknown;
       else if (r <= hit + half_cell)
         grid.at(ix, iy) = Cell::occupied;
     }
-  }
   // The exact cell of every hit is occupied, whatever its centre's bearing.
   const Vec2 o(p.mount_x, p.mount_y);
-  for (int k = 0; k < beams; ++k) {
+  for (int k = 0; k < static_cast<int>(ranges.size()); ++k) {
     if (!std::isfinite(ranges[k])) continue;
     const double a = -0.5 * p.fov + k * p.angular_resolution;
     const Vec2 h = o + ranges[k] * Vec2(std::cos(a), std::sin(a));

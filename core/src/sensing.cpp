@@ -63,28 +63,34 @@ GridSpec ego_grid(const SensorParams& p) {
 }
 
 Sensor::Sensor(const World& world, const SensorParams& params, const std::string& source)
-    : params_(params), spec_(ego_grid(params)), now_(world) {
+    : params_(params), spec_(ego_grid(params)), grid_(spec_, Cell::unknown) {
   if (params.mode == "lidar" && (!world.lanes.empty() || world.map))
     throw InputError(source +
                      ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet and "
                      "occupancy maps run with sensor.mode \"map\"");
-  // The map sensor fills the road's quads as it fills lanelets: only those that can reach the
-  // grid, not every quad of a long road, offset and turned into the car's frame, each cycle (the
-  // same cells: a quad beyond the grid's corners fills none).
-  if (params.mode != "map" || !world.has_road) return;
-  std::vector<std::vector<Vec2>> quads = world.road.quads();
-  if (quads.empty()) return;  // a road without a segment: everything stays off-road
-  for (auto& q : quads) now_.lanes.push_back(std::move(q));
-  now_.has_road = false;
+  if (params.mode == "map")
+    raster_ = std::make_unique<MapRaster>(world);
+  else {
+    now_ = world;
+    cells_ = std::make_unique<LidarCells>(spec_, params.lidar, CellBox::all(spec_));
+  }
 }
 
-OccupancyGrid Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,
-                            std::uint64_t seed, bool skip_moving) {
-  now_.obstacles.clear();  // the obstacles present at t; the static world is not copied again
+OccupancyGrid& Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,
+                             std::uint64_t seed, bool skip_moving) {
+  std::vector<Obstacle>& present = raster_ ? present_ : now_.obstacles;
+  present.clear();  // the obstacles present at t; the static world is not copied again
   for (const Obstacle& o : world.obstacles)
-    if (o.present_at(t) && !(skip_moving && o.moving())) now_.obstacles.push_back(o.at(t));
-  return params_.mode == "lidar" ? simulate_lidar(now_, pose, spec_, params_.lidar, seed, region)
-                                 : rasterize(now_, pose, spec_, region);
+    if (o.present_at(t) && !(skip_moving && o.moving())) present.push_back(o.at(t));
+  if (!raster_) {
+    grid_ = simulate_lidar(now_, pose, *cells_, spec_, params_.lidar, seed, region);
+    return grid_;
+  }
+  for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy)
+    std::fill_n(&grid_.at(filled_.ix0, iy), filled_.ix1 - filled_.ix0 + 1, Cell::unknown);
+  filled_ = region.clipped(spec_);
+  raster_->fill(grid_, pose, filled_, present_);
+  return grid_;
 }
 
 Vec2 current_velocity(const Obstacle& o, double t) {

@@ -100,7 +100,9 @@ struct Cycle {
   Planner& planner;
   const ReferenceTracker& ref;
   const LanePredictor& lanes;  // the "lane_following" prediction's lanelets
-  double goal_s;  // [m] the goal area's centroid along the reference; NAN: no goal area
+  double goal_s;          // [m] the goal area's centroid along the reference; NAN: no goal area
+  BitGrid last_bits{};    // the packed grid of the last call to grid()
+  CellBox last_region{};  // the region it was filled in
 
   // s [m]: the car's place along the reference.
   Plan run(std::size_t c, double t, double s, const VehicleState& st, MetricsAccumulator& acc) {
@@ -112,7 +114,7 @@ struct Cycle {
         cfg.rasterize_full ? CellBox::all(sensor.spec()) : planner.reach(v, steer);
     const ReferencePath local = ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0);
     Plan p;
-    const BitGrid bits = grid(c, t, pose, region, v);
+    const BitGrid& bits = grid(c, t, pose, region, v);
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";
     p.path = chosen_path(st, p.decision);
@@ -149,13 +151,23 @@ struct Cycle {
     return b;
   }
 
-  // The packed ego grid at time t inside `region`, predicted obstacles added.
-  BitGrid grid(std::size_t c, double t, const Pose2& pose, const CellBox& region, double v) {
-    OccupancyGrid g = sensor.sense(sc.world, t, pose, region, cfg.seed + c,
-                                   gates_moving(cfg.prediction, cfg.sensor));
+  // The packed ego grid at time t inside `region`, predicted obstacles added (valid until the
+  // next call). Only the rows of this region and the last one changed: only they are repacked.
+  const BitGrid& grid(std::size_t c, double t, const Pose2& pose, const CellBox& region, double v) {
+    OccupancyGrid& g = sensor.sense(sc.world, t, pose, region, cfg.seed + c,
+                                    gates_moving(cfg.prediction, cfg.sensor));
     const EgoReach reach{v, cfg.vehicle.accel_max, cfg.prediction.reach_margin};
     add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction, reach, &lanes);
-    return pack(g);
+    const CellBox now = region.clipped(g.spec);
+    if (last_bits.words.empty()) {
+      last_bits = pack(g);
+    } else {
+      CellBox rows = last_region;
+      rows.include(now);
+      repack_rows(g, rows.iy0, rows.iy1, last_bits);
+    }
+    last_region = now;
+    return last_bits;
   }
 
   // Runs one planning call, its time added to the planning latency.
@@ -182,9 +194,9 @@ struct Cycle {
     if (v > sp.creep_speed + 1e-9) speeds.push_back(sp.creep_speed);
     if (speeds.empty()) return INFINITY;
     for (const double s : speeds) region.include(planner.reach(s, steer));
-    const BitGrid bits = grid(c, t, pose, region, v);  // the reach of the fastest: a superset
+    const BitGrid& wide = grid(c, t, pose, region, v);  // the reach of the fastest: a superset
     for (const double s : speeds) {
-      Decision d = timed(acc, [&] { return planner.plan(bits, s, steer, local); });
+      Decision d = timed(acc, [&] { return planner.plan(wide, s, steer, local); });
       if (d.fallback) continue;
       p.decision = std::move(d);
       p.path = chosen_path(st, p.decision);
@@ -273,7 +285,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
                     ref.project({st.x, st.y}).s};
   MetricsAccumulator acc(st, clock.dt);
   const LanePredictor lanes(sc.commonroad ? sc.commonroad->lanelets : std::vector<Lanelet>{});
-  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc)};
+  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc), {}, {}};
   Plan plan;
   SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {

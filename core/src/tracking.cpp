@@ -33,8 +33,9 @@ void validate(const ControllerParams& p) {
 TrackedPath TrackedPath::from_tentacle(const ClothoidPath& tentacle, const Pose2& at, double step) {
   const SampledPath sp = sample(tentacle, step);
   TrackedPath p;
+  const PoseFrame frame(at);
   for (std::size_t k = 0; k < sp.size(); ++k) {
-    p.points.push_back(at.to_world({sp.x[k], sp.y[k]}));
+    p.points.push_back(frame.to_world({sp.x[k], sp.y[k]}));
     p.s.push_back(sp.s[k]);
     p.theta.push_back(sp.theta[k] + at.psi);
     p.kappa.push_back(sp.kappa[k]);

@@ -140,8 +140,18 @@ int cell_floor(double v, double origin, double resolution, int n) {
       std::clamp(std::floor((v - origin) / resolution), -1.0, static_cast<double>(n)));
 }
 
-// Fills the cells of `roi` whose centres point_in_polygon() puts inside `poly`, row by row: the
-// same crossing test, evaluated once per edge and row instead of once per cell.
+void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value, const CellBox& roi) {
+  const GridSpec& s = grid.spec;
+  const double fx = std::floor((p.x() - s.origin_x) / s.resolution);
+  const double fy = std::floor((p.y() - s.origin_y) / s.resolution);
+  if (!(fx >= roi.ix0 && fx <= roi.ix1 && fy >= roi.iy0 && fy <= roi.iy1)) return;
+  grid.at(static_cast<int>(fx), static_cast<int>(fy)) = value;
+}
+
+}  // namespace
+
+// Row by row: point_in_polygon()'s crossing test, evaluated once per edge and row instead of once
+// per cell.
 void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value,
                   const CellBox& roi) {
   const GridSpec& s = grid.spec;
@@ -171,16 +181,6 @@ void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value
     }
   }
 }
-
-void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value, const CellBox& roi) {
-  const GridSpec& s = grid.spec;
-  const double fx = std::floor((p.x() - s.origin_x) / s.resolution);
-  const double fy = std::floor((p.y() - s.origin_y) / s.resolution);
-  if (!(fx >= roi.ix0 && fx <= roi.ix1 && fy >= roi.iy0 && fy <= roi.iy1)) return;
-  grid.at(static_cast<int>(fx), static_cast<int>(fy)) = value;
-}
-
-}  // namespace
 
 std::vector<Vec2> Road::left_boundary() const {
   return offset_boundary(extended(*this), +1.0);
@@ -298,7 +298,8 @@ void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle,
     return;
   }
   std::vector<Vec2> poly;
-  for (const Vec2& p : o.outline()) poly.push_back(vehicle.to_local(p));
+  const PoseFrame frame(vehicle);
+  for (const Vec2& p : o.outline()) poly.push_back(frame.to_local(p));
   fill_polygon(grid, poly, Cell::occupied, roi);
   for (const Vec2& p : poly) mark_cell(grid, p, Cell::occupied, roi);
 }
@@ -316,61 +317,6 @@ std::vector<std::vector<Vec2>> Road::quads() const {
     out.push_back({left[i], left[j], right[j], right[i]});
   }
   return out;
-}
-
-OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec) {
-  return rasterize(world, vehicle, spec, CellBox::all(spec));
-}
-
-OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec,
-                        const CellBox& region) {
-  const Cell background = world.bounded() ? Cell::occupied : Cell::free;
-  const CellBox roi = region.clipped(spec);
-  OccupancyGrid grid(spec, Cell::unknown);
-  for (int iy = roi.iy0; iy <= roi.iy1; ++iy)
-    std::fill_n(&grid.at(roi.ix0, iy), roi.ix1 - roi.ix0 + 1, background);
-  if (roi.empty()) return grid;
-  auto local = [&](const std::vector<Vec2>& pts) {
-    std::vector<Vec2> out;
-    out.reserve(pts.size());
-    for (const Vec2& p : pts) out.push_back(vehicle.to_local(p));
-    return out;
-  };
-  if (world.has_road) {
-    const std::vector<Vec2> left = local(world.road.left_boundary());
-    const std::vector<Vec2> right = local(world.road.right_boundary());
-    const std::size_t n = left.size();
-    const std::size_t segments = extended(world.road).segment_count();
-    for (std::size_t i = 0; i < segments; ++i) {
-      const std::size_t j = (i + 1) % n;
-      fill_polygon(grid, {left[i], left[j], right[j], right[i]}, Cell::free, roi);
-    }
-  }
-  // Lanes: only those that can reach the grid (a city map has thousands of quads).
-  const double x1 = spec.origin_x + spec.nx * spec.resolution,
-               y1 = spec.origin_y + spec.ny * spec.resolution;
-  const double reach =
-      std::max({std::hypot(spec.origin_x, spec.origin_y), std::hypot(x1, spec.origin_y),
-                std::hypot(spec.origin_x, y1), std::hypot(x1, y1)});
-  const Vec2 here(vehicle.x, vehicle.y);
-  for (const auto& lane : world.lanes) {
-    double near = INFINITY;
-    for (std::size_t i = 0; i < lane.size(); ++i)
-      near = std::min(near, distance_to_segment(here, lane[i], lane[(i + 1) % lane.size()]));
-    if (near <= reach || point_in_polygon(lane, here))
-      fill_polygon(grid, local(lane), Cell::free, roi);
-  }
-  if (world.map) {
-    // Each ego cell takes the map cell under its centre (an affine walk along the rows).
-    const Vec2 ex = vehicle.to_world({spec.resolution, 0.0}) - vehicle.to_world({0.0, 0.0});
-    for (int iy = roi.iy0; iy <= roi.iy1; ++iy) {
-      Vec2 p = vehicle.to_world({spec.centre_x(roi.ix0), spec.centre_y(iy)});
-      for (int ix = roi.ix0; ix <= roi.ix1; ++ix, p += ex)
-        if (world.map_blocked(p)) grid.at(ix, iy) = Cell::occupied;
-    }
-  }
-  for (const Obstacle& o : world.obstacles) add_obstacle(grid, o, vehicle, roi);
-  return grid;
 }
 
 }  // namespace tentacles

@@ -19,6 +19,20 @@ struct Pose2 {
   Vec2 to_local(const Vec2& world) const;  // world → vehicle frame
 };
 
+// A pose with its cosine and sine computed once, for turning many points (Pose2's arithmetic,
+// so the same results).
+struct PoseFrame {
+  explicit PoseFrame(const Pose2& p);
+  double x, y, c, s;  // [m], cos ψ, sin ψ
+  Vec2 to_world(const Vec2& l) const {
+    return {x + c * l.x() - s * l.y(), y + s * l.x() + c * l.y()};
+  }
+  Vec2 to_local(const Vec2& w) const {
+    const double dx = w.x() - x, dy = w.y() - y;
+    return {c * dx + s * dy, -s * dx + c * dy};
+  }
+};
+
 // Even-odd rule; points on an edge may fall either way.
 bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p);
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);

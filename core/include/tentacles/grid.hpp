@@ -77,7 +77,10 @@ struct BitGrid {
   }
 };
 
-BitGrid pack(const OccupancyGrid& grid);           // SIMD kernel chosen at run time
+BitGrid pack(const OccupancyGrid& grid);  // SIMD kernel chosen at run time
+// Packs rows [iy0, iy1] of `grid` into `bits` (packed from a grid of the same spec), the other
+// rows left as they are: a loop whose grid changed inside a box only repacks the box's rows.
+void repack_rows(const OccupancyGrid& grid, int iy0, int iy1, BitGrid& bits);
 BitGrid pack_portable(const OccupancyGrid& grid);  // the plain loop, for tests
 
 }  // namespace tentacles

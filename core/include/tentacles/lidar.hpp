@@ -35,6 +35,31 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Gri
 OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const GridSpec& spec,
                              const LidarParams& p, std::uint64_t seed);
 
+// The beam each cell's centre falls on and its range from the sensor, for the cells of a box.
+// Both are fixed in the car's frame, so a loop computes them once and scans with them cycle
+// after cycle (the same cells as computing them in each scan).
+class LidarCells {
+ public:
+  LidarCells(const GridSpec& spec, const LidarParams& p, const CellBox& box);
+  const CellBox& box() const { return box_; }
+  // The beam index of cell (ix, iy) of the box, or −1 where no beam covers it (beyond the range
+  // or outside the field of view); its range [m].
+  int beam(int ix, int iy) const { return beam_[index(ix, iy)]; }
+  double range(int ix, int iy) const { return range_[index(ix, iy)]; }
+
+ private:
+  std::size_t index(int ix, int iy) const {
+    return static_cast<std::size_t>(iy - box_.iy0) * (box_.ix1 - box_.ix0 + 1) + (ix - box_.ix0);
+  }
+  CellBox box_;
+  std::vector<int> beam_;
+  std::vector<double> range_;
+};
+// The scan of `region` with cells computed beforehand for a box that holds it.
+OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const LidarCells& cells,
+                             const GridSpec& spec, const LidarParams& p, std::uint64_t seed,
+                             const CellBox& region);
+
 // The range of every beam (index 0 at −fov/2), before noise; INFINITY where nothing is hit.
 std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p);
 

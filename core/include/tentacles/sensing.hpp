@@ -4,10 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "tentacles/grid.hpp"
 #include "tentacles/lidar.hpp"
+#include "tentacles/rasterize.hpp"
 #include "tentacles/world.hpp"
 
 namespace tentacles {
@@ -60,13 +62,20 @@ class Sensor {
   // drives the LIDAR's range noise.
   // With `skip_moving` (the map sensor only) moving obstacles are left out: the prediction
   // stage draws them (PredictionParams::gate).
-  OccupancyGrid sense(const World& world, double t, const Pose2& pose, const CellBox& region,
-                      std::uint64_t seed, bool skip_moving = false);
+  // The grid is the sensor's own, valid until the next call: the map sensor refills the cells
+  // of the last region and this one only, not the whole grid each cycle.
+  OccupancyGrid& sense(const World& world, double t, const Pose2& pose, const CellBox& region,
+                       std::uint64_t seed, bool skip_moving = false);
 
  private:
   SensorParams params_;
   GridSpec spec_;
-  World now_;  // the static world with the obstacles present at the last plan time
+  World now_;  // the LIDAR's: the static world with the obstacles present at the last plan time
+  std::unique_ptr<MapRaster> raster_;  // the map sensor's static world
+  std::unique_ptr<LidarCells> cells_;  // the LIDAR's, over the whole grid
+  std::vector<Obstacle> present_;      // the map sensor's obstacles at the last plan time
+  OccupancyGrid grid_;
+  CellBox filled_;  // the cells the last call filled (the rest are unknown)
 };
 
 // Marks, inside `region`, every moving obstacle present at t where the model predicts it at

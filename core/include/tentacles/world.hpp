@@ -1,6 +1,6 @@
 // The simulated world of the paper's §III-A: a road given by its centerline and widths (everything
 // off the road is occupied) and obstacles (circles, oriented rectangles, polygons), some moving.
-// Rasterising it at a vehicle pose gives the ego grid ("global map → local grid").
+// Rasterising it at a vehicle pose gives the ego grid (rasterize.hpp).
 #pragma once
 
 #include <array>
@@ -79,12 +79,10 @@ struct World {
 // Throws InputError on degenerate or non-finite geometry.
 void validate(const World& world);
 
-// The ego grid at a vehicle pose: off-road and obstacle cells occupied, the rest free.
-OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec);
-// The same cells inside `region` (what the planner will read, Planner::reach()), every cell
-// outside it unknown: most of an 800 × 800 grid lies beyond the fan's reach.
-OccupancyGrid rasterize(const World& world, const Pose2& vehicle, const GridSpec& spec,
-                        const CellBox& region);
+// Sets the cells of `roi` whose centres lie inside `poly` (ego frame) to `value`, as
+// point_in_polygon() decides.
+void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value,
+                  const CellBox& roi);
 
 // Marks one obstacle occupied in an ego grid taken at `vehicle` (only inside `region`).
 void add_obstacle(OccupancyGrid& grid, const Obstacle& o, const Pose2& vehicle);
