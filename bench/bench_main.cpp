@@ -296,16 +296,24 @@ void simulate_run(benchmark::State& state, std::string name, std::string sensor)
   const std::shared_ptr<FanTables> tables = make_tables(config);
   (void)simulate(sc, config, tables);  // warm-up: builds the bins the run reads
   CallTimer timer;
-  double simulated = 0.0;
+  RunMetrics m;
   for (auto _ : state)
     timer.time([&] {
-      const RunResult r = simulate(sc, config, tables);
-      simulated = r.metrics.time;
-      benchmark::DoNotOptimize(r.metrics.distance);
+      m = simulate(sc, config, tables).metrics;
+      benchmark::DoNotOptimize(m.distance);
     });
   timer.report(state);
-  state.counters["simulated_s"] = simulated;
-  state.counters["real_time_factor"] = simulated / (state.counters["p50_us"] * 1e-6);
+  state.counters["simulated_s"] = m.time;
+  state.counters["plan_cycles"] = m.plan_cycles;
+  state.counters["real_time_factor"] = m.time / (state.counters["p50_us"] * 1e-6);
+  // The last run's time per stage, in µs per planning cycle.
+  const RunMetrics::Stages& st = m.stages;
+  const std::pair<const char*, double> stages[] = {
+      {"sense", st.sense}, {"predict", st.predict}, {"pack", st.pack},
+      {"plan", st.plan},   {"policy", st.policy},   {"track", st.track},
+      {"check", st.check}, {"measure", st.measure}, {"step", st.step}};
+  for (const auto& [name, seconds] : stages)
+    state.counters[std::string("stage_us/") + name] = seconds * 1e6 / m.plan_cycles;
 }
 
 template <typename F, typename... Args>

@@ -1,5 +1,6 @@
 #include "run_jobs.hpp"
 
+#include <map>
 #include <string>
 
 #include "mpi_runs.hpp"
@@ -13,19 +14,28 @@ namespace tentacles::studies {
 namespace {
 
 // Tables of the last few configurations, kept across calls: a tuner that changes only the
-// weights (or a sweep over them) reuses the zones already built.
-constexpr std::size_t kCachedTableSets = 4;
+// weights (or a sweep over them) reuses the zones already built; a comparison of the five family
+// specs keeps all five.
+constexpr std::size_t kCachedTableSets = 8;
 
-std::shared_ptr<FanTables> cached_tables(const SimConfig& c) {
+std::shared_ptr<FanTables> cached_tables(const std::string& key, const SimConfig& c) {
   static LruCache<FanTables> cache(kCachedTableSets);
-  return cache.get(tables_key(c), [&] { return make_tables(c); });
+  return cache.get(key, [&] { return make_tables(c); });
 }
 
 }  // namespace
 
 std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
+  // One table set per configuration of the batch, whatever the cache's size: the jobs of one
+  // configuration share the bins as they are built.
+  std::map<std::string, std::shared_ptr<FanTables>> sets;
   std::vector<std::shared_ptr<FanTables>> tables;
-  for (const Job& j : jobs) tables.push_back(cached_tables(j.config));
+  for (const Job& j : jobs) {
+    const std::string key = tables_key(j.config);
+    auto it = sets.find(key);
+    if (it == sets.end()) it = sets.emplace(key, cached_tables(key, j.config)).first;
+    tables.push_back(it->second);
+  }
   auto run_one = [&](std::size_t i) {
     return run_scenario(*jobs[i].scenario, jobs[i].config, tables[i]).metrics;
   };

@@ -103,6 +103,8 @@ struct Cycle {
   double goal_s;          // [m] the goal area's centroid along the reference; NAN: no goal area
   BitGrid last_bits{};    // the packed grid of the last call to grid()
   CellBox last_region{};  // the region it was filled in
+  RunMetrics::Stages& stages;
+  StageTimer& timer;
 
   // s [m]: the car's place along the reference.
   Plan run(std::size_t c, double t, double s, const VehicleState& st, MetricsAccumulator& acc) {
@@ -131,6 +133,7 @@ struct Cycle {
     else
       p.speed = adaptive_speed(cfg.speed, bounds(t, s, pose, v, INFINITY), p.decision, p.path,
                                local, v, cfg.fan.lateral_accel_max);
+    timer.lap(stages.policy);
     return p;
   }
 
@@ -154,10 +157,13 @@ struct Cycle {
   // The packed ego grid at time t inside `region`, predicted obstacles added (valid until the
   // next call). Only the rows of this region and the last one changed: only they are repacked.
   const BitGrid& grid(std::size_t c, double t, const Pose2& pose, const CellBox& region, double v) {
+    timer.lap(stages.policy);
     OccupancyGrid& g = sensor.sense(sc.world, t, pose, region, cfg.seed + c,
                                     gates_moving(cfg.prediction, cfg.sensor));
+    timer.lap(stages.sense);
     const EgoReach reach{v, cfg.vehicle.accel_max, cfg.prediction.reach_margin};
     add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction, reach, &lanes);
+    timer.lap(stages.predict);
     const CellBox now = region.clipped(g.spec);
     if (last_bits.words.empty()) {
       last_bits = pack(g);
@@ -167,16 +173,19 @@ struct Cycle {
       repack_rows(g, rows.iy0, rows.iy1, last_bits);
     }
     last_region = now;
+    timer.lap(stages.pack);
     return last_bits;
   }
 
   // Runs one planning call, its time added to the planning latency.
   template <class F>
   Decision timed(MetricsAccumulator& acc, F&& plan) {
+    timer.lap(stages.policy);
     const auto t0 = std::chrono::steady_clock::now();
     Decision d = plan();
     acc.add_latency(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    timer.lap(stages.plan);
     return d;
   }
 
@@ -285,7 +294,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
                     ref.project({st.x, st.y}).s};
   MetricsAccumulator acc(st, clock.dt);
   const LanePredictor lanes(sc.commonroad ? sc.commonroad->lanelets : std::vector<Lanelet>{});
-  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc), {}, {}};
+  StageTimer timer;
+  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc), {}, {}, m.stages, timer};
   Plan plan;
   SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {
@@ -294,6 +304,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     // Where the car is along the reference: for the speed policy's limits and for progress.
     const Polyline::Projection near = ref.project({st.x, st.y});
     if (c % static_cast<std::size_t>(clock.controls_per_plan) == 0) {  // 1, 2: sense, plan
+      timer.lap(m.stages.measure);
       plan = cycle.run(c, t, near.s, st, acc);
       m.fallback_cycles += plan.decision.fallback;
       m.search_cycles += plan.searched;
@@ -301,15 +312,18 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
       if (cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
         out.snapshots.push_back(snapshot(t, pose, plan.decision, planner.fan()));
     }
+    timer.lap(m.stages.measure);
     // 3. track
     const TrackedPath::Projection proj = plan.path.project({st.x, st.y});
     const double steer_cmd = steering_command(cfg.controller, cfg.vehicle, st, plan.path, proj);
+    timer.lap(m.stages.track);
     // 4. check
     const std::vector<Vec2> fp = footprint(cfg.vehicle, pose);
     const std::vector<ObstacleGap> gaps = obstacle_gaps(sc.world, fp, pose, t);
     record_gaps(gaps, cfg.vehicle, m);
     if (const auto hit = first_collision(gaps, area, sc.world, fp, st, t, cfg.vehicle))
       record(*hit, m);
+    timer.lap(m.stages.check);
     // 5. measure
     progress.advance(near.s, ref.length());
     acc.add({&st, near.distance}, m);
@@ -325,12 +339,14 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
                         plan.decision.fallback ? SpeedReason::fallback : plan.speed.reason});
     m.time = t;
     if (progress.over(t, st, m)) break;
+    timer.lap(m.stages.measure);
     // 6. step
     const double x0 = st.x, y0 = st.y;
     for (int k = 0; k < clock.steps_per_control; ++k)
       st = step_vehicle(st, cfg.vehicle, steer_cmd, v_target, plan.brake);
     m.distance += std::hypot(st.x - x0, st.y - y0);
     m.time = t + clock.dt;
+    timer.lap(m.stages.step);
   }
   acc.finish(m);
   m.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -256,6 +256,71 @@ def claims_with_statistics(claims, w, where):
                 f"{a['scenarios_compared']} pairs" for a in ab["pairs"]) + ".")
 
 
+CYCLE_P50, CYCLE_P99 = 5.0, 10.0  # [µs] the fast cycle's bounds on every scene
+LOOP_FACTOR = {"map": 1000.0, "lidar": 200.0}  # the closed loop's real-time factors
+LOOP_STAGES = ["sense", "predict", "pack", "plan", "policy", "track", "check", "measure", "step"]
+
+
+def throughput_section(runs, results, w):
+    """The throughput targets: the fast cycle on every scene, the closed loop's real-time factor and
+    its time per stage, the 200 × 10 tune, each against its bound."""
+    def p(name, key="p50_us"):
+        return runs.get(name, {}).get(key)
+
+    w("## Throughput\n")
+    w(f"Every `PlanCycle/fast/<scene>/v<speed>/t1` case against p50 ≤ {CYCLE_P50:g} µs, p99 ≤ {CYCLE_P99:g} µs, "
+      "≥ 10× the scalar engine and ≥ 100× the reference in this run.\n")
+    w("| grid | scene | cases | p50 ≤ 5 µs | p99 ≤ 10 µs | ≥ 10× scalar | ≥ 100× reference | worst p50 / p99 [µs] |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|")
+    for g in ["", "/g400"]:
+        for scene in ["empty", "clutter", "road", "kitti"]:
+            cases = [f"PlanCycle/{{}}/{scene}/v{v}/t1{g}" for v in [3, 6, 10, 15]]
+            rows = [(p(c.format("fast")), p(c.format("fast"), "p99_us"), p(c.format("scalar")),
+                     p(c.format("reference"))) for c in cases]
+            rows = [r for r in rows if r[0]]
+            if not rows:
+                continue
+            n = len(rows)
+            ok50 = sum(r[0] <= CYCLE_P50 for r in rows)
+            ok99 = sum(r[1] <= CYCLE_P99 for r in rows)
+            oks = sum(bool(r[2]) and r[2] / r[0] >= 10 for r in rows)
+            okr = sum(bool(r[3]) and r[3] / r[0] >= 100 for r in rows)
+            w(f"| {'400' if g else '800'} | {scene} | {n} | {ok50}/{n} | {ok99}/{n} | {oks}/{n} | {okr}/{n} | "
+              f"{max(r[0] for r in rows):.2f} / {max(r[1] for r in rows):.2f} |")
+    w("")
+    sims = [(n, b) for n, b in runs.items() if n.startswith("Simulate/")]
+    if sims:
+        w("The closed loop on shipped scenarios (`Simulate/<scenario>/<sensor>`: zone tables warm, no output written), "
+          "its real-time factor against the target, and its time per planning cycle split by stage. A cycle's "
+          "budget is its 0.1 s over the target factor; each stage's share of it says how far it is from the bound.\n")
+        w("| case | real-time factor | target | met | µs per cycle (budget) | " +
+          " | ".join(LOOP_STAGES) + " |")
+        w("|---|---:|---:|---|---:|" + "---:|" * len(LOOP_STAGES))
+        for n, b in sims:
+            sensor = n.split("/")[2].split("/")[0]
+            target = LOOP_FACTOR.get(sensor, 0)
+            factor = b.get("real_time_factor", 0)
+            per_cycle = b["p50_us"] / max(1, b.get("plan_cycles", 1))
+            budget = 0.1e6 / target if target else float("nan")
+            stages = " | ".join(f"{b.get('stage_us/' + s, 0):.1f} ({100 * b.get('stage_us/' + s, 0) / budget:.0f} %)"
+                                for s in LOOP_STAGES)
+            w(f"| {n.split('/min_time')[0][9:]} | {factor:.0f}× | {target:.0f}× | {'met' if factor >= target else 'not met'} "
+              f"| {per_cycle:.1f} ({budget:.0f}) | {stages} |")
+        w("")
+    cyc = p("PlanCycle/fast/clutter/v10/t1")
+    if cyc:
+        parts = [("classification (fast)", p("Stage/Classify/fast/clutter/v10")), ("critics", p("Stage/Score/v10")),
+                 ("selection", p("Stage/Select/v10"))]
+        w(f"The planning cycle on the clutter scene at 10 m/s: {cyc:.2f} µs p50 against {CYCLE_P50:g} µs; its stages "
+          "timed alone: " + ", ".join(f"{k} {v:.2f} µs ({100 * v / CYCLE_P50:.0f} % of the bound)" for k, v in parts if v)
+          + ".\n")
+    bj = os.path.join(results, "tune_200x10", "wall.json")
+    if os.path.exists(bj):
+        b = load(bj)
+        w(f"The 200-evaluation × 10-scenario tune: {b['wall_seconds']:.1f} s on {b['jobs']} cores against ≤ "
+          f"{b['target_seconds']} s: {'met' if b['wall_seconds'] <= b['target_seconds'] else 'not met'}.\n")
+
+
 def main(results):
     bench = load(os.path.join(results, "bench", "latest.json"))
     tables = load(os.path.join(results, "engine", "tables.json"))
@@ -386,6 +451,7 @@ def main(results):
     w(f"| tables for the default bins ≤ 128 MB | {mb:.1f} MB | {'met' if mb <= 128 else 'not met'} |")
     w(f"| tables build ≤ 5 s | {t['build_seconds']:.2f} s on 2 threads | {'met' if t['build_seconds'] <= 5 else 'not met'} |")
     w("")
+    throughput_section(runs, results, w)
     ub = runs.get(name, {}).get("union_bytes")
     if f is not None and ub:
         mhz = float(ctx.get("mhz_per_cpu", 2000))

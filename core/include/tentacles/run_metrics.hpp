@@ -3,6 +3,7 @@
 // walk the same list, so a new metric is added in one place.
 #pragma once
 
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -49,6 +50,29 @@ struct RunMetrics {
   int plan_cycles{0};
   double latency_p50_us{0}, latency_p99_us{0}, latency_max_us{0};  // planning only
   double wall_seconds{0};                                          // real time of the run
+  // [s] real time in each stage of the loop (simulation.cpp), added up over the run: the grid
+  // filled (sense), moving obstacles predicted into it, packed, planned (every planner call,
+  // those of the speed search too), the speed policy and the choice of path, the tracking
+  // controller, the collision check, the metrics and log, and the vehicle steps.
+  struct Stages {
+    double sense{0}, predict{0}, pack{0}, plan{0}, policy{0}, track{0}, check{0}, measure{0},
+        step{0};
+  } stages;
+};
+
+// Adds the real time since its last lap to a stage's total: laps placed after each stage split
+// a loop's time between its stages.
+class StageTimer {
+ public:
+  StageTimer() : last_(std::chrono::steady_clock::now()) {}
+  void lap(double& seconds) {
+    const auto now = std::chrono::steady_clock::now();
+    seconds += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_;
 };
 
 // How each view shows a field. `json` is the key in metrics.json ('/' nests: "a/b" is a.b);
@@ -102,6 +126,15 @@ void for_each_metric(Metrics& m, F&& f) {
   f(MetricField{"planning_latency_us/p99", "latency_p99_us", "%.1f", S::always}, m.latency_p99_us);
   f(MetricField{"planning_latency_us/max", nullptr, nullptr, S::always}, m.latency_max_us);
   f(MetricField{"wall_seconds", nullptr, nullptr, S::always}, m.wall_seconds);
+  f(MetricField{"stage_seconds/sense", nullptr, nullptr, S::always}, m.stages.sense);
+  f(MetricField{"stage_seconds/predict", nullptr, nullptr, S::always}, m.stages.predict);
+  f(MetricField{"stage_seconds/pack", nullptr, nullptr, S::always}, m.stages.pack);
+  f(MetricField{"stage_seconds/plan", nullptr, nullptr, S::always}, m.stages.plan);
+  f(MetricField{"stage_seconds/policy", nullptr, nullptr, S::always}, m.stages.policy);
+  f(MetricField{"stage_seconds/track", nullptr, nullptr, S::always}, m.stages.track);
+  f(MetricField{"stage_seconds/check", nullptr, nullptr, S::always}, m.stages.check);
+  f(MetricField{"stage_seconds/measure", nullptr, nullptr, S::always}, m.stages.measure);
+  f(MetricField{"stage_seconds/step", nullptr, nullptr, S::always}, m.stages.step);
 }
 
 // The smallest finite entry; INFINITY when there is none.
