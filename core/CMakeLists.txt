@@ -26,6 +26,7 @@ add_library(tentacles_core
   src/collision.cpp
   src/run_metrics.cpp
   src/speed_policy.cpp
+  src/reference_offset.cpp
   src/simulation.cpp
   src/run.cpp
   src/field_table.cpp

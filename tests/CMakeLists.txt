@@ -13,6 +13,7 @@ add_executable(tentacles_tests
   test_tracking.cpp
   test_scenario_io.cpp
   test_speed_policy.cpp
+  test_reference_offset.cpp
   test_prediction.cpp
   test_lane_prediction.cpp
   test_statistics.cpp

@@ -61,6 +61,7 @@ TEST(FieldTables, EveryFieldIsOverridableByNameAndRecorded) {
   every_field_round_trips(cloud_fields());
   every_field_round_trips(bin_fields());
   every_field_round_trips(speed_fields());
+  every_field_round_trips(offset_fields());
 }
 
 TEST(FieldTables, TheResolvedConfigurationRecordsEverySection) {

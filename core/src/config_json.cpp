@@ -7,8 +7,9 @@ namespace tentacles {
 using nlohmann::json;
 
 const std::set<std::string>& config_sections() {
-  static const std::set<std::string> s{"fan",    "planner",    "vehicle",      "controller",
-                                       "sensor", "prediction", "speed_policy", "simulation"};
+  static const std::set<std::string> s{"fan",          "planner",          "vehicle",
+                                       "controller",   "sensor",           "prediction",
+                                       "speed_policy", "reference_offset", "simulation"};
   return s;
 }
 
@@ -25,6 +26,7 @@ void apply_sections(const json& j, const std::string& ptr, const std::string& so
   section(sensor_fields(), c.sensor);
   section(prediction_fields(), c.prediction);
   section(speed_fields(), c.speed);
+  section(offset_fields(), c.offset);
   section(simulation_fields(), c);
 }
 
@@ -42,6 +44,7 @@ json sim_config_json(const SimConfig& c) {
   j["sensor"] = to_json(sensor_fields(), c.sensor);
   j["prediction"] = to_json(prediction_fields(), c.prediction);
   j["speed_policy"] = to_json(speed_fields(), c.speed);
+  j["reference_offset"] = to_json(offset_fields(), c.offset);
   j["seed"] = c.seed;
   return j;
 }

@@ -180,7 +180,6 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
 
   switch (family) {
     case Family::clothoid: {
-      fan.dc = p.dc_scale * clothoid_dc(speed);
       const double lc = fan.collision_distance;
       // σ_i = (−κmax − κ0)/Lc + i·(2κmax/Lc)/(count − 1), written as (u_i·κmax − κ0)/Lc with
       // u_i = (2i − (count − 1))/(count − 1): the numerator is an exact integer, so the fan at −δ0
@@ -192,14 +191,12 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
       break;
     }
     case Family::circular: {
-      fan.dc = p.dc_scale * p.circular_dc_factor * p.vehicle_width;
       for (int i = 0; i < p.count; ++i)
         fan.tentacles.push_back(make_tentacle(i, mirror_unit(i, p.count) * fan.kappa_max, 0.0,
                                               fan.length, fan.kappa_limit));
       break;
     }
     case Family::vh2008: {
-      fan.dc = p.dc_scale * p.circular_dc_factor * p.vehicle_width;
       const SpeedSet set = vh2008_speed_set(p, speed);
       fan.speed_set = set.index;
       fan.length = set.length;
@@ -213,9 +210,14 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
       break;
     }
   }
-  if (p.zone == "clothoid") fan.dc = p.dc_scale * clothoid_dc(speed);
-  if (p.zone == "circular") fan.dc = p.dc_scale * p.circular_dc_factor * p.vehicle_width;
+  fan.dc = zone_dc(family, p, speed);
   return fan;
+}
+
+double zone_dc(Family family, const FanParams& p, double speed) {
+  const bool clothoid = p.zone == "own" ? family == Family::clothoid : p.zone == "clothoid";
+  return clothoid ? p.dc_scale * clothoid_dc(speed)
+                  : p.dc_scale * p.circular_dc_factor * p.vehicle_width;
 }
 
 }  // namespace tentacles

@@ -34,6 +34,7 @@ void validate(const SimConfig& c) {
   validate(c.sensor);
   validate(c.prediction);
   validate(c.speed);
+  validate(c.offset);
   check_fields(simulation_fields(), c);
   if (c.controller.period < c.vehicle.step)
     fail_value("controller period", c.controller.period,
@@ -105,6 +106,7 @@ struct Cycle {
   CellBox last_region{};  // the region it was filled in
   RunMetrics::Stages& stages;
   StageTimer& timer;
+  ReferenceOffset& offset;
 
   // s [m]: the car's place along the reference.
   Plan run(std::size_t c, double t, double s, const VehicleState& st, MetricsAccumulator& acc) {
@@ -114,9 +116,11 @@ struct Cycle {
     // The grid is filled only where the planner reads it (the decision is the same, tested).
     const CellBox region =
         cfg.rasterize_full ? CellBox::all(sensor.spec()) : planner.reach(v, steer);
-    const ReferencePath local = ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0);
     Plan p;
     const BitGrid& bits = grid(c, t, pose, region, v);
+    const ReferencePath local =
+        offset.apply(ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0), bits, region, sc.world,
+                     t, pose, zone_dc(cfg.family, cfg.fan, v), tentacle_length(cfg.fan, v));
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";
     p.path = chosen_path(st, p.decision);
@@ -295,7 +299,9 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   MetricsAccumulator acc(st, clock.dt);
   const LanePredictor lanes(sc.commonroad ? sc.commonroad->lanelets : std::vector<Lanelet>{});
   StageTimer timer;
-  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc), {}, {}, m.stages, timer};
+  ReferenceOffset offset(cfg.offset);
+  Cycle cycle{sc, cfg, sensor,   planner, ref,   lanes, goal_place(sc),
+              {}, {},  m.stages, timer,   offset};
   Plan plan;
   SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {

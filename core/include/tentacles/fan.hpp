@@ -87,5 +87,7 @@ void validate_state(const FanParams& p, double speed, double steer);
 
 // Builds the fan of a family at speed v and steering δ0. Throws InputError on bad input.
 Fan make_fan(Family family, const FanParams& p, double speed, double steer);
+// The zone half-width dc [m] of a family's fan at `speed` (its own rule, or the one p.zone names).
+double zone_dc(Family family, const FanParams& p, double speed);
 
 }  // namespace tentacles

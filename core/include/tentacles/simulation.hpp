@@ -21,6 +21,7 @@
 
 #include "tentacles/fan_tables.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/reference_offset.hpp"
 #include "tentacles/run_metrics.hpp"
 #include "tentacles/scenario.hpp"
 #include "tentacles/sensing.hpp"
@@ -40,6 +41,7 @@ struct SimConfig {
   SensorParams sensor;
   PredictionParams prediction;
   SpeedPolicyParams speed;
+  OffsetParams offset;
   double plan_period{0.1};  // [s] the paper's LIDAR period
   std::uint64_t seed{1};    // LIDAR noise
   int snapshot_every{20};   // keep every n-th planned fan for the plots (0: none)

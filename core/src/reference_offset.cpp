@@ -1,0 +1,128 @@
+#include "tentacles/reference_offset.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tentacles/error.hpp"
+#include "tentacles/geometry.hpp"
+#include "tentacles/sensing.hpp"
+
+namespace tentacles {
+
+const FieldTable<OffsetParams>& offset_fields() {
+  using P = OffsetParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "reference_offset",
+      {field("mode", &P::mode, "", "none | avoid: move the reference around what blocks it",
+             R::one_of({"none", "avoid"})),
+       field("max_offset", &P::max_offset, "m", "the largest offset, either side", R::positive()),
+       field("offset_step", &P::offset_step, "m", "between the offsets tried",
+             R::range(0.05, 10.0)),
+       field("sample_step", &P::sample_step, "m", "along a corridor", R::range(0.05, 10.0)),
+       field("closing_speed", &P::closing_speed, "m/s",
+             "an obstacle slower than this along the reference blocks it"),
+       field("horizon", &P::horizon, "s",
+             "oncoming traffic blocks from where it will be this much later", R::non_negative())}};
+  return t;
+}
+
+void validate(const OffsetParams& p) {
+  check_fields(offset_fields(), p);
+}
+
+namespace {
+
+// Whether a cell of `region` whose centre lies within r of p is blocked (the cells beyond the
+// region were not filled: the planner does not read them).
+bool disk_blocked(const BitGrid& g, const CellBox& region, const Vec2& p, double r) {
+  const GridSpec& s = g.spec;
+  const int ix0 = static_cast<int>(std::floor((p.x() - r - s.origin_x) / s.resolution));
+  const int ix1 = static_cast<int>(std::floor((p.x() + r - s.origin_x) / s.resolution));
+  const int iy0 = static_cast<int>(std::floor((p.y() - r - s.origin_y) / s.resolution));
+  const int iy1 = static_cast<int>(std::floor((p.y() + r - s.origin_y) / s.resolution));
+  for (int iy = iy0; iy <= iy1; ++iy)
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      if ((Vec2(s.centre_x(ix), s.centre_y(iy)) - p).squaredNorm() > r * r) continue;
+      if (region.contains(ix, iy) && g.blocked(ix, iy)) return true;
+    }
+  return false;
+}
+
+Vec2 offset_point(const Polyline& line, double s, double d) {
+  const Pose2 q = line.pose_at(s);
+  return {q.x - d * std::sin(q.psi), q.y + d * std::cos(q.psi)};
+}
+
+// The reference between s0 and s1, moved by d, is free of blocked cells within dc.
+bool corridor_free(const BitGrid& g, const CellBox& region, const Polyline& line, double s0,
+                   double s1, double d, double dc, double step) {
+  for (double s = s0; s <= s1 + 1e-9; s += step)
+    if (disk_blocked(g, region, offset_point(line, s, d), dc)) return false;
+  return true;
+}
+
+// The signed lateral place [m] (left positive) of the nearest obstacle that blocks the reference
+// ahead, from `from` to `to` along it: present at t, within dc of it, and slower than `closing`
+// along it; NAN when none does.
+double blocker(const World& world, double t, const Pose2& pose, const Polyline& line, double from,
+               double to, double dc, double closing, double horizon) {
+  double best_s = INFINITY, side = NAN;
+  for (const Obstacle& o : world.obstacles) {
+    if (!o.present_at(t)) continue;
+    const Obstacle now = o.at(t);
+    const Polyline::Projection pr = line.project(pose.to_local(now.center));
+    if (pr.s < from || pr.s >= best_s) continue;
+    if (now.distance(pose.to_world(pr.point)) > dc) continue;
+    const Vec2 heading(std::cos(pr.heading + pose.psi), std::sin(pr.heading + pose.psi));
+    const double along = current_velocity(o, t).dot(heading);
+    if (along >= closing) continue;
+    // Oncoming traffic counts from further: where it will be `horizon` s from now.
+    if (pr.s > to + std::max(0.0, -along) * horizon) continue;
+    best_s = pr.s;
+    side = pr.offset;
+  }
+  return side;
+}
+
+ReferencePath shifted(const ReferencePath& local, double d) {
+  ReferencePath out;
+  const std::size_t n = local.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = local.points[i == 0 ? 0 : i - 1], b = local.points[i + 1 < n ? i + 1 : i];
+    const Vec2 u = (b - a).normalized();
+    out.points.push_back(local.points[i] + d * Vec2(-u.y(), u.x()));
+  }
+  return out;
+}
+
+}  // namespace
+
+ReferencePath ReferenceOffset::apply(const ReferencePath& local, const BitGrid& grid,
+                                     const CellBox& region, const World& world, double t,
+                                     const Pose2& pose, double dc, double look_ahead) {
+  if (p_.mode == "none") return local;
+  const Polyline line(local.points);
+  const double s_car = line.project({0.0, 0.0}).s;
+  const double s0 = s_car + 3.0, s1 = std::min(line.length(), s_car + look_ahead);
+  const double side = blocker(world, t, pose, line, s_car, s1, dc, p_.closing_speed, p_.horizon);
+  if (std::isnan(side) || s1 <= s0) {
+    offset_ = 0.0;
+    return local;
+  }
+  const CellBox in = region.clipped(grid.spec);
+  auto fits = [&](double d) {
+    return corridor_free(grid, in, line, s0, s1, d, dc, p_.sample_step);
+  };
+  if (offset_ == 0.0 || !fits(offset_)) {
+    offset_ = 0.0;
+    const double away = side > 0.0 ? -1.0 : 1.0;  // first the side away from the obstacle
+    for (double d = p_.offset_step; d <= p_.max_offset + 1e-9 && offset_ == 0.0;
+         d += p_.offset_step)
+      for (const double sign : {away, -away})
+        if (offset_ == 0.0 && fits(sign * d)) offset_ = sign * d;
+  }
+  return offset_ == 0.0 ? local : shifted(local, offset_);
+}
+
+}  // namespace tentacles
