@@ -135,7 +135,7 @@ void tune_200x10(const Context& c, const Paths& roads) {
                      {"scenarios", names},
                      {"evaluations", bench.budget},
                      {"wall_seconds", wall},
-                     {"target_seconds", 30},  // the throughput target, on 2 cores
+                     {"target_seconds", kTune200x10TargetSeconds},
                      {"jobs", bench.jobs}}
               .dump(1) +
           "\n");

@@ -397,7 +397,8 @@ std::string tune_markdown(const TuneReport& r) {
                          : std::to_string(r.o.jobs) + " in parallel") +
           "; a 200-evaluation run on 10 such "
           "scenarios would take about " +
-          fmt_md(2000.0 * per_run) + " s (target ≤ 30 s; it depends on the scenarios' length).\n";
+          fmt_md(2000.0 * per_run) + " s (target ≤ " + fmt_md(kTune200x10TargetSeconds) +
+          " s; it depends on the scenarios' length).\n";
   }
   md += "\nObjective per scenario: " + fmt_md(r.w.failure_penalty) +
         " per collision or failure to complete, plus rms lateral error + rms steering + rms "

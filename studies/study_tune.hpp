@@ -14,6 +14,9 @@
 
 namespace tentacles::studies {
 
+// [s] the throughput target for a 200-evaluation tune on 10 scenarios, on 2 cores.
+inline constexpr double kTune200x10TargetSeconds = 30.0;
+
 // The per-scenario objective: a large fixed penalty per collision or failure to complete, plus
 // CommonRoad-style terms (NOTES.md: lateral error, steering angle and rate, acceleration and
 // jerk, time), each weighted here and nowhere else.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tentacles/classify.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/geometry.hpp"
 #include "tentacles/sensing.hpp"
@@ -33,19 +34,15 @@ void validate(const OffsetParams& p) {
 
 namespace {
 
-// Whether a cell of `region` whose centre lies within r of p is blocked (the cells beyond the
-// region were not filled: the planner does not read them).
+// Whether a cell of `region` in the disk of radius r around p is blocked (the classification's
+// own disk; the cells beyond the region were not filled: the planner does not read them).
 bool disk_blocked(const BitGrid& g, const CellBox& region, const Vec2& p, double r) {
-  const GridSpec& s = g.spec;
-  const int ix0 = static_cast<int>(std::floor((p.x() - r - s.origin_x) / s.resolution));
-  const int ix1 = static_cast<int>(std::floor((p.x() + r - s.origin_x) / s.resolution));
-  const int iy0 = static_cast<int>(std::floor((p.y() - r - s.origin_y) / s.resolution));
-  const int iy1 = static_cast<int>(std::floor((p.y() + r - s.origin_y) / s.resolution));
-  for (int iy = iy0; iy <= iy1; ++iy)
-    for (int ix = ix0; ix <= ix1; ++ix) {
-      if ((Vec2(s.centre_x(ix), s.centre_y(iy)) - p).squaredNorm() > r * r) continue;
-      if (region.contains(ix, iy) && g.blocked(ix, iy)) return true;
-    }
+  const DiskBounds b = disk_bounds(g.spec, p.x(), p.y(), r);
+  for (int iy = b.iy0; iy <= b.iy1; ++iy)
+    for (int ix = b.ix0; ix <= b.ix1; ++ix)
+      if (region.contains(ix, iy) && in_disk(g.spec, ix, iy, p.x(), p.y(), r * r) &&
+          g.blocked(ix, iy))
+        return true;
   return false;
 }
 

@@ -78,18 +78,17 @@ Sensor::Sensor(const World& world, const SensorParams& params, const std::string
 
 OccupancyGrid& Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,
                              std::uint64_t seed, bool skip_moving) {
-  std::vector<Obstacle>& present = raster_ ? present_ : now_.obstacles;
-  present.clear();  // the obstacles present at t; the static world is not copied again
+  now_.obstacles.clear();  // the obstacles present at t; the static world is not copied again
   for (const Obstacle& o : world.obstacles)
-    if (o.present_at(t) && !(skip_moving && o.moving())) present.push_back(o.at(t));
+    if (o.present_at(t) && !(skip_moving && o.moving())) now_.obstacles.push_back(o.at(t));
   if (!raster_) {
     grid_ = simulate_lidar(now_, pose, *cells_, spec_, params_.lidar, seed, region);
-    return grid_;
+  } else {
+    for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy)
+      std::fill_n(&grid_.at(filled_.ix0, iy), filled_.ix1 - filled_.ix0 + 1, Cell::unknown);
+    raster_->fill(grid_, pose, region, now_.obstacles);
   }
-  for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy)
-    std::fill_n(&grid_.at(filled_.ix0, iy), filled_.ix1 - filled_.ix0 + 1, Cell::unknown);
   filled_ = region.clipped(spec_);
-  raster_->fill(grid_, pose, filled_, present_);
   return grid_;
 }
 

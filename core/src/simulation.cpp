@@ -101,9 +101,8 @@ struct Cycle {
   Planner& planner;
   const ReferenceTracker& ref;
   const LanePredictor& lanes;  // the "lane_following" prediction's lanelets
-  double goal_s;          // [m] the goal area's centroid along the reference; NAN: no goal area
-  BitGrid last_bits{};    // the packed grid of the last call to grid()
-  CellBox last_region{};  // the region it was filled in
+  double goal_s;        // [m] the goal area's centroid along the reference; NAN: no goal area
+  BitGrid last_bits{};  // the packed grid of the last call to grid()
   RunMetrics::Stages& stages;
   StageTimer& timer;
   ReferenceOffset& offset;
@@ -162,21 +161,19 @@ struct Cycle {
   // next call). Only the rows of this region and the last one changed: only they are repacked.
   const BitGrid& grid(std::size_t c, double t, const Pose2& pose, const CellBox& region, double v) {
     timer.lap(stages.policy);
+    CellBox rows = sensor.filled();  // the last call's cells, and below this one's
     OccupancyGrid& g = sensor.sense(sc.world, t, pose, region, cfg.seed + c,
                                     gates_moving(cfg.prediction, cfg.sensor));
     timer.lap(stages.sense);
     const EgoReach reach{v, cfg.vehicle.accel_max, cfg.prediction.reach_margin};
     add_predicted_obstacles(g, sc.world, t, pose, region, cfg.prediction, reach, &lanes);
     timer.lap(stages.predict);
-    const CellBox now = region.clipped(g.spec);
     if (last_bits.words.empty()) {
       last_bits = pack(g);
     } else {
-      CellBox rows = last_region;
-      rows.include(now);
+      rows.include(sensor.filled());
       repack_rows(g, rows.iy0, rows.iy1, last_bits);
     }
-    last_region = now;
     timer.lap(stages.pack);
     return last_bits;
   }
@@ -300,8 +297,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   const LanePredictor lanes(sc.commonroad ? sc.commonroad->lanelets : std::vector<Lanelet>{});
   StageTimer timer;
   ReferenceOffset offset(cfg.offset);
-  Cycle cycle{sc, cfg, sensor,   planner, ref,   lanes, goal_place(sc),
-              {}, {},  m.stages, timer,   offset};
+  Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc), {}, m.stages, timer, offset};
   Plan plan;
   SpeedProfile profile{st.vx, 0.0};  // the adaptive policy's speed command
   for (std::size_t c = 0; c < clock.controls; ++c) {

@@ -261,11 +261,16 @@ LOOP_FACTOR = {"map": 1000.0, "lidar": 200.0}  # the closed loop's real-time fac
 LOOP_STAGES = ["sense", "predict", "pack", "plan", "policy", "track", "check", "measure", "step"]
 
 
+def bench_value(runs, name, key="p50_us"):
+    """A counter of one benchmark case of this run, None when the case or the counter is missing."""
+    return runs.get(name, {}).get(key)
+
+
 def throughput_section(runs, results, w):
     """The throughput targets: the fast cycle on every scene, the closed loop's real-time factor and
     its time per stage, the 200 × 10 tune, each against its bound."""
     def p(name, key="p50_us"):
-        return runs.get(name, {}).get(key)
+        return bench_value(runs, name, key)
 
     w("## Throughput\n")
     w(f"Every `PlanCycle/fast/<scene>/v<speed>/t1` case against p50 ≤ {CYCLE_P50:g} µs, p99 ≤ {CYCLE_P99:g} µs, "
@@ -411,8 +416,7 @@ def main(results):
     w("  empty grid a fork/join would cost more than the whole cycle.\n")
 
     def p(name, key="p50_us"):
-        b = runs.get(name)
-        return b[key] if b and key in b else None
+        return bench_value(runs, name, key)
 
     def fmt(x):
         return "–" if x is None else (f"{x:.1f}" if x >= 10 else f"{x:.2f}")

@@ -66,14 +66,17 @@ class Sensor {
   // of the last region and this one only, not the whole grid each cycle.
   OccupancyGrid& sense(const World& world, double t, const Pose2& pose, const CellBox& region,
                        std::uint64_t seed, bool skip_moving = false);
+  // The cells the last call filled (inside the grid): only they, and the next call's, change.
+  const CellBox& filled() const { return filled_; }
 
  private:
   SensorParams params_;
   GridSpec spec_;
-  World now_;  // the LIDAR's: the static world with the obstacles present at the last plan time
-  std::unique_ptr<MapRaster> raster_;  // the map sensor's static world
+  // The obstacles present at the last plan time, with the static world for the LIDAR (the map
+  // sensor's static world is its raster).
+  World now_;
+  std::unique_ptr<MapRaster> raster_;  // the map sensor's
   std::unique_ptr<LidarCells> cells_;  // the LIDAR's, over the whole grid
-  std::vector<Obstacle> present_;      // the map sensor's obstacles at the last plan time
   OccupancyGrid grid_;
   CellBox filled_;  // the cells the last call filled (the rest are unknown)
 };
