@@ -76,8 +76,10 @@ Paths write_gate_suite(const std::filesystem::path& dir, std::uint64_t seed, int
     const GateDifficulty g = gate_difficulty(seed, i);
     nlohmann::json j = generated_scenario_json(
         suite_gate_scenario(g, name), suite_generator("gate_suite", seed, count, i, to_json(g)));
-    // The paper's gate runs: constant speed, the tentacle along the body axis, their vehicle.
+    // The paper's gate runs: constant speed, its own reference, the tentacle along the body axis,
+    // their vehicle.
     j["speed_policy"] = {{"mode", "constant"}};
+    j["reference_offset"] = {{"mode", "none"}};
     j["controller"] = {{"path_frame", "heading"}};
     j["vehicle"] = {{"accel_max", 2.0}};
     return j;

@@ -61,7 +61,9 @@ TEST(ReferenceOffset, AStandingBlockMovesTheReferenceTheLeastDistanceAwayFromIt)
 
 TEST(ReferenceOffset, NothingMovesWithoutABlockerOrInThePapersMode) {
   // Mode "none": the reference as given.
-  EXPECT_EQ(offset_for(road_with_block(30.0, 0.4, 0.0), OffsetParams{}).offset, 0.0);
+  OffsetParams none;
+  none.mode = "none";
+  EXPECT_EQ(offset_for(road_with_block(30.0, 0.4, 0.0), none).offset, 0.0);
   // Behind the car, or beyond a tentacle length, or beside the reference by more than dc.
   EXPECT_EQ(offset_for(road_with_block(-8.0, 0.4, 0.0), avoid()).offset, 0.0);
   EXPECT_EQ(offset_for(road_with_block(60.0, 0.4, 0.0), avoid()).offset, 0.0);

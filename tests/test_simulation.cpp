@@ -155,15 +155,15 @@ INSTANTIATE_TEST_SUITE_P(
         Outcome{"narrow_gate_15mps.json", Family::clothoid, true, false},
         Outcome{"narrow_gate_15mps.json", Family::circular, false, false},
         Outcome{"winding_road_6mps.json", Family::clothoid, true, false},
-        // Adaptive (the default policy): every one completes but the oncoming block,
-        // which still ends in a collision (issue 15 asks it passed or stopped safely).
+        // Adaptive (the default policy, with the default reference offset "avoid"): every one
+        // completes but the oncoming block, which the car lets pass, stopped beside it.
         Outcome{"obstacle_avoidance_6mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"narrow_gate_10mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"narrow_gate_15mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"winding_road_6mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"slalom_6mps.json", Family::clothoid, true, false},
         Outcome{"crossing_6mps.json", Family::clothoid, true, false},
-        Outcome{"oncoming_6mps.json", Family::clothoid, false, true},
+        Outcome{"oncoming_6mps.json", Family::clothoid, false, false},
         Outcome{"s_bend_12mps.json", Family::clothoid, true, false},
         Outcome{"stopped_car_two_lane_10mps.json", Family::clothoid, true, false},
         Outcome{"slow_lead_car_10mps.json", Family::clothoid, true, false},
@@ -173,6 +173,19 @@ INSTANTIATE_TEST_SUITE_P(
                       "_" + to_string(i.param.family);
       return n;
     });
+
+// The oncoming block on the three-lane road: with the reference offset (the default) the car
+// stands aside and the block goes by at a gap, on the paper's reference it drives into it.
+TEST(Simulation, TheOncomingBlockPassesBesideTheCarThatStoodAside) {
+  const RunResult aside = run("oncoming_6mps.json", Family::clothoid);
+  EXPECT_FALSE(aside.metrics.collision);
+  ASSERT_EQ(aside.metrics.lateral_security_distance.size(), 1u);
+  EXPECT_GT(aside.metrics.lateral_security_distance[0], 0.2);  // [m] measured as it went by
+  EXPECT_EQ(aside.rows.back().v, 0.0);                         // stopped, facing the road edge
+  SimConfig paper;
+  paper.offset.mode = "none";
+  EXPECT_TRUE(run("oncoming_6mps.json", Family::clothoid, paper).metrics.collision);
+}
 
 TEST(Simulation, SeededRunsAreDeterministic) {
   SimConfig cfg;

@@ -113,12 +113,13 @@ struct Cycle {
     const double v = std::clamp(st.vx, 0.0, cfg.fan.speed_max);
     const double steer = std::clamp(st.steer, -cfg.fan.steer_max, cfg.fan.steer_max);
     // The grid is filled only where the planner reads it (the decision is the same, tested).
-    const CellBox region =
-        cfg.rasterize_full ? CellBox::all(sensor.spec()) : planner.reach(v, steer);
+    const CellBox reach = planner.reach(v, steer);
+    const CellBox region = cfg.rasterize_full ? CellBox::all(sensor.spec()) : reach;
     Plan p;
     const BitGrid& bits = grid(c, t, pose, region, v);
+    // The offset reads the planner's cells only, however much of the grid was filled.
     const ReferencePath local =
-        offset.apply(ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0), bits, region, sc.world,
+        offset.apply(ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0), bits, reach, sc.world,
                      t, pose, zone_dc(cfg.family, cfg.fan, v), tentacle_length(cfg.fan, v));
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
     const bool adaptive = cfg.speed.mode == "adaptive";

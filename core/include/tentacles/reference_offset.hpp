@@ -21,7 +21,8 @@
 namespace tentacles {
 
 struct OffsetParams {
-  std::string mode{"none"};   // "none": the reference as given; "avoid"
+  std::string mode{"avoid"};  // "avoid" (the default); "none": the reference as given, the
+                              // paper's (its reproduction scenarios state it)
   double max_offset{4.0};     // [m] on either side
   double offset_step{0.25};   // [m] between the offsets tried
   double sample_step{0.5};    // [m] along a corridor
