@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"none","offset_step":0.25,"sample_step":0.5},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"fa79d1dd508fb085e0b3c5837f1dc7fc64eec24f","seed":1,"threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"00cca78b8c943b1fd41d2c1d7fb8fa2bc9051a89","seed":1,"threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_Peach-4_8_T-1:2020a">
   <ksTrajectory planningProblem="603">
     <ksState>
@@ -139,204 +139,292 @@
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-0.046533</x>
-      <y>-0.945025</y>
-      <steeringAngle>0.009564</steeringAngle>
-      <velocity>1.800026</velocity>
-      <orientation>1.522530</orientation>
+      <x>-0.046518</x>
+      <y>-0.945026</y>
+      <steeringAngle>-0.003859</steeringAngle>
+      <velocity>1.800001</velocity>
+      <orientation>1.522245</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-0.037190</x>
-      <y>-0.750399</y>
-      <steeringAngle>0.014613</steeringAngle>
-      <velocity>2.100062</velocity>
-      <orientation>1.523337</orientation>
+      <x>-0.037032</x>
+      <y>-0.750407</y>
+      <steeringAngle>-0.011445</steeringAngle>
+      <velocity>2.100032</velocity>
+      <orientation>1.521836</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-0.026632</x>
-      <y>-0.525797</y>
-      <steeringAngle>0.021897</steeringAngle>
-      <velocity>2.400155</velocity>
-      <orientation>1.524714</orientation>
+      <x>-0.025972</x>
+      <y>-0.525829</y>
+      <steeringAngle>-0.001310</steeringAngle>
+      <velocity>2.400005</velocity>
+      <orientation>1.521213</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-0.015125</x>
-      <y>-0.271698</y>
-      <steeringAngle>0.039305</steeringAngle>
-      <velocity>2.685493</velocity>
-      <orientation>1.527223</orientation>
+      <x>-0.013391</x>
+      <y>-0.271781</y>
+      <steeringAngle>0.017613</steeringAngle>
+      <velocity>2.685049</velocity>
+      <orientation>1.521582</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-0.003277</x>
-      <y>0.009409</y>
-      <steeringAngle>0.060560</steeringAngle>
-      <velocity>2.941025</velocity>
-      <orientation>1.531805</orientation>
+      <x>0.000240</x>
+      <y>0.009245</y>
+      <steeringAngle>0.040381</steeringAngle>
+      <velocity>2.940191</velocity>
+      <orientation>1.523949</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>0.007966</x>
-      <y>0.314528</y>
-      <steeringAngle>0.076778</steeringAngle>
-      <velocity>3.166583</velocity>
-      <orientation>1.538910</orientation>
+      <x>0.014086</x>
+      <y>0.314257</y>
+      <steeringAngle>0.057728</steeringAngle>
+      <velocity>3.165411</velocity>
+      <orientation>1.528801</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>0.017457</x>
-      <y>0.640659</y>
-      <steeringAngle>0.096761</steeringAngle>
-      <velocity>3.362449</velocity>
-      <orientation>1.548627</orientation>
+      <x>0.027084</x>
+      <y>0.640268</y>
+      <steeringAngle>0.078825</steeringAngle>
+      <velocity>3.360923</velocity>
+      <orientation>1.536244</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>0.023614</x>
-      <y>0.968388</y>
-      <steeringAngle>0.116986</steeringAngle>
-      <velocity>3.207360</velocity>
-      <orientation>1.561084</orientation>
+      <x>0.037492</x>
+      <y>0.967890</y>
+      <steeringAngle>0.099700</steeringAngle>
+      <velocity>3.205489</velocity>
+      <orientation>1.546483</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>0.025377</x>
-      <y>1.280431</y>
-      <steeringAngle>0.143190</steeringAngle>
-      <velocity>3.052834</velocity>
-      <orientation>1.575780</orientation>
+      <x>0.043984</x>
+      <y>1.279871</y>
+      <steeringAngle>0.126653</steeringAngle>
+      <velocity>3.050672</velocity>
+      <orientation>1.559128</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>0.022476</x>
-      <y>1.576717</y>
-      <steeringAngle>0.164010</steeringAngle>
-      <velocity>2.898121</velocity>
-      <orientation>1.592531</orientation>
+      <x>0.046173</x>
+      <y>1.576163</y>
+      <steeringAngle>0.148032</steeringAngle>
+      <velocity>2.895770</velocity>
+      <orientation>1.574004</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>0.014912</x>
-      <y>1.855248</y>
-      <steeringAngle>0.189359</steeringAngle>
-      <velocity>2.700317</velocity>
-      <orientation>1.610853</orientation>
+      <x>0.043909</x>
+      <y>1.854788</y>
+      <steeringAngle>0.174192</steeringAngle>
+      <velocity>2.697832</velocity>
+      <orientation>1.590629</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>0.002909</x>
-      <y>2.115396</y>
-      <steeringAngle>0.210081</steeringAngle>
-      <velocity>2.545450</velocity>
-      <orientation>1.630388</orientation>
+      <x>0.037290</x>
+      <y>2.115129</y>
+      <steeringAngle>0.195856</steeringAngle>
+      <velocity>2.542962</velocity>
+      <orientation>1.608658</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-0.013104</x>
-      <y>2.357628</y>
-      <steeringAngle>0.224203</steeringAngle>
-      <velocity>2.346149</velocity>
-      <orientation>1.650442</orientation>
+      <x>0.026638</x>
+      <y>2.357656</y>
+      <steeringAngle>0.214275</steeringAngle>
+      <velocity>2.344254</velocity>
+      <orientation>1.627508</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-0.029559</x>
-      <y>2.549941</y>
-      <steeringAngle>0.239801</steeringAngle>
-      <velocity>1.543881</velocity>
-      <orientation>1.668333</orientation>
+      <x>0.014646</x>
+      <y>2.550299</y>
+      <steeringAngle>0.229390</steeringAngle>
+      <velocity>1.542372</velocity>
+      <orientation>1.644583</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-0.041005</x>
-      <y>2.661869</y>
-      <steeringAngle>0.261934</steeringAngle>
-      <velocity>0.735558</velocity>
-      <orientation>1.679821</orientation>
+      <x>0.005880</x>
+      <y>2.662501</y>
+      <steeringAngle>0.250337</steeringAngle>
+      <velocity>0.734715</velocity>
+      <orientation>1.655568</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-0.044597</x>
-      <y>2.694192</y>
-      <steeringAngle>0.306699</steeringAngle>
+      <x>0.003072</x>
+      <y>2.694942</y>
+      <steeringAngle>0.293083</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.683224</orientation>
+      <orientation>1.658814</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-0.044597</x>
-      <y>2.694192</y>
-      <steeringAngle>0.206699</steeringAngle>
+      <x>0.003072</x>
+      <y>2.694942</y>
+      <steeringAngle>0.193083</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.683224</orientation>
+      <orientation>1.658814</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>-0.044597</x>
-      <y>2.694192</y>
-      <steeringAngle>0.106699</steeringAngle>
+      <x>0.003072</x>
+      <y>2.694942</y>
+      <steeringAngle>0.093083</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.683224</orientation>
+      <orientation>1.658814</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>-0.044597</x>
-      <y>2.694192</y>
-      <steeringAngle>0.020946</steeringAngle>
+      <x>0.003072</x>
+      <y>2.694942</y>
+      <steeringAngle>0.015948</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.683224</orientation>
+      <orientation>1.658814</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>-0.044597</x>
-      <y>2.694192</y>
-      <steeringAngle>0.002807</steeringAngle>
+      <x>0.003072</x>
+      <y>2.694942</y>
+      <steeringAngle>0.002144</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.683224</orientation>
+      <orientation>1.658814</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>-0.044597</x>
-      <y>2.694192</y>
-      <steeringAngle>0.000372</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.683224</orientation>
+      <x>0.001753</x>
+      <y>2.709884</y>
+      <steeringAngle>0.002140</steeringAngle>
+      <velocity>0.300000</velocity>
+      <orientation>1.658826</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>-0.046280</x>
-      <y>2.709098</y>
-      <steeringAngle>0.000504</steeringAngle>
-      <velocity>0.300000</velocity>
-      <orientation>1.683227</orientation>
+      <x>-0.002204</x>
+      <y>2.754709</y>
+      <steeringAngle>0.002680</steeringAngle>
+      <velocity>0.600001</velocity>
+      <orientation>1.658868</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>-0.051329</x>
-      <y>2.753814</y>
-      <steeringAngle>0.000951</steeringAngle>
-      <velocity>0.600000</velocity>
-      <orientation>1.683239</orientation>
+      <x>-0.008804</x>
+      <y>2.829418</y>
+      <steeringAngle>0.004141</steeringAngle>
+      <velocity>0.900003</velocity>
+      <orientation>1.658964</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>-0.059746</x>
-      <y>2.828340</y>
-      <steeringAngle>0.002415</steeringAngle>
-      <velocity>0.900001</velocity>
-      <orientation>1.683285</orientation>
+      <x>-0.018051</x>
+      <y>2.933911</y>
+      <steeringAngle>0.007541</steeringAngle>
+      <velocity>1.200010</velocity>
+      <orientation>1.659181</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>-0.071528</x>
-      <y>2.932577</y>
-      <steeringAngle>0.005871</steeringAngle>
-      <velocity>1.200006</velocity>
-      <orientation>1.683435</orientation>
+      <x>-0.029980</x>
+      <y>3.068232</y>
+      <steeringAngle>0.013154</steeringAngle>
+      <velocity>1.500037</velocity>
+      <orientation>1.659651</orientation>
       <time>41</time>
+    </ksState>
+    <ksState>
+      <x>-0.044672</x>
+      <y>3.232426</y>
+      <steeringAngle>0.024258</steeringAngle>
+      <velocity>1.800143</velocity>
+      <orientation>1.660671</orientation>
+      <time>42</time>
+    </ksState>
+    <ksState>
+      <x>-0.062305</x>
+      <y>3.426477</y>
+      <steeringAngle>0.036455</steeringAngle>
+      <velocity>2.100385</velocity>
+      <orientation>1.662662</orientation>
+      <time>43</time>
+    </ksState>
+    <ksState>
+      <x>-0.083163</x>
+      <y>3.649864</y>
+      <steeringAngle>0.057049</steeringAngle>
+      <velocity>2.386030</velocity>
+      <orientation>1.666194</orientation>
+      <time>44</time>
+    </ksState>
+    <ksState>
+      <x>-0.102398</x>
+      <y>3.847830</y>
+      <steeringAngle>0.058828</steeringAngle>
+      <velocity>1.586087</velocity>
+      <orientation>1.670632</orientation>
+      <time>45</time>
+    </ksState>
+    <ksState>
+      <x>-0.119950</x>
+      <y>4.020287</y>
+      <steeringAngle>0.071070</steeringAngle>
+      <velocity>1.886442</velocity>
+      <orientation>1.674775</orientation>
+      <time>46</time>
+    </ksState>
+    <ksState>
+      <x>-0.141473</x>
+      <y>4.222492</y>
+      <steeringAngle>0.082052</steeringAngle>
+      <velocity>2.187199</velocity>
+      <orientation>1.680325</orientation>
+      <time>47</time>
+    </ksState>
+    <ksState>
+      <x>-0.167561</x>
+      <y>4.454174</y>
+      <steeringAngle>0.098500</steeringAngle>
+      <velocity>2.480097</velocity>
+      <orientation>1.687753</orientation>
+      <time>48</time>
+    </ksState>
+    <ksState>
+      <x>-0.198839</x>
+      <y>4.713161</y>
+      <steeringAngle>0.111178</steeringAngle>
+      <velocity>2.743247</velocity>
+      <orientation>1.697465</orientation>
+      <time>49</time>
+    </ksState>
+    <ksState>
+      <x>-0.235987</x>
+      <y>4.996237</y>
+      <steeringAngle>0.128680</steeringAngle>
+      <velocity>2.976076</velocity>
+      <orientation>1.709609</orientation>
+      <time>50</time>
+    </ksState>
+    <ksState>
+      <x>-0.279821</x>
+      <y>5.300141</y>
+      <steeringAngle>0.140922</steeringAngle>
+      <velocity>3.178083</velocity>
+      <orientation>1.724415</orientation>
+      <time>51</time>
+    </ksState>
+    <ksState>
+      <x>-0.331221</x>
+      <y>5.621570</y>
+      <steeringAngle>0.156756</steeringAngle>
+      <velocity>3.349821</velocity>
+      <orientation>1.741784</orientation>
+      <time>52</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>
