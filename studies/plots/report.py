@@ -168,8 +168,9 @@ def closed_loop_section(cl, w):
     if not cl:
         return
     w("\n## Closed loop\n")
-    w("The adaptive speed policy, velocity-frame tracking and (for CommonRoad) lane-following prediction with the reach "
-      "gate are the defaults, the same for every family; the paper-figure scenarios and the gates state the constant policy. "
+    w("The adaptive speed policy, the reference offset around what blocks the reference (`avoid`), velocity-frame "
+      "tracking and (for CommonRoad) lane-following prediction with the reach gate are the defaults, the same for every "
+      "family; the paper-figure scenarios and the gates state the constant policy and the paper's reference. "
       "Outcome per run: completed (goal or end reached, no collision), collided, stopped (neither).\n")
     if "shipped" in cl:
         w("### Shipped scenarios (`results/compare/`)\n")
