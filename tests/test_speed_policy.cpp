@@ -253,8 +253,8 @@ TEST(SpeedPolicy, AdaptiveIsTheDefaultAndConstantHoldsTheTarget) {
   EXPECT_DOUBLE_EQ(r.rows[10].v, 6.0);  // before the obstacle, the target as given
 }
 
-// The paper-figure scenarios state the paper's constant speed and body-axis tracking, and each
-// has an adaptive twin that differs only there.
+// The paper-figure scenarios state the paper's constant speed, body-axis tracking and reference,
+// and each has an adaptive twin that differs only there.
 TEST(SpeedPolicy, PaperScenariosStateConstantAndHaveAdaptiveTwins) {
   for (const char* name :
        {"obstacle_avoidance_6mps", "narrow_gate_10mps", "narrow_gate_15mps", "winding_road_6mps"}) {
@@ -264,7 +264,9 @@ TEST(SpeedPolicy, PaperScenariosStateConstantAndHaveAdaptiveTwins) {
     const Scenario b = load_scenario(dir + name + "_adaptive.json", twin);
     EXPECT_EQ(paper.speed.mode, "constant") << name;
     EXPECT_EQ(paper.controller.path_frame, "heading") << name;
+    EXPECT_EQ(paper.offset.mode, "none") << name;  // the paper's reference, as given
     EXPECT_EQ(twin.speed.mode, "adaptive") << name;
+    EXPECT_EQ(twin.offset.mode, "avoid") << name;
     EXPECT_EQ(twin.controller.path_frame, "velocity") << name;
     EXPECT_EQ(b.name, a.name + "_adaptive");
     EXPECT_EQ(a.world.obstacles.size(), b.world.obstacles.size());
