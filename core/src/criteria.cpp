@@ -19,8 +19,11 @@ double curvature_criterion(double sharpness, double kappa_max, double collision_
 
 double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight) {
   const ReferencePath::Nearest n = ref.nearest({pose.x, pose.y});
-  const double diff = pose.theta - n.heading;
-  const double alpha = std::abs(std::atan2(std::sin(diff), std::cos(diff)));  // [0, π]
+  // The heading difference wrapped to [−π, π] by whole turns: no trigonometry per tentacle.
+  double diff = pose.theta - n.heading;
+  while (diff > std::numbers::pi) diff -= 2.0 * std::numbers::pi;
+  while (diff < -std::numbers::pi) diff += 2.0 * std::numbers::pi;
+  const double alpha = std::abs(diff);  // [0, π]
   return n.distance + heading_weight * alpha;
 }
 

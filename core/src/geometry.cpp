@@ -72,10 +72,12 @@ SegmentHit nearest_on_segments(const std::vector<Vec2>& points, const Vec2& p,
   const std::size_t segments = range.closed ? n : n - 1;
   SegmentHit best{range.first, 0.0, INFINITY, points.front()};
   double best_d = INFINITY;
-  for (std::size_t k = 0; k < range.count; ++k) {
-    const std::size_t i = (range.first + k) % segments;
+  // The segment index wraps by subtraction, not `%`: two integer divisions a segment cost more
+  // than the rest of the test.
+  std::size_t i = range.first % segments;
+  for (std::size_t k = 0; k < range.count; ++k, i = i + 1 == segments ? 0 : i + 1) {
     const Vec2& a = points[i];
-    const Vec2 ab = points[(i + 1) % n] - a;
+    const Vec2 ab = points[i + 1 == n ? 0 : i + 1] - a;
     const double len2 = ab.squaredNorm();
     if (len2 <= 0.0) continue;
     const double u = (p - a).dot(ab) / len2;

@@ -16,7 +16,9 @@ std::size_t ZoneTable::bytes() const {
   return sizeof(*this) + tentacles.capacity() * sizeof(TentacleZone) +
          chunks.capacity() * sizeof(ZoneChunk) + runs.capacity() * sizeof(ZoneRun) +
          offsets.capacity() + union_rows.capacity() * sizeof(UnionRow) +
-         union_masks.capacity() * sizeof(std::uint64_t);
+         union_masks.capacity() * sizeof(std::uint64_t) +
+         groups.capacity() * sizeof(TentacleGroup) + group_chunks.capacity() * sizeof(GroupChunk) +
+         group_words.capacity() * sizeof(GroupWord);
 }
 
 namespace {
@@ -76,12 +78,15 @@ class ZoneBuilder {
 
   ZoneTable finish() {
     union_masks();
+    groups();
     t_.tentacles.shrink_to_fit();
     t_.chunks.shrink_to_fit();
     t_.runs.shrink_to_fit();
     t_.offsets.shrink_to_fit();
     t_.union_rows.shrink_to_fit();
     t_.union_masks.shrink_to_fit();
+    t_.group_chunks.shrink_to_fit();
+    t_.group_words.shrink_to_fit();
     return std::move(t_);
   }
 
@@ -215,6 +220,59 @@ class ZoneBuilder {
     }
   }
 
+  // Each group's chunks: the members' runs of one first sample, merged into row words.
+  void groups() {
+    const auto n = static_cast<std::uint32_t>(t_.tentacles.size());
+    for (std::uint32_t first = 0; first < n; first += kGroupTentacles) {
+      TentacleGroup grp{first, std::min<std::uint32_t>(kGroupTentacles, n - first),
+                        static_cast<std::uint32_t>(t_.group_chunks.size()), 0};
+      std::vector<std::uint32_t> next(grp.count);  // each member's next chunk
+      for (std::uint32_t m = 0; m < grp.count; ++m) next[m] = t_.tentacles[first + m].first_chunk;
+      for (;;) {
+        int sample = -1;  // the lowest first sample the members have left
+        for (std::uint32_t m = 0; m < grp.count; ++m) {
+          const TentacleZone& tz = t_.tentacles[first + m];
+          if (next[m] < tz.first_chunk + tz.chunk_count) {
+            const int f = t_.chunks[next[m]].first_sample;
+            if (sample < 0 || f < sample) sample = f;
+          }
+        }
+        if (sample < 0) break;
+        words_.clear();
+        for (std::uint32_t m = 0; m < grp.count; ++m) {
+          const TentacleZone& tz = t_.tentacles[first + m];
+          if (next[m] >= tz.first_chunk + tz.chunk_count) continue;
+          const ZoneChunk& ch = t_.chunks[next[m]];
+          if (ch.first_sample != sample) continue;
+          for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
+            const ZoneRun& run = t_.runs[r];
+            const std::uint64_t bits =
+                run.len == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << run.len) - 1);
+            words_.push_back({bits << run.bit, run.row, run.word});
+          }
+          ++next[m];
+        }
+        std::sort(words_.begin(), words_.end(), [](const GroupWord& a, const GroupWord& b) {
+          return a.row != b.row ? a.row < b.row : a.word < b.word;
+        });
+        GroupChunk gc{static_cast<std::uint32_t>(t_.group_words.size()), 0,
+                      static_cast<std::uint16_t>(sample)};
+        for (const GroupWord& w : words_) {
+          if (gc.word_count > 0 && t_.group_words.back().row == w.row &&
+              t_.group_words.back().word == w.word) {
+            t_.group_words.back().mask |= w.mask;
+            continue;
+          }
+          t_.group_words.push_back(w);
+          ++gc.word_count;
+        }
+        t_.group_chunks.push_back(gc);
+        ++grp.chunk_count;
+      }
+      t_.groups.push_back(grp);
+    }
+  }
+
   const GridSpec& g_;
   const int wpr_;  // 64-bit words per row
   const double dc2_;
@@ -225,6 +283,7 @@ class ZoneBuilder {
   std::vector<std::uint8_t> split_;
   std::vector<int> touched_;
   std::vector<std::uint32_t> stamp_;  // per cell, only for split rows (allocated on first need)
+  std::vector<GroupWord> words_;      // of the group chunk being merged
   std::uint32_t id_{0};
 };
 
@@ -266,30 +325,119 @@ Classification finish(const TableView& v, const Fan& fan, std::size_t i, const T
   return c;
 }
 
-// The first sample of tentacle tz whose zone holds a blocked cell, or −1: chunk by chunk, and in
-// the first chunk with a hit, the smallest offset among its hit cells.
-long scan_tentacle(const TableView& v, const TentacleZone& tz, const BitGrid& grid) {
+// The blocked cells of a run, bit 0 its first cell.
+inline std::uint64_t hit_bits(const TableView& v, const BitGrid& grid, const ZoneRun& run) {
+  const std::uint64_t w =
+      grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row +
+                 run.word];
+  return (w >> run.bit) & run_mask(run);
+}
+
+// The smallest offset among the blocked cells of one chunk, or kChunkSamples when none is.
+int chunk_hit(const TableView& v, const ZoneChunk& ch, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
-  for (std::uint32_t ci = tz.first_chunk; ci < tz.first_chunk + tz.chunk_count; ++ci) {
-    const ZoneChunk& ch = t.chunks[ci];
-    int best = kChunkSamples;
-    std::uint32_t cell = ch.first_cell;
-    for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
-      const ZoneRun& run = t.runs[r];
-      const std::uint64_t w =
-          grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row +
-                     run.word];
-      std::uint64_t bits = (w >> run.bit) & run_mask(run);
-      while (bits) {
-        const int b = __builtin_ctzll(bits);
-        best = std::min(best, static_cast<int>(t.offset(cell + static_cast<std::uint32_t>(b))));
-        bits &= bits - 1;
-      }
-      cell += run.len;
+  int best = kChunkSamples;
+  std::uint32_t cell = ch.first_cell;
+  for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
+    const ZoneRun& run = t.runs[r];
+    std::uint64_t bits = hit_bits(v, grid, run);
+    while (bits) {
+      const int b = __builtin_ctzll(bits);
+      best = std::min(best, static_cast<int>(t.offset(cell + static_cast<std::uint32_t>(b))));
+      bits &= bits - 1;
     }
-    if (best < kChunkSamples) return ch.first_sample + best;
+    cell += run.len;
   }
-  return -1;
+  return best;
+}
+
+// chunk_hit with AVX-512 VBMI: each run's hit bits select its cells' offsets, unpacked from
+// nibbles to bytes in one permute, into a running per-lane minimum; one reduction a chunk.
+struct NibbleLanes {                     // lane i of a run starting at an even (0) or odd (1) cell
+  alignas(64) std::uint8_t byte[2][64];  // which byte holds its nibble
+  std::uint64_t high[2];                 // lanes whose nibble is the byte's high one
+  NibbleLanes() : high{0xAAAAAAAAAAAAAAAAull, 0x5555555555555555ull} {
+    for (int i = 0; i < 64; ++i) {
+      byte[0][i] = static_cast<std::uint8_t>(i >> 1);
+      byte[1][i] = static_cast<std::uint8_t>((i + 1) >> 1);
+    }
+  }
+};
+
+__attribute__((target("avx512f,avx512bw,avx512vbmi"))) int chunk_hit_vbmi(const TableView& v,
+                                                                          const ZoneChunk& ch,
+                                                                          const BitGrid& grid) {
+  static const NibbleLanes lanes;
+  const ZoneTable& t = *v.table;
+  const __m512i low4 = _mm512_set1_epi8(15);
+  __m512i best = _mm512_set1_epi8(kChunkSamples);
+  std::uint32_t cell = ch.first_cell;
+  for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
+    const ZoneRun& run = t.runs[r];
+    const std::uint64_t bits = hit_bits(v, grid, run);
+    if (bits) {
+      const unsigned odd = cell & 1u, bytes = (odd + run.len + 1) / 2;  // at most 33
+      const __m512i raw =
+          _mm512_maskz_loadu_epi8((std::uint64_t(1) << bytes) - 1, &t.offsets[cell >> 1]);
+      const __m512i spread = _mm512_permutexvar_epi8(
+          _mm512_load_si512(reinterpret_cast<const __m512i*>(lanes.byte[odd])), raw);
+      const __m512i nibble =
+          _mm512_mask_blend_epi8(lanes.high[odd], _mm512_and_si512(spread, low4),
+                                 _mm512_and_si512(_mm512_srli_epi16(spread, 4), low4));
+      best = _mm512_mask_min_epu8(best, bits, best, nibble);
+    }
+    cell += run.len;
+  }
+  // The least of 64 bytes: pairs into 16-bit lanes, those into 32-bit lanes, then 16 lanes.
+  __m512i m = _mm512_min_epu8(best, _mm512_srli_epi16(best, 8));
+  m = _mm512_and_si512(m, _mm512_set1_epi16(0xFF));
+  m = _mm512_min_epu16(m, _mm512_srli_epi32(m, 16));
+  m = _mm512_and_si512(m, _mm512_set1_epi32(0xFFFF));
+  return static_cast<int>(_mm512_reduce_min_epu32(m));
+}
+
+using ChunkKernel = int (*)(const TableView&, const ZoneChunk&, const BitGrid&);
+
+// Whether a group chunk's merged words hold a blocked cell.
+bool group_chunk_hit(const TableView& v, const GroupChunk& gc, const BitGrid& grid) {
+  const GroupWord* w = &v.table->group_words[gc.first_word];
+  std::uint64_t acc = 0;
+  for (std::uint32_t k = 0; k < gc.word_count; ++k)
+    acc |= grid.words[static_cast<std::size_t>(grid_row(v, grid, w[k].row)) * grid.words_per_row +
+                      w[k].word] &
+           w[k].mask;
+  return acc != 0;
+}
+
+// The first sample of each member of group g whose zone holds a blocked cell, or −1 (in `hit`,
+// by stored index): chunk by chunk, a member's chunk read only where the group's chunk has a hit,
+// and in its first chunk with a hit, the smallest offset among its hit cells.
+void scan_group(const TableView& v, const TentacleGroup& g, const BitGrid& grid, ChunkKernel scan,
+                long* hit) {
+  const ZoneTable& t = *v.table;
+  std::uint32_t next[kGroupTentacles], end[kGroupTentacles];
+  std::uint32_t alive = 0;
+  for (std::uint32_t m = 0; m < g.count; ++m) {
+    const TentacleZone& tz = t.tentacles[g.first_tentacle + m];
+    next[m] = tz.first_chunk;
+    end[m] = tz.first_chunk + tz.chunk_count;
+    hit[m] = -1;
+    alive |= 1u << m;
+  }
+  for (std::uint32_t gi = g.first_chunk; gi < g.first_chunk + g.chunk_count && alive; ++gi) {
+    const GroupChunk& gc = t.group_chunks[gi];
+    const bool any = group_chunk_hit(v, gc, grid);
+    for (std::uint32_t m = 0; m < g.count; ++m) {
+      if (next[m] >= end[m] || t.chunks[next[m]].first_sample != gc.first_sample) continue;
+      const ZoneChunk& ch = t.chunks[next[m]++];
+      if (!any || !(alive >> m & 1u)) continue;
+      const int best = scan(v, ch, grid);
+      if (best < kChunkSamples) {
+        hit[m] = ch.first_sample + best;
+        alive &= ~(1u << m);
+      }
+    }
+  }
 }
 
 // The grid words a union row covers (mirrored rows read from the other side).
@@ -350,14 +498,20 @@ using UnionKernel = bool (*)(const TableView&, const BitGrid&);
 
 struct Kernel {
   UnionKernel fn;
+  ChunkKernel chunk;  // the hit chunk's first offset: VBMI with AVX-512 where the CPU has it
   const char* name;
 };
 
+Kernel avx512_kernel() {
+  const bool vbmi = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi");
+  return {union_hits_avx512, vbmi ? chunk_hit_vbmi : chunk_hit, "avx512"};
+}
+
 Kernel detect_kernel() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return {union_hits_avx512, "avx512"};
-  if (__builtin_cpu_supports("avx2")) return {union_hits_avx2, "avx2"};
-  return {union_hits_portable, "portable"};
+  if (__builtin_cpu_supports("avx512f")) return avx512_kernel();
+  if (__builtin_cpu_supports("avx2")) return {union_hits_avx2, chunk_hit, "avx2"};
+  return {union_hits_portable, chunk_hit, "portable"};
 }
 
 Kernel& active_kernel() {
@@ -376,11 +530,11 @@ void force_simd_kernel(const char* name) {
   if (n == "auto")
     active_kernel() = detect_kernel();
   else if (n == "avx512" && __builtin_cpu_supports("avx512f"))
-    active_kernel() = {union_hits_avx512, "avx512"};
+    active_kernel() = avx512_kernel();
   else if (n == "avx2" && __builtin_cpu_supports("avx2"))
-    active_kernel() = {union_hits_avx2, "avx2"};
+    active_kernel() = {union_hits_avx2, chunk_hit, "avx2"};
   else if (n == "portable")
-    active_kernel() = {union_hits_portable, "portable"};
+    active_kernel() = {union_hits_portable, chunk_hit, "portable"};
   else
     throw InputError("simd kernel = '" + n +
                      "' is not available on this CPU (avx512, avx2, portable, auto)");
@@ -418,18 +572,29 @@ std::vector<Classification> classify_table_fast(const TableView& v, const Fan& f
   const ZoneTable& t = *v.table;
   const std::size_t n = t.tentacles.size();
   std::vector<Classification> out(n);
-  if (!active_kernel().fn(v, grid)) {
+  const Kernel& kernel = active_kernel();
+  if (!kernel.fn(v, grid)) {
     for (std::size_t i = 0; i < n; ++i)
       out[i] = finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1);
     return out;
   }
-  const int n_int = static_cast<int>(n);
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
-  for (int i = 0; i < n_int; ++i) {
-    const auto iu = static_cast<std::size_t>(i);
-    const TentacleZone& tz = t.tentacles[v.mirrored ? n - 1 - iu : iu];
-    out[iu] = finish(v, fan, iu, tz, scan_tentacle(v, tz, grid));
+  auto scan = [&](std::size_t gi) {
+    const TentacleGroup& g = t.groups[gi];
+    long hit[kGroupTentacles];
+    scan_group(v, g, grid, kernel.chunk, hit);
+    for (std::uint32_t m = 0; m < g.count; ++m) {
+      const std::size_t stored = g.first_tentacle + m;
+      const std::size_t i = v.mirrored ? n - 1 - stored : stored;
+      out[i] = finish(v, fan, i, t.tentacles[stored], hit[m]);
+    }
+  };
+  const int groups = static_cast<int>(t.groups.size());
+  if (threads <= 1) {  // no OpenMP region: entering one costs more than a small fan's scan
+    for (int gi = 0; gi < groups; ++gi) scan(static_cast<std::size_t>(gi));
+    return out;
   }
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int gi = 0; gi < groups; ++gi) scan(static_cast<std::size_t>(gi));
   return out;
 }
 

@@ -49,6 +49,30 @@ struct UnionRow {
   std::uint32_t mask_index;
 };
 
+// Adjacent tentacles' zones merged chunk by chunk, kGroupTentacles a group: one pass over a
+// group's chunk clears that chunk for all of its tentacles, which in a cluttered grid is most
+// chunks. The merge is a superset of each member's chunk, so a member's own runs are read only
+// where the group's chunk holds a blocked cell, and the first hit found is the same.
+inline constexpr int kGroupTentacles = 4;
+
+struct __attribute__((packed)) GroupWord {  // the union of a row word's runs in one group chunk
+  std::uint64_t mask;
+  std::uint16_t row;
+  std::uint8_t word;
+};
+static_assert(sizeof(GroupWord) == 11);
+
+struct GroupChunk {
+  std::uint32_t first_word;  // index into ZoneTable::group_words
+  std::uint16_t word_count;
+  std::uint16_t first_sample;  // the members' chunks with this first sample
+};
+
+struct TentacleGroup {
+  std::uint32_t first_tentacle, count;  // stored tentacle indices
+  std::uint32_t first_chunk, chunk_count;
+};
+
 struct ZoneTable {
   double step{0.25};  // sample spacing [m]
   double dc{0.0};     // [m]
@@ -58,6 +82,9 @@ struct ZoneTable {
   std::vector<std::uint8_t> offsets;  // two 4-bit offsets a byte, cell k in byte k/2
   std::vector<UnionRow> union_rows;
   std::vector<std::uint64_t> union_masks;
+  std::vector<TentacleGroup> groups;
+  std::vector<GroupChunk> group_chunks;
+  std::vector<GroupWord> group_words;
   CellBox reach;  // the bounding box of every zone cell: all a check reads of the grid
 
   std::size_t bytes() const;
@@ -86,9 +113,10 @@ struct TableView {
 std::vector<Classification> classify_table_scalar(const TableView& view, const Fan& fan,
                                                   const BitGrid& grid);
 
-// Word-mask checks: the union pass (AVX-512, AVX2 or portable, chosen at run time), then
-// per-tentacle run scans with an exact rescan of the hit chunk; OpenMP across tentacles when
-// `threads` > 1 and the union pass found something. The `fast` engine.
+// Word-mask checks: the union pass (AVX-512, AVX2 or portable, chosen at run time), then group
+// by group, chunk by chunk, the group's merged words, and only under a hit the members' own runs
+// with their exact offsets; OpenMP across groups when `threads` > 1 and the union pass found
+// something. The `fast` engine.
 std::vector<Classification> classify_table_fast(const TableView& view, const Fan& fan,
                                                 const BitGrid& grid, int threads);
 
