@@ -53,7 +53,7 @@ struct UnionRow {
 // group's chunk clears that chunk for all of its tentacles, which in a cluttered grid is most
 // chunks. The merge is a superset of each member's chunk, so a member's own runs are read only
 // where the group's chunk holds a blocked cell, and the first hit found is the same.
-inline constexpr int kGroupTentacles = 4;
+inline constexpr int kGroupTentacles = 8;
 
 struct __attribute__((packed)) GroupWord {  // the union of a row word's runs in one group chunk
   std::uint64_t mask;
