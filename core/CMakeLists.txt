@@ -15,6 +15,7 @@ add_library(tentacles_core
   src/select.cpp
   src/planner.cpp
   src/zone_table.cpp
+  src/zone_scan.cpp
   src/fan_tables.cpp
   src/vehicle.cpp
   src/tracking.cpp

@@ -22,8 +22,9 @@ if(TENTACLES_MPI)
   target_compile_definitions(tentacles_studies PUBLIC TENTACLES_HAVE_MPI)
 endif()
 
-add_executable(tentacles
-  main.cpp
+# The subcommands, a library the executable and the Python module share.
+add_library(tentacles_cli STATIC
+  command_line.cpp
   options.cpp
   cmd_fan.cpp
   cmd_plan.cpp
@@ -34,5 +35,8 @@ add_executable(tentacles
   cmd_sweep.cpp
   cmd_study.cpp
 )
-target_link_libraries(tentacles PRIVATE tentacles_studies CLI11::CLI11 tentacles_warnings)
-target_compile_definitions(tentacles PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tentacles_cli PUBLIC tentacles_studies CLI11::CLI11 PRIVATE tentacles_warnings)
+target_compile_definitions(tentacles_cli PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(tentacles main.cpp)
+target_link_libraries(tentacles PRIVATE tentacles_cli tentacles_warnings)

@@ -3,21 +3,17 @@
 #include <iostream>
 #include <vector>
 
-#include "commands.hpp"
+#include "command_line.hpp"
 #include "mpi_runs.hpp"
 #include "tentacles/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace tentacles;
-  CLI::App app{"tentacles: the clothoid-tentacle local planner and its benchmark harness"};
-  app.require_subcommand(1);
-  const std::vector<cli::Subcommand> commands = {
-      cli::add_fan(app),     cli::add_plan(app), cli::add_simulate(app), cli::add_generate(app),
-      cli::add_compare(app), cli::add_tune(app), cli::add_sweep(app),    cli::add_study(app)};
+  cli::CommandLine cl;
   try {
-    app.parse(argc, argv);
+    cl.app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
+    const int code = cl.app.exit(e);
     return code == 0 ? 0 : 2;
   }
   // Under --mpi every rank runs the command; rank 0 alone prints and writes.
@@ -33,8 +29,7 @@ int main(int argc, char** argv) {
   try {
     MpiSession session(&argc, &argv);
     try {
-      for (const auto& c : commands)
-        if (c.app->parsed()) code = c.run();
+      code = cl.run();
     } catch (const InputError& e) {
       if (studies::mpi::is_root()) std::cerr << "tentacles: error: " << e.what() << "\n";
       code = 2;

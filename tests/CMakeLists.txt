@@ -40,6 +40,12 @@ add_test(NAME independent_plan_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 # Same inputs and seed, byte-identical results (timing aside), across runs and 1 or 2 threads.
 add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/determinism.py
                                   $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+# The Python module against the command line it mirrors (importable from the build tree).
+if(TENTACLES_PYTHON)
+  add_test(NAME python_api COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_api.py
+                                   $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+  set_tests_properties(python_api PROPERTIES ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tentacles_python>")
+endif()
 # The committed results/ describe themselves (provenance in or beside every file).
 add_test(NAME results_provenance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results_provenance.py
                                          ${PROJECT_SOURCE_DIR}/results)

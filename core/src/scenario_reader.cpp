@@ -260,6 +260,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source, SimC
 void read_params_file(const std::string& path, ScenarioLoad& load) {
   const std::string text = read_file(path, std::size_t(1) << 24);
   if (text.empty()) throw InputError(path + ": empty file");
+  read_params_text(text, path, load);
+}
+
+void read_params_text(const std::string& text, const std::string& path, ScenarioLoad& load) {
   json j = parse_json_strict(text, path);
   std::set<std::string> keys = config_sections();
   keys.insert("provenance");  // how the file was made (tune's best_params.json), not applied
@@ -285,15 +289,18 @@ Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
     if (text.empty()) throw InputError(path.string() + ": empty file");
     s = parse_scenario(text, path.string(), config, path.parent_path(), load.data_root);
   }
-  if (!load.params.is_null()) {
-    apply_sections(load.params, "", load.params_file, config);
-    try {
-      validate(config);
-    } catch (const InputError& e) {
-      throw InputError(load.params_file + " on " + path.string() + ": " + e.what());
-    }
-  }
+  apply_params(load, path.string(), config);
   return s;
+}
+
+void apply_params(const ScenarioLoad& load, const std::string& scenario, SimConfig& config) {
+  if (load.params.is_null()) return;
+  apply_sections(load.params, "", load.params_file, config);
+  try {
+    validate(config);
+  } catch (const InputError& e) {
+    throw InputError(load.params_file + " on " + scenario + ": " + e.what());
+  }
 }
 
 }  // namespace tentacles

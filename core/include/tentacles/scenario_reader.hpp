@@ -25,6 +25,10 @@ struct ScenarioLoad {
 // Reads a params file (a JSON object of override sections; unknown keys and values that break a
 // field's rule are errors naming the file and the JSON pointer) into `load`.
 void read_params_file(const std::string& path, ScenarioLoad& load);
+// The same from a params file's text; `source` names it in errors (the Python module's dicts).
+void read_params_text(const std::string& text, const std::string& source, ScenarioLoad& load);
+// Applies load's params on top of `config`, as load_scenario does for the scenario named.
+void apply_params(const ScenarioLoad& load, const std::string& scenario, SimConfig& config);
 
 // Reads a scenario (.json, or CommonRoad .xml); its override sections (config_json.hpp)
 // override `config` by field name, then the params file's. Relative paths resolve against the

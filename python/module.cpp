@@ -1,0 +1,457 @@
+// The `tentacles` Python module: fans, grids, planning cycles and closed-loop runs over the same
+// core library the command line uses (no logic of its own beyond converting arguments), and
+// compare() / tune() through the command line's own subcommands, which write the same files.
+// Bad input raises ValueError with the command line's message.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <variant>
+
+#include "command_line.hpp"
+#include "run_output.hpp"
+#include "tentacles/config_json.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/fan_tables.hpp"
+#include "tentacles/json_io.hpp"
+#include "tentacles/lidar.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/ros_map.hpp"
+#include "tentacles/run.hpp"
+#include "tentacles/scenario_reader.hpp"
+
+namespace py = pybind11;
+using namespace tentacles;
+
+namespace {
+
+// Python objects to and from JSON through the json module: doubles round-trip exactly.
+nlohmann::json to_json(const py::handle& obj) {
+  const std::string text = py::str(py::module_::import("json").attr("dumps")(obj));
+  return nlohmann::json::parse(text);
+}
+py::object from_json(const nlohmann::json& j) {
+  return py::module_::import("json").attr("loads")(j.dump());
+}
+
+// Override sections (fan, planner, bins, ...) on top of the defaults, checked as a params file
+// is: unknown keys and bad values raise with the section and field named.
+SimConfig config_from(const py::object& params, const std::string& where) {
+  SimConfig c;
+  if (!params.is_none()) apply_sections(to_json(params), "", where, c);
+  return c;
+}
+
+// Keyword arguments set fields by name, as the command line's flags do; the values are checked
+// where the command line checks them (make_fan: "fan wheelbase = -1 must be > 0").
+template <class T>
+void set_fields(const FieldTable<T>& table, const py::kwargs& kw, T& t) {
+  for (const auto& [key, value] : kw) {
+    const std::string name = py::str(key);
+    const auto f = std::find_if(table.fields.begin(), table.fields.end(),
+                                [&](const Field<T>& x) { return name == x.name; });
+    if (f == table.fields.end())
+      throw InputError(std::string(table.section) + ": unknown parameter '" + name + "'");
+    try {
+      std::visit(
+          [&](auto* member) {
+            *member = value.template cast<std::remove_pointer_t<decltype(member)>>();
+          },
+          f->in(t));
+    } catch (const py::cast_error&) {
+      throw InputError(std::string(table.section) + " " + name + " = " +
+                       std::string(py::repr(value)) + " has the wrong type");
+    }
+  }
+}
+
+FanParams fan_params(const py::kwargs& kw) {
+  FanParams p;
+  set_fields(fan_fields(), kw, p);
+  return p;
+}
+
+ReferencePath reference_from(const py::object& ref) {
+  if (ref.is_none()) return ReferencePath::x_axis();
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(ref);
+  if (!a || a.ndim() != 2 || a.shape(1) != 2)
+    throw InputError("reference: must be an (n, 2) array of x, y [m]");
+  ReferencePath p;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) p.points.push_back({a.at(i, 0), a.at(i, 1)});
+  validate(p, "reference");
+  return p;
+}
+
+py::array_t<double> tentacle_points(const Tentacle& t, double step) {
+  require_positive("step", step);
+  if (t.length / step > 1e6) fail_value("step", step, "gives more than 1e6 points a tentacle");
+  const SampledPath sp = sample(t.path, step);
+  py::array_t<double> out({static_cast<py::ssize_t>(sp.size()), py::ssize_t{5}});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < sp.size(); ++k) {
+    const auto i = static_cast<py::ssize_t>(k);
+    w(i, 0) = sp.s[k];
+    w(i, 1) = sp.x[k];
+    w(i, 2) = sp.y[k];
+    w(i, 3) = sp.theta[k];
+    w(i, 4) = sp.kappa[k];
+  }
+  return out;
+}
+
+OccupancyGrid grid_from_numpy(const py::array& array, double resolution,
+                              std::pair<double, double> origin) {
+  const auto a = py::array_t<std::uint8_t, py::array::c_style>::ensure(array);
+  if (!a || a.ndim() != 2) throw InputError("Grid.from_numpy: needs a 2-D (ny, nx) uint8 array");
+  require_positive("resolution", resolution);
+  require_finite("origin x", origin.first);
+  require_finite("origin y", origin.second);
+  GridSpec spec;
+  spec.ny = static_cast<int>(a.shape(0));
+  spec.nx = static_cast<int>(a.shape(1));
+  spec.resolution = resolution;
+  spec.origin_x = origin.first;
+  spec.origin_y = origin.second;
+  validate(spec);
+  OccupancyGrid g(spec, Cell::free);
+  const auto r = a.unchecked<2>();
+  for (int iy = 0; iy < spec.ny; ++iy)
+    for (int ix = 0; ix < spec.nx; ++ix) {
+      const std::uint8_t v = r(iy, ix);
+      if (v > 2)
+        throw InputError("Grid.from_numpy: cell [" + std::to_string(iy) + ", " +
+                         std::to_string(ix) + "] = " + std::to_string(v) +
+                         " is not 0 (free), 1 (occupied) or 2 (unknown)");
+      g.at(ix, iy) = static_cast<Cell>(v);
+    }
+  return g;
+}
+
+py::array_t<std::uint8_t> grid_to_numpy(const OccupancyGrid& g) {
+  py::array_t<std::uint8_t> out(
+      {static_cast<py::ssize_t>(g.spec.ny), static_cast<py::ssize_t>(g.spec.nx)});
+  auto w = out.mutable_unchecked<2>();
+  for (int iy = 0; iy < g.spec.ny; ++iy)
+    for (int ix = 0; ix < g.spec.nx; ++ix) w(iy, ix) = static_cast<std::uint8_t>(g.at(ix, iy));
+  return out;
+}
+
+// A grid as the planner reads it: the cells and their packed bits.
+struct Grid {
+  OccupancyGrid cells;
+  BitGrid bits;
+  explicit Grid(OccupancyGrid g) : cells(std::move(g)), bits(pack(cells)) {}
+};
+
+// What plan() returns: the decision and the fan it was made on.
+struct PlanResult {
+  Decision decision;
+  Fan fan;
+};
+
+template <class F>
+py::array_t<double> per_tentacle(const Decision& d, F&& f) {
+  py::array_t<double> out(static_cast<py::ssize_t>(d.records.size()));
+  auto w = out.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < d.records.size(); ++i)
+    w(static_cast<py::ssize_t>(i)) = f(d.records[i]);
+  return out;
+}
+
+// A reusable planner: one zone-table set per grid geometry, shared by every call (the tables are
+// thread-safe; each call plans on its own Planner over them, so calls may run in parallel).
+class PyPlanner {
+ public:
+  PyPlanner(const std::string& family, const std::string& engine, const std::string& off_bin,
+            int threads, const py::object& params)
+      : config_(config_from(params, "Planner params")) {
+    config_.family = parse_family(family);
+    config_.engine.engine = parse_engine(engine);
+    config_.engine.off_bin = parse_off_bin(off_bin);
+    config_.engine.threads = threads;
+    validate(config_.fan);
+    validate(config_.planner);
+  }
+
+  PlanResult plan(const Grid& grid, double speed, double steer, const ReferencePath& ref) {
+    std::shared_ptr<FanTables> tables = tables_for(grid.cells.spec);
+    Planner p(config_.family, config_.fan, config_.planner, grid.cells.spec, config_.engine,
+              tables);
+    PlanResult r{p.plan(grid.bits, speed, steer, ref), Fan{}};
+    r.fan = p.fan();
+    return r;
+  }
+
+ private:
+  std::shared_ptr<FanTables> tables_for(const GridSpec& spec) {
+    if (config_.engine.engine == Engine::reference) return nullptr;
+    const std::string key = FanTables::key(config_.family, config_.fan, config_.planner.sample_step,
+                                           spec, config_.engine.bins);
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& t = tables_[key];
+    if (!t)
+      t = std::make_shared<FanTables>(config_.family, config_.fan, config_.planner.sample_step,
+                                      spec, config_.engine.bins);
+    return t;
+  }
+
+  SimConfig config_;
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<FanTables>> tables_;
+};
+
+py::object trajectory_array(const RunResult& r) {
+  const char* names[] = {"t", "x", "y", "psi", "v", "yaw_rate", "beta", "steer", "e"};
+  py::list columns;
+  for (int k = 0; k < 9; ++k) {
+    py::array_t<double> col(static_cast<py::ssize_t>(r.rows.size()));
+    auto w = col.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < r.rows.size(); ++i) {
+      const TrajectoryRow& row = r.rows[i];
+      const double v[] = {row.t,        row.x,    row.y,     row.psi, row.v,
+                          row.yaw_rate, row.beta, row.steer, row.e};
+      w(static_cast<py::ssize_t>(i)) = v[k];
+    }
+    columns.append(col);
+  }
+  py::array_t<int> selected(static_cast<py::ssize_t>(r.rows.size()));
+  py::array_t<bool> fallback(static_cast<py::ssize_t>(r.rows.size()));
+  py::array_t<double> v_cmd(static_cast<py::ssize_t>(r.rows.size()));
+  py::list reason;
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    const auto k = static_cast<py::ssize_t>(i);
+    selected.mutable_at(k) = r.rows[i].selected;
+    fallback.mutable_at(k) = r.rows[i].fallback;
+    v_cmd.mutable_at(k) = r.rows[i].v_cmd;
+    reason.append(to_string(r.rows[i].reason));
+  }
+  columns.append(selected);
+  columns.append(fallback);
+  columns.append(v_cmd);
+  columns.append(py::module_::import("numpy").attr("array")(reason, "U8"));
+  py::list all_names;
+  for (const char* n : names) all_names.append(n);
+  for (const char* n : {"selected", "fallback", "v_cmd", "speed_reason"}) all_names.append(n);
+  return py::module_::import("numpy").attr("rec").attr("fromarrays")(columns,
+                                                                     py::arg("names") = all_names);
+}
+
+py::tuple simulate_run(const py::object& scenario, const std::string& family,
+                       const py::object& params, const std::string& engine,
+                       const std::string& off_bin, const std::string& data_root) {
+  SimConfig cfg;
+  cfg.family = parse_family(family);
+  cfg.engine.engine = parse_engine(engine);
+  cfg.engine.off_bin = parse_off_bin(off_bin);
+  ScenarioLoad load(data_root);
+  if (!params.is_none()) read_params_text(to_json(params).dump(), "params", load);
+  Scenario sc;
+  if (py::isinstance<py::dict>(scenario)) {
+    sc = parse_scenario(to_json(scenario).dump(), "scenario", cfg, std::filesystem::current_path(),
+                        data_root);
+    apply_params(load, "scenario", cfg);
+  } else {
+    sc = load_scenario(py::str(scenario).cast<std::string>(), cfg, load);
+  }
+  RunResult r;
+  {
+    py::gil_scoped_release release;
+    r = run_scenario(sc, cfg);
+  }
+  return py::make_tuple(from_json(studies::run_json(sc, cfg, r)), trajectory_array(r));
+}
+
+// compare() and tune(): keyword arguments become the subcommand's options (a_b=... → --a-b ...;
+// True → the flag; lists joined by commas).
+int run_subcommand(const std::string& name, const py::kwargs& kw) {
+  std::vector<std::string> args{name};
+  for (const auto& [k, v] : kw) {
+    std::string flag = "--" + py::str(k).cast<std::string>();
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    if (py::isinstance<py::bool_>(v)) {
+      if (v.cast<bool>()) args.push_back(flag);
+      continue;
+    }
+    args.push_back(flag);
+    if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+      std::string joined;
+      for (const auto& e : v)
+        joined += (joined.empty() ? "" : ",") + py::str(e).cast<std::string>();
+      args.push_back(joined);
+    } else {
+      args.push_back(py::str(v).cast<std::string>());
+    }
+  }
+  py::gil_scoped_release release;
+  return cli::run_command(args);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(tentacles, m) {
+  m.doc() = "The clothoid-tentacle local planner (Chebly et al., IEEE IV 2015) and its harness";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<Tentacle>(m, "Tentacle")
+      .def_readonly("index", &Tentacle::index)
+      .def_readonly("kappa0", &Tentacle::kappa0)
+      .def_readonly("sharpness", &Tentacle::sharpness)
+      .def_readonly("length", &Tentacle::length)
+      .def("points", &tentacle_points, py::arg("step") = 0.25,
+           "(n, 5) array of s, x, y, theta, kappa every `step` m, the last point at the end");
+
+  py::class_<Fan>(m, "Fan")
+      .def_property_readonly("family", [](const Fan& f) { return to_string(f.family); })
+      .def_readonly("speed", &Fan::speed)
+      .def_readonly("steer", &Fan::steer)
+      .def_readonly("length", &Fan::length)
+      .def_readonly("collision_distance", &Fan::collision_distance)
+      .def_readonly("kappa0", &Fan::kappa0)
+      .def_readonly("kappa_max", &Fan::kappa_max)
+      .def_readonly("kappa_limit", &Fan::kappa_limit)
+      .def_readonly("dc", &Fan::dc)
+      .def_readonly("tentacles", &Fan::tentacles);
+
+  m.def(
+      "fan",
+      [](double speed, double steer, const std::string& family, const py::kwargs& kw) {
+        return make_fan(parse_family(family), fan_params(kw), speed, steer);
+      },
+      py::arg("speed"), py::arg("steer") = 0.0, py::arg("family") = "clothoid",
+      "The fan at speed [m/s] and steering angle [rad]; keyword arguments are FanParams fields");
+
+  py::class_<Grid>(m, "Grid")
+      .def_static(
+          "from_numpy",
+          [](const py::array& a, double resolution, std::pair<double, double> origin) {
+            return Grid(grid_from_numpy(a, resolution, origin));
+          },
+          py::arg("array"), py::arg("resolution"), py::arg("origin"),
+          "(ny, nx) uint8: 0 free, 1 occupied, 2 unknown; origin: the lower-left corner [m]")
+      .def_static(
+          "from_ros_map", [](const std::string& yaml) { return Grid(load_ros_map(yaml)); },
+          py::arg("yaml"))
+      .def_static(
+          "from_point_cloud",
+          [](const std::string& path, const std::string& format, int grid_size, double resolution) {
+            const CloudFormat f = parse_cloud_format(format);
+            if (grid_size < 1 || grid_size > 8192)
+              fail_value("grid_size", grid_size, "must be in [1, 8192]");
+            require_positive("resolution", resolution);
+            return Grid(cloud_to_grid(read_point_cloud(path, f),
+                                      GridSpec::ego_centred(grid_size, grid_size, resolution),
+                                      default_cloud_params(f)));
+          },
+          py::arg("path"), py::arg("format") = "kitti", py::arg("grid_size") = 800,
+          py::arg("resolution") = 0.25)
+      .def("to_numpy", [](const Grid& g) { return grid_to_numpy(g.cells); })
+      .def("save_ros_map",
+           [](const Grid& g, const std::string& yaml) { write_ros_map(g.cells, yaml); })
+      .def_property_readonly("resolution", [](const Grid& g) { return g.cells.spec.resolution; })
+      .def_property_readonly("origin", [](const Grid& g) {
+        return std::make_pair(g.cells.spec.origin_x, g.cells.spec.origin_y);
+      });
+
+  py::class_<PlanResult>(m, "Decision")
+      .def_property_readonly("selected", [](const PlanResult& r) { return r.decision.selected; })
+      .def_property_readonly("fallback", [](const PlanResult& r) { return r.decision.fallback; })
+      .def_property_readonly("deceleration",
+                             [](const PlanResult& r) { return r.decision.deceleration; })
+      .def_readonly("fan", &PlanResult::fan)
+      .def_property_readonly(
+          "navigable",
+          [](const PlanResult& r) {
+            py::array_t<bool> out(static_cast<py::ssize_t>(r.decision.records.size()));
+            for (std::size_t i = 0; i < r.decision.records.size(); ++i)
+              out.mutable_at(static_cast<py::ssize_t>(i)) = r.decision.records[i].navigable;
+            return out;
+          })
+      .def_property_readonly(
+          "obstacle_distance",
+          [](const PlanResult& r) {
+            return per_tentacle(r.decision, [](const TentacleRecord& t) {
+              return t.obstacle_distance.value_or(NAN);
+            });
+          },
+          "[m] per tentacle, NaN where no obstacle lies on it")
+      .def_property_readonly("clearance",
+                             [](const PlanResult& r) {
+                               return per_tentacle(
+                                   r.decision, [](const TentacleRecord& t) { return t.clearance; });
+                             })
+      .def_property_readonly("curvature",
+                             [](const PlanResult& r) {
+                               return per_tentacle(
+                                   r.decision, [](const TentacleRecord& t) { return t.curvature; });
+                             })
+      .def_property_readonly(
+          "trajectory",
+          [](const PlanResult& r) {
+            return per_tentacle(r.decision, [](const TentacleRecord& t) { return t.trajectory; });
+          })
+      .def_property_readonly("combined",
+                             [](const PlanResult& r) {
+                               return per_tentacle(
+                                   r.decision, [](const TentacleRecord& t) { return t.combined; });
+                             })
+      .def(
+          "to_dict",
+          [](const PlanResult& r, const std::string& engine) {
+            return from_json(decision_json(r.fan, r.decision, engine));
+          },
+          py::arg("engine") = "",
+          "the decision as `tentacles plan --json` prints it (without provenance)");
+
+  py::class_<PyPlanner>(m, "Planner")
+      .def(py::init<const std::string&, const std::string&, const std::string&, int,
+                    const py::object&>(),
+           py::arg("family") = "clothoid", py::arg("engine") = "fast", py::arg("off_bin") = "exact",
+           py::arg("threads") = 1, py::arg("params") = py::none())
+      .def(
+          "plan",
+          [](PyPlanner& p, const Grid& grid, double speed, double steer,
+             const py::object& reference) {
+            const ReferencePath ref = reference_from(reference);
+            py::gil_scoped_release release;
+            return p.plan(grid, speed, steer, ref);
+          },
+          py::arg("grid"), py::arg("speed"), py::arg("steer") = 0.0,
+          py::arg("reference") = py::none());
+
+  m.def(
+      "plan",
+      [](const Grid& grid, double speed, double steer, const py::object& reference,
+         const std::string& engine, const std::string& family, const py::object& params,
+         const std::string& off_bin) {
+        PyPlanner p(family, engine, off_bin, 1, params);
+        const ReferencePath ref = reference_from(reference);
+        py::gil_scoped_release release;
+        return p.plan(grid, speed, steer, ref);
+      },
+      py::arg("grid"), py::arg("speed"), py::arg("steer") = 0.0, py::arg("reference") = py::none(),
+      py::arg("engine") = "fast", py::arg("family") = "clothoid", py::arg("params") = py::none(),
+      py::arg("off_bin") = "exact");
+
+  m.def("simulate", &simulate_run, py::arg("scenario"), py::arg("family") = "clothoid",
+        py::arg("params") = py::none(), py::arg("engine") = "fast", py::arg("off_bin") = "nearest",
+        py::arg("data_root") = "",
+        "Runs a scenario (a path, or a dict in the scenario format): (metrics dict, trajectory "
+        "array)");
+  m.def(
+      "compare", [](const py::kwargs& kw) { return run_subcommand("compare", kw); },
+      "`tentacles compare` with its options as keyword arguments (out=..., families=[...], ...)");
+  m.def(
+      "tune", [](const py::kwargs& kw) { return run_subcommand("tune", kw); },
+      "`tentacles tune` with its options as keyword arguments");
+}

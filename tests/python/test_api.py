@@ -1,0 +1,202 @@
+"""The Python module against the command line it mirrors (unittest, system python3).
+
+Usage: PYTHONPATH=build/release/python python3 tests/python/test_api.py TENTACLES_BIN SCENARIOS_DIR
+"""
+import concurrent.futures
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import tentacles
+
+BIN, SCENARIOS = sys.argv[1], pathlib.Path(sys.argv[2])
+# Fields that are timings or records of how a result was made (scripts/same_results' list).
+TIMING = {"provenance", "wall_seconds", "real_time_factor", "planning_latency_us", "stage_seconds"}
+
+
+def cli_json(*args):
+    r = subprocess.run([BIN, *args, "--json"], capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise AssertionError(f"{args}: exit {r.returncode}: {r.stderr}")
+    return json.loads(r.stdout)
+
+
+def strip(value):
+    if isinstance(value, dict):
+        return {k: strip(v) for k, v in value.items() if k not in TIMING}
+    if isinstance(value, list):
+        return [strip(v) for v in value]
+    return value
+
+
+def random_grid(seed, n=400, blobs=40):
+    """A seeded grid of occupied squares and a few unknown cells, the car's surroundings free."""
+    rng = np.random.default_rng(seed)
+    g = np.zeros((n, n), np.uint8)
+    for _ in range(blobs):
+        iy, ix = rng.integers(0, n - 8, 2)
+        g[iy:iy + rng.integers(1, 8), ix:ix + rng.integers(1, 8)] = 1
+    g[rng.integers(0, n, 200), rng.integers(0, n, 200)] = 2
+    c = n // 2
+    g[c - 12:c + 12, c - 12:c + 12] = 0
+    return g
+
+
+def save_pgm_map(array, resolution, origin, yaml_path):
+    """The grid as map_server writes one, independently of the module: PGM row 0 at the top."""
+    ny, nx = array.shape
+    pixels = np.where(array == 0, 254, np.where(array == 1, 0, 205)).astype(np.uint8)[::-1]
+    pgm = yaml_path.with_suffix(".pgm")
+    pgm.write_bytes(f"P5\n{nx} {ny}\n255\n".encode() + pixels.tobytes())
+    yaml_path.write_text(f"image: {pgm.name}\nresolution: {resolution}\norigin: [{origin[0]}, {origin[1]}, 0.0]\n"
+                         "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+
+
+class FanMatchesTheCommandLine(unittest.TestCase):
+    def test_every_value_to_the_last_digit(self):
+        for family, speed, steer in [("clothoid", 6.0, 0.1), ("circular", 3.0, 0.0), ("vh2008", 10.0, -0.2)]:
+            cli = cli_json("fan", "--speed", str(speed), "--steer", str(steer), "--family", family,
+                           "--wheelbase", "2.7")
+            fan = tentacles.fan(speed, steer, family, wheelbase=2.7)
+            for key in ["length", "collision_distance", "kappa0", "kappa_max", "kappa_limit", "dc"]:
+                self.assertEqual(getattr(fan, key), cli[key], f"{family} {key}")
+            self.assertEqual(len(fan.tentacles), len(cli["tentacles"]))
+            for t, c in zip(fan.tentacles, cli["tentacles"]):
+                self.assertEqual((t.index, t.kappa0, t.sharpness, t.length),
+                                 (c["index"], c["kappa0"], c["sharpness"], c["length"]))
+                self.assertTrue(np.array_equal(t.points(0.25), np.array(c["points"])), f"{family} {t.index}")
+
+
+class PlanMatchesTheCommandLineOnTheSameMap(unittest.TestCase):
+    def test_numpy_grid_and_pgm_map_decide_alike(self):
+        with tempfile.TemporaryDirectory() as d:
+            for seed, speed, steer, engine in [(1, 6.0, 0.0, "fast"), (2, 3.0, 0.1, "reference"),
+                                               (3, 10.0, -0.05, "scalar"), (4, 6.0, 0.02, "fast")]:
+                array = random_grid(seed)
+                origin = (-50.0, -50.0)
+                yaml = pathlib.Path(d) / f"g{seed}.yaml"
+                save_pgm_map(array, 0.25, origin, yaml)
+                grid = tentacles.Grid.from_numpy(array, 0.25, origin)
+                self.assertTrue(np.array_equal(grid.to_numpy(), array))
+                self.assertTrue(np.array_equal(tentacles.Grid.from_ros_map(str(yaml)).to_numpy(), array))
+                py = tentacles.plan(grid, speed, steer, engine=engine).to_dict(engine)
+                cli = cli_json("plan", "--grid", str(yaml), "--speed", str(speed), "--steer", str(steer),
+                               "--engine", engine)
+                self.assertEqual(strip(py), strip(cli), f"seed {seed}")
+
+    def test_decision_arrays_are_the_records(self):
+        grid = tentacles.Grid.from_numpy(random_grid(7), 0.25, (-50.0, -50.0))
+        d = tentacles.plan(grid, 6.0, reference=np.array([[-10.0, 1.0], [100.0, 1.0]]))
+        records = d.to_dict()["tentacles"]
+        self.assertEqual(len(d.navigable), 41)
+        for i, r in enumerate(records):
+            self.assertEqual(bool(d.navigable[i]), r["navigable"])
+            self.assertEqual(d.combined[i], r["combined"])
+            if r["obstacle_distance"] is None:
+                self.assertTrue(np.isnan(d.obstacle_distance[i]))
+            else:
+                self.assertEqual(d.obstacle_distance[i], r["obstacle_distance"])
+
+
+class SimulateMatchesTheCommandLine(unittest.TestCase):
+    def test_shipped_scenario(self):
+        for name, family in [("obstacle_avoidance_6mps", "clothoid"), ("crossing_6mps", "circular")]:
+            path = str(SCENARIOS / f"{name}.json")
+            metrics, trajectory = tentacles.simulate(path, family=family)
+            cli = cli_json("simulate", "--scenario", path, "--family", family)
+            self.assertEqual(strip(metrics), strip(cli), name)
+        # The trajectory is the one `simulate --out` writes (trajectory.csv, 4-5 decimals).
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([BIN, "simulate", "--scenario", path, "--family", family, "--out", d, "--no-plots"],
+                           check=True, capture_output=True, timeout=600)
+            csv = np.genfromtxt(f"{d}/trajectory.csv", delimiter=",", names=True, dtype=None, encoding=None)
+        self.assertEqual(len(trajectory), len(csv))
+        for column in ["t", "x", "y", "psi", "v", "steer", "v_cmd"]:
+            self.assertTrue(np.allclose(trajectory[column], csv[column], atol=1e-4, rtol=0), column)
+        self.assertTrue(np.array_equal(trajectory["selected"], csv["selected"]))
+        self.assertTrue(np.array_equal(trajectory["fallback"], csv["fallback"].astype(bool)))
+        self.assertTrue(np.array_equal(trajectory["speed_reason"], csv["speed_reason"]))
+
+    def test_a_dict_scenario_and_params_equal_the_files(self):
+        path = SCENARIOS / "obstacle_avoidance_6mps.json"
+        scenario = json.loads(path.read_text())
+        params = {"planner": {"a0": 0.2}}
+        with tempfile.TemporaryDirectory() as d:
+            pfile = pathlib.Path(d) / "p.json"
+            pfile.write_text(json.dumps(params))
+            cli = cli_json("simulate", "--scenario", str(path), "--params", str(pfile))
+        metrics, _ = tentacles.simulate(scenario, params=params)
+        a, b = strip(metrics), strip(cli)
+        self.assertEqual(a.pop("scenario_file"), "scenario")  # a dict has no file; the rest is equal
+        b.pop("scenario_file")
+        self.assertEqual(a, b)
+
+
+class BadInputRaisesValueError(unittest.TestCase):
+    def test_messages_name_the_problem(self):
+        cases = [
+            (lambda: tentacles.fan(-3.0), "speed = -3"),
+            (lambda: tentacles.fan(6.0, wheelbase=-1.0), "fan wheelbase = -1 must be > 0"),
+            (lambda: tentacles.fan(6.0, no_such_field=1), "unknown parameter 'no_such_field'"),
+            (lambda: tentacles.fan(6.0, family="spiral"), "spiral"),
+            (lambda: tentacles.Grid.from_numpy(np.full((10, 10), 3, np.uint8), 0.25, (0.0, 0.0)), "= 3"),
+            (lambda: tentacles.Grid.from_numpy(np.zeros(10, np.uint8), 0.25, (0.0, 0.0)), "2-D"),
+            (lambda: tentacles.Grid.from_numpy(np.zeros((4, 4), np.uint8), -1.0, (0.0, 0.0)), "resolution"),
+            (lambda: tentacles.Grid.from_ros_map("/no/such/map.yaml"), "/no/such/map.yaml"),
+            (lambda: tentacles.Grid.from_point_cloud("/no/such.bin"), "/no/such.bin"),
+            (lambda: tentacles.simulate("/no/such.json"), "/no/such.json: file not found"),
+            (lambda: tentacles.simulate({"duration": -1}), "/duration"),
+            (lambda: tentacles.simulate(str(SCENARIOS / "slalom_6mps.json"), params={"planner": {"a9": 1}}), "a9"),
+            (lambda: tentacles.Planner(engine="warp"), "warp"),
+            (lambda: tentacles.Planner(params={"fan": {"count": 0}}), "count"),
+            (lambda: tentacles.plan(tentacles.Grid.from_numpy(np.zeros((40, 40), np.uint8), 0.25, (-5.0, -5.0)),
+                                    6.0, reference=np.zeros((3, 3))), "reference"),
+            (lambda: tentacles.compare(scenarios="/no/such/dir", out=tempfile.mkdtemp()), "/no/such/dir"),
+            (lambda: tentacles.tune(train=str(SCENARIOS / "slalom_6mps.json"), test=str(SCENARIOS / "slalom_6mps.json"),
+                                    params="a0", budget=-5), "budget"),
+        ]
+        for call, fragment in cases:
+            with self.assertRaises(ValueError) as e:
+                call()
+            self.assertIn(fragment, str(e.exception))
+
+
+class PlannerRunsFromTwoThreads(unittest.TestCase):
+    def test_identical_results_in_parallel(self):
+        planner = tentacles.Planner(engine="fast", off_bin="nearest")
+        grids = [tentacles.Grid.from_numpy(random_grid(s), 0.25, (-50.0, -50.0)) for s in range(6)]
+        states = [(g, v, steer) for g in grids for v in (3.0, 6.0, 10.0) for steer in (-0.1, 0.0, 0.13)]
+
+        def run(state):
+            d = planner.plan(*state)
+            return d.selected, d.fallback, d.combined.tobytes(), d.obstacle_distance.tobytes()
+
+        alone = [run(s) for s in states]
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            for _ in range(3):
+                self.assertEqual(list(pool.map(run, states)), alone)
+
+
+class CompareAndTuneWriteWhatTheCommandLineWrites(unittest.TestCase):
+    def test_compare(self):
+        with tempfile.TemporaryDirectory() as d:
+            scen = str(SCENARIOS / "obstacle_avoidance_6mps.json")
+            self.assertEqual(tentacles.compare(scenarios=scen, families=["clothoid", "circular"],
+                                               out=f"{d}/py", jobs=1), 0)
+            r = subprocess.run([BIN, "compare", "--scenarios", scen, "--families", "clothoid,circular",
+                                "--out", f"{d}/cli", "--jobs", "1"], capture_output=True, timeout=600)
+            self.assertEqual(r.returncode, 0)
+            py = json.loads(pathlib.Path(f"{d}/py/compare.json").read_text())
+            cli = json.loads(pathlib.Path(f"{d}/cli/compare.json").read_text())
+            self.assertEqual(json.dumps(strip(py)).replace(f"{d}/py", ""),
+                             json.dumps(strip(cli)).replace(f"{d}/cli", ""))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0]], verbosity=1)
