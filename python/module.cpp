@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -21,6 +22,7 @@
 #include "tentacles/json_io.hpp"
 #include "tentacles/lidar.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/provenance.hpp"
 #include "tentacles/ros_map.hpp"
 #include "tentacles/run.hpp"
 #include "tentacles/scenario_reader.hpp"
@@ -148,10 +150,11 @@ struct Grid {
   explicit Grid(OccupancyGrid g) : cells(std::move(g)), bits(pack(cells)) {}
 };
 
-// What plan() returns: the decision and the fan it was made on.
+// What plan() returns: the decision, and the planner that made it, which holds its fan.
 struct PlanResult {
   Decision decision;
-  Fan fan;
+  std::shared_ptr<const Planner> planner;
+  const Fan& fan() const { return planner->fan(); }
 };
 
 template <class F>
@@ -179,12 +182,27 @@ class PyPlanner {
   }
 
   PlanResult plan(const Grid& grid, double speed, double steer, const ReferencePath& ref) {
-    std::shared_ptr<FanTables> tables = tables_for(grid.cells.spec);
-    Planner p(config_.family, config_.fan, config_.planner, grid.cells.spec, config_.engine,
-              tables);
-    PlanResult r{p.plan(grid.bits, speed, steer, ref), Fan{}};
-    r.fan = p.fan();
-    return r;
+    auto p = planner_for(grid);
+    Decision d = p->plan(grid.bits, speed, steer, ref);
+    return {std::move(d), std::move(p)};
+  }
+
+  // [µs] each of `calls` C++ planning cycles on one planner, timed in C++: what a Python call
+  // costs above it is the module's overhead.
+  std::vector<double> bench(const Grid& grid, double speed, double steer, const ReferencePath& ref,
+                            int calls) {
+    if (calls < 1 || calls > 10000000) fail_value("calls", calls, "must be in [1, 1e7]");
+    auto p = planner_for(grid);
+    std::vector<double> us;
+    us.reserve(static_cast<std::size_t>(calls));
+    for (int i = 0; i < calls; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Decision d = p->plan(grid.bits, speed, steer, ref);
+      us.push_back(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      if (d.selected < -1) throw std::logic_error("unreachable");  // keeps the call
+    }
+    return us;
   }
 
  private:
@@ -198,6 +216,11 @@ class PyPlanner {
       t = std::make_shared<FanTables>(config_.family, config_.fan, config_.planner.sample_step,
                                       spec, config_.engine.bins);
     return t;
+  }
+
+  std::shared_ptr<Planner> planner_for(const Grid& grid) {
+    return std::make_shared<Planner>(config_.family, config_.fan, config_.planner, grid.cells.spec,
+                                     config_.engine, tables_for(grid.cells.spec));
   }
 
   SimConfig config_;
@@ -368,7 +391,7 @@ PYBIND11_MODULE(tentacles, m) {
       .def_property_readonly("fallback", [](const PlanResult& r) { return r.decision.fallback; })
       .def_property_readonly("deceleration",
                              [](const PlanResult& r) { return r.decision.deceleration; })
-      .def_readonly("fan", &PlanResult::fan)
+      .def_property_readonly("fan", &PlanResult::fan, py::return_value_policy::reference_internal)
       .def_property_readonly(
           "navigable",
           [](const PlanResult& r) {
@@ -408,7 +431,7 @@ PYBIND11_MODULE(tentacles, m) {
       .def(
           "to_dict",
           [](const PlanResult& r, const std::string& engine) {
-            return from_json(decision_json(r.fan, r.decision, engine));
+            return from_json(decision_json(r.fan(), r.decision, engine));
           },
           py::arg("engine") = "",
           "the decision as `tentacles plan --json` prints it (without provenance)");
@@ -427,7 +450,22 @@ PYBIND11_MODULE(tentacles, m) {
             return p.plan(grid, speed, steer, ref);
           },
           py::arg("grid"), py::arg("speed"), py::arg("steer") = 0.0,
-          py::arg("reference") = py::none());
+          py::arg("reference") = py::none())
+      .def(
+          "bench",
+          [](PyPlanner& p, const Grid& grid, double speed, double steer,
+             const py::object& reference, int calls) {
+            const ReferencePath ref = reference_from(reference);
+            std::vector<double> us;
+            {
+              py::gil_scoped_release release;
+              us = p.bench(grid, speed, steer, ref, calls);
+            }
+            return py::array_t<double>(static_cast<py::ssize_t>(us.size()), us.data());
+          },
+          py::arg("grid"), py::arg("speed"), py::arg("steer") = 0.0,
+          py::arg("reference") = py::none(), py::arg("calls") = 1000,
+          "[µs] per C++ planning cycle on this planner, timed in C++");
 
   m.def(
       "plan",
@@ -448,6 +486,14 @@ PYBIND11_MODULE(tentacles, m) {
         py::arg("data_root") = "",
         "Runs a scenario (a path, or a dict in the scenario format): (metrics dict, trajectory "
         "array)");
+  m.def(
+      "provenance",
+      [](int threads, std::uint64_t seed, const py::object& config) {
+        return from_json(provenance(threads, seed, to_json(config)));
+      },
+      py::arg("threads"), py::arg("seed"), py::arg("config"),
+      "the provenance object every result records: git SHA, build, compiler, CPU, threads, seed, "
+      "config");
   m.def(
       "compare", [](const py::kwargs& kw) { return run_subcommand("compare", kw); },
       "`tentacles compare` with its options as keyword arguments (out=..., families=[...], ...)");

@@ -45,6 +45,9 @@ if(TENTACLES_PYTHON)
   add_test(NAME python_api COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_api.py
                                    $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
   set_tests_properties(python_api PROPERTIES ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tentacles_python>")
+  add_test(NAME python_examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_examples.py
+                                        ${PROJECT_SOURCE_DIR}/examples/python ${TENTACLES_TEST_DATA_ROOT})
+  set_tests_properties(python_examples PROPERTIES ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tentacles_python>")
 endif()
 # The committed results/ describe themselves (provenance in or beside every file).
 add_test(NAME results_provenance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results_provenance.py

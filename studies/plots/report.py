@@ -327,6 +327,25 @@ def throughput_section(runs, results, w):
           f"{b['target_seconds']} s: {'met' if b['wall_seconds'] <= b['target_seconds'] else 'not met'}.\n")
 
 
+def python_section(results, w):
+    path = os.path.join(results, "bench", "python_overhead.json")
+    if not os.path.exists(path):
+        return
+    cases = load(path)["cases"]
+    w("## Python call overhead (`tentacles.Planner.plan`)\n")
+    w("The same planner and grid timed two ways in one process (`bench/python_overhead.py`, "
+      "`results/bench/python_overhead.json`): the C++ cycle alone (`Planner.bench`, timed in C++) and the Python "
+      "call around it (perf_counter), alternating in blocks. The overhead is the difference of the medians: "
+      "argument conversion, a planner over the shared tables per call, the GIL released and taken back, the "
+      "Decision object.\n")
+    w("| scene / speed | C++ cycle p50 / p99 [µs] | Python call p50 / p99 [µs] | overhead p50 [µs] |")
+    w("|---|---:|---:|---:|")
+    for name, c in cases.items():
+        w(f"| {name} | {c['cpp_p50_us']:.2f} / {c['cpp_p99_us']:.2f} | {c['python_p50_us']:.2f} / "
+          f"{c['python_p99_us']:.2f} | {c['overhead_p50_us']:.2f} |")
+    w("")
+
+
 def main(results):
     bench = load(os.path.join(results, "bench", "latest.json"))
     tables = load(os.path.join(results, "engine", "tables.json"))
@@ -457,6 +476,7 @@ def main(results):
     w(f"| tables build ≤ 5 s | {t['build_seconds']:.2f} s on 2 threads | {'met' if t['build_seconds'] <= 5 else 'not met'} |")
     w("")
     throughput_section(runs, results, w)
+    python_section(results, w)
     ub = runs.get(name, {}).get("union_bytes")
     if f is not None and ub:
         mhz = float(ctx.get("mhz_per_cpu", 2000))
