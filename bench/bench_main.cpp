@@ -2,7 +2,8 @@
 //
 // Full cycles are named PlanCycle/<engine>/<scene>/v<speed>/t<threads>[/g400]. The cycle takes the
 // bit-packed grid and the vehicle state, and returns the decision and the feedforward steering
-// command of the selected tentacle. Every benchmark times each call itself and reports p50_us,
+// command of the selected tentacle; its percentiles are of the steady cycle, after a short
+// untimed warm-up, and its first (cold-cache) call is reported as cold_us. Every benchmark times each call itself and reports p50_us,
 // p99_us and max_us (Google Benchmark 1.7 aggregates only means).
 #include <benchmark/benchmark.h>
 
@@ -126,6 +127,15 @@ void plan_cycle(benchmark::State& state, Engine engine, std::string scene, doubl
   const double wheelbase = FanParams{}.wheelbase;
   CallTimer timer;
   int selected = 0;
+  // The first call, cold (the caches hold the last benchmark's tables), is reported apart as
+  // cold_us; then up to 100 untimed calls (at most 5 ms), so that p50 and p99 are the steady
+  // cycle's, not a short run's warm-up.
+  const auto c0 = Clock::now();
+  benchmark::DoNotOptimize(planner.plan(bits, speed, 0.0, ref));
+  const auto c1 = Clock::now();
+  state.counters["cold_us"] = std::chrono::duration<double, std::micro>(c1 - c0).count();
+  for (int k = 0; k < 100 && Clock::now() - c1 < std::chrono::milliseconds(5); ++k)
+    benchmark::DoNotOptimize(planner.plan(bits, speed, 0.0, ref));
   for (auto _ : state) {
     timer.time([&] {
       const Decision d = planner.plan(bits, speed, 0.0, ref);
