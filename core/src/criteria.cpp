@@ -17,8 +17,9 @@ double curvature_criterion(double sharpness, double kappa_max, double collision_
   return std::abs(sharpness) / (2.0 * kappa_max / collision_distance);
 }
 
-double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight) {
-  const ReferencePath::Nearest n = ref.nearest({pose.x, pose.y});
+double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight,
+                           ReferencePath::HeadingMemo* memo) {
+  const ReferencePath::Nearest n = ref.nearest({pose.x, pose.y}, memo);
   // The heading difference wrapped to [−π, π] by whole turns: no trigonometry per tentacle.
   double diff = pose.theta - n.heading;
   while (diff > std::numbers::pi) diff -= 2.0 * std::numbers::pi;

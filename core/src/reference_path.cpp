@@ -12,11 +12,14 @@ ReferencePath ReferencePath::x_axis() {
   return {{{-1e4, 0.0}, {1e4, 0.0}}};
 }
 
-ReferencePath::Nearest ReferencePath::nearest(const Vec2& p) const {
+ReferencePath::Nearest ReferencePath::nearest(const Vec2& p, HeadingMemo* memo) const {
   const SegmentHit h = nearest_on_segments(points, p, {0, points.size() - 1, false, false});
   if (!std::isfinite(h.distance2)) return {INFINITY, 0.0, points.front()};
+  if (memo && memo->segment == h.segment) return {std::sqrt(h.distance2), memo->heading, h.point};
   const Vec2 ab = points[h.segment + 1] - points[h.segment];
-  return {std::sqrt(h.distance2), std::atan2(ab.y(), ab.x()), h.point};
+  const double heading = std::atan2(ab.y(), ab.x());
+  if (memo) *memo = {h.segment, heading};
+  return {std::sqrt(h.distance2), heading, h.point};
 }
 
 void validate(const ReferencePath& ref, const std::string& where) {

@@ -58,6 +58,7 @@ std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classificati
   const std::size_t n = fan.tentacles.size();
   std::vector<TentacleRecord> records(n);
   const double lc = fan.collision_distance;
+  ReferencePath::HeadingMemo memo;
   for (std::size_t i = 0; i < n; ++i) {
     const Tentacle& t = fan.tentacles[i];
     TentacleRecord& r = records[i];
@@ -68,7 +69,7 @@ std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classificati
     r.leaves_grid = classes[i].leaves_grid;
     r.clearance = clearance_criterion(r.obstacle_distance, p.clearance_half_distance);
     r.curvature = curvature_criterion(t.sharpness, fan.kappa_max, lc);
-    r.trajectory_distance = trajectory_distance(poses[i], reference, p.heading_weight);
+    r.trajectory_distance = trajectory_distance(poses[i], reference, p.heading_weight, &memo);
   }
   // Min–max normalisation over every tentacle of the fan.
   const auto [lo, hi] = std::minmax_element(

@@ -17,6 +17,7 @@ double curvature_criterion(double sharpness, double kappa_max, double collision_
 
 // V_dist = b + ca·α at the pose: b the distance to the nearest reference point, α the heading
 // difference to that reference segment wrapped to [0, π]. Normalised over the fan by the selector.
-double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight);
+double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight,
+                           ReferencePath::HeadingMemo* memo = nullptr);
 
 }  // namespace tentacles

@@ -20,9 +20,15 @@ struct ReferencePath {
     double heading;   // [rad] heading of the segment holding the nearest point
     Vec2 point;
   };
+  // The last segment's heading, kept by the caller across queries on one path: the tentacles of
+  // a fan mostly meet the same segment, and its atan2 is then computed once.
+  struct HeadingMemo {
+    std::size_t segment{static_cast<std::size_t>(-1)};
+    double heading{0.0};
+  };
   // Polyline projection over every segment (nearest_on_segments); degenerate (zero-length)
   // segments are skipped, and validate() guarantees one remains.
-  Nearest nearest(const Vec2& p) const;
+  Nearest nearest(const Vec2& p, HeadingMemo* memo = nullptr) const;
 };
 
 // At least 2 finite points, not all coinciding.
