@@ -206,16 +206,18 @@ class PyPlanner {
   }
 
  private:
+  // The planner's parameters are fixed: its tables differ by grid geometry only.
   std::shared_ptr<FanTables> tables_for(const GridSpec& spec) {
     if (config_.engine.engine == Engine::reference) return nullptr;
-    const std::string key = FanTables::key(config_.family, config_.fan, config_.planner.sample_step,
-                                           spec, config_.engine.bins);
     std::lock_guard<std::mutex> lock(mutex_);
-    auto& t = tables_[key];
-    if (!t)
-      t = std::make_shared<FanTables>(config_.family, config_.fan, config_.planner.sample_step,
-                                      spec, config_.engine.bins);
-    return t;
+    for (const auto& [g, t] : tables_)
+      if (g.nx == spec.nx && g.ny == spec.ny && g.resolution == spec.resolution &&
+          g.origin_x == spec.origin_x && g.origin_y == spec.origin_y)
+        return t;
+    tables_.emplace_back(
+        spec, std::make_shared<FanTables>(config_.family, config_.fan, config_.planner.sample_step,
+                                          spec, config_.engine.bins));
+    return tables_.back().second;
   }
 
   std::shared_ptr<Planner> planner_for(const Grid& grid) {
@@ -225,7 +227,7 @@ class PyPlanner {
 
   SimConfig config_;
   std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<FanTables>> tables_;
+  std::vector<std::pair<GridSpec, std::shared_ptr<FanTables>>> tables_;
 };
 
 py::object trajectory_array(const RunResult& r) {
