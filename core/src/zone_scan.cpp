@@ -12,10 +12,6 @@
 namespace tentacles {
 namespace {
 
-inline std::uint64_t run_mask(const ZoneRun& r) {
-  return r.len == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << r.len) - 1);
-}
-
 inline int grid_row(const TableView& v, const BitGrid& grid, int row) {
   return v.mirrored ? grid.spec.ny - 1 - row : row;
 }
@@ -36,7 +32,7 @@ inline std::uint64_t hit_bits(const TableView& v, const BitGrid& grid, const Zon
   const std::uint64_t w =
       grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row +
                  run.word];
-  return (w >> run.bit) & run_mask(run);
+  return (w >> run.bit) & run.mask();
 }
 
 // The smallest offset among the blocked cells of one chunk, or kChunkSamples when none is.

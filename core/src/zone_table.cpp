@@ -243,8 +243,7 @@ class ZoneBuilder {
           if (ch.first_sample != sample) continue;
           for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
             const ZoneRun& run = t_.runs[r];
-            const std::uint64_t bits =
-                run.len == 64 ? ~std::uint64_t(0) : ((std::uint64_t(1) << run.len) - 1);
+            const std::uint64_t bits = run.mask();
             words_.push_back({bits << run.bit, run.row, run.word});
           }
           ++next[m];

@@ -24,6 +24,11 @@ struct __attribute__((packed)) ZoneRun {
   std::uint8_t word;  // word index in the row
   std::uint8_t bit;   // first bit
   std::uint8_t len;   // number of cells, 1..64 − bit
+
+  // Its cells as low bits (bit 0 the first), before the shift by `bit`.
+  std::uint64_t mask() const {
+    return len == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << len) - 1;
+  }
 };
 static_assert(sizeof(ZoneRun) == 5);
 
