@@ -3,8 +3,9 @@
 // Full cycles are named PlanCycle/<engine>/<scene>/v<speed>/t<threads>[/g400]. The cycle takes the
 // bit-packed grid and the vehicle state, and returns the decision and the feedforward steering
 // command of the selected tentacle; its percentiles are of the steady cycle, after a short
-// untimed warm-up, and its first (cold-cache) call is reported as cold_us. Every benchmark times each call itself and reports p50_us,
-// p99_us and max_us (Google Benchmark 1.7 aggregates only means).
+// untimed warm-up, and its first (cold-cache) call is reported as cold_us. Every benchmark times
+// each call itself and reports p50_us, p99_us and max_us (Google Benchmark 1.7 aggregates only
+// means).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -15,8 +16,10 @@
 #include <random>
 
 #include "tentacles/data_root.hpp"
+#include "tentacles/ground.hpp"
 #include "tentacles/lidar.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/provenance.hpp"
 #include "tentacles/rasterize.hpp"
 #include "tentacles/scenario_reader.hpp"
@@ -232,26 +235,85 @@ void grid_pack(benchmark::State& state, int n) {
   timer.report(state);
 }
 
+// One scan of the simulated LIDAR as the closed loop takes it: the cells' beams and ranges, fixed
+// in the car's frame, computed once (cold_us times the first scan, which computes them).
 void lidar_scan(benchmark::State& state) {
   const World w = paper_road();
+  const GridSpec spec = GridSpec::paper_simulation();
+  const auto c0 = Clock::now();
+  const LidarCells cells(spec, LidarParams{}, CellBox::all(spec));
+  benchmark::DoNotOptimize(
+      simulate_lidar(w, Pose2{}, cells, spec, LidarParams{}, 1, CellBox::all(spec)));
+  state.counters["cold_us"] = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
   CallTimer timer;
   for (auto _ : state)
     timer.time([&] {
       benchmark::DoNotOptimize(
-          simulate_lidar(w, Pose2{}, GridSpec::paper_simulation(), LidarParams{}, 1));
+          simulate_lidar(w, Pose2{}, cells, spec, LidarParams{}, 1, CellBox::all(spec)));
     });
   timer.report(state);
 }
 
-void cloud_grid(benchmark::State& state) {
-  const PointCloud cloud =
+const PointCloud& frame(const std::string& name) {
+  static const PointCloud kitti =
       read_point_cloud(dataset_path("lidar/kitti/kitti_000008.bin"), CloudFormat::kitti);
+  static const PointCloud nuscenes = read_point_cloud(
+      dataset_path("lidar/nuscenes/n015_lidar_top.pcd.bin"), CloudFormat::nuscenes);
+  return name == "kitti" ? kitti : nuscenes;
+}
+CloudParams frame_params(const std::string& name) {
+  return default_cloud_params(name == "kitti" ? CloudFormat::kitti : CloudFormat::nuscenes);
+}
+
+// The point cloud to the 800 × 800 grid: the fast builder or the reference ray march, each with
+// the ground segmentation; the first call (which computes the cells' bins) is cold_us.
+void cloud_grid(benchmark::State& state, std::string name, bool reference) {
+  const PointCloud& cloud = frame(name);
+  const CloudParams p = frame_params(name);
+  const GridSpec spec = GridSpec::paper_simulation();
+  auto build = [&] {
+    return reference ? cloud_to_grid_reference(cloud, spec, p) : cloud_to_grid(cloud, spec, p);
+  };
+  const auto c0 = Clock::now();
+  const OccupancyGrid g = build();
+  state.counters["cold_us"] = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
+  state.counters["occupied"] = static_cast<double>(g.count(Cell::occupied));
+  state.counters["free"] = static_cast<double>(g.count(Cell::free));
   CallTimer timer;
-  for (auto _ : state)
-    timer.time([&] {
-      benchmark::DoNotOptimize(cloud_to_grid(cloud, GridSpec::paper_simulation(),
-                                             default_cloud_params(CloudFormat::kitti)));
-    });
+  for (auto _ : state) timer.time([&] { benchmark::DoNotOptimize(build()); });
+  timer.report(state);
+  state.counters["points"] = static_cast<double>(cloud.x.size());
+}
+
+void ground_segmentation(benchmark::State& state, std::string name) {
+  const PointCloud& cloud = frame(name);
+  const CloudParams p = frame_params(name);
+  CallTimer timer;
+  for (auto _ : state) timer.time([&] { benchmark::DoNotOptimize(segment_ground(cloud, p)); });
+  timer.report(state);
+  state.counters["points"] = static_cast<double>(cloud.x.size());
+}
+
+// Sensor to command: the raw KITTI cloud in memory to the grid, packed, planned by the fast
+// engine on one thread at 10 m/s, and the selected tentacle's feedforward steering.
+void sensor_cycle(benchmark::State& state, std::string name) {
+  const PointCloud& cloud = frame(name);
+  const CloudParams p = frame_params(name);
+  const GridSpec spec = GridSpec::paper_simulation();
+  EngineConfig cfg;
+  cfg.engine = Engine::fast;
+  cfg.threads = 1;
+  Planner planner(Family::clothoid, FanParams{}, PlannerParams{}, spec, cfg, tables_for(spec));
+  const ReferencePath ref = ReferencePath::x_axis();
+  const double speed = 10.0, wheelbase = FanParams{}.wheelbase;
+  auto cycle = [&] {
+    const Decision d = planner.plan(pack(cloud_to_grid(cloud, spec, p)), speed, 0.0, ref);
+    const Tentacle& t = planner.fan().tentacles[d.selected];
+    return std::atan(wheelbase * t.path.eval(std::min(speed * 0.1, t.length)).kappa);
+  };
+  for (int k = 0; k < 3; ++k) benchmark::DoNotOptimize(cycle());  // warm: cells and tables
+  CallTimer timer;
+  for (auto _ : state) timer.time([&] { benchmark::DoNotOptimize(cycle()); });
   timer.report(state);
 }
 
@@ -354,7 +416,13 @@ const bool registered = [] {
   add("Stage/GridPack/g800", grid_pack, 800);
   add("Stage/GridPack/g400", grid_pack, 400);
   add("Stage/LidarScan/g800", lidar_scan);
-  add("Stage/PointCloudToGrid/kitti", cloud_grid);
+  for (const char* frame : {"kitti", "nuscenes"}) {
+    add("Stage/PointCloudToGrid/" + std::string(frame), cloud_grid, std::string(frame), false);
+    add("Stage/PointCloudToGrid/reference/" + std::string(frame), cloud_grid, std::string(frame),
+        true);
+    add("Stage/GroundSegmentation/" + std::string(frame), ground_segmentation, std::string(frame));
+  }
+  add("SensorCycle/kitti", sensor_cycle, std::string("kitti"));
   for (const Engine e : {Engine::reference, Engine::scalar, Engine::fast})
     for (const char* scene : {"empty", "clutter"})
       add("Stage/Classify/" + to_string(e) + "/" + scene + "/v10", classification, e,

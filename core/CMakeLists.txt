@@ -8,6 +8,9 @@ add_library(tentacles_core
   src/world.cpp
   src/rasterize.cpp
   src/lidar.cpp
+  src/point_cloud.cpp
+  src/ground.cpp
+  src/cloud_grid.cpp
   src/csv.cpp
   src/reference_path.cpp
   src/classify.cpp
@@ -59,3 +62,8 @@ set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "TENTACLES_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";TENTACLES_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\";TENTACLES_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";TENTACLES_CXX_FLAGS=\"${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}\"")
 set_source_files_properties(src/data_root.cpp PROPERTIES COMPILE_DEFINITIONS
   "TENTACLES_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+
+# The sensor stages vectorise their square roots, which errno would keep scalar (the values are
+# the same either way).
+set_source_files_properties(src/ground.cpp src/cloud_grid.cpp src/lidar.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-g")

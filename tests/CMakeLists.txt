@@ -5,6 +5,7 @@ add_executable(tentacles_tests
   test_grid.cpp
   test_classify.cpp
   test_sensors.cpp
+  test_ground.cpp
   test_engines.cpp
   test_simulation.cpp
   test_studies.cpp

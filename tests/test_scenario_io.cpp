@@ -9,6 +9,7 @@
 #include "run_output.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/json_reader.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/scenario_reader.hpp"
 #include "tentacles/scenario_writer.hpp"
 #include "test_support.hpp"

@@ -5,6 +5,7 @@
 
 #include "tentacles/classify.hpp"
 #include "tentacles/lidar.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/rasterize.hpp"
 #include "tentacles/sensing.hpp"

@@ -5,7 +5,7 @@
 
 #include "tentacles/fan.hpp"
 #include "tentacles/grid.hpp"
-#include "tentacles/lidar.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner_params.hpp"
 #include "tentacles/select.hpp"
 

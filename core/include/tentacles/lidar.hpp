@@ -1,5 +1,5 @@
-// Sensors that build the ego grid: a simulated 2D LIDAR casting rays into the world, and real
-// 3D point clouds (KITTI Velodyne, nuScenes LIDAR_TOP).
+// The simulated 2D LIDAR: rays cast into the world, and the ego grid of one scan. Real 3D point
+// clouds are point_cloud.hpp.
 #pragma once
 
 #include <cstdint>
@@ -62,41 +62,5 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Lid
 
 // The range of every beam (index 0 at −fov/2), before noise; INFINITY where nothing is hit.
 std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p);
-
-enum class CloudFormat { kitti, nuscenes };
-CloudFormat parse_cloud_format(const std::string& name);
-
-struct PointCloud {
-  std::vector<float> x, y, z;  // sensor axes turned to x forward, y left, z up [m]
-};
-
-// KITTI: float32 x, y, z, reflectance (x forward, y left); nuScenes LIDAR_TOP: float32 x, y, z,
-// intensity, ring, with x to the right and y forward, turned here to x forward, y left. Refuses a
-// size that is not a whole number of points, non-finite coordinates and oversized files.
-PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat format);
-
-struct CloudParams {
-  double sensor_height{1.73};       // [m] above the ground (KITTI HDL-64E; nuScenes 1.84)
-  double obstacle_min_height{0.3};  // [m] above ground: lower returns are ground
-  double obstacle_max_height{2.5};  // [m] above ground: higher returns (trees, signs) are ignored
-  double mount_x{0.0};              // [m] sensor ahead of the centre of gravity
-  double mount_y{0.0};              // [m]
-  // Cells within this distance of the sensor that no return marks occupied are free: the vehicle
-  // stands there and the lowest beam cannot see the ground (KITTI: 1.73/tan 24.8° ≈ 3.7 m).
-  double blind_radius{4.0};     // [m]
-  bool unobserved_free{false};  // cells no ray reached: unknown (default) or free
-  // Returns from the ego vehicle itself (roof, mirrors) are dropped: points inside this box
-  // around the sensor [m] (nuScenes sweeps keep them; KITTI's start beyond 3.6 m).
-  double self_half_length{2.6};
-  double self_half_width{1.1};
-};
-
-CloudParams default_cloud_params(CloudFormat format);
-const FieldTable<CloudParams>& cloud_fields();  // field_table.hpp
-void validate(const CloudParams& p);
-
-// Obstacle returns occupy their cell; every ray, to the ground or to an obstacle, frees the cells
-// it crosses before its end; the rest is unknown (unless unobserved_free).
-OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const CloudParams& p);
 
 }  // namespace tentacles
