@@ -66,4 +66,4 @@ set_source_files_properties(src/data_root.cpp PROPERTIES COMPILE_DEFINITIONS
 # The sensor stages vectorise their square roots, which errno would keep scalar (the values are
 # the same either way).
 set_source_files_properties(src/ground.cpp src/cloud_grid.cpp src/lidar.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-g")
+  COMPILE_OPTIONS "-fno-math-errno")

@@ -21,6 +21,7 @@
 #include "tentacles/fan_tables.hpp"
 #include "tentacles/json_io.hpp"
 #include "tentacles/lidar.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/provenance.hpp"
 #include "tentacles/ros_map.hpp"

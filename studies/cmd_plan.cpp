@@ -9,7 +9,7 @@
 #include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/json_io.hpp"
-#include "tentacles/lidar.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/provenance.hpp"
 #include "tentacles/reference_path.hpp"
