@@ -8,9 +8,10 @@
 #include "run_output.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
+#include "tentacles/ground.hpp"
 #include "tentacles/json_io.hpp"
-#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/provenance.hpp"
 #include "tentacles/reference_path.hpp"
 #include "tentacles/ros_map.hpp"
@@ -31,6 +32,7 @@ struct PlanOptions {
   FanParams fan;
   PlannerParams planner;
   CloudParams cloud;
+  std::vector<double> region;           // --region x0 x1 y0 y1: cells counted there
   std::string params_file;              // --params: its fan and planner sections
   CLI::Option* sensor_height{nullptr};  // unset: the format's height
   std::map<std::string, CLI::Option*> fan_flags, planner_flags;
@@ -63,6 +65,10 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
   cmd.add_option("--figure", o.figure,
                  "also draw the grid, the fan and the chosen tentacle's zone (PNG), like Fig. 10");
   cmd.add_option("--camera", o.camera, "with --figure: a camera image to show beside the grid");
+  cmd.add_option("--region", o.region,
+                 "X0 X1 Y0 Y1 [m]: count the grid's occupied, free and unknown cells whose centres "
+                 "lie in this box of the vehicle frame (--json)")
+      ->expected(4);
   o.fan_flags = add_field_flags(cmd, fan_fields(), o.fan);
   o.planner_flags = add_field_flags(cmd, planner_fields(), o.planner);
   cmd.add_option("--params", o.params_file,
@@ -71,22 +77,54 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
   o.sensor_height = add_field_flags(cmd, cloud_fields(), o.cloud).at("sensor_height");
 }
 
-// The ego grid: the map, or the point cloud through the cloud parameters `cp` (as used).
-OccupancyGrid input_grid(const PlanOptions& o, CloudParams& cp) {
+// The ego grid: the map, or the point cloud (kept in `cloud`) through the cloud parameters `cp`
+// (as used).
+OccupancyGrid input_grid(const PlanOptions& o, CloudParams& cp, PointCloud& cloud) {
   if (!o.grid.empty()) return load_ros_map(o.grid);
   const CloudFormat format = parse_cloud_format(o.format);
   if (o.sensor_height->count() == 0) cp.sensor_height = default_cloud_params(format).sensor_height;
   if (o.grid_size < 1 || o.grid_size > 8192)
     fail_value("grid-size", o.grid_size, "must be in [1, 8192]");
   require_positive("resolution", o.resolution);
-  const PointCloud cloud = read_point_cloud(o.pointcloud, format);
+  cloud = read_point_cloud(o.pointcloud, format);
   return cloud_to_grid(cloud, GridSpec::ego_centred(o.grid_size, o.grid_size, o.resolution), cp);
+}
+
+// The cells of each state whose centres lie in the box [x0, x1] × [y0, y1].
+nlohmann::json region_counts(const OccupancyGrid& g, const std::vector<double>& box) {
+  if (!(box[0] < box[1] && box[2] < box[3]))
+    throw InputError("region = " + show(box[0]) + " " + show(box[1]) + " " + show(box[2]) + " " +
+                     show(box[3]) + " must be X0 < X1 and Y0 < Y1");
+  std::size_t n[3] = {0, 0, 0};
+  for (int iy = 0; iy < g.spec.ny; ++iy)
+    for (int ix = 0; ix < g.spec.nx; ++ix) {
+      const double x = g.spec.centre_x(ix), y = g.spec.centre_y(iy);
+      if (x >= box[0] && x <= box[1] && y >= box[2] && y <= box[3])
+        ++n[static_cast<int>(g.at(ix, iy))];
+    }
+  return {{"box", box}, {"free", n[0]}, {"occupied", n[1]}, {"unknown", n[2]}};
+}
+
+// The returns in the figure's reach, in the vehicle frame, with their class.
+nlohmann::json labelled_returns(const PointCloud& cloud, const CloudParams& cp) {
+  const GroundSegmentation seg = segment_ground(cloud, cp);
+  nlohmann::json points = nlohmann::json::array();
+  for (std::size_t i = 0; i < cloud.x.size(); ++i)
+    if (seg.range[i] <= 80.0f)
+      points.push_back(
+          {cloud.x[i] + cp.mount_x, cloud.y[i] + cp.mount_y, static_cast<int>(seg.label[i])});
+  return {{"ground_model", cp.ground_model}, {"points", std::move(points)}};
 }
 
 // The decision as one JSON object, with the inputs and the resolved configuration.
 void print_json(const PlanOptions& o, const Planner& planner, const Decision& d,
-                const EngineConfig& ec, const GridSpec& spec, const CloudParams& cp) {
+                const EngineConfig& ec, const OccupancyGrid& grid, const CloudParams& cp) {
+  const GridSpec& spec = grid.spec;
   nlohmann::json j = decision_json(planner.fan(), d, to_string(ec.engine));
+  j["grid_cells"] = {{"free", grid.count(Cell::free)},
+                     {"occupied", grid.count(Cell::occupied)},
+                     {"unknown", grid.count(Cell::unknown)}};
+  if (!o.region.empty()) j["region"] = region_counts(grid, o.region);
   const bool cloud = o.grid.empty();
   nlohmann::json config = {{"input", cloud ? o.pointcloud : o.grid},
                            {"family", to_string(planner.fan().family)},
@@ -152,7 +190,9 @@ int run_plan(PlanOptions& o) {
   const ReferencePath ref =
       o.reference.empty() ? ReferencePath::x_axis() : read_reference_csv(o.reference);
   CloudParams cp = o.cloud;
-  const OccupancyGrid grid = input_grid(o, cp);
+  PointCloud cloud;
+  const OccupancyGrid grid = input_grid(o, cp, cloud);
+  if (!o.region.empty()) (void)region_counts(grid, o.region);  // refused before any output
   if (!o.save_grid.empty()) write_ros_map(grid, o.save_grid);
   Planner planner(family, o.fan, o.planner, grid.spec, ec);
   const Decision d = planner.plan(pack(grid), o.speed, o.steer, ref);
@@ -160,10 +200,11 @@ int run_plan(PlanOptions& o) {
     if (!o.camera.empty() && !std::filesystem::exists(o.camera))
       throw InputError(o.camera + ": file not found");
     studies::write_plan_figure(o.figure, grid, planner.fan(), d,
-                               o.grid.empty() ? o.pointcloud : o.grid, o.camera);
+                               o.grid.empty() ? o.pointcloud : o.grid, o.camera,
+                               o.grid.empty() ? labelled_returns(cloud, cp) : nlohmann::json());
   }
   if (o.json)
-    print_json(o, planner, d, ec, grid.spec, cp);
+    print_json(o, planner, d, ec, grid, cp);
   else
     print_table(planner.fan(), d);
   return 0;

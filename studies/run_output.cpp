@@ -201,7 +201,8 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
 }
 
 void write_plan_figure(const std::filesystem::path& png, const OccupancyGrid& grid, const Fan& fan,
-                       const Decision& d, const std::string& source, const std::string& camera) {
+                       const Decision& d, const std::string& source, const std::string& camera,
+                       const json& returns) {
   const GridSpec& g = grid.spec;
   json cells = json::array();
   for (int iy = 0; iy < g.ny; ++iy) {
@@ -232,6 +233,7 @@ void write_plan_figure(const std::filesystem::path& png, const OccupancyGrid& gr
             {"dc", fan.dc},
             {"speed", fan.speed},
             {"source", std::filesystem::path(source).filename().string()}};
+  if (!returns.is_null()) j["returns"] = returns;
   const std::filesystem::path tmp = png.string() + ".plan.json";
   write_file_atomic(tmp, j.dump());
   std::vector<std::string> args = {tmp.string(), png.string()};

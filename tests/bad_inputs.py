@@ -156,6 +156,19 @@ for name, (content, fmt) in cloud_cases.items():
     p = write(name, content)
     out = os.path.join(tmp, "cloud_" + name + ".png")
     expect_exit2(["plan", "--pointcloud", p, "--format", fmt, "--speed", "3", "--figure", out], name, out_file=out)
+# The ground model's and free space's parameters, and the region counted: refused before any
+# output (the cloud itself is fine).
+good_cloud = write("good.bin", struct.pack("<8f", 5, 1, -1.7, 0, 8, -2, 0.5, 0))
+for flag, value, name in [("--ground-model", "plane", "ground_model"), ("--ground-bin", "0", "ground_bin"),
+                          ("--ground-sectors", "0", "ground_sectors"), ("--ground-tolerance", "nan", "ground_tolerance"),
+                          ("--free-space-bins", "40000", "free_space_bins"),
+                          ("--obstacle-min-height", "-0.1", "obstacle_min_height")]:
+    out = os.path.join(tmp, "cloud_param.png")
+    expect_exit2(["plan", "--pointcloud", good_cloud, "--format", "kitti", "--speed", "3", flag, value, "--figure", out],
+                 name, out_file=out)
+out = os.path.join(tmp, "cloud_region.png")
+expect_exit2(["plan", "--pointcloud", good_cloud, "--format", "kitti", "--speed", "3", "--region", "5", "1", "0", "1",
+              "--figure", out, "--json"], "region", out_file=out)
 # A 2 GB claim: a sparse file of 2 GiB.
 big = os.path.join(tmp, "claim2GB.bin")
 with open(big, "wb") as f:

@@ -36,6 +36,22 @@ struct Segment {
   Vec2 a, b;
 };
 
+// One row of cells from their beams (the last index for none) and ranges; branch-free, so that
+// it vectorises with gathers where the CPU has AVX-512 (the same comparisons, the same cells).
+[[gnu::target_clones("arch=x86-64-v4", "default")]] void scan_row(int n, const int* __restrict beam,
+                                                                  const double* __restrict range,
+                                                                  const double* __restrict before,
+                                                                  const double* __restrict upto,
+                                                                  double max_range,
+                                                                  Cell* __restrict out) {
+  for (int i = 0; i < n; ++i) {
+    const double r = range[i];
+    const int k = beam[i];
+    const std::uint8_t free = r <= max_range ? 0 : 2, hit = r <= upto[k] ? 1 : 2;
+    out[i] = static_cast<Cell>(r < before[k] ? free : hit);
+  }
+}
+
 int beam_count(const LidarParams& p) {
   return static_cast<int>(std::floor(p.fov / p.angular_resolution + 1e-9)) + 1;
 }
@@ -112,7 +128,8 @@ LidarCells::LidarCells(const GridSpec& spec, const LidarParams& p, const CellBox
   const std::size_t n =
       box_.empty() ? 0
                    : static_cast<std::size_t>(box_.ix1 - box_.ix0 + 1) * (box_.iy1 - box_.iy0 + 1);
-  beam_.assign(n, -1);
+  beams_ = beams;
+  beam_.assign(n, beams);  // no beam
   range_.assign(n, INFINITY);
   for (int iy = box_.iy0; iy <= box_.iy1; ++iy)
     for (int ix = box_.ix0; ix <= box_.ix1; ++ix) {
@@ -157,17 +174,20 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Lid
       if (std::isfinite(r)) r = std::max(0.0, r + noise(rng));
   }
   OccupancyGrid grid(spec, Cell::unknown);
+  // Free before the beam's hit less half a cell's diagonal, occupied up to the hit plus as much;
+  // the last entry serves the cells no beam covers (unknown).
   const double half_cell = 0.5 * spec.resolution * std::numbers::sqrt2;
+  std::vector<double> before(ranges.size() + 1, -INFINITY), upto(ranges.size() + 1, -INFINITY);
+  for (std::size_t k = 0; k < ranges.size(); ++k) {
+    before[k] = ranges[k] - half_cell;
+    upto[k] = ranges[k] + half_cell;
+  }
+  // A whole grid's scan on two threads; the planner's small regions on one (no fork to pay).
+  const long cells_in = roi.empty() ? 0L : long(roi.ix1 - roi.ix0 + 1) * (roi.iy1 - roi.iy0 + 1);
+#pragma omp parallel for num_threads(2) schedule(static) if (cells_in > 100000)
   for (int iy = roi.iy0; iy <= roi.iy1; ++iy)
-    for (int ix = roi.ix0; ix <= roi.ix1; ++ix) {
-      const int k = cells.beam(ix, iy);
-      if (k < 0) continue;
-      const double r = cells.range(ix, iy), hit = ranges[k];
-      if (r < hit - half_cell)
-        grid.at(ix, iy) = r <= p.range ? Cell::free : Cell::unknown;
-      else if (r <= hit + half_cell)
-        grid.at(ix, iy) = Cell::occupied;
-    }
+    scan_row(roi.ix1 - roi.ix0 + 1, cells.beam_row(roi.ix0, iy), cells.range_row(roi.ix0, iy),
+             before.data(), upto.data(), p.range, &grid.at(roi.ix0, iy));
   // The exact cell of every hit is occupied, whatever its centre's bearing.
   const Vec2 o(p.mount_x, p.mount_y);
   for (int k = 0; k < static_cast<int>(ranges.size()); ++k) {

@@ -13,6 +13,24 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 
+# The point classes of ground.hpp: ground, obstacle, overhang, ego.
+CLASSES = [("ground", "#3a9d3a"), ("obstacle", "#d62728"), ("overhang", "#999999"), ("ego", "#000000")]
+
+
+def draw_returns(ax, returns, view, model):
+    """The segmented returns from above: each class in its colour."""
+    for c, (name, colour) in enumerate(CLASSES):
+        pts = [q for q in returns if q[2] == c]
+        if pts:
+            ax.scatter([q[0] for q in pts], [q[1] for q in pts], s=1.5, c=colour, lw=0,
+                       label=f"{name} ({len(pts)})")
+    ax.set_xlim(view[0], view[1]); ax.set_ylim(view[2], view[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m] (forward)"); ax.set_ylabel("y [m] (left)")
+    ax.set_title(f"segmented returns in view (ground model: {model})", fontsize=9)
+    ax.legend(loc="upper right", fontsize=8, markerscale=6)
+
+
 def main(plan_path, out, camera=None):
     with open(plan_path) as f:
         p = json.load(f)
@@ -23,7 +41,8 @@ def main(plan_path, out, camera=None):
     i0 = max(0, int((view[0] - ox) / res)); i1 = min(nx, int((view[1] - ox) / res))
     j0 = max(0, int((view[2] - oy) / res)); j1 = min(ny, int((view[3] - oy) / res))
     img = [[cells[j][i] for i in range(i0, i1)] for j in range(j0, j1)]
-    ncols = 2 if camera else 1
+    returns = p.get("returns")
+    ncols = 1 + (1 if camera else 0) + (1 if returns else 0)
     fig, axes = plt.subplots(1, ncols, figsize=(8 * ncols, 7), squeeze=False)
     ax = axes[0][0]
     cmap = ListedColormap(["#3a9d3a", "#d62728", "#1f5fbf"])  # green free, red occupied, blue unknown (Fig. 2)
@@ -41,10 +60,13 @@ def main(plan_path, out, camera=None):
     ax.set_xlabel("x [m] (forward)"); ax.set_ylabel("y [m] (left)")
     ax.set_title(f"{p['source']}: v = {p['speed']} m/s, tentacle {p['selected']}"
                  f"{' (fallback)' if p['fallback'] else ''}, dc = {p['dc']:.2f} m", fontsize=9)
+    if returns:
+        draw_returns(axes[0][1], returns["points"], view, returns["ground_model"])
     if camera:
-        axes[0][1].imshow(mpimg.imread(camera))
-        axes[0][1].axis("off")
-        axes[0][1].set_title("camera", fontsize=9)
+        cam = axes[0][ncols - 1]
+        cam.imshow(mpimg.imread(camera))
+        cam.axis("off")
+        cam.set_title("camera", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=90)
 

@@ -88,6 +88,10 @@ class PlanMatchesTheCommandLineOnTheSameMap(unittest.TestCase):
                 py = tentacles.plan(grid, speed, steer, engine=engine).to_dict(engine)
                 cli = cli_json("plan", "--grid", str(yaml), "--speed", str(speed), "--steer", str(steer),
                                "--engine", engine)
+                # The command line also counts the input grid's cells: the same grid's.
+                self.assertEqual(cli.pop("grid_cells"), {"free": int((array == 0).sum()),
+                                                         "occupied": int((array == 1).sum()),
+                                                         "unknown": int((array == 2).sum())})
                 self.assertEqual(strip(py), strip(cli), f"seed {seed}")
 
     def test_decision_arrays_are_the_records(self):

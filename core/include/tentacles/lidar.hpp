@@ -44,14 +44,21 @@ class LidarCells {
   const CellBox& box() const { return box_; }
   // The beam index of cell (ix, iy) of the box, or −1 where no beam covers it (beyond the range
   // or outside the field of view); its range [m].
-  int beam(int ix, int iy) const { return beam_[index(ix, iy)]; }
+  int beam(int ix, int iy) const {
+    const int k = beam_[index(ix, iy)];
+    return k == beams_ ? -1 : k;
+  }
   double range(int ix, int iy) const { return range_[index(ix, iy)]; }
+  // From cell (ix, iy) on along its row: the beams (the beam count where none) and the ranges.
+  const int* beam_row(int ix, int iy) const { return &beam_[index(ix, iy)]; }
+  const double* range_row(int ix, int iy) const { return &range_[index(ix, iy)]; }
 
  private:
   std::size_t index(int ix, int iy) const {
     return static_cast<std::size_t>(iy - box_.iy0) * (box_.ix1 - box_.ix0 + 1) + (ix - box_.ix0);
   }
   CellBox box_;
+  int beams_{0};
   std::vector<int> beam_;
   std::vector<double> range_;
 };
