@@ -13,8 +13,17 @@ add_library(tentacles_studies STATIC
   default_study.cpp
   statistics.cpp
   suites.cpp
+  run_viewer.cpp
 )
-target_include_directories(tentacles_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The viewer's pages are files of the repository (studies/viewer/), compiled in as strings so that
+# the binary writes them wherever it runs; editing one re-runs this step.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.html ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.html TENTACLES_VIEWER_PAGE)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html TENTACLES_INDEX_PAGE)
+configure_file(viewer/pages.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_pages.hpp @ONLY)
+target_include_directories(tentacles_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(tentacles_studies PUBLIC tentacles::core NLopt::nlopt PRIVATE tentacles_warnings)
 target_compile_definitions(tentacles_studies PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TENTACLES_MPI)

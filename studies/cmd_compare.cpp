@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "run_viewer.hpp"
 #include "study_compare.hpp"
 #include "tentacles/error.hpp"
 
@@ -12,6 +13,7 @@ Subcommand add_compare(CLI::App& app) {
   struct Options {
     std::string scenarios, suite, families{"clothoid,circular,vh2008"}, out{"results/compare"};
     int jobs{2};
+    bool runs{false};
     SimOptions sim;
   };
   auto o = std::make_shared<Options>();
@@ -27,6 +29,9 @@ Subcommand add_compare(CLI::App& app) {
   add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "runs in parallel (OpenMP)")->capture_default_str();
+  cmd->add_flag("--runs", o->runs,
+                "also write every run (its files, cycles.json and viewer.html) under OUT/runs/, "
+                "linked from OUT/index.html");
   add_sim_options(*cmd, o->sim);
   add_params_option(*cmd, o->sim.params_file);
   return {cmd, [o] {
@@ -44,6 +49,10 @@ Subcommand add_compare(CLI::App& app) {
             for (const std::string& e : errors) std::cerr << "tentacles: error: " << e << "\n";
             if (errors.size() == files.size()) return 2;
             std::cout << studies::write_comparison(o->out, runs, base, o->jobs, errors);
+            if (o->runs)
+              studies::write_compare_runs(o->out / std::filesystem::path("runs"), runs, base,
+                                          scenario_load(o->sim), o->jobs);
+            studies::write_index(o->out, o->runs ? "runs" : "");
             return 0;
           }};
 }

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "run_output.hpp"
+#include "run_viewer.hpp"
 #include "study_compare.hpp"
 #include "suites.hpp"
 #include "tentacles/commonroad.hpp"
@@ -90,7 +91,9 @@ Subcommand add_simulate(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("simulate", "Run one scenario in closed loop");
   cmd->add_option("--scenario", o->scenario, "scenario JSON")->required();
-  cmd->add_option("--out", o->out, "folder for metrics.json, trajectory.csv and the plots");
+  cmd->add_option(
+      "--out", o->out,
+      "folder for metrics.json, trajectory.csv, the plots, cycles.json and viewer.html");
   cmd->add_flag("--json", o->json, "print the metrics as one JSON object");
   cmd->add_option("--solution", o->solution,
                   "CommonRoad scenarios: write the ego trajectory as a CommonRoad solution file");
@@ -107,10 +110,14 @@ Subcommand add_simulate(CLI::App& app) {
         if (!o->solution.empty() && !sc.commonroad)
           throw InputError("--solution: " + o->scenario + " is not a CommonRoad scenario (.xml)");
         if (!o->solution.empty()) check_cost_function(o->cost);  // fails before the run
+        cfg.record_cycles = !o->out.empty();  // for the viewer; the same decisions
         const RunResult r = run_scenario(sc, cfg);
         if (!o->solution.empty())
           write_file_atomic(o->solution, studies::solution_xml(sc, cfg, r, o->cost));
-        if (!o->out.empty()) studies::write_run(o->out, sc, cfg, r, !o->no_plots);
+        if (!o->out.empty()) {
+          studies::write_run(o->out, sc, cfg, r, !o->no_plots);
+          studies::write_viewer(o->out, studies::cycles_json(sc, cfg, r));
+        }
         const nlohmann::json j = studies::run_json(sc, cfg, r);
         if (o->json) {
           std::cout << j.dump() << "\n";

@@ -17,6 +17,7 @@
 #include <iostream>
 
 #include "run_output.hpp"
+#include "run_viewer.hpp"
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_engine.hpp"
@@ -64,6 +65,7 @@ const std::vector<FamilySpec> kFamilySpecs = {Family::clothoid,
 std::vector<CompareRun> compare_shipped(const Context& c) {
   auto runs = run_comparison(scenario_list(c.shipped), kFamilySpecs, c.base, c.study.data_root, 2);
   std::cout << "\n" << write_comparison(c.out("compare"), runs, c.base, 2);
+  write_index(c.out("compare"), "");
   return runs;
 }
 
@@ -164,17 +166,20 @@ void sweeps(const Context& c) {
                          c.out("sweep_dc_speed"), true);
 }
 
-// One run per family, written with its plots (and a solution file for CommonRoad scenarios).
+// One run per family, written with its plots (and a solution file for CommonRoad scenarios);
+// with `viewer`, the clothoid run's cycles and viewer too (one, to keep results/ small).
 void write_runs(const Context& c, const std::filesystem::path& file,
-                const std::filesystem::path& dir, bool solution) {
+                const std::filesystem::path& dir, bool solution, bool viewer = false) {
   for (const Family fam : {Family::clothoid, Family::circular, Family::vh2008}) {
     SimConfig cfg = c.base;
     cfg.family = fam;
+    cfg.record_cycles = viewer && fam == Family::clothoid;
     const Scenario sc = load_scenario(file, cfg, c.study.data_root);
     const RunResult r = run_scenario(sc, cfg);
     const std::filesystem::path run = dir / (sc.name + "_" + to_string(fam));
     write_run(run, sc, cfg, r, true);
     if (solution) write_file_atomic(run / "solution.xml", solution_xml(sc, cfg, r, "SM1"));
+    if (cfg.record_cycles) write_viewer(run, cycles_json(sc, cfg, r));
   }
 }
 
@@ -260,7 +265,7 @@ void run_default_study(const DefaultStudy& study) {
   timed("closed_loop", [&] { closed_loop(c, std::move(shipped)); });
   timed("runs", [&] {
     for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
-      write_runs(c, c.scenario(name), c.out("runs"), false);
+      write_runs(c, c.scenario(name), c.out("runs"), false, name == "obstacle_avoidance_6mps");
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_file_atomic(c.out("study.json"),

@@ -106,31 +106,10 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error("plot script failed: " + cmd);
 }
 
-void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
-               const RunResult& r, bool plots) {
-  std::filesystem::create_directories(dir);
-  write_file_atomic(dir / "metrics.json", run_json(s, c, r).dump(1) + "\n");
-  std::string csv = "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback,v_cmd,speed_reason\n";
-  char line[256];
-  for (const TrajectoryRow& row : r.rows) {
-    std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.5f,%.4f,%.5f,%.5f,%.5f,%.4f,%d,%d,%.4f,%s\n",
-                  row.t, row.x, row.y, row.psi, row.v, row.yaw_rate, row.beta, row.steer, row.e,
-                  row.selected, row.fallback ? 1 : 0, row.v_cmd, to_string(row.reason).c_str());
-    csv += line;
-  }
-  write_file_atomic(dir / "trajectory.csv", csv);
-  json snaps = json::array();
-  for (const PlannedSnapshot& p : r.snapshots) {
-    json t = json::array();
-    for (const auto& tent : p.tentacles) {
-      json pts = json::array();
-      for (const Vec2& q : tent)
-        pts.push_back({std::round(q.x() * 100) / 100, std::round(q.y() * 100) / 100});
-      t.push_back(pts);
-    }
-    snaps.push_back(
-        {{"t", p.t}, {"selected", p.selected}, {"fallback", p.fallback}, {"tentacles", t}});
-  }
+// The world of a run for its plots and its viewer: the scenario, the road's edges, the
+// reference, the lanes near the run, the map around it and, on lanelet maps, every obstacle
+// where it was at the run's end.
+json world_json(const Scenario& s, const RunResult& r) {
   json world = scenario_json(s);
   world["road_left"] = json::array();
   world["road_right"] = json::array();
@@ -191,6 +170,35 @@ void write_run(const std::filesystem::path& dir, const Scenario& s, const SimCon
         world["obstacles_end"].push_back(poly);
       }
   }
+  return world;
+}
+
+void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
+               const RunResult& r, bool plots) {
+  std::filesystem::create_directories(dir);
+  write_file_atomic(dir / "metrics.json", run_json(s, c, r).dump(1) + "\n");
+  std::string csv = "t,x,y,psi,v,yaw_rate,beta,steer,e,selected,fallback,v_cmd,speed_reason\n";
+  char line[256];
+  for (const TrajectoryRow& row : r.rows) {
+    std::snprintf(line, sizeof line, "%.3f,%.4f,%.4f,%.5f,%.4f,%.5f,%.5f,%.5f,%.4f,%d,%d,%.4f,%s\n",
+                  row.t, row.x, row.y, row.psi, row.v, row.yaw_rate, row.beta, row.steer, row.e,
+                  row.selected, row.fallback ? 1 : 0, row.v_cmd, to_string(row.reason).c_str());
+    csv += line;
+  }
+  write_file_atomic(dir / "trajectory.csv", csv);
+  json snaps = json::array();
+  for (const PlannedSnapshot& p : r.snapshots) {
+    json t = json::array();
+    for (const auto& tent : p.tentacles) {
+      json pts = json::array();
+      for (const Vec2& q : tent)
+        pts.push_back({std::round(q.x() * 100) / 100, std::round(q.y() * 100) / 100});
+      t.push_back(pts);
+    }
+    snaps.push_back(
+        {{"t", p.t}, {"selected", p.selected}, {"fallback", p.fallback}, {"tentacles", t}});
+  }
+  const json world = world_json(s, r);
   write_file_atomic(dir / "snapshots.json",
                     json{{"provenance", provenance(c.engine.threads, c.seed, sim_config_json(c))},
                          {"world", world},

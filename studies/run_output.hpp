@@ -12,6 +12,8 @@ namespace tentacles::studies {
 nlohmann::json metrics_json(const RunMetrics& m);
 // The metrics with the scenario, the resolved configuration and the provenance.
 nlohmann::json run_json(const Scenario& s, const SimConfig& c, const RunResult& r);
+// The run's world as its plots and viewer draw it (road edges, reference, lanes, map crop).
+nlohmann::json world_json(const Scenario& s, const RunResult& r);
 // Writes DIR/metrics.json, DIR/trajectory.csv, DIR/snapshots.json; with `plots`, also the PNGs.
 void write_run(const std::filesystem::path& dir, const Scenario& s, const SimConfig& c,
                const RunResult& r, bool plots);

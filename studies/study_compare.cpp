@@ -15,11 +15,13 @@
 #include "mpi_runs.hpp"
 #include "run_jobs.hpp"
 #include "run_output.hpp"
+#include "run_viewer.hpp"
 #include "statistics.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io.hpp"
 #include "tentacles/provenance.hpp"
+#include "tentacles/run.hpp"
 #include "tentacles/scenario_reader.hpp"
 
 namespace tentacles::studies {
@@ -133,6 +135,30 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
   const std::vector<RunMetrics> metrics = run_jobs(jobs, threads);
   for (std::size_t i = 0; i < runs.size(); ++i) runs[i].metrics = metrics[i];
   return runs;
+}
+
+void write_compare_runs(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
+                        const SimConfig& base, const ScenarioLoad& data_root, int threads) {
+  std::vector<std::string> failed(runs.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    SimConfig c = base;
+    const Scenario sc = load_scenario(runs[i].file, c, data_root);
+    c.family = runs[i].family.shape;
+    if (runs[i].family.zone != "own") c.fan.zone = runs[i].family.zone;
+    c.engine.threads = 1;
+    c.snapshot_every = 0;
+    c.record_cycles = true;
+    const RunResult r = run_scenario(sc, c);
+    if (r.metrics.plan_cycles != runs[i].metrics.plan_cycles ||
+        r.metrics.distance != runs[i].metrics.distance)
+      failed[i] = runs[i].scenario + " " + runs[i].family.label();
+    const std::filesystem::path run = dir / run_folder(sc.name, runs[i].family.label());
+    write_run(run, sc, c, r, false);
+    write_viewer(run, cycles_json(sc, c, r));
+  }
+  for (const std::string& f : failed)
+    if (!f.empty()) throw std::logic_error("write_compare_runs: " + f + " ran differently again");
 }
 
 namespace {
@@ -456,8 +482,9 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
         100 * f["stop_rate"].get<double>());
     md += line;
   }
-  md += "\nPlots: `compare_success.png` (success rate per family, Wilson 95 % interval), "
-        "`compare_pairs.png` (paired differences per claim and metric).\n";
+  md +=
+      "\nPlots: `compare_success.png` (success rate per family, Wilson 95 % interval), "
+      "`compare_pairs.png` (paired differences per claim and metric).\n";
   if (!errors.empty()) {
     md += "\n### Files that did not load (" + std::to_string(errors.size()) + ")\n\n";
     for (const std::string& e : errors) md += "- " + e + "\n";

@@ -51,6 +51,12 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
                              const SimConfig& base, int threads,
                              const std::vector<std::string>& errors = {});
 
+// Every run of a comparison again, its cycles recorded: DIR/<run_folder>/ with the run's files
+// (run_output.hpp), cycles.json and viewer.html (run_viewer.hpp). Throws std::logic_error if a
+// run's metrics differ from the comparison's (the loop is deterministic).
+void write_compare_runs(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
+                        const SimConfig& base, const ScenarioLoad& data_root, int threads);
+
 // Scenario files from a folder (sorted) or a comma-separated list.
 std::vector<std::filesystem::path> scenario_list(const std::string& arg);
 std::vector<FamilySpec> family_list(const std::string& arg);

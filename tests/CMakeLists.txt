@@ -53,6 +53,10 @@ endif()
 # The committed results/ describe themselves (provenance in or beside every file).
 add_test(NAME results_provenance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results_provenance.py
                                          ${PROJECT_SOURCE_DIR}/results)
+# The run viewer and the comparison index in headless Chromium: the DOM at a cycle against
+# cycles.json, a screenshot that is not blank, no network request.
+add_test(NAME viewer_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_check.py
+                                     $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR})
 # Malformed inputs of every kind: exit 2, one message naming the file, no output, no crash or hang.
 add_test(NAME bad_inputs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.py
                                  $<TARGET_FILE:tentacles> ${TENTACLES_TEST_DATA_ROOT}

@@ -6,6 +6,7 @@ Usage: determinism.py PATH/TO/tentacles SCENARIO_DIR"""
 import csv
 import io
 import json
+import re
 import os
 import subprocess
 import sys
@@ -27,6 +28,11 @@ def canonical(path):
         rows = list(csv.reader(io.StringIO(data.decode())))
         keep = [i for i, h in enumerate(rows[0]) if h not in TIMING] if rows else []
         return "\n".join(",".join(r[i] for i in keep if i < len(r)) for r in rows).encode()
+    if path.endswith(".html"):  # a page template with the run's JSON inlined: that JSON stripped
+        parts = re.split(r'(<script id="[a-z]+-data" type="application/json">)(.*?)(</script>)',
+                         data.decode(), flags=re.S)
+        return "".join(json.dumps(strip(json.loads(p)), sort_keys=True) if k % 4 == 2 else p
+                       for k, p in enumerate(parts)).encode()
     if path.endswith(".md"):  # markdown tables: drop the latency columns
         out = []
         for line in data.decode().splitlines():

@@ -202,6 +202,38 @@ TEST(Simulation, SeededRunsAreDeterministic) {
   }
 }
 
+// Recording the cycles for the viewer changes no decision; each record is the cycle's: its
+// decision equals the trajectory row at its time, and its blocked runs cover its box.
+TEST(Simulation, RecordedCyclesAreTheRunsOwn) {
+  for (const char* name :
+       {"obstacle_avoidance_6mps.json", "crossing_6mps.json", "narrow_gate_10mps_adaptive.json"}) {
+    SCOPED_TRACE(name);
+    SimConfig cfg;
+    const RunResult plain = run(name, Family::clothoid, cfg);
+    cfg.record_cycles = true;
+    const RunResult rec = run(name, Family::clothoid, cfg);
+    EXPECT_TRUE(plain.cycles.empty());
+    ASSERT_EQ(plain.rows.size(), rec.rows.size());
+    for (std::size_t i = 0; i < rec.rows.size(); ++i) {
+      ASSERT_EQ(plain.rows[i].x, rec.rows[i].x);
+      ASSERT_EQ(plain.rows[i].selected, rec.rows[i].selected);
+    }
+    ASSERT_EQ(static_cast<int>(rec.cycles.size()), rec.metrics.plan_cycles);
+    std::size_t row = 0;
+    for (const CycleRecord& c : rec.cycles) {
+      while (row < rec.rows.size() && rec.rows[row].t < c.t - 1e-9) ++row;
+      ASSERT_LT(row, rec.rows.size());
+      EXPECT_EQ(c.decision.selected, rec.rows[row].selected);
+      EXPECT_EQ(c.decision.fallback, rec.rows[row].fallback);
+      EXPECT_EQ(c.v_cmd, rec.rows[row].v_cmd);
+      EXPECT_EQ(c.fan.tentacles.size(), c.decision.records.size());
+      long cells = 0;
+      for (const int n : c.blocked_runs) cells += n;
+      EXPECT_EQ(cells, long(c.box.ix1 - c.box.ix0 + 1) * (c.box.iy1 - c.box.iy0 + 1));
+    }
+  }
+}
+
 TEST(ScenarioFiles, BadInputNamesPointerAndValue) {
   const auto dir = tentacles::testing::temp_dir("scenarios");
   auto check = [&](const std::string& text, const std::string& fragment) {

@@ -80,7 +80,41 @@ struct Plan {
   double brake{0.0};     // [m/s²]
   SpeedCommand speed;    // what the speed command moves toward (the adaptive policy)
   bool searched{false};  // the tentacle came from the speed search
+  Fan fan;               // the decision's fan, where cycles are recorded
 };
+
+// The blocked cells of a box as run lengths, row by row, free first (CycleRecord).
+std::vector<int> blocked_runs(const BitGrid& bits, const CellBox& box) {
+  std::vector<int> runs;
+  bool blocked = false;
+  int run = 0;
+  for (int iy = box.iy0; iy <= box.iy1; ++iy)
+    for (int ix = box.ix0; ix <= box.ix1; ++ix) {
+      if (bits.blocked(ix, iy) != blocked) {
+        runs.push_back(run);
+        blocked = !blocked;
+        run = 0;
+      }
+      ++run;
+    }
+  runs.push_back(run);
+  return runs;
+}
+
+CycleRecord cycle_record(double t, const VehicleState& st, const Plan& p, const BitGrid& bits,
+                         const CellBox& box, const World& world) {
+  CycleRecord r;
+  r.t = t;
+  r.pose = {st.x, st.y, st.psi};
+  r.v = st.vx;
+  r.steer = st.steer;
+  r.decision = p.decision;
+  r.fan = p.fan;
+  r.box = box;
+  if (!box.empty()) r.blocked_runs = blocked_runs(bits, box);
+  r.obstacles = world.at(t).obstacles;
+  return r;
+}
 
 PlannedSnapshot snapshot(double t, const Pose2& pose, const Decision& d, const Fan& fan) {
   PlannedSnapshot snap{t, pose, d.selected, d.fallback, {}};
@@ -122,6 +156,7 @@ struct Cycle {
         offset.apply(ref.local_window(pose, 10.0, cfg.fan.t0 * 15.0 + 20.0), bits, reach, sc.world,
                      t, pose, zone_dc(cfg.family, cfg.fan, v), tentacle_length(cfg.fan, v));
     p.decision = timed(acc, [&] { return planner.plan(bits, v, steer, local); });
+    if (cfg.record_cycles) p.fan = planner.fan();
     const bool adaptive = cfg.speed.mode == "adaptive";
     p.path = chosen_path(st, p.decision);
     double searched = INFINITY;  // the speed the search found navigable
@@ -212,6 +247,7 @@ struct Cycle {
       p.decision = std::move(d);
       p.path = chosen_path(st, p.decision);
       p.searched = true;
+      if (cfg.record_cycles) p.fan = planner.fan();
       return s;
     }
     return INFINITY;
@@ -314,7 +350,10 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
       ++m.plan_cycles;
       if (cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
         out.snapshots.push_back(snapshot(t, pose, plan.decision, planner.fan()));
+      if (cfg.record_cycles)
+        out.cycles.push_back(cycle_record(t, st, plan, cycle.last_bits, sensor.filled(), sc.world));
     }
+    const bool planned_now = c % static_cast<std::size_t>(clock.controls_per_plan) == 0;
     timer.lap(m.stages.measure);
     // 3. track
     const TrackedPath::Projection proj = plan.path.project({st.x, st.y});
@@ -340,6 +379,14 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     out.rows.push_back({t, st.x, st.y, st.psi, st.vx, st.yaw_rate, st.beta(), st.steer, proj.e,
                         plan.decision.selected, plan.decision.fallback, v_cmd,
                         plan.decision.fallback ? SpeedReason::fallback : plan.speed.reason});
+    if (cfg.record_cycles && planned_now) {
+      out.cycles.back().v_cmd = v_cmd;
+      out.cycles.back().reason = out.rows.back().reason;
+      out.cycles.back().steer_cmd = steer_cmd;
+      out.cycles.back().yaw_rate = st.yaw_rate;
+      out.cycles.back().lateral_error = near.offset;
+      out.cycles.back().tracking_error = proj.e;
+    }
     m.time = t;
     if (progress.over(t, st, m)) break;
     timer.lap(m.stages.measure);

@@ -48,6 +48,9 @@ struct SimConfig {
   // Fill the whole ego grid each cycle (rasterised or scanned) instead of only the planner's
   // reach (Planner::reach); the decisions are the same either way, which a test checks.
   bool rasterize_full{false};
+  // Keep every planning cycle's decision, fan, grid and obstacles (RunResult::cycles) for the
+  // run viewer; the decisions are the same either way.
+  bool record_cycles{false};
 };
 
 // The loop's own fields (plan_period, snapshot_every, rasterize_full); the structs have theirs.
@@ -70,10 +73,31 @@ struct PlannedSnapshot {
   std::vector<std::vector<Vec2>> tentacles;  // world frame, coarse
 };
 
+// One planning cycle as the run viewer shows it.
+struct CycleRecord {
+  double t{0.0};
+  Pose2 pose;
+  double v{0.0}, steer{0.0};  // [m/s], [rad] the car's at t
+  Decision decision;          // selected, fallback, every tentacle's record
+  Fan fan;                    // the fan the decision is of (the speed searched, where it chose)
+  CellBox box;                // the cells sensed this cycle (the planner's reach)
+  // The cells of box the planner saw blocked (occupied or unknown), row by row from iy0 and ix0
+  // up: run lengths alternating free and blocked, free first.
+  std::vector<int> blocked_runs;
+  std::vector<Obstacle> obstacles;  // where the world's were at t
+  double v_cmd{0.0};                // [m/s] the speed command, and what bound it
+  SpeedReason reason{SpeedReason::target};
+  double steer_cmd{0.0};       // [rad] the tracker's first command after this plan
+  double yaw_rate{0.0};        // [rad/s] at t
+  double lateral_error{0.0};   // [m] from the reference at t, positive to its left
+  double tracking_error{0.0};  // [m] from the tracked tentacle at t
+};
+
 struct RunResult {
   RunMetrics metrics;
   std::vector<TrajectoryRow> rows;
   std::vector<PlannedSnapshot> snapshots;
+  std::vector<CycleRecord> cycles;  // with SimConfig::record_cycles
 };
 
 // `tables` may be shared between runs of the same family, parameters and grid
