@@ -21,8 +21,8 @@
 #include "tentacles/fan_tables.hpp"
 #include "tentacles/json_io.hpp"
 #include "tentacles/lidar.hpp"
-#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/provenance.hpp"
 #include "tentacles/ros_map.hpp"
 #include "tentacles/run.hpp"
@@ -370,17 +370,21 @@ PYBIND11_MODULE(tentacles, m) {
           py::arg("yaml"))
       .def_static(
           "from_point_cloud",
-          [](const std::string& path, const std::string& format, int grid_size, double resolution) {
+          [](const std::string& path, const std::string& format, int grid_size, double resolution,
+             const py::kwargs& cloud) {
             const CloudFormat f = parse_cloud_format(format);
             if (grid_size < 1 || grid_size > 8192)
               fail_value("grid_size", grid_size, "must be in [1, 8192]");
             require_positive("resolution", resolution);
+            CloudParams p = default_cloud_params(f);  // then the keywords: ground_model="flat", ...
+            set_fields(cloud_fields(), cloud, p);
             return Grid(cloud_to_grid(read_point_cloud(path, f),
-                                      GridSpec::ego_centred(grid_size, grid_size, resolution),
-                                      default_cloud_params(f)));
+                                      GridSpec::ego_centred(grid_size, grid_size, resolution), p));
           },
           py::arg("path"), py::arg("format") = "kitti", py::arg("grid_size") = 800,
-          py::arg("resolution") = 0.25)
+          py::arg("resolution") = 0.25,
+          "the cloud's ego grid; keywords set CloudParams fields (ground_model, "
+          "obstacle_min_height, ...), as plan's flags do")
       .def("to_numpy", [](const Grid& g) { return grid_to_numpy(g.cells); })
       .def("save_ros_map",
            [](const Grid& g, const std::string& yaml) { write_ros_map(g.cells, yaml); })

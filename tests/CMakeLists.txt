@@ -44,7 +44,8 @@ add_test(NAME determinism COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/d
 # The Python module against the command line it mirrors (importable from the build tree).
 if(TENTACLES_PYTHON)
   add_test(NAME python_api COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_api.py
-                                   $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios)
+                                   $<TARGET_FILE:tentacles> ${PROJECT_SOURCE_DIR}/datasets/scenarios
+                                   ${TENTACLES_TEST_DATA_ROOT})
   set_tests_properties(python_api PROPERTIES ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tentacles_python>")
   add_test(NAME python_examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_examples.py
                                         ${PROJECT_SOURCE_DIR}/examples/python ${TENTACLES_TEST_DATA_ROOT})

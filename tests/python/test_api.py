@@ -1,6 +1,6 @@
 """The Python module against the command line it mirrors (unittest, system python3).
 
-Usage: PYTHONPATH=build/release/python python3 tests/python/test_api.py TENTACLES_BIN SCENARIOS_DIR
+Usage: PYTHONPATH=build/release/python python3 tests/python/test_api.py TENTACLES_BIN SCENARIOS_DIR DATA_ROOT
 """
 import concurrent.futures
 import json
@@ -15,7 +15,7 @@ import numpy as np
 
 import tentacles
 
-BIN, SCENARIOS = sys.argv[1], pathlib.Path(sys.argv[2])
+BIN, SCENARIOS, DATA = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
 # Fields that are timings or records of how a result was made (scripts/same_results' list).
 TIMING = {"provenance", "wall_seconds", "real_time_factor", "planning_latency_us", "stage_seconds"}
 
@@ -106,6 +106,21 @@ class PlanMatchesTheCommandLineOnTheSameMap(unittest.TestCase):
                 self.assertTrue(np.isnan(d.obstacle_distance[i]))
             else:
                 self.assertEqual(d.obstacle_distance[i], r["obstacle_distance"])
+
+
+class PointCloudMatchesTheCommandLine(unittest.TestCase):
+    def test_ground_models_give_the_command_lines_grid(self):
+        cloud = str(DATA / "lidar" / "kitti" / "kitti_000008.bin")
+        for model in ("local", "flat"):
+            grid = tentacles.Grid.from_point_cloud(cloud, "kitti", ground_model=model).to_numpy()
+            cli = cli_json("plan", "--pointcloud", cloud, "--format", "kitti", "--speed", "3",
+                           "--ground-model", model)
+            self.assertEqual(cli["grid_cells"], {"free": int((grid == 0).sum()), "occupied": int((grid == 1).sum()),
+                                                 "unknown": int((grid == 2).sum())}, model)
+        with self.assertRaisesRegex(ValueError, "ground_model = 'plane'"):
+            tentacles.Grid.from_point_cloud(cloud, ground_model="plane")
+        with self.assertRaisesRegex(ValueError, "unknown parameter 'ground'"):
+            tentacles.Grid.from_point_cloud(cloud, ground="flat")
 
 
 class SimulateMatchesTheCommandLine(unittest.TestCase):
