@@ -391,8 +391,8 @@ def viewer_section(results, w):
     w("`DIR/index.html`. Here cycle 90, where no tentacle is navigable (the fallback banner): the grid the planner read")
     w("(red), the fan coloured by combined score (green best, yellow worst, grey not navigable), the chosen tentacle")
     w("(white), and the speed, steering, lateral error and yaw rate with the cycle's cursor.\n")
-    if os.path.exists(os.path.join(results, "runs", "viewer.png")):
-        w("![run viewer](runs/viewer.png)\n")
+    if os.path.exists(os.path.join(results, run, "viewer.png")):
+        w(f"![run viewer]({run}/viewer.png)\n")
 
 
 def python_section(results, w):
