@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "mpi_runs.hpp"
 #include "run_viewer.hpp"
 #include "study_compare.hpp"
 #include "tentacles/error.hpp"
@@ -49,6 +50,7 @@ Subcommand add_compare(CLI::App& app) {
             for (const std::string& e : errors) std::cerr << "tentacles: error: " << e << "\n";
             if (errors.size() == files.size()) return 2;
             std::cout << studies::write_comparison(o->out, runs, base, o->jobs, errors);
+            if (!studies::mpi::is_root()) return 0;  // rank 0 writes (write_comparison too)
             if (o->runs)
               studies::write_compare_runs(o->out / std::filesystem::path("runs"), runs, base,
                                           scenario_load(o->sim), o->jobs);
