@@ -308,6 +308,26 @@ TEST(Ground, BadParametersAreRefused) {
   p = CloudParams{};
   p.ground_tolerance = NAN;
   expect_input_error([&] { cloud_to_grid(cloud, kSpec, p); }, "ground_tolerance");
+  p = CloudParams{};
+  p.ground_sectors = 36000;
+  p.ground_bin = 0.05;
+  expect_input_error([&] { segment_ground(cloud, p); }, "polar cells");
+}
+
+// Returns far beyond any scanner's range (a fuzzer's 7e12 m) share the ground model's last bin:
+// no overflow, and the grid is the scan's without them.
+TEST(Ground, FarReturnsShareTheLastBin) {
+  PointCloud cloud = scan(flat(), 2);
+  const OccupancyGrid before = cloud_to_grid(cloud, kSpec, CloudParams{});
+  for (const float far : {7.26e12f, -3e30f, 1e38f}) {
+    cloud.x.push_back(far);
+    cloud.y.push_back(0.5f * far);
+    cloud.z.push_back(0.0f);
+  }
+  const GroundSegmentation seg = segment_ground(cloud, CloudParams{});
+  EXPECT_EQ(seg.label.size(), cloud.x.size());
+  const OccupancyGrid after = cloud_to_grid(cloud, kSpec, CloudParams{});
+  EXPECT_EQ(after.count(Cell::occupied), before.count(Cell::occupied));
 }
 
 }  // namespace

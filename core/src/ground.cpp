@@ -113,14 +113,15 @@ GroundSegmentation segment_ground(const PointCloud& c, const CloudParams& p) {
   }
   // The lowest return of each (sector, bin), then each sector's ground line.
   const int sectors = p.ground_sectors;
-  // Returns beyond 1 km (none in a real scan) share the last bin.
-  const int bins = static_cast<int>(std::min(max_range, 1000.0f) / p.ground_bin) + 1;
+  // Returns beyond the model's reach (none in a real scan) share the last bin.
+  const float reach = static_cast<float>(kGroundReach);
+  const int bins = static_cast<int>(std::min(max_range, reach) / p.ground_bin) + 1;
   const float per_sector = static_cast<float>(sectors / (2.0 * std::numbers::pi));
   const float per_bin = static_cast<float>(1.0 / p.ground_bin);
   std::vector<int> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
     const int s = std::min(static_cast<int>(g.bearing[i] * per_sector), sectors - 1);
-    const int b = std::min(static_cast<int>(g.range[i] * per_bin), bins - 1);
+    const int b = std::min(static_cast<int>(std::min(g.range[i], reach) * per_bin), bins - 1);
     cell[i] = s * bins + b;
   }
   const std::size_t polar = static_cast<std::size_t>(sectors) * bins;

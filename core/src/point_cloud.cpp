@@ -77,11 +77,11 @@ const FieldTable<CloudParams>& cloud_fields() {
              R::range(1, 36000)),
        field("ground_bin", &P::ground_bin, "m", "range bins of a sector", R::range(0.05, 100)),
        field("ground_max_slope", &P::ground_max_slope, "", "steepest ground line, rise over run",
-             R::non_negative()),
+             R::range(0, 10)),
        field("ground_tolerance", &P::ground_tolerance, "m",
-             "a bin's lowest return this far off the ground line is ground", R::non_negative()),
+             "a bin's lowest return this far off the ground line is ground", R::range(0, 10)),
        field("ground_slope_change", &P::ground_slope_change, "m/m",
-             "more tolerance per metre between ground returns", R::non_negative()),
+             "more tolerance per metre between ground returns", R::range(0, 10)),
        field("obstacle_min_height", &P::obstacle_min_height, "m",
              "above the local ground: lower returns are ground", R::non_negative()),
        field("obstacle_max_height", &P::obstacle_max_height, "m",
@@ -106,6 +106,12 @@ void validate(const CloudParams& p) {
   if (!(p.obstacle_max_height > p.obstacle_min_height))
     fail_value("cloud obstacle_max_height", p.obstacle_max_height,
                "must be > obstacle_min_height = " + show(p.obstacle_min_height));
+  // The local model's polar grid: sectors × range bins over its reach.
+  const double polar = p.ground_sectors * std::ceil(kGroundReach / p.ground_bin);
+  if (polar > 2e7)
+    fail_value("cloud ground_sectors", p.ground_sectors,
+               "with ground_bin = " + show(p.ground_bin) + " gives " + show(polar) +
+                   " polar cells over " + show(kGroundReach) + " m, more than 2e7");
 }
 
 }  // namespace tentacles

@@ -53,6 +53,9 @@ struct CloudParams {
   int free_space_bins{7200};  // over 360°
 };
 
+// [m] the local ground model's reach: its range bins end here, farther returns share the last.
+inline constexpr double kGroundReach = 250.0;
+
 CloudParams default_cloud_params(CloudFormat format);
 const FieldTable<CloudParams>& cloud_fields();  // field_table.hpp
 void validate(const CloudParams& p);
