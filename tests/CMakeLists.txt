@@ -75,6 +75,9 @@ endif()
 # input format, seeded from datasets/ and the data root, each run by ctest for a short fixed time.
 option(TENTACLES_FUZZ "build the libFuzzer targets (clang only)" OFF)
 set(TENTACLES_FUZZ_SECONDS 15 CACHE STRING "seconds each fuzz target runs under ctest")
+# A fixed seed: the suite's short runs explore the same inputs each time (CI gives one verdict per
+# commit); scripts/fuzz runs longer with random seeds to find new inputs.
+set(TENTACLES_FUZZ_SEED 1 CACHE STRING "libFuzzer seed of the ctest runs")
 if(TENTACLES_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
   add_test(NAME fuzz_corpus COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/make_corpus.py
@@ -86,7 +89,7 @@ if(TENTACLES_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
     add_test(NAME fuzz_${t} COMMAND fuzz_${t} -max_total_time=${TENTACLES_FUZZ_SECONDS}
-                                    -timeout=10 -rss_limit_mb=2048 -max_len=1048576
+                                    -seed=${TENTACLES_FUZZ_SEED} -timeout=10 -rss_limit_mb=2048 -max_len=1048576
                                     -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/fuzz_${t}_ ${corpus}/${t})
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
   endforeach()

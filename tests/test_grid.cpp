@@ -124,6 +124,10 @@ TEST(RosMap, BadFilesGetClearErrors) {
   check("image: ok.pgm\nresolution: 0.5\n", "missing key 'origin'");
   check(good + "resolution: 0.1\n", "duplicate key 'resolution'");
   check(good + "colour: red\n", "unknown key 'colour'");
+  // Found by the fuzzer: a complex (null or list) key, and a mode that is not text.
+  check("? :", "a key must be a plain text value");
+  check(good + "? [a, b]\n: 1\n", "a key must be a plain text value");
+  check(good + "mode: {a: 1}\n", "mode must be a plain text value");
   check("image: ok.pgm\nresolution: -1\norigin: [0, 0, 0]\n", "resolution = -1");
   check("image: ok.pgm\nresolution: .nan\norigin: [0, 0, 0]\n", "resolution");
   check("image: ok.pgm\nresolution: abc\norigin: [0, 0, 0]\n",

@@ -148,6 +148,15 @@ double yaml_number(const std::filesystem::path& path, const YAML::Node& node,
   }
 }
 
+// A key or a text value must be a plain scalar: `? [a]: 1` or `mode: {x: 1}` is refused here,
+// not left to throw from yaml-cpp's conversion.
+std::string yaml_text(const std::filesystem::path& path, const YAML::Node& node,
+                      const std::string& what) {
+  if (!node.IsScalar())
+    throw InputError(where(path, node.Mark()) + ": " + what + " must be a plain text value");
+  return node.Scalar();
+}
+
 }  // namespace
 
 GreyImage read_grey_image(const std::filesystem::path& path) {
@@ -174,7 +183,7 @@ OccupancyGrid load_ros_map(const std::filesystem::path& yaml_path) {
                                               "occupied_thresh", "free_thresh", "mode"};
   std::set<std::string> seen;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = yaml_text(yaml_path, kv.first, "a key");
     if (!known.count(key))
       throw InputError(where(yaml_path, kv.first.Mark()) + ": unknown key '" + key + "'");
     if (!seen.insert(key).second)
@@ -217,9 +226,12 @@ OccupancyGrid load_ros_map(const std::filesystem::path& yaml_path) {
   if (!(t.free <= t.occupied))
     throw InputError(yaml_path.string() + ": free_thresh = " + show(t.free) +
                      " must be <= occupied_thresh = " + show(t.occupied));
-  if (root["mode"] && root["mode"].as<std::string>() != "trinary")
-    throw InputError(where(yaml_path, root["mode"].Mark()) + ": mode = '" +
-                     root["mode"].as<std::string>() + "' is not supported (only trinary)");
+  if (root["mode"]) {
+    const std::string mode = yaml_text(yaml_path, root["mode"], "mode");
+    if (mode != "trinary")
+      throw InputError(where(yaml_path, root["mode"].Mark()) + ": mode = '" + mode +
+                       "' is not supported (only trinary)");
+  }
 
   const YAML::Node image_node = root["image"];
   if (!image_node.IsScalar() || image_node.Scalar().empty())
