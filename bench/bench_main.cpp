@@ -343,14 +343,18 @@ void scoring_and_selection(benchmark::State& state, bool select_only) {
   const FanTables::Bin bin = tables->bin(tables->nearest_speed(10.0), 0);
   const auto classes = classify_table_fast(bin.view, *bin.fan, scene_bits("clutter", spec), 1);
   const ReferencePath ref = ReferencePath::x_axis();
-  const auto records = score(*bin.fan, classes, *bin.poses, ref, PlannerParams{});
+  const PlannerParams params{};
+  // The planner's own clearance lookup, made once as the planner makes it.
+  const ClearanceTable clearance(params.clearance_half_distance, params.sample_step,
+                                 tentacle_length(FanParams{}, FanParams{}.speed_max));
+  const auto records = score(*bin.fan, classes, *bin.poses, ref, params, &clearance);
   CallTimer timer;
   for (auto _ : state)
     timer.time([&] {
       if (select_only)
-        benchmark::DoNotOptimize(select(records, 10.0, PlannerParams{}));
+        benchmark::DoNotOptimize(select(records, 10.0, params));
       else
-        benchmark::DoNotOptimize(score(*bin.fan, classes, *bin.poses, ref, PlannerParams{}));
+        benchmark::DoNotOptimize(score(*bin.fan, classes, *bin.poses, ref, params, &clearance));
     });
   timer.report(state);
 }

@@ -13,6 +13,7 @@ add_library(tentacles_core
   src/cloud_grid.cpp
   src/csv.cpp
   src/reference_path.cpp
+  src/nearest_batch.cpp
   src/classify.cpp
   src/criteria.cpp
   src/select.cpp

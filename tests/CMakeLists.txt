@@ -4,6 +4,7 @@ add_executable(tentacles_tests
   test_fan.cpp
   test_grid.cpp
   test_classify.cpp
+  test_critics.cpp
   test_sensors.cpp
   test_ground.cpp
   test_engines.cpp

@@ -37,10 +37,18 @@ namespace {
 
 // The reference engine on a fan already sampled every params.sample_step.
 Decision plan_sampled(const Fan& fan, const std::vector<SampledPath>& samples, const BitGrid& grid,
-                      const ReferencePath& reference, const PlannerParams& params) {
+                      const ReferencePath& reference, const PlannerParams& params,
+                      const ClearanceTable* clearance = nullptr) {
   const std::vector<Classification> classes =
       classify_reference(samples, fan.dc, fan.collision_distance, grid);
-  return score_and_select(fan, classes, criterion_poses(fan), reference, params);
+  return score_and_select(fan, classes, criterion_poses(fan), reference, params, clearance);
+}
+
+// The planner's clearance lookup, its parameters validated first.
+ClearanceTable clearance_table(const FanParams& fan, const PlannerParams& params) {
+  validate(fan);
+  validate(params);
+  return {params.clearance_half_distance, params.sample_step, tentacle_length(fan, fan.speed_max)};
 }
 
 }  // namespace
@@ -58,9 +66,8 @@ Planner::Planner(Family family, const FanParams& fan, const PlannerParams& param
       params_(params),
       grid_(grid),
       engine_(engine),
-      tables_(std::move(tables)) {
-  validate(fan);
-  validate(params);
+      tables_(std::move(tables)),
+      clearance_(clearance_table(fan, params)) {
   validate(grid);
   if (engine.threads < 1 || engine.threads > 64)
     fail_value("threads", engine.threads, "must be in [1, 64]");
@@ -108,7 +115,7 @@ Decision Planner::plan(const BitGrid& grid, double speed, double steer,
   if (!km) {
     fan_ = &exact_fan(speed, steer);
     on_bin_ = false;  // the reference engine, or a state between bins
-    return plan_sampled(*fan_, exact_samples_, grid, reference, params_);
+    return plan_sampled(*fan_, exact_samples_, grid, reference, params_, &clearance_);
   }
   const auto [k, m] = *km;
   on_bin_ = tables_->speed_at(k) == speed && tables_->steer_at(m) == steer;
@@ -117,7 +124,7 @@ Decision Planner::plan(const BitGrid& grid, double speed, double steer,
   const std::vector<Classification> classes =
       engine_.engine == Engine::scalar ? classify_table_scalar(b.view, *b.fan, grid)
                                        : classify_table_fast(b.view, *b.fan, grid, engine_.threads);
-  return score_and_select(*b.fan, classes, *b.poses, reference, params_);
+  return score_and_select(*b.fan, classes, *b.poses, reference, params_, &clearance_);
 }
 
 }  // namespace tentacles

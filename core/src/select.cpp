@@ -5,6 +5,7 @@
 
 #include "tentacles/criteria.hpp"
 #include "tentacles/error.hpp"
+#include "tentacles/nearest_batch.hpp"
 #include "tentacles/tolerances.hpp"
 
 namespace tentacles {
@@ -52,36 +53,62 @@ std::vector<Pose> criterion_poses(const Fan& fan) {
   return out;
 }
 
-std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classification>& classes,
-                                  const std::vector<Pose>& poses, const ReferencePath& reference,
-                                  const PlannerParams& p) {
-  const std::size_t n = fan.tentacles.size();
-  std::vector<TentacleRecord> records(n);
-  const double lc = fan.collision_distance;
+namespace {
+
+// V_dist of every criterion pose: the nearest reference segments of the whole fan in one batch,
+// each segment's heading computed once in a row of tentacles that meet it (as HeadingMemo does).
+std::vector<double> trajectory_distances(const std::vector<Pose>& poses,
+                                         const ReferencePath& reference, double heading_weight) {
+  const std::size_t n = poses.size();
+  std::vector<double> x(n), y(n), out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = poses[i].x;
+    y[i] = poses[i].y;
+  }
+  std::vector<NearestSegment> hits(n);
+  nearest_segments(reference.points, x.data(), y.data(), n, hits.data());
   ReferencePath::HeadingMemo memo;
   for (std::size_t i = 0; i < n; ++i) {
-    const Tentacle& t = fan.tentacles[i];
-    TentacleRecord& r = records[i];
-    r.index = t.index;
-    r.sharpness = t.sharpness;
-    r.navigable = classes[i].navigable;
-    r.obstacle_distance = classes[i].obstacle_distance;
-    r.leaves_grid = classes[i].leaves_grid;
-    r.clearance = clearance_criterion(r.obstacle_distance, p.clearance_half_distance);
-    r.curvature = curvature_criterion(t.sharpness, fan.kappa_max, lc);
-    r.trajectory_distance = trajectory_distance(poses[i], reference, p.heading_weight, &memo);
+    if (!std::isfinite(hits[i].distance2)) {  // no segment with a length: as nearest() says
+      out[i] = trajectory_value(INFINITY, poses[i].theta, 0.0, heading_weight);
+      continue;
+    }
+    if (memo.segment != hits[i].segment) {
+      const Vec2 ab = reference.points[hits[i].segment + 1] - reference.points[hits[i].segment];
+      memo = {hits[i].segment, std::atan2(ab.y(), ab.x())};
+    }
+    out[i] = trajectory_value(std::sqrt(hits[i].distance2), poses[i].theta, memo.heading,
+                              heading_weight);
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classification>& classes,
+                                  const std::vector<Pose>& poses, const ReferencePath& reference,
+                                  const PlannerParams& p, const ClearanceTable* clearance) {
+  const std::size_t n = fan.tentacles.size();
+  const double lc = fan.collision_distance;
+  const std::vector<double> dist = trajectory_distances(poses, reference, p.heading_weight);
   // Min–max normalisation over every tentacle of the fan.
-  const auto [lo, hi] = std::minmax_element(
-      records.begin(), records.end(),
-      [](const auto& a, const auto& b) { return a.trajectory_distance < b.trajectory_distance; });
-  const double vmin = lo->trajectory_distance, vmax = hi->trajectory_distance;
-  for (TentacleRecord& r : records) {
-    r.trajectory = vmax > vmin ? (r.trajectory_distance - vmin) / (vmax - vmin) : 0.0;
-    r.weighted_clearance = p.a0 * r.clearance;
-    r.weighted_curvature = p.a1 * r.curvature;
-    r.weighted_trajectory = p.a2 * r.trajectory;
-    r.combined = r.weighted_clearance + r.weighted_curvature + r.weighted_trajectory;
+  const auto [lo, hi] = std::minmax_element(dist.begin(), dist.end());
+  const double vmin = *lo, vmax = *hi;
+  std::vector<TentacleRecord> records;
+  records.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Tentacle& t = fan.tentacles[i];
+    const Classification& c = classes[i];
+    const double clear = clearance
+                             ? (*clearance)(c.obstacle_distance)
+                             : clearance_criterion(c.obstacle_distance, p.clearance_half_distance);
+    const double curv = curvature_criterion(t.sharpness, fan.kappa_max, lc);
+    const double traj = vmax > vmin ? (dist[i] - vmin) / (vmax - vmin) : 0.0;
+    const double w0 = p.a0 * clear, w1 = p.a1 * curv, w2 = p.a2 * traj;
+    // Built in place, field by field in declaration order (a record assembled on the stack and
+    // copied stalled on its partial writes).
+    records.emplace_back(t.index, t.sharpness, c.navigable, c.obstacle_distance, c.leaves_grid,
+                         clear, curv, dist[i], traj, w0, w1, w2, w0 + w1 + w2);
   }
   return records;
 }
@@ -119,8 +146,8 @@ Decision select(std::vector<TentacleRecord> records, double speed, const Planner
 
 Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
                           const std::vector<Pose>& poses, const ReferencePath& reference,
-                          const PlannerParams& p) {
-  return select(score(fan, classes, poses, reference, p), fan.speed, p);
+                          const PlannerParams& p, const ClearanceTable* clearance) {
+  return select(score(fan, classes, poses, reference, p, clearance), fan.speed, p);
 }
 
 }  // namespace tentacles

@@ -29,17 +29,30 @@ struct ZoneCell {
   std::uint8_t offset() const { return static_cast<std::uint8_t>(key & 0xFF); }
 };
 
-// The cells of a disk in row iy, as an interval [lo, hi] (lo > hi: none). |dx| is monotone
-// along the row, and so is its rounded square; the ends are found with the exact membership test.
-std::pair<int, int> disk_row(const GridSpec& g, const DiskBounds& box, int iy, double px, double py,
-                             double dc2) {
+// The cells of a disk in row iy, first estimated from the row's half chord: the exact ends lie
+// within one cell of the estimate (a cell two beyond it is a whole cell outside the circle, far
+// more than rounding), so a row whose cover already holds the estimate ± 1 gains nothing.
+struct RowEstimate {
+  bool hit;  // the row meets the disk's bounding circle at all
+  int lo, hi;
+};
+RowEstimate estimate_row(const GridSpec& g, const DiskBounds& box, int iy, double px, double py,
+                         double dc2) {
   const double dy = g.centre_y(iy) - py;
-  if (dy * dy > dc2) return {1, 0};
+  if (dy * dy > dc2) return {false, 1, 0};
   const double half = std::sqrt(dc2 - dy * dy);
-  int lo =
-      std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5)));
-  int hi = std::min(box.ix1,
-                    static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)));
+  return {
+      true,
+      std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5))),
+      std::min(box.ix1,
+               static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)))};
+}
+
+// The exact interval [lo, hi] (lo > hi: none) from the estimate. |dx| is monotone along the row,
+// and so is its rounded square; the ends are found with the exact membership test.
+std::pair<int, int> disk_row(const GridSpec& g, const DiskBounds& box, const RowEstimate& e, int iy,
+                             double px, double py, double dc2) {
+  int lo = e.lo, hi = e.hi;
   while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
   while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
   while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
@@ -88,12 +101,16 @@ class ZoneBuilder {
   }
 
  private:
-  void add_cell(int ix, int iy, std::size_t j) {
-    cells_.push_back({(static_cast<std::uint64_t>(j / kChunkSamples) << 40) |
-                      (static_cast<std::uint64_t>(iy) << 24) |
-                      (static_cast<std::uint64_t>(ix) << 8) | (j % kChunkSamples)});
-    fan_union_[static_cast<std::size_t>(iy) * wpr_ + (ix >> 6)] |= std::uint64_t(1) << (ix & 63);
-    t_.reach.include(ix, iy);
+  // Cells [ix0, ix1] of row iy, first met at sample j.
+  void add_cells(int ix0, int ix1, int iy, std::size_t j) {
+    if (ix0 > ix1) return;
+    const std::uint64_t base = (static_cast<std::uint64_t>(j / kChunkSamples) << 40) |
+                               (static_cast<std::uint64_t>(iy) << 24) | (j % kChunkSamples);
+    std::uint64_t* row = &fan_union_[static_cast<std::size_t>(iy) * wpr_];
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      cells_.push_back({base | (static_cast<std::uint64_t>(ix) << 8)});
+      row[ix >> 6] |= std::uint64_t(1) << (ix & 63);
+    }
   }
 
   // Each cell of the zone once, with the first sample whose disk holds it (samples in order).
@@ -109,7 +126,12 @@ class ZoneBuilder {
       const double px = sp.x[j], py = sp.y[j];
       const DiskBounds box = disk_bounds(g_, px, py, t_.dc);
       for (int iy = box.iy0; iy <= box.iy1; ++iy) {
-        auto [lo, hi] = disk_row(g_, box, iy, px, py, dc2_);
+        const RowEstimate e = estimate_row(g_, box, iy, px, py, dc2_);
+        if (!e.hit) continue;
+        if (iy >= 0 && iy < g_.ny && !split_[iy] && cover_hi_[iy] != -2 &&
+            cover_lo_[iy] <= e.lo - 1 && cover_hi_[iy] >= e.hi + 1)
+          continue;  // inside the row's cover: no new cell, and none off the grid
+        auto [lo, hi] = disk_row(g_, box, e, iy, px, py, dc2_);
         if (lo > hi) continue;
         if (iy < 0 || iy >= g_.ny || lo < 0 || hi >= g_.nx) tz.leaves_grid = true;
         if (iy < 0 || iy >= g_.ny) continue;
@@ -129,10 +151,10 @@ class ZoneBuilder {
       touched_.push_back(iy);
       clo = lo;
       chi = hi;
-      for (int ix = lo; ix <= hi; ++ix) add_cell(ix, iy, j);
+      add_cells(lo, hi, iy, j);
     } else if (!split_[iy] && lo <= chi + 1 && hi >= clo - 1) {  // overlaps or touches: grow
-      for (int ix = lo; ix < clo; ++ix) add_cell(ix, iy, j);
-      for (int ix = chi + 1; ix <= hi; ++ix) add_cell(ix, iy, j);
+      add_cells(lo, std::min(hi, clo - 1), iy, j);
+      add_cells(std::max(lo, chi + 1), hi, iy, j);
       clo = std::min(clo, lo);
       chi = std::max(chi, hi);
     } else {
@@ -145,20 +167,45 @@ class ZoneBuilder {
         std::uint32_t& st = stamp_[static_cast<std::size_t>(iy) * g_.nx + ix];
         if (st == id_) continue;
         st = id_;
-        add_cell(ix, iy, j);
+        add_cells(ix, ix, iy, j);
       }
     }
   }
 
-  // Cells come in sample order, so already grouped by chunk: sort each chunk by row and column.
+  // Cells come in sample order, so already grouped by chunk: sort each chunk by row and column
+  // (their keys are distinct), rows by counting, each row's few cells by insertion.
   void sort_chunks() {
     for (std::size_t c0 = 0; c0 < cells_.size();) {
       std::size_t c1 = c0;
-      while (c1 < cells_.size() && cells_[c1].chunk() == cells_[c0].chunk()) ++c1;
-      std::sort(cells_.begin() + static_cast<long>(c0), cells_.begin() + static_cast<long>(c1),
-                [](const ZoneCell& a, const ZoneCell& b) { return a.key < b.key; });
+      int y0 = cells_[c0].iy(), y1 = y0;
+      while (c1 < cells_.size() && cells_[c1].chunk() == cells_[c0].chunk()) {
+        y0 = std::min(y0, cells_[c1].iy());
+        y1 = std::max(y1, cells_[c1].iy());
+        ++c1;
+      }
+      sort_by_row(c0, c1, y0, y1);
       c0 = c1;
     }
+  }
+
+  void sort_by_row(std::size_t c0, std::size_t c1, int y0, int y1) {
+    row_start_.assign(static_cast<std::size_t>(y1 - y0) + 2, 0);
+    for (std::size_t k = c0; k < c1; ++k)
+      ++row_start_[static_cast<std::size_t>(cells_[k].iy() - y0) + 1];
+    for (std::size_t r = 1; r < row_start_.size(); ++r) row_start_[r] += row_start_[r - 1];
+    sorted_.resize(c1 - c0);
+    for (std::size_t k = c0; k < c1; ++k)
+      sorted_[row_start_[static_cast<std::size_t>(cells_[k].iy() - y0)]++] = cells_[k];
+    for (std::size_t k = 1; k < sorted_.size(); ++k) {  // rows are in place: order within each
+      const ZoneCell c = sorted_[k];
+      std::size_t m = k;
+      while (m > 0 && sorted_[m - 1].key > c.key) {
+        sorted_[m] = sorted_[m - 1];
+        --m;
+      }
+      sorted_[m] = c;
+    }
+    std::copy(sorted_.begin(), sorted_.end(), cells_.begin() + static_cast<long>(c0));
   }
 
   // Runs: consecutive cells of one chunk, one row and one 64-bit word; then the offsets packed as
@@ -202,7 +249,7 @@ class ZoneBuilder {
     tz.chunk_count = static_cast<std::uint32_t>(t_.chunks.size()) - tz.first_chunk;
   }
 
-  // The fan's union as whole-word masks, row by row.
+  // The fan's union as whole-word masks, row by row; its bounding box is the table's reach.
   void union_masks() {
     for (int iy = 0; iy < g_.ny; ++iy) {
       const std::uint64_t* row = &fan_union_[static_cast<std::size_t>(iy) * wpr_];
@@ -210,6 +257,8 @@ class ZoneBuilder {
       while (w0 < wpr_ && row[w0] == 0) ++w0;
       if (w0 == wpr_) continue;
       while (row[w1] == 0) --w1;
+      t_.reach.include(w0 * 64 + __builtin_ctzll(row[w0]), iy);
+      t_.reach.include(w1 * 64 + 63 - __builtin_clzll(row[w1]), iy);
       t_.union_rows.push_back({static_cast<std::uint16_t>(iy), static_cast<std::uint16_t>(w0),
                                static_cast<std::uint16_t>(w1 - w0 + 1),
                                static_cast<std::uint32_t>(t_.union_masks.size())});
@@ -274,7 +323,9 @@ class ZoneBuilder {
   const double dc2_;
   ZoneTable t_;
   std::vector<std::uint64_t> fan_union_;
-  std::vector<ZoneCell> cells_;  // of the current tentacle
+  std::vector<ZoneCell> cells_;   // of the current tentacle
+  std::vector<ZoneCell> sorted_;  // one chunk's cells, sorted
+  std::vector<std::size_t> row_start_;
   std::vector<int> cover_lo_, cover_hi_;
   std::vector<std::uint8_t> split_;
   std::vector<int> touched_;

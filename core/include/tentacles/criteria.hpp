@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "tentacles/clothoid.hpp"
 #include "tentacles/reference_path.hpp"
@@ -12,6 +13,19 @@ namespace tentacles {
 // V(0) = 1, V(L_0.5) = 0.5, V(∞) → 0. (The paper prints c = ln(1/3)/L_0.5: a misprint, NOTES.md.)
 double clearance_criterion(const std::optional<double>& obstacle_distance, double half_distance);
 
+// clearance_criterion at the arc lengths j·step, computed once: where the first obstacle lies on
+// a sample (the table engines' obstacle distances are j·step but at a tentacle's end) a cycle's
+// clearance is a lookup, and elsewhere the function itself. Either way the same value.
+class ClearanceTable {
+ public:
+  ClearanceTable(double half_distance, double step, double max_length);
+  double operator()(const std::optional<double>& obstacle_distance) const;
+
+ private:
+  double half_distance_, step_, inv_step_;
+  std::vector<double> values_;  // [j] = clearance_criterion(j·step)
+};
+
 // |σ| / (2κmax/Lc): 1 for the outermost clothoids, 0 for the one that keeps κ0. Arcs have σ = 0.
 double curvature_criterion(double sharpness, double kappa_max, double collision_distance);
 
@@ -19,5 +33,8 @@ double curvature_criterion(double sharpness, double kappa_max, double collision_
 // difference to that reference segment wrapped to [0, π]. Normalised over the fan by the selector.
 double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight,
                            ReferencePath::HeadingMemo* memo = nullptr);
+// The same from the nearest point's distance b [m] and its segment's heading [rad].
+double trajectory_value(double distance, double pose_heading, double segment_heading,
+                        double heading_weight);
 
 }  // namespace tentacles

@@ -59,6 +59,7 @@ class Planner {
   GridSpec grid_;
   EngineConfig engine_;
   std::shared_ptr<FanTables> tables_;
+  ClearanceTable clearance_;
   // The table bin (k, m) that plans a state; none when its exact fan does (the reference
   // engine, or an off-bin state under OffBin::exact).
   std::optional<std::pair<int, int>> table_bin(double speed, double steer) const;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tentacles/classify.hpp"
+#include "tentacles/criteria.hpp"
 #include "tentacles/fan.hpp"
 #include "tentacles/planner_params.hpp"
 #include "tentacles/reference_path.hpp"
@@ -41,15 +42,17 @@ struct Decision {
 // The pose at which each tentacle meets the trajectory criterion: arc length min(Lc, length).
 std::vector<Pose> criterion_poses(const Fan& fan);
 
-// The critics' raw and weighted scores for every tentacle.
+// The critics' raw and weighted scores for every tentacle. `clearance`, when given, is a table of
+// params.clearance_half_distance at the planner's sample step (the same values, looked up).
 std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classification>& classes,
                                   const std::vector<Pose>& criterion_poses,
-                                  const ReferencePath& reference, const PlannerParams& params);
+                                  const ReferencePath& reference, const PlannerParams& params,
+                                  const ClearanceTable* clearance = nullptr);
 // The navigable tentacle with the smallest combined score, or the fallback.
 Decision select(std::vector<TentacleRecord> records, double speed, const PlannerParams& params);
 
 Decision score_and_select(const Fan& fan, const std::vector<Classification>& classes,
                           const std::vector<Pose>& criterion_poses, const ReferencePath& reference,
-                          const PlannerParams& params);
+                          const PlannerParams& params, const ClearanceTable* clearance = nullptr);
 
 }  // namespace tentacles
