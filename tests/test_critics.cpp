@@ -67,6 +67,33 @@ TEST_P(NearestKernels, EqualTheScalarSearchOnSeededLines) {
   }
 }
 
+bool same_hit(const SegmentHit& a, const SegmentHit& b) {
+  return a.segment == b.segment && same_bits(a.t, b.t) && same_bits(a.distance2, b.distance2) &&
+         same_bits(a.point.x(), b.point.x()) && same_bits(a.point.y(), b.point.y());
+}
+
+// One point against ranges of segments: open and closed lines, extended ends, ranges that wrap
+// or cover a closed line more than once, zero-length segments and points on vertices.
+TEST_P(NearestKernels, OnePointEqualsTheReferenceOnSeededRanges) {
+  std::mt19937_64 rng(777);
+  std::uniform_real_distribution<double> coord(-40.0, 80.0);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const std::vector<Vec2> line = random_line(rng, 2 + static_cast<int>(rng() % 90));
+    SegmentRange r;
+    r.closed = rng() % 3 == 0;
+    r.extend_end = rng() % 2 == 0;
+    const std::size_t segments = r.closed ? line.size() : line.size() - 1;
+    r.first = rng() % 2 ? 0 : rng() % (2 * segments);
+    r.count = rng() % 4 == 0 ? segments : 1 + rng() % (segments + 20);
+    const std::size_t v = rng() % line.size();
+    const Vec2 p = trial % 4 == 0 ? line[v] : Vec2(coord(rng), coord(rng));
+    ASSERT_TRUE(
+        same_hit(nearest_on_segments(line, p, r), nearest_on_segments_reference(line, p, r)))
+        << "trial " << trial << " closed " << r.closed << " first " << r.first << " count "
+        << r.count << " of " << segments;
+  }
+}
+
 TEST_P(NearestKernels, ALineOfOnlyRepeatedPointsHasNoSegment) {
   const std::vector<Vec2> line{{1, 1}, {1, 1}, {1, 1}};
   const double x = 3, y = 4;
@@ -74,6 +101,10 @@ TEST_P(NearestKernels, ALineOfOnlyRepeatedPointsHasNoSegment) {
   nearest_segments(line, &x, &y, 1, &out);
   EXPECT_EQ(out.segment, 0u);
   EXPECT_TRUE(std::isinf(out.distance2));
+  const std::vector<Vec2> many(40, Vec2(2, 2));
+  const SegmentHit h = nearest_on_segments(many, {x, y}, {3, 39, false, false});
+  EXPECT_EQ(h.segment, 3u);
+  EXPECT_TRUE(std::isinf(h.distance2));
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, NearestKernels, ::testing::Values("avx512", "portable"),

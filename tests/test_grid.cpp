@@ -1,5 +1,6 @@
 // The grid, its bit-packed copy, and the ROS map reader.
 #include <fstream>
+#include <random>
 
 #include "tentacles/grid.hpp"
 #include "tentacles/ros_map.hpp"
@@ -149,3 +150,24 @@ TEST(RosMap, BadFilesGetClearErrors) {
 }
 
 }  // namespace
+
+// any_blocked over word boundaries, single cells and whole rows, against the cell-by-cell test.
+TEST(BitGrid, AnyBlockedEqualsTheCellByCellTest) {
+  std::mt19937_64 rng(31);
+  for (int trial = 0; trial < 300; ++trial) {
+    const GridSpec spec = GridSpec::ego_centred(1 + static_cast<int>(rng() % 300), 3, 0.25);
+    const OccupancyGrid g =
+        tentacles::testing::random_grid(spec, 500 + trial, static_cast<int>(rng() % 4));
+    const BitGrid bits = pack(g);
+    for (int q = 0; q < 200; ++q) {
+      const int iy = static_cast<int>(rng() % 3);
+      const int a = static_cast<int>(rng() % spec.nx), b = static_cast<int>(rng() % spec.nx);
+      const int ix0 = q % 7 == 0 ? a : std::min(a, b), ix1 = q % 7 == 0 ? a : std::max(a, b);
+      bool any = false;
+      for (int ix = ix0; ix <= ix1; ++ix) any = any || bits.blocked(ix, iy);
+      ASSERT_EQ(bits.any_blocked(iy, ix0, ix1), any)
+          << "trial " << trial << " " << ix0 << ".." << ix1;
+    }
+    EXPECT_FALSE(bits.any_blocked(0, 2, 1));
+  }
+}

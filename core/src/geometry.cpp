@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tentacles/nearest_batch.hpp"
+
 namespace tentacles {
 
 PoseFrame::PoseFrame(const Pose2& p) : x(p.x), y(p.y), c(std::cos(p.psi)), s(std::sin(p.psi)) {}
@@ -66,8 +68,8 @@ double polyline_length(const std::vector<Vec2>& p) {
   return l;
 }
 
-SegmentHit nearest_on_segments(const std::vector<Vec2>& points, const Vec2& p,
-                               const SegmentRange& range) {
+SegmentHit nearest_on_segments_reference(const std::vector<Vec2>& points, const Vec2& p,
+                                         const SegmentRange& range) {
   const std::size_t n = points.size();
   const std::size_t segments = range.closed ? n : n - 1;
   SegmentHit best{range.first, 0.0, INFINITY, points.front()};
@@ -76,25 +78,24 @@ SegmentHit nearest_on_segments(const std::vector<Vec2>& points, const Vec2& p,
   // than the rest of the test.
   std::size_t i = range.first % segments;
   for (std::size_t k = 0; k < range.count; ++k, i = i + 1 == segments ? 0 : i + 1) {
-    const Vec2& a = points[i];
-    const Vec2 ab = points[i + 1 == n ? 0 : i + 1] - a;
-    const double len2 = ab.squaredNorm();
-    if (len2 <= 0.0) continue;
-    const double u = (p - a).dot(ab) / len2;
-    const bool open_end = range.extend_end && !range.closed && i + 1 == segments;
-    const double t = open_end ? std::max(u, 0.0) : std::clamp(u, 0.0, 1.0);
-    const Vec2 q = a + t * ab;
+    const SegmentHit h = segment_nearest(points, i, p, range);
     // Compared as distances, not squares: at a shared vertex the two segments' squares differ
     // by rounding, and the distance keeps the earlier one.
-    const double d2 = (q - p).squaredNorm();
-    if (d2 > best.distance2) continue;  // then sqrt(d2) >= best_d too: the root is not needed
-    const double d = std::sqrt(d2);
+    if (h.distance2 > best.distance2) continue;  // then sqrt(d2) >= best_d too: no root needed
+    const double d = std::sqrt(h.distance2);
     if (d < best_d) {
-      best = {i, t, d2, q};
+      best = h;
       best_d = d;
     }
   }
   return best;
+}
+
+SegmentHit nearest_on_segments(const std::vector<Vec2>& points, const Vec2& p,
+                               const SegmentRange& range) {
+  if (range.count >= kSimdSegments && simd_segment_search())
+    return nearest_on_segments_simd(points, p, range);
+  return nearest_on_segments_reference(points, p, range);
 }
 
 Polyline::Polyline(std::vector<Vec2> points, bool closed)

@@ -23,6 +23,19 @@ void validate(const GridSpec& spec) {
                      " cells exceeds the limit of " + std::to_string(kMaxGridCells) + " cells");
 }
 
+bool BitGrid::any_blocked(int iy, int ix0, int ix1) const {
+  if (ix0 > ix1) return false;
+  const std::uint64_t* row = &words[static_cast<std::size_t>(iy) * words_per_row];
+  const int w0 = ix0 >> 6, w1 = ix1 >> 6;
+  const std::uint64_t first = ~std::uint64_t(0) << (ix0 & 63);
+  const std::uint64_t last = ~std::uint64_t(0) >> (63 - (ix1 & 63));
+  if (w0 == w1) return row[w0] & first & last;
+  if (row[w0] & first) return true;
+  for (int w = w0 + 1; w < w1; ++w)
+    if (row[w]) return true;
+  return row[w1] & last;
+}
+
 void CellBox::include(int ix, int iy) {
   if (empty()) {
     *this = {ix, iy, ix, iy};

@@ -35,14 +35,17 @@ void validate(const OffsetParams& p) {
 namespace {
 
 // Whether a cell of `region` in the disk of radius r around p is blocked (the classification's
-// own disk; the cells beyond the region were not filled: the planner does not read them).
+// own disk; the cells beyond the region were not filled: the planner does not read them). Row by
+// row, the disk's exact interval of cells, its blocked bits a word at a time.
 bool disk_blocked(const BitGrid& g, const CellBox& region, const Vec2& p, double r) {
   const DiskBounds b = disk_bounds(g.spec, p.x(), p.y(), r);
-  for (int iy = b.iy0; iy <= b.iy1; ++iy)
-    for (int ix = b.ix0; ix <= b.ix1; ++ix)
-      if (region.contains(ix, iy) && in_disk(g.spec, ix, iy, p.x(), p.y(), r * r) &&
-          g.blocked(ix, iy))
-        return true;
+  const double r2 = r * r;
+  for (int iy = std::max(b.iy0, region.iy0); iy <= std::min(b.iy1, region.iy1); ++iy) {
+    const RowEstimate e = estimate_disk_row(g.spec, b, iy, p.x(), p.y(), r2);
+    if (!e.hit) continue;
+    const auto [lo, hi] = exact_disk_row(g.spec, b, e, iy, p.x(), p.y(), r2);
+    if (g.any_blocked(iy, std::max(lo, region.ix0), std::min(hi, region.ix1))) return true;
+  }
   return false;
 }
 

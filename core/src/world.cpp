@@ -177,7 +177,13 @@ void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       int ix = std::max(roi.ix0, cell_floor(xs[k], s.origin_x, s.resolution, s.nx) - 1);
       while (ix <= roi.ix1 && !(s.centre_x(ix) >= xs[k])) ++ix;
-      for (; ix <= roi.ix1 && s.centre_x(ix) < xs[k + 1]; ++ix) grid.at(ix, iy) = value;
+      // Centres grow along the row: the cells from ix while centre < xs[k + 1], found from an
+      // estimate of the end and filled at once.
+      int end = std::clamp(cell_floor(xs[k + 1], s.origin_x, s.resolution, s.nx) + 1, ix,
+                           std::max(ix, roi.ix1 + 1));
+      while (end > ix && !(s.centre_x(end - 1) < xs[k + 1])) --end;
+      while (end <= roi.ix1 && s.centre_x(end) < xs[k + 1]) ++end;
+      if (end > ix) std::fill_n(&grid.at(ix, iy), end - ix, value);
     }
   }
 }

@@ -29,37 +29,6 @@ struct ZoneCell {
   std::uint8_t offset() const { return static_cast<std::uint8_t>(key & 0xFF); }
 };
 
-// The cells of a disk in row iy, first estimated from the row's half chord: the exact ends lie
-// within one cell of the estimate (a cell two beyond it is a whole cell outside the circle, far
-// more than rounding), so a row whose cover already holds the estimate ± 1 gains nothing.
-struct RowEstimate {
-  bool hit;  // the row meets the disk's bounding circle at all
-  int lo, hi;
-};
-RowEstimate estimate_row(const GridSpec& g, const DiskBounds& box, int iy, double px, double py,
-                         double dc2) {
-  const double dy = g.centre_y(iy) - py;
-  if (dy * dy > dc2) return {false, 1, 0};
-  const double half = std::sqrt(dc2 - dy * dy);
-  return {
-      true,
-      std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5))),
-      std::min(box.ix1,
-               static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)))};
-}
-
-// The exact interval [lo, hi] (lo > hi: none) from the estimate. |dx| is monotone along the row,
-// and so is its rounded square; the ends are found with the exact membership test.
-std::pair<int, int> disk_row(const GridSpec& g, const DiskBounds& box, const RowEstimate& e, int iy,
-                             double px, double py, double dc2) {
-  int lo = e.lo, hi = e.hi;
-  while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
-  while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
-  while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
-  while (hi + 1 <= box.ix1 && in_disk(g, hi + 1, iy, px, py, dc2)) ++hi;
-  return {lo, hi};
-}
-
 // Builds one fan's zone table tentacle by tentacle.
 class ZoneBuilder {
  public:
@@ -126,12 +95,12 @@ class ZoneBuilder {
       const double px = sp.x[j], py = sp.y[j];
       const DiskBounds box = disk_bounds(g_, px, py, t_.dc);
       for (int iy = box.iy0; iy <= box.iy1; ++iy) {
-        const RowEstimate e = estimate_row(g_, box, iy, px, py, dc2_);
+        const RowEstimate e = estimate_disk_row(g_, box, iy, px, py, dc2_);
         if (!e.hit) continue;
         if (iy >= 0 && iy < g_.ny && !split_[iy] && cover_hi_[iy] != -2 &&
             cover_lo_[iy] <= e.lo - 1 && cover_hi_[iy] >= e.hi + 1)
           continue;  // inside the row's cover: no new cell, and none off the grid
-        auto [lo, hi] = disk_row(g_, box, e, iy, px, py, dc2_);
+        auto [lo, hi] = exact_disk_row(g_, box, e, iy, px, py, dc2_);
         if (lo > hi) continue;
         if (iy < 0 || iy >= g_.ny || lo < 0 || hi >= g_.nx) tz.leaves_grid = true;
         if (iy < 0 || iy >= g_.ny) continue;

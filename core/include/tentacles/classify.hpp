@@ -4,8 +4,10 @@
 // none, or when that distance is at least Lc.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "tentacles/clothoid.hpp"
@@ -34,6 +36,37 @@ inline DiskBounds disk_bounds(const GridSpec& g, double px, double py, double dc
 inline bool in_disk(const GridSpec& g, int ix, int iy, double px, double py, double dc2) {
   const double dx = g.centre_x(ix) - px, dy = g.centre_y(iy) - py;
   return dx * dx + dy * dy <= dc2;
+}
+
+// The disk's cells in row iy form one interval (|dx| is monotone along the row, and so is its
+// rounded square). Its estimate from the row's half chord is within one cell of the exact ends
+// (a cell two beyond it lies a whole cell outside the circle, far more than rounding), which the
+// membership test then finds.
+struct RowEstimate {
+  bool hit;  // the row meets the disk's circle at all
+  int lo, hi;
+};
+inline RowEstimate estimate_disk_row(const GridSpec& g, const DiskBounds& box, int iy, double px,
+                                     double py, double dc2) {
+  const double dy = g.centre_y(iy) - py;
+  if (dy * dy > dc2) return {false, 1, 0};
+  const double half = std::sqrt(dc2 - dy * dy);
+  return {
+      true,
+      std::max(box.ix0, static_cast<int>(std::ceil((px - half - g.origin_x) / g.resolution - 0.5))),
+      std::min(box.ix1,
+               static_cast<int>(std::floor((px + half - g.origin_x) / g.resolution - 0.5)))};
+}
+// The exact interval [lo, hi] of the disk's cells in row iy (lo > hi: none), inside the box.
+inline std::pair<int, int> exact_disk_row(const GridSpec& g, const DiskBounds& box,
+                                          const RowEstimate& e, int iy, double px, double py,
+                                          double dc2) {
+  int lo = e.lo, hi = e.hi;
+  while (lo <= hi && !in_disk(g, lo, iy, px, py, dc2)) ++lo;
+  while (lo - 1 >= box.ix0 && in_disk(g, lo - 1, iy, px, py, dc2)) --lo;
+  while (hi >= lo && !in_disk(g, hi, iy, px, py, dc2)) --hi;
+  while (hi + 1 <= box.ix1 && in_disk(g, hi + 1, iy, px, py, dc2)) ++hi;
+  return {lo, hi};
 }
 
 // Whether any cell of the zone lies outside the grid.

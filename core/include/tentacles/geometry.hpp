@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -59,8 +61,30 @@ struct SegmentRange {
   bool closed{false};
   bool extend_end{false};
 };
+// With AVX-512, ranges of kSimdSegments or more are searched eight segments at a time
+// (nearest_batch.hpp); the result is nearest_on_segments_reference's to the last bit (tested).
 SegmentHit nearest_on_segments(const std::vector<Vec2>& points, const Vec2& p,
                                const SegmentRange& range);
+inline constexpr std::size_t kSimdSegments = 16;
+// The plain loop over the range, one segment after the other: the reference of the SIMD search.
+SegmentHit nearest_on_segments_reference(const std::vector<Vec2>& points, const Vec2& p,
+                                         const SegmentRange& range);
+
+// Segment i's nearest point to p, as both searches compute it (distance2 INFINITY when the
+// segment has no length).
+inline SegmentHit segment_nearest(const std::vector<Vec2>& points, std::size_t i, const Vec2& p,
+                                  const SegmentRange& range) {
+  const std::size_t n = points.size();
+  const Vec2& a = points[i];
+  const Vec2 ab = points[i + 1 == n ? 0 : i + 1] - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 <= 0.0) return {i, 0.0, INFINITY, a};
+  const double u = (p - a).dot(ab) / len2;
+  const bool open_end = range.extend_end && !range.closed && i + 2 == n;
+  const double t = open_end ? std::max(u, 0.0) : std::clamp(u, 0.0, 1.0);
+  const Vec2 q = a + t * ab;
+  return {i, t, (q - p).squaredNorm(), q};
+}
 
 // A polyline with its cumulative arc length, open or closed.
 class Polyline {

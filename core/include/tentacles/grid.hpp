@@ -75,6 +75,8 @@ struct BitGrid {
   bool blocked(int ix, int iy) const {
     return (words[static_cast<std::size_t>(iy) * words_per_row + (ix >> 6)] >> (ix & 63)) & 1u;
   }
+  // Whether any of cells [ix0, ix1] of row iy is blocked (ix0 > ix1: none), a word at a time.
+  bool any_blocked(int iy, int ix0, int ix1) const;
 };
 
 BitGrid pack(const OccupancyGrid& grid);  // SIMD kernel chosen at run time

@@ -5,8 +5,8 @@
 
 #include "tentacles/fan.hpp"
 #include "tentacles/grid.hpp"
-#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner_params.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/select.hpp"
 
 namespace tentacles {

@@ -1,8 +1,10 @@
-// The nearest segment of a polyline to many points at once: nearest_on_segments (geometry.hpp)
-// over every segment of an open polyline, a SIMD lane per point (AVX-512 where the CPU has it).
-// Each lane performs the scalar function's operations in its order, so every result is the
-// scalar one to the last bit (tests/test_nearest_batch.cpp); the trajectory critic asks this for
-// a whole fan's criterion poses.
+// Nearest-segment searches in SIMD (AVX-512 where the CPU has it), each lane performing
+// nearest_on_segments_reference's operations in its order, so that every result is the
+// reference's to the last bit (tests/test_critics.cpp):
+// - many points against every segment of an open polyline, a lane per point (the trajectory
+//   critic's criterion poses of a whole fan);
+// - one point against a long range of segments, eight segments at a time (nearest_on_segments:
+//   the tracked tentacle, the reference window).
 #pragma once
 
 #include <cstddef>
@@ -21,8 +23,14 @@ struct NearestSegment {
 void nearest_segments(const std::vector<Vec2>& points, const double* x, const double* y,
                       std::size_t n, NearestSegment* out);
 
-// Which kernel nearest_segments runs: "avx512" or "portable"; force_nearest_kernel("portable")
-// makes it call nearest_on_segments point by point (tests), "auto" restores the choice.
+// One point: the first segment of the range at the least distance, as the reference finds it.
+SegmentHit nearest_on_segments_simd(const std::vector<Vec2>& points, const Vec2& p,
+                                    const SegmentRange& range);
+bool simd_segment_search();  // whether nearest_on_segments uses it
+
+// Which kernel nearest_segments and nearest_on_segments run: "avx512" or "portable";
+// force_nearest_kernel("portable") makes it call nearest_on_segments point by point (tests), "auto"
+// restores the choice.
 const char* nearest_kernel_name();
 void force_nearest_kernel(const char* name);
 
