@@ -95,6 +95,11 @@ class ZoneBuilder {
       const double px = sp.x[j], py = sp.y[j];
       const DiskBounds box = disk_bounds(g_, px, py, t_.dc);
       for (int iy = box.iy0; iy <= box.iy1; ++iy) {
+        if (iy >= 0 && iy < g_.ny && !split_[iy] && cover_hi_[iy] != -2 &&
+            px >= g_.centre_x(cover_lo_[iy]) && px <= g_.centre_x(cover_hi_[iy])) {
+          grow_row(iy, box, px, py, j, tz);
+          continue;
+        }
         const RowEstimate e = estimate_disk_row(g_, box, iy, px, py, dc2_);
         if (!e.hit) continue;
         if (iy >= 0 && iy < g_.ny && !split_[iy] && cover_hi_[iy] != -2 &&
@@ -109,6 +114,26 @@ class ZoneBuilder {
         if (lo <= hi) cover_row(iy, lo, hi, j);
       }
     }
+  }
+
+  // A row whose cover's end centres hold px between them: a cell left of the cover is farther
+  // from px than the cell next to the cover (and so on outward), so the disk adds to the cover
+  // only at its ends, found by walking outward from them until a cell lies outside; no square
+  // root, and the same cells in the same order as cover_row().
+  void grow_row(int iy, const DiskBounds& box, double px, double py, std::size_t j,
+                TentacleZone& tz) {
+    int& clo = cover_lo_[iy];
+    int& chi = cover_hi_[iy];
+    int lo = clo, hi = chi;
+    while (lo - 1 >= box.ix0 && in_disk(g_, lo - 1, iy, px, py, dc2_)) --lo;
+    while (hi + 1 <= box.ix1 && in_disk(g_, hi + 1, iy, px, py, dc2_)) ++hi;
+    if (lo < 0 || hi >= g_.nx) tz.leaves_grid = true;
+    lo = std::max(lo, 0);
+    hi = std::min(hi, g_.nx - 1);
+    add_cells(lo, clo - 1, iy, j);
+    add_cells(chi + 1, hi, iy, j);
+    clo = lo;
+    chi = hi;
   }
 
   // What each row of the current zone already covers: one interval [lo, hi] while the disks met
