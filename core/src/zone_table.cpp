@@ -84,7 +84,7 @@ class ZoneBuilder {
 
   // Each cell of the zone once, with the first sample whose disk holds it (samples in order).
   void collect_cells(const SampledPath& sp, TentacleZone& tz) {
-    ++id_;
+    id_ = next_stamp_id();
     for (const int iy : touched_) {
       cover_hi_[iy] = -2;
       split_[iy] = 0;
@@ -153,12 +153,13 @@ class ZoneBuilder {
       chi = std::max(chi, hi);
     } else {
       if (!split_[iy]) {  // the cover splits: stamp what it holds, then go cell by cell
-        if (stamp_.empty()) stamp_.assign(g_.cell_count(), 0);
+        if (stamps().size() < g_.cell_count()) stamps().assign(g_.cell_count(), 0);
         split_[iy] = 1;
-        for (int ix = clo; ix <= chi; ++ix) stamp_[static_cast<std::size_t>(iy) * g_.nx + ix] = id_;
+        for (int ix = clo; ix <= chi; ++ix)
+          stamps()[static_cast<std::size_t>(iy) * g_.nx + ix] = id_;
       }
       for (int ix = lo; ix <= hi; ++ix) {
-        std::uint32_t& st = stamp_[static_cast<std::size_t>(iy) * g_.nx + ix];
+        std::uint32_t& st = stamps()[static_cast<std::size_t>(iy) * g_.nx + ix];
         if (st == id_) continue;
         st = id_;
         add_cells(ix, ix, iy, j);
@@ -323,9 +324,24 @@ class ZoneBuilder {
   std::vector<int> cover_lo_, cover_hi_;
   std::vector<std::uint8_t> split_;
   std::vector<int> touched_;
-  std::vector<std::uint32_t> stamp_;  // per cell, only for split rows (allocated on first need)
-  std::vector<GroupWord> words_;      // of the group chunk being merged
-  std::uint32_t id_{0};
+  std::vector<GroupWord> words_;  // of the group chunk being merged
+  std::uint32_t id_{0};           // the current tentacle's stamp
+
+  // Per-cell stamps of split rows, kept by each thread across builds (zeroing a grid's worth
+  // for every table cost as much as a small table): every tentacle takes a new id, so stale
+  // stamps never match; the stamps are cleared only when the ids wrap.
+  static std::vector<std::uint32_t>& stamps() {
+    thread_local std::vector<std::uint32_t> s;
+    return s;
+  }
+  static std::uint32_t next_stamp_id() {
+    thread_local std::uint32_t last = 0;
+    if (++last == 0) {
+      std::fill(stamps().begin(), stamps().end(), 0u);
+      last = 1;
+    }
+    return last;
+  }
 };
 
 }  // namespace
