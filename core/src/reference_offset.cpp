@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "tentacles/classify.hpp"
 #include "tentacles/error.hpp"
@@ -49,16 +50,26 @@ bool disk_blocked(const BitGrid& g, const CellBox& region, const Vec2& p, double
   return false;
 }
 
-Vec2 offset_point(const Polyline& line, double s, double d) {
-  const Pose2 q = line.pose_at(s);
-  return {q.x - d * std::sin(q.psi), q.y + d * std::cos(q.psi)};
+// The reference's points every `step` from s0 to s1, with their heading's sine and cosine: the
+// corridors of every offset tried are these points moved sideways.
+struct CorridorPoint {
+  double x, y, sin_psi, cos_psi;
+};
+std::vector<CorridorPoint> corridor_points(const Polyline& line, double s0, double s1,
+                                           double step) {
+  std::vector<CorridorPoint> out;
+  for (double s = s0; s <= s1 + 1e-9; s += step) {
+    const Pose2 q = line.pose_at(s);
+    out.push_back({q.x, q.y, std::sin(q.psi), std::cos(q.psi)});
+  }
+  return out;
 }
 
-// The reference between s0 and s1, moved by d, is free of blocked cells within dc.
-bool corridor_free(const BitGrid& g, const CellBox& region, const Polyline& line, double s0,
-                   double s1, double d, double dc, double step) {
-  for (double s = s0; s <= s1 + 1e-9; s += step)
-    if (disk_blocked(g, region, offset_point(line, s, d), dc)) return false;
+// The reference, moved by d, is free of blocked cells within dc.
+bool corridor_free(const BitGrid& g, const CellBox& region, const std::vector<CorridorPoint>& line,
+                   double d, double dc) {
+  for (const CorridorPoint& q : line)
+    if (disk_blocked(g, region, {q.x - d * q.sin_psi, q.y + d * q.cos_psi}, dc)) return false;
   return true;
 }
 
@@ -111,9 +122,8 @@ ReferencePath ReferenceOffset::apply(const ReferencePath& local, const BitGrid& 
     return local;
   }
   const CellBox in = region.clipped(grid.spec);
-  auto fits = [&](double d) {
-    return corridor_free(grid, in, line, s0, s1, d, dc, p_.sample_step);
-  };
+  const std::vector<CorridorPoint> corridor = corridor_points(line, s0, s1, p_.sample_step);
+  auto fits = [&](double d) { return corridor_free(grid, in, corridor, d, dc); };
   if (offset_ == 0.0 || !fits(offset_)) {
     offset_ = 0.0;
     const double away = side > 0.0 ? -1.0 : 1.0;  // first the side away from the obstacle
