@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include "tentacles/collision.hpp"
 #include "tentacles/drivable_area.hpp"
@@ -127,6 +129,25 @@ PlannedSnapshot snapshot(double t, const Pose2& pose, const Decision& d, const F
   return snap;
 }
 
+// The tentacles chosen so far, sampled every 0.25 m for tracking: a run keeps choosing the same
+// few tentacles of the same bins, and sampling one costs more than the rest of its cycle. A fan
+// is a function of its speed and steering within a run (one family and parameter set).
+class TentacleSamples {
+ public:
+  const SampledPath& get(const Fan& fan, int index) {
+    const Key key{fan.speed, fan.steer, index};
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    if (cache_.size() >= kMaxEntries) cache_.clear();
+    return cache_.emplace(key, sample(fan.tentacles[index].path, 0.25)).first->second;
+  }
+
+ private:
+  using Key = std::tuple<double, double, int>;
+  static constexpr std::size_t kMaxEntries = 512;  // at most ~8 MB of samples
+  std::map<Key, SampledPath> cache_;
+};
+
 // Stages 1 and 2: sense and plan at control step c.
 struct Cycle {
   const Scenario& sc;
@@ -140,6 +161,7 @@ struct Cycle {
   RunMetrics::Stages& stages;
   StageTimer& timer;
   ReferenceOffset& offset;
+  TentacleSamples chosen_samples{};
 
   // s [m]: the car's place along the reference.
   Plan run(std::size_t c, double t, double s, const VehicleState& st, MetricsAccumulator& acc) {
@@ -254,10 +276,11 @@ struct Cycle {
   }
 
   // The decision's tentacle, fixed in the world frame at the car (from the fan planned last).
-  TrackedPath chosen_path(const VehicleState& st, const Decision& d) const {
+  TrackedPath chosen_path(const VehicleState& st, const Decision& d) {
     const double slip = cfg.controller.path_frame == "velocity" ? st.beta() : 0.0;
-    return TrackedPath::from_tentacle(planner.fan().tentacles[d.selected].path,
-                                      {st.x, st.y, st.psi + slip}, 0.25);
+    const Fan& fan = planner.fan();
+    return TrackedPath::from_samples(chosen_samples.get(fan, d.selected),
+                                     {st.x, st.y, st.psi + slip});
   }
 };
 

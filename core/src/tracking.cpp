@@ -31,7 +31,10 @@ void validate(const ControllerParams& p) {
 }
 
 TrackedPath TrackedPath::from_tentacle(const ClothoidPath& tentacle, const Pose2& at, double step) {
-  const SampledPath sp = sample(tentacle, step);
+  return from_samples(sample(tentacle, step), at);
+}
+
+TrackedPath TrackedPath::from_samples(const SampledPath& sp, const Pose2& at) {
   TrackedPath p;
   const PoseFrame frame(at);
   for (std::size_t k = 0; k < sp.size(); ++k) {

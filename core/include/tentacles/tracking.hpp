@@ -42,6 +42,8 @@ struct TrackedPath {
   std::vector<double> s, theta, kappa;  // arc length [m], heading [rad], curvature [1/m]
 
   static TrackedPath from_tentacle(const ClothoidPath& tentacle, const Pose2& at, double step);
+  // The same from the tentacle already sampled (sample(tentacle, step)).
+  static TrackedPath from_samples(const SampledPath& samples, const Pose2& at);
   struct Projection {
     double e;        // signed lateral error of the point, positive to the left of the path [m]
     double heading;  // path heading there [rad]
