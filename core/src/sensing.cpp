@@ -84,8 +84,19 @@ OccupancyGrid& Sensor::sense(const World& world, double t, const Pose2& pose, co
   if (!raster_) {
     grid_ = simulate_lidar(now_, pose, *cells_, spec_, params_.lidar, seed, region);
   } else {
-    for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy)
-      std::fill_n(&grid_.at(filled_.ix0, iy), filled_.ix1 - filled_.ix0 + 1, Cell::unknown);
+    // The last call's cells go back to unknown, but for those this call fills anyway.
+    const CellBox next = region.clipped(spec_);
+    for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy) {
+      auto clear = [&](int ix0, int ix1) {
+        if (ix0 <= ix1) std::fill_n(&grid_.at(ix0, iy), ix1 - ix0 + 1, Cell::unknown);
+      };
+      if (next.empty() || iy < next.iy0 || iy > next.iy1) {
+        clear(filled_.ix0, filled_.ix1);
+        continue;
+      }
+      clear(filled_.ix0, std::min(filled_.ix1, next.ix0 - 1));
+      clear(std::max(filled_.ix0, next.ix1 + 1), filled_.ix1);
+    }
     raster_->fill(grid_, pose, region, now_.obstacles);
   }
   filled_ = region.clipped(spec_);
