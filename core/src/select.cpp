@@ -105,8 +105,8 @@ std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classificati
     const double curv = curvature_criterion(t.sharpness, fan.kappa_max, lc);
     const double traj = vmax > vmin ? (dist[i] - vmin) / (vmax - vmin) : 0.0;
     const double w0 = p.a0 * clear, w1 = p.a1 * curv, w2 = p.a2 * traj;
-    // Built in place, field by field in declaration order (a record assembled on the stack and
-    // copied stalled on its partial writes).
+    // Built in place (a record assembled on the stack and copied stalled on its partial writes;
+    // value-initialising the whole vector cost a `rep stos` per record).
     records.emplace_back(t.index, t.sharpness, c.navigable, c.obstacle_distance, c.leaves_grid,
                          clear, curv, dist[i], traj, w0, w1, w2, w0 + w1 + w2);
   }

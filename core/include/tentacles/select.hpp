@@ -14,6 +14,27 @@
 namespace tentacles {
 
 struct TentacleRecord {
+  TentacleRecord() = default;
+  // Every field, in order (score() builds its records in place with it).
+  TentacleRecord(int index_, double sharpness_, bool navigable_,
+                 std::optional<double> obstacle_distance_, bool leaves_grid_, double clearance_,
+                 double curvature_, double trajectory_distance_, double trajectory_,
+                 double weighted_clearance_, double weighted_curvature_,
+                 double weighted_trajectory_, double combined_)
+      : index(index_),
+        sharpness(sharpness_),
+        navigable(navigable_),
+        obstacle_distance(obstacle_distance_),
+        leaves_grid(leaves_grid_),
+        clearance(clearance_),
+        curvature(curvature_),
+        trajectory_distance(trajectory_distance_),
+        trajectory(trajectory_),
+        weighted_clearance(weighted_clearance_),
+        weighted_curvature(weighted_curvature_),
+        weighted_trajectory(weighted_trajectory_),
+        combined(combined_) {}
+
   int index{0};
   double sharpness{0.0};
   bool navigable{true};
