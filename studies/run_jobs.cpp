@@ -1,8 +1,6 @@
 #include "run_jobs.hpp"
 
-#include <algorithm>
 #include <map>
-#include <numeric>
 #include <string>
 
 #include "mpi_runs.hpp"
@@ -46,16 +44,9 @@ std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
   const int n = static_cast<int>(jobs.size());
   std::vector<RunMetrics> out(jobs.size());
   std::vector<std::string> errors(jobs.size());
-  // Longest scenarios first (each thread then takes the next): a long run started last would
-  // leave the other thread idle at the batch's end. The results keep the jobs' order.
-  std::vector<std::size_t> order(jobs.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return jobs[a].scenario->duration > jobs[b].scenario->duration;
-  });
 #pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
   for (int i = 0; i < n; ++i) {
-    const std::size_t k = order[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i);
     try {
       out[k] = run_one(k);
     } catch (const std::exception& e) {

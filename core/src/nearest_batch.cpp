@@ -21,14 +21,30 @@ void nearest_portable(const std::vector<Vec2>& points, const double* x, const do
   }
 }
 
-// Eight points a lane group, every segment in order; per lane exactly nearest_on_segments:
-// u = (p − a)·ab / |ab|², t = clamp(u, 0, 1), d² = |a + t·ab − p|², skipped when d² exceeds the
-// best square, kept when √d² is below the best distance (the first of equal distances wins).
+// Squared distances of points (px, py) to segments a + t·ab, lane by lane as segment_nearest
+// computes them: u = (p − a)·ab / |ab|², t = std::clamp(u, 0, 1) (u < 0 → 0, else 1 < u → 1,
+// else u), d² = |a + t·ab − p|².
+__attribute__((target("avx512f"))) inline __m512d lane_distance2(__m512d px, __m512d py, __m512d ax,
+                                                                 __m512d ay, __m512d abx,
+                                                                 __m512d aby, __m512d len2) {
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  const __m512d dot = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(px, ax), abx),
+                                    _mm512_mul_pd(_mm512_sub_pd(py, ay), aby));
+  const __m512d u = _mm512_div_pd(dot, len2);
+  __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(one, u, _CMP_LT_OQ), u, one);
+  t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(u, zero, _CMP_LT_OQ), t, zero);
+  const __m512d dx = _mm512_sub_pd(_mm512_add_pd(ax, _mm512_mul_pd(t, abx)), px);
+  const __m512d dy = _mm512_sub_pd(_mm512_add_pd(ay, _mm512_mul_pd(t, aby)), py);
+  return _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+}
+
+// Eight points a lane group, every segment in order; per lane exactly the reference: a segment
+// is skipped when d² exceeds the best square, kept when √d² is below the best distance (the
+// first of equal distances wins).
 __attribute__((target("avx512f"))) void nearest_avx512(const std::vector<Vec2>& points,
                                                        const double* x, const double* y,
                                                        std::size_t n, NearestSegment* out) {
   const std::size_t segments = points.size() - 1;
-  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   for (std::size_t i0 = 0; i0 < n; i0 += 8) {
     const std::size_t lanes = std::min<std::size_t>(8, n - i0);
     const __mmask8 live = static_cast<__mmask8>((1u << lanes) - 1u);
@@ -40,17 +56,9 @@ __attribute__((target("avx512f"))) void nearest_avx512(const std::vector<Vec2>& 
       const double abx = points[s + 1].x() - points[s].x(), aby = points[s + 1].y() - points[s].y();
       const double len2 = abx * abx + aby * aby;
       if (len2 <= 0.0) continue;
-      const __m512d ax = _mm512_set1_pd(points[s].x()), ay = _mm512_set1_pd(points[s].y());
-      const __m512d vabx = _mm512_set1_pd(abx), vaby = _mm512_set1_pd(aby);
-      const __m512d dot = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(px, ax), vabx),
-                                        _mm512_mul_pd(_mm512_sub_pd(py, ay), vaby));
-      const __m512d u = _mm512_div_pd(dot, _mm512_set1_pd(len2));
-      // std::clamp(u, 0, 1): u < 0 → 0, else 1 < u → 1, else u.
-      __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(one, u, _CMP_LT_OQ), u, one);
-      t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(u, zero, _CMP_LT_OQ), t, zero);
-      const __m512d dx = _mm512_sub_pd(_mm512_add_pd(ax, _mm512_mul_pd(t, vabx)), px);
-      const __m512d dy = _mm512_sub_pd(_mm512_add_pd(ay, _mm512_mul_pd(t, vaby)), py);
-      const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
+      const __m512d d2 =
+          lane_distance2(px, py, _mm512_set1_pd(points[s].x()), _mm512_set1_pd(points[s].y()),
+                         _mm512_set1_pd(abx), _mm512_set1_pd(aby), _mm512_set1_pd(len2));
       const __m512d d = _mm512_sqrt_pd(d2);
       const __mmask8 keep = static_cast<__mmask8>(~_mm512_cmp_pd_mask(d2, best2, _CMP_GT_OQ) &
                                                   _mm512_cmp_pd_mask(d, best_d, _CMP_LT_OQ));
@@ -85,7 +93,6 @@ __attribute__((target("avx512f"))) std::size_t best_plain(const std::vector<Vec2
   const __m512i odd = _mm512_setr_epi64(1, 3, 5, 7, 9, 11, 13, 15);
   const __m512i lane = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
   const __m512d px = _mm512_set1_pd(p.x()), py = _mm512_set1_pd(p.y());
-  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
   __m512d lane_d = _mm512_set1_pd(INFINITY);
   __m512i lane_i = _mm512_setzero_si512();
   std::size_t i = i0;
@@ -98,15 +105,8 @@ __attribute__((target("avx512f"))) std::size_t best_plain(const std::vector<Vec2
     const __m512d abx = _mm512_sub_pd(_mm512_permutex2var_pd(b0, even, b1), ax);
     const __m512d aby = _mm512_sub_pd(_mm512_permutex2var_pd(b0, odd, b1), ay);
     const __m512d len2 = _mm512_add_pd(_mm512_mul_pd(abx, abx), _mm512_mul_pd(aby, aby));
-    const __mmask8 has_length = _mm512_cmp_pd_mask(len2, zero, _CMP_GT_OQ);
-    const __m512d dot = _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(px, ax), abx),
-                                      _mm512_mul_pd(_mm512_sub_pd(py, ay), aby));
-    const __m512d u = _mm512_div_pd(dot, len2);
-    __m512d t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(one, u, _CMP_LT_OQ), u, one);
-    t = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(u, zero, _CMP_LT_OQ), t, zero);
-    const __m512d dx = _mm512_sub_pd(_mm512_add_pd(ax, _mm512_mul_pd(t, abx)), px);
-    const __m512d dy = _mm512_sub_pd(_mm512_add_pd(ay, _mm512_mul_pd(t, aby)), py);
-    const __m512d d = _mm512_sqrt_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)));
+    const __mmask8 has_length = _mm512_cmp_pd_mask(len2, _mm512_setzero_pd(), _CMP_GT_OQ);
+    const __m512d d = _mm512_sqrt_pd(lane_distance2(px, py, ax, ay, abx, aby, len2));
     const __mmask8 better = has_length & _mm512_cmp_pd_mask(d, lane_d, _CMP_LT_OQ);
     lane_d = _mm512_mask_blend_pd(better, lane_d, d);
     lane_i = _mm512_mask_blend_epi64(

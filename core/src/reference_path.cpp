@@ -15,11 +15,15 @@ ReferencePath ReferencePath::x_axis() {
 ReferencePath::Nearest ReferencePath::nearest(const Vec2& p, HeadingMemo* memo) const {
   const SegmentHit h = nearest_on_segments(points, p, {0, points.size() - 1, false, false});
   if (!std::isfinite(h.distance2)) return {INFINITY, 0.0, points.front()};
-  if (memo && memo->segment == h.segment) return {std::sqrt(h.distance2), memo->heading, h.point};
-  const Vec2 ab = points[h.segment + 1] - points[h.segment];
+  return {std::sqrt(h.distance2), segment_heading(h.segment, memo), h.point};
+}
+
+double ReferencePath::segment_heading(std::size_t i, HeadingMemo* memo) const {
+  if (memo && memo->segment == i) return memo->heading;
+  const Vec2 ab = points[i + 1] - points[i];
   const double heading = std::atan2(ab.y(), ab.x());
-  if (memo) *memo = {h.segment, heading};
-  return {std::sqrt(h.distance2), heading, h.point};
+  if (memo) *memo = {i, heading};
+  return heading;
 }
 
 void validate(const ReferencePath& ref, const std::string& where) {

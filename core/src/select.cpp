@@ -55,8 +55,8 @@ std::vector<Pose> criterion_poses(const Fan& fan) {
 
 namespace {
 
-// V_dist of every criterion pose: the nearest reference segments of the whole fan in one batch,
-// each segment's heading computed once in a row of tentacles that meet it (as HeadingMemo does).
+// V_dist of every criterion pose, as trajectory_distance() gives it: the nearest reference
+// segments of the whole fan in one batch, each segment's heading through one HeadingMemo.
 std::vector<double> trajectory_distances(const std::vector<Pose>& poses,
                                          const ReferencePath& reference, double heading_weight) {
   const std::size_t n = poses.size();
@@ -73,12 +73,8 @@ std::vector<double> trajectory_distances(const std::vector<Pose>& poses,
       out[i] = trajectory_value(INFINITY, poses[i].theta, 0.0, heading_weight);
       continue;
     }
-    if (memo.segment != hits[i].segment) {
-      const Vec2 ab = reference.points[hits[i].segment + 1] - reference.points[hits[i].segment];
-      memo = {hits[i].segment, std::atan2(ab.y(), ab.x())};
-    }
-    out[i] = trajectory_value(std::sqrt(hits[i].distance2), poses[i].theta, memo.heading,
-                              heading_weight);
+    out[i] = trajectory_value(std::sqrt(hits[i].distance2), poses[i].theta,
+                              reference.segment_heading(hits[i].segment, &memo), heading_weight);
   }
   return out;
 }

@@ -81,11 +81,11 @@ OccupancyGrid& Sensor::sense(const World& world, double t, const Pose2& pose, co
   now_.obstacles.clear();  // the obstacles present at t; the static world is not copied again
   for (const Obstacle& o : world.obstacles)
     if (o.present_at(t) && !(skip_moving && o.moving())) now_.obstacles.push_back(o.at(t));
+  const CellBox next = region.clipped(spec_);
   if (!raster_) {
     grid_ = simulate_lidar(now_, pose, *cells_, spec_, params_.lidar, seed, region);
   } else {
     // The last call's cells go back to unknown, but for those this call fills anyway.
-    const CellBox next = region.clipped(spec_);
     for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy) {
       auto clear = [&](int ix0, int ix1) {
         if (ix0 <= ix1) std::fill_n(&grid_.at(ix0, iy), ix1 - ix0 + 1, Cell::unknown);
@@ -99,7 +99,7 @@ OccupancyGrid& Sensor::sense(const World& world, double t, const Pose2& pose, co
     }
     raster_->fill(grid_, pose, region, now_.obstacles);
   }
-  filled_ = region.clipped(spec_);
+  filled_ = next;
   return grid_;
 }
 

@@ -102,9 +102,6 @@ class ZoneBuilder {
         }
         const RowEstimate e = estimate_disk_row(g_, box, iy, px, py, dc2_);
         if (!e.hit) continue;
-        if (iy >= 0 && iy < g_.ny && !split_[iy] && cover_hi_[iy] != -2 &&
-            cover_lo_[iy] <= e.lo - 1 && cover_hi_[iy] >= e.hi + 1)
-          continue;  // inside the row's cover: no new cell, and none off the grid
         auto [lo, hi] = exact_disk_row(g_, box, e, iy, px, py, dc2_);
         if (lo > hi) continue;
         if (iy < 0 || iy >= g_.ny || lo < 0 || hi >= g_.nx) tz.leaves_grid = true;

@@ -29,7 +29,7 @@ SegmentHit nearest_on_segments_simd(const std::vector<Vec2>& points, const Vec2&
 bool simd_segment_search();  // whether nearest_on_segments uses it
 
 // Which kernel nearest_segments and nearest_on_segments run: "avx512" or "portable";
-// force_nearest_kernel("portable") makes it call nearest_on_segments point by point (tests), "auto"
+// force_nearest_kernel("portable") makes both run nearest_on_segments_reference (tests), "auto"
 // restores the choice.
 const char* nearest_kernel_name();
 void force_nearest_kernel(const char* name);

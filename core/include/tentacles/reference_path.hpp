@@ -29,6 +29,8 @@ struct ReferencePath {
   // Polyline projection over every segment (nearest_on_segments); degenerate (zero-length)
   // segments are skipped, and validate() guarantees one remains.
   Nearest nearest(const Vec2& p, HeadingMemo* memo = nullptr) const;
+  // The heading [rad] of segment i (from points[i] to points[i + 1]), through the memo.
+  double segment_heading(std::size_t i, HeadingMemo* memo = nullptr) const;
 };
 
 // At least 2 finite points, not all coinciding.
