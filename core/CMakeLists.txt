@@ -64,7 +64,7 @@ set_source_files_properties(src/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
 set_source_files_properties(src/data_root.cpp PROPERTIES COMPILE_DEFINITIONS
   "TENTACLES_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
-# The sensor stages vectorise their square roots, which errno would keep scalar (the values are
-# the same either way).
+# The sensor stages vectorise their square roots and floors, which errno and trapping would keep
+# scalar (the values are the same either way; nothing here reads the floating-point flags).
 set_source_files_properties(src/ground.cpp src/cloud_grid.cpp src/lidar.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno")
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

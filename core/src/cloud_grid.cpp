@@ -3,8 +3,10 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -115,32 +117,41 @@ std::shared_ptr<const CloudCells> make_cells(const GridSpec& spec, const CloudPa
   return c;
 }
 
+// One level of the reach table from the one below: the maximum of two runs of w bins.
+[[gnu::target_clones("avx512f", "default")]] void next_level(const float* __restrict prev,
+                                                             std::size_t w, std::size_t len,
+                                                             float* __restrict out) {
+  for (std::size_t b = 0; b < len; ++b) out[b] = std::max(prev[b], prev[b + w]);
+}
+
 // The farthest ray over any run of bins in O(1): level j holds the maximum of 2^j bins from
 // each bin on (a sparse table), over two turns so that a run may cross bearing 0; the levels lie
-// end to end in one array, so that the cell pass gathers from it.
+// end to end in one array, so that the cell pass gathers from it. The array is kept per thread
+// from frame to frame.
 class ReachTable {
  public:
   ReachTable(const std::vector<float>& reach, int levels) {
+    thread_local std::vector<float> storage;
     const std::size_t n = 2 * reach.size();
-    offset_.push_back(0);
-    max_.reserve(n * static_cast<std::size_t>(levels));
-    max_.assign(reach.begin(), reach.end());
-    max_.insert(max_.end(), reach.begin(), reach.end());
-    for (std::size_t w = 1, j = 1; static_cast<int>(j) < levels && 2 * w <= n; w *= 2, ++j) {
-      const std::size_t prev = offset_.back(), len = n - 2 * w + 1;
-      offset_.push_back(static_cast<std::uint32_t>(max_.size()));
-      max_.resize(max_.size() + len);
-      for (std::size_t b = 0; b < len; ++b)
-        max_[offset_.back() + b] = std::max(max_[prev + b], max_[prev + b + w]);
+    std::size_t size = n, count = 1;
+    for (std::size_t w = 1; static_cast<int>(count) < levels && 2 * w <= n; w *= 2, ++count)
+      size += n - 2 * w + 1;
+    storage.resize(size);
+    std::copy(reach.begin(), reach.end(), storage.begin());
+    std::copy(reach.begin(), reach.end(), storage.begin() + reach.size());
+    offset_.fill(0);
+    for (std::size_t w = 1, j = 1; j < count; w *= 2, ++j) {
+      offset_[j] = offset_[j - 1] + static_cast<std::uint32_t>(n - w + 1);
+      next_level(&storage[offset_[j - 1]], w, n - 2 * w + 1, &storage[offset_[j]]);
     }
-    offset_.resize(16, 0);  // one vector register of them (2^15 bins at most)
+    max_ = storage.data();
   }
-  const float* data() const { return max_.data(); }
+  const float* data() const { return max_; }
   const std::uint32_t* offsets() const { return offset_.data(); }
 
  private:
-  std::vector<float> max_;
-  std::vector<std::uint32_t> offset_;
+  const float* max_;
+  std::array<std::uint32_t, 16> offset_;  // one vector register of them (2^15 bins at most)
 };
 
 // Free where a ray of the bins [first, last] passes the cell's centre, or inside the blind
@@ -233,39 +244,76 @@ bool cell_of(const GridSpec& spec, const CloudParams& p, double x, double y, int
 
 // A return that casts a ray: ground and obstacles, not the ego car nor what passes overhead.
 bool casts_ray(PointClass c) {
-  return c == PointClass::ground || c == PointClass::obstacle;
+  return (c == PointClass::ground) | (c == PointClass::obstacle);  // no branch
+}
+
+// Each point's grid cell as cell_of finds it (the same operations, so the same cells), or −1
+// outside the grid and for a return that casts no ray: a pass that vectorises.
+[[gnu::target_clones("avx512f", "default")]] void ray_end_cells(
+    const float* __restrict x, const float* __restrict y, const PointClass* __restrict label,
+    std::size_t n, double mx, double my, const GridSpec& s, std::int32_t* __restrict cell) {
+  const double ox = s.origin_x, oy = s.origin_y, resolution = s.resolution;
+  const int nx = s.nx, ny = s.ny;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double fx = std::floor((x[i] + mx - ox) / resolution);
+    const double fy = std::floor((y[i] + my - oy) / resolution);
+    const bool inside = casts_ray(label[i]) & (fx >= 0) & (fy >= 0) & (fx < nx) & (fy < ny);
+    cell[i] = inside ? static_cast<std::int32_t>(inside ? fy : 0.0) * nx +
+                           static_cast<std::int32_t>(inside ? fx : 0.0)
+                     : -1;
+  }
 }
 
 // The end cells of the rays: obstacles occupy theirs, ground returns free theirs, unless an
-// obstacle return shares the cell.
+// obstacle return shares the cell. Nothing is occupied before, so one branch-free store a point
+// gives that in any order.
 void mark_returns(const PointCloud& cloud, const GroundSegmentation& seg, const CloudParams& p,
                   OccupancyGrid& grid) {
-  for (std::size_t i = 0; i < cloud.x.size(); ++i) {
-    const PointClass c = seg.label[i];
-    int ix, iy;
-    if (!casts_ray(c) || !cell_of(grid.spec, p, cloud.x[i], cloud.y[i], ix, iy)) continue;
-    Cell& cell = grid.at(ix, iy);
-    if (c == PointClass::obstacle)
-      cell = Cell::occupied;
-    else if (cell != Cell::occupied)
-      cell = Cell::free;
+  const std::size_t n = cloud.x.size();
+  thread_local std::vector<std::int32_t> cell;
+  cell.resize(n);
+  ray_end_cells(cloud.x.data(), cloud.y.data(), seg.label.data(), n, p.mount_x, p.mount_y,
+                grid.spec, cell.data());
+  Cell spare{};  // where the points outside the grid write
+  Cell* cells = grid.cells.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    Cell& c = cell[i] >= 0 ? cells[cell[i]] : spare;
+    c = seg.label[i] == PointClass::obstacle || c == Cell::occupied ? Cell::occupied : Cell::free;
   }
+}
+
+// The farthest ray of each azimuth bin. Two accumulators, even and odd points, so that
+// neighbouring returns in one bin do not wait on each other's store.
+void ray_reach(const GroundSegmentation& seg, int bins, std::vector<float>& reach) {
+  const std::size_t n = seg.label.size();
+  thread_local std::vector<float> odd;
+  reach.assign(bins + 1, 0.0f);  // bins + 1: the spare one, for returns that cast no ray
+  odd.assign(bins + 1, 0.0f);
+  const float per_bin = static_cast<float>(bins / (2.0 * std::numbers::pi));
+  auto bin = [&](std::size_t i) {
+    const int b = std::min(static_cast<int>(seg.bearing[i] * per_bin), bins - 1);
+    return casts_ray(seg.label[i]) ? b : bins;
+  };
+  std::size_t i = 0;
+  for (; i + 1 < n; i += 2) {
+    const int b0 = bin(i), b1 = bin(i + 1);
+    reach[b0] = std::max(reach[b0], seg.range[i]);
+    odd[b1] = std::max(odd[b1], seg.range[i + 1]);
+  }
+  if (i < n) reach[bin(i)] = std::max(reach[bin(i)], seg.range[i]);
+  for (int b = 0; b < bins; ++b) reach[b] = std::max(reach[b], odd[b]);
+  reach.resize(bins);
 }
 
 }  // namespace
 
 OccupancyGrid cloud_to_grid(const PointCloud& cloud, const GridSpec& spec, const CloudParams& p) {
-  const GroundSegmentation seg = segment_ground(cloud, p);
+  thread_local GroundSegmentation seg;  // kept from frame to frame
+  segment_ground(cloud, p, seg);
   const std::shared_ptr<const CloudCells> cells = cells_for(spec, p);
-  // The farthest ray of each azimuth bin; a cell is free when a ray of a bin it spans passes
-  // its centre's range.
-  std::vector<float> reach(p.free_space_bins, 0.0f);
-  const float per_bin = static_cast<float>(p.free_space_bins / (2.0 * std::numbers::pi));
-  for (std::size_t i = 0; i < cloud.x.size(); ++i) {
-    if (!casts_ray(seg.label[i])) continue;
-    const int b = std::min(static_cast<int>(seg.bearing[i] * per_bin), p.free_space_bins - 1);
-    reach[b] = std::max(reach[b], seg.range[i]);
-  }
+  // A cell is free when a ray of a bin it spans passes its centre's range.
+  thread_local std::vector<float> reach;
+  ray_reach(seg, p.free_space_bins, reach);
   OccupancyGrid grid(spec, p.unobserved_free ? Cell::free : Cell::unknown);
   const float blind = static_cast<float>(p.blind_radius);
   const CloudCells& c = *cells;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -73,68 +75,126 @@ void fit_sector(const float* lowest, float* ground, int bins, const CloudParams&
         static_cast<float>(line.last_z() + slope * ((filled + 0.5) * p.ground_bin - line.last_r()));
 }
 
-// The range and bearing of every point: one pass that vectorises (AVX-512 where the CPU has it,
-// with the same operations in the same order, so the same values).
-[[gnu::target_clones("avx512f", "default")]] void polar(const float* x, const float* y,
-                                                        std::size_t n, float* range,
-                                                        float* bearing) {
+// The per-point passes below are plain loops over arrays that vectorise (AVX-512 where the CPU
+// has it, with the same operations in the same order, so the same values as scalar code).
+
+// The range and bearing of every point.
+[[gnu::target_clones("avx512f", "default")]] void polar(const float* __restrict x,
+                                                        const float* __restrict y, std::size_t n,
+                                                        float* __restrict range,
+                                                        float* __restrict bearing) {
   for (std::size_t i = 0; i < n; ++i) {
     range[i] = std::sqrt(x[i] * x[i] + y[i] * y[i]);
     bearing[i] = azimuth(x[i], y[i]);
   }
 }
 
-PointClass classify(float height, const CloudParams& p) {
-  if (height < p.obstacle_min_height) return PointClass::ground;
-  return height <= p.obstacle_max_height ? PointClass::obstacle : PointClass::overhang;
+// The farthest range. Ranges are finite and ≥ 0, so their bits order as they do: an integer
+// maximum vectorises, where a float one would not (NaN rules).
+[[gnu::target_clones("avx512f", "default")]] float farthest(const float* range, std::size_t n) {
+  std::int32_t far = 0;
+  for (std::size_t i = 0; i < n; ++i) far = std::max(far, std::bit_cast<std::int32_t>(range[i]));
+  return std::bit_cast<float>(far);
+}
+
+// The ego car's own returns marked; the other labels are set once the heights are known.
+[[gnu::target_clones("avx512f", "default")]] void mark_ego(const float* x, const float* y,
+                                                           std::size_t n, float hx, float hy,
+                                                           PointClass* label) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool ego = (std::abs(x[i]) <= hx) & (std::abs(y[i]) <= hy);  // no branch
+    label[i] = ego ? PointClass::ego : PointClass::ground;
+  }
+}
+
+// Every point's (sector, range bin) of the local model, as an index into sector-major bins.
+[[gnu::target_clones("avx512f", "default")]] void polar_cells(const float* range,
+                                                              const float* bearing, std::size_t n,
+                                                              float per_sector, float per_bin,
+                                                              float reach, int sectors, int bins,
+                                                              std::int32_t* cell) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const int s = std::min(static_cast<int>(bearing[i] * per_sector), sectors - 1);
+    const int b = std::min(static_cast<int>(std::min(range[i], reach) * per_bin), bins - 1);
+    cell[i] = s * bins + b;
+  }
+}
+
+// Ground below obstacle_min_height above the ground, obstacles up to obstacle_max_height, and
+// overhangs higher; the ego car's returns keep their label.
+[[gnu::target_clones("avx512f", "default")]] void classify(const float* height, std::size_t n,
+                                                           double min_height, double max_height,
+                                                           PointClass* label) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const PointClass c = height[i] < min_height    ? PointClass::ground
+                         : height[i] <= max_height ? PointClass::obstacle
+                                                   : PointClass::overhang;
+    label[i] = label[i] == PointClass::ego ? PointClass::ego : c;
+  }
+}
+
+// Each point's height above its bin's ground.
+[[gnu::target_clones("avx512f", "default")]] void heights(const float* __restrict z,
+                                                          const std::int32_t* __restrict cell,
+                                                          const float* __restrict ground,
+                                                          std::size_t n, float* __restrict height) {
+  for (std::size_t i = 0; i < n; ++i) height[i] = z[i] - ground[cell[i]];
+}
+
+// The local model: the lowest return of each (sector, bin), each sector's ground line, and every
+// point's height above its sector's ground at its range.
+void local_heights(const PointCloud& c, const CloudParams& p, float max_range,
+                   GroundSegmentation& g) {
+  const std::size_t n = c.x.size();
+  const int sectors = p.ground_sectors;
+  // Returns beyond the model's reach (none in a real scan) share the last bin.
+  const float reach = static_cast<float>(kGroundReach);
+  const int bins = static_cast<int>(std::min(max_range, reach) / p.ground_bin) + 1;
+  // Kept from frame to frame: the grid builder segments every frame.
+  thread_local std::vector<std::int32_t> cell;
+  thread_local std::vector<float> lowest, ground;
+  cell.resize(n);
+  polar_cells(g.range.data(), g.bearing.data(), n,
+              static_cast<float>(sectors / (2.0 * std::numbers::pi)),
+              static_cast<float>(1.0 / p.ground_bin), reach, sectors, bins, cell.data());
+  const std::size_t polar = static_cast<std::size_t>(sectors) * bins;
+  // The ego car's returns go to one spare bin past the end: no branch per point.
+  lowest.assign(polar + 1, std::numeric_limits<float>::infinity());
+  ground.resize(polar);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = g.label[i] == PointClass::ego ? polar : std::size_t(cell[i]);
+    lowest[k] = std::min(lowest[k], c.z[i]);
+  }
+  for (int s = 0; s < sectors; ++s)
+    fit_sector(&lowest[static_cast<std::size_t>(s) * bins],
+               &ground[static_cast<std::size_t>(s) * bins], bins, p);
+  heights(c.z.data(), cell.data(), ground.data(), n, g.height.data());
 }
 
 }  // namespace
 
-GroundSegmentation segment_ground(const PointCloud& c, const CloudParams& p) {
+void segment_ground(const PointCloud& c, const CloudParams& p, GroundSegmentation& g) {
   validate(p);
   const std::size_t n = c.x.size();
-  GroundSegmentation g;
   g.label.resize(n);
   g.height.resize(n);
   g.range.resize(n);
   g.bearing.resize(n);
   polar(c.x.data(), c.y.data(), n, g.range.data(), g.bearing.data());
-  const float max_range = n == 0 ? 0.0f : *std::max_element(g.range.begin(), g.range.end());
-  const float hx = static_cast<float>(p.self_half_length),
-              hy = static_cast<float>(p.self_half_width);
-  auto ego = [&](std::size_t i) { return std::abs(c.x[i]) <= hx && std::abs(c.y[i]) <= hy; };
+  mark_ego(c.x.data(), c.y.data(), n, static_cast<float>(p.self_half_length),
+           static_cast<float>(p.self_half_width), g.label.data());
   if (p.ground_model == "flat") {
-    for (std::size_t i = 0; i < n; ++i) {
-      g.height[i] = c.z[i] + static_cast<float>(p.sensor_height);
-      g.label[i] = ego(i) ? PointClass::ego : classify(g.height[i], p);
-    }
-    return g;
+    const float below = static_cast<float>(p.sensor_height);
+    for (std::size_t i = 0; i < n; ++i) g.height[i] = c.z[i] + below;
+  } else {
+    local_heights(c, p, farthest(g.range.data(), n), g);
   }
-  // The lowest return of each (sector, bin), then each sector's ground line.
-  const int sectors = p.ground_sectors;
-  // Returns beyond the model's reach (none in a real scan) share the last bin.
-  const float reach = static_cast<float>(kGroundReach);
-  const int bins = static_cast<int>(std::min(max_range, reach) / p.ground_bin) + 1;
-  const float per_sector = static_cast<float>(sectors / (2.0 * std::numbers::pi));
-  const float per_bin = static_cast<float>(1.0 / p.ground_bin);
-  std::vector<int> cell(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int s = std::min(static_cast<int>(g.bearing[i] * per_sector), sectors - 1);
-    const int b = std::min(static_cast<int>(std::min(g.range[i], reach) * per_bin), bins - 1);
-    cell[i] = s * bins + b;
-  }
-  const std::size_t polar = static_cast<std::size_t>(sectors) * bins;
-  std::vector<float> lowest(polar, std::numeric_limits<float>::infinity()), ground(polar);
-  for (std::size_t i = 0; i < n; ++i)
-    if (!ego(i)) lowest[cell[i]] = std::min(lowest[cell[i]], c.z[i]);
-  for (int s = 0; s < sectors; ++s)
-    fit_sector(&lowest[static_cast<std::size_t>(s) * bins],
-               &ground[static_cast<std::size_t>(s) * bins], bins, p);
-  for (std::size_t i = 0; i < n; ++i) {
-    g.height[i] = c.z[i] - ground[cell[i]];
-    g.label[i] = ego(i) ? PointClass::ego : classify(g.height[i], p);
-  }
+  classify(g.height.data(), n, p.obstacle_min_height, p.obstacle_max_height, g.label.data());
+}
+
+GroundSegmentation segment_ground(const PointCloud& c, const CloudParams& p) {
+  GroundSegmentation g;
+  segment_ground(c, p, g);
   return g;
 }
 

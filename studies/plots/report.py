@@ -524,6 +524,10 @@ def main(results):
                 ratio = lambda a: "–" if a is None or not f1 else f"{a / f1:.0f}×"
                 w(f"| {'400' if g else '800'} | {scene} | {v} | {fmt(r)} | {fmt(s)} | {fmt(f1)} / {fmt(f1p99)} | {fmt(f2)} | {ratio(r)} | {ratio(s)} |")
     w("")
+    sc, sc99 = p("SensorCycle/kitti"), p("SensorCycle/kitti", "p99_us")
+    if sc is not None:
+        w(f"From the raw point cloud instead of the bit grid (`SensorCycle/kitti`: ground model, 800² grid, bit grid,")
+        w(f"fast t1 at 10 m/s, steering command): **p50 {sc:.0f} µs, p99 {sc99:.0f} µs** (*Sensor to command*).\n")
 
     name = "PlanCycle/fast/empty/v15/t1"
     f = p(name)

@@ -13,7 +13,8 @@ namespace tentacles {
 inline float azimuth(float x, float y) {
   const float ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
   const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-  const float t = hi > 0 ? lo / hi : 0.0f, s = t * t;
+  // At the origin lo = 0: dividing by 1 gives 0 without a branch (a guarded division is one).
+  const float t = lo / (hi > 0 ? hi : 1.0f), s = t * t;
   float a = 0.006658075f;
   for (const float c :
        {-0.033104607f, 0.078999096f, -0.131958620f, 0.197968814f, -0.333160008f, 0.999995623f})

@@ -33,5 +33,7 @@ struct GroundSegmentation {
 };
 
 GroundSegmentation segment_ground(const PointCloud& cloud, const CloudParams& p);
+// The same into g, whose storage is reused: the grid builder segments every frame.
+void segment_ground(const PointCloud& cloud, const CloudParams& p, GroundSegmentation& g);
 
 }  // namespace tentacles
