@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <nlopt.hpp>
@@ -245,8 +246,22 @@ struct Objective {
   double best_f{INFINITY};
   std::vector<ScenarioTerms> terms;
   std::chrono::steady_clock::time_point t_start{std::chrono::steady_clock::now()};
+  // The NLopt run's last evaluation: some algorithms (DIRECT) overrun their maxeval.
+  std::size_t limit{SIZE_MAX};
+  // NLopt turns what the objective throws into its own failure: the error is kept here instead,
+  // and rethrown once NLopt returns.
+  std::exception_ptr error;
 
   double operator()(const std::vector<double>& x) {
+    if (evals >= limit) throw nlopt::forced_stop();
+    try {
+      return evaluate_at(x);
+    } catch (const InputError&) {
+      error = std::current_exception();
+      throw nlopt::forced_stop();
+    }
+  }
+  double evaluate_at(const std::vector<double>& x) {
     double f;
     if (evals < log.x.size()) {
       for (std::size_t i = 0; i < x.size(); ++i)
@@ -282,6 +297,8 @@ struct Objective {
 // the best point, so NLopt's own stop (maxeval, a roundoff-limited step) is not an error.
 void run_nlopt(nlopt::algorithm alg, std::vector<double> x, int budget, const TuneProblem& p,
                Objective& objective) {
+  // NLopt reads a maxeval of 0 as no limit: a share of the budget that is 0 runs nothing.
+  if (budget < 1) return;
   const unsigned n = static_cast<unsigned>(p.params.size());
   nlopt::opt opt(alg, n);
   std::vector<double> lo, hi, step;
@@ -303,13 +320,14 @@ void run_nlopt(nlopt::algorithm alg, std::vector<double> x, int budget, const Tu
     opt.set_local_optimizer(local);
   }
   opt.set_initial_step(step);
+  objective.limit = objective.evals + static_cast<std::size_t>(budget);
   double f = 0;
   try {
     opt.optimize(x, f);
-  } catch (const InputError&) {
-    throw;
   } catch (const std::exception&) {
   }
+  objective.limit = SIZE_MAX;
+  if (objective.error) std::rethrow_exception(objective.error);
 }
 
 // What a finished tune reports (tune.json and tune.md).

@@ -301,6 +301,48 @@ TEST(Tune, ShortTuneImprovesAndResumes) {
   EXPECT_EQ(k["params"]["dc"]["best"], j["params"]["dc"]["best"]);
 }
 
+// A budget of 2 with GLOBAL+LOCAL leaves the global phase a share of 0, which NLopt would read as
+// no limit at all: the tune stops after its 2 evaluations all the same.
+TEST(Tune, EveryBudgetIsKeptWhateverItsSplit) {
+  const auto dir = tentacles::testing::temp_dir("tune_budget");
+  SimConfig base;
+  base.engine.engine = Engine::fast;
+  const auto gate = tight_gate(dir);
+  TuneOptions o;
+  o.algorithm = "GN_DIRECT_L+LN_BOBYQA";
+  o.progress = false;
+  o.plots = false;
+  for (const int budget : {1, 2, 3}) {
+    o.budget = budget;
+    const auto out = dir / ("b" + std::to_string(budget));
+    run_tuning(make_problem("dc", ""), {gate}, {gate}, base, o, "", out);
+    std::ifstream in(out / "log.csv");
+    int lines = 0;
+    for (std::string line; std::getline(in, line);) ++lines;
+    EXPECT_EQ(lines, 1 + budget) << "budget " << budget;  // a header and one line an evaluation
+  }
+  // A log that the run does not replay is refused, though NLopt calls the objective that finds
+  // it (NLopt would turn the error into its own failure and stop quietly).
+  std::ifstream in(dir / "b3" / "log.csv");
+  std::string header, first, rest;
+  std::getline(in, header);
+  std::getline(in, first);
+  std::getline(in, rest);
+  std::filesystem::create_directories(dir / "bad");
+  std::ofstream(dir / "bad" / "log.csv")
+      << header << "\n"
+      << first << "\n"
+      << "1,0.123456" << rest.substr(rest.find(',', 2)) << "\n";  // dc
+  o.resume = true;
+  try {
+    run_tuning(make_problem("dc", ""), {gate}, {gate}, base, o, "", dir / "bad");
+    ADD_FAILURE() << "a log that does not replay was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("evaluation 1 does not replay"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 
 // The closed loop rasterises only the planner's reach each cycle (SimConfig::rasterize_full off);
