@@ -232,13 +232,23 @@ std::shared_ptr<const CloudCells> cells_for(const GridSpec& spec, const CloudPar
   return cache.back();
 }
 
-// The cell of a point given in the sensor frame, or false outside the grid (also for NaN).
+// The cell of a point given in the sensor frame (mount at mx, my) as its index in the grid, or −1
+// outside the grid (also for NaN). Branch-free, so that a loop over points vectorises.
+std::int32_t cell_index(const GridSpec& s, double mx, double my, double x, double y) {
+  const double fx = std::floor((x + mx - s.origin_x) / s.resolution);
+  const double fy = std::floor((y + my - s.origin_y) / s.resolution);
+  const bool inside = (fx >= 0) & (fy >= 0) & (fx < s.nx) & (fy < s.ny);
+  return inside ? static_cast<std::int32_t>(inside ? fy : 0.0) * s.nx +
+                      static_cast<std::int32_t>(inside ? fx : 0.0)
+                : -1;
+}
+
+// The same as a cell's column and row, or false outside the grid.
 bool cell_of(const GridSpec& spec, const CloudParams& p, double x, double y, int& ix, int& iy) {
-  const double fx = std::floor((x + p.mount_x - spec.origin_x) / spec.resolution);
-  const double fy = std::floor((y + p.mount_y - spec.origin_y) / spec.resolution);
-  if (!(fx >= 0 && fy >= 0 && fx < spec.nx && fy < spec.ny)) return false;
-  ix = static_cast<int>(fx);
-  iy = static_cast<int>(fy);
+  const std::int32_t k = cell_index(spec, p.mount_x, p.mount_y, x, y);
+  if (k < 0) return false;
+  ix = k % spec.nx;
+  iy = k / spec.nx;
   return true;
 }
 
@@ -247,21 +257,14 @@ bool casts_ray(PointClass c) {
   return (c == PointClass::ground) | (c == PointClass::obstacle);  // no branch
 }
 
-// Each point's grid cell as cell_of finds it (the same operations, so the same cells), or −1
-// outside the grid and for a return that casts no ray: a pass that vectorises.
+// Each point's grid cell, or −1 outside the grid and for a return that casts no ray: a pass
+// that vectorises (the grid's geometry copied, so that the stores cannot alias it).
 [[gnu::target_clones("avx512f", "default")]] void ray_end_cells(
     const float* __restrict x, const float* __restrict y, const PointClass* __restrict label,
-    std::size_t n, double mx, double my, const GridSpec& s, std::int32_t* __restrict cell) {
-  const double ox = s.origin_x, oy = s.origin_y, resolution = s.resolution;
-  const int nx = s.nx, ny = s.ny;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double fx = std::floor((x[i] + mx - ox) / resolution);
-    const double fy = std::floor((y[i] + my - oy) / resolution);
-    const bool inside = casts_ray(label[i]) & (fx >= 0) & (fy >= 0) & (fx < nx) & (fy < ny);
-    cell[i] = inside ? static_cast<std::int32_t>(inside ? fy : 0.0) * nx +
-                           static_cast<std::int32_t>(inside ? fx : 0.0)
-                     : -1;
-  }
+    std::size_t n, double mx, double my, const GridSpec& spec, std::int32_t* __restrict cell) {
+  const GridSpec s = spec;
+  for (std::size_t i = 0; i < n; ++i)
+    cell[i] = casts_ray(label[i]) ? cell_index(s, mx, my, x[i], y[i]) : -1;
 }
 
 // The end cells of the rays: obstacles occupy theirs, ground returns free theirs, unless an
