@@ -246,7 +246,8 @@ struct Objective {
   double best_f{INFINITY};
   std::vector<ScenarioTerms> terms;
   std::chrono::steady_clock::time_point t_start{std::chrono::steady_clock::now()};
-  // The NLopt run's last evaluation: some algorithms (DIRECT) overrun their maxeval.
+  // The NLopt run's last evaluation: NLopt reads a maxeval of 0 as no limit, and DIRECT may
+  // overrun its maxeval, so the objective itself stops the run there.
   std::size_t limit{SIZE_MAX};
   // NLopt turns what the objective throws into its own failure: the error is kept here instead,
   // and rethrown once NLopt returns.
@@ -297,8 +298,6 @@ struct Objective {
 // the best point, so NLopt's own stop (maxeval, a roundoff-limited step) is not an error.
 void run_nlopt(nlopt::algorithm alg, std::vector<double> x, int budget, const TuneProblem& p,
                Objective& objective) {
-  // NLopt reads a maxeval of 0 as no limit: a share of the budget that is 0 runs nothing.
-  if (budget < 1) return;
   const unsigned n = static_cast<unsigned>(p.params.size());
   nlopt::opt opt(alg, n);
   std::vector<double> lo, hi, step;

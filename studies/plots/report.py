@@ -327,6 +327,12 @@ def throughput_section(runs, results, w):
           f"{b['target_seconds']} s: {'met' if b['wall_seconds'] <= b['target_seconds'] else 'not met'}.\n")
 
 
+def sensor_cycle(runs):
+    """SensorCycle/kitti's p50 and p99 as the REPORT prints them, or None without the case."""
+    p50, p99 = bench_value(runs, "SensorCycle/kitti", "p50_us"), bench_value(runs, "SensorCycle/kitti", "p99_us")
+    return None if p50 is None else f"**p50 {p50:.0f} µs, p99 {p99:.0f} µs**"
+
+
 def perception_section(runs, results, w):
     """Sensor to grid: the stage targets, sensor to command, and the ground model on the real frames."""
     def p(name, key="p50_us"):
@@ -335,10 +341,10 @@ def perception_section(runs, results, w):
     if p("Stage/PointCloudToGrid/kitti") is None:
         return
     w("## Sensor to command\n")
-    sc, sc99 = p("SensorCycle/kitti"), p("SensorCycle/kitti", "p99_us")
+    sc = sensor_cycle(runs)
     if sc is not None:
         w(f"`SensorCycle/kitti`: the raw KITTI cloud in memory to the ground model, the 800² grid, the bit grid, the fast")
-        w(f"engine's decision on one thread at 10 m/s and the steering command: **p50 {sc:.0f} µs, p99 {sc99:.0f} µs**.\n")
+        w(f"engine's decision on one thread at 10 m/s and the steering command: {sc}.\n")
     w("| stage (800² grid, 2 cores) | p50 [µs] | p99 [µs] | target p50 | verdict | reference ray march p50 [µs] | reference / fast |")
     w("|---|---:|---:|---:|---|---:|---:|")
     for frame in ["kitti", "nuscenes"]:
@@ -524,10 +530,10 @@ def main(results):
                 ratio = lambda a: "–" if a is None or not f1 else f"{a / f1:.0f}×"
                 w(f"| {'400' if g else '800'} | {scene} | {v} | {fmt(r)} | {fmt(s)} | {fmt(f1)} / {fmt(f1p99)} | {fmt(f2)} | {ratio(r)} | {ratio(s)} |")
     w("")
-    sc, sc99 = p("SensorCycle/kitti"), p("SensorCycle/kitti", "p99_us")
+    sc = sensor_cycle(runs)
     if sc is not None:
         w(f"From the raw point cloud instead of the bit grid (`SensorCycle/kitti`: ground model, 800² grid, bit grid,")
-        w(f"fast t1 at 10 m/s, steering command): **p50 {sc:.0f} µs, p99 {sc99:.0f} µs** (*Sensor to command*).\n")
+        w(f"fast t1 at 10 m/s, steering command): {sc} (*Sensor to command*).\n")
 
     name = "PlanCycle/fast/empty/v15/t1"
     f = p(name)
