@@ -1,6 +1,10 @@
 #include "run_jobs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <mutex>
+#include <numeric>
 #include <string>
 
 #include "mpi_runs.hpp"
@@ -23,6 +27,40 @@ std::shared_ptr<FanTables> cached_tables(const std::string& key, const SimConfig
   return cache.get(key, [&] { return make_tables(c); });
 }
 
+// How long each scenario and family last took [s], kept across calls: a tuner runs the same
+// scenarios every evaluation, and starting the longest first keeps the threads from waiting on
+// one long run at the end (longest processing time first). Only the order changes, not a result.
+class RunTimes {
+ public:
+  // Job indices, the longest known first; unknown ones before them all, in job order.
+  std::vector<std::size_t> order(const std::vector<Job>& jobs) {
+    std::vector<double> cost(jobs.size());
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      for (std::size_t k = 0; k < jobs.size(); ++k) {
+        const auto it = seconds_.find(key(jobs[k]));
+        cost[k] = it == seconds_.end() ? INFINITY : it->second;
+      }
+    }
+    std::vector<std::size_t> order(jobs.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+    return order;
+  }
+  void record(const std::vector<Job>& jobs, const std::vector<RunMetrics>& out) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t k = 0; k < jobs.size(); ++k) seconds_[key(jobs[k])] = out[k].wall_seconds;
+  }
+
+ private:
+  static std::string key(const Job& j) {
+    return j.scenario->source + "\n" + to_string(j.config.family);
+  }
+  std::mutex mutex_;
+  std::map<std::string, double> seconds_;
+};
+
 }  // namespace
 
 std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
@@ -41,12 +79,14 @@ std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
   };
   if (mpi::active()) return mpi::run_distributed(jobs.size(), run_one);
 
+  static RunTimes times;
+  const std::vector<std::size_t> order = times.order(jobs);
   const int n = static_cast<int>(jobs.size());
   std::vector<RunMetrics> out(jobs.size());
   std::vector<std::string> errors(jobs.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
   for (int i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
+    const std::size_t k = order[static_cast<std::size_t>(i)];
     try {
       out[k] = run_one(k);
     } catch (const std::exception& e) {
@@ -55,6 +95,7 @@ std::vector<RunMetrics> run_jobs(const std::vector<Job>& jobs, int threads) {
   }
   for (std::size_t k = 0; k < errors.size(); ++k)
     if (!errors[k].empty()) throw InputError(jobs[k].scenario->source + ": " + errors[k]);
+  times.record(jobs, out);
   return out;
 }
 
