@@ -134,7 +134,8 @@ double evaluate(const TuneProblem& p, const std::vector<double>& x, const Scenar
   std::vector<Job> jobs_list;
   for (std::size_t k = 0; k < set.scenarios.size(); ++k) {
     jobs_list.push_back({&set.scenarios[k], p.configure(set.configs[k], x)});
-    jobs_list.back().config.snapshot_every = 0;
+    jobs_list.back().config.snapshot_every = 0;  // no plots, no stage times: the objective only
+    jobs_list.back().config.time_stages = false;
   }
   const std::vector<RunMetrics> metrics = run_jobs(jobs_list, jobs);
   for (std::size_t k = 0; k < set.scenarios.size(); ++k)

@@ -5,8 +5,8 @@
 
 #include "tentacles/classify.hpp"
 #include "tentacles/lidar.hpp"
-#include "tentacles/point_cloud.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/point_cloud.hpp"
 #include "tentacles/rasterize.hpp"
 #include "tentacles/sensing.hpp"
 #include "tentacles/world.hpp"
@@ -211,6 +211,20 @@ TEST(PointCloud, NuscenesFrameLoads) {
 namespace tentacles {
 namespace {
 
+// The lane polygon rasterised: free exactly where point_in_polygon() has the cell centre inside.
+::testing::AssertionResult fill_matches_point_test(const std::vector<Vec2>& poly,
+                                                   const GridSpec& spec) {
+  World w;
+  w.lanes.push_back(poly);
+  const OccupancyGrid g = rasterize(w, {0.0, 0.0, 0.0}, spec);
+  for (int iy = 0; iy < spec.ny; ++iy)
+    for (int ix = 0; ix < spec.nx; ++ix)
+      if ((g.at(ix, iy) == Cell::free) !=
+          point_in_polygon(poly, {spec.centre_x(ix), spec.centre_y(iy)}))
+        return ::testing::AssertionFailure() << "cell " << ix << "," << iy;
+  return ::testing::AssertionSuccess();
+}
+
 // The row-by-row polygon fill marks exactly the cells whose centres point_in_polygon() puts
 // inside, on seeded random polygons (convex, concave, self-intersecting).
 TEST(Rasterise, PolygonFillMatchesThePointTest) {
@@ -218,17 +232,28 @@ TEST(Rasterise, PolygonFillMatchesThePointTest) {
   std::uniform_real_distribution<double> u(-12.0, 12.0);
   const GridSpec spec = GridSpec::ego_centred(96, 96, 0.25);
   for (int trial = 0; trial < 200; ++trial) {
-    World w;
     std::vector<Vec2> poly;
     const int n = 3 + trial % 7;
     for (int i = 0; i < n; ++i) poly.push_back({u(rng), u(rng)});
-    w.lanes.push_back(poly);
-    const OccupancyGrid g = rasterize(w, {0.0, 0.0, 0.0}, spec);
-    for (int iy = 0; iy < spec.ny; ++iy)
-      for (int ix = 0; ix < spec.nx; ++ix)
-        ASSERT_EQ(g.at(ix, iy) == Cell::free,
-                  point_in_polygon(poly, {spec.centre_x(ix), spec.centre_y(iy)}))
-            << "trial " << trial << " cell " << ix << "," << iy;
+    ASSERT_TRUE(fill_matches_point_test(poly, spec)) << "trial " << trial;
+  }
+}
+
+// The same on polygons whose vertices lie on the half-cell lattice, so that crossings fall exactly
+// on cell centres and edges, where an estimate of the first or last cell is off by one; the grid's
+// origin and resolution are not powers of two, so that products and quotients round.
+TEST(Rasterise, PolygonFillMatchesThePointTestOnTheCellLattice) {
+  std::mt19937_64 rng(12);
+  std::uniform_int_distribution<int> u(-50, 50);
+  GridSpec spec = GridSpec::ego_centred(60, 60, 0.3);
+  spec.origin_x = -9.1;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<Vec2> poly;
+    const int n = 3 + trial % 6;
+    for (int i = 0; i < n; ++i)
+      poly.push_back({spec.origin_x + 0.5 * spec.resolution * (u(rng) + 60),
+                      spec.origin_y + 0.5 * spec.resolution * (u(rng) + 60)});
+    ASSERT_TRUE(fill_matches_point_test(poly, spec)) << "trial " << trial;
   }
 }
 

@@ -355,7 +355,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
                     ref.project({st.x, st.y}).s};
   MetricsAccumulator acc(st, clock.dt);
   const LanePredictor lanes(sc.commonroad ? sc.commonroad->lanelets : std::vector<Lanelet>{});
-  StageTimer timer;
+  StageTimer timer(cfg.time_stages);
   ReferenceOffset offset(cfg.offset);
   Cycle cycle{sc, cfg, sensor, planner, ref, lanes, goal_place(sc), {}, m.stages, timer, offset};
   Plan plan;

@@ -148,43 +148,69 @@ void mark_cell(OccupancyGrid& grid, const Vec2& p, Cell value, const CellBox& ro
   grid.at(static_cast<int>(fx), static_cast<int>(fy)) = value;
 }
 
+// Row iy's cells of roi whose centres x satisfy x0 <= x < x1. Centres grow along the row: the
+// first and the end are estimated (inv = 1/resolution: a product may round to the next cell, a
+// cell from where the first centre can lie, which the tests of the centres then settle), and the
+// cells are filled at once.
+void fill_span(OccupancyGrid& grid, int iy, double x0, double x1, double inv, Cell value,
+               const CellBox& roi) {
+  const GridSpec& s = grid.spec;
+  auto estimate = [&](double x) {
+    return static_cast<int>(
+        std::clamp(std::floor((x - s.origin_x) * inv), -1.0, static_cast<double>(s.nx)));
+  };
+  int ix = std::max(roi.ix0, estimate(x0) - 1);
+  while (ix <= roi.ix1 && !(s.centre_x(ix) >= x0)) ++ix;
+  int end = std::clamp(estimate(x1) + 1, ix, std::max(ix, roi.ix1 + 1));
+  while (end > ix && !(s.centre_x(end - 1) < x1)) --end;
+  while (end <= roi.ix1 && s.centre_x(end) < x1) ++end;
+  if (end > ix) std::fill_n(&grid.at(ix, iy), end - ix, value);
+}
+
+// One edge of a polygon, for the row crossings: a row's centre y crosses it when exactly one end
+// lies above y, that is when lo <= y < hi.
+struct CrossingEdge {
+  double ax, ay, dx, dy;  // from a = poly[i] to b = poly[j]: b − a
+  double lo, hi;          // min and max of the ends' y
+};
+
 }  // namespace
 
 // Row by row: point_in_polygon()'s crossing test, evaluated once per edge and row instead of once
-// per cell.
+// per cell, with the same arithmetic (so the same cells).
 void fill_polygon(OccupancyGrid& grid, const std::vector<Vec2>& poly, Cell value,
                   const CellBox& roi) {
   const GridSpec& s = grid.spec;
+  // Kept by each thread: the closed loop fills a few dozen polygons every cycle.
+  thread_local std::vector<CrossingEdge> edges;
+  thread_local std::vector<double> xs;
+  edges.clear();
   double ymin = INFINITY, ymax = -INFINITY;
-  for (const Vec2& p : poly) {
-    ymin = std::min(ymin, p.y());
-    ymax = std::max(ymax, p.y());
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    ymin = std::min(ymin, a.y());
+    ymax = std::max(ymax, a.y());
+    if (a.y() != b.y())  // a level edge is never crossed
+      edges.push_back({a.x(), a.y(), b.x() - a.x(), b.y() - a.y(), std::min(a.y(), b.y()),
+                       std::max(a.y(), b.y())});
   }
   const int iy0 = std::max(roi.iy0, cell_floor(ymin, s.origin_y, s.resolution, s.ny));
   const int iy1 = std::min(roi.iy1, cell_floor(ymax, s.origin_y, s.resolution, s.ny));
-  std::vector<double> xs;
+  const double inv = 1.0 / s.resolution;
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double y = s.centre_y(iy);
     xs.clear();
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-      const Vec2& a = poly[i];
-      const Vec2& b = poly[j];
-      if ((a.y() > y) != (b.y() > y))
-        xs.push_back((b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x());
+    for (const CrossingEdge& e : edges)
+      if (e.lo <= y && y < e.hi) xs.push_back(e.dx * (y - e.ay) / e.dy + e.ax);
+    if (xs.size() == 2) {
+      if (xs[1] < xs[0]) std::swap(xs[0], xs[1]);
+    } else {
+      std::sort(xs.begin(), xs.end());
     }
-    std::sort(xs.begin(), xs.end());
     // A centre x is inside when an odd number of crossings lie at x' > x: in [xs[2k], xs[2k+1]).
-    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
-      int ix = std::max(roi.ix0, cell_floor(xs[k], s.origin_x, s.resolution, s.nx) - 1);
-      while (ix <= roi.ix1 && !(s.centre_x(ix) >= xs[k])) ++ix;
-      // Centres grow along the row: the cells from ix while centre < xs[k + 1], found from an
-      // estimate of the end and filled at once.
-      int end = std::clamp(cell_floor(xs[k + 1], s.origin_x, s.resolution, s.nx) + 1, ix,
-                           std::max(ix, roi.ix1 + 1));
-      while (end > ix && !(s.centre_x(end - 1) < xs[k + 1])) --end;
-      while (end <= roi.ix1 && s.centre_x(end) < xs[k + 1]) ++end;
-      if (end > ix) std::fill_n(&grid.at(ix, iy), end - ix, value);
-    }
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2)
+      fill_span(grid, iy, xs[k], xs[k + 1], inv, value, roi);
   }
 }
 

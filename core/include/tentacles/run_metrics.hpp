@@ -64,14 +64,17 @@ struct RunMetrics {
 // a loop's time between its stages.
 class StageTimer {
  public:
-  StageTimer() : last_(std::chrono::steady_clock::now()) {}
+  // Off, laps add nothing: a clock read per stage is a few per cent of a short run's time.
+  explicit StageTimer(bool on = true) : on_(on), last_(std::chrono::steady_clock::now()) {}
   void lap(double& seconds) {
+    if (!on_) return;
     const auto now = std::chrono::steady_clock::now();
     seconds += std::chrono::duration<double>(now - last_).count();
     last_ = now;
   }
 
  private:
+  bool on_;
   std::chrono::steady_clock::time_point last_;
 };
 

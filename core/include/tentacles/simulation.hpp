@@ -51,6 +51,8 @@ struct SimConfig {
   // Keep every planning cycle's decision, fan, grid and obstacles (RunResult::cycles) for the
   // run viewer; the decisions are the same either way.
   bool record_cycles{false};
+  // Time the loop's stages (RunMetrics::stages); off, they read 0. A tuner reports none of them.
+  bool time_stages{true};
 };
 
 // The loop's own fields (plan_period, snapshot_every, rasterize_full); the structs have theirs.
