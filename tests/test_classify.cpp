@@ -1,6 +1,8 @@
 // Classification, criteria and selection of the reference engine: hand-built grids with obstacles
 // at known places, and seeded property tests.
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "tentacles/classify.hpp"
 #include "tentacles/criteria.hpp"
@@ -310,3 +312,70 @@ TEST(Degenerate, NoNaNInAnyDecision) {
 }
 
 }  // namespace
+
+namespace {
+
+// disk_blocked() cell by cell: every cell of the region (clipped) in the disk, tested alone.
+bool disk_blocked_by_cell(const BitGrid& g, const CellBox& region, double px, double py, double r) {
+  const CellBox in = region.clipped(g.spec);
+  for (int iy = in.iy0; iy <= in.iy1; ++iy)
+    for (int ix = in.ix0; ix <= in.ix1; ++ix)
+      if (in_disk(g.spec, ix, iy, px, py, r * r) && g.blocked(ix, iy)) return true;
+  return false;
+}
+
+}  // namespace
+
+// The disk test the reference offset runs (its rows refined only where the estimate's row, two
+// cells wider, holds a blocked cell) finds exactly what the cell-by-cell test finds: on seeded
+// sparse grids, points on and off the half-cell lattice, radii that put a blocked cell's centre
+// on the circle, regions that cut the disk, and disks beyond the grid's edges.
+TEST(Classify, DiskBlockedMatchesTheCellByCellTest) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  GridSpec spec = GridSpec::ego_centred(90, 70, 0.3);
+  spec.origin_x = -7.7;
+  int hits = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    OccupancyGrid grid(spec, Cell::free);
+    const double density = std::pow(10.0, -3.0 + 2.5 * u(rng));
+    for (Cell& c : grid.cells)
+      if (u(rng) < density) c = Cell::occupied;
+    grid.at(trial % spec.nx, trial % spec.ny) = Cell::occupied;  // at least one
+    const BitGrid bits = pack(grid);
+    for (int q = 0; q < 300; ++q) {
+      double px = spec.origin_x + (u(rng) * 1.2 - 0.1) * spec.nx * spec.resolution;
+      double py = spec.origin_y + (u(rng) * 1.2 - 0.1) * spec.ny * spec.resolution;
+      if (q % 3 == 1) {  // on the half-cell lattice
+        px = spec.origin_x +
+             0.5 * spec.resolution * std::round(2.0 * (px - spec.origin_x) / spec.resolution);
+        py = spec.origin_y +
+             0.5 * spec.resolution * std::round(2.0 * (py - spec.origin_y) / spec.resolution);
+      }
+      double r = 0.05 + 3.0 * u(rng);
+      if (q % 3 == 2) {  // a blocked cell's centre exactly on the circle, or just inside it
+        int ix = 0, iy = 0;
+        do {
+          ix = static_cast<int>(u(rng) * spec.nx);
+          iy = static_cast<int>(u(rng) * spec.ny);
+        } while (grid.at(ix, iy) == Cell::free);
+        r = std::hypot(spec.centre_x(ix) - px, spec.centre_y(iy) - py);
+        if (q % 2) r = std::nextafter(r, 0.0);
+      }
+      CellBox region = CellBox::all(spec);
+      if (q % 2) {  // a box that may cut the disk
+        const int x0 = static_cast<int>(u(rng) * spec.nx), x1 = static_cast<int>(u(rng) * spec.nx);
+        const int y0 = static_cast<int>(u(rng) * spec.ny), y1 = static_cast<int>(u(rng) * spec.ny);
+        region = {std::min(x0, x1) - 5, std::min(y0, y1) - 5, std::max(x0, x1) + 5,
+                  std::max(y0, y1) + 5};
+      }
+      const CellBox in = region.clipped(spec);
+      const bool expected = disk_blocked_by_cell(bits, in, px, py, r);
+      hits += expected;
+      ASSERT_EQ(disk_blocked(bits, in, px, py, r), expected)
+          << "trial " << trial << " query " << q << " p " << px << "," << py << " r " << r;
+    }
+  }
+  EXPECT_GT(hits, 2000);  // both answers are well represented
+  EXPECT_LT(hits, 16000);
+}

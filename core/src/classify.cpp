@@ -61,4 +61,21 @@ CellBox sampled_reach(const std::vector<SampledPath>& samples, double dc, const 
   return box;
 }
 
+// Row by row, the disk's exact interval of cells, its blocked bits a word at a time.
+bool disk_blocked(const BitGrid& g, const CellBox& region, double px, double py, double r) {
+  const DiskBounds b = disk_bounds(g.spec, px, py, r);
+  const double r2 = r * r;
+  for (int iy = std::max(b.iy0, region.iy0); iy <= std::min(b.iy1, region.iy1); ++iy) {
+    const RowEstimate e = estimate_disk_row(g.spec, b, iy, px, py, r2);
+    if (!e.hit) continue;
+    // The exact ends lie within a cell of the estimate's (estimate_disk_row): a row with nothing
+    // blocked even two cells beyond them is free, and most are, so are not refined.
+    if (!g.any_blocked(iy, std::max(e.lo - 2, region.ix0), std::min(e.hi + 2, region.ix1)))
+      continue;
+    const auto [lo, hi] = exact_disk_row(g.spec, b, e, iy, px, py, r2);
+    if (g.any_blocked(iy, std::max(lo, region.ix0), std::min(hi, region.ix1))) return true;
+  }
+  return false;
+}
+
 }  // namespace tentacles

@@ -35,21 +35,6 @@ void validate(const OffsetParams& p) {
 
 namespace {
 
-// Whether a cell of `region` in the disk of radius r around p is blocked (the classification's
-// own disk; the cells beyond the region were not filled: the planner does not read them). Row by
-// row, the disk's exact interval of cells, its blocked bits a word at a time.
-bool disk_blocked(const BitGrid& g, const CellBox& region, const Vec2& p, double r) {
-  const DiskBounds b = disk_bounds(g.spec, p.x(), p.y(), r);
-  const double r2 = r * r;
-  for (int iy = std::max(b.iy0, region.iy0); iy <= std::min(b.iy1, region.iy1); ++iy) {
-    const RowEstimate e = estimate_disk_row(g.spec, b, iy, p.x(), p.y(), r2);
-    if (!e.hit) continue;
-    const auto [lo, hi] = exact_disk_row(g.spec, b, e, iy, p.x(), p.y(), r2);
-    if (g.any_blocked(iy, std::max(lo, region.ix0), std::min(hi, region.ix1))) return true;
-  }
-  return false;
-}
-
 // The reference's points every `step` from s0 to s1, with their heading's sine and cosine: the
 // corridors of every offset tried are these points moved sideways.
 struct CorridorPoint {
@@ -65,11 +50,21 @@ std::vector<CorridorPoint> corridor_points(const Polyline& line, double s0, doub
   return out;
 }
 
-// The reference, moved by d, is free of blocked cells within dc.
+// The reference, moved by d, is free of blocked cells within dc. The point that blocked the last
+// offset tried (`blocked`, updated) is tested first: what blocks one offset mostly blocks the
+// next, and the answer does not depend on the order.
 bool corridor_free(const BitGrid& g, const CellBox& region, const std::vector<CorridorPoint>& line,
-                   double d, double dc) {
-  for (const CorridorPoint& q : line)
-    if (disk_blocked(g, region, {q.x - d * q.sin_psi, q.y + d * q.cos_psi}, dc)) return false;
+                   double d, double dc, std::size_t& blocked) {
+  auto free_at = [&](std::size_t i) {
+    const CorridorPoint& q = line[i];
+    return !disk_blocked(g, region, q.x - d * q.sin_psi, q.y + d * q.cos_psi, dc);
+  };
+  if (blocked < line.size() && !free_at(blocked)) return false;
+  for (std::size_t i = 0; i < line.size(); ++i)
+    if (i != blocked && !free_at(i)) {
+      blocked = i;
+      return false;
+    }
   return true;
 }
 
@@ -123,7 +118,8 @@ ReferencePath ReferenceOffset::apply(const ReferencePath& local, const BitGrid& 
   }
   const CellBox in = region.clipped(grid.spec);
   const std::vector<CorridorPoint> corridor = corridor_points(line, s0, s1, p_.sample_step);
-  auto fits = [&](double d) { return corridor_free(grid, in, corridor, d, dc); };
+  std::size_t blocked = corridor.size();  // none yet
+  auto fits = [&](double d) { return corridor_free(grid, in, corridor, d, dc, blocked); };
   if (offset_ == 0.0 || !fits(offset_)) {
     offset_ = 0.0;
     const double away = side > 0.0 ? -1.0 : 1.0;  // first the side away from the obstacle

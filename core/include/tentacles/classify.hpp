@@ -85,4 +85,9 @@ std::vector<Classification> classify_reference(const std::vector<SampledPath>& s
 // The cells classify_reference() may read: the bounding boxes of the sample disks, clipped.
 CellBox sampled_reach(const std::vector<SampledPath>& samples, double dc, const GridSpec& g);
 
+// Whether a blocked cell of `region` (inside the grid) lies in the disk of radius r around
+// (px, py): the classification's own disk, for tests outside the fan (the reference offset's
+// corridors).
+bool disk_blocked(const BitGrid& g, const CellBox& region, double px, double py, double r);
+
 }  // namespace tentacles
