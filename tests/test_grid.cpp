@@ -92,6 +92,30 @@ TEST(RosMap, TrinaryInterpretationAndRowOrder) {
   EXPECT_EQ(n.at(1, 1), Cell::occupied);
 }
 
+// A 16-bit PGM (maxval 1000): every value 0..1000 in one row, each cell by the trinary rule on
+// its pixel v · 255/maxval, with the thresholds falling between values.
+TEST(RosMap, SixteenBitValuesFollowTheTrinaryRule) {
+  const auto dir = temp_dir("rosmap16");
+  std::string pgm = "P5\n1001 1\n1000\n";
+  for (int v = 0; v <= 1000; ++v) {
+    pgm.push_back(static_cast<char>(v >> 8));
+    pgm.push_back(static_cast<char>(v & 0xFF));
+  }
+  write(dir / "m.pgm", pgm);
+  write(dir / "m.yaml", "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+  const OccupancyGrid g = load_ros_map(dir / "m.yaml");
+  std::size_t counts[3] = {0, 0, 0};
+  for (int v = 0; v <= 1000; ++v) {
+    const double p = (255.0 - v * (255.0 / 1000)) / 255.0;
+    const Cell want = p > 0.65 ? Cell::occupied : (p < 0.196 ? Cell::free : Cell::unknown);
+    ASSERT_EQ(g.at(v, 0), want) << "value " << v;
+    ++counts[want == Cell::occupied ? 0 : want == Cell::free ? 1 : 2];
+  }
+  EXPECT_EQ(counts[0], 350u);  // p > 0.65: v < 350
+  EXPECT_GT(counts[1], 190u);
+  EXPECT_GT(counts[2], 400u);
+}
+
 TEST(RosMap, WriteThenReadIsIdentity) {
   const auto dir = temp_dir("roundtrip");
   OccupancyGrid g = tentacles::testing::random_grid(GridSpec::ego_centred(70, 50, 0.2), 7, 20);

@@ -49,10 +49,9 @@ GreyImage read_pgm(const std::filesystem::path& path, const std::string& data) {
                           std::to_string(kMaxGridCells) + " pixels");
   if (maxval < 1 || maxval > 65535)
     image_error(path, "PGM maxval = " + std::to_string(maxval) + " must be in [1, 65535]");
-  GreyImage img{static_cast<int>(w), static_cast<int>(h), {}};
+  GreyImage img{static_cast<int>(w), static_cast<int>(h), static_cast<int>(maxval), {}};
   const std::size_t n = static_cast<std::size_t>(w) * h;
-  img.pixels.resize(n);
-  const double scale = 255.0 / static_cast<double>(maxval);
+  img.values.resize(n);
   if (binary) {
     ++pos;  // the single whitespace byte after maxval
     const std::size_t bpp = maxval > 255 ? 2 : 1;
@@ -65,7 +64,7 @@ GreyImage read_pgm(const std::filesystem::path& path, const std::string& data) {
       if (v > maxval)
         image_error(path,
                     "pixel " + std::to_string(i) + " = " + std::to_string(v) + " exceeds maxval");
-      img.pixels[i] = static_cast<double>(v) * scale;
+      img.values[i] = static_cast<std::uint16_t>(v);
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) {
@@ -73,7 +72,7 @@ GreyImage read_pgm(const std::filesystem::path& path, const std::string& data) {
       if (v > maxval)
         image_error(path,
                     "pixel " + std::to_string(i) + " = " + std::to_string(v) + " exceeds maxval");
-      img.pixels[i] = static_cast<double>(v) * scale;
+      img.values[i] = static_cast<std::uint16_t>(v);
     }
   }
   return img;
@@ -100,9 +99,9 @@ GreyImage read_png(const std::filesystem::path& path, const std::string& data) {
     png_image_free(&image);
     image_error(path, "PNG: " + msg);
   }
-  GreyImage img{static_cast<int>(image.width), static_cast<int>(image.height), {}};
-  img.pixels.resize(static_cast<std::size_t>(img.width) * img.height);
-  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = buf[2 * i];
+  GreyImage img{static_cast<int>(image.width), static_cast<int>(image.height), 255, {}};
+  img.values.resize(static_cast<std::size_t>(img.width) * img.height);
+  for (std::size_t i = 0; i < img.values.size(); ++i) img.values[i] = buf[2 * i];
   return img;
 }
 
@@ -116,14 +115,19 @@ OccupancyGrid to_grid(const GreyImage& img, const GridSpec& spec_in, const Thres
   GridSpec spec = spec_in;
   spec.nx = img.width;
   spec.ny = img.height;
+  // A cell depends on its pixel's value alone: one lookup per value the image can hold.
+  std::vector<Cell> cell_of(static_cast<std::size_t>(img.maxval) + 1);
+  for (std::size_t value = 0; value < cell_of.size(); ++value) {
+    const double v = img.scaled(static_cast<std::uint16_t>(value));
+    const double p = t.negate ? v / 255.0 : (255.0 - v) / 255.0;
+    cell_of[value] = p > t.occupied ? Cell::occupied : (p < t.free ? Cell::free : Cell::unknown);
+  }
   OccupancyGrid grid(spec, Cell::unknown);
   for (int row = 0; row < img.height; ++row) {
     const int iy = img.height - 1 - row;  // image row 0 is the top: the largest y
-    for (int ix = 0; ix < img.width; ++ix) {
-      const double v = img.pixels[static_cast<std::size_t>(row) * img.width + ix];
-      const double p = t.negate ? v / 255.0 : (255.0 - v) / 255.0;
-      grid.at(ix, iy) = p > t.occupied ? Cell::occupied : (p < t.free ? Cell::free : Cell::unknown);
-    }
+    const std::uint16_t* in = &img.values[static_cast<std::size_t>(row) * img.width];
+    Cell* out = &grid.at(0, iy);
+    for (int ix = 0; ix < img.width; ++ix) out[ix] = cell_of[in[ix]];
   }
   return grid;
 }

@@ -2,16 +2,21 @@
 // negate, occupied_thresh, free_thresh, mode: trinary) and its PGM or PNG image.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "tentacles/grid.hpp"
 
 namespace tentacles {
 
-// A grey image, row 0 at the top, values scaled to [0, 255].
+// A grey image, row 0 at the top, as read: pixel i is values[i] · 255/maxval in [0, 255].
 struct GreyImage {
   int width{0}, height{0};
-  std::vector<double> pixels;  // row-major, row 0 at the top
+  int maxval{255};                    // the PGM's maxval; 255 for PNG
+  std::vector<std::uint16_t> values;  // row-major, row 0 at the top, each <= maxval
+  double scaled(std::uint16_t value) const { return static_cast<double>(value) * (255.0 / maxval); }
+  double pixel(std::size_t i) const { return scaled(values[i]); }
 };
 
 // PGM (P2/P5, 8 or 16 bit) or PNG (any colour type, converted to grey). Throws InputError naming
