@@ -350,6 +350,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   ReferenceTracker ref(sc.reference, sc.reference_closed);
   const DrivableArea area(sc.world, sc.source);
   const Clock clock = make_clock(sc, cfg);
+  out.rows.reserve(clock.controls);  // one a control step: no regrowth copies
   VehicleState st = sc.ego;
   Progress progress{sc, sc.goal_distance > 0 ? sc.goal_distance : ref.length(), 0.0,
                     ref.project({st.x, st.y}).s};
