@@ -39,9 +39,12 @@ class ZoneBuilder {
         fan_union_(static_cast<std::size_t>(wpr_) * g.ny, 0),
         cover_lo_(g.ny),
         cover_hi_(g.ny, -2),
-        split_(g.ny, 0) {
+        split_(g.ny, 0),
+        pad_(static_cast<int>(std::ceil(fan.dc / g.resolution)) + 2),
+        centre_x_(static_cast<std::size_t>(g.nx + 2 * pad_)) {
     t_.step = step;
     t_.dc = fan.dc;
+    for (int ix = -pad_; ix < g.nx + pad_; ++ix) centre_x_[ix + pad_] = g.centre_x(ix);
   }
 
   void add_tentacle(const SampledPath& sp) {
@@ -96,7 +99,7 @@ class ZoneBuilder {
       const DiskBounds box = disk_bounds(g_, px, py, t_.dc);
       for (int iy = box.iy0; iy <= box.iy1; ++iy) {
         if (iy >= 0 && iy < g_.ny && !split_[iy] && cover_hi_[iy] != -2 &&
-            px >= g_.centre_x(cover_lo_[iy]) && px <= g_.centre_x(cover_hi_[iy])) {
+            px >= centre_x(cover_lo_[iy]) && px <= centre_x(cover_hi_[iy])) {
           grow_row(iy, box, px, py, j, tz);
           continue;
         }
@@ -122,8 +125,14 @@ class ZoneBuilder {
     int& clo = cover_lo_[iy];
     int& chi = cover_hi_[iy];
     int lo = clo, hi = chi;
-    while (lo - 1 >= box.ix0 && in_disk(g_, lo - 1, iy, px, py, dc2_)) --lo;
-    while (hi + 1 <= box.ix1 && in_disk(g_, hi + 1, iy, px, py, dc2_)) ++hi;
+    const double dy = g_.centre_y(iy) - py, dy2 = dy * dy;
+    // in_disk(), its centres looked up: the same products and sum, so the same cells.
+    auto inside = [&](int ix) {
+      const double dx = centre_x(ix) - px;
+      return dx * dx + dy2 <= dc2_;
+    };
+    while (lo - 1 >= box.ix0 && inside(lo - 1)) --lo;
+    while (hi + 1 <= box.ix1 && inside(hi + 1)) ++hi;
     if (lo < 0 || hi >= g_.nx) tz.leaves_grid = true;
     lo = std::max(lo, 0);
     hi = std::min(hi, g_.nx - 1);
@@ -310,6 +319,10 @@ class ZoneBuilder {
     }
   }
 
+  // Cell centres x, looked up: a row's cover ends lie in the grid and px between them, so its disk
+  // reaches at most pad_ cells beyond.
+  double centre_x(int ix) const { return centre_x_[static_cast<std::size_t>(ix + pad_)]; }
+
   const GridSpec& g_;
   const int wpr_;  // 64-bit words per row
   const double dc2_;
@@ -320,6 +333,8 @@ class ZoneBuilder {
   std::vector<std::size_t> row_start_;
   std::vector<int> cover_lo_, cover_hi_;
   std::vector<std::uint8_t> split_;
+  const int pad_;
+  std::vector<double> centre_x_;  // of ix in [−pad_, nx + pad_)
   std::vector<int> touched_;
   std::vector<GroupWord> words_;  // of the group chunk being merged
   std::uint32_t id_{0};           // the current tentacle's stamp
