@@ -1,7 +1,9 @@
 // The closed loop: vehicle model, controllers, collision checks, scenario files, and the outcome
 // of every shipped scenario.
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include "tentacles/collision.hpp"
 #include "tentacles/drivable_area.hpp"
@@ -28,6 +30,61 @@ TEST(Vehicle, SteadyStateYawRateMatchesTheBicycleGain) {
     EXPECT_NEAR(s.yaw_rate, steady_state_yaw_gain(p, v) * 0.02,
                 1e-3 * steady_state_yaw_gain(p, v) * 0.02 + 1e-6);
     EXPECT_NEAR(s.steer, 0.02, 1e-9);
+  }
+}
+
+namespace {
+
+// The dynamic single track's derivative of (x, y, ψ, vy, r), written as the textbook has it.
+std::array<double, 5> single_track(const std::array<double, 5>& q, double vx, double steer,
+                                   const VehicleParams& p) {
+  const double vy = q[3], r = q[4];
+  const double fyf = p.cornering_front * (steer - (vy + p.lf * r) / vx);
+  const double fyr = p.cornering_rear * (-(vy - p.lr * r) / vx);
+  const double ay = (fyf + fyr) / p.mass;
+  return {vx * std::cos(q[2]) - vy * std::sin(q[2]), vx * std::sin(q[2]) + vy * std::cos(q[2]), r,
+          ay - vx * r, (p.lf * fyf - p.lr * fyr) / p.yaw_inertia};
+}
+
+std::array<double, 5> plus(const std::array<double, 5>& q, const std::array<double, 5>& d,
+                           double h) {
+  std::array<double, 5> o = q;
+  for (int i = 0; i < 5; ++i) o[i] += h * d[i];
+  return o;
+}
+
+}  // namespace
+
+// step_vehicle() reorders its RK4 (each stage's heading taken before its lateral state) but
+// computes a plain RK4 of the single track: the same bits, on seeded states and commands.
+TEST(Vehicle, TheDynamicStepIsAPlainRk4) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const VehicleParams p;
+  for (int trial = 0; trial < 2000; ++trial) {
+    VehicleState s;
+    s.vx = 4.0 + 10.0 * (u(rng) + 1.0);  // above kinematic_below: the dynamic model
+    s.psi = 8.0 * u(rng);
+    s.vy = 0.4 * u(rng);
+    s.yaw_rate = 0.6 * u(rng);
+    s.steer = 0.3 * u(rng);
+    s.x = 50.0 * u(rng);
+    const VehicleState o = step_vehicle(s, p, 0.5 * u(rng), s.vx + u(rng));
+    // The step's own steering and speed, then the RK4 of what they leave.
+    const double h = p.step, steer = o.steer, vx = s.vx;
+    const std::array<double, 5> q{s.x, s.y, s.psi, s.vy, s.yaw_rate};
+    const auto k1 = single_track(q, vx, steer, p);
+    const auto k2 = single_track(plus(q, k1, 0.5 * h), vx, steer, p);
+    const auto k3 = single_track(plus(q, k2, 0.5 * h), vx, steer, p);
+    const auto k4 = single_track(plus(q, k3, h), vx, steer, p);
+    std::array<double, 5> sum;
+    for (int i = 0; i < 5; ++i) sum[i] = k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i];
+    const auto want = plus(q, sum, h / 6.0);
+    ASSERT_EQ(o.x, want[0]) << "trial " << trial;
+    ASSERT_EQ(o.y, want[1]) << "trial " << trial;
+    ASSERT_EQ(o.psi, want[2]) << "trial " << trial;
+    ASSERT_EQ(o.vy, want[3]) << "trial " << trial;
+    ASSERT_EQ(o.yaw_rate, want[4]) << "trial " << trial;
   }
 }
 

@@ -44,30 +44,24 @@ double VehicleState::beta() const {
 
 namespace {
 
-struct Derivative {
-  double x, y, psi, vy, r;
+// Dynamic single track, linear tyres: αf = δ − (vy + lf r)/vx, αr = −(vy − lr r)/vx. The lateral
+// speed's and yaw rate's derivatives (and ay) need no trigonometry: only the planar ones do.
+struct Lateral {
+  double vy, r, ay;
 };
-
-// Dynamic single track, linear tyres: αf = δ − (vy + lf r)/vx, αr = −(vy − lr r)/vx.
-Derivative dynamics(const VehicleState& s, const VehicleParams& p, double& ay) {
-  const double vx = s.vx;
-  const double af = s.steer - (s.vy + p.lf * s.yaw_rate) / vx;
-  const double ar = -(s.vy - p.lr * s.yaw_rate) / vx;
+Lateral lateral(double vy, double r, double steer, double vx, const VehicleParams& p) {
+  const double af = steer - (vy + p.lf * r) / vx;
+  const double ar = -(vy - p.lr * r) / vx;
   const double fyf = p.cornering_front * af, fyr = p.cornering_rear * ar;
-  ay = (fyf + fyr) / p.mass;
-  const double c = std::cos(s.psi), sn = std::sin(s.psi);
-  return {vx * c - s.vy * sn, vx * sn + s.vy * c, s.yaw_rate, ay - vx * s.yaw_rate,
-          (p.lf * fyf - p.lr * fyr) / p.yaw_inertia};
+  const double ay = (fyf + fyr) / p.mass;
+  return {ay - vx * r, (p.lf * fyf - p.lr * fyr) / p.yaw_inertia, ay};
 }
 
-VehicleState add(const VehicleState& s, const Derivative& d, double h) {
-  VehicleState o = s;
-  o.x += h * d.x;
-  o.y += h * d.y;
-  o.psi += h * d.psi;
-  o.vy += h * d.vy;
-  o.yaw_rate += h * d.r;
-  return o;
+struct Heading {
+  double c, s;  // cos ψ, sin ψ
+};
+Heading heading(double psi) {
+  return {std::cos(psi), std::sin(psi)};
 }
 
 }  // namespace
@@ -101,18 +95,35 @@ VehicleState step_vehicle(const VehicleState& s0, const VehicleParams& p, double
     s.yaw_rate = s.vx * std::cos(beta) * std::tan(s.steer) / p.wheelbase();
     return s;
   }
-  // RK4 on the lateral and planar states, the longitudinal speed held over the step.
-  double ay = 0.0, ay_unused = 0.0;
-  const Derivative k1 = dynamics(s, p, ay);
-  const Derivative k2 = dynamics(add(s, k1, 0.5 * h), p, ay_unused);
-  const Derivative k3 = dynamics(add(s, k2, 0.5 * h), p, ay_unused);
-  const Derivative k4 = dynamics(add(s, k3, h), p, ay_unused);
-  const Derivative sum{k1.x + 2 * k2.x + 2 * k3.x + k4.x, k1.y + 2 * k2.y + 2 * k3.y + k4.y,
-                       k1.psi + 2 * k2.psi + 2 * k3.psi + k4.psi,
-                       k1.vy + 2 * k2.vy + 2 * k3.vy + k4.vy, k1.r + 2 * k2.r + 2 * k3.r + k4.r};
-  VehicleState o = add(s, sum, h / 6.0);
+  // RK4 on the lateral and planar states, the longitudinal speed held over the step. Each
+  // stage's heading is known one stage ahead of its lateral state (ψ̇ is the yaw rate), so its
+  // cosine and sine are taken while the lateral chain runs; the values are those of four plain
+  // stages.
+  const double vx = s.vx, hh = 0.5 * h;
+  const Heading q1 = heading(s.psi);
+  const Heading q2 = heading(s.psi + hh * s.yaw_rate);
+  const Lateral l1 = lateral(s.vy, s.yaw_rate, s.steer, vx, p);
+  const double vy2 = s.vy + hh * l1.vy, r2 = s.yaw_rate + hh * l1.r;
+  const Heading q3 = heading(s.psi + hh * r2);
+  const Lateral l2 = lateral(vy2, r2, s.steer, vx, p);
+  const double vy3 = s.vy + hh * l2.vy, r3 = s.yaw_rate + hh * l2.r;
+  const Heading q4 = heading(s.psi + h * r3);
+  const Lateral l3 = lateral(vy3, r3, s.steer, vx, p);
+  const double vy4 = s.vy + h * l3.vy, r4 = s.yaw_rate + h * l3.r;
+  const Lateral l4 = lateral(vy4, r4, s.steer, vx, p);
+  auto dx = [&](const Heading& q, double vy) { return vx * q.c - vy * q.s; };
+  auto dy = [&](const Heading& q, double vy) { return vx * q.s + vy * q.c; };
+  const double sx = dx(q1, s.vy) + 2 * dx(q2, vy2) + 2 * dx(q3, vy3) + dx(q4, vy4);
+  const double sy = dy(q1, s.vy) + 2 * dy(q2, vy2) + 2 * dy(q3, vy3) + dy(q4, vy4);
+  const double w = h / 6.0;
+  VehicleState o = s;
+  o.x += w * sx;
+  o.y += w * sy;
+  o.psi += w * (s.yaw_rate + 2 * r2 + 2 * r3 + r4);
+  o.vy += w * (l1.vy + 2 * l2.vy + 2 * l3.vy + l4.vy);
+  o.yaw_rate += w * (l1.r + 2 * l2.r + 2 * l3.r + l4.r);
   o.vx = s.vx + a * h;
-  o.lateral_accel = ay;
+  o.lateral_accel = l1.ay;
   return o;
 }
 
