@@ -126,11 +126,8 @@ class ZoneBuilder {
     int& chi = cover_hi_[iy];
     int lo = clo, hi = chi;
     const double dy = g_.centre_y(iy) - py, dy2 = dy * dy;
-    // in_disk(), its centres looked up: the same products and sum, so the same cells.
-    auto inside = [&](int ix) {
-      const double dx = centre_x(ix) - px;
-      return dx * dx + dy2 <= dc2_;
-    };
+    // in_disk(), its centres looked up and the row's dy² taken once: the same cells.
+    auto inside = [&](int ix) { return in_disk_offsets(centre_x(ix) - px, dy2, dc2_); };
     while (lo - 1 >= box.ix0 && inside(lo - 1)) --lo;
     while (hi + 1 <= box.ix1 && inside(hi + 1)) ++hi;
     if (lo < 0 || hi >= g_.nx) tz.leaves_grid = true;

@@ -33,9 +33,13 @@ inline DiskBounds disk_bounds(const GridSpec& g, double px, double py, double dc
           static_cast<int>(std::ceil((py - dc - g.origin_y) / g.resolution - 0.5)),
           static_cast<int>(std::floor((py + dc - g.origin_y) / g.resolution - 0.5))};
 }
+// The test itself, from a centre's offsets dx and its square dy² (a caller that keeps a row's dy²).
+inline bool in_disk_offsets(double dx, double dy2, double dc2) {
+  return dx * dx + dy2 <= dc2;
+}
 inline bool in_disk(const GridSpec& g, int ix, int iy, double px, double py, double dc2) {
   const double dx = g.centre_x(ix) - px, dy = g.centre_y(iy) - py;
-  return dx * dx + dy * dy <= dc2;
+  return in_disk_offsets(dx, dy * dy, dc2);
 }
 
 // The disk's cells in row iy form one interval (|dx| is monotone along the row, and so is its

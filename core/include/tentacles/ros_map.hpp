@@ -10,13 +10,13 @@
 
 namespace tentacles {
 
-// A grey image, row 0 at the top, as read: pixel i is values[i] · 255/maxval in [0, 255].
+// A grey image, row 0 at the top, as read: pixel i is scaled(values[i]) = values[i] · 255/maxval
+// in [0, 255].
 struct GreyImage {
   int width{0}, height{0};
   int maxval{255};                    // the PGM's maxval; 255 for PNG
   std::vector<std::uint16_t> values;  // row-major, row 0 at the top, each <= maxval
   double scaled(std::uint16_t value) const { return static_cast<double>(value) * (255.0 / maxval); }
-  double pixel(std::size_t i) const { return scaled(values[i]); }
 };
 
 // PGM (P2/P5, 8 or 16 bit) or PNG (any colour type, converted to grey). Throws InputError naming
