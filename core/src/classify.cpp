@@ -11,10 +11,6 @@ std::vector<SampledPath> sample_fan(const Fan& fan, double step) {
   return out;
 }
 
-bool is_navigable(const std::optional<double>& d, double collision_distance) {
-  return !d || *d >= collision_distance;
-}
-
 bool zone_leaves_grid(const SampledPath& sp, double dc, const GridSpec& g) {
   const double dc2 = dc * dc;
   for (std::size_t j = 0; j < sp.size(); ++j) {

@@ -22,20 +22,6 @@ ClearanceTable::ClearanceTable(double half_distance, double step, double max_len
     values_[j] = clearance_criterion(static_cast<double>(j) * step, half_distance);
 }
 
-double ClearanceTable::operator()(const std::optional<double>& d) const {
-  if (!d) return 0.0;
-  const double j = std::nearbyint(*d * inv_step_);
-  if (j >= 0.0 && j < static_cast<double>(values_.size()) && j * step_ == *d)
-    return values_[static_cast<std::size_t>(j)];
-  return clearance_criterion(d, half_distance_);
-}
-
-double curvature_criterion(double sharpness, double kappa_max, double collision_distance) {
-  // A fan without curvature range (vh2008's straight set, κmax = 0) has no curvature change.
-  if (!(kappa_max > 0.0)) return 0.0;
-  return std::abs(sharpness) / (2.0 * kappa_max / collision_distance);
-}
-
 double trajectory_distance(const Pose& pose, const ReferencePath& ref, double heading_weight,
                            ReferencePath::HeadingMemo* memo) {
   const ReferencePath::Nearest n = ref.nearest({pose.x, pose.y}, memo);

@@ -55,28 +55,36 @@ std::vector<Pose> criterion_poses(const Fan& fan) {
 
 namespace {
 
-// V_dist of every criterion pose, as trajectory_distance() gives it: the nearest reference
-// segments of the whole fan in one batch, each segment's heading through one HeadingMemo.
-std::vector<double> trajectory_distances(const std::vector<Pose>& poses,
-                                         const ReferencePath& reference, double heading_weight) {
+// V_dist of every criterion pose into `out`, as trajectory_distance() gives it: the nearest
+// reference segments of the whole fan in one batch, each segment's heading through one
+// HeadingMemo. In passes (coordinates, search, roots, values), each a loop of its own with no
+// call inside, and into buffers a thread keeps from cycle to cycle (no allocation a cycle).
+void trajectory_distances(const std::vector<Pose>& poses, const ReferencePath& reference,
+                          double heading_weight, std::vector<double>& out) {
+  thread_local std::vector<double> x, y;
+  thread_local std::vector<NearestSegment> hits;
   const std::size_t n = poses.size();
-  std::vector<double> x(n), y(n), out(n);
+  x.resize(n);
+  y.resize(n);
+  hits.resize(n);
+  out.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     x[i] = poses[i].x;
     y[i] = poses[i].y;
   }
-  std::vector<NearestSegment> hits(n);
   nearest_segments(reference.points, x.data(), y.data(), n, hits.data());
+  for (std::size_t i = 0; i < n; ++i) x[i] = std::sqrt(hits[i].distance2);  // ∞ stays ∞
   ReferencePath::HeadingMemo memo;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(hits[i].distance2)) {  // no segment with a length: as nearest() says
       out[i] = trajectory_value(INFINITY, poses[i].theta, 0.0, heading_weight);
       continue;
     }
-    out[i] = trajectory_value(std::sqrt(hits[i].distance2), poses[i].theta,
-                              reference.segment_heading(hits[i].segment, &memo), heading_weight);
+    const double heading = memo.segment == hits[i].segment
+                               ? memo.heading
+                               : reference.segment_heading(hits[i].segment, &memo);
+    out[i] = trajectory_value(x[i], poses[i].theta, heading, heading_weight);
   }
-  return out;
 }
 
 }  // namespace
@@ -86,7 +94,8 @@ std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classificati
                                   const PlannerParams& p, const ClearanceTable* clearance) {
   const std::size_t n = fan.tentacles.size();
   const double lc = fan.collision_distance;
-  const std::vector<double> dist = trajectory_distances(poses, reference, p.heading_weight);
+  thread_local std::vector<double> dist;
+  trajectory_distances(poses, reference, p.heading_weight, dist);
   // Min–max normalisation over every tentacle of the fan.
   const auto [lo, hi] = std::minmax_element(dist.begin(), dist.end());
   const double vmin = *lo, vmax = *hi;

@@ -16,15 +16,15 @@ inline int grid_row(const TableView& v, const BitGrid& grid, int row) {
   return v.mirrored ? grid.spec.ny - 1 - row : row;
 }
 
-Classification finish(const TableView& v, const Fan& fan, std::size_t i, const TentacleZone& tz,
-                      long hit_sample) {
-  Classification c;
+// Written field by field into the result (a record built aside and copied stalled on its two
+// one-byte flags read back as one word).
+void finish(const TableView& v, const Fan& fan, std::size_t i, const TentacleZone& tz,
+            long hit_sample, Classification& c) {
   c.leaves_grid = tz.leaves_grid;
-  const double length = fan.tentacles[i].length;
   if (hit_sample >= 0)
-    c.obstacle_distance = v.table->sample_s(tz, static_cast<std::uint32_t>(hit_sample), length);
+    c.obstacle_distance =
+        v.table->sample_s(tz, static_cast<std::uint32_t>(hit_sample), fan.tentacles[i].length);
   c.navigable = is_navigable(c.obstacle_distance, fan.collision_distance);
-  return c;
 }
 
 // The blocked cells of a run, bit 0 its first cell.
@@ -264,7 +264,7 @@ std::vector<Classification> classify_table_scalar(const TableView& v, const Fan&
       }
       if (best < kChunkSamples) hit = ch.first_sample + best;
     }
-    out[i] = finish(v, fan, i, tz, hit);
+    finish(v, fan, i, tz, hit, out[i]);
   }
   return out;
 }
@@ -277,7 +277,7 @@ std::vector<Classification> classify_table_fast(const TableView& v, const Fan& f
   const Kernel& kernel = active_kernel();
   if (!kernel.fn(v, grid)) {
     for (std::size_t i = 0; i < n; ++i)
-      out[i] = finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1);
+      finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1, out[i]);
     return out;
   }
   auto scan = [&](std::size_t gi) {
@@ -287,7 +287,7 @@ std::vector<Classification> classify_table_fast(const TableView& v, const Fan& f
     for (std::uint32_t m = 0; m < g.count; ++m) {
       const std::size_t stored = g.first_tentacle + m;
       const std::size_t i = v.mirrored ? n - 1 - stored : stored;
-      out[i] = finish(v, fan, i, t.tentacles[stored], hit[m]);
+      finish(v, fan, i, t.tentacles[stored], hit[m], out[i]);
     }
   };
   const int groups = static_cast<int>(t.groups.size());

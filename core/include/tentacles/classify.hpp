@@ -79,7 +79,10 @@ bool zone_leaves_grid(const SampledPath& sp, double dc, const GridSpec& g);
 // Samples every tentacle every `step` m (the last sample at its end).
 std::vector<SampledPath> sample_fan(const Fan& fan, double step);
 
-bool is_navigable(const std::optional<double>& obstacle_distance, double collision_distance);
+inline bool is_navigable(const std::optional<double>& obstacle_distance,
+                         double collision_distance) {
+  return !obstacle_distance || *obstacle_distance >= collision_distance;
+}
 
 // The reference engine: for each sample point in order of arc length, walk the cells of the disk
 // of radius dc around it and stop at the first blocked cell. No precomputation at all.

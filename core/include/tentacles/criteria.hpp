@@ -1,6 +1,7 @@
 // The critics of §II-D: raw, unweighted scores, lower is better. The selector applies the weights.
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -19,7 +20,14 @@ double clearance_criterion(const std::optional<double>& obstacle_distance, doubl
 class ClearanceTable {
  public:
   ClearanceTable(double half_distance, double step, double max_length);
-  double operator()(const std::optional<double>& obstacle_distance) const;
+  // Inline: the critics call it once a tentacle, and a hit on a sample is the common case.
+  double operator()(const std::optional<double>& d) const {
+    if (!d) return 0.0;
+    const double j = std::nearbyint(*d * inv_step_);
+    if (j >= 0.0 && j < static_cast<double>(values_.size()) && j * step_ == *d)
+      return values_[static_cast<std::size_t>(j)];
+    return clearance_criterion(d, half_distance_);
+  }
 
  private:
   double half_distance_, step_, inv_step_;
@@ -27,7 +35,11 @@ class ClearanceTable {
 };
 
 // |σ| / (2κmax/Lc): 1 for the outermost clothoids, 0 for the one that keeps κ0. Arcs have σ = 0.
-double curvature_criterion(double sharpness, double kappa_max, double collision_distance);
+inline double curvature_criterion(double sharpness, double kappa_max, double collision_distance) {
+  // A fan without curvature range (vh2008's straight set, κmax = 0) has no curvature change.
+  if (!(kappa_max > 0.0)) return 0.0;
+  return std::abs(sharpness) / (2.0 * kappa_max / collision_distance);
+}
 
 // V_dist = b + ca·α at the pose: b the distance to the nearest reference point, α the heading
 // difference to that reference segment wrapped to [0, π]. Normalised over the fan by the selector.
