@@ -117,6 +117,29 @@ const BitGrid& scene_bits(const std::string& scene, const GridSpec& spec) {
   return it->second;
 }
 
+// The runs a table engine cannot skip: every run of each tentacle's first chunk with a blocked
+// cell, where the exact first sample must be found (a lower bound on the fast engine's reads).
+double first_hit_runs(const TableView& v, const BitGrid& grid) {
+  const ZoneTable& t = *v.table;
+  double runs = 0;
+  for (const TentacleZone& tz : t.tentacles)
+    for (std::uint32_t ci = tz.first_chunk; ci < tz.first_chunk + tz.chunk_count; ++ci) {
+      const ZoneChunk& ch = t.chunks[ci];
+      bool hit = false;
+      for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count && !hit; ++r) {
+        const ZoneRun& run = t.runs[r];
+        const int iy = v.mirrored ? grid.spec.ny - 1 - run.row : run.row;
+        for (int b = 0; b < run.len && !hit; ++b)
+          hit = grid.blocked(run.word * 64 + run.bit + b, iy);
+      }
+      if (hit) {
+        runs += ch.run_count;
+        break;
+      }
+    }
+  return runs;
+}
+
 void plan_cycle(benchmark::State& state, Engine engine, std::string scene, double speed,
                 int threads, int n) {
   const GridSpec spec = GridSpec::ego_centred(n, n, 0.25);
@@ -155,8 +178,9 @@ void plan_cycle(benchmark::State& state, Engine engine, std::string scene, doubl
   if (engine != Engine::reference) {
     // The bytes the fast engine's union pass reads: its masks and as many grid words.
     const auto tables = tables_for(spec);
-    const ZoneTable& z = *tables->bin(tables->nearest_speed(speed), 0).view.table;
-    state.counters["union_bytes"] = static_cast<double>(z.union_masks.size() * 16);
+    const TableView view = tables->bin(tables->nearest_speed(speed), 0).view;
+    state.counters["union_bytes"] = static_cast<double>(view.table->union_masks.size() * 16);
+    state.counters["first_hit_runs"] = first_hit_runs(view, bits);
   }
   state.SetItemsProcessed(state.iterations() * FanParams{}.count);
 }
@@ -388,8 +412,8 @@ void simulate_run(benchmark::State& state, std::string name, std::string sensor)
       {"sense", st.sense}, {"predict", st.predict}, {"pack", st.pack},
       {"plan", st.plan},   {"policy", st.policy},   {"track", st.track},
       {"check", st.check}, {"measure", st.measure}, {"step", st.step}};
-  for (const auto& [name, seconds] : stages)
-    state.counters[std::string("stage_us/") + name] = seconds * 1e6 / m.plan_cycles;
+  for (const auto& [stage, seconds] : stages)
+    state.counters[std::string("stage_us/") + stage] = seconds * 1e6 / m.plan_cycles;
 }
 
 template <typename F, typename... Args>

@@ -267,7 +267,7 @@ def bench_value(runs, name, key="p50_us"):
     return runs.get(name, {}).get(key)
 
 
-def throughput_section(runs, results, w):
+def throughput_section(runs, results, mhz, w):
     """The throughput targets: the fast cycle on every scene, the closed loop's real-time factor and
     its time per stage, the 200 × 10 tune, each against its bound."""
     def p(name, key="p50_us"):
@@ -294,6 +294,7 @@ def throughput_section(runs, results, w):
             w(f"| {'400' if g else '800'} | {scene} | {n} | {ok50}/{n} | {ok99}/{n} | {oks}/{n} | {okr}/{n} | "
               f"{max(r[0] for r in rows):.2f} / {max(r[1] for r in rows):.2f} |")
     w("")
+    ratio_floor(runs, mhz, w)
     sims = [(n, b) for n, b in runs.items() if n.startswith("Simulate/")]
     if sims:
         w("The closed loop on shipped scenarios (`Simulate/<scenario>/<sensor>`: zone tables warm, no output written), "
@@ -325,6 +326,42 @@ def throughput_section(runs, results, w):
         b = load(bj)
         w(f"The 200-evaluation × 10-scenario tune: {b['wall_seconds']:.1f} s on {b['jobs']} cores against ≤ "
           f"{b['target_seconds']} s: {'met' if b['wall_seconds'] <= b['target_seconds'] else 'not met'}.\n")
+
+
+def ratio_floor(runs, mhz, w):
+    """Where a ratio target fails: the fast cycle both ratios need, what is left of it for the
+    classification once the stages every engine shares (critics, selection, timed alone) are paid,
+    and the least the classification can take: one cycle for each run it cannot skip."""
+    shared = [bench_value(runs, n) for n in ("Stage/Score/v10", "Stage/Select/v10")]
+    if None in shared:
+        return
+    shared = sum(shared)
+    rows = []
+    for g in ["", "/g400"]:
+        for scene in ["empty", "clutter", "road", "kitti"]:
+            for v in [3, 6, 10, 15]:
+                c = f"PlanCycle/{{}}/{scene}/v{v}/t1{g}"
+                fast, scalar, ref = (bench_value(runs, c.format(e)) for e in ("fast", "scalar", "reference"))
+                if not (fast and scalar and ref) or (scalar / fast >= 10 and ref / fast >= 100):
+                    continue
+                need = min(scalar / 10, ref / 100)
+                hit_runs = bench_value(runs, c.format("fast"), "first_hit_runs") or 0
+                rows.append(f"| {'400' if g else '800'} | {scene} | {v} | {fast:.2f} | {need:.2f} | "
+                            f"{need - shared:.2f} | {hit_runs:.0f} | {hit_runs / mhz:.2f} |")
+    if not rows:
+        return
+    w(f"Where a ratio target is not met: the fast cycle both ratios need (the lesser of scalar/10 and "
+      f"reference/100, this run); what would be left of it for the classification after the stages every "
+      f"engine shares, the critics and the selection ({shared:.2f} µs timed alone, *Stages*); and the "
+      f"classification's floor. Each tentacle's first chunk with a blocked cell must be read whole to find "
+      f"the exact first sample: its runs (`first_hit_runs`, summed over the fan) at one CPU cycle each, "
+      f"{mhz:.0f} MHz.\n")
+    w("| grid | scene | v [m/s] | fast p50 [µs] | needed [µs] | left for classification [µs] | "
+      "runs to read | floor at 1 run/cycle [µs] |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|")
+    for r in rows:
+        w(r)
+    w("")
 
 
 def sensor_cycle(runs):
@@ -553,7 +590,7 @@ def main(results):
     w(f"| tables for the default bins ≤ 128 MB | {mb:.1f} MB | {'met' if mb <= 128 else 'not met'} |")
     w(f"| tables build ≤ 5 s | {t['build_seconds']:.2f} s on 2 threads | {'met' if t['build_seconds'] <= 5 else 'not met'} |")
     w("")
-    throughput_section(runs, results, w)
+    throughput_section(runs, results, float(ctx.get("mhz_per_cpu", 2000)), w)
     perception_section(runs, results, w)
     viewer_section(results, w)
     python_section(results, w)
