@@ -74,6 +74,32 @@ TEST(Tables, ZoneCellsAreExactlyTheReferenceZone) {
   }
 }
 
+TEST(Tables, EachRunKnowsHowItsOffsetsGo) {
+  // The fast kernels take an ordered run's least hit offset from its first or last hit cell
+  // alone, so the flag must be exactly the offsets' own order; every kind must occur.
+  const GridSpec spec = GridSpec::ego_centred(240, 240, 0.25);
+  int kinds[3] = {0, 0, 0};
+  for (const auto& [v, steer] : {std::pair{4.0, 0.1}, {12.0, -0.3}, {8.0, 0.0}}) {
+    const ZoneTable zt = build_zone_table(make_fan(Family::clothoid, kFan, v, steer), 0.25, spec);
+    for (const ZoneChunk& ch : zt.chunks) {
+      std::uint32_t cell = ch.first_cell;
+      for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
+        const ZoneRun& run = zt.runs[r];
+        bool rises = true, falls = true;
+        for (std::uint32_t b = 1; b < run.len; ++b) {
+          rises = rises && zt.offset(cell + b) >= zt.offset(cell + b - 1);
+          falls = falls && zt.offset(cell + b) <= zt.offset(cell + b - 1);
+        }
+        const int expected = rises ? kAscending : falls ? kDescending : kUnordered;
+        ASSERT_EQ(run.order, expected) << "run " << r;
+        ++kinds[expected];
+        cell += run.len;
+      }
+    }
+  }
+  for (const int k : kinds) EXPECT_GT(k, 0);
+}
+
 struct EngineSet {
   std::shared_ptr<FanTables> tables;
   Planner reference, scalar, fast1, fast2;

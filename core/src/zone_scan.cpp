@@ -35,6 +35,14 @@ inline std::uint64_t hit_bits(const TableView& v, const BitGrid& grid, const Zon
   return (w >> run.bit) & run.mask();
 }
 
+// The least offset among an ordered run's hit cells (bits ≠ 0): its first hit cell's when the
+// offsets rise along it, its last's when they fall.
+inline int ordered_least(const ZoneTable& t, const ZoneRun& run, std::uint32_t cell,
+                         std::uint64_t bits) {
+  const int b = run.order == kAscending ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
+  return t.offset(cell + static_cast<std::uint32_t>(b));
+}
+
 // The smallest offset among the blocked cells of one chunk, or kChunkSamples when none is.
 int chunk_hit(const TableView& v, const ZoneChunk& ch, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
@@ -43,18 +51,18 @@ int chunk_hit(const TableView& v, const ZoneChunk& ch, const BitGrid& grid) {
   for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
     const ZoneRun& run = t.runs[r];
     std::uint64_t bits = hit_bits(v, grid, run);
-    while (bits) {
+    if (bits && run.order != kUnordered) best = std::min(best, ordered_least(t, run, cell, bits));
+    for (; bits && run.order == kUnordered; bits &= bits - 1) {
       const int b = __builtin_ctzll(bits);
       best = std::min(best, static_cast<int>(t.offset(cell + static_cast<std::uint32_t>(b))));
-      bits &= bits - 1;
     }
     cell += run.len;
   }
   return best;
 }
 
-// chunk_hit with AVX-512 VBMI: each run's hit bits select its cells' offsets, unpacked from
-// nibbles to bytes in one permute, into a running per-lane minimum; one reduction a chunk.
+// chunk_hit with AVX-512 VBMI: an unordered run's hit bits select its cells' offsets, unpacked
+// from nibbles to bytes in one permute, into a running per-lane minimum, reduced once a chunk.
 struct NibbleLanes {                     // lane i of a run starting at an even (0) or odd (1) cell
   alignas(64) std::uint8_t byte[2][64];  // which byte holds its nibble
   std::uint64_t high[2];                 // lanes whose nibble is the byte's high one
@@ -72,12 +80,16 @@ __attribute__((target("avx512f,avx512bw,avx512vbmi"))) int chunk_hit_vbmi(const 
   static const NibbleLanes lanes;
   const ZoneTable& t = *v.table;
   const __m512i low4 = _mm512_set1_epi8(15);
-  __m512i best = _mm512_set1_epi8(kChunkSamples);
+  __m512i most = _mm512_set1_epi8(kChunkSamples);  // the unordered runs' lanes
+  bool unordered_hit = false;
+  int best = kChunkSamples;  // the ordered runs'
   std::uint32_t cell = ch.first_cell;
   for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
     const ZoneRun& run = t.runs[r];
     const std::uint64_t bits = hit_bits(v, grid, run);
-    if (bits) {
+    if (bits && run.order != kUnordered) {
+      best = std::min(best, ordered_least(t, run, cell, bits));
+    } else if (bits) {
       const unsigned odd = cell & 1u, bytes = (odd + run.len + 1) / 2;  // at most 33
       const __m512i raw =
           _mm512_maskz_loadu_epi8((std::uint64_t(1) << bytes) - 1, &t.offsets[cell >> 1]);
@@ -86,16 +98,18 @@ __attribute__((target("avx512f,avx512bw,avx512vbmi"))) int chunk_hit_vbmi(const 
       const __m512i nibble =
           _mm512_mask_blend_epi8(lanes.high[odd], _mm512_and_si512(spread, low4),
                                  _mm512_and_si512(_mm512_srli_epi16(spread, 4), low4));
-      best = _mm512_mask_min_epu8(best, bits, best, nibble);
+      most = _mm512_mask_min_epu8(most, bits, most, nibble);
+      unordered_hit = true;
     }
     cell += run.len;
   }
+  if (!unordered_hit) return best;
   // The least of 64 bytes: pairs into 16-bit lanes, those into 32-bit lanes, then 16 lanes.
-  __m512i m = _mm512_min_epu8(best, _mm512_srli_epi16(best, 8));
+  __m512i m = _mm512_min_epu8(most, _mm512_srli_epi16(most, 8));
   m = _mm512_and_si512(m, _mm512_set1_epi16(0xFF));
   m = _mm512_min_epu16(m, _mm512_srli_epi32(m, 16));
   m = _mm512_and_si512(m, _mm512_set1_epi32(0xFFFF));
-  return static_cast<int>(_mm512_reduce_min_epu32(m));
+  return std::min(best, static_cast<int>(_mm512_reduce_min_epu32(m)));
 }
 
 using ChunkKernel = int (*)(const TableView&, const ZoneChunk&, const BitGrid&);

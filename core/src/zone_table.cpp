@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <utility>
 
 #include "tentacles/error.hpp"
@@ -30,6 +31,14 @@ struct ZoneCell {
 };
 
 // Builds one fan's zone table tentacle by tentacle.
+// A run's RunOrder from its cells' offsets, in bit order (a constant run counts as ascending).
+template <typename It>
+std::uint8_t run_order(It first, It last) {
+  if (std::is_sorted(first, last)) return kAscending;
+  if (std::is_sorted(first, last, std::greater<>())) return kDescending;
+  return kUnordered;
+}
+
 class ZoneBuilder {
  public:
   ZoneBuilder(const Fan& fan, double step, const GridSpec& g)
@@ -220,7 +229,8 @@ class ZoneBuilder {
       while (k < cells_.size() && cells_[k].chunk() == c) {
         const int iy = cells_[k].iy(), ix0 = cells_[k].ix();
         ZoneRun run{static_cast<std::uint16_t>(iy), static_cast<std::uint8_t>(ix0 >> 6),
-                    static_cast<std::uint8_t>(ix0 & 63), 0};
+                    static_cast<std::uint8_t>(ix0 & 63), kUnordered, 0};
+        const std::size_t first = nibbles.size();
         int expect = ix0;
         while (k < cells_.size() && cells_[k].chunk() == c && cells_[k].iy() == iy &&
                cells_[k].ix() == expect && (expect >> 6) == (ix0 >> 6)) {
@@ -229,6 +239,7 @@ class ZoneBuilder {
           ++expect;
           ++k;
         }
+        run.order = run_order(nibbles.begin() + static_cast<long>(first), nibbles.end()) & 3u;
         t_.runs.push_back(run);
         ++chunk.run_count;
         if (chunk.run_count == 65535)

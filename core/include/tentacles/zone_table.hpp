@@ -18,12 +18,17 @@ namespace tentacles {
 
 inline constexpr int kChunkSamples = 16;  // samples per chunk: offsets fit in 4 bits
 
+// How a run's cell offsets go along it (bit 0 first): when they never fall (rise), the least
+// offset among any hit cells is the first (last) hit cell's, with no look at the others.
+enum RunOrder : std::uint8_t { kUnordered = 0, kAscending = 1, kDescending = 2 };
+
 // Packed to 5 bytes: runs are half of the tables' memory (x86 reads the unaligned row freely).
 struct __attribute__((packed)) ZoneRun {
-  std::uint16_t row;  // grid row iy
-  std::uint8_t word;  // word index in the row
-  std::uint8_t bit;   // first bit
-  std::uint8_t len;   // number of cells, 1..64 − bit
+  std::uint16_t row;       // grid row iy
+  std::uint8_t word;       // word index in the row
+  std::uint8_t bit : 6;    // first bit
+  std::uint8_t order : 2;  // RunOrder of its offsets
+  std::uint8_t len;        // number of cells, 1..64 − bit
 
   // Its cells as low bits (bit 0 the first), before the shift by `bit`.
   std::uint64_t mask() const {
