@@ -27,12 +27,28 @@ void finish(const TableView& v, const Fan& fan, std::size_t i, const TentacleZon
   c.navigable = is_navigable(c.obstacle_distance, fan.collision_distance);
 }
 
+// Row `row` of the table as the view reads it, from row 0's words and a signed row stride: a
+// mirrored view starts at the last row and walks down, with no test per run.
+struct RowWalk {
+  const std::uint64_t* row0;
+  std::ptrdiff_t stride;
+  RowWalk(const TableView& v, const BitGrid& grid)
+      : row0(grid.words.data() +
+             (v.mirrored ? static_cast<std::ptrdiff_t>(grid.spec.ny - 1) * grid.words_per_row : 0)),
+        stride(v.mirrored ? -grid.words_per_row : grid.words_per_row) {}
+  const std::uint64_t* operator()(std::uint16_t row) const { return row0 + row * stride; }
+};
+
 // The blocked cells of a run, bit 0 its first cell.
-inline std::uint64_t hit_bits(const TableView& v, const BitGrid& grid, const ZoneRun& run) {
-  const std::uint64_t w =
-      grid.words[static_cast<std::size_t>(grid_row(v, grid, run.row)) * grid.words_per_row +
-                 run.word];
-  return (w >> run.bit) & run.mask();
+inline std::uint64_t hit_bits(const RowWalk& rows, const ZoneRun& run) {
+  return (rows(run.row)[run.word] >> run.bit) & run.mask();
+}
+
+// hit_bits through a RowWalk, with BMI2's bzhi keeping the low `len` bits (all 64 when len is
+// 64) in one step.
+__attribute__((target("bmi2"))) inline std::uint64_t hit_bits_bmi2(const RowWalk& rows,
+                                                                   const ZoneRun& run) {
+  return _bzhi_u64(rows(run.row)[run.word] >> run.bit, run.len);
 }
 
 // The least offset among an ordered run's hit cells (bits ≠ 0): its first hit cell's when the
@@ -47,10 +63,11 @@ inline int ordered_least(const ZoneTable& t, const ZoneRun& run, std::uint32_t c
 int chunk_hit(const TableView& v, const ZoneChunk& ch, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
   int best = kChunkSamples;
+  const RowWalk rows(v, grid);
   std::uint32_t cell = ch.first_cell;
   for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
     const ZoneRun& run = t.runs[r];
-    std::uint64_t bits = hit_bits(v, grid, run);
+    std::uint64_t bits = hit_bits(rows, run);
     if (bits && run.order != kUnordered) best = std::min(best, ordered_least(t, run, cell, bits));
     for (; bits && run.order == kUnordered; bits &= bits - 1) {
       const int b = __builtin_ctzll(bits);
@@ -74,19 +91,19 @@ struct NibbleLanes {                     // lane i of a run starting at an even 
   }
 };
 
-__attribute__((target("avx512f,avx512bw,avx512vbmi"))) int chunk_hit_vbmi(const TableView& v,
-                                                                          const ZoneChunk& ch,
-                                                                          const BitGrid& grid) {
+__attribute__((target("avx512f,avx512bw,avx512vbmi,bmi2"))) int chunk_hit_vbmi(
+    const TableView& v, const ZoneChunk& ch, const BitGrid& grid) {
   static const NibbleLanes lanes;
   const ZoneTable& t = *v.table;
   const __m512i low4 = _mm512_set1_epi8(15);
   __m512i most = _mm512_set1_epi8(kChunkSamples);  // the unordered runs' lanes
   bool unordered_hit = false;
   int best = kChunkSamples;  // the ordered runs'
+  const RowWalk rows(v, grid);
   std::uint32_t cell = ch.first_cell;
   for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
     const ZoneRun& run = t.runs[r];
-    const std::uint64_t bits = hit_bits(v, grid, run);
+    const std::uint64_t bits = hit_bits_bmi2(rows, run);
     if (bits && run.order != kUnordered) {
       best = std::min(best, ordered_least(t, run, cell, bits));
     } else if (bits) {
@@ -115,13 +132,10 @@ __attribute__((target("avx512f,avx512bw,avx512vbmi"))) int chunk_hit_vbmi(const 
 using ChunkKernel = int (*)(const TableView&, const ZoneChunk&, const BitGrid&);
 
 // Whether a group chunk's merged words hold a blocked cell.
-bool group_chunk_hit(const TableView& v, const GroupChunk& gc, const BitGrid& grid) {
-  const GroupWord* w = &v.table->group_words[gc.first_word];
+bool group_chunk_hit(const ZoneTable& t, const GroupChunk& gc, const RowWalk& rows) {
+  const GroupWord* w = &t.group_words[gc.first_word];
   std::uint64_t acc = 0;
-  for (std::uint32_t k = 0; k < gc.word_count; ++k)
-    acc |= grid.words[static_cast<std::size_t>(grid_row(v, grid, w[k].row)) * grid.words_per_row +
-                      w[k].word] &
-           w[k].mask;
+  for (std::uint32_t k = 0; k < gc.word_count; ++k) acc |= rows(w[k].row)[w[k].word] & w[k].mask;
   return acc != 0;
 }
 
@@ -133,6 +147,7 @@ void scan_group(const TableView& v, const TentacleGroup& g, const BitGrid& grid,
   const ZoneTable& t = *v.table;
   std::uint32_t next[kGroupTentacles], end[kGroupTentacles];
   std::uint32_t alive = 0;
+  const RowWalk rows(v, grid);
   for (std::uint32_t m = 0; m < g.count; ++m) {
     const TentacleZone& tz = t.tentacles[g.first_tentacle + m];
     next[m] = tz.first_chunk;
@@ -142,7 +157,7 @@ void scan_group(const TableView& v, const TentacleGroup& g, const BitGrid& grid,
   }
   for (std::uint32_t gi = g.first_chunk; gi < g.first_chunk + g.chunk_count && alive; ++gi) {
     const GroupChunk& gc = t.group_chunks[gi];
-    const bool any = group_chunk_hit(v, gc, grid);
+    const bool any = group_chunk_hit(t, gc, rows);
     for (std::uint32_t m = 0; m < g.count; ++m) {
       if (next[m] >= end[m] || t.chunks[next[m]].first_sample != gc.first_sample) continue;
       const ZoneChunk& ch = t.chunks[next[m]++];
@@ -157,17 +172,16 @@ void scan_group(const TableView& v, const TentacleGroup& g, const BitGrid& grid,
 }
 
 // The grid words a union row covers (mirrored rows read from the other side).
-inline const std::uint64_t* union_row_words(const TableView& v, const BitGrid& grid,
-                                            const UnionRow& ur) {
-  return &grid.words[static_cast<std::size_t>(grid_row(v, grid, ur.row)) * grid.words_per_row +
-                     ur.word0];
+inline const std::uint64_t* union_row_words(const RowWalk& rows, const UnionRow& ur) {
+  return rows(ur.row) + ur.word0;
 }
 
 // Union pass kernels: is any blocked cell inside the fan's union?
 bool union_hits_portable(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
+  const RowWalk rows(v, grid);
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g = union_row_words(v, grid, ur);
+    const std::uint64_t* g = union_row_words(rows, ur);
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     std::uint64_t acc = 0;
     for (int k = 0; k < ur.count; ++k) acc |= g[k] & m[k];
@@ -178,8 +192,9 @@ bool union_hits_portable(const TableView& v, const BitGrid& grid) {
 
 __attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
+  const RowWalk rows(v, grid);
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g = union_row_words(v, grid, ur);
+    const std::uint64_t* g = union_row_words(rows, ur);
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     __m256i acc = _mm256_setzero_si256();
     int k = 0;
@@ -196,8 +211,9 @@ __attribute__((target("avx2"))) bool union_hits_avx2(const TableView& v, const B
 
 __attribute__((target("avx512f"))) bool union_hits_avx512(const TableView& v, const BitGrid& grid) {
   const ZoneTable& t = *v.table;
+  const RowWalk rows(v, grid);
   for (const UnionRow& ur : t.union_rows) {
-    const std::uint64_t* g = union_row_words(v, grid, ur);
+    const std::uint64_t* g = union_row_words(rows, ur);
     const std::uint64_t* m = &t.union_masks[ur.mask_index];
     for (int k = 0; k < ur.count; k += 8) {
       const int left = std::min(8, ur.count - k);
@@ -219,7 +235,8 @@ struct Kernel {
 };
 
 Kernel avx512_kernel() {
-  const bool vbmi = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi");
+  const bool vbmi = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi") &&
+                    __builtin_cpu_supports("bmi2");
   return {union_hits_avx512, vbmi ? chunk_hit_vbmi : chunk_hit, "avx512"};
 }
 
