@@ -1,5 +1,7 @@
 #include "tentacles/select.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -55,6 +57,21 @@ std::vector<Pose> criterion_poses(const Fan& fan) {
 
 namespace {
 
+// out[i] = √in[i], eight at a time where the CPU has AVX-512: the square root is correctly
+// rounded either way, so the same bits as std::sqrt, which the compiler keeps scalar for errno.
+__attribute__((target("avx512f"))) void roots_avx512(const double* in, std::size_t n, double* out) {
+  for (std::size_t i = 0; i < n; i += 8) {
+    const auto lanes = static_cast<__mmask8>(n - i >= 8 ? 0xFF : (1u << (n - i)) - 1u);
+    _mm512_mask_storeu_pd(out + i, lanes, _mm512_sqrt_pd(_mm512_maskz_loadu_pd(lanes, in + i)));
+  }
+}
+
+void roots(const double* in, std::size_t n, double* out) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) return roots_avx512(in, n, out);
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::sqrt(in[i]);
+}
+
 // V_dist of every criterion pose into `out`, as trajectory_distance() gives it: the nearest
 // reference segments of the whole fan in one batch, each segment's heading through one
 // HeadingMemo. In passes (coordinates, search, roots, values), each a loop of its own with no
@@ -73,7 +90,8 @@ void trajectory_distances(const std::vector<Pose>& poses, const ReferencePath& r
     y[i] = poses[i].y;
   }
   nearest_segments(reference.points, x.data(), y.data(), n, hits.data());
-  for (std::size_t i = 0; i < n; ++i) x[i] = std::sqrt(hits[i].distance2);  // ∞ stays ∞
+  for (std::size_t i = 0; i < n; ++i) y[i] = hits[i].distance2;
+  roots(y.data(), n, x.data());  // ∞ stays ∞
   ReferencePath::HeadingMemo memo;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(hits[i].distance2)) {  // no segment with a length: as nearest() says
@@ -93,12 +111,17 @@ std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classificati
                                   const std::vector<Pose>& poses, const ReferencePath& reference,
                                   const PlannerParams& p, const ClearanceTable* clearance) {
   const std::size_t n = fan.tentacles.size();
-  const double lc = fan.collision_distance;
-  thread_local std::vector<double> dist;
+  // Locals, not the references' fields: the records written below might alias those, which
+  // kept the compiler from hoisting the curvature critic's constant divisor out of the loop.
+  const double lc = fan.collision_distance, kappa_max = fan.kappa_max;
+  const double a0 = p.a0, a1 = p.a1, a2 = p.a2;
+  thread_local std::vector<double> dist, traj;
   trajectory_distances(poses, reference, p.heading_weight, dist);
-  // Min–max normalisation over every tentacle of the fan.
+  // Min–max normalisation over every tentacle of the fan (a loop the compiler vectorises).
   const auto [lo, hi] = std::minmax_element(dist.begin(), dist.end());
-  const double vmin = *lo, vmax = *hi;
+  const double vmin = *lo, vmax = *hi, span = vmax - vmin;
+  traj.resize(n);
+  for (std::size_t i = 0; i < n; ++i) traj[i] = vmax > vmin ? (dist[i] - vmin) / span : 0.0;
   std::vector<TentacleRecord> records;
   records.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -107,13 +130,12 @@ std::vector<TentacleRecord> score(const Fan& fan, const std::vector<Classificati
     const double clear = clearance
                              ? (*clearance)(c.obstacle_distance)
                              : clearance_criterion(c.obstacle_distance, p.clearance_half_distance);
-    const double curv = curvature_criterion(t.sharpness, fan.kappa_max, lc);
-    const double traj = vmax > vmin ? (dist[i] - vmin) / (vmax - vmin) : 0.0;
-    const double w0 = p.a0 * clear, w1 = p.a1 * curv, w2 = p.a2 * traj;
+    const double curv = curvature_criterion(t.sharpness, kappa_max, lc);
+    const double w0 = a0 * clear, w1 = a1 * curv, w2 = a2 * traj[i];
     // Built in place (a record assembled on the stack and copied stalled on its partial writes;
     // value-initialising the whole vector cost a `rep stos` per record).
     records.emplace_back(t.index, t.sharpness, c.navigable, c.obstacle_distance, c.leaves_grid,
-                         clear, curv, dist[i], traj, w0, w1, w2, w0 + w1 + w2);
+                         clear, curv, dist[i], traj[i], w0, w1, w2, w0 + w1 + w2);
   }
   return records;
 }
