@@ -106,6 +106,10 @@ __attribute__((target("avx512f,avx512bw,avx512vbmi,bmi2"))) int chunk_hit_vbmi(
     const std::uint64_t bits = hit_bits_bmi2(rows, run);
     if (bits && run.order != kUnordered) {
       best = std::min(best, ordered_least(t, run, cell, bits));
+    } else if (bits && (bits & (bits - 1)) == 0) {  // one hit cell: its own offset
+      best = std::min(
+          best,
+          static_cast<int>(t.offset(cell + static_cast<std::uint32_t>(__builtin_ctzll(bits)))));
     } else if (bits) {
       const unsigned odd = cell & 1u, bytes = (odd + run.len + 1) / 2;  // at most 33
       const __m512i raw =
