@@ -167,8 +167,7 @@ void plan_cycle(benchmark::State& state, Engine engine, std::string scene, doubl
       const Decision d = planner.plan(bits, speed, 0.0, ref);
       // Feedforward steering of the selected tentacle, one cycle (0.1 s) ahead.
       const double s = std::min(speed * 0.1, planner.fan().tentacles[d.selected].length);
-      const double steer =
-          std::atan(wheelbase * planner.fan().tentacles[d.selected].path.eval(s).kappa);
+      const double steer = std::atan(wheelbase * planner.fan().tentacles[d.selected].path.kappa(s));
       benchmark::DoNotOptimize(steer);
       selected = d.selected;
     });
@@ -333,7 +332,7 @@ void sensor_cycle(benchmark::State& state, std::string name) {
   auto cycle = [&] {
     const Decision d = planner.plan(pack(cloud_to_grid(cloud, spec, p)), speed, 0.0, ref);
     const Tentacle& t = planner.fan().tentacles[d.selected];
-    return std::atan(wheelbase * t.path.eval(std::min(speed * 0.1, t.length)).kappa);
+    return std::atan(wheelbase * t.path.kappa(std::min(speed * 0.1, t.length)));
   };
   for (int k = 0; k < 3; ++k) benchmark::DoNotOptimize(cycle());  // warm: cells and tables
   CallTimer timer;

@@ -115,6 +115,17 @@ TEST(SaturatedClothoid, NegativeSideAndUnsaturated) {
   EXPECT_EQ(at_limit.segments[0].sigma, 0.0);
 }
 
+TEST(SaturatedClothoid, CurvatureAloneIsTheEvaluatedOne) {
+  // The steering command reads κ(s) alone: the same bits as eval(s).kappa, on both segments,
+  // at their join, and clamped outside [0, length].
+  for (const auto& [k0, sigma] : {std::pair{0.0, 0.02}, {0.1, -0.03}, {-0.05, 0.0}, {0.2, 0.01}}) {
+    const ClothoidPath path = saturated_clothoid(k0, sigma, 20, 0.2);
+    for (double s = -1.0; s <= 21.0; s += 0.0625)
+      ASSERT_EQ(path.kappa(s), path.eval(s).kappa) << "s " << s;
+  }
+  EXPECT_EQ(ClothoidPath{}.kappa(1.0), 0.0);
+}
+
 TEST(Sample, EveryStepAndExactlyAtTheEnd) {
   const ClothoidPath path = saturated_clothoid(0.01, 0.001, 10.1, 0.2);
   const SampledPath sp = sample(path, 0.25);

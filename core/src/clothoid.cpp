@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "tentacles/tolerances.hpp"
 
@@ -127,14 +128,30 @@ double ClothoidPath::length() const {
   return total;
 }
 
+namespace {
+
+// The segment that holds arc length s of a non-empty path (s clamped to it), and s within it.
+std::pair<const Clothoid*, double> locate(const ClothoidPath& path, double s) {
+  s = std::clamp(s, 0.0, path.length());
+  for (std::size_t i = 0; i + 1 < path.segments.size(); ++i) {
+    if (s <= path.segments[i].length) return {&path.segments[i], s};
+    s -= path.segments[i].length;
+  }
+  return {&path.segments.back(), std::min(s, path.segments.back().length)};
+}
+
+}  // namespace
+
 Pose ClothoidPath::eval(double s) const {
   if (segments.empty()) return {};
-  s = std::clamp(s, 0.0, length());
-  for (std::size_t i = 0; i + 1 < segments.size(); ++i) {
-    if (s <= segments[i].length) return segments[i].eval(s);
-    s -= segments[i].length;
-  }
-  return segments.back().eval(std::min(s, segments.back().length));
+  const auto [seg, local] = locate(*this, s);
+  return seg->eval(local);
+}
+
+double ClothoidPath::kappa(double s) const {
+  if (segments.empty()) return 0.0;
+  const auto [seg, local] = locate(*this, s);
+  return seg->kappa(local);
 }
 
 ClothoidPath saturated_clothoid(double kappa0, double sigma, double length, double kappa_limit) {

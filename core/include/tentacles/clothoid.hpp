@@ -35,7 +35,8 @@ struct ClothoidPath {
   std::vector<Clothoid> segments;
 
   double length() const;
-  Pose eval(double s) const;  // s is clamped to [0, length()]
+  Pose eval(double s) const;     // s is clamped to [0, length()]
+  double kappa(double s) const;  // eval(s).kappa, without the position's quadrature
 };
 
 // The tentacle of the paper with curvature κ(s) = clamp(κ0 + σ s, −κlim, κlim), starting at the
