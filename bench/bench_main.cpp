@@ -129,8 +129,8 @@ double first_hit_runs(const TableView& v, const BitGrid& grid) {
       for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count && !hit; ++r) {
         const ZoneRun& run = t.runs[r];
         const int iy = v.mirrored ? grid.spec.ny - 1 - run.row : run.row;
-        for (int b = 0; b < run.len && !hit; ++b)
-          hit = grid.blocked(run.word * 64 + run.bit + b, iy);
+        const int ix0 = run.word * 64 + run.bit;
+        hit = grid.any_blocked(iy, ix0, ix0 + run.len - 1);
       }
       if (hit) {
         runs += ch.run_count;

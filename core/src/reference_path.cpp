@@ -18,8 +18,7 @@ ReferencePath::Nearest ReferencePath::nearest(const Vec2& p, HeadingMemo* memo) 
   return {std::sqrt(h.distance2), segment_heading(h.segment, memo), h.point};
 }
 
-double ReferencePath::segment_heading(std::size_t i, HeadingMemo* memo) const {
-  if (memo && memo->segment == i) return memo->heading;
+double ReferencePath::computed_heading(std::size_t i, HeadingMemo* memo) const {
   const Vec2 ab = points[i + 1] - points[i];
   const double heading = std::atan2(ab.y(), ab.x());
   if (memo) *memo = {i, heading};

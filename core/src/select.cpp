@@ -78,11 +78,10 @@ void roots(const double* in, std::size_t n, double* out) {
 // call inside, and into buffers a thread keeps from cycle to cycle (no allocation a cycle).
 void trajectory_distances(const std::vector<Pose>& poses, const ReferencePath& reference,
                           double heading_weight, std::vector<double>& out) {
-  thread_local std::vector<double> x, y;
+  thread_local std::vector<double> x, y, d2, root;
   thread_local std::vector<NearestSegment> hits;
   const std::size_t n = poses.size();
-  x.resize(n);
-  y.resize(n);
+  for (std::vector<double>* v : {&x, &y, &d2, &root}) v->resize(n);
   hits.resize(n);
   out.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -90,18 +89,16 @@ void trajectory_distances(const std::vector<Pose>& poses, const ReferencePath& r
     y[i] = poses[i].y;
   }
   nearest_segments(reference.points, x.data(), y.data(), n, hits.data());
-  for (std::size_t i = 0; i < n; ++i) y[i] = hits[i].distance2;
-  roots(y.data(), n, x.data());  // ∞ stays ∞
+  for (std::size_t i = 0; i < n; ++i) d2[i] = hits[i].distance2;
+  roots(d2.data(), n, root.data());  // ∞ stays ∞
   ReferencePath::HeadingMemo memo;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(hits[i].distance2)) {  // no segment with a length: as nearest() says
       out[i] = trajectory_value(INFINITY, poses[i].theta, 0.0, heading_weight);
       continue;
     }
-    const double heading = memo.segment == hits[i].segment
-                               ? memo.heading
-                               : reference.segment_heading(hits[i].segment, &memo);
-    out[i] = trajectory_value(x[i], poses[i].theta, heading, heading_weight);
+    out[i] = trajectory_value(root[i], poses[i].theta,
+                              reference.segment_heading(hits[i].segment, &memo), heading_weight);
   }
 }
 

@@ -52,7 +52,8 @@ __attribute__((target("bmi2"))) inline std::uint64_t hit_bits_bmi2(const RowWalk
 }
 
 // The least offset among an ordered run's hit cells (bits ≠ 0): its first hit cell's when the
-// offsets rise along it, its last's when they fall.
+// offsets rise along it, its last's when they fall. Also any run's with a single hit cell, which
+// is its first and its last.
 inline int ordered_least(const ZoneTable& t, const ZoneRun& run, std::uint32_t cell,
                          std::uint64_t bits) {
   const int b = run.order == kAscending ? __builtin_ctzll(bits) : 63 - __builtin_clzll(bits);
@@ -104,12 +105,8 @@ __attribute__((target("avx512f,avx512bw,avx512vbmi,bmi2"))) int chunk_hit_vbmi(
   for (std::uint32_t r = ch.first_run; r < ch.first_run + ch.run_count; ++r) {
     const ZoneRun& run = t.runs[r];
     const std::uint64_t bits = hit_bits_bmi2(rows, run);
-    if (bits && run.order != kUnordered) {
+    if (bits && (run.order != kUnordered || (bits & (bits - 1)) == 0)) {
       best = std::min(best, ordered_least(t, run, cell, bits));
-    } else if (bits && (bits & (bits - 1)) == 0) {  // one hit cell: its own offset
-      best = std::min(
-          best,
-          static_cast<int>(t.offset(cell + static_cast<std::uint32_t>(__builtin_ctzll(bits)))));
     } else if (bits) {
       const unsigned odd = cell & 1u, bytes = (odd + run.len + 1) / 2;  // at most 33
       const __m512i raw =

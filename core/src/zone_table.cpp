@@ -30,7 +30,6 @@ struct ZoneCell {
   std::uint8_t offset() const { return static_cast<std::uint8_t>(key & 0xFF); }
 };
 
-// Builds one fan's zone table tentacle by tentacle.
 // A run's RunOrder from its cells' offsets, in bit order (a constant run counts as ascending).
 template <typename It>
 std::uint8_t run_order(It first, It last) {
@@ -39,6 +38,7 @@ std::uint8_t run_order(It first, It last) {
   return kUnordered;
 }
 
+// Builds one fan's zone table tentacle by tentacle.
 class ZoneBuilder {
  public:
   ZoneBuilder(const Fan& fan, double step, const GridSpec& g)

@@ -258,6 +258,14 @@ def claims_with_statistics(claims, w, where):
 
 
 CYCLE_P50, CYCLE_P99 = 5.0, 10.0  # [µs] the fast cycle's bounds on every scene
+CYCLE_GRIDS = ["", "/g400"]  # the PlanCycle cases' grid suffixes: 800², 400²
+CYCLE_SCENES = ["empty", "clutter", "road", "kitti"]
+CYCLE_SPEEDS = [3, 6, 10, 15]  # [m/s]
+
+
+def cycle_case(engine, scene, v, g, threads=1):
+    """A PlanCycle benchmark's name."""
+    return f"PlanCycle/{engine}/{scene}/v{v}/t{threads}{g}"
 LOOP_FACTOR = {"map": 1000.0, "lidar": 200.0}  # the closed loop's real-time factors
 LOOP_STAGES = ["sense", "predict", "pack", "plan", "policy", "track", "check", "measure", "step"]
 
@@ -278,11 +286,11 @@ def throughput_section(runs, results, mhz, w):
       "≥ 10× the scalar engine and ≥ 100× the reference in this run.\n")
     w("| grid | scene | cases | p50 ≤ 5 µs | p99 ≤ 10 µs | ≥ 10× scalar | ≥ 100× reference | worst p50 / p99 [µs] |")
     w("|---|---|---:|---:|---:|---:|---:|---:|")
-    for g in ["", "/g400"]:
-        for scene in ["empty", "clutter", "road", "kitti"]:
-            cases = [f"PlanCycle/{{}}/{scene}/v{v}/t1{g}" for v in [3, 6, 10, 15]]
-            rows = [(p(c.format("fast")), p(c.format("fast"), "p99_us"), p(c.format("scalar")),
-                     p(c.format("reference"))) for c in cases]
+    for g in CYCLE_GRIDS:
+        for scene in CYCLE_SCENES:
+            rows = [(p(cycle_case("fast", scene, v, g)), p(cycle_case("fast", scene, v, g), "p99_us"),
+                     p(cycle_case("scalar", scene, v, g)), p(cycle_case("reference", scene, v, g)))
+                    for v in CYCLE_SPEEDS]
             rows = [r for r in rows if r[0]]
             if not rows:
                 continue
@@ -337,15 +345,15 @@ def ratio_floor(runs, mhz, w):
         return
     shared = sum(shared)
     rows = []
-    for g in ["", "/g400"]:
-        for scene in ["empty", "clutter", "road", "kitti"]:
-            for v in [3, 6, 10, 15]:
-                c = f"PlanCycle/{{}}/{scene}/v{v}/t1{g}"
-                fast, scalar, ref = (bench_value(runs, c.format(e)) for e in ("fast", "scalar", "reference"))
+    for g in CYCLE_GRIDS:
+        for scene in CYCLE_SCENES:
+            for v in CYCLE_SPEEDS:
+                fast, scalar, ref = (bench_value(runs, cycle_case(e, scene, v, g))
+                                     for e in ("fast", "scalar", "reference"))
                 if not (fast and scalar and ref) or (scalar / fast >= 10 and ref / fast >= 100):
                     continue
                 need = min(scalar / 10, ref / 100)
-                hit_runs = bench_value(runs, c.format("fast"), "first_hit_runs") or 0
+                hit_runs = bench_value(runs, cycle_case("fast", scene, v, g), "first_hit_runs") or 0
                 rows.append(f"| {'400' if g else '800'} | {scene} | {v} | {fast:.2f} | {need:.2f} | "
                             f"{need - shared:.2f} | {hit_runs:.0f} | {hit_runs / mhz:.2f} |")
     if not rows:
@@ -556,14 +564,14 @@ def main(results):
     w("p50 [µs] per engine; `fast` with 1 and 2 OpenMP threads; ratios are reference/fast and scalar/fast (t1).\n")
     w("| grid | scene | v [m/s] | reference | scalar | fast t1 (p50 / p99) | fast t2 | ref/fast | scalar/fast |")
     w("|---|---|---:|---:|---:|---:|---:|---:|---:|")
-    for g in ["", "/g400"]:
-        for scene in ["empty", "clutter", "road", "kitti"]:
-            for v in [3, 6, 10, 15]:
-                r = p(f"PlanCycle/reference/{scene}/v{v}/t1{g}")
-                s = p(f"PlanCycle/scalar/{scene}/v{v}/t1{g}")
-                f1 = p(f"PlanCycle/fast/{scene}/v{v}/t1{g}")
-                f1p99 = p(f"PlanCycle/fast/{scene}/v{v}/t1{g}", "p99_us")
-                f2 = p(f"PlanCycle/fast/{scene}/v{v}/t2{g}")
+    for g in CYCLE_GRIDS:
+        for scene in CYCLE_SCENES:
+            for v in CYCLE_SPEEDS:
+                r = p(cycle_case("reference", scene, v, g))
+                s = p(cycle_case("scalar", scene, v, g))
+                f1 = p(cycle_case("fast", scene, v, g))
+                f1p99 = p(cycle_case("fast", scene, v, g), "p99_us")
+                f2 = p(cycle_case("fast", scene, v, g, threads=2))
                 ratio = lambda a: "–" if a is None or not f1 else f"{a / f1:.0f}×"
                 w(f"| {'400' if g else '800'} | {scene} | {v} | {fmt(r)} | {fmt(s)} | {fmt(f1)} / {fmt(f1p99)} | {fmt(f2)} | {ratio(r)} | {ratio(s)} |")
     w("")

@@ -29,8 +29,13 @@ struct ReferencePath {
   // Polyline projection over every segment (nearest_on_segments); degenerate (zero-length)
   // segments are skipped, and validate() guarantees one remains.
   Nearest nearest(const Vec2& p, HeadingMemo* memo = nullptr) const;
-  // The heading [rad] of segment i (from points[i] to points[i + 1]), through the memo.
-  double segment_heading(std::size_t i, HeadingMemo* memo = nullptr) const;
+  // The heading [rad] of segment i (from points[i] to points[i + 1]), through the memo. Inline:
+  // the memo's hit, the common case in a fan, costs no call.
+  double segment_heading(std::size_t i, HeadingMemo* memo = nullptr) const {
+    if (memo && memo->segment == i) return memo->heading;
+    return computed_heading(i, memo);
+  }
+  double computed_heading(std::size_t i, HeadingMemo* memo) const;  // its atan2, memoised
 };
 
 // At least 2 finite points, not all coinciding.
