@@ -1,6 +1,7 @@
 // tentacles_bench: per-stage and per-cycle microbenchmarks (Google Benchmark).
 //
-// Full cycles are named PlanCycle/<engine>/<scene>/v<speed>/t<threads>[/g400]. The cycle takes the
+// Full cycles are named PlanCycle/<engine>/<scene>/v<speed>/t<threads>[/g400], and the whole
+// agent's AgentCycle/fast/<scene>/v<speed>/t1[/g400] beside them. The planning cycle takes the
 // bit-packed grid and the vehicle state, and returns the decision and the feedforward steering
 // command of the selected tentacle; its percentiles are of the steady cycle, after a short
 // untimed warm-up, and its first (cold-cache) call is reported as cold_us. Every benchmark times
@@ -15,6 +16,7 @@
 #include <memory>
 #include <random>
 
+#include "tentacles/agent.hpp"
 #include "tentacles/data_root.hpp"
 #include "tentacles/ground.hpp"
 #include "tentacles/lidar.hpp"
@@ -181,6 +183,46 @@ void plan_cycle(benchmark::State& state, Engine engine, std::string scene, doubl
     state.counters["union_bytes"] = static_cast<double>(view.table->union_masks.size() * 16);
     state.counters["first_hit_runs"] = first_hit_runs(view, bits);
   }
+  state.SetItemsProcessed(state.iterations() * FanParams{}.count);
+}
+
+// The whole agent cycle on the same scenes and speeds (AgentCycle/fast/<scene>/v<speed>/t1[/g400]):
+// the grid handed over (FixedGrid restores the cells the last cycle read), packed, the reference
+// window and its offset, the planner, the speed policy (and its search where nothing is
+// navigable) and the tracking command; every step plans (control period = plan period). Its
+// stages' mean times are reported as <stage>_us.
+void agent_cycle(benchmark::State& state, std::string scene, double speed, int n) {
+  const GridSpec spec = GridSpec::ego_centred(n, n, 0.25);
+  FixedGrid source(make_scene(scene, spec));
+  AgentParams p;
+  p.engine.engine = Engine::fast;
+  p.controller.period = p.plan_period;
+  Mission mission;
+  mission.reference = ReferencePath::x_axis();
+  mission.target_speed = speed;
+  Agent agent(p, mission, spec, tables_for(spec));
+  Observation obs;
+  obs.ego.vx = speed;
+  obs.grid = &source;
+  const auto c0 = Clock::now();
+  benchmark::DoNotOptimize(agent.step(obs));
+  state.counters["cold_us"] = std::chrono::duration<double, std::micro>(Clock::now() - c0).count();
+  for (int k = 0; k < 100; ++k) benchmark::DoNotOptimize(agent.step(obs));
+  StageTimer laps;
+  StageSeconds stages;
+  agent.time_stages(&laps, &stages);
+  CallTimer timer;
+  for (auto _ : state) timer.time([&] { benchmark::DoNotOptimize(agent.step(obs)); });
+  timer.report(state);
+  const double per_call =
+      1e6 / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["sense_us"] = stages.sense * per_call;
+  state.counters["pack_us"] = stages.pack * per_call;
+  state.counters["plan_us"] = stages.plan * per_call;
+  state.counters["policy_us"] = stages.policy * per_call;
+  state.counters["track_us"] = stages.track * per_call;
+  state.counters["selected"] = agent.record().decision.selected;
+  state.counters["searched"] = agent.record().searched;
   state.SetItemsProcessed(state.iterations() * FanParams{}.count);
 }
 
@@ -475,6 +517,12 @@ const bool registered = [] {
                                std::to_string(threads) + (n == 400 ? "/g400" : "");
             add(name, plan_cycle, e, std::string(scene), v, threads, n);
           }
+  for (const int n : {800, 400})
+    for (const char* scene : {"empty", "clutter", "road", "kitti"})
+      for (const double v : {3.0, 6.0, 10.0, 15.0})
+        add("AgentCycle/fast/" + std::string(scene) + "/v" + std::to_string(static_cast<int>(v)) +
+                "/t1" + (n == 400 ? "/g400" : ""),
+            agent_cycle, std::string(scene), v, n);
   return true;
 }();
 

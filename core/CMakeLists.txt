@@ -32,6 +32,9 @@ add_library(tentacles_core
   src/run_metrics.cpp
   src/speed_policy.cpp
   src/reference_offset.cpp
+  src/observation.cpp
+  src/prediction.cpp
+  src/agent.cpp
   src/simulation.cpp
   src/run.cpp
   src/field_table.cpp

@@ -16,6 +16,7 @@
 
 #include "command_line.hpp"
 #include "run_output.hpp"
+#include "tentacles/agent.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/fan_tables.hpp"
@@ -27,6 +28,7 @@
 #include "tentacles/ros_map.hpp"
 #include "tentacles/run.hpp"
 #include "tentacles/scenario_reader.hpp"
+#include "tentacles/simulation.hpp"
 
 namespace py = pybind11;
 using namespace tentacles;
@@ -231,6 +233,127 @@ class PyPlanner {
   std::vector<std::pair<GridSpec, std::shared_ptr<FanTables>>> tables_;
 };
 
+// A number of an observation dict, with the key named when it is missing or not a number.
+double number(const py::dict& d, const char* key, const std::string& where, double fallback = NAN) {
+  if (!d.contains(key)) {
+    if (std::isnan(fallback)) throw InputError(where + ": missing \"" + key + "\"");
+    return fallback;
+  }
+  const double v = py::cast<double>(d[key]);
+  if (!std::isfinite(v)) fail_value(where + " " + key, v, "must be finite");
+  return v;
+}
+
+Vec2 pair_of(const py::handle& h, const std::string& where) {
+  const auto xy = py::cast<std::vector<double>>(h);
+  if (xy.size() != 2 || !std::isfinite(xy[0]) || !std::isfinite(xy[1]))
+    throw InputError(where + ": must be two finite numbers [x, y]");
+  return {xy[0], xy[1]};
+}
+
+// {"shape": "circle" | "rectangle" | "polygon", "center", "radius" | "length", "width",
+// "heading" | "points", "velocity", "moving"}: an object as the car's sensing reports it.
+ObservedObject object_from(const py::dict& d, const std::string& where) {
+  ObservedObject o;
+  const std::string shape = d.contains("shape") ? py::cast<std::string>(d["shape"]) : "circle";
+  Obstacle& s = o.shape;
+  if (shape == "circle") {
+    s.shape = Obstacle::Shape::circle;
+    s.center = pair_of(d["center"], where + " center");
+    s.radius = number(d, "radius", where);
+  } else if (shape == "rectangle") {
+    s.shape = Obstacle::Shape::rectangle;
+    s.center = pair_of(d["center"], where + " center");
+    s.length = number(d, "length", where);
+    s.width = number(d, "width", where);
+    s.heading = number(d, "heading", where, 0.0);
+  } else if (shape == "polygon") {
+    s.shape = Obstacle::Shape::polygon;
+    for (const py::handle p : py::cast<py::list>(d["points"]))
+      s.points.push_back(pair_of(p, where + " points"));
+    if (s.points.size() < 3) throw InputError(where + ": a polygon needs 3 points or more");
+    Vec2 c(0, 0);
+    for (const Vec2& p : s.points) c += p;
+    s.center = c / static_cast<double>(s.points.size());
+  } else {
+    throw InputError(where + ": shape \"" + shape + "\" is not circle, rectangle or polygon");
+  }
+  if (d.contains("velocity")) o.velocity = pair_of(d["velocity"], where + " velocity");
+  o.moving = d.contains("moving") ? py::cast<bool>(d["moving"]) : o.velocity.squaredNorm() > 0.0;
+  return o;
+}
+
+// The driving agent over a whole grid each step (Grid): the observation and command as dicts.
+class PyAgent {
+ public:
+  PyAgent(const py::object& params, const std::string& family, const std::string& engine,
+          const py::object& reference, double target_speed, double speed_limit, const Grid& grid)
+      : spec_(grid.cells.spec) {
+    SimConfig c = config_from(params, "Agent params");
+    c.family = parse_family(family);
+    c.engine.engine = parse_engine(engine);
+    Mission m;
+    m.reference = reference_from(reference);
+    require_positive("target_speed", target_speed);
+    m.target_speed = target_speed;
+    m.speed_limit = speed_limit;
+    agent_ = std::make_unique<Agent>(c, m, spec_);  // its planner builds the grid's tables
+  }
+
+  py::dict step(const py::dict& obs) {
+    Observation o;
+    o.t = number(obs, "t", "observation", 0.0);
+    const py::dict ego = py::cast<py::dict>(obs["ego"]);
+    o.ego.x = number(ego, "x", "observation ego", 0.0);
+    o.ego.y = number(ego, "y", "observation ego", 0.0);
+    o.ego.psi = number(ego, "psi", "observation ego", 0.0);
+    o.ego.vx = number(ego, "v", "observation ego");
+    o.ego.steer = number(ego, "steer", "observation ego", 0.0);
+    o.ego.yaw_rate = number(ego, "yaw_rate", "observation ego", 0.0);
+    const py::object grid = obs["grid"];
+    const Grid& g = py::cast<const Grid&>(grid);
+    const GridSpec& s = g.cells.spec;
+    if (s.nx != spec_.nx || s.ny != spec_.ny || s.resolution != spec_.resolution ||
+        s.origin_x != spec_.origin_x || s.origin_y != spec_.origin_y)
+      throw InputError("observation grid: not the geometry the agent was made for");
+    if (obs.contains("objects")) {
+      int k = 0;
+      for (const py::handle h : py::cast<py::list>(obs["objects"]))
+        o.objects.push_back(
+            object_from(py::cast<py::dict>(h), "observation objects[" + std::to_string(k++) + "]"));
+    }
+    if (!grid.is(last_grid_)) {  // a new grid: handed over whole (the old one held)
+      source_ = std::make_unique<FixedGrid>(g.cells);
+      last_grid_ = grid;
+    }
+    o.grid = source_.get();
+    Command cmd;
+    {
+      py::gil_scoped_release release;
+      cmd = agent_->step(o);
+    }
+    const AgentRecord& r = agent_->record();
+    py::dict out;
+    out["steer"] = cmd.steer;
+    out["steer_reason"] = cmd.steer_reason == SteerReason::fallback ? "fallback" : "tentacle";
+    out["speed"] = cmd.v_cmd;
+    out["speed_target"] = cmd.speed;
+    out["speed_reason"] = to_string(cmd.speed_reason);
+    out["brake"] = cmd.brake;
+    out["planned"] = r.planned;
+    out["selected"] = r.decision.selected;
+    out["fallback"] = r.decision.fallback;
+    out["searched"] = r.searched;
+    return out;
+  }
+
+ private:
+  GridSpec spec_;
+  std::unique_ptr<Agent> agent_;
+  std::unique_ptr<FixedGrid> source_;
+  py::object last_grid_;
+};
+
 py::object trajectory_array(const RunResult& r) {
   const char* names[] = {"t", "x", "y", "psi", "v", "yaw_rate", "beta", "steer", "e"};
   py::list columns;
@@ -392,6 +515,22 @@ PYBIND11_MODULE(tentacles, m) {
       .def_property_readonly("origin", [](const Grid& g) {
         return std::make_pair(g.cells.spec.origin_x, g.cells.spec.origin_y);
       });
+
+  py::class_<PyAgent>(m, "Agent")
+      .def(py::init<const py::object&, const std::string&, const std::string&, const py::object&,
+                    double, double, const Grid&>(),
+           py::arg("params") = py::none(), py::arg("family") = "clothoid",
+           py::arg("engine") = "fast", py::arg("reference") = py::none(),
+           py::arg("target_speed") = 6.0, py::arg("speed_limit") = INFINITY, py::arg("grid"),
+           "The driving agent (the closed loop's): params as a params file's sections; the "
+           "reference (n, 2) in the world frame (default: the x axis); grid: a grid of the "
+           "geometry every observation's will have")
+      .def("step", &PyAgent::step, py::arg("observation"),
+           "One control step: {t, ego: {x, y, psi, v, steer, yaw_rate}, grid: Grid, objects: "
+           "[{shape, center, radius | length, width, heading | points, velocity, moving}]} -> "
+           "{steer, steer_reason, speed, speed_target, speed_reason, brake, planned, selected, "
+           "fallback, searched}; it plans every plan period (the params' simulation.plan_period "
+           "over controller.period steps), the first step included");
 
   py::class_<PlanResult>(m, "Decision")
       .def_property_readonly("selected", [](const PlanResult& r) { return r.decision.selected; })

@@ -45,7 +45,8 @@ add_library(tentacles_cli STATIC
   cmd_study.cpp
 )
 target_link_libraries(tentacles_cli PUBLIC tentacles_studies CLI11::CLI11 PRIVATE tentacles_warnings)
-target_compile_definitions(tentacles_cli PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(tentacles_cli PRIVATE TENTACLES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                TENTACLES_VERSION="${PROJECT_VERSION}")
 
 add_executable(tentacles main.cpp)
 target_link_libraries(tentacles PRIVATE tentacles_cli tentacles_warnings)

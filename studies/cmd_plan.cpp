@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "field_flags.hpp"
 #include "run_output.hpp"
+#include "tentacles/agent.hpp"
 #include "tentacles/config_json.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/ground.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 struct PlanOptions {
   std::string grid, pointcloud, save_grid, figure, camera, format{"kitti"}, reference,
-      family{"clothoid"}, engine{"reference"}, off_bin{"exact"};
+      family{"clothoid"}, engine{"reference"}, off_bin{"exact"}, speed_mode{"constant"};
   int threads{1};
   double speed{0.0}, steer{0.0};
   int grid_size{800};
@@ -59,6 +60,12 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
   cmd.add_option("--threads", o.threads, "OpenMP threads of the fast engine")
       ->capture_default_str();
   cmd.add_option("--off-bin", o.off_bin, "table engines between bin centres: exact | nearest")
+      ->capture_default_str();
+  cmd.add_option(
+         "--speed-mode", o.speed_mode,
+         "the agent's speed policy: constant (the paper's: this cycle at --speed) | "
+         "adaptive (the closed loop's, which plans lower speeds where nothing is navigable)")
+      ->check(CLI::IsMember({"constant", "adaptive"}))
       ->capture_default_str();
   cmd.add_flag("--json", o.json, "print one JSON object");
   cmd.add_option("--save-grid", o.save_grid, "also write the ego grid as a map_server YAML + PGM");
@@ -116,11 +123,24 @@ nlohmann::json labelled_returns(const PointCloud& cloud, const CloudParams& cp) 
   return {{"ground_model", cp.ground_model}, {"points", std::move(points)}};
 }
 
+// The agent's command: steering and speed, and what bound each.
+nlohmann::json command_json(const Command& c, const AgentRecord& r) {
+  return {{"steer", c.steer},
+          {"steer_reason", c.steer_reason == SteerReason::fallback ? "fallback" : "tentacle"},
+          {"speed", c.v_cmd},
+          {"speed_reason", to_string(c.speed_reason)},
+          {"speed_target", r.speed.speed},
+          {"brake", c.brake},
+          {"searched", r.searched}};
+}
+
 // The decision as one JSON object, with the inputs and the resolved configuration.
-void print_json(const PlanOptions& o, const Planner& planner, const Decision& d,
+void print_json(const PlanOptions& o, const Agent& agent, const Command& cmd,
                 const EngineConfig& ec, const OccupancyGrid& grid, const CloudParams& cp) {
   const GridSpec& spec = grid.spec;
-  nlohmann::json j = decision_json(planner.fan(), d, to_string(ec.engine));
+  const Planner& planner = agent.planner();
+  nlohmann::json j = decision_json(planner.fan(), agent.record().decision, to_string(ec.engine));
+  j["command"] = command_json(cmd, agent.record());
   j["grid_cells"] = {{"free", grid.count(Cell::free)},
                      {"occupied", grid.count(Cell::occupied)},
                      {"unknown", grid.count(Cell::unknown)}};
@@ -131,6 +151,7 @@ void print_json(const PlanOptions& o, const Planner& planner, const Decision& d,
                            {"engine", to_string(ec.engine)},
                            {"off_bin", to_string(ec.off_bin)},
                            {"speed", o.speed},
+                           {"speed_mode", o.speed_mode},
                            {"steer", o.steer},
                            {"reference", o.reference.empty() ? "y = 0" : o.reference},
                            {"grid", grid_spec_json(spec)},
@@ -144,8 +165,8 @@ void print_json(const PlanOptions& o, const Planner& planner, const Decision& d,
   std::cout << j.dump() << "\n";
 }
 
-// The decision as a table, one row per tentacle.
-void print_table(const Fan& fan, const Decision& d) {
+// The decision as a table, one row per tentacle, and the command.
+void print_table(const Fan& fan, const Decision& d, const Command& cmd) {
   std::printf("%s fan at v = %.3f m/s, steer = %.4f rad: Lc = %.2f m, dc = %.3f m\n",
               to_string(fan.family).c_str(), fan.speed, fan.steer, fan.collision_distance, fan.dc);
   std::printf("selected tentacle %d%s", d.selected,
@@ -162,6 +183,8 @@ void print_table(const Fan& fan, const Decision& d) {
                 dist, r.clearance, r.curvature, r.trajectory, r.combined,
                 r.index == d.selected ? "  <" : "");
   }
+  std::printf("command: steer %.4f rad, speed %.3f m/s (%s), brake %.2f m/s^2\n", cmd.steer,
+              cmd.v_cmd, to_string(cmd.speed_reason).c_str(), cmd.brake);
 }
 
 // The params file's fan and planner sections, under the flags given on the command line.
@@ -194,8 +217,27 @@ int run_plan(PlanOptions& o) {
   const OccupancyGrid grid = input_grid(o, cp, cloud);
   if (!o.region.empty()) (void)region_counts(grid, o.region);  // refused before any output
   if (!o.save_grid.empty()) write_ros_map(grid, o.save_grid);
-  Planner planner(family, o.fan, o.planner, grid.spec, ec);
-  const Decision d = planner.plan(pack(grid), o.speed, o.steer, ref);
+  // One agent step on the grid: the car at the origin, at the speed and steering given, the
+  // reference in its frame, no objects but the grid's cells.
+  validate_state(o.fan, o.speed, o.steer);  // the agent clamps to the fan's limits: refuse first
+  AgentParams ap;
+  ap.family = family;
+  ap.engine = ec;
+  ap.fan = o.fan;
+  ap.planner = o.planner;
+  ap.speed.mode = o.speed_mode;
+  Mission mission;
+  mission.reference = ref;
+  mission.target_speed = o.speed;
+  Agent agent(ap, mission, grid.spec);
+  FixedGrid source(grid);
+  Observation obs;
+  obs.ego.vx = o.speed;
+  obs.ego.steer = o.steer;
+  obs.grid = &source;
+  const Command cmd = agent.step(obs);
+  const Planner& planner = agent.planner();
+  const Decision& d = agent.record().decision;
   if (!o.figure.empty()) {
     if (!o.camera.empty() && !std::filesystem::exists(o.camera))
       throw InputError(o.camera + ": file not found");
@@ -204,9 +246,9 @@ int run_plan(PlanOptions& o) {
                                o.grid.empty() ? labelled_returns(cloud, cp) : nlohmann::json());
   }
   if (o.json)
-    print_json(o, planner, d, ec, grid, cp);
+    print_json(o, agent, cmd, ec, grid, cp);
   else
-    print_table(planner.fan(), d);
+    print_table(planner.fan(), d, cmd);
   return 0;
 }
 

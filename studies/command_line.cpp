@@ -1,12 +1,17 @@
 #include "command_line.hpp"
 
 #include "tentacles/error.hpp"
+#include "tentacles/provenance.hpp"
 
 namespace tentacles::cli {
 
 CommandLine::CommandLine()
     : app("tentacles: the clothoid-tentacle local planner and its benchmark harness") {
   app.require_subcommand(1);
+  // The version and the commit this binary's results record (provenance.hpp).
+  app.set_version_flag("--version", [] {
+    return std::string("tentacles ") + TENTACLES_VERSION + " (git " + build_info().git_sha + ")";
+  });
   commands = {add_fan(app),     add_plan(app), add_simulate(app), add_generate(app),
               add_compare(app), add_tune(app), add_sweep(app),    add_study(app)};
 }

@@ -3,6 +3,7 @@
 
 #include "tentacles/rasterize.hpp"
 #include "tentacles/reference_offset.hpp"
+#include "tentacles/sensing.hpp"
 
 using namespace tentacles;
 
@@ -36,7 +37,8 @@ Result offset_for(const World& w, const OffsetParams& p, double dc = 1.7) {
   ReferenceOffset offset(p);
   const BitGrid bits = pack(rasterize(w, Pose2{}, kSpec));
   const ReferencePath local{{{-10, 0}, {100, 0}}};
-  ReferencePath out = offset.apply(local, bits, CellBox::all(kSpec), w, 0.0, Pose2{}, dc, 37.0);
+  ReferencePath out =
+      offset.apply(local, bits, CellBox::all(kSpec), observe_objects(w, 0.0), Pose2{}, dc, 37.0);
   return {offset.offset(), out};
 }
 

@@ -79,25 +79,33 @@ void validate(const LidarParams& p) {
     fail_value("lidar angular_resolution", p.angular_resolution, "gives more than 1e6 beams");
 }
 
-std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p) {
+std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p,
+                               std::vector<char>* seen) {
   validate(p);
   const Vec2 origin = vehicle.to_world({p.mount_x, p.mount_y});
   // Only the segments that can be within range take part.
+  // Each segment's owner: the obstacle's index, or −1 for the road's edges.
   std::vector<Segment> segments;
-  auto add_polyline = [&](const std::vector<Vec2>& pts, bool closed) {
+  std::vector<int> owner;
+  auto add_polyline = [&](const std::vector<Vec2>& pts, bool closed, int who) {
     const std::size_t n = pts.size();
     for (std::size_t i = 0; i + (closed ? 0 : 1) < n; ++i) {
       const Vec2& a = pts[i];
       const Vec2& b = pts[(i + 1) % n];
-      if (distance_to_segment(origin, a, b) <= p.range) segments.push_back({a, b});
+      if (distance_to_segment(origin, a, b) > p.range) continue;
+      segments.push_back({a, b});
+      owner.push_back(who);
     }
   };
   if (world.has_road) {
-    add_polyline(world.road.left_boundary(), world.road.closed);
-    add_polyline(world.road.right_boundary(), world.road.closed);
+    add_polyline(world.road.left_boundary(), world.road.closed, -1);
+    add_polyline(world.road.right_boundary(), world.road.closed, -1);
   }
-  for (const Obstacle& o : world.obstacles)
-    if (o.shape != Obstacle::Shape::circle) add_polyline(o.outline(), true);
+  const int count = static_cast<int>(world.obstacles.size());
+  for (int i = 0; i < count; ++i)
+    if (world.obstacles[i].shape != Obstacle::Shape::circle)
+      add_polyline(world.obstacles[i].outline(), true, i);
+  if (seen) seen->assign(world.obstacles.size(), 0);
 
   const int beams = beam_count(p);
   std::vector<double> ranges(beams, INFINITY);
@@ -105,11 +113,33 @@ std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const L
     const double a = vehicle.psi - 0.5 * p.fov + k * p.angular_resolution;
     const Vec2 d(std::cos(a), std::sin(a));
     double best = INFINITY;
-    for (const Segment& s : segments) best = std::min(best, ray_segment(origin, d, s.a, s.b));
-    for (const Obstacle& o : world.obstacles)
-      if (o.shape == Obstacle::Shape::circle)
-        best = std::min(best, ray_circle(origin, d, o.center, o.radius));
+    int first = -1;  // what the beam hits first
+    for (std::size_t j = 0; j < segments.size(); ++j) {
+      const double r = ray_segment(origin, d, segments[j].a, segments[j].b);
+      if (r < best) first = owner[j];
+      best = std::min(best, r);
+    }
+    for (int i = 0; i < count; ++i) {
+      const Obstacle& o = world.obstacles[i];
+      if (o.shape != Obstacle::Shape::circle) continue;
+      const double r = ray_circle(origin, d, o.center, o.radius);
+      if (r < best) first = i;
+      best = std::min(best, r);
+    }
     ranges[k] = best <= p.range ? best : INFINITY;
+    if (seen && first >= 0 && std::isfinite(ranges[k])) (*seen)[first] = 1;
+  }
+  return ranges;
+}
+
+std::vector<double> scan_ranges(const World& world, const Pose2& vehicle, const LidarParams& p,
+                                std::uint64_t seed, std::vector<char>* seen) {
+  std::vector<double> ranges = cast_beams(world, vehicle, p, seen);
+  if (p.noise_std > 0.0) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, p.noise_std);
+    for (double& r : ranges)
+      if (std::isfinite(r)) r = std::max(0.0, r + noise(rng));
   }
   return ranges;
 }
@@ -162,17 +192,15 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Gri
 OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const LidarCells& cells,
                              const GridSpec& spec, const LidarParams& p, std::uint64_t seed,
                              const CellBox& region) {
+  return lidar_grid(scan_ranges(world, vehicle, p, seed), cells, spec, p, region);
+}
+
+OccupancyGrid lidar_grid(const std::vector<double>& ranges, const LidarCells& cells,
+                         const GridSpec& spec, const LidarParams& p, const CellBox& region) {
   const CellBox roi = region.clipped(spec);
   if (!roi.empty() &&
       !(cells.box().contains(roi.ix0, roi.iy0) && cells.box().contains(roi.ix1, roi.iy1)))
     throw std::logic_error("simulate_lidar: the region is outside the cells computed");
-  std::vector<double> ranges = cast_beams(world, vehicle, p);
-  if (p.noise_std > 0.0) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> noise(0.0, p.noise_std);
-    for (double& r : ranges)
-      if (std::isfinite(r)) r = std::max(0.0, r + noise(rng));
-  }
   OccupancyGrid grid(spec, Cell::unknown);
   // Free before the beam's hit less half a cell's diagonal, occupied up to the hit plus as much;
   // the last entry serves the cells no beam covers (unknown).

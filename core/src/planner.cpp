@@ -71,6 +71,12 @@ Planner::Planner(Family family, const FanParams& fan, const PlannerParams& param
   validate(grid);
   if (engine.threads < 1 || engine.threads > 64)
     fail_value("threads", engine.threads, "must be in [1, 64]");
+  if (tables_) {  // tables of another grid would classify the wrong cells
+    const GridSpec& t = tables_->grid();
+    if (t.nx != grid.nx || t.ny != grid.ny || t.resolution != grid.resolution ||
+        t.origin_x != grid.origin_x || t.origin_y != grid.origin_y)
+      throw std::invalid_argument("Planner: the zone tables are of another grid");
+  }
   if (engine_.engine != Engine::reference && !tables_)
     tables_ = std::make_shared<FanTables>(family, fan, params.sample_step, grid, engine.bins);
 }

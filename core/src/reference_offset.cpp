@@ -7,7 +7,6 @@
 #include "tentacles/classify.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/geometry.hpp"
-#include "tentacles/sensing.hpp"
 
 namespace tentacles {
 
@@ -69,19 +68,18 @@ bool corridor_free(const BitGrid& g, const CellBox& region, const std::vector<Co
 }
 
 // The signed lateral place [m] (left positive) of the nearest obstacle that blocks the reference
-// ahead, from `from` to `to` along it: present at t, within dc of it, and slower than `closing`
+// ahead, from `from` to `to` along it: observed, within dc of it, and slower than `closing`
 // along it; NAN when none does.
-double blocker(const World& world, double t, const Pose2& pose, const Polyline& line, double from,
-               double to, double dc, double closing, double horizon) {
+double blocker(const std::vector<ObservedObject>& objects, const Pose2& pose, const Polyline& line,
+               double from, double to, double dc, double closing, double horizon) {
   double best_s = INFINITY, side = NAN;
-  for (const Obstacle& o : world.obstacles) {
-    if (!o.present_at(t)) continue;
-    const Obstacle now = o.at(t);
+  for (const ObservedObject& o : objects) {
+    const Obstacle& now = o.shape;
     const Polyline::Projection pr = line.project(pose.to_local(now.center));
     if (pr.s < from || pr.s >= best_s) continue;
     if (now.distance(pose.to_world(pr.point)) > dc) continue;
     const Vec2 heading(std::cos(pr.heading + pose.psi), std::sin(pr.heading + pose.psi));
-    const double along = current_velocity(o, t).dot(heading);
+    const double along = o.velocity.dot(heading);
     if (along >= closing) continue;
     // Oncoming traffic counts from further: where it will be `horizon` s from now.
     if (pr.s > to + std::max(0.0, -along) * horizon) continue;
@@ -105,13 +103,14 @@ ReferencePath shifted(const ReferencePath& local, double d) {
 }  // namespace
 
 ReferencePath ReferenceOffset::apply(const ReferencePath& local, const BitGrid& grid,
-                                     const CellBox& region, const World& world, double t,
-                                     const Pose2& pose, double dc, double look_ahead) {
-  if (p_.mode == "none") return local;
+                                     const CellBox& region,
+                                     const std::vector<ObservedObject>& objects, const Pose2& pose,
+                                     double dc, double look_ahead) {
+  if (!avoid_) return local;
   const Polyline line(local.points);
   const double s_car = line.project({0.0, 0.0}).s;
   const double s0 = s_car + 3.0, s1 = std::min(line.length(), s_car + look_ahead);
-  const double side = blocker(world, t, pose, line, s_car, s1, dc, p_.closing_speed, p_.horizon);
+  const double side = blocker(objects, pose, line, s_car, s1, dc, p_.closing_speed, p_.horizon);
   if (std::isnan(side) || s1 <= s0) {
     offset_ = 0.0;
     return local;

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "tentacles/error.hpp"
-#include "tentacles/lane_prediction.hpp"
 
 namespace tentacles {
 
@@ -24,34 +23,9 @@ const FieldTable<SensorParams>& sensor_fields() {
   return t;
 }
 
-const FieldTable<PredictionParams>& prediction_fields() {
-  using P = PredictionParams;
-  using R = Rule;
-  static const FieldTable<P> t{
-      "prediction",
-      {field("enabled", &P::enabled, "", "project moving obstacles' predicted positions"),
-       field("horizon", &P::horizon, "s", "", R::positive()),
-       field("step", &P::step, "s", "", R::positive()),
-       field("model", &P::model, "", "constant_velocity | lane_following | recorded",
-             R::one_of({"constant_velocity", "lane_following", "recorded"})),
-       field("gate", &P::gate, "", "none | reach: draw a shape only where the car could be",
-             R::one_of({"none", "reach"})),
-       field("reach_margin", &P::reach_margin, "m", "added to the car's reach",
-             R::non_negative())}};
-  return t;
-}
-
 void validate(const SensorParams& p) {
   check_fields(sensor_fields(), p);
   validate(p.lidar);
-}
-
-void validate(const PredictionParams& p) {
-  check_fields(prediction_fields(), p);
-  if (p.gate == "reach" && p.model == "recorded")
-    throw InputError(
-        "prediction.gate = \"reach\" needs prediction.model = \"constant_velocity\" or "
-        "\"lane_following\"");
 }
 
 bool gates_moving(const PredictionParams& p, const SensorParams& s) {
@@ -76,14 +50,31 @@ Sensor::Sensor(const World& world, const SensorParams& params, const std::string
   }
 }
 
-OccupancyGrid& Sensor::sense(const World& world, double t, const Pose2& pose, const CellBox& region,
-                             std::uint64_t seed, bool skip_moving) {
+void Sensor::begin(const World& world, double t, const Pose2& pose, std::uint64_t seed,
+                   bool skip_moving) {
   now_.obstacles.clear();  // the obstacles present at t; the static world is not copied again
-  for (const Obstacle& o : world.obstacles)
-    if (o.present_at(t) && !(skip_moving && o.moving())) now_.obstacles.push_back(o.at(t));
+  seen_.assign(world.obstacles.size(), 0);
+  std::vector<std::size_t> index;  // of now_'s obstacles in the world
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const Obstacle& o = world.obstacles[i];
+    if (!o.present_at(t)) continue;
+    seen_[i] = raster_ != nullptr;  // the map sensor reports every object present
+    if (skip_moving && o.moving()) continue;
+    now_.obstacles.push_back(o.at(t));
+    index.push_back(i);
+  }
+  pose_ = pose;
+  if (raster_) return;
+  std::vector<char> hit;
+  ranges_ = scan_ranges(now_, pose, params_.lidar, seed, &hit);
+  for (std::size_t k = 0; k < index.size(); ++k) seen_[index[k]] = hit[k];
+}
+
+OccupancyGrid& Sensor::sense(const CellBox& region) {
+  const Pose2& pose = pose_;
   const CellBox next = region.clipped(spec_);
   if (!raster_) {
-    grid_ = simulate_lidar(now_, pose, *cells_, spec_, params_.lidar, seed, region);
+    grid_ = lidar_grid(ranges_, *cells_, spec_, params_.lidar, region);
   } else {
     // The last call's cells go back to unknown, but for those this call fills anyway.
     for (int iy = filled_.iy0; iy <= filled_.iy1; ++iy) {
@@ -110,75 +101,49 @@ Vec2 current_velocity(const Obstacle& o, double t) {
   return (o.at(t).center - o.at(t - h).center) / h;
 }
 
-double closing_from_behind(const World& world, double t, const Pose2& pose, double v,
-                           double range) {
-  const Vec2 heading(std::cos(pose.psi), std::sin(pose.psi));
-  double fastest = 0.0;
+std::vector<ObservedObject> observe_objects(const World& world, double t,
+                                            const std::vector<char>* seen) {
+  std::vector<ObservedObject> out;
+  for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
+    const Obstacle& o = world.obstacles[i];
+    if (!o.present_at(t) || (seen && !(*seen)[i])) continue;
+    ObservedObject ob{o.at(t), current_velocity(o, t), o.moving()};
+    ob.shape.waypoints.clear();  // the present only: no recording, past or future
+    ob.shape.waypoint_headings.clear();
+    ob.shape.present.clear();
+    ob.shape.velocity = {0.0, 0.0};
+    out.push_back(std::move(ob));
+  }
+  return out;
+}
+
+std::vector<Obstacle> recorded_future(const World& world, double t, const PredictionParams& p) {
+  std::vector<Obstacle> out;
   for (const Obstacle& o : world.obstacles) {
-    if (!o.moving() || !o.present_at(t)) continue;
-    const Vec2 q = pose.to_local(o.at(t).center);
-    if (q.x() > 0.0 || q.x() < -range || std::abs(q.y()) > kLaneHalfWidth) continue;
-    const double along = current_velocity(o, t).dot(heading);
-    if (along > v) fastest = std::max(fastest, along);
+    if (!o.moving()) continue;
+    for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step)
+      if (o.present_at(t + tau)) out.push_back(o.at(t + tau));
   }
-  return fastest;
+  return out;
 }
-
-namespace {
-
-// Where the recording puts the obstacle at t + τ (an oracle).
-void add_recorded(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2& pose,
-                  const CellBox& region, const PredictionParams& p) {
-  for (double tau = p.step; tau <= p.horizon + 1e-9; tau += p.step)
-    if (o.present_at(t + tau)) add_obstacle(grid, o.at(t + tau), pose, region);
-}
-
-// The obstacle as it is at t, moved along its current velocity. Traffic behind the car is not
-// projected: its motion is the follower's to mind, and projected forward it would cover the car.
-// With the "reach" gate the present shape (τ = 0) is drawn here too, and every shape only if
-// the car could reach it by then.
-void add_constant_velocity(OccupancyGrid& grid, const Obstacle& o, double t, const Pose2& pose,
-                           const CellBox& region, const PredictionParams& p, const EgoReach& reach,
-                           const LanePredictor* lanes) {
-  if (!o.present_at(t)) return;
-  Obstacle now = o.at(t);
-  const bool gated = p.gate == "reach";
-  const Vec2 car(pose.x, pose.y);
-  if (pose.to_local(now.center).x() < 0.0) {
-    if (gated && now.distance(car) <= reach.at(0.0)) add_obstacle(grid, now, pose, region);
-    return;
-  }
-  const Vec2 v = current_velocity(o, t);
-  now.waypoints.clear();
-  now.velocity = {0, 0};
-  LaneTrack lane;
-  if (p.model == "lane_following" && lanes)
-    lane = lanes->track(now.center, v, v.norm() * p.horizon);
-  for (double tau = gated ? 0.0 : p.step; tau <= p.horizon + 1e-9; tau += p.step) {
-    std::vector<Obstacle> ahead = lane.at(now, tau);
-    if (lane.branches.empty()) {  // straight on
-      ahead.assign(1, now);
-      ahead[0].center += v * tau;
-      for (Vec2& q : ahead[0].points) q += v * tau;
-    }
-    for (const Obstacle& a : ahead)
-      if (!gated || a.distance(car) <= reach.at(tau)) add_obstacle(grid, a, pose, region);
-  }
-}
-
-}  // namespace
 
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p,
                              const EgoReach& reach, const LanePredictor* lanes) {
-  if (!p.enabled) return;
-  for (const Obstacle& o : world.obstacles) {
-    if (!o.moving()) continue;
-    if (p.model == "recorded")
-      add_recorded(grid, o, t, pose, region, p);
-    else
-      add_constant_velocity(grid, o, t, pose, region, p, reach, lanes);
-  }
+  const PredictionMode mode = PredictionMode::of(p);
+  if (!mode.enabled) return;
+  Observation obs;
+  obs.t = t;
+  obs.objects = observe_objects(world, t);
+  if (mode.model == PredictionMode::Model::recorded)
+    obs.oracle_future = recorded_future(world, t, p);
+  static const LanePredictor none;
+  add_predicted_obstacles(grid, obs, pose, region, p, mode, reach, lanes ? *lanes : none);
+}
+
+double closing_from_behind(const World& world, double t, const Pose2& pose, double v,
+                           double range) {
+  return closing_from_behind(observe_objects(world, t), pose, v, range);
 }
 
 }  // namespace tentacles

@@ -92,6 +92,12 @@ class PlanMatchesTheCommandLineOnTheSameMap(unittest.TestCase):
                 self.assertEqual(cli.pop("grid_cells"), {"free": int((array == 0).sum()),
                                                          "occupied": int((array == 1).sum()),
                                                          "unknown": int((array == 2).sum())})
+                # And the agent's command, under the paper's constant speed: the target speed, or
+                # the fallback brake.
+                command = cli.pop("command")
+                self.assertEqual(command["speed_reason"], "fallback" if py["fallback"] else "target")
+                self.assertEqual(command["speed"], speed)
+                self.assertEqual(command["brake"] > 0, py["fallback"])
                 self.assertEqual(strip(py), strip(cli), f"seed {seed}")
 
     def test_decision_arrays_are_the_records(self):
@@ -106,6 +112,35 @@ class PlanMatchesTheCommandLineOnTheSameMap(unittest.TestCase):
                 self.assertTrue(np.isnan(d.obstacle_distance[i]))
             else:
                 self.assertEqual(d.obstacle_distance[i], r["obstacle_distance"])
+
+
+class AgentStepsAsTheCommandLinePlans(unittest.TestCase):
+    def test_one_step_is_plans_and_objects_move_the_reference(self):
+        for seed, speed, steer in [(1, 6.0, 0.0), (2, 3.0, 0.1), (3, 10.0, -0.05)]:
+            grid = tentacles.Grid.from_numpy(random_grid(seed), 0.25, (-50.0, -50.0))
+            agent = tentacles.Agent({"speed_policy": {"mode": "constant"}}, engine="reference",
+                                    target_speed=speed, grid=grid)
+            cmd = agent.step({"t": 0.0, "ego": {"v": speed, "steer": steer}, "grid": grid})
+            d = tentacles.plan(grid, speed, steer, engine="reference")
+            self.assertEqual((cmd["selected"], cmd["fallback"]), (d.selected, d.fallback), f"seed {seed}")
+            self.assertTrue(cmd["planned"])
+            self.assertEqual(cmd["speed_reason"], "fallback" if d.fallback else "target")
+        # A car standing on the reference 15 m ahead moves the reference aside (the offset), so
+        # the agent steers away from it; without it the free grid keeps the car straight.
+        free = tentacles.Grid.from_numpy(np.zeros((400, 400), np.uint8), 0.25, (-50.0, -50.0))
+        ego = {"v": 6.0}
+        straight = tentacles.Agent(grid=free).step({"ego": ego, "grid": free})
+        blocked = np.zeros((400, 400), np.uint8)
+        blocked[200 - 4:200 + 4, 200 + 56:200 + 72] = 1  # the car's cells: x 14-18 m, y -1-1 m
+        grid = tentacles.Grid.from_numpy(blocked, 0.25, (-50.0, -50.0))
+        car = {"shape": "rectangle", "center": [16.0, 0.0], "length": 4.0, "width": 2.0}
+        aside = tentacles.Agent(grid=grid).step({"ego": ego, "grid": grid, "objects": [car]})
+        self.assertEqual(straight["steer"], 0.0)
+        self.assertNotEqual(aside["selected"], straight["selected"])
+        with self.assertRaisesRegex(ValueError, "missing \"v\""):
+            tentacles.Agent(grid=free).step({"ego": {}, "grid": free})
+        with self.assertRaisesRegex(ValueError, "shape \"blob\""):
+            tentacles.Agent(grid=free).step({"ego": ego, "grid": free, "objects": [{"shape": "blob"}]})
 
 
 class PointCloudMatchesTheCommandLine(unittest.TestCase):

@@ -10,21 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "tentacles/lanelet.hpp"
 #include "tentacles/scenario.hpp"
 
 namespace tentacles {
-
-struct Lanelet {
-  long id{0};
-  std::vector<Vec2> left, right;  // bounds, resampled to the same point count
-  std::vector<Vec2> center;       // mid-points of the bounds
-  std::vector<long> successors, predecessors;
-  long adjacent_left{0}, adjacent_right{0};  // 0: none
-  bool left_same_direction{false}, right_same_direction{false};
-  std::vector<std::string> types;  // laneletType entries
-  double length() const;           // of the centre line [m]
-  std::vector<Vec2> polygon() const;
-};
 
 struct CommonRoadInfo {
   std::string benchmark_id;  // e.g. "USA_US101-4_1_T-1"

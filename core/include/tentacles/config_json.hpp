@@ -1,5 +1,6 @@
 // The closed loop's configuration as JSON: the override sections a scenario file carries
-// ("fan", "planner", "vehicle", "controller", "sensor", "prediction", "simulation"), and the
+// (config_sections(): "fan", "planner", "vehicle", "controller", "sensor", "prediction",
+// "speed_policy", "reference_offset", "reference_window", "simulation"), and the
 // resolved configuration every result records. Both come from the structs' field tables.
 #pragma once
 

@@ -25,14 +25,6 @@ std::vector<Vec2> resample(const std::vector<Vec2>& p, std::size_t n);
 // Heading of segment i of a polyline (the last segment for i beyond it) [rad].
 double heading_at(const std::vector<Vec2>& p, std::size_t i);
 
-// The polyline projection of p onto a lanelet's centre line: unsigned distance [m] and the
-// heading of the segment there [rad]; INFINITY and 0 for a centre line without length.
-struct CentreDistance {
-  double distance;
-  double heading;
-};
-CentreDistance to_center(const Lanelet& l, const Vec2& p);
-
 struct Route {
   std::vector<long> lanelets;  // ids, from the start lanelet on
   std::vector<Vec2> reference;

@@ -68,6 +68,14 @@ OccupancyGrid simulate_lidar(const World& world, const Pose2& vehicle, const Lid
                              const CellBox& region);
 
 // The range of every beam (index 0 at −fov/2), before noise; INFINITY where nothing is hit.
-std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p);
+// `seen`, when given, is set per obstacle: 1 where some beam hits it first, within range.
+std::vector<double> cast_beams(const World& world, const Pose2& vehicle, const LidarParams& p,
+                               std::vector<char>* seen = nullptr);
+// The same with the range noise `seed` drives: one scan.
+std::vector<double> scan_ranges(const World& world, const Pose2& vehicle, const LidarParams& p,
+                                std::uint64_t seed, std::vector<char>* seen = nullptr);
+// The grid of one scan's ranges, inside `region` (simulate_lidar: a scan, then this).
+OccupancyGrid lidar_grid(const std::vector<double>& ranges, const LidarCells& cells,
+                         const GridSpec& spec, const LidarParams& p, const CellBox& region);
 
 }  // namespace tentacles

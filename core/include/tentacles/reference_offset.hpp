@@ -15,8 +15,8 @@
 
 #include "tentacles/field_table.hpp"
 #include "tentacles/grid.hpp"
+#include "tentacles/observation.hpp"
 #include "tentacles/reference_path.hpp"
-#include "tentacles/world.hpp"
 
 namespace tentacles {
 
@@ -35,19 +35,20 @@ void validate(const OffsetParams& p);
 
 class ReferenceOffset {
  public:
-  explicit ReferenceOffset(const OffsetParams& p) : p_(p) {}
+  explicit ReferenceOffset(const OffsetParams& p) : p_(p), avoid_(p.mode == "avoid") {}
 
-  // The local reference (car frame) shifted by the offset chosen at time t: the world's
-  // obstacles tell whether something blocks the reference ahead, the packed grid (filled inside
+  // The local reference (car frame) shifted by the offset chosen now: the objects observed
+  // tell whether something blocks the reference ahead, the packed grid (filled inside
   // `region`) where the car fits. dc [m] is the zone's half-width, look_ahead [m] the tentacle
   // length.
   ReferencePath apply(const ReferencePath& local, const BitGrid& grid, const CellBox& region,
-                      const World& world, double t, const Pose2& pose, double dc,
+                      const std::vector<ObservedObject>& objects, const Pose2& pose, double dc,
                       double look_ahead);
   double offset() const { return offset_; }  // [m] positive to the left; 0: none
 
  private:
   OffsetParams p_;
+  bool avoid_;
   double offset_{0.0};
 };
 

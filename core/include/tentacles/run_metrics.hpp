@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tentacles/collision.hpp"
+#include "tentacles/stage_timer.hpp"
 #include "tentacles/vehicle.hpp"
 
 namespace tentacles {
@@ -54,28 +55,8 @@ struct RunMetrics {
   // filled (sense), moving obstacles predicted into it, packed, planned (every planner call,
   // those of the speed search too), the speed policy and the choice of path, the tracking
   // controller, the collision check, the metrics and log, and the vehicle steps.
-  struct Stages {
-    double sense{0}, predict{0}, pack{0}, plan{0}, policy{0}, track{0}, check{0}, measure{0},
-        step{0};
-  } stages;
-};
-
-// Adds the real time since its last lap to a stage's total: laps placed after each stage split
-// a loop's time between its stages.
-class StageTimer {
- public:
-  // Off, laps add nothing: a clock read per stage is a few per cent of a short run's time.
-  explicit StageTimer(bool on = true) : on_(on), last_(std::chrono::steady_clock::now()) {}
-  void lap(double& seconds) {
-    if (!on_) return;
-    const auto now = std::chrono::steady_clock::now();
-    seconds += std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-  }
-
- private:
-  bool on_;
-  std::chrono::steady_clock::time_point last_;
+  using Stages = StageSeconds;
+  Stages stages;
 };
 
 // How each view shows a field. `json` is the key in metrics.json ('/' nests: "a/b" is a.b);

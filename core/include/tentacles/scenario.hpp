@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tentacles/goal.hpp"
+#include "tentacles/mission.hpp"
 #include "tentacles/reference_path.hpp"
 #include "tentacles/vehicle.hpp"
 #include "tentacles/world.hpp"
@@ -20,11 +21,6 @@ struct CommonRoadInfo;  // commonroad.hpp: lanelets, route and ids of an importe
 
 // A stretch of the reference with a speed limit; the adaptive policy slows at its comfort
 // deceleration to enter it at the limit (speed_policy.hpp).
-struct SpeedZone {
-  double s_start{0.0}, s_end{0.0};  // [m] along the reference
-  double limit{INFINITY};           // [m/s]
-};
-
 struct Scenario {
   std::string name;
   std::string source;     // the file it came from

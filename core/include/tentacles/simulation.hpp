@@ -1,11 +1,13 @@
 // The closed loop of the paper's §III-A. Every control step (10 ms), in this order:
-//   1. sense    every plan period (100 ms): the ego grid at time t, from the world or the
-//               simulated LIDAR, only inside the planner's reach (sensing.hpp);
-//   2. plan     on that grid, with the reference window around the car (planner.hpp,
-//               reference_tracker.hpp); the chosen tentacle is fixed in the world frame; the
-//               speed policy sets the speed, searching lower speeds where nothing is navigable
-//               (speed_policy.hpp), and fallback brakes (fallback_brake.hpp);
-//   3. track    the fixed tentacle: the steering command (tracking.hpp);
+//   1. sense    every plan period (100 ms): the observation at time t: the ego grid, from the
+//               world or the simulated LIDAR, only inside the cells the agent asks for, and the
+//               objects the sensor reports (sensing.hpp, observation.hpp);
+//   2. plan     the agent (agent.hpp): its prediction drawn into the grid, the reference window
+//               around the car moved around what blocks it, the planner (planner.hpp); the
+//               chosen tentacle is fixed in the world frame; the speed policy sets the speed,
+//               searching lower speeds where nothing is navigable (speed_policy.hpp), and
+//               fallback brakes (fallback_brake.hpp);
+//   3. track    the agent's tracking law on the fixed tentacle: the command (tracking.hpp);
 //   4. check    the footprint against obstacles, road edge and map: one collision event
 //               (collision.hpp, drivable_area.hpp);
 //   5. measure  progress along the reference, errors, smoothness (run_metrics.hpp), and the end:
@@ -19,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+#include "tentacles/agent.hpp"
 #include "tentacles/fan_tables.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/reference_offset.hpp"
@@ -31,26 +34,14 @@
 
 namespace tentacles {
 
-struct SimConfig {
-  Family family{Family::clothoid};
-  EngineConfig engine;
-  FanParams fan;
-  PlannerParams planner;
-  VehicleParams vehicle;
-  ControllerParams controller;
+// The agent's configuration, and the simulator's own: its sensor, the noise seed and what the
+// run keeps.
+struct SimConfig : AgentParams {
   SensorParams sensor;
-  PredictionParams prediction;
-  SpeedPolicyParams speed;
-  OffsetParams offset;
-  double plan_period{0.1};  // [s] the paper's LIDAR period
-  std::uint64_t seed{1};    // LIDAR noise
-  int snapshot_every{20};   // keep every n-th planned fan for the plots (0: none)
-  // Fill the whole ego grid each cycle (rasterised or scanned) instead of only the planner's
-  // reach (Planner::reach); the decisions are the same either way, which a test checks.
-  bool rasterize_full{false};
+  std::uint64_t seed{1};   // LIDAR noise
+  int snapshot_every{20};  // keep every n-th planned fan for the plots (0: none)
   // Keep every planning cycle's decision, fan, grid and obstacles (RunResult::cycles) for the
-  // run viewer; the decisions are the same either way.
-  bool record_cycles{false};
+  // run viewer (AgentParams::record_cycles); the decisions are the same either way.
   // Time the loop's stages (RunMetrics::stages); off, they read 0. A tuner reports none of them.
   bool time_stages{true};
 };

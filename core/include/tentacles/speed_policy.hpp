@@ -11,8 +11,8 @@
 #include <string>
 
 #include "tentacles/field_table.hpp"
+#include "tentacles/mission.hpp"
 #include "tentacles/reference_path.hpp"
-#include "tentacles/scenario.hpp"
 #include "tentacles/select.hpp"
 #include "tentacles/tracking.hpp"
 
