@@ -16,17 +16,17 @@
 #include <memory>
 #include <random>
 
-#include "tentacles/agent.hpp"
-#include "tentacles/data_root.hpp"
-#include "tentacles/ground.hpp"
-#include "tentacles/lidar.hpp"
-#include "tentacles/planner.hpp"
-#include "tentacles/point_cloud.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/rasterize.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
-#include "tentacles/world.hpp"
+#include "tentacles/agent/agent.hpp"
+#include "tentacles/base/data_root.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/perception/ground.hpp"
+#include "tentacles/perception/point_cloud.hpp"
+#include "tentacles/planner/planner.hpp"
+#include "tentacles/sim/lidar.hpp"
+#include "tentacles/sim/rasterize.hpp"
+#include "tentacles/sim/simulation.hpp"
+#include "tentacles/sim/world.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include "mpi_runs.hpp"
 #include "run_viewer.hpp"
 #include "study_compare.hpp"
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 namespace tentacles::cli {
 

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "tentacles/json_io.hpp"
+#include "tentacles/formats/json_io.hpp"
 
 namespace tentacles::cli {
 

@@ -10,11 +10,11 @@
 #include "commands.hpp"
 #include "scenario_gen.hpp"
 #include "suites.hpp"
-#include "tentacles/data_root.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/scenario_writer.hpp"
+#include "tentacles/base/data_root.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/formats/scenario_writer.hpp"
 
 namespace tentacles::cli {
 

@@ -8,12 +8,12 @@
 #include "run_viewer.hpp"
 #include "study_compare.hpp"
 #include "suites.hpp"
-#include "tentacles/commonroad.hpp"
-#include "tentacles/commonroad_solution.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/run.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_solution.hpp"
+#include "tentacles/formats/run.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::cli {
 

@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "study_compare.hpp"
 #include "study_sweep.hpp"
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 namespace tentacles::cli {
 

@@ -8,8 +8,8 @@
 #include "commands.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::cli {
 

@@ -1,7 +1,7 @@
 #include "command_line.hpp"
 
-#include "tentacles/error.hpp"
-#include "tentacles/provenance.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/provenance.hpp"
 
 namespace tentacles::cli {
 

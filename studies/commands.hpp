@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "tentacles/fan.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/planner/fan.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::cli {
 

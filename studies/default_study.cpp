@@ -25,13 +25,13 @@
 #include "study_sweep.hpp"
 #include "study_tune.hpp"
 #include "suites.hpp"
-#include "tentacles/commonroad_solution.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/data_root.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/run.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/data_root.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/commonroad_solution.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/run.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::studies {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <type_traits>
 
-#include "tentacles/field_table.hpp"
+#include "tentacles/base/field_table.hpp"
 
 namespace tentacles::cli {
 

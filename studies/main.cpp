@@ -5,7 +5,7 @@
 
 #include "command_line.hpp"
 #include "mpi_runs.hpp"
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 int main(int argc, char** argv) {
   using namespace tentacles;

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 #ifdef TENTACLES_HAVE_MPI
 #include <mpi.h>

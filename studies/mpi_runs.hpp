@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tentacles/simulation.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies::mpi {
 

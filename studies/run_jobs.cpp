@@ -8,10 +8,10 @@
 #include <string>
 
 #include "mpi_runs.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/lru_cache.hpp"
-#include "tentacles/run.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/lru_cache.hpp"
+#include "tentacles/formats/run.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::studies {
 

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "tentacles/simulation.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies {
 

@@ -5,15 +5,15 @@
 #include <cstdlib>
 #include <type_traits>
 
-#include "tentacles/commonroad.hpp"
-#include "tentacles/commonroad_solution.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/json_io.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/scenario_writer.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_solution.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/json_io.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/formats/scenario_writer.hpp"
 
 namespace tentacles::studies {
 
@@ -77,7 +77,7 @@ json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
     j["commonroad"] = {{"benchmark_id", cr.benchmark_id},
                        {"planning_problem", cr.planning_problem_id},
                        {"time_step", cr.dt},
-                       {"lanelets", cr.lanelets.size()},
+                       {"lanelets", s.lanelets.size()},
                        {"static_obstacles", cr.static_obstacles},
                        {"dynamic_obstacles", cr.dynamic_obstacles},
                        {"traffic_lights", cr.traffic_lights},

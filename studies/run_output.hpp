@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "tentacles/grid.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/perception/grid.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies {
 

@@ -5,12 +5,12 @@
 #include <string>
 
 #include "run_output.hpp"
-#include "tentacles/collision.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/json_io.hpp"
-#include "tentacles/json_reader.hpp"
-#include "tentacles/provenance.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/json_reader.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/json_io.hpp"
+#include "tentacles/sim/collision.hpp"
 #include "viewer_pages.hpp"  // generated from studies/viewer/ (studies/CMakeLists.txt)
 
 namespace tentacles::studies {

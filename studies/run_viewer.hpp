@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "tentacles/scenario.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/sim/scenario.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies {
 

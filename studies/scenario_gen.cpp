@@ -4,11 +4,11 @@
 #include <cmath>
 #include <random>
 
-#include "tentacles/error.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/scenario_writer.hpp"
-#include "tentacles/track_csv.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/formats/scenario_writer.hpp"
+#include "tentacles/formats/track_csv.hpp"
 
 namespace tentacles::studies {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "tentacles/simulation.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <random>
 
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 namespace tentacles::studies {
 

@@ -17,12 +17,12 @@
 #include "run_output.hpp"
 #include "run_viewer.hpp"
 #include "statistics.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/run.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/run.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::studies {
 

@@ -2,13 +2,13 @@
 
 #include <cstdio>
 
-#include "tentacles/classify.hpp"
-#include "tentacles/fan_tables.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/json_io.hpp"
-#include "tentacles/planner_params.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/reference_path.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/json_io.hpp"
+#include "tentacles/geometry/reference_path.hpp"
+#include "tentacles/planner/classify.hpp"
+#include "tentacles/planner/fan_tables.hpp"
+#include "tentacles/planner/planner_params.hpp"
 
 namespace tentacles::studies {
 

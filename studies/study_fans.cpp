@@ -2,9 +2,9 @@
 
 #include <cstdio>
 
-#include "tentacles/io.hpp"
-#include "tentacles/json_io.hpp"
-#include "tentacles/provenance.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/json_io.hpp"
 
 namespace tentacles::studies {
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "tentacles/fan.hpp"
+#include "tentacles/planner/fan.hpp"
 
 namespace tentacles::studies {
 

@@ -6,11 +6,11 @@
 #include "mpi_runs.hpp"
 #include "run_output.hpp"
 #include "study_tune.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::studies {
 

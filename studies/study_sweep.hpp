@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies {
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tentacles/io.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/tracking.hpp"
+#include "tentacles/agent/tracking.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
 
 namespace tentacles::studies {
 

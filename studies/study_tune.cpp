@@ -14,12 +14,12 @@
 #include "mpi_runs.hpp"
 #include "run_jobs.hpp"
 #include "run_output.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/csv.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/provenance.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/csv.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 namespace tentacles::studies {
 

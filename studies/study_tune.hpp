@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "tentacles/field_table.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/base/field_table.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::studies {
 
@@ -18,8 +18,8 @@ namespace tentacles::studies {
 inline constexpr double kTune200x10TargetSeconds = 30.0;
 
 // The per-scenario objective: a large fixed penalty per collision or failure to complete, plus
-// CommonRoad-style terms (NOTES.md: lateral error, steering angle and rate, acceleration and
-// jerk, time), each weighted here and nowhere else.
+// CommonRoad-style terms (docs/PAPER_NOTES.md: lateral error, steering angle and rate, acceleration
+// and jerk, time), each weighted here and nowhere else.
 struct ObjectiveWeights {
   double failure_penalty{1000.0};  // collision, or not completed within the duration
   double lateral_error{1.0};       // × rms lateral error to the reference [m]

@@ -5,9 +5,9 @@
 
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
-#include "tentacles/data_root.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/io.hpp"
+#include "tentacles/base/data_root.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
 
 namespace tentacles::studies {
 

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """The shape the codebase keeps (issue 14): no C++ function in core/ or studies/ longer than
-100 lines, no core source file longer than 600, and a closed loop that knows no file format.
+100 lines, no core source file longer than 600, a closed loop that knows no file format, and a
+core in layers (issue 33): a file of core/include/tentacles/LAYER/ or core/src/LAYER/ includes
+only its own layer and those below it, so the agent's headers never reach the world.
 
 Usage: code_shape.py SOURCE_DIR. Prints each breach and exits 1 if there is one.
 """
@@ -10,6 +12,29 @@ import sys
 
 MAX_FUNCTION = 100
 MAX_CORE_FILE = 600
+# The core's layers, lowest first (docs/ARCHITECTURE.md).
+LAYERS = ["base", "geometry", "perception", "planner", "agent", "sim", "formats"]
+INCLUDE = re.compile(r'#include "tentacles/([a-z]+)/[a-z_0-9]+\.hpp"')
+
+
+def climbing_includes(root):
+    """Every include of a core file that names a higher layer than the file's own."""
+    out = []
+    for top in ("core/include/tentacles", "core/src"):
+        for f in sorted((root / top).glob("*/*.[ch]pp")):
+            rel = f.relative_to(root)
+            own = f.parent.name
+            if own not in LAYERS:
+                out.append(f"{rel}: in no layer ({own})")
+                continue
+            for n, line in enumerate(f.read_text().splitlines(), 1):
+                m = INCLUDE.search(line)
+                if m and (m.group(1) not in LAYERS or LAYERS.index(m.group(1)) > LAYERS.index(own)):
+                    out.append(f"{rel}:{n}: the {own} layer includes {m.group(1)}/")
+    for f in sorted((root / "core/include/tentacles").glob("*.hpp")) + sorted(
+            (root / "core/src").glob("*.[ch]pp")):
+        out.append(f"{f.relative_to(root)}: in no layer's folder")
+    return out
 
 
 def strip(src):
@@ -54,9 +79,10 @@ def main():
             breaches.append(f"{rel}: {lines} lines (at most {MAX_CORE_FILE})")
         for start, n in long_functions(f):
             breaches.append(f"{rel}:{start}: a function of {n} lines (at most {MAX_FUNCTION})")
-    for f in ("core/include/tentacles/simulation.hpp", "core/src/simulation.cpp"):
-        if re.search(r'#include "tentacles/commonroad', (root / f).read_text()):
+    for f in ("core/include/tentacles/sim/simulation.hpp", "core/src/sim/simulation.cpp"):
+        if re.search(r'#include "tentacles/formats/commonroad', (root / f).read_text()):
             breaches.append(f"{f}: the closed loop includes a CommonRoad header")
+    breaches += climbing_includes(root)
     for b in breaches:
         print(b)
     print(f"code_shape: {len(sources)} files, {len(breaches)} breach(es)")

@@ -2,9 +2,9 @@
 // fixed grid is the planner's own cycle.
 #include <random>
 
-#include "tentacles/agent.hpp"
-#include "tentacles/sensing.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/agent/agent.hpp"
+#include "tentacles/sim/sensing.hpp"
+#include "tentacles/sim/simulation.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <random>
 
-#include "tentacles/classify.hpp"
-#include "tentacles/criteria.hpp"
-#include "tentacles/planner.hpp"
+#include "tentacles/planner/classify.hpp"
+#include "tentacles/planner/criteria.hpp"
+#include "tentacles/planner/planner.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "tentacles/clothoid.hpp"
-#include "tentacles/tolerances.hpp"
+#include "tentacles/base/tolerances.hpp"
+#include "tentacles/geometry/clothoid.hpp"
 
 using namespace tentacles;
 

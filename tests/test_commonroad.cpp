@@ -7,12 +7,12 @@
 #include <pugixml.hpp>
 #include <regex>
 
-#include "tentacles/commonroad.hpp"
-#include "tentacles/commonroad_solution.hpp"
-#include "tentacles/io.hpp"
-#include "tentacles/run.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/sensing.hpp"
+#include "tentacles/base/io.hpp"
+#include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_solution.hpp"
+#include "tentacles/formats/run.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/sensing.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {
@@ -59,7 +59,7 @@ TEST(CommonRoad, EveryFileImportsWithTheFilesCountsAndInitialState) {
     const Scenario s = load_commonroad(f);
     ASSERT_TRUE(s.commonroad);
     const CommonRoadInfo& cr = *s.commonroad;
-    EXPECT_EQ(cr.lanelets.size(), count(text, "<lanelet id="));
+    EXPECT_EQ(s.lanelets.size(), count(text, "<lanelet id="));
     EXPECT_EQ(static_cast<std::size_t>(cr.dynamic_obstacles), count(text, "<dynamicObstacle "));
     EXPECT_EQ(static_cast<std::size_t>(cr.static_obstacles), count(text, "<staticObstacle "));
     EXPECT_EQ(static_cast<std::size_t>(cr.traffic_lights), count(text, "<trafficLight id="));
@@ -299,7 +299,7 @@ std::string lane_change_file() {
 TEST(CommonRoad, FeaturesBeyondTheShippedFilesImportAndRun) {
   const Scenario s = parse_commonroad(lane_change_file(), "lane_change.xml");
   const CommonRoadInfo& cr = *s.commonroad;
-  EXPECT_EQ(cr.lanelets.size(), 4u);
+  EXPECT_EQ(s.lanelets.size(), 4u);
   EXPECT_EQ(cr.planning_problem_id, 7);
   EXPECT_EQ(cr.static_obstacles, 1);
   ASSERT_EQ(s.goal->any_of.size(), 2u);

@@ -5,9 +5,9 @@
 #include <cstring>
 #include <random>
 
-#include "tentacles/criteria.hpp"
-#include "tentacles/nearest_batch.hpp"
-#include "tentacles/planner.hpp"
+#include "tentacles/geometry/nearest_batch.hpp"
+#include "tentacles/planner/criteria.hpp"
+#include "tentacles/planner/planner.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

@@ -2,7 +2,7 @@
 // grids from empty to dense clutter, at bin-centre states; table geometry and mirroring.
 #include <cmath>
 
-#include "tentacles/planner.hpp"
+#include "tentacles/planner/planner.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "tentacles/error.hpp"
-#include "tentacles/fan.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/planner/fan.hpp"
 
 using namespace tentacles;
 

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <random>
 
-#include "tentacles/geometry.hpp"
+#include "tentacles/geometry/geometry.hpp"
 
 namespace tentacles {
 namespace {

@@ -2,8 +2,8 @@
 #include <fstream>
 #include <random>
 
-#include "tentacles/grid.hpp"
-#include "tentacles/ros_map.hpp"
+#include "tentacles/perception/grid.hpp"
+#include "tentacles/perception/ros_map.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

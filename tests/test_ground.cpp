@@ -9,10 +9,10 @@
 #include <numbers>
 #include <random>
 
-#include "tentacles/azimuth.hpp"
-#include "tentacles/ground.hpp"
-#include "tentacles/planner.hpp"
-#include "tentacles/point_cloud.hpp"
+#include "tentacles/perception/azimuth.hpp"
+#include "tentacles/perception/ground.hpp"
+#include "tentacles/perception/point_cloud.hpp"
+#include "tentacles/planner/planner.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "tentacles/lane_prediction.hpp"
-#include "tentacles/sensing.hpp"
+#include "tentacles/agent/lane_prediction.hpp"
+#include "tentacles/sim/sensing.hpp"
 
 namespace tentacles {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "tentacles/error.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/simulation.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {

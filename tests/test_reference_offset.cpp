@@ -1,9 +1,9 @@
 // The reference moved around what blocks it (reference_offset.hpp).
 #include <gtest/gtest.h>
 
-#include "tentacles/rasterize.hpp"
-#include "tentacles/reference_offset.hpp"
-#include "tentacles/sensing.hpp"
+#include "tentacles/agent/reference_offset.hpp"
+#include "tentacles/sim/rasterize.hpp"
+#include "tentacles/sim/sensing.hpp"
 
 using namespace tentacles;
 

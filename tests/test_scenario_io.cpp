@@ -7,11 +7,11 @@
 
 #include "mpi_runs.hpp"
 #include "run_output.hpp"
-#include "tentacles/config_json.hpp"
-#include "tentacles/json_reader.hpp"
-#include "tentacles/point_cloud.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/scenario_writer.hpp"
+#include "tentacles/base/json_reader.hpp"
+#include "tentacles/formats/config_json.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/formats/scenario_writer.hpp"
+#include "tentacles/perception/point_cloud.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {

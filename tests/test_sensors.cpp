@@ -3,13 +3,13 @@
 #include <numbers>
 #include <random>
 
-#include "tentacles/classify.hpp"
-#include "tentacles/lidar.hpp"
-#include "tentacles/planner.hpp"
-#include "tentacles/point_cloud.hpp"
-#include "tentacles/rasterize.hpp"
-#include "tentacles/sensing.hpp"
-#include "tentacles/world.hpp"
+#include "tentacles/perception/point_cloud.hpp"
+#include "tentacles/planner/classify.hpp"
+#include "tentacles/planner/planner.hpp"
+#include "tentacles/sim/lidar.hpp"
+#include "tentacles/sim/rasterize.hpp"
+#include "tentacles/sim/sensing.hpp"
+#include "tentacles/sim/world.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

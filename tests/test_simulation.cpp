@@ -5,11 +5,11 @@
 #include <fstream>
 #include <random>
 
-#include "tentacles/collision.hpp"
-#include "tentacles/drivable_area.hpp"
-#include "tentacles/rasterize.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/collision.hpp"
+#include "tentacles/sim/drivable_area.hpp"
+#include "tentacles/sim/rasterize.hpp"
+#include "tentacles/sim/simulation.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
-#include "tentacles/speed_policy.hpp"
+#include "tentacles/agent/speed_policy.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/simulation.hpp"
 #include "test_support.hpp"
 
 namespace tentacles {

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "statistics.hpp"
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 namespace tentacles::studies {
 namespace {

@@ -8,9 +8,9 @@
 #include "study_compare.hpp"
 #include "study_tune.hpp"
 #include "suites.hpp"
-#include "tentacles/error.hpp"
-#include "tentacles/fan.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/planner/fan.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;

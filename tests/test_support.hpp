@@ -9,10 +9,10 @@
 #include <random>
 #include <string>
 
-#include "tentacles/error.hpp"
-#include "tentacles/grid.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/simulation.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/perception/grid.hpp"
+#include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::testing {
 

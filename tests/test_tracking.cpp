@@ -4,9 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "tentacles/clothoid.hpp"
-#include "tentacles/reference_tracker.hpp"
-#include "tentacles/tracking.hpp"
+#include "tentacles/agent/reference_tracker.hpp"
+#include "tentacles/agent/tracking.hpp"
+#include "tentacles/geometry/clothoid.hpp"
 
 namespace tentacles {
 namespace {

@@ -1,7 +1,7 @@
 // The CommonRoad 2020a importer.
 #include "fuzz_support.hpp"
-#include "tentacles/commonroad.hpp"
-#include "tentacles/rasterize.hpp"
+#include "tentacles/formats/commonroad.hpp"
+#include "tentacles/sim/rasterize.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tentacles;

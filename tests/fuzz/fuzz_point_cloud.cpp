@@ -1,7 +1,7 @@
 // The KITTI and nuScenes point-cloud readers and the grid they build. The first byte picks the
 // format.
 #include "fuzz_support.hpp"
-#include "tentacles/point_cloud.hpp"
+#include "tentacles/perception/point_cloud.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tentacles;

@@ -1,7 +1,7 @@
 // The ROS map_server reader: the YAML (with a valid image beside it) and the PGM/PNG images.
 // The first byte picks what the rest of the input is: 0 a YAML file, 1 a PGM, 2 a PNG.
 #include "fuzz_support.hpp"
-#include "tentacles/ros_map.hpp"
+#include "tentacles/perception/ros_map.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tentacles;

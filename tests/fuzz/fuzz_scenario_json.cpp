@@ -1,6 +1,6 @@
 // The scenario JSON loader (strict keys, duplicate keys, JSON pointers in errors).
 #include "fuzz_support.hpp"
-#include "tentacles/scenario_reader.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tentacles;

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <string>
 
-#include "tentacles/error.hpp"
+#include "tentacles/base/error.hpp"
 
 namespace tentacles::fuzz {
 

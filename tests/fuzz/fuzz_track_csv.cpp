@@ -1,7 +1,7 @@
 // The TUMFTM race-track CSV reader.
 #include "fuzz_support.hpp"
-#include "tentacles/scenario_reader.hpp"
-#include "tentacles/track_csv.hpp"
+#include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/formats/track_csv.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace tentacles;

@@ -1,0 +1,138 @@
+#include "tentacles/agent/vehicle.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tentacles/base/error.hpp"
+
+namespace tentacles {
+
+const FieldTable<VehicleParams>& vehicle_fields() {
+  using P = VehicleParams;
+  using R = Rule;
+  static const FieldTable<P> t{
+      "vehicle",
+      {field("mass", &P::mass, "kg", "", R::positive()),
+       field("yaw_inertia", &P::yaw_inertia, "kg m^2", "Iz", R::positive()),
+       field("cornering_front", &P::cornering_front, "N/rad", "Cf, front axle", R::positive()),
+       field("cornering_rear", &P::cornering_rear, "N/rad", "Cr, rear axle", R::positive()),
+       field("lf", &P::lf, "m", "CoG to front axle", R::positive()),
+       field("lr", &P::lr, "m", "CoG to rear axle", R::positive()),
+       field("width", &P::width, "m", "", R::positive()),
+       field("length", &P::length, "m", "", R::positive()),
+       field("steer_max", &P::steer_max, "rad", "road-wheel angle limit", R::positive()),
+       field("steer_rate_max", &P::steer_rate_max, "rad/s", "", R::positive()),
+       field("steer_time_constant", &P::steer_time_constant, "s", "steering lag", R::positive()),
+       field("accel_max", &P::accel_max, "m/s^2", "", R::positive()),
+       field("decel_max", &P::decel_max, "m/s^2", "", R::positive()),
+       field("speed_gain", &P::speed_gain, "1/s", "speed tracking gain", R::positive()),
+       field("kinematic_below", &P::kinematic_below, "m/s", "kinematic model below this speed",
+             R::non_negative()),
+       field("kinematic_only", &P::kinematic_only, "", "the kinematic model at every speed"),
+       field("step", &P::step, "s", "RK4 step, <= 0.02 s", R::positive())}};
+  return t;
+}
+
+void validate(const VehicleParams& p) {
+  check_fields(vehicle_fields(), p);
+  if (p.step > 0.02) fail_value("vehicle step", p.step, "must be <= 0.02 s");
+}
+
+double VehicleState::beta() const {
+  return std::atan2(vy, std::max(std::abs(vx), 1e-3));
+}
+
+namespace {
+
+// Dynamic single track, linear tyres: αf = δ − (vy + lf r)/vx, αr = −(vy − lr r)/vx. The lateral
+// speed's and yaw rate's derivatives (and ay) need no trigonometry: only the planar ones do.
+struct Lateral {
+  double vy, r, ay;
+};
+Lateral lateral(double vy, double r, double steer, double vx, const VehicleParams& p) {
+  const double af = steer - (vy + p.lf * r) / vx;
+  const double ar = -(vy - p.lr * r) / vx;
+  const double fyf = p.cornering_front * af, fyr = p.cornering_rear * ar;
+  const double ay = (fyf + fyr) / p.mass;
+  return {ay - vx * r, (p.lf * fyf - p.lr * fyr) / p.yaw_inertia, ay};
+}
+
+struct Heading {
+  double c, s;  // cos ψ, sin ψ
+};
+Heading heading(double psi) {
+  return {std::cos(psi), std::sin(psi)};
+}
+
+}  // namespace
+
+VehicleState step_vehicle(const VehicleState& s0, const VehicleParams& p, double steer_cmd,
+                          double speed_target, double decel) {
+  const double h = p.step;
+  VehicleState s = s0;
+  // Steering actuator: first-order lag toward the clamped command, rate-limited.
+  const double cmd = std::clamp(steer_cmd, -p.steer_max, p.steer_max);
+  const double rate =
+      std::clamp((cmd - s.steer) / p.steer_time_constant, -p.steer_rate_max, p.steer_rate_max);
+  s.steer = std::clamp(s.steer + rate * h, -p.steer_max, p.steer_max);
+  // Speed: proportional tracking within the limits; a braking command overrides it.
+  double a = decel > 0.0 ? -decel : p.speed_gain * (speed_target - s.vx);
+  a = std::clamp(a, -p.decel_max, p.accel_max);
+  if (s.vx + a * h < 0.0) a = -s.vx / h;  // stop, do not reverse
+  s.accel = a;
+
+  if (p.kinematic_only || s.vx < p.kinematic_below) {
+    // Kinematic bicycle: β = atan(lr tan δ / ℓ), ψ̇ = v cos β tan δ / ℓ (no tyre slip).
+    const double v = s.vx + 0.5 * a * h;
+    const double beta = std::atan(p.lr * std::tan(s.steer) / p.wheelbase());
+    const double r = v * std::cos(beta) * std::tan(s.steer) / p.wheelbase();
+    s.x += h * v * std::cos(s.psi + beta);
+    s.y += h * v * std::sin(s.psi + beta);
+    s.psi += h * r;
+    s.vx += a * h;
+    s.vy = s.vx * std::tan(beta);
+    s.lateral_accel = v * r;
+    s.yaw_rate = s.vx * std::cos(beta) * std::tan(s.steer) / p.wheelbase();
+    return s;
+  }
+  // RK4 on the lateral and planar states, the longitudinal speed held over the step. Each
+  // stage's heading is known one stage ahead of its lateral state (ψ̇ is the yaw rate), so its
+  // cosine and sine are taken while the lateral chain runs; the values are those of four plain
+  // stages.
+  const double vx = s.vx, hh = 0.5 * h;
+  const Heading q1 = heading(s.psi);
+  const Heading q2 = heading(s.psi + hh * s.yaw_rate);
+  const Lateral l1 = lateral(s.vy, s.yaw_rate, s.steer, vx, p);
+  const double vy2 = s.vy + hh * l1.vy, r2 = s.yaw_rate + hh * l1.r;
+  const Heading q3 = heading(s.psi + hh * r2);
+  const Lateral l2 = lateral(vy2, r2, s.steer, vx, p);
+  const double vy3 = s.vy + hh * l2.vy, r3 = s.yaw_rate + hh * l2.r;
+  const Heading q4 = heading(s.psi + h * r3);
+  const Lateral l3 = lateral(vy3, r3, s.steer, vx, p);
+  const double vy4 = s.vy + h * l3.vy, r4 = s.yaw_rate + h * l3.r;
+  const Lateral l4 = lateral(vy4, r4, s.steer, vx, p);
+  auto dx = [&](const Heading& q, double vy) { return vx * q.c - vy * q.s; };
+  auto dy = [&](const Heading& q, double vy) { return vx * q.s + vy * q.c; };
+  const double sx = dx(q1, s.vy) + 2 * dx(q2, vy2) + 2 * dx(q3, vy3) + dx(q4, vy4);
+  const double sy = dy(q1, s.vy) + 2 * dy(q2, vy2) + 2 * dy(q3, vy3) + dy(q4, vy4);
+  const double w = h / 6.0;
+  VehicleState o = s;
+  o.x += w * sx;
+  o.y += w * sy;
+  o.psi += w * (s.yaw_rate + 2 * r2 + 2 * r3 + r4);
+  o.vy += w * (l1.vy + 2 * l2.vy + 2 * l3.vy + l4.vy);
+  o.yaw_rate += w * (l1.r + 2 * l2.r + 2 * l3.r + l4.r);
+  o.vx = s.vx + a * h;
+  o.lateral_accel = l1.ay;
+  return o;
+}
+
+double steady_state_yaw_gain(const VehicleParams& p, double v) {
+  const double l = p.wheelbase();
+  const double ku =
+      p.mass / l *
+      (p.lr / p.cornering_front - p.lf / p.cornering_rear);  // understeer gradient [rad/(m/s²)]
+  return v / (l + ku * v * v);
+}
+
+}  // namespace tentacles

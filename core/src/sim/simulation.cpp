@@ -1,0 +1,282 @@
+#include "tentacles/sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "tentacles/agent/reference_tracker.hpp"
+#include "tentacles/base/error.hpp"
+#include "tentacles/sim/collision.hpp"
+#include "tentacles/sim/drivable_area.hpp"
+
+namespace tentacles {
+
+const FieldTable<SimConfig>& simulation_fields() {
+  using P = SimConfig;
+  using R = Rule;
+  static const FieldTable<P> t{"simulation",
+                               {field<P, double>("plan_period", &P::plan_period, "s",
+                                                 "between planning cycles", R::positive()),
+                                field("snapshot_every", &P::snapshot_every, "",
+                                      "keep every n-th fan for the plots", R::range(0, 1e9)),
+                                field<P, bool>("rasterize_full", &P::rasterize_full, "",
+                                               "fill the whole ego grid each cycle")}};
+  return t;
+}
+
+void validate(const SimConfig& c) {
+  validate(static_cast<const AgentParams&>(c));
+  validate(c.sensor);
+  check_fields(simulation_fields(), c);
+}
+
+std::shared_ptr<FanTables> make_tables(const SimConfig& c) {
+  if (c.engine.engine == Engine::reference) return nullptr;
+  return std::make_shared<FanTables>(c.family, c.fan, c.planner.sample_step, ego_grid(c.sensor),
+                                     c.engine.bins);
+}
+
+std::string tables_key(const SimConfig& c) {
+  return FanTables::key(c.family, c.fan, c.planner.sample_step, ego_grid(c.sensor), c.engine.bins);
+}
+
+namespace {
+
+// The loop's periods: vehicle step and control step (the agent plans every plan period).
+struct Clock {
+  int steps_per_control;
+  double dt;             // [s] one control step
+  std::size_t controls;  // control steps in the run
+};
+
+Clock make_clock(const Scenario& sc, const SimConfig& cfg) {
+  Clock k{};
+  k.steps_per_control =
+      std::max(1, static_cast<int>(std::lround(cfg.controller.period / cfg.vehicle.step)));
+  k.dt = k.steps_per_control * cfg.vehicle.step;
+  // With a goal window the last control step is at the scenario's end, inclusive.
+  k.controls = static_cast<std::size_t>(std::ceil(sc.duration / k.dt - 1e-9)) + (sc.goal ? 1 : 0);
+  return k;
+}
+
+// The blocked cells of a box as run lengths, row by row, free first (CycleRecord).
+std::vector<int> blocked_runs(const BitGrid& bits, const CellBox& box) {
+  std::vector<int> runs;
+  bool blocked = false;
+  int run = 0;
+  for (int iy = box.iy0; iy <= box.iy1; ++iy)
+    for (int ix = box.ix0; ix <= box.ix1; ++ix) {
+      if (bits.blocked(ix, iy) != blocked) {
+        runs.push_back(run);
+        blocked = !blocked;
+        run = 0;
+      }
+      ++run;
+    }
+  runs.push_back(run);
+  return runs;
+}
+
+CycleRecord cycle_record(double t, const VehicleState& st, const Agent& agent, const CellBox& box,
+                         const World& world) {
+  CycleRecord r;
+  r.t = t;
+  r.pose = {st.x, st.y, st.psi};
+  r.v = st.vx;
+  r.steer = st.steer;
+  r.decision = agent.record().decision;
+  r.fan = agent.record().fan;
+  r.box = box;
+  if (!box.empty()) r.blocked_runs = blocked_runs(agent.grid(), box);
+  r.obstacles = world.at(t).obstacles;
+  return r;
+}
+
+PlannedSnapshot snapshot(double t, const Pose2& pose, const Decision& d, const Fan& fan) {
+  PlannedSnapshot snap{t, pose, d.selected, d.fallback, {}};
+  for (const Tentacle& tt : fan.tentacles) {
+    std::vector<Vec2> pts;
+    const SampledPath sp = sample(tt.path, 2.0);
+    for (std::size_t k = 0; k < sp.size(); ++k) pts.push_back(pose.to_world({sp.x[k], sp.y[k]}));
+    snap.tentacles.push_back(std::move(pts));
+  }
+  return snap;
+}
+
+// The simulator's sensor as the agent's grid source: the sensing begun at each planning step.
+class SensedGrid : public GridSource {
+ public:
+  SensedGrid(Sensor& sensor, const World& world, bool skip_moving)
+      : sensor_(sensor), world_(world), skip_moving_(skip_moving) {}
+  void begin(double t, const Pose2& pose, std::uint64_t seed) {
+    sensor_.begin(world_, t, pose, seed, skip_moving_);
+  }
+  const GridSpec& spec() const override { return sensor_.spec(); }
+  OccupancyGrid& sense(const CellBox& region) override { return sensor_.sense(region); }
+  const CellBox& filled() const override { return sensor_.filled(); }
+
+ private:
+  Sensor& sensor_;
+  const World& world_;
+  bool skip_moving_;
+};
+
+// What the car is told of the scenario: its route, speeds and goal.
+Mission mission_of(const Scenario& sc) {
+  Mission m;
+  m.reference = sc.reference;
+  m.closed = sc.reference_closed;
+  m.target_speed = sc.target_speed;
+  m.speed_limit = sc.speed_limit;
+  m.speed_zones = sc.speed_zones;
+  // Where the first goal state's first area lies along the reference (NAN: none), for the
+  // adaptive policy's schedule. The goal's other states and areas are met as well, but the
+  // schedule aims at one.
+  if (sc.goal && !sc.goal->any_of.empty() && !sc.goal->any_of.front().areas.empty()) {
+    const GoalState& g = sc.goal->any_of.front();
+    m.goal_s = Polyline(sc.reference.points).project(centroid(g.areas.front())).s;
+    m.goal_t_start = g.t_start;
+    m.goal_t_end = g.t_end;
+  }
+  m.lanelets = sc.lanelets;
+  return m;
+}
+
+// Stage 5: progress along the reference and whether the run is over (sets completed, goal).
+struct Progress {
+  const Scenario& sc;
+  double lap;  // [m] the distance that completes a closed reference
+  double total{0.0}, last_s;
+
+  void advance(double s, double reference_length) {
+    double ds = s - last_s;
+    if (sc.reference_closed) {
+      if (ds < -0.5 * reference_length) ds += reference_length;
+      if (ds > 0.5 * reference_length) ds -= reference_length;
+    }
+    total += ds;
+    last_s = s;
+  }
+  bool over(double t, const VehicleState& st, RunMetrics& m) const {
+    if (m.collision) return true;
+    if (sc.goal) {
+      // A goal region decides: done when reached, failed once its window has passed.
+      if (sc.goal->reached(t, st)) {
+        m.goal_reached = m.completed = true;
+        m.goal_time = t;
+        return true;
+      }
+      return t > sc.goal->t_end() + 1e-9;
+    }
+    const bool done = sc.reference_closed
+                          ? total >= lap
+                          : (Vec2(st.x, st.y) - sc.reference.points.back()).norm() <= 5.0;
+    if (done) m.completed = true;
+    return done;
+  }
+};
+
+void record(const CollisionEvent& e, RunMetrics& m) {
+  m.collision = true;
+  m.collision_with = e.with;
+  m.collision_time = e.time;
+  m.collision_speed = e.speed;
+  m.collision_side = e.side;
+  m.collision_moving = e.moving;
+}
+
+}  // namespace
+
+RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<FanTables> tables) {
+  validate(cfg);
+  validate(sc.world);
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunResult out;
+  RunMetrics& m = out.metrics;
+  m.lateral_security_distance.assign(sc.world.obstacles.size(), NAN);
+  m.has_goal = sc.goal.has_value();
+  Sensor sensor(sc.world, cfg.sensor, sc.source);
+  SensedGrid source(sensor, sc.world, gates_moving(cfg.prediction, cfg.sensor));
+  Agent agent(cfg, mission_of(sc), sensor.spec(), std::move(tables));
+  ReferenceTracker ref(sc.reference, sc.reference_closed);
+  const DrivableArea area(sc.world, sc.source);
+  const Clock clock = make_clock(sc, cfg);
+  out.rows.reserve(clock.controls);  // one a control step: no regrowth copies
+  VehicleState st = sc.ego;
+  Progress progress{sc, sc.goal_distance > 0 ? sc.goal_distance : ref.length(), 0.0,
+                    ref.project({st.x, st.y}).s};
+  MetricsAccumulator acc(st, clock.dt);
+  StageTimer timer(cfg.time_stages);
+  agent.time_stages(&timer, &m.stages);
+  const bool lidar = cfg.sensor.mode == "lidar";
+  const bool oracle = cfg.prediction.enabled && cfg.prediction.model == "recorded";
+  Observation obs;
+  obs.grid = &source;
+  for (std::size_t c = 0; c < clock.controls; ++c) {
+    const double t = static_cast<double>(c) * clock.dt;
+    const Pose2 pose{st.x, st.y, st.psi};
+    // Where the car is along the reference, for progress.
+    const Polyline::Projection near = ref.project({st.x, st.y});
+    // 1. sense: the observation; the grid is filled where the agent asks for it.
+    obs.t = t;
+    obs.ego = st;
+    const bool planned_now = agent.plans_next();
+    if (planned_now) {
+      source.begin(t, pose, cfg.seed + c);
+      obs.objects = observe_objects(sc.world, t, lidar ? &sensor.seen() : nullptr);
+      if (oracle) obs.oracle_future = recorded_future(sc.world, t, cfg.prediction);
+    }
+    timer.lap(m.stages.measure);
+    // 2, 3. plan and track: the agent
+    const Command cmd = agent.step(obs);
+    const AgentRecord& rec = agent.record();
+    for (const double us : rec.latencies_us) acc.add_latency(us);
+    if (planned_now) {
+      m.fallback_cycles += rec.decision.fallback;
+      m.search_cycles += rec.searched;
+      ++m.plan_cycles;
+      if (cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
+        out.snapshots.push_back(snapshot(t, pose, rec.decision, agent.fan()));
+      if (cfg.record_cycles)
+        out.cycles.push_back(cycle_record(t, st, agent, sensor.filled(), sc.world));
+    }
+    timer.lap(m.stages.measure);
+    // 4. check
+    const std::vector<Vec2> fp = footprint(cfg.vehicle, pose);
+    const std::vector<ObstacleGap> gaps = obstacle_gaps(sc.world, fp, pose, t);
+    record_gaps(gaps, cfg.vehicle, m);
+    if (const auto hit = first_collision(gaps, area, sc.world, fp, st, t, cfg.vehicle))
+      record(*hit, m);
+    timer.lap(m.stages.check);
+    // 5. measure
+    progress.advance(near.s, ref.length());
+    acc.add({&st, near.distance}, m);
+    out.rows.push_back({t, st.x, st.y, st.psi, st.vx, st.yaw_rate, st.beta(), st.steer,
+                        rec.tracking_error, rec.decision.selected, rec.decision.fallback, cmd.v_cmd,
+                        cmd.speed_reason});
+    if (cfg.record_cycles && planned_now) {
+      CycleRecord& r = out.cycles.back();
+      r.v_cmd = cmd.v_cmd;
+      r.reason = cmd.speed_reason;
+      r.steer_cmd = cmd.steer;
+      r.yaw_rate = st.yaw_rate;
+      r.lateral_error = near.offset;
+      r.tracking_error = rec.tracking_error;
+    }
+    m.time = t;
+    if (progress.over(t, st, m)) break;
+    timer.lap(m.stages.measure);
+    // 6. step
+    const double x0 = st.x, y0 = st.y;
+    for (int k = 0; k < clock.steps_per_control; ++k)
+      st = step_vehicle(st, cfg.vehicle, cmd.steer, cmd.speed, cmd.brake);
+    m.distance += std::hypot(st.x - x0, st.y - y0);
+    m.time = t + clock.dt;
+    timer.lap(m.stages.step);
+  }
+  acc.finish(m);
+  m.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+}  // namespace tentacles
