@@ -19,6 +19,7 @@
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/data_root.hpp"
 #include "tentacles/base/provenance.hpp"
+#include "tentacles/base/simd.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
 #include "tentacles/perception/ground.hpp"
 #include "tentacles/perception/point_cloud.hpp"
@@ -469,7 +470,7 @@ const bool registered = [] {
   benchmark::AddCustomContext("compiler", b.compiler);
   benchmark::AddCustomContext("flags", b.flags);
   benchmark::AddCustomContext("cpu_model", b.cpu);
-  benchmark::AddCustomContext("simd_kernel", simd_kernel_name());
+  benchmark::AddCustomContext("simd_level", to_string(simd_level()));
 
   for (const double v : {3.0, 15.0}) {
     const std::string sv = std::to_string(static_cast<int>(v));

@@ -53,6 +53,7 @@ add_library(tentacles_core
   src/base/io.cpp
   src/formats/json_io.cpp
   src/base/provenance.cpp
+  src/base/simd.cpp
   src/base/data_root.cpp
 )
 add_library(tentacles::core ALIAS tentacles_core)

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <type_traits>
 
+#include "tentacles/base/data_root.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/io.hpp"
 #include "tentacles/base/provenance.hpp"
@@ -71,7 +72,7 @@ json metrics_json(const RunMetrics& m) {
 json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
   json j = metrics_json(r.metrics);
   j["scenario"] = s.name;
-  j["scenario_file"] = s.source;
+  j["scenario_file"] = recorded_path(s.source);
   if (s.commonroad) {
     const CommonRoadInfo& cr = *s.commonroad;
     j["commonroad"] = {{"benchmark_id", cr.benchmark_id},

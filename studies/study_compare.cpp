@@ -17,6 +17,7 @@
 #include "run_output.hpp"
 #include "run_viewer.hpp"
 #include "statistics.hpp"
+#include "tentacles/base/data_root.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/io.hpp"
 #include "tentacles/base/provenance.hpp"
@@ -113,7 +114,7 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
       scenarios.push_back(load_scenario(f, c, data_root));
     } catch (const InputError& e) {
       if (!errors) throw;
-      errors->push_back(e.what());
+      errors->push_back(recorded_path(e.what()));
       continue;
     }
     configs.push_back(c);
@@ -431,7 +432,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     const RunMetrics& m = r.metrics;
     json j = metrics_json(m);
     j["scenario"] = r.scenario;
-    j["file"] = r.file;
+    j["file"] = recorded_path(r.file);
     j["family"] = r.family.label();
     j.erase("real_time_factor");  // wall_seconds stays: a timing field, like the latencies
     table.push_back(j);

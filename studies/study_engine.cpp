@@ -4,6 +4,7 @@
 
 #include "tentacles/base/io.hpp"
 #include "tentacles/base/provenance.hpp"
+#include "tentacles/base/simd.hpp"
 #include "tentacles/formats/json_io.hpp"
 #include "tentacles/geometry/reference_path.hpp"
 #include "tentacles/planner/classify.hpp"
@@ -77,7 +78,7 @@ std::string run_engine_study(const std::filesystem::path& dir, const FanParams& 
                           {"bytes_unions", mem.unions},
                           {"bytes_fans", mem.fans},
                           {"build_seconds", build_s},
-                          {"simd_kernel", simd_kernel_name()}}},
+                          {"simd_level", to_string(simd_level())}}},
                         {"off_bin_policy_default", "exact"},
                         {"nearest_bin_errors", errors},
                         {"nearest_bin_worst", worst}};

@@ -17,6 +17,7 @@ add_executable(tentacles_tests
   test_speed_policy.cpp
   test_reference_offset.cpp
   test_agent.cpp
+  test_simd.cpp
   test_prediction.cpp
   test_lane_prediction.cpp
   test_statistics.cpp

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <random>
 
+#include "tentacles/base/simd.hpp"
 #include "tentacles/geometry/nearest_batch.hpp"
 #include "tentacles/planner/criteria.hpp"
 #include "tentacles/planner/planner.hpp"
@@ -35,13 +36,11 @@ std::vector<Vec2> random_line(std::mt19937_64& rng, int points) {
 class NearestKernels : public ::testing::TestWithParam<const char*> {
  protected:
   void SetUp() override {
-    try {
-      force_nearest_kernel(GetParam());
-    } catch (const InputError&) {
-      GTEST_SKIP() << GetParam() << " is not available on this CPU";
-    }
+    const SimdLevel level = parse_simd_level(GetParam());
+    if (level > simd_supported()) GTEST_SKIP() << GetParam() << " is not available on this CPU";
+    force_simd_level(level);
   }
-  void TearDown() override { force_nearest_kernel("auto"); }
+  void TearDown() override { reset_simd_level(); }
 };
 
 TEST_P(NearestKernels, EqualTheScalarSearchOnSeededLines) {
@@ -107,7 +106,8 @@ TEST_P(NearestKernels, ALineOfOnlyRepeatedPointsHasNoSegment) {
   EXPECT_TRUE(std::isinf(h.distance2));
 }
 
-INSTANTIATE_TEST_SUITE_P(Kernels, NearestKernels, ::testing::Values("avx512", "portable"),
+INSTANTIATE_TEST_SUITE_P(Kernels, NearestKernels,
+                         ::testing::Values("portable", "avx2", "avx512", "vbmi"),
                          [](const ::testing::TestParamInfo<const char*>& i) {
                            return std::string(i.param);
                          });

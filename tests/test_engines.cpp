@@ -2,6 +2,7 @@
 // grids from empty to dense clutter, at bin-centre states; table geometry and mirroring.
 #include <cmath>
 
+#include "tentacles/base/simd.hpp"
 #include "tentacles/planner/planner.hpp"
 #include "test_support.hpp"
 
@@ -212,12 +213,9 @@ TEST(Agreement, FullSizeGridAtSpeed) {
 TEST(Kernels, EveryAvailableSimdKernelAgrees) {
   const GridSpec spec = GridSpec::ego_centred(200, 200, 0.25);
   EngineSet e = make_engines(Family::clothoid, spec);
-  for (const char* kernel : {"portable", "avx2", "avx512"}) {
-    try {
-      force_simd_kernel(kernel);
-    } catch (const InputError&) {
-      continue;  // not on this CPU
-    }
+  for (const SimdLevel level : simd_levels()) {
+    force_simd_level(level);
+    const std::string kernel = to_string(level);
     for (int n = 0; n < 300; ++n) {
       std::mt19937_64 rng(31 + n);
       const OccupancyGrid g =
@@ -227,10 +225,10 @@ TEST(Kernels, EveryAvailableSimdKernelAgrees) {
                    steer = e.tables->steer_at(static_cast<int>(rng() % 51) - 25);
       SCOPED_TRACE(kernel);
       expect_same(e.reference.plan(bits, v, steer, ReferencePath::x_axis()),
-                  e.fast1.plan(bits, v, steer, ReferencePath::x_axis()), kernel, 0.25);
+                  e.fast1.plan(bits, v, steer, ReferencePath::x_axis()), kernel.c_str(), 0.25);
     }
   }
-  force_simd_kernel("auto");
+  reset_simd_level();
 }
 
 }  // namespace

@@ -336,6 +336,35 @@ def throughput_section(runs, results, mhz, w):
           f"{b['target_seconds']} s: {'met' if b['wall_seconds'] <= b['target_seconds'] else 'not met'}.\n")
 
 
+AGENT_STAGES = ["sense", "pack", "plan", "policy", "track"]
+
+
+def agent_cycle_section(runs, w):
+    """The whole agent's cycle (AgentCycle) beside the planner's (PlanCycle), scene by scene."""
+    rows = [(g, scene, v) for g in CYCLE_GRIDS for scene in CYCLE_SCENES for v in CYCLE_SPEEDS
+            if bench_value(runs, f"AgentCycle/fast/{scene}/v{v}/t1{g}")]
+    if not rows:
+        return
+    w("### The agent's cycle
+")
+    w("`AgentCycle/fast/<scene>/v<speed>/t1`: one `Agent::step` that plans, as the closed loop runs it (the grid "
+      "handed over and packed where the planner reads, the reference window and its offset, the planner, the speed "
+      "policy and its search where nothing is navigable, the tracking command), beside `PlanCycle`, the planner "
+      "alone, on the same scenes; the agent's stages are means per cycle.
+")
+    w("| grid | scene | v [m/s] | AgentCycle p50 / p99 [µs] | PlanCycle p50 / p99 [µs] | searched | " +
+      " | ".join(f"{s} [µs]" for s in AGENT_STAGES) + " |")
+    w("|---|---|---:|---:|---:|---:|" + "---:|" * len(AGENT_STAGES))
+    for g, scene, v in rows:
+        a, c = f"AgentCycle/fast/{scene}/v{v}/t1{g}", cycle_case("fast", scene, v, g)
+        plan = bench_value(runs, c)
+        plan_text = f"{plan:.2f} / {bench_value(runs, c, 'p99_us'):.2f}" if plan else "–"
+        stages = " | ".join(f"{bench_value(runs, a, s + '_us') or 0:.2f}" for s in AGENT_STAGES)
+        w(f"| {'400' if g else '800'} | {scene} | {v} | {bench_value(runs, a):.2f} / {bench_value(runs, a, 'p99_us'):.2f} "
+          f"| {plan_text} | {'yes' if bench_value(runs, a, 'searched') else 'no'} | {stages} |")
+    w("")
+
+
 def ratio_floor(runs, mhz, w):
     """Where a ratio target fails: the fast cycle both ratios need, what is left of it for the
     classification once the stages every engine shares (critics, selection, timed alone) are paid,
@@ -547,7 +576,7 @@ def main(results):
         w(line)
     w("")
     w(f"- git: `{ctx.get('git_sha')}`, build type {ctx.get('build_type')}, compiler {ctx.get('compiler')}, flags `{ctx.get('flags').strip()}`")
-    w(f"- CPU: {ctx.get('cpu_model')}, {ctx.get('num_cpus')} cores at {ctx.get('mhz_per_cpu')} MHz; SIMD kernel {ctx.get('simd_kernel')}")
+    w(f"- CPU: {ctx.get('cpu_model')}, {ctx.get('num_cpus')} cores at {ctx.get('mhz_per_cpu')} MHz; SIMD level {ctx.get('simd_level')}")
     w(f"- fan: 41 clothoid tentacles, grid 800 × 800 of 0.25 m unless marked g400; benchmark min time per case: short run")
     w("- Google Benchmark prints that its library was built as DEBUG: that is Debian's libbenchmark package itself;")
     w("  the project's code is built Release, and every case times its own calls with steady_clock.")
@@ -599,6 +628,7 @@ def main(results):
     w(f"| tables build ≤ 5 s | {t['build_seconds']:.2f} s on 2 threads | {'met' if t['build_seconds'] <= 5 else 'not met'} |")
     w("")
     throughput_section(runs, results, float(ctx.get("mhz_per_cpu", 2000)), w)
+    agent_cycle_section(runs, w)
     perception_section(runs, results, w)
     viewer_section(results, w)
     python_section(results, w)

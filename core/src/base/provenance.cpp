@@ -5,6 +5,8 @@
 #include <fstream>
 #include <memory>
 
+#include "tentacles/base/simd.hpp"
+
 namespace tentacles {
 namespace {
 
@@ -56,8 +58,9 @@ nlohmann::json provenance(int threads, std::uint64_t seed, const nlohmann::json&
   const BuildInfo b = build_info();
   return {{"git_sha", b.git_sha},   {"build_type", b.build_type},
           {"compiler", b.compiler}, {"flags", b.flags},
-          {"cpu", b.cpu},           {"threads", threads},
-          {"seed", seed},           {"config", config}};
+          {"cpu", b.cpu},           {"simd_level", to_string(simd_level())},
+          {"threads", threads},     {"seed", seed},
+          {"config", config}};
 }
 
 }  // namespace tentacles

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/simd.hpp"
 
 namespace tentacles {
 namespace {
@@ -147,24 +148,14 @@ SegmentHit nearest_one_avx512(const std::vector<Vec2>& points, const Vec2& p,
   return segment_nearest(points, best.segment, p, range);
 }
 
-using Kernel = void (*)(const std::vector<Vec2>&, const double*, const double*, std::size_t,
-                        NearestSegment*);
-
-Kernel detect() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") ? nearest_avx512 : nearest_portable;
-}
-
-Kernel& active() {
-  static Kernel k = detect();
-  return k;
-}
-
 }  // namespace
 
 void nearest_segments(const std::vector<Vec2>& points, const double* x, const double* y,
                       std::size_t n, NearestSegment* out) {
-  active()(points, x, y, n, out);
+  if (simd_segment_search())
+    nearest_avx512(points, x, y, n, out);
+  else
+    nearest_portable(points, x, y, n, out);
 }
 
 SegmentHit nearest_on_segments_simd(const std::vector<Vec2>& points, const Vec2& p,
@@ -173,23 +164,7 @@ SegmentHit nearest_on_segments_simd(const std::vector<Vec2>& points, const Vec2&
 }
 
 bool simd_segment_search() {
-  return active() == nearest_avx512;
-}
-
-const char* nearest_kernel_name() {
-  return active() == nearest_avx512 ? "avx512" : "portable";
-}
-
-void force_nearest_kernel(const char* name) {
-  const std::string k = name;
-  if (k == "auto")
-    active() = detect();
-  else if (k == "portable")
-    active() = nearest_portable;
-  else if (k == "avx512" && __builtin_cpu_supports("avx512f"))
-    active() = nearest_avx512;
-  else
-    throw InputError("nearest kernel = '" + k + "' is not available (avx512, portable, auto)");
+  return simd_at_least(SimdLevel::avx512);
 }
 
 }  // namespace tentacles

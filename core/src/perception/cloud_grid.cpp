@@ -11,6 +11,7 @@
 #include <mutex>
 #include <numbers>
 
+#include "tentacles/base/simd.hpp"
 #include "tentacles/perception/azimuth.hpp"
 #include "tentacles/perception/ground.hpp"
 #include "tentacles/perception/point_cloud.hpp"
@@ -118,11 +119,14 @@ std::shared_ptr<const CloudCells> make_cells(const GridSpec& spec, const CloudPa
 }
 
 // One level of the reach table from the one below: the maximum of two runs of w bins.
-[[gnu::target_clones("avx512f", "default")]] void next_level(const float* __restrict prev,
-                                                             std::size_t w, std::size_t len,
-                                                             float* __restrict out) {
+[[gnu::always_inline]] inline void next_level_body(const float* __restrict prev, std::size_t w,
+                                                   std::size_t len, float* __restrict out) {
   for (std::size_t b = 0; b < len; ++b) out[b] = std::max(prev[b], prev[b + w]);
 }
+TENTACLES_AVX512_CLONE("avx512f", void, next_level,
+                       (const float* __restrict prev, std::size_t w, std::size_t len,
+                        float* __restrict out),
+                       (prev, w, len, out))
 
 // The farthest ray over any run of bins in O(1): level j holds the maximum of 2^j bins from
 // each bin on (a sparse table), over two turns so that a run may cross bearing 0; the levels lie
@@ -207,9 +211,7 @@ __attribute__((target("avx512f,avx512cd"))) void free_cells_avx512(
 // Cells [k0, k1) of the grid, k0 a multiple of 16.
 void free_cells(const CloudCells& c, const ReachTable& t, float blind, std::size_t k0,
                 std::size_t k1, Cell* out) {
-  static const bool avx512 =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd");
-  if (avx512)
+  if (simd_at_least(SimdLevel::avx512))
     free_cells_avx512(k1 - k0, &c.range[k0], &c.first[k0], &c.last[k0], t.data(), t.offsets(),
                       blind, out + k0, &c.block_first[k0 / 16], &c.block_last[k0 / 16],
                       &c.block_near[k0 / 16]);
@@ -259,13 +261,18 @@ bool casts_ray(PointClass c) {
 
 // Each point's grid cell, or −1 outside the grid and for a return that casts no ray: a pass
 // that vectorises (the grid's geometry copied, so that the stores cannot alias it).
-[[gnu::target_clones("avx512f", "default")]] void ray_end_cells(
+[[gnu::always_inline]] inline void ray_end_cells_body(
     const float* __restrict x, const float* __restrict y, const PointClass* __restrict label,
     std::size_t n, double mx, double my, const GridSpec& spec, std::int32_t* __restrict cell) {
   const GridSpec s = spec;
   for (std::size_t i = 0; i < n; ++i)
     cell[i] = casts_ray(label[i]) ? cell_index(s, mx, my, x[i], y[i]) : -1;
 }
+TENTACLES_AVX512_CLONE("avx512f", void, ray_end_cells,
+                       (const float* __restrict x, const float* __restrict y,
+                        const PointClass* __restrict label, std::size_t n, double mx, double my,
+                        const GridSpec& spec, std::int32_t* __restrict cell),
+                       (x, y, label, n, mx, my, spec, cell))
 
 // The end cells of the rays: obstacles occupy theirs, ground returns free theirs, unless an
 // obstacle return shares the cell. Nothing is occupied before, so one branch-free store a point

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/simd.hpp"
 
 namespace tentacles {
 
@@ -106,13 +107,9 @@ __attribute__((target("avx512f,avx512bw"))) void pack_row_avx512(const Cell* row
 using PackRow = void (*)(const Cell*, int, std::uint64_t*);
 
 PackRow pack_kernel() {
-  static const PackRow k = [] {
-    __builtin_cpu_init();
-    if (__builtin_cpu_supports("avx512bw")) return &pack_row_avx512;
-    if (__builtin_cpu_supports("avx2")) return &pack_row_avx2;
-    return &pack_row_portable;
-  }();
-  return k;
+  if (simd_at_least(SimdLevel::avx512)) return &pack_row_avx512;
+  if (simd_at_least(SimdLevel::avx2)) return &pack_row_avx2;
+  return &pack_row_portable;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "tentacles/base/simd.hpp"
 #include "tentacles/perception/azimuth.hpp"
 
 namespace tentacles {
@@ -79,52 +80,62 @@ void fit_sector(const float* lowest, float* ground, int bins, const CloudParams&
 // has it, with the same operations in the same order, so the same values as scalar code).
 
 // The range and bearing of every point.
-[[gnu::target_clones("avx512f", "default")]] void polar(const float* __restrict x,
-                                                        const float* __restrict y, std::size_t n,
-                                                        float* __restrict range,
-                                                        float* __restrict bearing) {
+[[gnu::always_inline]] inline void polar_body(const float* __restrict x, const float* __restrict y,
+                                              std::size_t n, float* __restrict range,
+                                              float* __restrict bearing) {
   for (std::size_t i = 0; i < n; ++i) {
     range[i] = std::sqrt(x[i] * x[i] + y[i] * y[i]);
     bearing[i] = azimuth(x[i], y[i]);
   }
 }
+TENTACLES_AVX512_CLONE("avx512f", void, polar,
+                       (const float* __restrict x, const float* __restrict y, std::size_t n,
+                        float* __restrict range, float* __restrict bearing),
+                       (x, y, n, range, bearing))
 
 // The farthest range. Ranges are finite and ≥ 0, so their bits order as they do: an integer
 // maximum vectorises, where a float one would not (NaN rules).
-[[gnu::target_clones("avx512f", "default")]] float farthest(const float* range, std::size_t n) {
+[[gnu::always_inline]] inline float farthest_body(const float* range, std::size_t n) {
   std::int32_t far = 0;
   for (std::size_t i = 0; i < n; ++i) far = std::max(far, std::bit_cast<std::int32_t>(range[i]));
   return std::bit_cast<float>(far);
 }
+TENTACLES_AVX512_CLONE("avx512f", float, farthest, (const float* range, std::size_t n), (range, n))
 
 // The ego car's own returns marked; the other labels are set once the heights are known.
-[[gnu::target_clones("avx512f", "default")]] void mark_ego(const float* x, const float* y,
-                                                           std::size_t n, float hx, float hy,
-                                                           PointClass* label) {
+[[gnu::always_inline]] inline void mark_ego_body(const float* x, const float* y, std::size_t n,
+                                                 float hx, float hy, PointClass* label) {
   for (std::size_t i = 0; i < n; ++i) {
     const bool ego = (std::abs(x[i]) <= hx) & (std::abs(y[i]) <= hy);  // no branch
     label[i] = ego ? PointClass::ego : PointClass::ground;
   }
 }
+TENTACLES_AVX512_CLONE("avx512f", void, mark_ego,
+                       (const float* x, const float* y, std::size_t n, float hx, float hy,
+                        PointClass* label),
+                       (x, y, n, hx, hy, label))
 
 // Every point's (sector, range bin) of the local model, as an index into sector-major bins.
-[[gnu::target_clones("avx512f", "default")]] void polar_cells(const float* range,
-                                                              const float* bearing, std::size_t n,
-                                                              float per_sector, float per_bin,
-                                                              float reach, int sectors, int bins,
-                                                              std::int32_t* cell) {
+[[gnu::always_inline]] inline void polar_cells_body(const float* range, const float* bearing,
+                                                    std::size_t n, float per_sector, float per_bin,
+                                                    float reach, int sectors, int bins,
+                                                    std::int32_t* cell) {
   for (std::size_t i = 0; i < n; ++i) {
     const int s = std::min(static_cast<int>(bearing[i] * per_sector), sectors - 1);
     const int b = std::min(static_cast<int>(std::min(range[i], reach) * per_bin), bins - 1);
     cell[i] = s * bins + b;
   }
 }
+TENTACLES_AVX512_CLONE("avx512f", void, polar_cells,
+                       (const float* range, const float* bearing, std::size_t n, float per_sector,
+                        float per_bin, float reach, int sectors, int bins, std::int32_t* cell),
+                       (range, bearing, n, per_sector, per_bin, reach, sectors, bins, cell))
 
 // Ground below obstacle_min_height above the ground, obstacles up to obstacle_max_height, and
 // overhangs higher; the ego car's returns keep their label.
-[[gnu::target_clones("avx512f", "default")]] void classify(const float* height, std::size_t n,
-                                                           double min_height, double max_height,
-                                                           PointClass* label) {
+[[gnu::always_inline]] inline void classify_body(const float* height, std::size_t n,
+                                                 double min_height, double max_height,
+                                                 PointClass* label) {
   for (std::size_t i = 0; i < n; ++i) {
     const PointClass c = height[i] < min_height    ? PointClass::ground
                          : height[i] <= max_height ? PointClass::obstacle
@@ -132,14 +143,22 @@ void fit_sector(const float* lowest, float* ground, int bins, const CloudParams&
     label[i] = label[i] == PointClass::ego ? PointClass::ego : c;
   }
 }
+TENTACLES_AVX512_CLONE("avx512f", void, classify,
+                       (const float* height, std::size_t n, double min_height, double max_height,
+                        PointClass* label),
+                       (height, n, min_height, max_height, label))
 
 // Each point's height above its bin's ground.
-[[gnu::target_clones("avx512f", "default")]] void heights(const float* __restrict z,
-                                                          const std::int32_t* __restrict cell,
-                                                          const float* __restrict ground,
-                                                          std::size_t n, float* __restrict height) {
+[[gnu::always_inline]] inline void heights_body(const float* __restrict z,
+                                                const std::int32_t* __restrict cell,
+                                                const float* __restrict ground, std::size_t n,
+                                                float* __restrict height) {
   for (std::size_t i = 0; i < n; ++i) height[i] = z[i] - ground[cell[i]];
 }
+TENTACLES_AVX512_CLONE("avx512f", void, heights,
+                       (const float* __restrict z, const std::int32_t* __restrict cell,
+                        const float* __restrict ground, std::size_t n, float* __restrict height),
+                       (z, cell, ground, n, height))
 
 // The local model: the lowest return of each (sector, bin), each sector's ground line, and every
 // point's height above its sector's ground at its range.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/simd.hpp"
 #include "tentacles/base/tolerances.hpp"
 #include "tentacles/geometry/nearest_batch.hpp"
 #include "tentacles/planner/criteria.hpp"
@@ -67,8 +68,7 @@ __attribute__((target("avx512f"))) void roots_avx512(const double* in, std::size
 }
 
 void roots(const double* in, std::size_t n, double* out) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) return roots_avx512(in, n, out);
+  if (simd_at_least(SimdLevel::avx512)) return roots_avx512(in, n, out);
   for (std::size_t i = 0; i < n; ++i) out[i] = std::sqrt(in[i]);
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/simd.hpp"
 #include "tentacles/planner/zone_table.hpp"
 
 namespace tentacles {
@@ -235,44 +236,21 @@ struct Kernel {
   const char* name;
 };
 
-Kernel avx512_kernel() {
-  const bool vbmi = __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi") &&
-                    __builtin_cpu_supports("bmi2");
-  return {union_hits_avx512, vbmi ? chunk_hit_vbmi : chunk_hit, "avx512"};
-}
-
-Kernel detect_kernel() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return avx512_kernel();
-  if (__builtin_cpu_supports("avx2")) return {union_hits_avx2, chunk_hit, "avx2"};
-  return {union_hits_portable, chunk_hit, "portable"};
-}
-
-Kernel& active_kernel() {
-  static Kernel k = detect_kernel();
-  return k;
+// The kernels of the level in effect (simd.hpp).
+Kernel active_kernel() {
+  switch (simd_level()) {
+    case SimdLevel::vbmi:
+      return {union_hits_avx512, chunk_hit_vbmi, "vbmi"};
+    case SimdLevel::avx512:
+      return {union_hits_avx512, chunk_hit, "avx512"};
+    case SimdLevel::avx2:
+      return {union_hits_avx2, chunk_hit, "avx2"};
+    default:
+      return {union_hits_portable, chunk_hit, "portable"};
+  }
 }
 
 }  // namespace
-
-const char* simd_kernel_name() {
-  return active_kernel().name;
-}
-
-void force_simd_kernel(const char* name) {
-  const std::string n = name;
-  if (n == "auto")
-    active_kernel() = detect_kernel();
-  else if (n == "avx512" && __builtin_cpu_supports("avx512f"))
-    active_kernel() = avx512_kernel();
-  else if (n == "avx2" && __builtin_cpu_supports("avx2"))
-    active_kernel() = {union_hits_avx2, chunk_hit, "avx2"};
-  else if (n == "portable")
-    active_kernel() = {union_hits_portable, chunk_hit, "portable"};
-  else
-    throw InputError("simd kernel = '" + n +
-                     "' is not available on this CPU (avx512, avx2, portable, auto)");
-}
 
 std::vector<Classification> classify_table_scalar(const TableView& v, const Fan& fan,
                                                   const BitGrid& grid) {
@@ -306,7 +284,7 @@ std::vector<Classification> classify_table_fast(const TableView& v, const Fan& f
   const ZoneTable& t = *v.table;
   const std::size_t n = t.tentacles.size();
   std::vector<Classification> out(n);
-  const Kernel& kernel = active_kernel();
+  const Kernel kernel = active_kernel();
   if (!kernel.fn(v, grid)) {
     for (std::size_t i = 0; i < n; ++i)
       finish(v, fan, i, t.tentacles[v.mirrored ? n - 1 - i : i], -1, out[i]);

@@ -7,6 +7,7 @@
 
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/io.hpp"
+#include "tentacles/base/simd.hpp"
 
 namespace tentacles {
 namespace {
@@ -38,12 +39,11 @@ struct Segment {
 
 // One row of cells from their beams (the last index for none) and ranges; branch-free, so that
 // it vectorises with gathers where the CPU has AVX-512 (the same comparisons, the same cells).
-[[gnu::target_clones("arch=x86-64-v4", "default")]] void scan_row(int n, const int* __restrict beam,
-                                                                  const double* __restrict range,
-                                                                  const double* __restrict before,
-                                                                  const double* __restrict upto,
-                                                                  double max_range,
-                                                                  Cell* __restrict out) {
+[[gnu::always_inline]] inline void scan_row_body(int n, const int* __restrict beam,
+                                                 const double* __restrict range,
+                                                 const double* __restrict before,
+                                                 const double* __restrict upto, double max_range,
+                                                 Cell* __restrict out) {
   for (int i = 0; i < n; ++i) {
     const double r = range[i];
     const int k = beam[i];
@@ -51,6 +51,11 @@ struct Segment {
     out[i] = static_cast<Cell>(r < before[k] ? free : hit);
   }
 }
+TENTACLES_AVX512_CLONE("arch=x86-64-v4", void, scan_row,
+                       (int n, const int* __restrict beam, const double* __restrict range,
+                        const double* __restrict before, const double* __restrict upto,
+                        double max_range, Cell* __restrict out),
+                       (n, beam, range, before, upto, max_range, out))
 
 int beam_count(const LidarParams& p) {
   return static_cast<int>(std::floor(p.fov / p.angular_resolution + 1e-9)) + 1;

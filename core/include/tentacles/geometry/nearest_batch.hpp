@@ -26,12 +26,8 @@ void nearest_segments(const std::vector<Vec2>& points, const double* x, const do
 // One point: the first segment of the range at the least distance, as the reference finds it.
 SegmentHit nearest_on_segments_simd(const std::vector<Vec2>& points, const Vec2& p,
                                     const SegmentRange& range);
-bool simd_segment_search();  // whether nearest_on_segments uses it
-
-// Which kernel nearest_segments and nearest_on_segments run: "avx512" or "portable";
-// force_nearest_kernel("portable") makes both run nearest_on_segments_reference (tests), "auto"
-// restores the choice.
-const char* nearest_kernel_name();
-void force_nearest_kernel(const char* name);
+// Whether nearest_segments and nearest_on_segments use it: at the avx512 level and above
+// (simd.hpp); below it both run nearest_on_segments_reference.
+bool simd_segment_search();
 
 }  // namespace tentacles

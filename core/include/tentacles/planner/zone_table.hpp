@@ -123,16 +123,11 @@ struct TableView {
 std::vector<Classification> classify_table_scalar(const TableView& view, const Fan& fan,
                                                   const BitGrid& grid);
 
-// Word-mask checks: the union pass (AVX-512, AVX2 or portable, chosen at run time), then group
+// Word-mask checks: the union pass (AVX-512, AVX2 or portable, by simd_level()), then group
 // by group, chunk by chunk, the group's merged words, and only under a hit the members' own runs
 // with their exact offsets; OpenMP across groups when `threads` > 1 and the union pass found
 // something. The `fast` engine.
 std::vector<Classification> classify_table_fast(const TableView& view, const Fan& fan,
                                                 const BitGrid& grid, int threads);
-
-// Which union-pass kernel the CPU runs: "avx512", "avx2" or "portable".
-const char* simd_kernel_name();
-// Forces a kernel (for tests and benchmarks); "auto" restores the run-time choice.
-void force_simd_kernel(const char* name);
 
 }  // namespace tentacles
