@@ -345,13 +345,11 @@ def agent_cycle_section(runs, w):
             if bench_value(runs, f"AgentCycle/fast/{scene}/v{v}/t1{g}")]
     if not rows:
         return
-    w("### The agent's cycle
-")
+    w("### The agent's cycle\n")
     w("`AgentCycle/fast/<scene>/v<speed>/t1`: one `Agent::step` that plans, as the closed loop runs it (the grid "
       "handed over and packed where the planner reads, the reference window and its offset, the planner, the speed "
       "policy and its search where nothing is navigable, the tracking command), beside `PlanCycle`, the planner "
-      "alone, on the same scenes; the agent's stages are means per cycle.
-")
+      "alone, on the same scenes; the agent's stages are means per cycle.\n")
     w("| grid | scene | v [m/s] | AgentCycle p50 / p99 [µs] | PlanCycle p50 / p99 [µs] | searched | " +
       " | ".join(f"{s} [µs]" for s in AGENT_STAGES) + " |")
     w("|---|---|---:|---:|---:|---:|" + "---:|" * len(AGENT_STAGES))
