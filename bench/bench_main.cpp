@@ -433,7 +433,7 @@ void simulate_run(benchmark::State& state, std::string name, std::string sensor)
   config.engine.off_bin = OffBin::nearest;
   const Scenario sc = load_scenario(
       std::string(TENTACLES_SOURCE_DIR) + "/datasets/scenarios/" + name + ".json", config);
-  config.sensor.mode = sensor;
+  config.sensor.mode = parse_enum<SensorMode>(sensor, "sensor");
   validate(config);
   const std::shared_ptr<FanTables> tables = make_tables(config);
   (void)simulate(sc, config, tables);  // warm-up: builds the bins the run reads

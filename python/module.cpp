@@ -64,8 +64,17 @@ void set_fields(const FieldTable<T>& table, const py::kwargs& kw, T& t) {
       throw InputError(std::string(table.section) + ": unknown parameter '" + name + "'");
     try {
       std::visit(
-          [&](auto* member) {
-            *member = value.template cast<std::remove_pointer_t<decltype(member)>>();
+          [&](auto member) {
+            if constexpr (std::is_same_v<decltype(member), EnumRef>) {
+              const std::string n = value.template cast<std::string>();
+              const std::string wrong = violation(f->rule, n);
+              if (!wrong.empty())
+                throw InputError(std::string(table.section) + " " + name + " = '" + n + "' " +
+                                 wrong);
+              member.set(n);
+            } else {
+              *member = value.template cast<std::remove_pointer_t<decltype(member)>>();
+            }
           },
           f->in(t));
     } catch (const py::cast_error&) {

@@ -19,7 +19,7 @@ Subcommand add_fan(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("fan", "Draw one tentacle fan (paper §II-B)");
   cmd->add_option("--speed", o->speed, "vehicle speed v [m/s]")->required();
   cmd->add_option("--steer", o->steer, "current steering angle δ0 [rad]")->capture_default_str();
-  cmd->add_option("--family", o->family, "clothoid | circular | vh2008")->capture_default_str();
+  cmd->add_option("--family", o->family, enum_help<Family>())->capture_default_str();
   cmd->add_option("--step", o->step, "sample spacing along each tentacle [m]")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object");

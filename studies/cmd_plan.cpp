@@ -45,7 +45,7 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
   auto* cloud_opt =
       cmd.add_option("--pointcloud", o.pointcloud, "KITTI .bin or nuScenes .pcd.bin point cloud");
   grid_opt->excludes(cloud_opt);
-  cmd.add_option("--format", o.format, "point cloud format: kitti | nuscenes")
+  cmd.add_option("--format", o.format, "point cloud format: " + enum_help<CloudFormat>())
       ->capture_default_str();
   cmd.add_option("--grid-size", o.grid_size, "ego grid cells per side, point clouds")
       ->capture_default_str();
@@ -53,19 +53,21 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
       ->capture_default_str();
   cmd.add_option("--speed", o.speed, "vehicle speed v [m/s]")->required();
   cmd.add_option("--steer", o.steer, "current steering angle [rad]")->capture_default_str();
-  cmd.add_option("--family", o.family, "clothoid | circular | vh2008")->capture_default_str();
+  cmd.add_option("--family", o.family, enum_help<Family>())->capture_default_str();
   cmd.add_option("--reference", o.reference,
                  "reference trajectory CSV (x,y per line); default y = 0");
-  cmd.add_option("--engine", o.engine, "reference | scalar | fast")->capture_default_str();
+  cmd.add_option("--engine", o.engine, enum_help<Engine>())->capture_default_str();
   cmd.add_option("--threads", o.threads, "OpenMP threads of the fast engine")
       ->capture_default_str();
-  cmd.add_option("--off-bin", o.off_bin, "table engines between bin centres: exact | nearest")
+  cmd.add_option("--off-bin", o.off_bin,
+                 "table engines between bin centres: " + enum_help<OffBin>())
       ->capture_default_str();
   cmd.add_option(
          "--speed-mode", o.speed_mode,
-         "the agent's speed policy: constant (the paper's: this cycle at --speed) | "
-         "adaptive (the closed loop's, which plans lower speeds where nothing is navigable)")
-      ->check(CLI::IsMember({"constant", "adaptive"}))
+         "the agent's speed policy, " + enum_help<SpeedMode>() +
+             ": the paper's (this cycle at --speed), or the closed loop's (which plans lower "
+             "speeds where nothing is navigable)")
+      ->check(CLI::IsMember(enum_choices<SpeedMode>()))
       ->capture_default_str();
   cmd.add_flag("--json", o.json, "print one JSON object");
   cmd.add_option("--save-grid", o.save_grid, "also write the ego grid as a map_server YAML + PGM");
@@ -120,7 +122,7 @@ nlohmann::json labelled_returns(const PointCloud& cloud, const CloudParams& cp) 
     if (seg.range[i] <= 80.0f)
       points.push_back(
           {cloud.x[i] + cp.mount_x, cloud.y[i] + cp.mount_y, static_cast<int>(seg.label[i])});
-  return {{"ground_model", cp.ground_model}, {"points", std::move(points)}};
+  return {{"ground_model", to_string(cp.ground_model)}, {"points", std::move(points)}};
 }
 
 // The agent's command: steering and speed, and what bound each.
@@ -225,7 +227,7 @@ int run_plan(PlanOptions& o) {
   ap.engine = ec;
   ap.fan = o.fan;
   ap.planner = o.planner;
-  ap.speed.mode = o.speed_mode;
+  ap.speed.mode = parse_enum<SpeedMode>(o.speed_mode, "speed-mode");
   Mission mission;
   mission.reference = ref;
   mission.target_speed = o.speed;

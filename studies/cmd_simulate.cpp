@@ -18,14 +18,16 @@
 namespace tentacles::cli {
 
 void add_sim_options(CLI::App& cmd, SimOptions& o) {
-  cmd.add_option("--family", o.family, "clothoid | circular | vh2008")->capture_default_str();
-  cmd.add_option("--engine", o.engine, "reference | scalar | fast")->capture_default_str();
+  cmd.add_option("--family", o.family, enum_help<Family>())->capture_default_str();
+  cmd.add_option("--engine", o.engine, enum_help<Engine>())->capture_default_str();
   cmd.add_option("--threads", o.threads, "OpenMP threads of the fast engine")
       ->capture_default_str();
-  cmd.add_option("--off-bin", o.off_bin, "table engines between bin centres: exact | nearest")
+  cmd.add_option("--off-bin", o.off_bin,
+                 "table engines between bin centres: " + enum_help<OffBin>())
       ->capture_default_str();
-  cmd.add_option("--sensor", o.sensor, "map | lidar (overrides the scenario)");
-  cmd.add_option("--controller", o.controller, "ii | pure_pursuit (overrides the scenario)");
+  cmd.add_option("--sensor", o.sensor, enum_help<SensorMode>() + " (overrides the scenario)");
+  cmd.add_option("--controller", o.controller,
+                 enum_help<SteeringLaw>() + " (overrides the scenario)");
   cmd.add_flag("--predict-moving", o.predict_moving,
                "project moving obstacles' predicted positions into the grid");
   cmd.add_option("--seed", o.seed, "LIDAR noise seed")
@@ -70,16 +72,8 @@ ScenarioLoad scenario_load(const SimOptions& o) {
 }
 
 void apply_cli_overrides(const SimOptions& o, SimConfig& c) {
-  if (!o.sensor.empty()) {
-    if (o.sensor != "map" && o.sensor != "lidar")
-      throw InputError("sensor = '" + o.sensor + "' is not one of map, lidar");
-    c.sensor.mode = o.sensor;
-  }
-  if (!o.controller.empty()) {
-    if (o.controller != "ii" && o.controller != "pure_pursuit")
-      throw InputError("controller = '" + o.controller + "' is not one of ii, pure_pursuit");
-    c.controller.law = o.controller;
-  }
+  if (!o.sensor.empty()) c.sensor.mode = parse_enum<SensorMode>(o.sensor, "sensor");
+  if (!o.controller.empty()) c.controller.law = parse_enum<SteeringLaw>(o.controller, "controller");
 }
 
 Subcommand add_simulate(CLI::App& app) {

@@ -58,8 +58,8 @@ void fans_and_engine(const Context& c) {
 const std::vector<FamilySpec> kFamilySpecs = {Family::clothoid,
                                               Family::circular,
                                               Family::vh2008,
-                                              {Family::circular, "clothoid"},
-                                              {Family::clothoid, "circular"}};
+                                              {Family::circular, ZoneRule::clothoid},
+                                              {Family::clothoid, ZoneRule::circular}};
 
 // Returns the runs, which the closed loop's pooled comparison counts too.
 std::vector<CompareRun> compare_shipped(const Context& c) {

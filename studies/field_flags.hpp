@@ -28,12 +28,30 @@ std::map<std::string, CLI::Option*> add_field_flags(CLI::App& cmd, const FieldTa
     std::string help = f.help;
     if (*f.unit) help += std::string(help.empty() ? "" : " ") + "[" + f.unit + "]";
     std::visit(
-        [&](auto* v) {
+        [&](auto v) {
           using V = std::remove_pointer_t<decltype(v)>;
-          if constexpr (std::is_same_v<V, bool>)
+          if constexpr (std::is_same_v<V, EnumRef>) {  // its choices from its table
+            std::string choices;
+            for (const std::string& c : f.rule.choices)
+              choices += (choices.empty() ? "" : " | ") + c;
+            out[f.name] = cmd.add_option_function<std::string>(
+                                 flag_name(f.name), [v](const std::string& n) { v.set(n); },
+                                 (help.empty() ? "" : help + ": ") + choices)
+                              ->check(CLI::Validator(
+                                  [section = table.section, name = f.name,
+                                   rule = f.rule](std::string& n) -> std::string {
+                                    const std::string wrong = violation(rule, n);
+                                    return wrong.empty() ? ""
+                                                         : std::string(section) + " " + name +
+                                                               " = '" + n + "' " + wrong;
+                                  },
+                                  ""))
+                              ->default_str(v.get());
+          } else if constexpr (std::is_same_v<V, bool>) {
             out[f.name] = cmd.add_flag(flag_name(f.name), *v, help);
-          else
+          } else {
             out[f.name] = cmd.add_option(flag_name(f.name), *v, help)->capture_default_str();
+          }
         },
         f.in(target));
   }
@@ -48,8 +66,12 @@ void take_unflagged(const FieldTable<T>& table, const std::map<std::string, CLI:
   for (const Field<T>& f : table.fields) {
     if (flags.count(f.name) && flags.at(f.name)->count() > 0) continue;
     std::visit(
-        [](auto* a, auto* b) {
-          if constexpr (std::is_same_v<decltype(a), decltype(b)>) *b = *a;
+        [](auto a, auto b) {
+          if constexpr (std::is_same_v<decltype(a), EnumRef> &&
+                        std::is_same_v<decltype(b), EnumRef>)
+            b.set(a.get());
+          else if constexpr (std::is_same_v<decltype(a), decltype(b)>)
+            *b = *a;
         },
         f.in(from), f.in(to));
   }

@@ -78,7 +78,7 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
 }
 
 std::string FamilySpec::label() const {
-  return zone == "own" ? to_string(shape) : to_string(shape) + "/" + zone;
+  return zone == ZoneRule::own ? to_string(shape) : to_string(shape) + "/" + to_string(zone);
 }
 
 FamilySpec parse_family_spec(const std::string& text) {
@@ -87,7 +87,7 @@ FamilySpec parse_family_spec(const std::string& text) {
   const std::string zone = text.substr(slash + 1);
   if (zone != "clothoid" && zone != "circular")
     throw InputError("family '" + text + "': the zone after '/' must be clothoid or circular");
-  return {parse_family(text.substr(0, slash)), zone};
+  return {parse_family(text.substr(0, slash)), *enum_from<ZoneRule>(zone)};
 }
 
 std::vector<FamilySpec> family_list(const std::string& arg) {
@@ -128,7 +128,7 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
     const std::size_t s = i / families.size();
     Job j{&scenarios[s], configs[s]};
     j.config.family = runs[i].family.shape;
-    if (runs[i].family.zone != "own") j.config.fan.zone = runs[i].family.zone;
+    if (runs[i].family.zone != ZoneRule::own) j.config.fan.zone = runs[i].family.zone;
     j.config.engine.threads = 1;
     j.config.snapshot_every = 0;
     jobs.push_back(std::move(j));
@@ -146,7 +146,7 @@ void write_compare_runs(const std::filesystem::path& dir, const std::vector<Comp
     SimConfig c = base;
     const Scenario sc = load_scenario(runs[i].file, c, data_root);
     c.family = runs[i].family.shape;
-    if (runs[i].family.zone != "own") c.fan.zone = runs[i].family.zone;
+    if (runs[i].family.zone != ZoneRule::own) c.fan.zone = runs[i].family.zone;
     c.engine.threads = 1;
     c.snapshot_every = 0;
     c.record_cycles = true;

@@ -16,9 +16,9 @@ namespace tentacles::studies {
 // Written "SHAPE" or "SHAPE/ZONE": circular/clothoid is circular arcs classified with the
 // clothoid's dc(v), clothoid/circular clothoids with the circular fan's 2 × width.
 struct FamilySpec {
-  FamilySpec(Family s, std::string z = "own") : shape(s), zone(std::move(z)) {}
+  FamilySpec(Family s, ZoneRule z = ZoneRule::own) : shape(s), zone(z) {}
   Family shape;
-  std::string zone;
+  ZoneRule zone;
   std::string label() const;  // "clothoid", "circular/clothoid", ...
   bool operator<(const FamilySpec& o) const { return label() < o.label(); }
 };

@@ -18,7 +18,7 @@ std::string run_tracking_study(const std::filesystem::path& dir) {
       "largest steering angle used.\n\n| law | path | v [m/s] | max \\|e\\| after 5 s [m] | "
       "\\|e\\| at 20 s [m] | max \\|δ\\| [rad] |\n"
       "|---|---|---:|---:|---:|---:|\n";
-  for (const std::string law : {"ii", "pure_pursuit"})
+  for (const SteeringLaw law : {SteeringLaw::ii, SteeringLaw::pure_pursuit})
     for (const bool circle : {false, true})
       for (const double v : {3.0, 6.0, 10.0, 15.0}) {
         ControllerParams c;
@@ -37,15 +37,16 @@ std::string run_tracking_study(const std::filesystem::path& dir) {
           if (k >= 500) late_max = std::max(late_max, std::abs(e));
           steer_max = std::max(steer_max, std::abs(s.steer));
         }
-        rows.push_back({{"law", law},
+        rows.push_back({{"law", to_string(law)},
                         {"path", circle ? "circle R 60 m" : "line"},
                         {"speed", v},
                         {"max_error_after_5s", late_max},
                         {"error_at_20s", std::abs(e)},
                         {"max_steer", steer_max}});
         char line[200];
-        std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.3f | %.4f | %.3f |\n", law.c_str(),
-                      circle ? "circle R 60 m" : "line", v, late_max, std::abs(e), steer_max);
+        std::snprintf(line, sizeof line, "| %s | %s | %.0f | %.3f | %.4f | %.3f |\n",
+                      to_string(law).c_str(), circle ? "circle R 60 m" : "line", v, late_max,
+                      std::abs(e), steer_max);
         md += line;
       }
   const ControllerParams d;

@@ -51,7 +51,7 @@ bool same_rows(const RunResult& a, const RunResult& b) {
 
 TEST(Agent, ALidarCannotSeeACarInAWallsShadowNorCanTheAgent) {
   SimConfig cfg;
-  cfg.sensor.mode = "lidar";
+  cfg.sensor.mode = SensorMode::lidar;
   // The sensor reports the wall and not the car behind it.
   Sensor sensor(shadowed(true).world, cfg.sensor, "shadowed");
   sensor.begin(shadowed(true).world, 0.0, Pose2{}, 1);
@@ -63,7 +63,7 @@ TEST(Agent, ALidarCannotSeeACarInAWallsShadowNorCanTheAgent) {
   EXPECT_TRUE(same_rows(with, without));
   // The control: the map sensor reports every object present, and the car closing in from
   // behind lifts the speed command.
-  cfg.sensor.mode = "map";
+  cfg.sensor.mode = SensorMode::map;
   const RunResult seen = simulate(shadowed(true), cfg), unseen = simulate(shadowed(false), cfg);
   EXPECT_FALSE(same_rows(seen, unseen));
   bool rear = false;
@@ -83,7 +83,7 @@ TEST(Agent, OneStepOnAFixedGridIsThePlannersCycle) {
     const double speed = 1.0 + trial % 8, steer = 0.02 * (trial % 5) - 0.04;
     AgentParams p;
     p.engine.engine = static_cast<Engine>(trial % 3);
-    p.speed.mode = "constant";
+    p.speed.mode = SpeedMode::constant;
     Mission m;
     m.reference = ReferencePath::x_axis();
     m.target_speed = speed;

@@ -196,8 +196,8 @@ TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
   SimConfig cfg;
   const Scenario s = load_scenario(scenario_dir() / "FRA_Anglet-1_1_T-1.xml", cfg);
   EXPECT_TRUE(cfg.prediction.enabled);
-  EXPECT_EQ(cfg.prediction.model, "lane_following");
-  EXPECT_EQ(cfg.prediction.gate, "reach");
+  EXPECT_EQ(to_string(cfg.prediction.model), "lane_following");
+  EXPECT_EQ(to_string(cfg.prediction.gate), "reach");
   ASSERT_FALSE(s.speed_zones.empty()) << "the route has 274 (MAX_SPEED) signs";
   EXPECT_EQ(s.speed_limit, INFINITY) << "the goal has no speed interval";
   for (const SpeedZone& z : s.speed_zones) {

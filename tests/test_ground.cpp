@@ -232,7 +232,7 @@ TEST(Ground, AFlatBandBlocksTheUphillRoadTheLocalModelKeeps) {
   const PointCloud cloud = scan(uphill(), 3);
   CloudParams p = default_cloud_params(CloudFormat::kitti);
   EXPECT_EQ(count(cloud_to_grid(cloud, kSpec, p), 4.0, 25.0, -2.0, 2.0, Cell::occupied), 0);
-  p.ground_model = "flat";
+  p.ground_model = GroundModel::flat;
   const OccupancyGrid flat_grid = cloud_to_grid(cloud, kSpec, p);
   EXPECT_GT(count(flat_grid, 4.0, 25.0, -2.0, 2.0, Cell::occupied), 100);
   EXPECT_FALSE(plan_at_3mps(flat_grid).records[20].navigable);
@@ -264,12 +264,12 @@ TEST(Ground, TheNuscenesRoadAheadIsFree) {
       CloudFormat::nuscenes);
   CloudParams p = default_cloud_params(CloudFormat::nuscenes);
   const int after = count(cloud_to_grid(cloud, kSpec, p), 4.0, 20.0, -6.0, 2.5, Cell::occupied);
-  p.ground_model = "flat";
+  p.ground_model = GroundModel::flat;
   const int before = count(cloud_to_grid(cloud, kSpec, p), 4.0, 20.0, -6.0, 2.5, Cell::occupied);
   std::printf("nuScenes drivable area, occupied cells: flat %d, local %d\n", before, after);
   EXPECT_GT(before, 100);
   EXPECT_LE(after, 5);
-  p.ground_model = "local";
+  p.ground_model = GroundModel::local;
   const Decision d = plan_at_3mps(cloud_to_grid(cloud, kSpec, p));
   ASSERT_FALSE(d.fallback);
   EXPECT_TRUE(d.records[20].navigable);
@@ -297,8 +297,12 @@ TEST(Ground, BadParametersAreRefused) {
   using tentacles::testing::expect_input_error;
   const PointCloud cloud = scan(flat(), 1);
   CloudParams p;
-  p.ground_model = "plane";
-  expect_input_error([&] { segment_ground(cloud, p); }, "ground_model");
+  // A model's name is refused where one can enter: a params file (and the flags, from the table).
+  expect_input_error(
+      [&] {
+        apply_json(cloud_fields(), {{"ground_model", "plane"}}, "", "params.json", p);
+      },
+      "ground_model");
   p = CloudParams{};
   p.ground_bin = 0.0;
   expect_input_error([&] { segment_ground(cloud, p); }, "ground_bin");

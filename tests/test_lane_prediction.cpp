@@ -108,7 +108,7 @@ TEST(LanePrediction, DecidesNothingFromTheFuture) {
     o.waypoints = {{0.0, -5.0, 0.4}, {0.5, 0.0, 0.0}, {1.0, 5.0, late_y}};
     PredictionParams p;
     p.enabled = true;
-    p.model = model;
+    p.model = parse_enum<PredictionModel>(model, "model");
     World w;
     w.obstacles = {o};
     const GridSpec spec = GridSpec::ego_centred(400, 400, 0.25);

@@ -29,7 +29,7 @@ std::string crossing(bool turns_back) {
 RunResult run(const std::string& text, const std::string& model) {
   return testing::run_scenario_text(text, [&](SimConfig& c) {
     c.prediction.enabled = true;
-    c.prediction.model = model;
+    c.prediction.model = parse_enum<PredictionModel>(model, "model");
   });
 }
 
@@ -94,7 +94,7 @@ TEST(Prediction, ConstantVelocityProjectsTrafficAheadNotBehind) {
   const GridSpec spec = GridSpec::ego_centred(200, 200, 0.5);
   PredictionParams p;
   p.enabled = true;
-  p.model = "constant_velocity";
+  p.model = PredictionModel::constant_velocity;
   World w;
   Obstacle o;
   o.radius = 1.0;
@@ -116,8 +116,8 @@ TEST(Prediction, TheReachGateDrawsOnlyWhereTheCarCouldBe) {
   const GridSpec spec = GridSpec::ego_centred(400, 400, 0.25);
   PredictionParams p;
   p.enabled = true;
-  p.model = "constant_velocity";
-  p.gate = "reach";
+  p.model = PredictionModel::constant_velocity;
+  p.gate = PredictionGate::reach;
   World w;
   Obstacle o;
   o.radius = 1.0;
@@ -134,7 +134,7 @@ TEST(Prediction, TheReachGateDrawsOnlyWhereTheCarCouldBe) {
   add_predicted_obstacles(caught, w, 0.0, Pose2{}, CellBox::all(spec), p, reach);
   EXPECT_EQ(occupied_between(caught, 0.0, 28.0), 0);  // not at its present place
   EXPECT_GT(occupied_between(caught, 28.0, 33.0), 0);
-  p.model = "recorded";
+  p.model = PredictionModel::recorded;
   EXPECT_THROW(validate(p), InputError);  // the gate needs the constant-velocity model
 }
 

@@ -44,7 +44,7 @@ Result offset_for(const World& w, const OffsetParams& p, double dc = 1.7) {
 
 OffsetParams avoid() {
   OffsetParams p;
-  p.mode = "avoid";
+  p.mode = OffsetMode::avoid;
   return p;
 }
 
@@ -64,7 +64,7 @@ TEST(ReferenceOffset, AStandingBlockMovesTheReferenceTheLeastDistanceAwayFromIt)
 TEST(ReferenceOffset, NothingMovesWithoutABlockerOrInThePapersMode) {
   // Mode "none": the reference as given.
   OffsetParams none;
-  none.mode = "none";
+  none.mode = OffsetMode::none;
   EXPECT_EQ(offset_for(road_with_block(30.0, 0.4, 0.0), none).offset, 0.0);
   // Behind the car, or beyond a tentacle length, or beside the reference by more than dc.
   EXPECT_EQ(offset_for(road_with_block(-8.0, 0.4, 0.0), avoid()).offset, 0.0);

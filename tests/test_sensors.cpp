@@ -393,7 +393,7 @@ TEST(Lidar, TheSensorsPrecomputedCellsGiveTheSameScans) {
   o.center = {12.0, 1.0};
   w.obstacles = {o};
   SensorParams p;
-  p.mode = "lidar";
+  p.mode = SensorMode::lidar;
   p.grid_size = 240;
   p.lidar.noise_std = 0.05;
   p.lidar.range = 25.0;

@@ -105,7 +105,7 @@ TEST(Simd, TheCriticsRootsAreTheSameAtEveryLevel) {
 TEST(Simd, TheGroundModelAndTheCloudsGridAreTheSameAtEveryLevel) {
   const GridSpec spec = GridSpec::ego_centred(400, 400, 0.25);
   for (const PointCloud& cloud : {kitti_frame(), seeded_cloud(3), seeded_cloud(4)})
-    for (const char* model : {"local", "flat"}) {
+    for (const GroundModel model : {GroundModel::local, GroundModel::flat}) {
       CloudParams p = default_cloud_params(CloudFormat::kitti);
       p.ground_model = model;
       at_every_level([&] {

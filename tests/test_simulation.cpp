@@ -120,7 +120,7 @@ class Tracking : public ::testing::TestWithParam<std::tuple<std::string, double,
 TEST_P(Tracking, ConvergesFromAnOffset) {
   const auto [law, v, circle] = GetParam();
   ControllerParams c;
-  c.law = law;
+  c.law = parse_enum<SteeringLaw>(law, "law");
   const VehicleParams vp;
   const double kappa = circle ? 1.0 / 60.0 : 0.0;
   const TrackedPath path =
@@ -240,13 +240,13 @@ TEST(Simulation, TheOncomingBlockPassesBesideTheCarThatStoodAside) {
   EXPECT_GT(aside.metrics.lateral_security_distance[0], 0.2);  // [m] measured as it went by
   EXPECT_EQ(aside.rows.back().v, 0.0);                         // stopped, facing the road edge
   SimConfig paper;
-  paper.offset.mode = "none";
+  paper.offset.mode = OffsetMode::none;
   EXPECT_TRUE(run("oncoming_6mps.json", Family::clothoid, paper).metrics.collision);
 }
 
 TEST(Simulation, SeededRunsAreDeterministic) {
   SimConfig cfg;
-  cfg.sensor.mode = "lidar";
+  cfg.sensor.mode = SensorMode::lidar;
   cfg.sensor.lidar.noise_std = 0.05;
   cfg.seed = 11;
   const RunResult a = run("obstacle_avoidance_6mps.json", Family::clothoid, cfg);

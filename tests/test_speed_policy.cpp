@@ -207,7 +207,8 @@ const char* kGapRoad = R"({"name": "gap", "duration": 60,
   "ego": {"speed": 6}, "target_speed": 6})";
 
 RunResult run_text(const std::string& text, const std::string& mode) {
-  return testing::run_scenario_text(text, [&](SimConfig& c) { c.speed.mode = mode; });
+  return testing::run_scenario_text(
+      text, [&](SimConfig& c) { c.speed.mode = parse_enum<SpeedMode>(mode, "mode"); });
 }
 
 TEST(SpeedSearch, SlowsToPassInsteadOfBrakingInFallback) {
@@ -246,8 +247,8 @@ TEST(SpeedSearch, AStoppedCarRestartsOnceTheWayIsFree) {
 }
 
 TEST(SpeedPolicy, AdaptiveIsTheDefaultAndConstantHoldsTheTarget) {
-  EXPECT_EQ(SimConfig{}.speed.mode, "adaptive");
-  EXPECT_EQ(SimConfig{}.controller.path_frame, "velocity");
+  EXPECT_EQ(to_string(SimConfig{}.speed.mode), "adaptive");
+  EXPECT_EQ(to_string(SimConfig{}.controller.path_frame), "velocity");
   const RunResult r = run_text(kGapRoad, "constant");
   EXPECT_EQ(r.metrics.search_cycles, 0);
   EXPECT_DOUBLE_EQ(r.rows[10].v, 6.0);  // before the obstacle, the target as given
@@ -262,12 +263,12 @@ TEST(SpeedPolicy, PaperScenariosStateConstantAndHaveAdaptiveTwins) {
     SimConfig paper, twin;
     const Scenario a = load_scenario(dir + name + ".json", paper);
     const Scenario b = load_scenario(dir + name + "_adaptive.json", twin);
-    EXPECT_EQ(paper.speed.mode, "constant") << name;
-    EXPECT_EQ(paper.controller.path_frame, "heading") << name;
-    EXPECT_EQ(paper.offset.mode, "none") << name;  // the paper's reference, as given
-    EXPECT_EQ(twin.speed.mode, "adaptive") << name;
-    EXPECT_EQ(twin.offset.mode, "avoid") << name;
-    EXPECT_EQ(twin.controller.path_frame, "velocity") << name;
+    EXPECT_EQ(to_string(paper.speed.mode), "constant") << name;
+    EXPECT_EQ(to_string(paper.controller.path_frame), "heading") << name;
+    EXPECT_EQ(to_string(paper.offset.mode), "none") << name;  // the paper's reference, as given
+    EXPECT_EQ(to_string(twin.speed.mode), "adaptive") << name;
+    EXPECT_EQ(to_string(twin.offset.mode), "avoid") << name;
+    EXPECT_EQ(to_string(twin.controller.path_frame), "velocity") << name;
     EXPECT_EQ(b.name, a.name + "_adaptive");
     EXPECT_EQ(a.world.obstacles.size(), b.world.obstacles.size());
     EXPECT_EQ(a.target_speed, b.target_speed);

@@ -124,18 +124,18 @@ TEST(Claims, NarrowGate) {
 TEST(Compare, FamilySpecsNameAShapeAndAZone) {
   EXPECT_EQ(parse_family_spec("circular/clothoid").label(), "circular/clothoid");
   EXPECT_EQ(parse_family_spec("circular/clothoid").shape, Family::circular);
-  EXPECT_EQ(parse_family_spec("clothoid").zone, "own");
+  EXPECT_EQ(to_string(parse_family_spec("clothoid").zone), "own");
   EXPECT_THROW(parse_family_spec("clothoid/square"), InputError);
   EXPECT_THROW(parse_family_spec("spline/clothoid"), InputError);
   // The zone swaps only dc: circular arcs with the clothoid's dc(v), and the reverse.
   FanParams p;
   const Fan own = make_fan(Family::circular, p, 8.0, 0.0);
-  p.zone = "clothoid";
+  p.zone = ZoneRule::clothoid;
   const Fan swapped = make_fan(Family::circular, p, 8.0, 0.0);
   EXPECT_DOUBLE_EQ(swapped.dc, clothoid_dc(8.0));
   EXPECT_EQ(swapped.tentacles.size(), own.tentacles.size());
   EXPECT_EQ(swapped.tentacles.back().kappa0, own.tentacles.back().kappa0);
-  p.zone = "circular";
+  p.zone = ZoneRule::circular;
   EXPECT_DOUBLE_EQ(make_fan(Family::clothoid, p, 8.0, 0.0).dc, own.dc);
 }
 
@@ -148,9 +148,9 @@ TEST(Compare, TheAblationNamesTheFactorThatCarriesAClaim) {
     const double j = 0.01 * (i % 3);
     runs.push_back({s, "", {Family::clothoid}, metrics(true, false, 1.0 + j, 1, 1, 1, 0)});
     runs.push_back(
-        {s, "", {Family::circular, "clothoid"}, metrics(true, false, 1.0 + j, 1, 1, 1, 0)});
+        {s, "", {Family::circular, ZoneRule::clothoid}, metrics(true, false, 1.0 + j, 1, 1, 1, 0)});
     runs.push_back(
-        {s, "", {Family::clothoid, "circular"}, metrics(true, false, 1.5 + j, 1, 1, 1, 0)});
+        {s, "", {Family::clothoid, ZoneRule::circular}, metrics(true, false, 1.5 + j, 1, 1, 1, 0)});
     runs.push_back({s, "", {Family::circular}, metrics(true, false, 1.5 + j, 1, 1, 1, 0)});
   }
   const nlohmann::json claims = check_claims(runs);
@@ -189,8 +189,8 @@ TEST(Suites, GatesAreReproducibleAndLeaveTheirDrawnGap) {
     EXPECT_EQ(ta, tb);
     SimConfig cfg;
     const Scenario sc = load_scenario(a[i], cfg, "");
-    EXPECT_EQ(cfg.speed.mode, "constant");
-    EXPECT_EQ(cfg.controller.path_frame, "heading");
+    EXPECT_EQ(to_string(cfg.speed.mode), "constant");
+    EXPECT_EQ(to_string(cfg.controller.path_frame), "heading");
     EXPECT_EQ(cfg.vehicle.accel_max, 2.0);
     ASSERT_EQ(sc.world.obstacles.size(), 2u);
     const Obstacle &l = sc.world.obstacles[0], &r = sc.world.obstacles[1];
@@ -371,7 +371,7 @@ TEST(ClosedLoop, RasterisingOnlyTheReachGivesTheSameRun) {
   exact.prediction.enabled = true;
   cases.push_back({"off-bin exact, predicted", random_road_scenario(3, 12, 8.0, 20.0), exact});
   SimConfig lidar;
-  lidar.sensor.mode = "lidar";
+  lidar.sensor.mode = SensorMode::lidar;
   lidar.sensor.lidar.noise_std = 0.05;
   lidar.seed = 7;
   cases.push_back({"lidar with noise", random_road_scenario(5, 10, 6.0, 20.0), lidar});

@@ -109,7 +109,7 @@ TEST(Steering, BothLawsSteerTowardThePath) {
   ControllerParams ii;
   EXPECT_GT(steering_command(ii, v, s, path), 0.0);
   ControllerParams pp;
-  pp.law = "pure_pursuit";
+  pp.law = SteeringLaw::pure_pursuit;
   EXPECT_GT(steering_command(pp, v, s, path), 0.0);
   s.y = 1.0;
   EXPECT_LT(steering_command(ii, v, s, path), 0.0);

@@ -78,9 +78,8 @@ Agent::Agent(const AgentParams& params, const Mission& mission, const GridSpec& 
       reference_(mission_.reference, mission_.closed),
       offset_(p_.offset),
       lanes_(mission_.lanelets),
-      prediction_(PredictionMode::of(p_.prediction)),
-      adaptive_(p_.speed.mode == "adaptive"),
-      velocity_frame_(p_.controller.path_frame == "velocity"),
+      adaptive_(p_.speed.mode == SpeedMode::adaptive),
+      velocity_frame_(p_.controller.path_frame == PathFrame::velocity),
       controls_per_plan_(control_steps_per_plan(p_)),
       dt_(control_period(p_)),
       samples_(std::make_shared<Samples>()) {}
@@ -182,7 +181,7 @@ const BitGrid& Agent::sense(const Observation& obs, const CellBox& region, doubl
   timer_->lap(stages_->sense);
   const Pose2 pose{obs.ego.x, obs.ego.y, obs.ego.psi};
   const EgoReach reach{v, p_.vehicle.accel_max, p_.prediction.reach_margin};
-  add_predicted_obstacles(g, obs, pose, region, p_.prediction, prediction_, reach, lanes_);
+  add_predicted_obstacles(g, obs, pose, region, p_.prediction, reach, lanes_);
   timer_->lap(stages_->predict);
   if (bits_.words.empty()) {
     bits_ = pack(g);

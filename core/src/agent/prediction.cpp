@@ -14,10 +14,8 @@ const FieldTable<PredictionParams>& prediction_fields() {
       {field("enabled", &P::enabled, "", "project moving obstacles' predicted positions"),
        field("horizon", &P::horizon, "s", "", R::positive()),
        field("step", &P::step, "s", "", R::positive()),
-       field("model", &P::model, "", "constant_velocity | lane_following | recorded",
-             R::one_of({"constant_velocity", "lane_following", "recorded"})),
-       field("gate", &P::gate, "", "none | reach: draw a shape only where the car could be",
-             R::one_of({"none", "reach"})),
+       field("model", &P::model, "", "the prediction model"),
+       field("gate", &P::gate, "", "reach: draw a shape only where the car could be"),
        field("reach_margin", &P::reach_margin, "m", "added to the car's reach",
              R::non_negative())}};
   return t;
@@ -25,20 +23,10 @@ const FieldTable<PredictionParams>& prediction_fields() {
 
 void validate(const PredictionParams& p) {
   check_fields(prediction_fields(), p);
-  if (p.gate == "reach" && p.model == "recorded")
+  if (p.gate == PredictionGate::reach && p.model == PredictionModel::recorded)
     throw InputError(
         "prediction.gate = \"reach\" needs prediction.model = \"constant_velocity\" or "
         "\"lane_following\"");
-}
-
-PredictionMode PredictionMode::of(const PredictionParams& p) {
-  PredictionMode m;
-  m.enabled = p.enabled;
-  m.model = p.model == "constant_velocity" ? Model::constant_velocity
-            : p.model == "lane_following"  ? Model::lane_following
-                                           : Model::recorded;
-  m.reach_gate = p.gate == "reach";
-  return m;
 }
 
 double closing_from_behind(const std::vector<ObservedObject>& objects, const Pose2& pose, double v,
@@ -62,11 +50,10 @@ namespace {
 // "reach" gate the present shape (τ = 0) is drawn here too, and every shape only if the car could
 // reach it by then.
 void add_constant_velocity(OccupancyGrid& grid, const ObservedObject& o, const Pose2& pose,
-                           const CellBox& region, const PredictionParams& p,
-                           const PredictionMode& mode, const EgoReach& reach,
+                           const CellBox& region, const PredictionParams& p, const EgoReach& reach,
                            const LanePredictor& lanes) {
   const Obstacle& now = o.shape;
-  const bool gated = mode.reach_gate;
+  const bool gated = p.gate == PredictionGate::reach;
   const Vec2 car(pose.x, pose.y);
   if (pose.to_local(now.center).x() < 0.0) {
     if (gated && now.distance(car) <= reach.at(0.0)) add_obstacle(grid, now, pose, region);
@@ -74,7 +61,7 @@ void add_constant_velocity(OccupancyGrid& grid, const ObservedObject& o, const P
   }
   const Vec2 v = o.velocity;
   LaneTrack lane;
-  if (mode.model == PredictionMode::Model::lane_following)
+  if (p.model == PredictionModel::lane_following)
     lane = lanes.track(now.center, v, v.norm() * p.horizon);
   for (double tau = gated ? 0.0 : p.step; tau <= p.horizon + 1e-9; tau += p.step) {
     std::vector<Obstacle> ahead = lane.at(now, tau);
@@ -92,15 +79,14 @@ void add_constant_velocity(OccupancyGrid& grid, const ObservedObject& o, const P
 
 void add_predicted_obstacles(OccupancyGrid& grid, const Observation& obs, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p,
-                             const PredictionMode& mode, const EgoReach& reach,
-                             const LanePredictor& lanes) {
-  if (!mode.enabled) return;
-  if (mode.model == PredictionMode::Model::recorded) {
+                             const EgoReach& reach, const LanePredictor& lanes) {
+  if (!p.enabled) return;
+  if (p.model == PredictionModel::recorded) {
     for (const Obstacle& o : obs.oracle_future) add_obstacle(grid, o, pose, region);
     return;
   }
   for (const ObservedObject& o : obs.objects)
-    if (o.moving) add_constant_velocity(grid, o, pose, region, p, mode, reach, lanes);
+    if (o.moving) add_constant_velocity(grid, o, pose, region, p, reach, lanes);
 }
 
 }  // namespace tentacles

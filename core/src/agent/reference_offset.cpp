@@ -15,8 +15,7 @@ const FieldTable<OffsetParams>& offset_fields() {
   using R = Rule;
   static const FieldTable<P> t{
       "reference_offset",
-      {field("mode", &P::mode, "", "none | avoid: move the reference around what blocks it",
-             R::one_of({"none", "avoid"})),
+      {field("mode", &P::mode, "", "move the reference around what blocks it"),
        field("max_offset", &P::max_offset, "m", "the largest offset, either side", R::positive()),
        field("offset_step", &P::offset_step, "m", "between the offsets tried",
              R::range(0.05, 10.0)),

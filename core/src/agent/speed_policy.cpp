@@ -12,7 +12,7 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
   using R = Rule;
   static const FieldTable<P> t{
       "speed_policy",
-      {field("mode", &P::mode, "", "constant | adaptive", R::one_of({"constant", "adaptive"})),
+      {field("mode", &P::mode, "", "the speed policy"),
        field("lateral_accel_max", &P::lateral_accel_max, "m/s^2", "v_curve = sqrt(a/|kappa|)",
              R::positive()),
        field("comfort_decel", &P::comfort_decel, "m/s^2", "v_stop and the command's fall",
@@ -38,30 +38,6 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
 
 void validate(const SpeedPolicyParams& p) {
   check_fields(speed_fields(), p);
-}
-
-std::string to_string(SpeedReason r) {
-  switch (r) {
-    case SpeedReason::target:
-      return "target";
-    case SpeedReason::curve:
-      return "curve";
-    case SpeedReason::stop:
-      return "stop";
-    case SpeedReason::follow:
-      return "follow";
-    case SpeedReason::limit:
-      return "limit";
-    case SpeedReason::creep:
-      return "creep";
-    case SpeedReason::search:
-      return "search";
-    case SpeedReason::fallback:
-      return "fallback";
-    case SpeedReason::rear:
-      return "rear";
-  }
-  return "?";
 }
 
 double preview_reach(const SpeedPolicyParams& p, double v) {

@@ -12,13 +12,12 @@ const FieldTable<ControllerParams>& controller_fields() {
   using R = Rule;
   static const FieldTable<P> t{
       "controller",
-      {field("law", &P::law, "", "ii | pure_pursuit", R::one_of({"ii", "pure_pursuit"})),
+      {field("law", &P::law, "", "the steering law"),
        field("K", &P::K, "1/s", "I&I: convergence rate of z", R::positive()),
        field("lambda", &P::lambda, "1/s", "I&I: convergence rate of e", R::positive()),
        field("preview_time", &P::preview_time, "s", "I&I: curvature read this far ahead",
              R::non_negative()),
-       field("path_frame", &P::path_frame, "", "heading | velocity: the tracked tentacle's start",
-             R::one_of({"heading", "velocity"})),
+       field("path_frame", &P::path_frame, "", "the tracked tentacle's start"),
        field("lookahead_time", &P::lookahead_time, "s", "pure pursuit", R::positive()),
        field("lookahead_min", &P::lookahead_min, "m", "pure pursuit", R::positive()),
        field("period", &P::period, "s", "control period, <= 0.1 s", R::positive())}};
@@ -111,7 +110,7 @@ double steering_command(const ControllerParams& c, const VehicleParams& v, const
 
 double steering_command(const ControllerParams& c, const VehicleParams& v, const VehicleState& s,
                         const TrackedPath& path, const TrackedPath::Projection& proj) {
-  if (c.law != "ii") return pure_pursuit_steering(c, v, s, path, proj);
+  if (c.law != SteeringLaw::ii) return pure_pursuit_steering(c, v, s, path, proj);
   const double rho = c.preview_time > 0.0
                          ? path.kappa_at(proj.s + c.preview_time * std::max(s.vx, 0.0))
                          : proj.kappa;

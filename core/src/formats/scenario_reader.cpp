@@ -282,8 +282,8 @@ Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
     s = load_commonroad(path);
     // Recorded traffic does not react to the ego: predict it, from its present state only.
     config.prediction.enabled = true;
-    config.prediction.model = "lane_following";
-    config.prediction.gate = "reach";
+    config.prediction.model = PredictionModel::lane_following;
+    config.prediction.gate = PredictionGate::reach;
   } else {
     const std::string text = read_file(path, std::size_t(1) << 28);
     if (text.empty()) throw InputError(path.string() + ": empty file");

@@ -202,7 +202,7 @@ void segment_ground(const PointCloud& c, const CloudParams& p, GroundSegmentatio
   polar(c.x.data(), c.y.data(), n, g.range.data(), g.bearing.data());
   mark_ego(c.x.data(), c.y.data(), n, static_cast<float>(p.self_half_length),
            static_cast<float>(p.self_half_width), g.label.data());
-  if (p.ground_model == "flat") {
+  if (p.ground_model == GroundModel::flat) {
     const float below = static_cast<float>(p.sensor_height);
     for (std::size_t i = 0; i < n; ++i) g.height[i] = c.z[i] + below;
   } else {

@@ -9,12 +9,6 @@
 
 namespace tentacles {
 
-CloudFormat parse_cloud_format(const std::string& name) {
-  if (name == "kitti") return CloudFormat::kitti;
-  if (name == "nuscenes") return CloudFormat::nuscenes;
-  throw InputError("format = '" + name + "' is not one of kitti, nuscenes");
-}
-
 PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat format) {
   const std::size_t stride = format == CloudFormat::kitti ? 4 : 5;
   const std::size_t point_bytes = stride * sizeof(float);
@@ -71,8 +65,7 @@ const FieldTable<CloudParams>& cloud_fields() {
       "cloud",
       {field("sensor_height", &P::sensor_height, "m", "above the ground", R::positive()),
        field("ground_model", &P::ground_model, "",
-             "local (a ground line per azimuth sector) | flat (a plane under the sensor)",
-             R::one_of({"local", "flat"})),
+             "local: a ground line per azimuth sector; flat: a plane under the sensor"),
        field("ground_sectors", &P::ground_sectors, "", "azimuth sectors of the local model",
              R::range(1, 36000)),
        field("ground_bin", &P::ground_bin, "m", "range bins of a sector", R::range(0.05, 100)),

@@ -9,25 +9,6 @@
 
 namespace tentacles {
 
-Family parse_family(const std::string& name) {
-  if (name == "clothoid") return Family::clothoid;
-  if (name == "circular") return Family::circular;
-  if (name == "vh2008") return Family::vh2008;
-  throw InputError("family = '" + name + "' is not one of clothoid, circular, vh2008");
-}
-
-std::string to_string(Family family) {
-  switch (family) {
-    case Family::clothoid:
-      return "clothoid";
-    case Family::circular:
-      return "circular";
-    case Family::vh2008:
-      return "vh2008";
-  }
-  return "?";
-}
-
 const FieldTable<FanParams>& fan_fields() {
   using P = FanParams;
   using R = Rule;
@@ -51,8 +32,7 @@ const FieldTable<FanParams>& fan_fields() {
        field("speed_max", &P::speed_max, "m/s", "higher speeds are refused", R::positive()),
        field("dc_scale", &P::dc_scale, "", "multiplies every family's dc", R::range(0.1, 10.0)),
        field("lc_scale", &P::lc_scale, "", "multiplies Lc(v)", R::range(0.1, 10.0)),
-       field("zone", &P::zone, "", "own | clothoid | circular: whose dc rule classifies",
-             R::one_of({"own", "clothoid", "circular"})),
+       field("zone", &P::zone, "", "whose dc rule classifies"),
        field("vh_speed_sets", &P::vh_speed_sets, "", "vh2008 speed sets", R::range(2, 1e9)),
        field("vh_count", &P::vh_count, "", "vh2008 arcs per set, odd", R::range(3, 10001)),
        field("vh_speed_start", &P::vh_speed_start, "m/s", "vh2008 speed of set 0",
@@ -215,7 +195,8 @@ Fan make_fan(Family family, const FanParams& p, double speed, double steer) {
 }
 
 double zone_dc(Family family, const FanParams& p, double speed) {
-  const bool clothoid = p.zone == "own" ? family == Family::clothoid : p.zone == "clothoid";
+  const bool clothoid =
+      p.zone == ZoneRule::own ? family == Family::clothoid : p.zone == ZoneRule::clothoid;
   return clothoid ? p.dc_scale * clothoid_dc(speed)
                   : p.dc_scale * p.circular_dc_factor * p.vehicle_width;
 }

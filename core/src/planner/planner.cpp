@@ -4,35 +4,6 @@
 
 namespace tentacles {
 
-Engine parse_engine(const std::string& name) {
-  if (name == "reference") return Engine::reference;
-  if (name == "scalar") return Engine::scalar;
-  if (name == "fast") return Engine::fast;
-  throw InputError("engine = '" + name + "' is not one of reference, scalar, fast");
-}
-
-std::string to_string(Engine engine) {
-  switch (engine) {
-    case Engine::reference:
-      return "reference";
-    case Engine::scalar:
-      return "scalar";
-    case Engine::fast:
-      return "fast";
-  }
-  return "?";
-}
-
-OffBin parse_off_bin(const std::string& name) {
-  if (name == "exact") return OffBin::exact;
-  if (name == "nearest") return OffBin::nearest;
-  throw InputError("off-bin = '" + name + "' is not one of exact, nearest");
-}
-
-std::string to_string(OffBin off_bin) {
-  return off_bin == OffBin::exact ? "exact" : "nearest";
-}
-
 namespace {
 
 // The reference engine on a fan already sampled every params.sample_step.

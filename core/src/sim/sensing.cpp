@@ -13,7 +13,7 @@ const FieldTable<SensorParams>& sensor_fields() {
   static const FieldTable<P> t = [] {
     FieldTable<P> t{
         "sensor",
-        {field("mode", &P::mode, "", "map | lidar", R::one_of({"map", "lidar"})),
+        {field("mode", &P::mode, "", "the ego grid's source"),
          field("grid_size", &P::grid_size, "", "cells per side of the ego grid",
                R::range(16, 4096)),
          field("resolution", &P::resolution, "m", "ego grid cell size", R::positive())}};
@@ -29,7 +29,7 @@ void validate(const SensorParams& p) {
 }
 
 bool gates_moving(const PredictionParams& p, const SensorParams& s) {
-  return p.enabled && p.gate == "reach" && s.mode == "map";
+  return p.enabled && p.gate == PredictionGate::reach && s.mode == SensorMode::map;
 }
 
 GridSpec ego_grid(const SensorParams& p) {
@@ -38,11 +38,11 @@ GridSpec ego_grid(const SensorParams& p) {
 
 Sensor::Sensor(const World& world, const SensorParams& params, const std::string& source)
     : params_(params), spec_(ego_grid(params)), grid_(spec_, Cell::unknown) {
-  if (params.mode == "lidar" && (!world.lanes.empty() || world.map))
+  if (params.mode == SensorMode::lidar && (!world.lanes.empty() || world.map))
     throw InputError(source +
                      ": sensor.mode \"lidar\" needs a road given by its centerline; lanelet and "
                      "occupancy maps run with sensor.mode \"map\"");
-  if (params.mode == "map")
+  if (params.mode == SensorMode::map)
     raster_ = std::make_unique<MapRaster>(world);
   else {
     now_ = world;
@@ -130,15 +130,13 @@ std::vector<Obstacle> recorded_future(const World& world, double t, const Predic
 void add_predicted_obstacles(OccupancyGrid& grid, const World& world, double t, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p,
                              const EgoReach& reach, const LanePredictor* lanes) {
-  const PredictionMode mode = PredictionMode::of(p);
-  if (!mode.enabled) return;
+  if (!p.enabled) return;
   Observation obs;
   obs.t = t;
   obs.objects = observe_objects(world, t);
-  if (mode.model == PredictionMode::Model::recorded)
-    obs.oracle_future = recorded_future(world, t, p);
+  if (p.model == PredictionModel::recorded) obs.oracle_future = recorded_future(world, t, p);
   static const LanePredictor none;
-  add_predicted_obstacles(grid, obs, pose, region, p, mode, reach, lanes ? *lanes : none);
+  add_predicted_obstacles(grid, obs, pose, region, p, reach, lanes ? *lanes : none);
 }
 
 double closing_from_behind(const World& world, double t, const Pose2& pose, double v,

@@ -208,8 +208,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   MetricsAccumulator acc(st, clock.dt);
   StageTimer timer(cfg.time_stages);
   agent.time_stages(&timer, &m.stages);
-  const bool lidar = cfg.sensor.mode == "lidar";
-  const bool oracle = cfg.prediction.enabled && cfg.prediction.model == "recorded";
+  const bool lidar = cfg.sensor.mode == SensorMode::lidar;
+  const bool oracle = cfg.prediction.enabled && cfg.prediction.model == PredictionModel::recorded;
   Observation obs;
   obs.grid = &source;
   for (std::size_t c = 0; c < clock.controls; ++c) {

@@ -109,7 +109,6 @@ class Agent {
   ReferenceTracker reference_;
   ReferenceOffset offset_;
   LanePredictor lanes_;
-  PredictionMode prediction_;
   bool adaptive_, velocity_frame_;
   int controls_per_plan_;
   double dt_;  // [s] a control step

@@ -14,6 +14,21 @@
 
 namespace tentacles {
 
+// How moving objects are predicted (PredictionParams::model).
+enum class PredictionModel { constant_velocity, lane_following, recorded };
+template <>
+struct EnumNames<PredictionModel> {
+  static constexpr std::array<const char*, 3> names{"constant_velocity", "lane_following",
+                                                    "recorded"};
+};
+
+// Which predicted shapes are drawn (PredictionParams::gate).
+enum class PredictionGate { none, reach };
+template <>
+struct EnumNames<PredictionGate> {
+  static constexpr std::array<const char*, 2> names{"none", "reach"};
+};
+
 struct PredictionParams {
   bool enabled{false};  // project moving obstacles' predicted positions into the grid
   double horizon{3.0};  // [s]
@@ -23,14 +38,14 @@ struct PredictionParams {
   // comparison (Observation::oracle_future); "lane_following": constant speed along the
   // object's lane where it is on a lanelet heading its way, else straight on
   // (lane_prediction.hpp).
-  std::string model{"recorded"};
+  PredictionModel model{PredictionModel::recorded};
   // "reach" (constant_velocity, lane_following): a moving object is drawn at t + τ, τ = 0, step,
   // …, only if the car could be there by then: its nearest point within v·τ + ½·a·τ² + reach_margin
   // of the car (v the car's speed, a its accel_max). Its present shape is drawn the same way (the
   // map sensor leaves moving objects to this stage). A lead car pulling away then does not block
   // the collision distance Lc, which at speed is far longer than a following gap; one the car
   // would catch shows where it would be caught. "none": every predicted shape, and the present.
-  std::string gate{"none"};
+  PredictionGate gate{PredictionGate::none};
   double reach_margin{3.0};  // [m]
 };
 
@@ -45,22 +60,12 @@ struct EgoReach {
   double at(double tau) const { return speed * tau + 0.5 * accel * tau * tau + margin; }
 };
 
-// The prediction's modes, read once from its parameters (no string compared per cycle).
-struct PredictionMode {
-  enum class Model { constant_velocity, lane_following, recorded };
-  bool enabled{false};
-  Model model{Model::recorded};
-  bool reach_gate{false};
-  static PredictionMode of(const PredictionParams& p);
-};
-
 // Marks, inside `region`, every moving object where the model predicts it at t + τ for τ = step,
 // 2·step, … up to the horizon (the "recorded" model: the oracle's shapes). `lanes` holds the
 // lanelets the "lane_following" model follows (empty: every object straight on).
 void add_predicted_obstacles(OccupancyGrid& grid, const Observation& obs, const Pose2& pose,
                              const CellBox& region, const PredictionParams& p,
-                             const PredictionMode& mode, const EgoReach& reach,
-                             const LanePredictor& lanes);
+                             const EgoReach& reach, const LanePredictor& lanes);
 
 // The speed [m/s] along the car's heading of the fastest vehicle closing in from behind in its
 // lane: a moving object whose centre lies at most `range` [m] behind the car and within

@@ -20,12 +20,19 @@
 
 namespace tentacles {
 
+// The reference as given (the paper's), or moved around what blocks it.
+enum class OffsetMode { none, avoid };
+template <>
+struct EnumNames<OffsetMode> {
+  static constexpr std::array<const char*, 2> names{"none", "avoid"};
+};
+
 struct OffsetParams {
-  std::string mode{"avoid"};  // "avoid" (the default); "none": the reference as given, the
-                              // paper's (its reproduction scenarios state it)
-  double max_offset{4.0};     // [m] on either side
-  double offset_step{0.25};   // [m] between the offsets tried
-  double sample_step{0.5};    // [m] along a corridor
+  OffsetMode mode{OffsetMode::avoid};  // "avoid" (the default); "none": the reference as given, the
+                                       // paper's (its reproduction scenarios state it)
+  double max_offset{4.0};              // [m] on either side
+  double offset_step{0.25};            // [m] between the offsets tried
+  double sample_step{0.5};             // [m] along a corridor
   double closing_speed{0.5};  // [m/s] an obstacle slower than this along the reference blocks it
   double horizon{6.0};        // [s] oncoming traffic blocks from where it will be by then
 };
@@ -35,7 +42,7 @@ void validate(const OffsetParams& p);
 
 class ReferenceOffset {
  public:
-  explicit ReferenceOffset(const OffsetParams& p) : p_(p), avoid_(p.mode == "avoid") {}
+  explicit ReferenceOffset(const OffsetParams& p) : p_(p), avoid_(p.mode == OffsetMode::avoid) {}
 
   // The local reference (car frame) shifted by the offset chosen now: the objects observed
   // tell whether something blocks the reference ahead, the packed grid (filled inside

@@ -18,8 +18,15 @@
 
 namespace tentacles {
 
+// The paper's constant speed, or the loop's adaptive policy.
+enum class SpeedMode { constant, adaptive };
+template <>
+struct EnumNames<SpeedMode> {
+  static constexpr std::array<const char*, 2> names{"constant", "adaptive"};
+};
+
 struct SpeedPolicyParams {
-  std::string mode{"adaptive"};  // "adaptive" or "constant" (the paper's runs)
+  SpeedMode mode{SpeedMode::adaptive};
   // [m/s²] v_curve = sqrt(a / |κ|) over the chosen tentacle and the reference. Below the fan's
   // amax (3): a clothoid reaches κmax(v) only at Lc, so a bend at the fan's own limit is missed.
   double lateral_accel_max{2.0};
@@ -57,7 +64,11 @@ void validate(const SpeedPolicyParams& p);
 
 // Why the command is what it is (the binding limit).
 enum class SpeedReason { target, curve, stop, follow, limit, creep, search, fallback, rear };
-std::string to_string(SpeedReason r);
+template <>
+struct EnumNames<SpeedReason> {
+  static constexpr std::array<const char*, 9> names{
+      "target", "curve", "stop", "follow", "limit", "creep", "search", "fallback", "rear"};
+};
 
 struct SpeedCommand {
   double speed{0.0};  // [m/s] what the speed tracking should reach

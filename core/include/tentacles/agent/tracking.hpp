@@ -12,10 +12,24 @@
 
 namespace tentacles {
 
+// Immersion & Invariance (eq. 12), or pure pursuit.
+enum class SteeringLaw { ii, pure_pursuit };
+template <>
+struct EnumNames<SteeringLaw> {
+  static constexpr std::array<const char*, 2> names{"ii", "pure_pursuit"};
+};
+
+// Where the tracked tentacle leaves the car (ControllerParams::path_frame).
+enum class PathFrame { heading, velocity };
+template <>
+struct EnumNames<PathFrame> {
+  static constexpr std::array<const char*, 2> names{"heading", "velocity"};
+};
+
 struct ControllerParams {
-  std::string law{"ii"};  // "ii" (Immersion & Invariance) or "pure_pursuit"
-  double K{2.0};          // [1/s] I&I: convergence rate of z = ė + λe
-  double lambda{2.0};     // [1/s] I&I: convergence rate of e
+  SteeringLaw law{SteeringLaw::ii};
+  double K{2.0};       // [1/s] I&I: convergence rate of z = ė + λe
+  double lambda{2.0};  // [1/s] I&I: convergence rate of e
   // [s] I&I: ρ is read this far ahead of the projection point (preview_time·v along the path);
   // 0 reads it at the projection point itself, as eq. 12 is written. The default of 1 s makes up
   // for the steering lag and the yaw response, which a replan every 100 ms would otherwise reset
@@ -27,7 +41,7 @@ struct ControllerParams {
   // 17 m bend), which eq. 12 reads as lateral error rate ė and steers out of the bend against.
   // Measured on Budapest at 10 m/s, adaptive: "heading" stops in the first 17 m bend, running
   // wide at δ = 0.117 while the tentacle asks for 0.13; "velocity" completes the lap.
-  std::string path_frame{"velocity"};
+  PathFrame path_frame{PathFrame::velocity};
   double lookahead_time{0.8};  // [s] pure pursuit: look-ahead = max(min, time·v)
   double lookahead_min{3.0};   // [m]
   double period{0.01};         // [s] control period (the vehicle integrates at its own step)

@@ -7,8 +7,11 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
+
+#include "tentacles/base/enum_table.hpp"
 
 namespace tentacles {
 
@@ -26,9 +29,25 @@ struct Rule {
   static Rule one_of(std::vector<std::string> c) { return {Kind::one_of, 0, 0, std::move(c)}; }
 };
 
+// An enum member, read and written by its name (enum_table.hpp); set() takes only a name of the
+// field's rule's choices.
+struct EnumRef {
+  std::function<std::string()> get;
+  std::function<void(const std::string&)> set;
+};
+
+// The value a field holds, as its rules and JSON see it (an enum: its name).
+template <class V>
+const V& field_value(V* v) {
+  return *v;
+}
+inline std::string field_value(const EnumRef& e) {
+  return e.get();
+}
+
 template <class T>
 struct Field {
-  using Ref = std::variant<double*, int*, bool*, std::string*>;
+  using Ref = std::variant<double*, int*, bool*, std::string*, EnumRef>;
   const char* name;  // snake_case: the JSON key; the flag is --name with '-' for '_'
   const char* unit;  // "" when it has none
   const char* help;
@@ -47,10 +66,20 @@ struct FieldTable {
 
 // A field for a member, or for a member of a member (`outer.inner`).
 template <class T, class V>
-Field<T> field(const char* name, V T::*member, const char* unit, const char* help,
-               Rule rule = Rule::finite()) {
+requires(!std::is_enum_v<V>) Field<T> field(const char* name, V T::*member, const char* unit,
+                                            const char* help, Rule rule = Rule::finite()) {
   return {name, unit, help, std::move(rule),
           [member](T& t) -> typename Field<T>::Ref { return &(t.*member); }};
+}
+// An enum member: one of its table's names.
+template <class T, NamedEnum E>
+Field<T> field(const char* name, E T::*member, const char* unit, const char* help) {
+  return {name, unit, help, Rule::one_of(enum_choices<E>()),
+          [member](T& t) -> typename Field<T>::Ref {
+            E* e = &(t.*member);
+            return EnumRef{[e] { return to_string(*e); },
+                           [e](const std::string& n) { *e = parse_enum<E>(n, "value"); }};
+          }};
 }
 template <class T, class S, class V>
 Field<T> field(const char* name, S T::*outer, V S::*inner, const char* unit, const char* help,
@@ -78,7 +107,8 @@ void check_field(const char* section, const char* name, const Rule& rule, const 
 template <class T>
 void check_fields(const FieldTable<T>& table, const T& t) {
   for (const Field<T>& f : table.fields)
-    std::visit([&](auto* v) { check_field(table.section, f.name, f.rule, *v); }, f.in(t));
+    std::visit([&](auto v) { check_field(table.section, f.name, f.rule, field_value(v)); },
+               f.in(t));
 }
 
 // JSON reading: "FILE: /pointer = value: what is wrong" for a wrong type or an unknown key.
@@ -108,10 +138,18 @@ void apply_json(const FieldTable<T>& table, const nlohmann::json& j, const std::
       if (item.key() == c.name) f = &c;
     if (!f) unknown_key(item.value(), ptr + "/" + item.key(), source);
     std::visit(
-        [&](auto* v) {
-          read_value(item.value(), ptr + "/" + item.key(), source, *v);
-          const std::string wrong = violation(f->rule, *v);
-          if (!wrong.empty()) bad_value(item.value(), ptr + "/" + item.key(), source, wrong);
+        [&](auto v) {
+          if constexpr (std::is_same_v<decltype(v), EnumRef>) {
+            std::string name;
+            read_value(item.value(), ptr + "/" + item.key(), source, name);
+            const std::string wrong = violation(f->rule, name);
+            if (!wrong.empty()) bad_value(item.value(), ptr + "/" + item.key(), source, wrong);
+            v.set(name);
+          } else {
+            read_value(item.value(), ptr + "/" + item.key(), source, *v);
+            const std::string wrong = violation(f->rule, *v);
+            if (!wrong.empty()) bad_value(item.value(), ptr + "/" + item.key(), source, wrong);
+          }
         },
         f->in(t));
   }
@@ -121,7 +159,8 @@ void apply_json(const FieldTable<T>& table, const nlohmann::json& j, const std::
 template <class T>
 nlohmann::json to_json(const FieldTable<T>& table, const T& t) {
   nlohmann::json j = nlohmann::json::object();
-  for (const Field<T>& f : table.fields) std::visit([&](auto* v) { j[f.name] = *v; }, f.in(t));
+  for (const Field<T>& f : table.fields)
+    std::visit([&](auto v) { j[f.name] = field_value(v); }, f.in(t));
   return j;
 }
 

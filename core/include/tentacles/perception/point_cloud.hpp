@@ -12,7 +12,13 @@
 namespace tentacles {
 
 enum class CloudFormat { kitti, nuscenes };
-CloudFormat parse_cloud_format(const std::string& name);
+template <>
+struct EnumNames<CloudFormat> {
+  static constexpr std::array<const char*, 2> names{"kitti", "nuscenes"};
+};
+inline CloudFormat parse_cloud_format(const std::string& name) {
+  return parse_enum<CloudFormat>(name, "format");
+}
 
 struct PointCloud {
   std::vector<float> x, y, z;  // sensor axes turned to x forward, y left, z up [m]
@@ -25,11 +31,18 @@ PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat forma
 // The cloud in the KITTI layout (x, y, z, reflectance 0), as read_point_cloud reads it back.
 void write_kitti_cloud(const std::filesystem::path& path, const PointCloud& cloud);
 
+// A ground line per azimuth sector (ground.hpp), or the plane under the sensor.
+enum class GroundModel { local, flat };
+template <>
+struct EnumNames<GroundModel> {
+  static constexpr std::array<const char*, 2> names{"local", "flat"};
+};
+
 struct CloudParams {
   double sensor_height{1.73};  // [m] above the ground (KITTI HDL-64E; nuScenes 1.84)
   // The ground: "local", a ground line per azimuth sector fitted outward from the car
   // (ground.hpp), or "flat", the plane sensor_height below the sensor.
-  std::string ground_model{"local"};
+  GroundModel ground_model{GroundModel::local};
   int ground_sectors{360};           // azimuth sectors of the local model, over 360°
   double ground_bin{0.5};            // [m] range bins of a sector; each offers its lowest return
   double ground_max_slope{0.15};     // [-] steepest ground line (rise over run) still ground

@@ -11,12 +11,24 @@
 namespace tentacles {
 
 enum class Family { clothoid, circular, vh2008 };
+template <>
+struct EnumNames<Family> {
+  static constexpr std::array<const char*, 3> names{"clothoid", "circular", "vh2008"};
+};
 
-Family parse_family(const std::string& name);  // throws InputError on an unknown name
-std::string to_string(Family family);
+inline Family parse_family(const std::string& name) {
+  return parse_enum<Family>(name, "family");
+}
 
 // Every tunable number of the fans. Defaults are the paper's, or the project's choice where the
 // paper gives none (see docs/PAPER_NOTES.md).
+// Whose dc rule classifies the tentacles (FanParams::zone).
+enum class ZoneRule { own, clothoid, circular };
+template <>
+struct EnumNames<ZoneRule> {
+  static constexpr std::array<const char*, 3> names{"own", "clothoid", "circular"};
+};
+
 struct FanParams {
   int count{41};                       // tentacles per fan (clothoid, circular)
   double t0{7.0};                      // [s]   length L(v) = t0·v − L0 for v > 1 m/s
@@ -35,7 +47,7 @@ struct FanParams {
   // Whose dc rule classifies the tentacles: "own" (the family's), "clothoid" (dc(v) of §II-C) or
   // "circular" (circular_dc_factor × width). The circular baseline differs from the clothoid
   // fan in shape and in zone at once; swapping the zone separates the two (the ablation).
-  std::string zone{"own"};
+  ZoneRule zone{ZoneRule::own};
 
   // von Hundelshausen 2008 speed sets, as restated in docs/PAPER_NOTES.md (not verified against the
   // original).

@@ -15,15 +15,25 @@
 namespace tentacles {
 
 enum class Engine { reference, scalar, fast };
-Engine parse_engine(const std::string& name);
-std::string to_string(Engine engine);
+template <>
+struct EnumNames<Engine> {
+  static constexpr std::array<const char*, 3> names{"reference", "scalar", "fast"};
+};
+inline Engine parse_engine(const std::string& name) {
+  return parse_enum<Engine>(name, "engine");
+}
 
 // What the table engines do with a state between bin centres: plan from the nearest bin's fan
 // (table speed, with the geometric error the engine study reports), or classify the exact fan of
 // the state directly as the reference engine does (no error, reference speed; the default).
 enum class OffBin { exact, nearest };
-OffBin parse_off_bin(const std::string& name);
-std::string to_string(OffBin off_bin);
+template <>
+struct EnumNames<OffBin> {
+  static constexpr std::array<const char*, 2> names{"exact", "nearest"};
+};
+inline OffBin parse_off_bin(const std::string& name) {
+  return parse_enum<OffBin>(name, "off-bin");
+}
 
 // The reference engine, literally: sample the fan, walk each sample's disk, score, select.
 Decision plan_reference(const Fan& fan, const BitGrid& grid, const ReferencePath& reference,

@@ -16,8 +16,15 @@
 
 namespace tentacles {
 
+// The ego grid rasterised from the world, or scanned by the simulated LIDAR.
+enum class SensorMode { map, lidar };
+template <>
+struct EnumNames<SensorMode> {
+  static constexpr std::array<const char*, 2> names{"map", "lidar"};
+};
+
 struct SensorParams {
-  std::string mode{"map"};  // "map": rasterised from the world; "lidar": the simulated scanner
+  SensorMode mode{SensorMode::map};
   LidarParams lidar;
   int grid_size{800};       // cells per side of the ego grid
   double resolution{0.25};  // [m]
