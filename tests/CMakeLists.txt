@@ -18,6 +18,9 @@ add_executable(tentacles_tests
   test_reference_offset.cpp
   test_agent.cpp
   test_simd.cpp
+  test_goal.cpp
+  test_fallback_brake.cpp
+  test_lru_cache.cpp
   test_prediction.cpp
   test_lane_prediction.cpp
   test_statistics.cpp
