@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <variant>
 
 #include "command_line.hpp"
@@ -243,10 +244,12 @@ class PyPlanner {
 };
 
 // A number of an observation dict, with the key named when it is missing or not a number.
-double number(const py::dict& d, const char* key, const std::string& where, double fallback = NAN) {
+// d[key] as a finite number; without the key, `fallback`, or an error when the key is required.
+double number(const py::dict& d, const char* key, const std::string& where,
+              std::optional<double> fallback = std::nullopt) {
   if (!d.contains(key)) {
-    if (std::isnan(fallback)) throw InputError(where + ": missing \"" + key + "\"");
-    return fallback;
+    if (!fallback) throw InputError(where + ": missing \"" + key + "\"");
+    return *fallback;
   }
   const double v = py::cast<double>(d[key]);
   if (!std::isfinite(v)) fail_value(where + " " + key, v, "must be finite");
@@ -449,18 +452,8 @@ int run_subcommand(const std::string& name, const py::kwargs& kw) {
   return cli::run_command(args);
 }
 
-}  // namespace
-
-PYBIND11_MODULE(tentacles, m) {
-  m.doc() = "The clothoid-tentacle local planner (Chebly et al., IEEE IV 2015) and its harness";
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
-
+// Tentacle, Fan and fan(): the fan as the planner draws it.
+void bind_fan(py::module_& m) {
   py::class_<Tentacle>(m, "Tentacle")
       .def_readonly("index", &Tentacle::index)
       .def_readonly("kappa0", &Tentacle::kappa0)
@@ -488,7 +481,10 @@ PYBIND11_MODULE(tentacles, m) {
       },
       py::arg("speed"), py::arg("steer") = 0.0, py::arg("family") = "clothoid",
       "The fan at speed [m/s] and steering angle [rad]; keyword arguments are FanParams fields");
+}
 
+// Grid: from numpy, a ROS map or a point cloud, and back.
+void bind_grid(py::module_& m) {
   py::class_<Grid>(m, "Grid")
       .def_static(
           "from_numpy",
@@ -524,7 +520,10 @@ PYBIND11_MODULE(tentacles, m) {
       .def_property_readonly("origin", [](const Grid& g) {
         return std::make_pair(g.cells.spec.origin_x, g.cells.spec.origin_y);
       });
+}
 
+// Agent: the closed loop's driving stack, one observation at a time.
+void bind_agent(py::module_& m) {
   py::class_<PyAgent>(m, "Agent")
       .def(py::init<const py::object&, const std::string&, const std::string&, const py::object&,
                     double, double, const Grid&>(),
@@ -540,7 +539,10 @@ PYBIND11_MODULE(tentacles, m) {
            "{steer, steer_reason, speed, speed_target, speed_reason, brake, planned, selected, "
            "fallback, searched}; it plans every plan period (the params' simulation.plan_period "
            "over controller.period steps), the first step included");
+}
 
+// Decision: one planning cycle's outcome, per tentacle as numpy arrays.
+void bind_decision(py::module_& m) {
   py::class_<PlanResult>(m, "Decision")
       .def_property_readonly("selected", [](const PlanResult& r) { return r.decision.selected; })
       .def_property_readonly("fallback", [](const PlanResult& r) { return r.decision.fallback; })
@@ -590,7 +592,10 @@ PYBIND11_MODULE(tentacles, m) {
           },
           py::arg("engine") = "",
           "the decision as `tentacles plan --json` prints it (without provenance)");
+}
 
+// Planner and plan(): the planner alone, without the agent around it.
+void bind_planner(py::module_& m) {
   py::class_<PyPlanner>(m, "Planner")
       .def(py::init<const std::string&, const std::string&, const std::string&, int,
                     const py::object&>(),
@@ -635,7 +640,10 @@ PYBIND11_MODULE(tentacles, m) {
       py::arg("grid"), py::arg("speed"), py::arg("steer") = 0.0, py::arg("reference") = py::none(),
       py::arg("engine") = "fast", py::arg("family") = "clothoid", py::arg("params") = py::none(),
       py::arg("off_bin") = "exact");
+}
 
+// simulate, provenance, compare and tune: the harness's commands.
+void bind_harness(py::module_& m) {
   m.def("simulate", &simulate_run, py::arg("scenario"), py::arg("family") = "clothoid",
         py::arg("params") = py::none(), py::arg("engine") = "fast", py::arg("off_bin") = "nearest",
         py::arg("data_root") = "",
@@ -655,4 +663,23 @@ PYBIND11_MODULE(tentacles, m) {
   m.def(
       "tune", [](const py::kwargs& kw) { return run_subcommand("tune", kw); },
       "`tentacles tune` with its options as keyword arguments");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(tentacles, m) {
+  m.doc() = "The clothoid-tentacle local planner (Chebly et al., IEEE IV 2015) and its harness";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  bind_fan(m);
+  bind_grid(m);
+  bind_agent(m);
+  bind_decision(m);
+  bind_planner(m);
+  bind_harness(m);
 }

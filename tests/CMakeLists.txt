@@ -5,6 +5,8 @@ add_executable(tentacles_tests
   test_grid.cpp
   test_classify.cpp
   test_critics.cpp
+  test_criteria.cpp
+  test_select.cpp
   test_sensors.cpp
   test_ground.cpp
   test_engines.cpp
@@ -24,6 +26,7 @@ add_executable(tentacles_tests
   test_prediction.cpp
   test_lane_prediction.cpp
   test_statistics.cpp
+  test_run_metrics.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})
@@ -100,7 +103,10 @@ if(TENTACLES_FUZZ AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     set_tests_properties(fuzz_${t} PROPERTIES FIXTURES_REQUIRED fuzz_corpus)
   endforeach()
 endif()
-# The codebase's shape: functions of a screen, core files of at most 600 lines, a closed loop
+# The README's figures that follow the code (its layout table, the params sections) against it.
+add_test(NAME readme_figures COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_figures.py
+                                     ${PROJECT_SOURCE_DIR})
+# The codebase's shape: functions of a screen, core files of at most 600 lines (and the Python's), a closed loop
 # that includes no file format.
 add_test(NAME code_shape COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/code_shape.py
                                  ${PROJECT_SOURCE_DIR})

@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
-"""The shape the codebase keeps (issue 14): no C++ function in core/ or studies/ longer than
-100 lines, no core source file longer than 600, a closed loop that knows no file format, and a
-core in layers (issue 33): a file of core/include/tentacles/LAYER/ or core/src/LAYER/ includes
-only its own layer and those below it, so the agent's headers never reach the world.
+"""The shape the codebase keeps (issue 14): no function in core/, studies/ or python/ longer than
+100 lines, C++ or Python (issue 33), no core source file or Python module longer than 600, a closed
+loop that knows no file format, and a core in layers (issue 33): a file of core/include/tentacles/LAYER/
+or core/src/LAYER/ includes only its own layer and those below it, so the agent's headers never reach
+the world.
 
 Usage: code_shape.py SOURCE_DIR. Prints each breach and exits 1 if there is one.
 """
+import ast
 import pathlib
 import re
 import sys
@@ -68,10 +70,31 @@ def long_functions(path):
     return out
 
 
+def long_python_functions(path):
+    """(first line, length) of every function or method of a Python file longer than MAX_FUNCTION."""
+    tree = ast.parse(path.read_text(), str(path))
+    return [(n.lineno, n.end_lineno - n.lineno + 1) for n in ast.walk(tree)
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))
+            and n.end_lineno - n.lineno + 1 > MAX_FUNCTION]
+
+
+def python_breaches(root):
+    """The Python of python/ and studies/plots/ by the same rules as the C++."""
+    out = []
+    for f in sorted(root.glob("python/**/*.py")) + sorted(root.glob("studies/**/*.py")):
+        rel = f.relative_to(root)
+        lines = f.read_text().count("\n")
+        if lines > MAX_CORE_FILE:
+            out.append(f"{rel}: {lines} lines (at most {MAX_CORE_FILE})")
+        for start, n in long_python_functions(f):
+            out.append(f"{rel}:{start}: a function of {n} lines (at most {MAX_FUNCTION})")
+    return out
+
+
 def main():
     root = pathlib.Path(sys.argv[1])
     breaches = []
-    sources = sorted(root.glob("core/**/*.[ch]pp")) + sorted(root.glob("studies/**/*.[ch]pp"))
+    sources = [f for top in ("core", "studies", "python") for f in sorted(root.glob(f"{top}/**/*.[ch]pp"))]
     for f in sources:
         rel = f.relative_to(root)
         lines = f.read_text().count("\n")
@@ -83,6 +106,7 @@ def main():
         if re.search(r'#include "tentacles/formats/commonroad', (root / f).read_text()):
             breaches.append(f"{f}: the closed loop includes a CommonRoad header")
     breaches += climbing_includes(root)
+    breaches += python_breaches(root)
     for b in breaches:
         print(b)
     print(f"code_shape: {len(sources)} files, {len(breaches)} breach(es)")

@@ -1,5 +1,5 @@
-// Classification, criteria and selection of the reference engine: hand-built grids with obstacles
-// at known places, and seeded property tests.
+// Classification of the reference engine (classify.cpp): hand-built grids with obstacles at known
+// places, and seeded property tests of the whole decision.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -10,6 +10,7 @@
 #include "test_support.hpp"
 
 using namespace tentacles;
+using tentacles::testing::plan_reference_on;
 using tentacles::testing::random_grid;
 using tentacles::testing::set_cell;
 
@@ -19,41 +20,10 @@ const FanParams kFan{};
 const PlannerParams kPlanner{};
 const GridSpec kSpec = GridSpec::paper_simulation();
 
-Decision plan_on(const OccupancyGrid& g, double v, double steer, Family family = Family::clothoid,
-                 const PlannerParams& p = kPlanner) {
-  return plan_reference(make_fan(family, kFan, v, steer), pack(g), ReferencePath::x_axis(), p);
-}
-
-TEST(Criteria, ClearanceHalfDistanceAndLimits) {
-  EXPECT_DOUBLE_EQ(clearance_criterion(std::nullopt, 20.0), 0.0);
-  EXPECT_DOUBLE_EQ(clearance_criterion(0.0, 20.0), 1.0);
-  EXPECT_NEAR(clearance_criterion(20.0, 20.0), 0.5, 1e-15);  // V(L_0.5) = 0.5, the misprint fixed
-  EXPECT_LT(clearance_criterion(500.0, 20.0), 1e-10);
-  EXPECT_GT(clearance_criterion(10.0, 20.0), clearance_criterion(11.0, 20.0));
-}
-
-TEST(Criteria, CurvatureAndTrajectory) {
-  // κ0 = 0: the outermost tentacles have |σ| = κmax/Lc, i.e. V = 0.5; the middle one 0.
-  const Fan fan = make_fan(Family::clothoid, kFan, 6.0, 0.0);
-  EXPECT_NEAR(
-      curvature_criterion(fan.tentacles[0].sharpness, fan.kappa_max, fan.collision_distance), 0.5,
-      1e-12);
-  EXPECT_NEAR(
-      curvature_criterion(fan.tentacles[20].sharpness, fan.kappa_max, fan.collision_distance), 0.0,
-      1e-12);
-  const ReferencePath ref{{{0, 1}, {10, 1}}};
-  EXPECT_NEAR(trajectory_distance({5, 3, 0, 0}, ref, 0.3), 2.0, 1e-12);
-  EXPECT_NEAR(trajectory_distance({5, 1, M_PI / 2, 0}, ref, 0.3), 0.3 * M_PI / 2, 1e-12);
-  EXPECT_NEAR(trajectory_distance({5, 1, -3 * M_PI / 2 - 2 * M_PI, 0}, ref, 0.3), 0.3 * M_PI / 2,
-              1e-12);
-  EXPECT_NEAR(trajectory_distance({12, 1, M_PI, 0}, ref, 0.3), 2.0 + 0.3 * M_PI,
-              1e-12);  // past the end
-}
-
 TEST(Classify, ObstacleOnTheStraightTentacle) {
   OccupancyGrid g(kSpec, Cell::free);
   set_cell(g, 20.1, 0.1, Cell::occupied);  // centre (20.125, 0.125)
-  const Decision d = plan_on(g, 6.0, 0.0);
+  const Decision d = plan_reference_on(g, 6.0, 0.0);
   // dc(6) = 1.72: first s on the 0.25 m grid with (s − 20.125)² + 0.125² ≤ 1.72² is 18.5.
   ASSERT_TRUE(d.records[20].obstacle_distance);
   EXPECT_DOUBLE_EQ(*d.records[20].obstacle_distance, 18.5);
@@ -75,7 +45,7 @@ TEST(Classify, NavigabilityOnBothSidesOfLc) {
         std::tuple{7.125, 5.75, false}}) {
     OccupancyGrid g(kSpec, Cell::free);
     set_cell(g, x, 0.1, Cell::occupied);
-    const Decision d = plan_on(g, 3.0, 0.0);
+    const Decision d = plan_reference_on(g, 3.0, 0.0);
     SCOPED_TRACE(x);
     ASSERT_TRUE(d.records[20].obstacle_distance);
     EXPECT_DOUBLE_EQ(*d.records[20].obstacle_distance, expect_s);
@@ -86,113 +56,19 @@ TEST(Classify, NavigabilityOnBothSidesOfLc) {
 TEST(Classify, UnknownCountsAsOccupied) {
   OccupancyGrid g(kSpec, Cell::free);
   set_cell(g, 10.1, 0.1, Cell::unknown);
-  EXPECT_DOUBLE_EQ(*plan_on(g, 6.0, 0.0).records[20].obstacle_distance, 8.5);
+  EXPECT_DOUBLE_EQ(*plan_reference_on(g, 6.0, 0.0).records[20].obstacle_distance, 8.5);
 }
 
 TEST(Classify, CellsOutsideTheGridAreSkippedAndReported) {
   // A 40 m grid: the 15 m/s fan (100 m long) leaves it, and nothing outside counts.
   OccupancyGrid g(GridSpec::ego_centred(160, 160, 0.25), Cell::free);
-  const Decision d = plan_on(g, 15.0, 0.0);
+  const Decision d = plan_reference_on(g, 15.0, 0.0);
   for (const auto& r : d.records) {
     EXPECT_TRUE(r.leaves_grid);
     EXPECT_TRUE(r.navigable);
   }
-  const Decision small = plan_on(OccupancyGrid(kSpec, Cell::free), 3.0, 0.0);
+  const Decision small = plan_reference_on(OccupancyGrid(kSpec, Cell::free), 3.0, 0.0);
   EXPECT_FALSE(small.records[20].leaves_grid);
-}
-
-TEST(Select, EmptyGridEverythingNavigableAndStraightAhead) {
-  for (const double v : {0.0, 1.0, 3.0, 6.0, 15.0}) {
-    const Decision d = plan_on(OccupancyGrid(kSpec, Cell::free), v, 0.0);
-    SCOPED_TRACE(v);
-    for (const auto& r : d.records) {
-      EXPECT_TRUE(r.navigable);
-      EXPECT_EQ(r.clearance, 0.0);
-      EXPECT_TRUE(std::isfinite(r.combined));
-    }
-    EXPECT_EQ(d.selected, 20);
-    EXPECT_FALSE(d.fallback);
-  }
-}
-
-TEST(Select, TrajectoryNormalisedOverTheFan) {
-  const Decision d = plan_on(OccupancyGrid(kSpec, Cell::free), 6.0, 0.2);
-  double lo = 1, hi = 0;
-  for (const auto& r : d.records) {
-    lo = std::min(lo, r.trajectory);
-    hi = std::max(hi, r.trajectory);
-    EXPECT_NEAR(r.combined, 0.1 * r.clearance + 0.2 * r.curvature + 0.5 * r.trajectory, 1e-15);
-    EXPECT_DOUBLE_EQ(r.weighted_trajectory, 0.5 * r.trajectory);
-  }
-  EXPECT_EQ(lo, 0.0);
-  EXPECT_EQ(hi, 1.0);
-}
-
-TEST(Select, TiesGoToSmallestSharpnessThenLowestIndex) {
-  PlannerParams zero = kPlanner;
-  zero.a0 = zero.a1 = zero.a2 = 0.0;  // every combined score is 0
-  // δ0 = 0.1: the tentacle with the smallest |σ| wins.
-  const Fan fan = make_fan(Family::clothoid, kFan, 6.0, 0.1);
-  const Decision d =
-      plan_reference(fan, pack(OccupancyGrid(kSpec, Cell::free)), ReferencePath::x_axis(), zero);
-  int best = 0;
-  for (int i = 1; i < 41; ++i)
-    if (std::abs(fan.tentacles[i].sharpness) < std::abs(fan.tentacles[best].sharpness)) best = i;
-  EXPECT_EQ(d.selected, best);
-  // Two tentacles of equal |σ| (count 2, δ0 = 0): the lower index.
-  FanParams two = kFan;
-  two.count = 2;
-  const Fan pair = make_fan(Family::clothoid, two, 6.0, 0.0);
-  EXPECT_EQ(
-      plan_reference(pair, pack(OccupancyGrid(kSpec, Cell::free)), ReferencePath::x_axis(), zero)
-          .selected,
-      0);
-}
-
-TEST(Select, FallbackBrakesAlongTheFarthestObstacle) {
-  // A wall across the road at x = 15 m: at 6 m/s (Lc = 24) nothing is navigable.
-  OccupancyGrid g(kSpec, Cell::free);
-  for (double y = -60; y <= 60; y += 0.25) set_cell(g, 15.1, y, Cell::occupied);
-  const Decision d = plan_on(g, 6.0, 0.0);
-  ASSERT_TRUE(d.fallback);
-  double farthest = 0;
-  for (const auto& r : d.records) {
-    EXPECT_FALSE(r.navigable);
-    farthest = std::max(farthest, *r.obstacle_distance);
-  }
-  EXPECT_DOUBLE_EQ(*d.records[d.selected].obstacle_distance, farthest);
-  // Among the farthest, the smallest |σ|; the mirrored pair ties on both, so the lower index.
-  int expect = -1;
-  for (const auto& r : d.records)
-    if (*r.obstacle_distance == farthest &&
-        (expect < 0 || std::abs(r.sharpness) < std::abs(d.records[expect].sharpness) - 1e-12))
-      expect = r.index;
-  EXPECT_EQ(d.selected, expect);
-  EXPECT_LT(d.selected, 20);
-  EXPECT_EQ(*d.records[40 - d.selected].obstacle_distance, farthest);
-  EXPECT_NEAR(d.deceleration, 36.0 / (2.0 * (farthest - kPlanner.fallback_margin)), 1e-12);
-  EXPECT_FALSE(d.deceleration_capped);
-}
-
-TEST(Select, FallbackEverythingOccupiedCapsTheDeceleration) {
-  const Decision d = plan_on(OccupancyGrid(kSpec, Cell::occupied), 10.0, 0.3);
-  EXPECT_TRUE(d.fallback);
-  EXPECT_TRUE(d.deceleration_capped);
-  EXPECT_DOUBLE_EQ(d.deceleration, kPlanner.fallback_decel_max);
-  // All distances are 0: the smallest |σ| wins.
-  const Decision stopped = plan_on(OccupancyGrid(kSpec, Cell::occupied), 0.0, 0.0);
-  EXPECT_TRUE(stopped.fallback);
-  EXPECT_EQ(stopped.selected, 20);
-  EXPECT_EQ(stopped.deceleration, 0.0);
-}
-
-TEST(Select, CircularFanSelectsByClearanceAndTrajectory) {
-  OccupancyGrid g(kSpec, Cell::free);
-  set_cell(g, 20.1, 0.1, Cell::occupied);
-  const Decision d = plan_on(g, 6.0, 0.0, Family::circular);
-  for (const auto& r : d.records) EXPECT_EQ(r.curvature, 0.0);
-  EXPECT_TRUE(d.records[d.selected].navigable);
-  EXPECT_NE(d.selected, 20);
 }
 
 // Seeded random grids from empty to dense.
@@ -235,8 +111,8 @@ TEST_P(RandomGrids, MirroringGridAndSteeringMirrorsTheDecision) {
   const double v = 1.0 + static_cast<double>(rng() % 140) / 10.0;
   const double steer = (static_cast<double>(rng() % 101) / 100.0 - 0.5) * 0.9;
   for (const Family family : {Family::clothoid, Family::circular}) {
-    const Decision a = plan_on(g, v, steer, family);
-    const Decision b = plan_on(m, v, -steer, family);
+    const Decision a = plan_reference_on(g, v, steer, family);
+    const Decision b = plan_reference_on(m, v, -steer, family);
     SCOPED_TRACE(::testing::Message() << "seed " << seed << " v " << v << " steer " << steer);
     const int n = static_cast<int>(a.records.size());
     for (int i = 0; i < n; ++i) {

@@ -224,15 +224,6 @@ TEST(Metrics, JsonShowsCollisionAndGoalFieldsOnlyWhereTheyApply) {
   EXPECT_FALSE(j.contains("commonroad_costs"));
 }
 
-TEST(Metrics, PercentileTakesTheElementAtTheQuantile) {
-  const std::vector<double> v = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  EXPECT_EQ(percentile(v, 0.5), 6.0);
-  EXPECT_EQ(percentile(v, 0.99), 10.0);
-  EXPECT_EQ(percentile(v, 0.0), 1.0);
-  EXPECT_EQ(percentile(v, 1.0), 10.0);
-  EXPECT_EQ(percentile({}, 0.5), 0.0);
-}
-
 }  // namespace
 }  // namespace tentacles
 

@@ -43,6 +43,14 @@ inline void set_cell(OccupancyGrid& g, double x, double y, Cell c) {
   g.at(ix, iy) = c;
 }
 
+// The reference engine's decision on `g` at speed v and steering `steer`, with the default fan,
+// along the x axis.
+inline Decision plan_reference_on(const OccupancyGrid& g, double v, double steer,
+                                  Family family = Family::clothoid, const PlannerParams& p = {}) {
+  return plan_reference(make_fan(family, FanParams{}, v, steer), pack(g), ReferencePath::x_axis(),
+                        p);
+}
+
 // A seeded random grid: `blobs` random discs of occupied (or unknown) cells.
 inline OccupancyGrid random_grid(const GridSpec& spec, std::uint64_t seed, int blobs) {
   std::mt19937_64 rng(seed);

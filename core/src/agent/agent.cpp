@@ -62,13 +62,15 @@ int control_steps_per_plan(const AgentParams& p) {
   return std::max(1, static_cast<int>(std::lround(p.plan_period / p.controller.period)));
 }
 
-double control_period(const AgentParams& p) {
-  const int steps =
-      std::max(1, static_cast<int>(std::lround(p.controller.period / p.vehicle.step)));
-  return steps * p.vehicle.step;
+}  // namespace
+
+int vehicle_steps_per_control(const AgentParams& p) {
+  return std::max(1, static_cast<int>(std::lround(p.controller.period / p.vehicle.step)));
 }
 
-}  // namespace
+double control_period(const AgentParams& p) {
+  return vehicle_steps_per_control(p) * p.vehicle.step;
+}
 
 Agent::Agent(const AgentParams& params, const Mission& mission, const GridSpec& grid,
              std::shared_ptr<FanTables> tables)

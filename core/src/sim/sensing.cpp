@@ -60,7 +60,7 @@ void Sensor::begin(const World& world, double t, const Pose2& pose, std::uint64_
     if (!o.present_at(t)) continue;
     seen_[i] = raster_ != nullptr;  // the map sensor reports every object present
     if (skip_moving && o.moving()) continue;
-    now_.obstacles.push_back(o.at(t));
+    now_.obstacles.push_back(o.snapshot(t));
     index.push_back(i);
   }
   pose_ = pose;
@@ -107,12 +107,8 @@ std::vector<ObservedObject> observe_objects(const World& world, double t,
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
     const Obstacle& o = world.obstacles[i];
     if (!o.present_at(t) || (seen && !(*seen)[i])) continue;
-    ObservedObject ob{o.at(t), current_velocity(o, t), o.moving()};
-    ob.shape.waypoints.clear();  // the present only: no recording, past or future
-    ob.shape.waypoint_headings.clear();
-    ob.shape.present.clear();
-    ob.shape.velocity = {0.0, 0.0};
-    out.push_back(std::move(ob));
+    // The present only: no recording, past or future.
+    out.push_back({o.snapshot(t), current_velocity(o, t), o.moving()});
   }
   return out;
 }

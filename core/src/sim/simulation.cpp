@@ -51,9 +51,8 @@ struct Clock {
 
 Clock make_clock(const Scenario& sc, const SimConfig& cfg) {
   Clock k{};
-  k.steps_per_control =
-      std::max(1, static_cast<int>(std::lround(cfg.controller.period / cfg.vehicle.step)));
-  k.dt = k.steps_per_control * cfg.vehicle.step;
+  k.steps_per_control = vehicle_steps_per_control(cfg);
+  k.dt = control_period(cfg);
   // With a goal window the last control step is at the scenario's end, inclusive.
   k.controls = static_cast<std::size_t>(std::ceil(sc.duration / k.dt - 1e-9)) + (sc.goal ? 1 : 0);
   return k;

@@ -24,6 +24,25 @@ static double lerp_angle(double a, double b, double u) {
 
 Obstacle Obstacle::at(double t) const {
   Obstacle o = *this;
+  move_to(t, o);
+  return o;
+}
+
+Obstacle Obstacle::snapshot(double t) const {
+  Obstacle o;
+  o.shape = shape;
+  o.center = center;
+  o.radius = radius;
+  o.length = length;
+  o.width = width;
+  o.heading = heading;
+  o.points = points;
+  o.label = label;
+  move_to(t, o);
+  return o;
+}
+
+void Obstacle::move_to(double t, Obstacle& o) const {
   Vec2 d = velocity * t;
   if (!waypoints.empty()) {
     // Displacement of the centre from where the file put it, interpolated in time.
@@ -50,7 +69,6 @@ Obstacle Obstacle::at(double t) const {
   }
   o.center += d;
   for (Vec2& p : o.points) p += d;
-  return o;
 }
 
 std::vector<Vec2> Obstacle::outline() const {

@@ -54,6 +54,11 @@ struct AgentParams {
 };
 void validate(const AgentParams& p);
 
+// The control clock the agent and the simulator share: the controller's period rounded to whole
+// vehicle steps, as that many vehicle steps and as seconds.
+int vehicle_steps_per_control(const AgentParams& p);
+double control_period(const AgentParams& p);
+
 // Why the steering command is what it is.
 enum class SteerReason { tentacle, fallback };
 

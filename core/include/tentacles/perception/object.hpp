@@ -39,10 +39,17 @@ struct Obstacle {
   bool moving() const { return !waypoints.empty() || velocity.squaredNorm() > 0.0; }
   // The obstacle at time t [s]: moved by velocity·t, or along its waypoints.
   Obstacle at(double t) const;
+  // Its shape where it is at time t, without its motion, recording or presence windows: what a
+  // sensor reports of it.
+  Obstacle snapshot(double t) const;
   // The outline as a polygon (rectangle, polygon); empty for a circle.
   std::vector<Vec2> outline() const;
   bool contains(const Vec2& p) const;
   double distance(const Vec2& p) const;  // 0 inside
+
+ private:
+  // Moves `o`, a copy of this obstacle's shape, to where this obstacle is at time t.
+  void move_to(double t, Obstacle& o) const;
 };
 
 // Sets the cells of `roi` whose centres lie inside `poly` (ego frame) to `value`, as

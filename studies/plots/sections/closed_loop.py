@@ -1,0 +1,159 @@
+"""The REPORT's closed-loop section and summary lines: every suite, its family table and the paper's claims."""
+import os
+
+from sections.common import counts, group, load, outcome
+from sections.real_data import why
+
+
+def closed_loop(results):
+    """The closed-loop figures per family: shipped scenarios, track laps, CommonRoad corpus."""
+    out = {}
+    for name, sub in [("shipped", "compare"), ("tracks", "closed_loop/tracks"),
+                      ("corpus", "closed_loop/commonroad_corpus"), ("roads", "closed_loop/roads"),
+                      ("gates", "closed_loop/gates"), ("all", "closed_loop/all")]:
+        path = os.path.join(results, sub, "compare.json")
+        if os.path.exists(path):
+            out[name] = load(path)
+    return out
+
+
+def lap_figures(rs):
+    """The completed laps of a family's runs, and their mean speed [m/s] (None without a lap)."""
+    laps = [r for r in rs if outcome(r) == "completed"]
+    return laps, (sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else None)
+
+
+def corpus_rates(rs):
+    """Runs, goals reached, collisions and rear-end collisions of a family's runs."""
+    goal = sum(bool(r.get("goal_reached")) for r in rs)
+    col = sum(bool(r["collision"]) for r in rs)
+    rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
+    return len(rs), goal, col, rear
+
+
+def closed_loop_summary(cl):
+    lines = []
+    if "tracks" in cl:
+        parts = []
+        for fam, rs in group(cl["tracks"]["runs"]).items():
+            laps, speed = lap_figures(rs)
+            parts.append(f"{fam} {len(laps)}/{len(rs)} (mean lap speed {speed or 0.0:.1f} m/s)")
+        lines.append("- **Track laps** (25 TUMFTM tracks, 12 obstacles, target 15 m/s): laps completed " +
+                     ", ".join(parts) + ".")
+    if "corpus" in cl:
+        parts = []
+        for fam, rs in group(cl["corpus"]["runs"]).items():
+            n, goal, col, rear = corpus_rates(rs)
+            parts.append(f"{fam} goal {100 * goal / n:.1f} %, collision {100 * col / n:.1f} %, "
+                         f"rear-ended {100 * rear / n:.1f} %")
+        errs = len(cl["corpus"].get("load_errors", []))
+        lines.append(f"- **CommonRoad corpus** ({len(group(cl['corpus']['runs']).get('clothoid', []))} scenarios run, "
+                     f"{errs} did not load): " + "; ".join(parts) + ".")
+    if "all" in cl:
+        lines.append("- **The paper's claims, every closed-loop suite pooled** (clothoid − circular, paired): " +
+                     "; ".join(f"{c['claim'].split(':')[0].split(',')[0]}: **{c['verdict']}** "
+                               f"({c['scenarios_compared']} pairs, carried by "
+                               f"{(c.get('ablation') or {}).get('carried_by', '?')})" for c in cl["all"]["claims"]) + ".")
+    return lines
+
+
+def family_table(compare, w):
+    """Success per family with its Wilson interval, collision and stop rates (compare.json)."""
+    w("| family | n | successes | success rate | Wilson 95 % | collision | stopped |\n|---|---:|---:|---:|---:|---:|---:|")
+    for f in compare["families"]:
+        lo, hi = f["success_wilson_95"]
+        w(f"| {f['family']} | {f['n']} | {f['successes']} | {100 * f['success_rate']:.1f} % | "
+          f"[{100 * lo:.1f}, {100 * hi:.1f}] % | {100 * f['collision_rate']:.1f} % | {100 * f['stop_rate']:.1f} % |")
+
+
+def closed_loop_section(cl, w):
+    if not cl:
+        return
+    w("\n## Closed loop\n")
+    w("The adaptive speed policy, the reference offset around what blocks the reference (`avoid`), velocity-frame "
+      "tracking and (for CommonRoad) lane-following prediction with the reach gate are the defaults, the same for every "
+      "family; the paper-figure scenarios and the gates state the constant policy and the paper's reference. "
+      "Outcome per run: completed (goal or end reached, no collision), collided, stopped (neither).\n")
+    if "shipped" in cl:
+        w("### Shipped scenarios (`results/compare/`)\n")
+        w("| family | completed | collided | stopped |\n|---|---:|---:|---:|")
+        for fam, c in counts(cl["shipped"]["runs"], outcome).items():
+            w(f"| {fam} | {c.get('completed', 0)} | {c.get('collided', 0)} | {c.get('stopped', 0)} |")
+    if "tracks" in cl:
+        w("\n### Track laps (`results/closed_loop/tracks/`)\n")
+        w("The 25 TUMFTM tracks, each with 12 seeded obstacles (seed 7), target 15 m/s, goal one lap within twice the "
+          "lap time at the target (the scenario files are written there).\n")
+        w("| family | laps completed | collided | stopped | mean lap speed [m/s] |\n|---|---:|---:|---:|---:|")
+        for fam, rs in group(cl["tracks"]["runs"]).items():
+            c = counts(rs, outcome)[fam]
+            laps, speed = lap_figures(rs)
+            speed = float("nan") if speed is None else speed
+            w(f"| {fam} | {len(laps)}/{len(rs)} | {c.get('collided', 0)} | {c.get('stopped', 0)} | {speed:.2f} |")
+        missed = [f"{r['scenario']} ({r['family']}, {outcome(r)} after {r['distance']:.0f} m)"
+                  for r in cl["tracks"]["runs"] if r["family"] == "clothoid" and outcome(r) != "completed"]
+        if missed:
+            w("\nClothoid laps not completed: " + ", ".join(missed) + ".")
+    if "corpus" in cl:
+        w("\n### CommonRoad corpus (`results/closed_loop/commonroad_corpus/`)\n")
+        w("Every `.xml` under the data root's `commonroad/`. Causes of failure by the rules of *Real data* below.\n")
+        w("| family | scenarios | goal reached | collision | rear-ended | stopped or late |\n|---|---:|---:|---:|---:|---:|")
+        for fam, rs in group(cl["corpus"]["runs"]).items():
+            n, goal, col, rear = corpus_rates(rs)
+            w(f"| {fam} | {n} | {100 * goal / n:.1f} % | {100 * col / n:.1f} % | {100 * rear / n:.1f} % | "
+              f"{100 * (n - goal - col) / n:.1f} % |")
+        for fam, rs in group(cl["corpus"]["runs"]).items():
+            causes = {}
+            for r in rs:
+                if r.get("goal_reached"):
+                    continue
+                k = why(r).split(" at ")[0].split(":")[0]
+                causes[k] = causes.get(k, 0) + 1
+            top = sorted(causes.items(), key=lambda kv: -kv[1])
+            w(f"\n{fam}, causes of failure: " + "; ".join(f"{k} ({v})" for k, v in top) + ".")
+        errs = cl["corpus"].get("load_errors", [])
+        if errs:
+            w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
+        claims_with_statistics(cl["corpus"]["claims"], w, "the corpus")
+        w("\n![success per family](closed_loop/commonroad_corpus/compare_success.png)\n")
+        w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")
+    if "roads" in cl:
+        n_roads = len(group(cl["roads"]["runs"]).get("clothoid", []))
+        suite_section(cl["roads"], w, "Generated roads", "roads", "the roads",
+                      f"The first {n_roads} roads of the `roads` suite (seed 1): curvature, road width, room beside "
+                      "obstacles, their number, the share that move and the target speed (4–15 m/s) drawn per road "
+                      "and recorded in each file.")
+    if "gates" in cl:
+        suite_section(cl["gates"], w, "Narrow gates", "gates", "the gates",
+                      "The 40 gates of the `gates` suite (seed 1): the paper's gate (two blocks across the 10.5 m "
+                      "road) at 6–15 m/s with gaps of 2.4–8.0 m, from narrower than the clothoid zone to wider than "
+                      "the circular one, run as the paper's (constant speed, path frame heading).")
+    if "all" in cl:
+        suite_section(cl["all"], w, "Every closed-loop suite pooled", "all", "every suite pooled",
+                      "The shipped scenarios, tracks, corpus, roads and gates together: each claim counts every "
+                      "comparable pair of them.")
+        w("\n![paired differences per claim](closed_loop/all/compare_pairs.png)")
+    w("")
+
+
+def suite_section(compare, w, title, folder, where, text):
+    """One closed-loop suite: its heading, what it holds, the family table and the claims."""
+    w(f"\n### {title} (`results/closed_loop/{folder}/`)\n")
+    w(text + "\n")
+    family_table(compare, w)
+    claims_with_statistics(compare["claims"], w, where)
+
+
+def claims_with_statistics(claims, w, where):
+    """Each claim's verdict from the paired statistics (clothoid - circular), and the ablation."""
+    w(f"\nThe paper's claims on {where}, judged from the paired differences clothoid − circular "
+      "(median, bootstrap 95 % interval, sign test; `holds` needs the interval to exclude 0 as "
+      "claimed and n ≥ 30):\n")
+    for cl in claims:
+        w(f"- **{cl['verdict']}**: {cl['claim']} ({cl['scenarios_compared']} pairs).")
+        for metric, st in cl.get("statistics", {}).items():
+            w(f"  - {metric}: {st['verdict']}, {st['reason']}; sign test p = {st['sign_test_p']:.3g}.")
+        ab = cl.get("ablation")
+        if ab:
+            w(f"  - Ablation (shape × zone), carried by: **{ab['carried_by']}**. " + "; ".join(
+                f"{a['factor']} ({a['first']} against {a['second']}): {a['verdict']}, "
+                f"{a['scenarios_compared']} pairs" for a in ab["pairs"]) + ".")
