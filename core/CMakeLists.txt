@@ -50,6 +50,9 @@ add_library(tentacles_core
   src/perception/lanelet.cpp
   src/formats/commonroad_costs.cpp
   src/formats/commonroad_solution.cpp
+  src/formats/commonroad_vehicle.cpp
+  src/formats/commonroad_check.cpp
+  src/formats/ks_feasibility.cpp
   src/base/io.cpp
   src/formats/json_io.cpp
   src/base/provenance.cpp
@@ -61,7 +64,7 @@ target_include_directories(tentacles_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_compile_features(tentacles_core PUBLIC cxx_std_20)
 target_link_libraries(tentacles_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
-  PRIVATE tentacles_warnings yaml-cpp PNG::PNG pugixml::pugixml)
+  PRIVATE tentacles_warnings yaml-cpp PNG::PNG pugixml::pugixml NLopt::nlopt)
 
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set_source_files_properties(src/base/provenance.cpp PROPERTIES COMPILE_DEFINITIONS

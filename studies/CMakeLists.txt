@@ -37,6 +37,7 @@ add_library(tentacles_cli STATIC
   options.cpp
   cmd_fan.cpp
   cmd_plan.cpp
+  cmd_check_solution.cpp
   cmd_simulate.cpp
   cmd_generate.cpp
   cmd_compare.cpp

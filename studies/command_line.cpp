@@ -12,8 +12,9 @@ CommandLine::CommandLine()
   app.set_version_flag("--version", [] {
     return std::string("tentacles ") + TENTACLES_VERSION + " (git " + build_info().git_sha + ")";
   });
-  commands = {add_fan(app),     add_plan(app), add_simulate(app), add_generate(app),
-              add_compare(app), add_tune(app), add_sweep(app),    add_study(app)};
+  commands = {add_fan(app),      add_plan(app),    add_simulate(app),
+              add_generate(app), add_compare(app), add_tune(app),
+              add_sweep(app),    add_study(app),   add_check_solution(app)};
 }
 
 int CommandLine::run() const {

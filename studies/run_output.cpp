@@ -56,7 +56,9 @@ json metrics_json(const RunMetrics& m) {
   using S = MetricField::Shown;
   json j = json::object();
   for_each_metric(m, [&](const MetricField& f, const auto& v) {
-    if (f.shown == S::never || (f.shown == S::if_goal && !m.has_goal)) return;
+    if (f.shown == S::never || (f.shown == S::if_goal && !m.has_goal) ||
+        (f.shown == S::if_official && !m.official))
+      return;
     json value = f.shown == S::if_collision && !m.collision ? json(nullptr) : metric_value(v);
     if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Costs>) {
       if (v.empty()) return;  // a format without costs

@@ -282,9 +282,7 @@ json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
   for (const auto& [s, m] : by) {
     const auto [c, r] = pair_of(by, s, p);
     if (!c || !r) continue;
-    if (!(c->metrics.completed && r->metrics.completed && !c->metrics.collision &&
-          !r->metrics.collision))
-      continue;
+    if (!(c->metrics.success() && r->metrics.success())) continue;
     json row = {{"scenario", s}};
     for (const auto& [name, field] : kMetrics)
       row[name] = {{"clothoid", c->metrics.*field}, {"circular", r->metrics.*field}};
@@ -347,7 +345,7 @@ json family_outcomes(const std::vector<CompareRun>& runs) {
     if (it == count.end()) it = count.insert(count.end(), {family, {0, 0, 0}});
     auto& c = it->second;
     ++c[0];
-    c[1] += r.metrics.completed && !r.metrics.collision;
+    c[1] += r.metrics.success();
     c[2] += r.metrics.collision;
   }
   json out = json::array();
@@ -472,7 +470,9 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
   }
   md +=
       "\n### Outcomes per family\n\nSuccess: completed (goal reached or end of the road) without "
-      "collision; the interval is Wilson's, 95 %.\n\n| family | n | successes | success rate | "
+      "collision; for a CommonRoad file, a valid solution by CommonRoad's own checks (start, KS "
+      "feasibility, obstacles and road boundary at the time steps, goal); the interval is "
+      "Wilson's, 95 %.\n\n| family | n | successes | success rate | "
       "95 % interval | collision rate | stop rate |\n|---|---:|---:|---:|---|---:|---:|\n";
   for (const json& f : outcomes) {
     std::snprintf(

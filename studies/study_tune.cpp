@@ -27,7 +27,7 @@ using nlohmann::json;
 
 ScenarioTerms scenario_objective(const RunMetrics& m, double duration, const ObjectiveWeights& w) {
   ScenarioTerms t{};
-  t.penalty = (m.collision || !m.completed) ? w.failure_penalty : 0.0;
+  t.penalty = m.success() ? 0.0 : w.failure_penalty;
   t.lateral_error = w.lateral_error * m.rms_lateral_error;
   t.steer = w.steer * m.rms_steer;
   t.steer_rate = w.steer_rate * m.rms_steering_rate;

@@ -27,6 +27,7 @@ add_executable(tentacles_tests
   test_lane_prediction.cpp
   test_statistics.cpp
   test_run_metrics.cpp
+  test_commonroad_check.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})

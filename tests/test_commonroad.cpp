@@ -10,6 +10,7 @@
 #include "tentacles/base/io.hpp"
 #include "tentacles/formats/commonroad.hpp"
 #include "tentacles/formats/commonroad_solution.hpp"
+#include "tentacles/formats/commonroad_vehicle.hpp"
 #include "tentacles/formats/run.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
 #include "tentacles/sim/sensing.hpp"
@@ -217,6 +218,7 @@ TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
 TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {
   const Scenario s = load_commonroad(scenario_dir() / "USA_US101-4_1_T-1.xml");
   SimConfig cfg;
+  cfg.vehicle = commonroad_vehicle(2);
   const RunResult r = run_scenario(s, cfg);
   const std::string xml = commonroad_solution_xml(s, r.rows, cfg.vehicle, "SM1");
   pugi::xml_document doc;
@@ -242,13 +244,16 @@ TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {
     ++k;
   }
   EXPECT_EQ(k, static_cast<int>(std::floor(r.rows.back().t / 0.1 + 1e-9)) + 1);
-  // The first state is the initial state, at the rear axle.
+  // The first state is the initial state, where the checker reads it: the vehicle's centre.
   const pugi::xml_node first = tr.first_child();
-  EXPECT_NEAR(first.child("x").text().as_double(), s.ego.x - cfg.vehicle.lr * std::cos(s.ego.psi),
-              1e-6);
+  EXPECT_NEAR(first.child("x").text().as_double(), s.ego.x, 1e-6);
+  EXPECT_NEAR(first.child("y").text().as_double(), s.ego.y, 1e-6);
   EXPECT_NEAR(first.child("velocity").text().as_double(), s.ego.vx, 1e-6);
   testing::expect_input_error([&] { commonroad_solution_xml(s, r.rows, cfg.vehicle, "XX9"); },
                               "XX9");
+  // The project's own car has no benchmark id.
+  testing::expect_input_error([&] { commonroad_solution_xml(s, r.rows, VehicleParams{}, "SM1"); },
+                              "needs a CommonRoad vehicle");
 }
 
 // A 2020a file with what the five shipped ones do not use: a goal on the adjacent lane (a lane

@@ -29,13 +29,33 @@ const FieldTable<VehicleParams>& vehicle_fields() {
        field("kinematic_below", &P::kinematic_below, "m/s", "kinematic model below this speed",
              R::non_negative()),
        field("kinematic_only", &P::kinematic_only, "", "the kinematic model at every speed"),
-       field("step", &P::step, "s", "RK4 step, <= 0.02 s", R::positive())}};
+       field("step", &P::step, "s", "RK4 step, <= 0.02 s", R::positive()),
+       field("model", &P::model, "", "dynamic (the project's car) or ks (CommonRoad's KS)"),
+       field("commonroad_type", &P::commonroad_type, "",
+             "the CommonRoad vehicle type this car is (1, 2, 3; 0: none)", R::range(0, 3)),
+       field("a_max", &P::a_max, "m/s^2", "ks: friction circle and acceleration bound",
+             R::positive()),
+       field("v_switch", &P::v_switch, "m/s", "ks: above it the drive limit is a_max v_switch/v",
+             R::positive()),
+       field("speed_min", &P::speed_min, "m/s", "ks: lowest speed", R::range(-100, 0)),
+       field("speed_max", &P::speed_max, "m/s", "ks: highest speed", R::positive())}};
   return t;
 }
 
 void validate(const VehicleParams& p) {
   check_fields(vehicle_fields(), p);
   if (p.step > 0.02) fail_value("vehicle step", p.step, "must be <= 0.02 s");
+}
+
+double ks_steering_rate(const VehicleParams& p, double steer, double u1) {
+  if ((steer <= -p.steer_max && u1 <= 0.0) || (steer >= p.steer_max && u1 >= 0.0)) return 0.0;
+  return std::clamp(u1, -p.steer_rate_max, p.steer_rate_max);
+}
+
+double ks_acceleration(const VehicleParams& p, double v, double u2) {
+  const double up = v > p.v_switch ? p.a_max * p.v_switch / v : p.a_max;
+  if ((v <= p.speed_min && u2 <= 0.0) || (v >= p.speed_max && u2 >= 0.0)) return 0.0;
+  return std::clamp(u2, -p.a_max, up);
 }
 
 double VehicleState::beta() const {
@@ -64,10 +84,72 @@ Heading heading(double psi) {
   return {std::cos(psi), std::sin(psi)};
 }
 
+KsState ks_derivative(const KsState& x, double u1, double u2, const VehicleParams& p) {
+  return {x[3] * std::cos(x[4]), x[3] * std::sin(x[4]), ks_steering_rate(p, x[2], u1),
+          ks_acceleration(p, x[3], u2), x[3] * std::tan(x[2]) / p.wheelbase()};
+}
+
+KsState ks_rk4(const KsState& x, double u1, double u2, double h, const VehicleParams& p) {
+  auto add = [](const KsState& a, const KsState& d, double w) {
+    KsState o;
+    for (std::size_t i = 0; i < a.size(); ++i) o[i] = a[i] + w * d[i];
+    return o;
+  };
+  const KsState k1 = ks_derivative(x, u1, u2, p);
+  const KsState k2 = ks_derivative(add(x, k1, 0.5 * h), u1, u2, p);
+  const KsState k3 = ks_derivative(add(x, k2, 0.5 * h), u1, u2, p);
+  const KsState k4 = ks_derivative(add(x, k3, h), u1, u2, p);
+  KsState o;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    o[i] = x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  return o;
+}
+
+// One step of CommonRoad's KS model, the inputs held over it and saturated to the model's bounds:
+// the steering actuator's rate, and the speed tracking's acceleration within what the friction
+// circle leaves beside the lateral acceleration (and a steering angle that keeps that inside it).
+VehicleState step_ks(const VehicleState& s, const VehicleParams& p, double steer_cmd,
+                     double speed_target, double decel) {
+  const double h = p.step, l = p.wheelbase(), v = s.vx;
+  double cmd = std::clamp(steer_cmd, -p.steer_max, p.steer_max);
+  if (v > 0.1) {
+    const double grip = std::atan(0.98 * p.a_max * l / (v * v));
+    cmd = std::clamp(cmd, -grip, grip);
+  }
+  const double u1 = ks_steering_rate(p, s.steer, (cmd - s.steer) / p.steer_time_constant);
+  double a = decel > 0.0 ? -decel : p.speed_gain * (speed_target - v);
+  a = std::clamp(a, -p.decel_max, p.accel_max);
+  const double lat = v * v * std::tan(s.steer) / l;
+  const double room = std::sqrt(std::max(0.0, p.a_max * p.a_max - lat * lat));
+  a = ks_acceleration(p, v, std::clamp(a, -room, room));
+  if (v + a * h < 0.0) a = -v / h;  // stop, do not reverse
+  const double c = std::cos(s.psi), sn = std::sin(s.psi);
+  const KsState x = ks_rk4({s.x - p.lr * c, s.y - p.lr * sn, s.steer, v, s.psi}, u1, a, h, p);
+  VehicleState o = s;
+  o.x = x[0] + p.lr * std::cos(x[4]);
+  o.y = x[1] + p.lr * std::sin(x[4]);
+  o.steer = x[2];
+  o.vx = x[3];
+  o.psi = x[4];
+  o.vy = 0.0;
+  o.yaw_rate = x[3] * std::tan(x[2]) / l;
+  o.accel = a;
+  o.lateral_accel = x[3] * o.yaw_rate;
+  return o;
+}
+
 }  // namespace
+
+KsState ks_integrate(const KsState& x, double u1, double u2, double duration, int steps,
+                     const VehicleParams& p) {
+  KsState o = x;
+  for (int i = 0; i < steps; ++i) o = ks_rk4(o, u1, u2, duration / steps, p);
+  return o;
+}
 
 VehicleState step_vehicle(const VehicleState& s0, const VehicleParams& p, double steer_cmd,
                           double speed_target, double decel) {
+  if (p.model == VehicleModel::ks) return step_ks(s0, p, steer_cmd, speed_target, decel);
   const double h = p.step;
   VehicleState s = s0;
   // Steering actuator: first-order lag toward the clamped command, rate-limited.

@@ -377,6 +377,7 @@ Scenario parse_commonroad(const std::string& text, const std::string& source,
   sc.speed_limit = goal_speed_limit(goal, route_line, sc, *info);
   sc.target_speed = target_speed(sc, goal, *info);
   sc.goal = std::move(goal);
+  sc.time_step = info->dt;
   sc.lanelets = std::move(net.lanelets);
   sc.commonroad = info;
   validate(sc.world);

@@ -9,6 +9,7 @@
 #include "tentacles/base/error.hpp"
 #include "tentacles/formats/commonroad.hpp"
 #include "tentacles/formats/commonroad_costs.hpp"
+#include "tentacles/formats/commonroad_vehicle.hpp"
 
 namespace tentacles {
 
@@ -25,6 +26,7 @@ std::string commonroad_solution_xml(const Scenario& s, const std::vector<Traject
                                     const std::string& note) {
   const CommonRoadInfo& info = *s.commonroad;
   check_cost_function(cost);
+  const std::string vehicle = commonroad_vehicle_id(vp);
   pugi::xml_document doc;
   pugi::xml_node decl = doc.append_child(pugi::node_declaration);
   decl.append_attribute("version") = "1.0";
@@ -38,7 +40,7 @@ std::string commonroad_solution_xml(const Scenario& s, const std::vector<Traject
   }
   pugi::xml_node root = doc.append_child("CommonRoadSolution");
   root.append_attribute("benchmark_id") =
-      ("KS2:" + cost + ":" + info.benchmark_id + ":2020a").c_str();
+      (vehicle + ":" + cost + ":" + info.benchmark_id + ":2020a").c_str();
   pugi::xml_node traj = root.append_child("ksTrajectory");
   traj.append_attribute("planningProblem") = std::to_string(info.planning_problem_id).c_str();
   const std::vector<TrajectoryRow> st = at_time_steps(rows, info.dt);
@@ -50,11 +52,12 @@ std::string commonroad_solution_xml(const Scenario& s, const std::vector<Traject
   for (std::size_t k = 0; k < st.size(); ++k) {
     const TrajectoryRow& r = st[k];
     pugi::xml_node ks = traj.append_child("ksState");
-    // The KS model's reference point is the rear axle.
-    add(ks, "x", r.x - vp.lr * std::cos(r.psi));
-    add(ks, "y", r.y - vp.lr * std::sin(r.psi));
+    // The state as the checker reads it: the position b ahead of the rear axle, where the KS
+    // model (the loop's vehicle, model = ks) keeps the car's, and its steering angle and speed.
+    add(ks, "x", r.x);
+    add(ks, "y", r.y);
     add(ks, "steeringAngle", r.steer);
-    add(ks, "velocity", r.v / std::cos(r.beta));
+    add(ks, "velocity", r.v);
     add(ks, "orientation", r.psi);
     ks.append_child("time").text() = static_cast<int>(k);
   }

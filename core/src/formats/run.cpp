@@ -1,11 +1,37 @@
 #include "tentacles/formats/run.hpp"
 
+#include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_check.hpp"
 #include "tentacles/formats/commonroad_costs.hpp"
 
 namespace tentacles {
 
+namespace {
+
+// CommonRoad's verdict on the run's solution file, for a run of a CommonRoad vehicle.
+void add_official_verdict(const Scenario& sc, const VehicleParams& v, RunMetrics& m,
+                          const std::vector<TrajectoryRow>& rows) {
+  if (v.model != VehicleModel::ks || v.commonroad_type == 0) return;
+  const SolutionVerdict verdict = check_states(sc, solution_states(rows, sc.commonroad->dt), v);
+  m.official = true;
+  m.official_valid = verdict.valid();
+  m.official_feasible_pairs = verdict.feasible_pairs;
+  m.official_pairs = verdict.pairs;
+  for (const CheckVerdict& c : verdict.checks) {
+    if (c.passed) continue;
+    m.official_failed += (m.official_failed.empty() ? "" : ",") + c.name;
+    if (c.first_failing_step >= 0 &&
+        (m.official_first_step < 0 || c.first_failing_step < m.official_first_step))
+      m.official_first_step = c.first_failing_step;
+  }
+}
+
+}  // namespace
+
 void add_format_measures(const Scenario& sc, const SimConfig& cfg, RunResult& r) {
-  if (sc.commonroad) r.metrics.costs = commonroad_costs(sc, r.rows, cfg.vehicle);
+  if (!sc.commonroad) return;
+  r.metrics.costs = commonroad_costs(sc, r.rows, cfg.vehicle);
+  add_official_verdict(sc, cfg.vehicle, r.metrics, r.rows);
 }
 
 RunResult run_scenario(const Scenario& sc, const SimConfig& cfg,

@@ -7,6 +7,7 @@
 #include "tentacles/base/io.hpp"
 #include "tentacles/base/json_reader.hpp"
 #include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_vehicle.hpp"
 #include "tentacles/formats/config_json.hpp"
 #include "tentacles/formats/track_csv.hpp"
 #include "tentacles/perception/ros_map.hpp"
@@ -284,11 +285,20 @@ Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
     config.prediction.enabled = true;
     config.prediction.model = PredictionModel::lane_following;
     config.prediction.gate = PredictionGate::reach;
-  } else {
-    const std::string text = read_file(path, std::size_t(1) << 28);
-    if (text.empty()) throw InputError(path.string() + ": empty file");
-    s = parse_scenario(text, path.string(), config, path.parent_path(), load.data_root);
+    // The benchmark's car, unless a params file names another type (0: the project's own car).
+    const VehicleParams own = config.vehicle;
+    config.vehicle = commonroad_vehicle(kCommonRoadVehicleType, own);
+    apply_params(load, path.string(), config);
+    if (config.vehicle.commonroad_type != kCommonRoadVehicleType) {
+      const int type = config.vehicle.commonroad_type;
+      config.vehicle = type == 0 ? own : commonroad_vehicle(type, own);
+      apply_params(load, path.string(), config);
+    }
+    return s;
   }
+  const std::string text = read_file(path, std::size_t(1) << 28);
+  if (text.empty()) throw InputError(path.string() + ": empty file");
+  s = parse_scenario(text, path.string(), config, path.parent_path(), load.data_root);
   apply_params(load, path.string(), config);
   return s;
 }

@@ -156,11 +156,16 @@ struct Progress {
     total += ds;
     last_s = s;
   }
+  bool on_grid(double t) const {
+    if (sc.time_step <= 0.0) return true;
+    const double k = t / sc.time_step;
+    return std::abs(k - std::round(k)) < 1e-6;
+  }
   bool over(double t, const VehicleState& st, RunMetrics& m) const {
-    if (m.collision) return true;
+    if (m.collision) return on_grid(t);
     if (sc.goal) {
       // A goal region decides: done when reached, failed once its window has passed.
-      if (sc.goal->reached(t, st)) {
+      if (on_grid(t) && sc.goal->reached(t, st)) {
         m.goal_reached = m.completed = true;
         m.goal_time = t;
         return true;
@@ -244,8 +249,9 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const std::vector<Vec2> fp = footprint(cfg.vehicle, pose);
     const std::vector<ObstacleGap> gaps = obstacle_gaps(sc.world, fp, pose, t);
     record_gaps(gaps, cfg.vehicle, m);
-    if (const auto hit = first_collision(gaps, area, sc.world, fp, st, t, cfg.vehicle))
-      record(*hit, m);
+    if (!m.collision)
+      if (const auto hit = first_collision(gaps, area, sc.world, fp, st, t, cfg.vehicle))
+        record(*hit, m);
     timer.lap(m.stages.check);
     // 5. measure
     progress.advance(near.s, ref.length());

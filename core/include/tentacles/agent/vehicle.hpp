@@ -1,10 +1,25 @@
 // The vehicle: a dynamic single-track (bicycle) model with linear tyres, steering and speed
-// actuators, integrated by fixed-step RK4. A kinematic model serves very low speeds.
+// actuators, integrated by fixed-step RK4. A kinematic model serves very low speeds. Or, for a
+// benchmark that defines its car by it, CommonRoad's kinematic single-track model (KS) with its
+// input constraints: the commands are saturated to them, so every trajectory is feasible for it.
 #pragma once
 
+#include <array>
+#include <cmath>
+
+#include "tentacles/base/enum_table.hpp"
 #include "tentacles/base/field_table.hpp"
 
 namespace tentacles {
+
+// dynamic: the project's car; ks: CommonRoad's KS model (vehicle_dynamics_ks with
+// steering_constraints and acceleration_constraints of commonroad-vehicle-models), its reference
+// point b ahead of the rear axle, the footprint centred on it.
+enum class VehicleModel { dynamic, ks };
+template <>
+struct EnumNames<VehicleModel> {
+  static constexpr std::array<const char*, 2> names{"dynamic", "ks"};
+};
 
 // Defaults describe a C-segment car like the paper's Peugeot 308. Sources: wheelbase 2.61 m,
 // width 1.80 m and length 4.25 m are the 308's published dimensions; m = 1400 kg is its kerb mass
@@ -31,6 +46,15 @@ struct VehicleParams {
   double kinematic_below{1.0};  // [m/s] the kinematic model runs below this speed
   bool kinematic_only{false};   // use the kinematic model at every speed
   double step{0.001};           // [s] RK4 step
+  VehicleModel model{VehicleModel::dynamic};
+  int commonroad_type{0};  // the CommonRoad vehicle type (1, 2, 3) this car is; 0: the project's
+  // The KS model's own bounds (used by model = ks; defaults: CommonRoad's type 2, the BMW 320i):
+  // the friction circle's and the longitudinal limit a_max, the switching speed above which the
+  // drive's limit falls as a_max·v_switch/v, and the speed range.
+  double a_max{11.5};       // [m/s²]
+  double v_switch{7.319};   // [m/s]
+  double speed_min{-13.6};  // [m/s]
+  double speed_max{50.8};   // [m/s]
 
   double wheelbase() const { return lf + lr; }
 };
@@ -50,6 +74,19 @@ struct VehicleState {
 
   double beta() const;  // sideslip at the CoG [rad]
 };
+
+// The KS model's input constraints (commonroad-vehicle-models, steering_constraints and
+// acceleration_constraints): the steering rate u1 at steering angle `steer` and the acceleration
+// u2 at speed v, as the model applies them.
+double ks_steering_rate(const VehicleParams& p, double steer, double u1);
+double ks_acceleration(const VehicleParams& p, double v, double u2);
+
+// The KS model's state at the rear axle: x, y [m], steering angle δ [rad], speed v [m/s],
+// heading ψ [rad]; and its motion over `duration` seconds under the constant inputs u1 (steering
+// rate) and u2 (acceleration), both constrained as the model does, by `steps` RK4 steps.
+using KsState = std::array<double, 5>;
+KsState ks_integrate(const KsState& x, double u1, double u2, double duration, int steps,
+                     const VehicleParams& p);
 
 // Advances the state by one step of p.step seconds toward the commanded steering angle and speed
 // (a braking command `decel` > 0 overrides the speed target).

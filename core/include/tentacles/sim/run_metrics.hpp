@@ -31,6 +31,13 @@ struct RunMetrics {
   // Scenario-defined costs (CommonRoad JB1, SA1, SM1, WX1 and their partial terms), in order;
   // added after the run by whoever runs that format (commonroad_costs.hpp).
   Costs costs;
+  // The format's own verdict, where it defines one (CommonRoad: its solution checker's, added
+  // after the run, commonroad_check.hpp); it, not completed-without-collision, is success.
+  bool official{false};         // judged by it
+  bool official_valid{false};   // every check passed
+  std::string official_failed;  // the checks that failed, in order, comma-separated
+  int official_first_step{-1};  // the earliest time step a check fails at (-1: none)
+  int official_feasible_pairs{0}, official_pairs{0};  // KS-feasible pairs of states
   bool completed{false};
   double time{0.0};                               // [s] simulated
   double distance{0.0};                           // [m] driven
@@ -57,6 +64,9 @@ struct RunMetrics {
   // controller, the collision check, the metrics and log, and the vehicle steps.
   using Stages = StageSeconds;
   Stages stages;
+
+  // Success: the format's verdict when it gives one, else completed without a collision.
+  bool success() const { return official ? official_valid : completed && !collision; }
 };
 
 // How each view shows a field. `json` is the key in metrics.json ('/' nests: "a/b" is a.b);
@@ -64,7 +74,7 @@ struct RunMetrics {
 // JSON key carries a value (collision details are null without a collision; the goal's keys
 // exist only for a scenario with a goal; `never` is bookkeeping the views read otherwise).
 struct MetricField {
-  enum class Shown { always, if_collision, if_goal, never };
+  enum class Shown { always, if_collision, if_goal, if_official, never };
   const char* json;
   const char* csv;
   const char* csv_format;
@@ -85,6 +95,14 @@ void for_each_metric(Metrics& m, F&& f) {
   f(MetricField{"goal_reached", nullptr, nullptr, S::if_goal}, m.goal_reached);
   f(MetricField{"goal_time", nullptr, nullptr, S::if_goal}, m.goal_time);
   f(MetricField{"commonroad_costs", nullptr, nullptr, S::always}, m.costs);
+  f(MetricField{"official", nullptr, nullptr, S::never}, m.official);
+  f(MetricField{"official/valid", nullptr, nullptr, S::if_official}, m.official_valid);
+  f(MetricField{"official/failed", nullptr, nullptr, S::if_official}, m.official_failed);
+  f(MetricField{"official/first_failing_step", nullptr, nullptr, S::if_official},
+    m.official_first_step);
+  f(MetricField{"official/feasible_pairs", nullptr, nullptr, S::if_official},
+    m.official_feasible_pairs);
+  f(MetricField{"official/pairs", nullptr, nullptr, S::if_official}, m.official_pairs);
   f(MetricField{"completed", "completed", "%d", S::always}, m.completed);
   f(MetricField{"time", "time", "%.2f", S::always}, m.time);
   f(MetricField{"distance", "distance", "%.2f", S::always}, m.distance);

@@ -37,6 +37,10 @@ struct Scenario {
   std::vector<SpeedZone> speed_zones;
   double goal_distance{0.0};       // [m] along a closed road; 0: one lap
   std::optional<GoalRegion> goal;  // replaces "reach the end of the reference" when given
+  // [s] the scenario's own time grid (CommonRoad: its time step size), 0: none. On a grid the goal
+  // is judged at its times only, and a run that meets its goal or a contact ends at the first
+  // grid time from then on, so its record holds the state that decides.
+  double time_step{0.0};
   // The road map's lanes (CommonRoad's lanelets): what the car knows of the road, for the lane
   // prediction, and the costs' lane centres.
   std::vector<Lanelet> lanelets;
