@@ -3,6 +3,7 @@ add_library(tentacles_studies STATIC
   study_fans.cpp
   study_engine.cpp
   study_compare.cpp
+  external_solutions.cpp
   study_tune.cpp
   study_sweep.cpp
   run_output.cpp

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "external_solutions.hpp"
 #include "mpi_runs.hpp"
 #include "run_viewer.hpp"
 #include "study_compare.hpp"
@@ -13,6 +14,7 @@ namespace tentacles::cli {
 Subcommand add_compare(CLI::App& app) {
   struct Options {
     std::string scenarios, suite, families{"clothoid,circular,vh2008"}, out{"results/compare"};
+    std::vector<std::string> solutions;
     int jobs{2};
     bool runs{false};
     SimOptions sim;
@@ -27,6 +29,9 @@ Subcommand add_compare(CLI::App& app) {
                   "comma-separated families, SHAPE or SHAPE/ZONE (circular/clothoid: circular "
                   "arcs with the clothoid's dc; clothoid/circular: the reverse)")
       ->capture_default_str();
+  cmd->add_option("--solutions", o->solutions,
+                  "NAME=DIR: another planner's CommonRoad solution files (one .xml per scenario) "
+                  "judged by CommonRoad's checks as one more family; repeatable");
   add_mpi_flag(*cmd);
   cmd->add_option("--out", o->out, "output folder")->capture_default_str();
   cmd->add_option("--jobs", o->jobs, "runs in parallel (OpenMP)")->capture_default_str();
@@ -45,8 +50,15 @@ Subcommand add_compare(CLI::App& app) {
             // A bad file is reported once and the batch goes on (listed in compare.json); only
             // when every file fails is the batch an error, with no output.
             std::vector<std::string> errors;
-            const auto runs = studies::run_comparison(files, families, base, scenario_load(o->sim),
-                                                      o->jobs, &errors);
+            std::vector<studies::SolutionSet> sets;
+            for (const std::string& s : o->solutions)
+              sets.push_back(studies::parse_solution_set(s));
+            auto runs = studies::run_comparison(files, families, base, scenario_load(o->sim),
+                                                o->jobs, &errors);
+            for (const studies::SolutionSet& s : sets) {
+              auto judged = studies::judge_solution_set(s, files, scenario_load(o->sim), errors);
+              runs.insert(runs.end(), judged.begin(), judged.end());
+            }
             for (const std::string& e : errors) std::cerr << "tentacles: error: " << e << "\n";
             if (errors.size() == files.size()) return 2;
             std::cout << studies::write_comparison(o->out, runs, base, o->jobs, errors);

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "external_solutions.hpp"
 #include "mpi_runs.hpp"
 #include "run_jobs.hpp"
 #include "run_output.hpp"
@@ -78,6 +79,7 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
 }
 
 std::string FamilySpec::label() const {
+  if (!solutions.empty()) return solutions;
   return zone == ZoneRule::own ? to_string(shape) : to_string(shape) + "/" + to_string(zone);
 }
 
@@ -143,6 +145,7 @@ void write_compare_runs(const std::filesystem::path& dir, const std::vector<Comp
   std::vector<std::string> failed(runs.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic) if (threads > 1)
   for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!runs[i].family.solutions.empty()) continue;  // judged from files: nothing to run
     SimConfig c = base;
     const Scenario sc = load_scenario(runs[i].file, c, data_root);
     c.family = runs[i].family.shape;
@@ -483,6 +486,13 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
         100 * f["stop_rate"].get<double>());
     md += line;
   }
+  const json external = external_pairs(runs, base.seed);
+  for (const json& e : external)
+    md += "\n" + e["family"].get<std::string>() + " against clothoid, success paired on " +
+          std::to_string(e["pairs"].get<int>()) + " scenarios: better on " +
+          std::to_string(e["better"].get<int>()) + ", worse on " +
+          std::to_string(e["worse"].get<int>()) +
+          "; sign test p = " + brief(e["sign_test_p"].get<double>(), 3) + ".\n";
   md +=
       "\nPlots: `compare_success.png` (success rate per family, Wilson 95 % interval), "
       "`compare_pairs.png` (paired differences per claim and metric).\n";
@@ -495,6 +505,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
               {"families", outcomes},
               {"claims", claims},
               {"load_errors", errors}};
+  if (!external.empty()) out["external"] = external;
   if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
   if (!mpi::is_root()) return md;  // rank 0 writes
   write_file_atomic(dir / "compare.json", out.dump(1) + "\n");

@@ -19,7 +19,10 @@ struct FamilySpec {
   FamilySpec(Family s, ZoneRule z = ZoneRule::own) : shape(s), zone(z) {}
   Family shape;
   ZoneRule zone;
-  std::string label() const;  // "clothoid", "circular/clothoid", ...
+  // Set for another planner's solution files (compare --solutions): the family's name; its runs
+  // are judged from the files, never simulated.
+  std::string solutions;
+  std::string label() const;  // "clothoid", "circular/clothoid", ..., or `solutions`
   bool operator<(const FamilySpec& o) const { return label() < o.label(); }
 };
 FamilySpec parse_family_spec(const std::string& text);  // throws InputError, naming the text

@@ -5,6 +5,8 @@ Usage: cli_contract.py PATH/TO/tentacles"""
 import json
 import os
 import math
+import re
+import shutil
 import subprocess
 import sys
 
@@ -201,6 +203,41 @@ if os.path.isdir(cr_dir):
     check(r.returncode == 2 and "not a CommonRoad scenario" in r.stderr, "--solution needs a CommonRoad scenario")
     r = run("simulate", "--scenario", tut, "--solution", os.path.join(tmp, "y.xml"), "--cost", "ZZ1")
     check(r.returncode == 2 and not os.path.exists(os.path.join(tmp, "y.xml")), "--cost checked before the run")
+    # check-solution: the run's own file agrees with the run's verdict; exit 0 valid, 1 not, 2 bad input.
+    r = run("check-solution", "--scenario", tut, "--solution", sol, "--json")
+    v = json.loads(r.stdout) if r.stdout else {}
+    check(r.returncode == (0 if m["official"]["valid"] else 1) and v.get("valid") == m["official"]["valid"],
+          f"check-solution on the run's own file: exit {r.returncode}, {r.stderr.strip()}")
+    check(v.get("checks", {}).get("start", {}).get("passed") is True, "the run's solution starts at the initial state")
+    moved = os.path.join(tmp, "moved.xml")
+    first_x = re.search(r"<x>([-0-9.]+)</x>", open(sol).read()).group(1)
+    open(moved, "w").write(open(sol).read().replace(f"<x>{first_x}</x>", f"<x>{float(first_x) - 1.42:.6f}</x>", 1))
+    r = run("check-solution", "--scenario", tut, "--solution", moved, "--json")
+    check(r.returncode == 1 and json.loads(r.stdout)["checks"]["start"]["first_failing_step"] == 0,
+          f"a solution at the rear axle fails the start check: exit {r.returncode}")
+    other = os.path.join(cr_dir, "USA_US101-4_1_T-1.xml")
+    for name, text2, frag in [("notxml.xml", "not xml", "XML error"),
+                              ("gap.xml", re.sub(r"<time>1</time>", "<time>2</time>", open(sol).read(), count=1), "missing"),
+                              ("model.xml", open(sol).read().replace("KS2:", "QQ2:"), "QQ")]:
+        p = os.path.join(tmp, name)
+        open(p, "w").write(text2)
+        r = run("check-solution", "--scenario", tut, "--solution", p)
+        check(r.returncode == 2 and name in r.stderr and frag in r.stderr and r.stdout == "",
+              f"check-solution {name}: exit {r.returncode}, {r.stderr.strip()}")
+    r = run("check-solution", "--scenario", other, "--solution", sol)
+    check(r.returncode == 2 and "a solution for ZAM_Tutorial" in r.stderr, f"check-solution on another scenario: {r.stderr.strip()}")
+    # compare --solutions: the run's own file as another planner's family, judged the same way.
+    ext = os.path.join(tmp, "ext")
+    os.makedirs(ext, exist_ok=True)
+    shutil.copy(sol, os.path.join(ext, "tutorial.xml"))
+    r = run("compare", "--scenarios", tut, "--families", "clothoid", "--solutions", f"mine={ext}",
+            "--out", os.path.join(tmp, "cmp_ext"))
+    cj = json.load(open(os.path.join(tmp, "cmp_ext", "compare.json"))) if r.returncode == 0 else {}
+    fams = {f["family"]: f["successes"] for f in cj.get("families", [])}
+    check(r.returncode == 0 and fams.get("mine") == fams.get("clothoid") and cj["external"][0]["ties"] == 1,
+          f"compare --solutions: {r.returncode} {fams} {r.stderr.strip()}")
+    r = run("compare", "--scenarios", tut, "--solutions", "clothoid=" + ext, "--out", os.path.join(tmp, "cmp_bad"))
+    check(r.returncode == 2 and "built-in" in r.stderr, f"compare --solutions with a built-in name: {r.stderr.strip()}")
 else:
     check(False, f"no CommonRoad data at {cr_dir}")
 gen = os.path.join(tmp, "gen.json")

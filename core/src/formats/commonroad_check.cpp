@@ -297,6 +297,22 @@ SolutionVerdict check_solution(const Scenario& sc, const CommonRoadSolution& s) 
   return check_states(sc, s.states, commonroad_vehicle(s.vehicle_type));
 }
 
+void record_verdict(const SolutionVerdict& v, RunMetrics& m) {
+  m.official = true;
+  m.official_valid = v.valid();
+  m.official_feasible_pairs = v.feasible_pairs;
+  m.official_pairs = v.pairs;
+  m.official_failed.clear();
+  m.official_first_step = -1;
+  for (const CheckVerdict& c : v.checks) {
+    if (c.passed) continue;
+    m.official_failed += (m.official_failed.empty() ? "" : ",") + c.name;
+    if (c.first_failing_step >= 0 &&
+        (m.official_first_step < 0 || c.first_failing_step < m.official_first_step))
+      m.official_first_step = c.first_failing_step;
+  }
+}
+
 nlohmann::json verdict_json(const SolutionVerdict& v) {
   nlohmann::json checks = nlohmann::json::object();
   for (const CheckVerdict& c : v.checks)

@@ -12,18 +12,7 @@ namespace {
 void add_official_verdict(const Scenario& sc, const VehicleParams& v, RunMetrics& m,
                           const std::vector<TrajectoryRow>& rows) {
   if (v.model != VehicleModel::ks || v.commonroad_type == 0) return;
-  const SolutionVerdict verdict = check_states(sc, solution_states(rows, sc.commonroad->dt), v);
-  m.official = true;
-  m.official_valid = verdict.valid();
-  m.official_feasible_pairs = verdict.feasible_pairs;
-  m.official_pairs = verdict.pairs;
-  for (const CheckVerdict& c : verdict.checks) {
-    if (c.passed) continue;
-    m.official_failed += (m.official_failed.empty() ? "" : ",") + c.name;
-    if (c.first_failing_step >= 0 &&
-        (m.official_first_step < 0 || c.first_failing_step < m.official_first_step))
-      m.official_first_step = c.first_failing_step;
-  }
+  record_verdict(check_states(sc, solution_states(rows, sc.commonroad->dt), v), m);
 }
 
 }  // namespace

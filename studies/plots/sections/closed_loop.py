@@ -2,7 +2,7 @@
 import os
 
 from sections.common import counts, group, load, outcome
-from sections.real_data import why
+from sections import commonroad
 
 
 def closed_loop(results):
@@ -23,14 +23,6 @@ def lap_figures(rs):
     return laps, (sum(r["distance"] / r["time"] for r in laps) / len(laps) if laps else None)
 
 
-def corpus_rates(rs):
-    """Runs, goals reached, collisions and rear-end collisions of a family's runs."""
-    goal = sum(bool(r.get("goal_reached")) for r in rs)
-    col = sum(bool(r["collision"]) for r in rs)
-    rear = sum(bool(r["collision"]) and r.get("collision_side") == "rear" for r in rs)
-    return len(rs), goal, col, rear
-
-
 def closed_loop_summary(cl):
     lines = []
     if "tracks" in cl:
@@ -41,14 +33,7 @@ def closed_loop_summary(cl):
         lines.append("- **Track laps** (25 TUMFTM tracks, 12 obstacles, target 15 m/s): laps completed " +
                      ", ".join(parts) + ".")
     if "corpus" in cl:
-        parts = []
-        for fam, rs in group(cl["corpus"]["runs"]).items():
-            n, goal, col, rear = corpus_rates(rs)
-            parts.append(f"{fam} goal {100 * goal / n:.1f} %, collision {100 * col / n:.1f} %, "
-                         f"rear-ended {100 * rear / n:.1f} %")
-        errs = len(cl["corpus"].get("load_errors", []))
-        lines.append(f"- **CommonRoad corpus** ({len(group(cl['corpus']['runs']).get('clothoid', []))} scenarios run, "
-                     f"{errs} did not load): " + "; ".join(parts) + ".")
+        lines.append(commonroad.summary_line(cl["corpus"]))
     if "all" in cl:
         lines.append("- **The paper's claims, every closed-loop suite pooled** (clothoid − circular, paired): " +
                      "; ".join(f"{c['claim'].split(':')[0].split(',')[0]}: **{c['verdict']}** "
@@ -94,25 +79,7 @@ def closed_loop_section(cl, w):
         if missed:
             w("\nClothoid laps not completed: " + ", ".join(missed) + ".")
     if "corpus" in cl:
-        w("\n### CommonRoad corpus (`results/closed_loop/commonroad_corpus/`)\n")
-        w("Every `.xml` under the data root's `commonroad/`. Causes of failure by the rules of *Real data* below.\n")
-        w("| family | scenarios | goal reached | collision | rear-ended | stopped or late |\n|---|---:|---:|---:|---:|---:|")
-        for fam, rs in group(cl["corpus"]["runs"]).items():
-            n, goal, col, rear = corpus_rates(rs)
-            w(f"| {fam} | {n} | {100 * goal / n:.1f} % | {100 * col / n:.1f} % | {100 * rear / n:.1f} % | "
-              f"{100 * (n - goal - col) / n:.1f} % |")
-        for fam, rs in group(cl["corpus"]["runs"]).items():
-            causes = {}
-            for r in rs:
-                if r.get("goal_reached"):
-                    continue
-                k = why(r).split(" at ")[0].split(":")[0]
-                causes[k] = causes.get(k, 0) + 1
-            top = sorted(causes.items(), key=lambda kv: -kv[1])
-            w(f"\n{fam}, causes of failure: " + "; ".join(f"{k} ({v})" for k, v in top) + ".")
-        errs = cl["corpus"].get("load_errors", [])
-        if errs:
-            w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
+        commonroad.corpus_section(cl["corpus"], w)
         claims_with_statistics(cl["corpus"]["claims"], w, "the corpus")
         w("\n![success per family](closed_loop/commonroad_corpus/compare_success.png)\n")
         w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")

@@ -41,13 +41,16 @@ def real_data_section(results, w):
       "the middle of its time window (for a goal in time only, the speed limit, else the initial speed). Costs follow commonroad_dc's partial cost\n"
       "functions at the scenario's time step (D uses the footprint distance to the nearest obstacle, not the in-lane\n"
       "longitudinal one; V is 0 when the goal has no speed). Per run: `results/real/commonroad_runs/<scenario>_<family>/`\n"
-      "with `metrics.json`, `trajectory.png` and a CommonRoad `solution.xml` (KS2:SM1).\n")
-    w("| scenario | family | goal | time [s] | outcome and why | JB1 | SA1 | SM1 | WX1 |")
-    w("|---|---|---|---:|---|---:|---:|---:|---:|")
+      "with `metrics.json`, `trajectory.png` and a CommonRoad `solution.xml` (KS2:SM1, the BMW 320i), judged by\n"
+      "`tentacles check-solution`.\n")
+    w("| scenario | family | CommonRoad's verdict | goal | time [s] | outcome and why | JB1 | SA1 | SM1 | WX1 |")
+    w("|---|---|---|---|---:|---|---:|---:|---:|---:|")
     for r in runs:
         c = r.get("commonroad_costs", {})
         goal = "reached" if r.get("goal_reached") else "not reached"
-        w(f"| {r['scenario']} | {r['family']} | {goal} | {r['time']:.1f} | {why(r) or 'reached the goal'} | "
+        o = r.get("official")
+        verdict = "–" if o is None else ("valid" if o["valid"] else "fails " + (o.get("failed") or "").replace(",", ", "))
+        w(f"| {r['scenario']} | {r['family']} | {verdict} | {goal} | {r['time']:.1f} | {why(r) or 'reached the goal'} | "
           + " | ".join(f"{c.get(k, float('nan')):.4g}" for k in ["JB1", "SA1", "SM1", "WX1"]) + " |")
     for fam in ["clothoid", "circular", "vh2008"]:
         mine = [r for r in runs if r["family"] == fam]

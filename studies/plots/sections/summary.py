@@ -73,8 +73,8 @@ def summary_lines(results, runs):
         for r in cr:
             per.setdefault(r["family"], [0, 0])
             per[r["family"]][1] += 1
-            per[r["family"]][0] += bool(r.get("goal_reached"))
-        summary.append("- **Real data (CommonRoad 2020a)**: goal reached " +
+            per[r["family"]][0] += bool((r.get("official") or {}).get("valid"))
+        summary.append("- **Real data (CommonRoad 2020a)**: valid by CommonRoad's checker " +
                        ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in per.items()) +
                        " (the five files of `commonroad/scenarios/`; section *Real data*; the whole corpus in "
                        "*Closed loop*).")

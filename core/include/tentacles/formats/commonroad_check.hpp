@@ -66,4 +66,7 @@ SolutionVerdict check_states(const Scenario& sc, const std::vector<KsSolutionSta
 
 nlohmann::json verdict_json(const SolutionVerdict& v);
 
+// The verdict as a run's metrics record it (RunMetrics::official...; success is its validity).
+void record_verdict(const SolutionVerdict& v, RunMetrics& m);
+
 }  // namespace tentacles
