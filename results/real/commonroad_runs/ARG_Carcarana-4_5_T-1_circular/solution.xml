@@ -1,70 +1,278 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
-      <x>-268.477740</x>
-      <y>-413.930538</y>
+      <x>-270.014000</x>
+      <y>-413.606800</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>10.477300</velocity>
       <orientation>2.933900</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-269.464121</x>
-      <y>-413.722259</y>
-      <steeringAngle>-0.055880</steeringAngle>
-      <velocity>9.677967</velocity>
-      <orientation>2.930477</orientation>
+      <x>-270.997236</x>
+      <y>-413.385773</y>
+      <steeringAngle>-0.039318</steeringAngle>
+      <velocity>9.677300</velocity>
+      <orientation>2.926198</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.371430</x>
-      <y>-413.526729</y>
-      <steeringAngle>-0.078995</steeringAngle>
-      <velocity>8.879943</velocity>
-      <orientation>2.916827</orientation>
+      <x>-271.896775</x>
+      <y>-413.157692</y>
+      <steeringAngle>-0.048139</steeringAngle>
+      <velocity>8.877300</velocity>
+      <orientation>2.909882</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.198290</x>
-      <y>-413.337821</y>
-      <steeringAngle>-0.091103</steeringAngle>
-      <velocity>8.081852</velocity>
-      <orientation>2.895591</orientation>
+      <x>-272.715098</x>
+      <y>-412.935287</y>
+      <steeringAngle>-0.046106</steeringAngle>
+      <velocity>8.077300</velocity>
+      <orientation>2.894451</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-271.943535</x>
-      <y>-413.151519</y>
-      <steeringAngle>-0.106623</steeringAngle>
-      <velocity>7.284079</velocity>
-      <orientation>2.870489</orientation>
+      <x>-273.453073</x>
+      <y>-412.722688</y>
+      <steeringAngle>-0.048491</steeringAngle>
+      <velocity>7.277300</velocity>
+      <orientation>2.880253</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-272.606683</x>
-      <y>-412.967622</y>
-      <steeringAngle>-0.118643</steeringAngle>
-      <velocity>6.486488</velocity>
-      <orientation>2.843352</orientation>
+      <x>-274.111668</x>
+      <y>-412.523867</y>
+      <steeringAngle>-0.045339</steeringAngle>
+      <velocity>6.477300</velocity>
+      <orientation>2.867878</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-273.187891</x>
-      <y>-412.788579</y>
-      <steeringAngle>-0.139553</steeringAngle>
-      <velocity>5.689930</velocity>
-      <orientation>2.815219</orientation>
+      <x>-274.691552</x>
+      <y>-412.341354</y>
+      <steeringAngle>-0.047394</steeringAngle>
+      <velocity>5.677300</velocity>
+      <orientation>2.856876</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-273.687762</x>
-      <y>-412.618087</y>
-      <steeringAngle>-0.169103</steeringAngle>
-      <velocity>4.895206</velocity>
-      <orientation>2.785792</orientation>
+      <x>-275.193169</x>
+      <y>-412.176781</y>
+      <steeringAngle>-0.050388</steeringAngle>
+      <velocity>4.877300</velocity>
+      <orientation>2.846751</orientation>
       <time>7</time>
+    </ksState>
+    <ksState>
+      <x>-275.617599</x>
+      <y>-412.033754</y>
+      <steeringAngle>-0.044986</steeringAngle>
+      <velocity>4.077300</velocity>
+      <orientation>2.838560</orientation>
+      <time>8</time>
+    </ksState>
+    <ksState>
+      <x>-275.965328</x>
+      <y>-411.913754</y>
+      <steeringAngle>-0.046881</steeringAngle>
+      <velocity>3.277300</velocity>
+      <orientation>2.831855</orientation>
+      <time>9</time>
+    </ksState>
+    <ksState>
+      <x>-276.237248</x>
+      <y>-411.819479</y>
+      <steeringAngle>-0.033540</steeringAngle>
+      <velocity>2.477300</velocity>
+      <orientation>2.827469</orientation>
+      <time>10</time>
+    </ksState>
+    <ksState>
+      <x>-276.433859</x>
+      <y>-411.752369</y>
+      <steeringAngle>-0.018293</steeringAngle>
+      <velocity>1.677300</velocity>
+      <orientation>2.825467</orientation>
+      <time>11</time>
+    </ksState>
+    <ksState>
+      <x>-276.554974</x>
+      <y>-411.711787</y>
+      <steeringAngle>-0.007372</steeringAngle>
+      <velocity>0.877300</velocity>
+      <orientation>2.824854</orientation>
+      <time>12</time>
+    </ksState>
+    <ksState>
+      <x>-276.600291</x>
+      <y>-411.696801</y>
+      <steeringAngle>-0.001931</steeringAngle>
+      <velocity>0.077300</velocity>
+      <orientation>2.824767</orientation>
+      <time>13</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.001049</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>14</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000933</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>15</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000918</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>16</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>17</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>18</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>19</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>20</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>21</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>22</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>23</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>24</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>25</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>26</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>27</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>28</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>29</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>30</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>31</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>32</time>
+    </ksState>
+    <ksState>
+      <x>-276.603129</x>
+      <y>-411.695868</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>2.824765</orientation>
+      <time>33</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

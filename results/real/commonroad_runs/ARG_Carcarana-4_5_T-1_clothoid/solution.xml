@@ -1,277 +1,277 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
-      <x>-268.477740</x>
-      <y>-413.930538</y>
+      <x>-270.014000</x>
+      <y>-413.606800</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>10.477300</velocity>
       <orientation>2.933900</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-269.493224</x>
-      <y>-413.716597</y>
-      <steeringAngle>0.006391</steeringAngle>
-      <velocity>10.276263</velocity>
-      <orientation>2.934319</orientation>
+      <x>-271.029909</x>
+      <y>-413.395370</y>
+      <steeringAngle>0.005058</steeringAngle>
+      <velocity>10.276254</velocity>
+      <orientation>2.935321</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.489145</x>
-      <y>-413.507296</y>
-      <steeringAngle>0.009151</steeringAngle>
-      <velocity>10.075341</velocity>
-      <orientation>2.935993</orientation>
+      <x>-272.026799</x>
+      <y>-413.191215</y>
+      <steeringAngle>0.005706</steeringAngle>
+      <velocity>10.075308</velocity>
+      <orientation>2.937581</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.465706</x>
-      <y>-413.303560</y>
-      <steeringAngle>0.010691</steeringAngle>
-      <velocity>9.874504</velocity>
-      <orientation>2.938731</orientation>
+      <x>-273.004389</x>
+      <y>-412.992962</y>
+      <steeringAngle>0.004678</steeringAngle>
+      <velocity>9.874452</velocity>
+      <orientation>2.939602</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-272.423103</x>
-      <y>-413.106303</y>
-      <steeringAngle>0.013183</steeringAngle>
-      <velocity>9.673750</velocity>
-      <orientation>2.942157</orientation>
+      <x>-273.962632</x>
+      <y>-412.800361</y>
+      <steeringAngle>0.004745</steeringAngle>
+      <velocity>9.673677</velocity>
+      <orientation>2.941463</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-273.361470</x>
-      <y>-412.916185</y>
-      <steeringAngle>0.014898</steeringAngle>
-      <velocity>9.473075</velocity>
-      <orientation>2.946208</orientation>
+      <x>-274.901600</x>
+      <y>-412.613736</y>
+      <steeringAngle>0.005364</steeringAngle>
+      <velocity>9.472977</velocity>
+      <orientation>2.943450</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-274.280900</x>
-      <y>-412.733686</y>
-      <steeringAngle>0.015455</steeringAngle>
-      <velocity>9.272459</velocity>
-      <orientation>2.950741</orientation>
+      <x>-275.821322</x>
+      <y>-412.433226</y>
+      <steeringAngle>0.005910</steeringAngle>
+      <velocity>9.272343</velocity>
+      <orientation>2.945607</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-275.181439</x>
-      <y>-412.559096</y>
-      <steeringAngle>0.014677</steeringAngle>
-      <velocity>9.071885</velocity>
-      <orientation>2.955439</orientation>
+      <x>-276.721669</x>
+      <y>-412.258169</y>
+      <steeringAngle>0.004833</steeringAngle>
+      <velocity>9.071769</velocity>
+      <orientation>2.947516</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-276.063075</x>
-      <y>-412.392425</y>
-      <steeringAngle>0.013441</steeringAngle>
-      <velocity>8.871353</velocity>
-      <orientation>2.959957</orientation>
+      <x>-277.602531</x>
+      <y>-412.087986</y>
+      <steeringAngle>0.003997</steeringAngle>
+      <velocity>8.871250</velocity>
+      <orientation>2.949052</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-276.925742</x>
-      <y>-412.233397</y>
-      <steeringAngle>0.011860</steeringAngle>
-      <velocity>8.670865</velocity>
-      <orientation>2.964079</orientation>
+      <x>-278.463900</x>
+      <y>-411.922607</y>
+      <steeringAngle>0.003734</steeringAngle>
+      <velocity>8.670780</velocity>
+      <orientation>2.950392</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-277.769339</x>
-      <y>-412.081540</y>
-      <steeringAngle>0.010241</steeringAngle>
-      <velocity>8.470421</velocity>
-      <orientation>2.967690</orientation>
+      <x>-279.305768</x>
+      <y>-411.761967</y>
+      <steeringAngle>0.003502</steeringAngle>
+      <velocity>8.470355</velocity>
+      <orientation>2.951617</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-278.593756</x>
-      <y>-411.936282</y>
-      <steeringAngle>0.007683</steeringAngle>
-      <velocity>8.270013</velocity>
-      <orientation>2.970700</orientation>
+      <x>-280.128056</x>
+      <y>-411.605642</y>
+      <steeringAngle>0.002502</steeringAngle>
+      <velocity>8.269971</velocity>
+      <orientation>2.952563</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-279.398881</x>
-      <y>-411.797030</y>
-      <steeringAngle>0.010370</steeringAngle>
-      <velocity>8.069680</velocity>
-      <orientation>2.973349</orientation>
+      <x>-280.930951</x>
+      <y>-411.454598</y>
+      <steeringAngle>0.005203</steeringAngle>
+      <velocity>8.069623</velocity>
+      <orientation>2.953966</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-280.184643</x>
-      <y>-411.663385</y>
-      <steeringAngle>0.006366</steeringAngle>
-      <velocity>7.869344</velocity>
-      <orientation>2.975896</orientation>
+      <x>-281.714132</x>
+      <y>-411.307121</y>
+      <steeringAngle>0.000276</steeringAngle>
+      <velocity>7.869308</velocity>
+      <orientation>2.954571</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-280.950976</x>
-      <y>-411.534990</y>
-      <steeringAngle>0.000448</steeringAngle>
-      <velocity>7.669028</velocity>
-      <orientation>2.977588</orientation>
+      <x>-282.477428</x>
+      <y>-411.162288</y>
+      <steeringAngle>-0.001239</steeringAngle>
+      <velocity>7.669023</velocity>
+      <orientation>2.954343</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-281.697766</x>
-      <y>-411.411149</y>
-      <steeringAngle>-0.002193</steeringAngle>
-      <velocity>7.468766</velocity>
-      <orientation>2.978083</orientation>
+      <x>-283.222778</x>
+      <y>-411.020383</y>
+      <steeringAngle>-0.001244</steeringAngle>
+      <velocity>7.510702</velocity>
+      <orientation>2.953970</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-282.424872</x>
-      <y>-411.291023</y>
-      <steeringAngle>-0.003768</steeringAngle>
-      <velocity>7.268538</velocity>
-      <orientation>2.977728</orientation>
+      <x>-283.952494</x>
+      <y>-410.881009</y>
+      <steeringAngle>-0.001728</steeringAngle>
+      <velocity>7.352379</velocity>
+      <orientation>2.953509</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-283.132194</x>
-      <y>-411.173974</y>
-      <steeringAngle>-0.005543</steeringAngle>
-      <velocity>7.068337</velocity>
-      <orientation>2.976820</orientation>
+      <x>-284.664776</x>
+      <y>-410.744616</y>
+      <steeringAngle>-0.001485</steeringAngle>
+      <velocity>7.152128</velocity>
+      <orientation>2.953059</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-283.821463</x>
-      <y>-411.059287</y>
-      <steeringAngle>-0.007250</steeringAngle>
-      <velocity>6.909976</velocity>
-      <orientation>2.975455</orientation>
+      <x>-285.359087</x>
+      <y>-410.611013</y>
+      <steeringAngle>-0.002662</steeringAngle>
+      <velocity>6.993782</velocity>
+      <orientation>2.952425</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-284.494955</x>
-      <y>-410.946278</y>
-      <steeringAngle>-0.008911</steeringAngle>
-      <velocity>6.751621</velocity>
-      <orientation>2.973679</orientation>
+      <x>-286.037733</x>
+      <y>-410.479802</y>
+      <steeringAngle>-0.002576</steeringAngle>
+      <velocity>6.835436</velocity>
+      <orientation>2.951715</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-285.150833</x>
-      <y>-410.835029</y>
-      <steeringAngle>-0.008464</steeringAngle>
-      <velocity>6.551429</velocity>
-      <orientation>2.971638</orientation>
+      <x>-286.700754</x>
+      <y>-410.351193</y>
+      <steeringAngle>-0.002417</steeringAngle>
+      <velocity>6.677089</velocity>
+      <orientation>2.951058</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-285.788551</x>
-      <y>-410.725534</y>
-      <steeringAngle>-0.009278</steeringAngle>
-      <velocity>6.393050</velocity>
-      <orientation>2.969555</orientation>
+      <x>-287.348158</x>
+      <y>-410.225231</y>
+      <steeringAngle>-0.002329</steeringAngle>
+      <velocity>6.518742</velocity>
+      <orientation>2.950446</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-286.410430</x>
-      <y>-410.617395</y>
-      <steeringAngle>-0.011263</steeringAngle>
-      <velocity>6.234688</velocity>
-      <orientation>2.967308</orientation>
+      <x>-287.979919</x>
+      <y>-410.101781</y>
+      <steeringAngle>-0.002849</steeringAngle>
+      <velocity>6.360394</velocity>
+      <orientation>2.949768</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-287.024882</x>
-      <y>-410.509067</y>
-      <steeringAngle>-0.015076</steeringAngle>
-      <velocity>6.249168</velocity>
-      <orientation>2.964650</orientation>
+      <x>-288.596018</x>
+      <y>-409.980749</y>
+      <steeringAngle>-0.003324</steeringAngle>
+      <velocity>6.202046</velocity>
+      <orientation>2.948986</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-287.641918</x>
-      <y>-410.398527</y>
-      <steeringAngle>-0.018177</steeringAngle>
-      <velocity>6.293735</velocity>
-      <orientation>2.961298</orientation>
+      <x>-289.204922</x>
+      <y>-409.860431</y>
+      <steeringAngle>-0.003900</steeringAngle>
+      <velocity>6.216440</velocity>
+      <orientation>2.948094</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-288.251274</x>
-      <y>-410.287239</y>
-      <steeringAngle>-0.020139</steeringAngle>
-      <velocity>6.093432</velocity>
-      <orientation>2.957292</orientation>
+      <x>-289.806658</x>
+      <y>-409.740948</y>
+      <steeringAngle>-0.003586</steeringAngle>
+      <velocity>6.058160</velocity>
+      <orientation>2.947205</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-288.842285</x>
-      <y>-410.176826</y>
-      <steeringAngle>-0.023637</steeringAngle>
-      <velocity>5.935262</velocity>
-      <orientation>2.952775</orientation>
+      <x>-290.392673</x>
+      <y>-409.623562</y>
+      <steeringAngle>-0.005619</steeringAngle>
+      <velocity>5.899874</velocity>
+      <orientation>2.946044</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-289.417235</x>
-      <y>-410.066661</y>
-      <steeringAngle>-0.026658</steeringAngle>
-      <velocity>5.777099</velocity>
-      <orientation>2.947678</orientation>
+      <x>-290.962958</x>
+      <y>-409.508240</y>
+      <steeringAngle>-0.006076</steeringAngle>
+      <velocity>5.741582</velocity>
+      <orientation>2.944690</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-289.976078</x>
-      <y>-409.956571</y>
-      <steeringAngle>-0.029529</steeringAngle>
-      <velocity>5.618934</velocity>
-      <orientation>2.942049</orientation>
+      <x>-291.526000</x>
+      <y>-409.393423</y>
+      <steeringAngle>-0.006664</steeringAngle>
+      <velocity>5.755914</velocity>
+      <orientation>2.943255</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-290.518770</x>
-      <y>-409.846436</y>
-      <steeringAngle>-0.031413</steeringAngle>
-      <velocity>5.460742</velocity>
-      <orientation>2.935999</orientation>
+      <x>-292.080005</x>
+      <y>-409.279610</y>
+      <steeringAngle>-0.006205</steeringAngle>
+      <velocity>5.555549</velocity>
+      <orientation>2.941838</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-291.045283</x>
-      <y>-409.736214</y>
-      <steeringAngle>-0.035334</steeringAngle>
-      <velocity>5.302590</velocity>
-      <orientation>2.929593</orientation>
+      <x>-292.615968</x>
+      <y>-409.168303</y>
+      <steeringAngle>-0.008262</steeringAngle>
+      <velocity>5.397287</velocity>
+      <orientation>2.940211</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-291.555590</x>
-      <y>-409.625888</y>
-      <steeringAngle>-0.038807</steeringAngle>
-      <velocity>5.144461</velocity>
-      <orientation>2.922689</orientation>
+      <x>-293.136158</x>
+      <y>-409.058881</y>
+      <steeringAngle>-0.009372</steeringAngle>
+      <velocity>5.239017</velocity>
+      <orientation>2.938334</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-292.057994</x>
-      <y>-409.513542</y>
-      <steeringAngle>-0.043312</steeringAngle>
-      <velocity>5.159001</velocity>
-      <orientation>2.915207</orientation>
+      <x>-293.649023</x>
+      <y>-408.949609</y>
+      <steeringAngle>-0.010769</steeringAngle>
+      <velocity>5.253324</velocity>
+      <orientation>2.936253</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-292.562373</x>
-      <y>-409.396699</y>
-      <steeringAngle>-0.048581</steeringAngle>
-      <velocity>5.203703</velocity>
-      <orientation>2.906880</orientation>
+      <x>-294.154492</x>
+      <y>-408.840148</y>
+      <steeringAngle>-0.012987</steeringAngle>
+      <velocity>5.095109</velocity>
+      <orientation>2.933806</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

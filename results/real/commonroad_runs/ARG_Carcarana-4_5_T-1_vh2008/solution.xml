@@ -1,277 +1,277 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
-      <x>-268.477740</x>
-      <y>-413.930538</y>
+      <x>-270.014000</x>
+      <y>-413.606800</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>10.477300</velocity>
       <orientation>2.933900</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-269.464205</x>
-      <y>-413.722659</y>
+      <x>-271.000073</x>
+      <y>-413.399003</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>9.677300</velocity>
       <orientation>2.933900</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-270.372381</x>
-      <y>-413.531241</y>
-      <steeringAngle>-0.005163</steeringAngle>
-      <velocity>8.877306</velocity>
-      <orientation>2.933591</orientation>
+      <x>-271.907510</x>
+      <y>-413.206018</y>
+      <steeringAngle>-0.004106</steeringAngle>
+      <velocity>8.877300</velocity>
+      <orientation>2.932930</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-271.202210</x>
-      <y>-413.356003</y>
-      <steeringAngle>-0.006474</steeringAngle>
-      <velocity>8.077320</velocity>
-      <orientation>2.932430</orientation>
+      <x>-272.736368</x>
+      <y>-413.028133</y>
+      <steeringAngle>-0.003652</steeringAngle>
+      <velocity>8.077300</velocity>
+      <orientation>2.931675</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-271.953585</x>
-      <y>-413.196440</y>
-      <steeringAngle>-0.016160</steeringAngle>
-      <velocity>7.277404</velocity>
-      <orientation>2.930271</orientation>
+      <x>-273.486377</x>
+      <y>-412.864101</y>
+      <steeringAngle>-0.010193</steeringAngle>
+      <velocity>7.277300</velocity>
+      <orientation>2.929315</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-272.626374</x>
-      <y>-413.051947</y>
-      <steeringAngle>-0.019358</steeringAngle>
-      <velocity>6.477519</velocity>
-      <orientation>2.926629</orientation>
+      <x>-274.157745</x>
+      <y>-412.714938</y>
+      <steeringAngle>-0.008729</steeringAngle>
+      <velocity>6.477300</velocity>
+      <orientation>2.926855</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-273.220468</x>
-      <y>-412.922043</y>
-      <steeringAngle>-0.029566</steeringAngle>
-      <velocity>5.677777</velocity>
-      <orientation>2.921882</orientation>
+      <x>-274.750514</x>
+      <y>-412.580867</y>
+      <steeringAngle>-0.013152</steeringAngle>
+      <velocity>5.677300</velocity>
+      <orientation>2.924117</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-273.735827</x>
-      <y>-412.806601</y>
-      <steeringAngle>-0.038489</steeringAngle>
-      <velocity>4.878168</velocity>
-      <orientation>2.915830</orientation>
+      <x>-275.264809</x>
+      <y>-412.462481</y>
+      <steeringAngle>-0.013535</steeringAngle>
+      <velocity>4.877300</velocity>
+      <orientation>2.921370</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-274.172482</x>
-      <y>-412.705837</y>
-      <steeringAngle>-0.047856</steeringAngle>
-      <velocity>4.078626</velocity>
-      <orientation>2.908892</orientation>
+      <x>-275.700901</x>
+      <y>-412.361011</y>
+      <steeringAngle>-0.012778</steeringAngle>
+      <velocity>4.077300</velocity>
+      <orientation>2.919091</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-274.530568</x>
-      <y>-412.620431</y>
-      <steeringAngle>-0.057830</steeringAngle>
-      <velocity>3.279078</velocity>
-      <orientation>2.901602</orientation>
+      <x>-276.058961</x>
+      <y>-412.277203</y>
+      <steeringAngle>-0.011131</steeringAngle>
+      <velocity>3.277300</velocity>
+      <orientation>2.917397</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-274.810319</x>
-      <y>-412.551454</y>
-      <steeringAngle>-0.068570</steeringAngle>
-      <velocity>2.479401</velocity>
-      <orientation>2.894547</orientation>
+      <x>-276.339105</x>
+      <y>-412.211549</y>
+      <steeringAngle>-0.008736</steeringAngle>
+      <velocity>2.477300</velocity>
+      <orientation>2.916297</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-275.012034</x>
-      <y>-412.500179</y>
-      <steeringAngle>-0.082675</steeringAngle>
-      <velocity>1.679528</velocity>
-      <orientation>2.888321</orientation>
+      <x>-276.541359</x>
+      <y>-412.164158</y>
+      <steeringAngle>-0.007175</steeringAngle>
+      <velocity>1.677300</velocity>
+      <orientation>2.915636</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-275.135942</x>
-      <y>-412.467888</y>
-      <steeringAngle>-0.096287</steeringAngle>
-      <velocity>0.878779</velocity>
-      <orientation>2.883708</orientation>
+      <x>-276.665752</x>
+      <y>-412.135146</y>
+      <steeringAngle>-0.003682</steeringAngle>
+      <velocity>0.877300</velocity>
+      <orientation>2.915365</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-275.182003</x>
-      <y>-412.455696</y>
-      <steeringAngle>-0.105471</steeringAngle>
-      <velocity>0.077457</velocity>
-      <orientation>2.881917</orientation>
+      <x>-276.712250</x>
+      <y>-412.124375</y>
+      <steeringAngle>-0.001175</steeringAngle>
+      <velocity>0.077300</velocity>
+      <orientation>2.915319</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.120224</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001051</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.027865</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001033</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.004590</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.001503</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.001093</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.001039</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
-      <steeringAngle>-0.001032</steeringAngle>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-275.184883</x>
-      <y>-412.454930</y>
+      <x>-276.715161</x>
+      <y>-412.123703</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>2.881784</orientation>
+      <orientation>2.915317</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

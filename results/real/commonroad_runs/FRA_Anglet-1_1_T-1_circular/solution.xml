@@ -1,150 +1,158 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"circular","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
-      <x>430.314434</x>
-      <y>796.437007</y>
+      <x>428.762030</x>
+      <y>796.202610</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>7.008830</velocity>
       <orientation>-2.991735</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>429.660513</x>
-      <y>796.338606</y>
-      <steeringAngle>-0.058741</steeringAngle>
-      <velocity>6.209791</velocity>
-      <orientation>-2.994864</orientation>
+      <x>428.107345</x>
+      <y>796.112077</y>
+      <steeringAngle>-0.039069</steeringAngle>
+      <velocity>6.208830</velocity>
+      <orientation>-2.996746</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>429.085304</x>
-      <y>796.254784</y>
-      <steeringAngle>-0.097604</steeringAngle>
-      <velocity>5.413427</velocity>
-      <orientation>-3.006808</orientation>
+      <x>427.530062</x>
+      <y>796.045864</y>
+      <steeringAngle>-0.050284</steeringAngle>
+      <velocity>5.408830</velocity>
+      <orientation>-3.007208</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.588380</x>
-      <y>796.188800</y>
-      <steeringAngle>-0.129042</steeringAngle>
-      <velocity>4.618239</velocity>
-      <orientation>-3.025403</orientation>
+      <x>427.031680</x>
+      <y>795.994169</y>
+      <steeringAngle>-0.046140</steeringAngle>
+      <velocity>4.608830</velocity>
+      <orientation>-3.016480</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>428.169752</x>
-      <y>796.141569</y>
-      <steeringAngle>-0.171468</steeringAngle>
-      <velocity>3.824753</velocity>
-      <orientation>-3.047831</orientation>
+      <x>426.612537</x>
+      <y>795.954364</y>
+      <steeringAngle>-0.048397</steeringAngle>
+      <velocity>3.808830</velocity>
+      <orientation>-3.024331</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>427.829805</x>
-      <y>796.111424</y>
-      <steeringAngle>-0.211821</steeringAngle>
-      <velocity>3.031116</velocity>
-      <orientation>-3.072248</orientation>
+      <x>426.272920</x>
+      <y>795.923834</y>
+      <steeringAngle>-0.041195</steeringAngle>
+      <velocity>3.008830</velocity>
+      <orientation>-3.030222</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>427.569045</x>
-      <y>796.094959</y>
-      <steeringAngle>-0.247717</steeringAngle>
-      <velocity>2.233974</velocity>
-      <orientation>-3.095692</orientation>
+      <x>426.013071</x>
+      <y>795.900122</y>
+      <steeringAngle>-0.027804</steeringAngle>
+      <velocity>2.208830</velocity>
+      <orientation>-3.033626</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>427.387908</x>
-      <y>796.087754</y>
-      <steeringAngle>-0.280747</steeringAngle>
-      <velocity>1.431126</velocity>
-      <orientation>-3.114969</orientation>
+      <x>425.833012</x>
+      <y>795.882765</y>
+      <steeringAngle>-0.014059</steeringAngle>
+      <velocity>1.408830</velocity>
+      <orientation>-3.035036</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>427.287509</x>
-      <y>796.085558</y>
-      <steeringAngle>-0.308398</steeringAngle>
-      <velocity>0.619907</velocity>
-      <orientation>-3.126961</orientation>
+      <x>425.732644</x>
+      <y>795.872566</y>
+      <steeringAngle>-0.004826</steeringAngle>
+      <velocity>0.608830</velocity>
+      <orientation>-3.035396</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.333839</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.001423</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.233839</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000983</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.133839</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000925</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.036327</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000917</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.005612</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.001539</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.000998</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.000927</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>427.264778</x>
-      <y>796.085257</y>
-      <steeringAngle>-0.000917</steeringAngle>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000916</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.129803</orientation>
+      <orientation>-3.035426</orientation>
       <time>17</time>
+    </ksState>
+    <ksState>
+      <x>425.709603</x>
+      <y>795.870153</y>
+      <steeringAngle>-0.000916</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-3.035426</orientation>
+      <time>18</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,277 +1,277 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
-      <x>430.314434</x>
-      <y>796.437007</y>
+      <x>428.762030</x>
+      <y>796.202610</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>7.008830</velocity>
       <orientation>-2.991735</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>429.620840</x>
-      <y>796.332282</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>428.068428</x>
+      <y>796.097883</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>7.025417</velocity>
       <orientation>-2.991735</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>428.924130</x>
-      <y>796.227085</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>427.371695</x>
+      <y>795.992684</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>7.072153</velocity>
       <orientation>-2.991735</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.221324</x>
-      <y>796.120969</y>
+      <x>426.668851</x>
+      <y>795.886561</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>7.149024</velocity>
       <orientation>-2.991735</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>427.509442</x>
-      <y>796.013482</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>425.956916</x>
+      <y>795.779067</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>7.256016</velocity>
       <orientation>-2.991735</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>426.799931</x>
-      <y>795.906353</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>425.247483</x>
+      <y>795.671950</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>7.098435</velocity>
       <orientation>-2.991735</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>426.097626</x>
-      <y>795.800312</y>
+      <x>424.545171</x>
+      <y>795.565908</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>7.111982</velocity>
       <orientation>-2.991735</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>425.392504</x>
-      <y>795.693854</y>
-      <steeringAngle>-0.001277</steeringAngle>
+      <x>423.839983</x>
+      <y>795.459744</y>
+      <steeringAngle>-0.000990</steeringAngle>
       <velocity>7.155682</velocity>
-      <orientation>-2.991806</orientation>
+      <orientation>-2.991917</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>424.681574</x>
-      <y>795.586602</y>
-      <steeringAngle>-0.003232</steeringAngle>
-      <velocity>7.229524</velocity>
-      <orientation>-2.992158</orientation>
+      <x>423.128885</x>
+      <y>795.353357</y>
+      <steeringAngle>-0.002093</steeringAngle>
+      <velocity>7.229520</velocity>
+      <orientation>-2.992398</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>423.961826</x>
-      <y>795.478300</y>
-      <steeringAngle>-0.004383</steeringAngle>
-      <velocity>7.333492</velocity>
-      <orientation>-2.992907</orientation>
+      <x>422.408905</x>
+      <y>795.246249</y>
+      <steeringAngle>-0.002237</steeringAngle>
+      <velocity>7.333482</velocity>
+      <orientation>-2.993015</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>423.244522</x>
-      <y>795.370903</y>
-      <steeringAngle>-0.005111</steeringAngle>
-      <velocity>7.175926</velocity>
-      <orientation>-2.993981</orientation>
+      <x>421.691507</x>
+      <y>795.140011</y>
+      <steeringAngle>-0.002193</steeringAngle>
+      <velocity>7.175910</velocity>
+      <orientation>-2.993647</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>422.542695</x>
-      <y>795.266571</y>
-      <steeringAngle>-0.004703</steeringAngle>
-      <velocity>7.018280</velocity>
-      <orientation>-2.995211</orientation>
+      <x>420.989672</x>
+      <y>795.036274</y>
+      <steeringAngle>-0.001435</steeringAngle>
+      <velocity>7.018264</velocity>
+      <orientation>-2.994120</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>421.856341</x>
-      <y>795.165392</y>
-      <steeringAngle>-0.006147</steeringAngle>
-      <velocity>6.860572</velocity>
-      <orientation>-2.996507</orientation>
+      <x>420.303358</x>
+      <y>794.935363</y>
+      <steeringAngle>-0.002522</steeringAngle>
+      <velocity>6.860550</velocity>
+      <orientation>-2.994711</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>421.185461</x>
-      <y>795.067413</y>
-      <steeringAngle>-0.007473</steeringAngle>
-      <velocity>6.702810</velocity>
-      <orientation>-2.998035</orientation>
+      <x>419.632545</x>
+      <y>794.837466</y>
+      <steeringAngle>-0.003006</steeringAngle>
+      <velocity>6.702776</velocity>
+      <orientation>-2.995471</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>420.521640</x>
-      <y>794.971528</y>
-      <steeringAngle>-0.008983</steeringAngle>
-      <velocity>6.716583</velocity>
-      <orientation>-2.999857</orientation>
+      <x>418.968754</x>
+      <y>794.741323</y>
+      <steeringAngle>-0.003537</steeringAngle>
+      <velocity>6.716535</velocity>
+      <orientation>-2.996346</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>419.864693</x>
-      <y>794.877842</y>
-      <steeringAngle>-0.005625</steeringAngle>
-      <velocity>6.558758</velocity>
-      <orientation>-3.001752</orientation>
+      <x>418.312131</x>
+      <y>794.645936</y>
+      <steeringAngle>-0.000239</steeringAngle>
+      <velocity>6.558726</velocity>
+      <orientation>-2.996694</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>419.210040</x>
-      <y>794.785714</y>
-      <steeringAngle>-0.008904</steeringAngle>
-      <velocity>6.659474</velocity>
-      <orientation>-3.003464</orientation>
+      <x>417.657745</x>
+      <y>794.551548</y>
+      <steeringAngle>-0.003707</steeringAngle>
+      <velocity>6.659497</velocity>
+      <orientation>-2.997341</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>418.544950</x>
-      <y>794.693364</y>
-      <steeringAngle>-0.012396</steeringAngle>
-      <velocity>6.766182</velocity>
-      <orientation>-3.005662</orientation>
+      <x>416.992864</x>
+      <y>794.457241</y>
+      <steeringAngle>-0.005657</steeringAngle>
+      <velocity>6.766238</velocity>
+      <orientation>-2.998636</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>417.869629</x>
-      <y>794.601165</y>
-      <steeringAngle>-0.017448</steeringAngle>
-      <velocity>6.861815</velocity>
-      <orientation>-3.008702</orientation>
+      <x>416.317743</x>
+      <y>794.363067</y>
+      <steeringAngle>-0.006826</steeringAngle>
+      <velocity>6.861895</velocity>
+      <orientation>-3.000330</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>417.184710</x>
-      <y>794.509823</y>
-      <steeringAngle>-0.021614</steeringAngle>
-      <velocity>6.954234</velocity>
-      <orientation>-3.012839</orientation>
+      <x>415.633284</x>
+      <y>794.267779</y>
+      <steeringAngle>-0.002820</steeringAngle>
+      <velocity>6.954348</velocity>
+      <orientation>-3.001444</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>416.489758</x>
-      <y>794.420071</y>
-      <steeringAngle>-0.024834</steeringAngle>
-      <velocity>7.056945</velocity>
-      <orientation>-3.018041</orientation>
+      <x>414.938890</x>
+      <y>794.173038</y>
+      <steeringAngle>-0.008854</steeringAngle>
+      <velocity>7.057176</velocity>
+      <orientation>-3.003293</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>415.782560</x>
-      <y>794.332453</y>
-      <steeringAngle>-0.028847</steeringAngle>
-      <velocity>7.192370</velocity>
-      <orientation>-3.024243</orientation>
+      <x>414.232160</x>
+      <y>794.080524</y>
+      <steeringAngle>-0.013594</steeringAngle>
+      <velocity>7.192767</velocity>
+      <orientation>-3.006593</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>415.061158</x>
-      <y>794.247613</y>
-      <steeringAngle>-0.035032</steeringAngle>
-      <velocity>7.332688</velocity>
-      <orientation>-3.031660</orientation>
+      <x>413.511205</x>
+      <y>793.990317</y>
+      <steeringAngle>-0.016683</steeringAngle>
+      <velocity>7.333322</velocity>
+      <orientation>-3.010903</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>414.324498</x>
-      <y>794.166519</y>
-      <steeringAngle>-0.041384</steeringAngle>
-      <velocity>7.487678</velocity>
-      <orientation>-3.040634</orientation>
+      <x>412.776223</x>
+      <y>793.893379</y>
+      <steeringAngle>0.014865</steeringAngle>
+      <velocity>7.488643</velocity>
+      <orientation>-3.010393</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>413.570633</x>
-      <y>794.089945</y>
-      <steeringAngle>0.012477</steeringAngle>
-      <velocity>7.664907</velocity>
-      <orientation>-3.047995</orientation>
+      <x>412.025992</x>
+      <y>793.784372</y>
+      <steeringAngle>0.021621</steeringAngle>
+      <velocity>7.667778</velocity>
+      <orientation>-3.004819</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>412.797691</x>
-      <y>794.015990</y>
-      <steeringAngle>0.042187</steeringAngle>
-      <velocity>7.861982</velocity>
-      <orientation>-3.046837</orientation>
+      <x>411.258099</x>
+      <y>793.665830</y>
+      <steeringAngle>0.024998</steeringAngle>
+      <velocity>7.865764</velocity>
+      <orientation>-2.997752</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>412.004867</x>
-      <y>793.939250</y>
-      <steeringAngle>0.062567</steeringAngle>
-      <velocity>8.067823</velocity>
-      <orientation>-3.037446</orientation>
+      <x>410.471538</x>
+      <y>793.535993</y>
+      <steeringAngle>0.030372</steeringAngle>
+      <velocity>8.071527</velocity>
+      <orientation>-2.989048</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>411.192659</x>
-      <y>793.853517</y>
-      <steeringAngle>0.077844</steeringAngle>
-      <velocity>8.268102</velocity>
-      <orientation>-3.021510</orientation>
+      <x>409.665417</x>
+      <y>793.400536</y>
+      <steeringAngle>0.014338</steeringAngle>
+      <velocity>8.270983</velocity>
+      <orientation>-2.983002</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>410.362331</x>
-      <y>793.753278</y>
-      <steeringAngle>0.076106</steeringAngle>
-      <velocity>8.461859</velocity>
-      <orientation>-3.001209</orientation>
+      <x>408.841402</x>
+      <y>793.253234</y>
+      <steeringAngle>0.032871</steeringAngle>
+      <velocity>8.463988</velocity>
+      <orientation>-2.974467</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>409.516382</x>
-      <y>793.634671</y>
-      <steeringAngle>0.076587</steeringAngle>
-      <velocity>8.625124</velocity>
-      <orientation>-2.979274</orientation>
+      <x>407.999999</x>
+      <y>793.102366</y>
+      <steeringAngle>-0.007107</steeringAngle>
+      <velocity>8.626895</velocity>
+      <orientation>-2.970221</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>408.675049</x>
-      <y>793.498738</y>
-      <steeringAngle>0.050627</steeringAngle>
-      <velocity>8.422217</velocity>
-      <orientation>-2.958288</orientation>
+      <x>407.161069</x>
+      <y>792.950197</y>
+      <steeringAngle>0.031971</steeringAngle>
+      <velocity>8.425272</velocity>
+      <orientation>-2.965999</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>407.856519</x>
-      <y>793.349204</y>
-      <steeringAngle>0.064596</steeringAngle>
-      <velocity>8.220866</velocity>
-      <orientation>-2.940360</orientation>
+      <x>406.345136</x>
+      <y>792.784441</y>
+      <steeringAngle>0.036377</steeringAngle>
+      <velocity>8.223803</velocity>
+      <orientation>-2.954709</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>407.060622</x>
-      <y>793.188670</y>
-      <steeringAngle>-0.011616</steeringAngle>
-      <velocity>8.017473</velocity>
-      <orientation>-2.926415</orientation>
+      <x>405.548914</x>
+      <y>792.623363</y>
+      <steeringAngle>-0.003623</steeringAngle>
+      <velocity>8.022475</velocity>
+      <orientation>-2.949523</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>406.286663</x>
-      <y>793.021637</y>
-      <steeringAngle>0.080166</steeringAngle>
-      <velocity>7.817400</velocity>
-      <orientation>-2.919223</orientation>
+      <x>404.772899</x>
+      <y>792.464006</y>
+      <steeringAngle>0.036257</steeringAngle>
+      <velocity>7.821273</velocity>
+      <orientation>-2.944518</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

@@ -1,150 +1,158 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
-      <x>430.314434</x>
-      <y>796.437007</y>
+      <x>428.762030</x>
+      <y>796.202610</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>7.008830</velocity>
       <orientation>-2.991735</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>429.660550</x>
-      <y>796.338358</y>
-      <steeringAngle>-0.014176</steeringAngle>
-      <velocity>6.208886</velocity>
-      <orientation>-2.992491</orientation>
+      <x>428.108104</x>
+      <y>796.106940</y>
+      <steeringAngle>-0.010811</steeringAngle>
+      <velocity>6.208830</velocity>
+      <orientation>-2.993546</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>429.085675</x>
-      <y>796.252290</y>
-      <steeringAngle>-0.023594</steeringAngle>
-      <velocity>5.409098</velocity>
-      <orientation>-2.995376</orientation>
+      <x>427.532913</x>
+      <y>796.025731</y>
+      <steeringAngle>-0.012265</steeringAngle>
+      <velocity>5.408830</velocity>
+      <orientation>-2.996196</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>428.589691</x>
-      <y>796.179594</y>
-      <steeringAngle>-0.032736</steeringAngle>
-      <velocity>4.609420</velocity>
-      <orientation>-2.999944</orientation>
+      <x>427.036741</x>
+      <y>795.957116</y>
+      <steeringAngle>-0.012262</steeringAngle>
+      <velocity>4.608830</velocity>
+      <orientation>-2.998585</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>428.172570</x>
-      <y>796.120522</y>
-      <steeringAngle>-0.041961</steeringAngle>
-      <velocity>3.809800</velocity>
-      <orientation>-3.005530</orientation>
+      <x>426.619710</x>
+      <y>795.900240</y>
+      <steeringAngle>-0.011339</steeringAngle>
+      <velocity>3.808830</velocity>
+      <orientation>-3.000504</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>427.834381</x>
-      <y>796.074668</y>
-      <steeringAngle>-0.051523</steeringAngle>
-      <velocity>3.010158</velocity>
-      <orientation>-3.011511</orientation>
+      <x>426.281906</x>
+      <y>795.854480</y>
+      <steeringAngle>-0.009602</steeringAngle>
+      <velocity>3.008830</velocity>
+      <orientation>-3.001880</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>427.575253</x>
-      <y>796.041181</y>
-      <steeringAngle>-0.064355</steeringAngle>
-      <velocity>2.210495</velocity>
-      <orientation>-3.017354</orientation>
+      <x>426.023358</x>
+      <y>795.819629</y>
+      <steeringAngle>-0.008867</steeringAngle>
+      <velocity>2.208830</velocity>
+      <orientation>-3.002840</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>427.395332</x>
-      <y>796.019009</y>
-      <steeringAngle>-0.077022</steeringAngle>
-      <velocity>1.410495</velocity>
-      <orientation>-3.022446</orientation>
+      <x>425.844107</x>
+      <y>795.795378</y>
+      <steeringAngle>-0.005640</steeringAngle>
+      <velocity>1.408830</velocity>
+      <orientation>-3.003349</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>427.294992</x>
-      <y>796.007132</y>
-      <steeringAngle>-0.086357</steeringAngle>
-      <velocity>0.609655</velocity>
-      <orientation>-3.025761</orientation>
+      <x>425.744154</x>
+      <y>795.781710</y>
+      <steeringAngle>-0.002392</steeringAngle>
+      <velocity>0.608830</velocity>
+      <orientation>-3.003509</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
-      <steeringAngle>-0.078165</steeringAngle>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001037</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
-      <steeringAngle>-0.012503</steeringAngle>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001032</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
-      <steeringAngle>-0.002552</steeringAngle>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
-      <steeringAngle>-0.001233</steeringAngle>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
-      <steeringAngle>-0.001058</steeringAngle>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
-      <steeringAngle>-0.001034</steeringAngle>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
+      <x>425.721204</x>
+      <y>795.778544</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
+      <x>425.721204</x>
+      <y>795.778544</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>427.272011</x>
-      <y>796.004467</y>
+      <x>425.721204</x>
+      <y>795.778544</y>
       <steeringAngle>-0.001031</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-3.026541</orientation>
+      <orientation>-3.003525</orientation>
       <time>17</time>
+    </ksState>
+    <ksState>
+      <x>425.721204</x>
+      <y>795.778544</y>
+      <steeringAngle>-0.001031</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-3.003525</orientation>
+      <time>18</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,454 +1,734 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
-      <x>-1.132559</x>
-      <y>1.087294</y>
+      <x>0.000000</x>
+      <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>5.331000</velocity>
       <orientation>-0.765010</orientation>
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-0.737031</x>
-      <y>0.708076</y>
-      <steeringAngle>0.000374</steeringAngle>
+      <x>0.395393</x>
+      <y>-0.379576</y>
+      <steeringAngle>0.000007</steeringAngle>
       <velocity>5.631000</velocity>
-      <orientation>-0.765282</orientation>
+      <orientation>-0.765004</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-0.320186</x>
-      <y>0.307743</y>
-      <steeringAngle>0.000282</steeringAngle>
+      <x>0.812424</x>
+      <y>-0.779932</y>
+      <steeringAngle>0.000001</steeringAngle>
       <velocity>5.930998</velocity>
-      <orientation>-0.765254</orientation>
+      <orientation>-0.765003</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>0.117883</x>
-      <y>-0.113052</y>
-      <steeringAngle>-0.005402</steeringAngle>
-      <velocity>6.215443</velocity>
-      <orientation>-0.765480</orientation>
+      <x>1.249970</x>
+      <y>-1.201477</y>
+      <steeringAngle>-0.004307</steeringAngle>
+      <velocity>6.215434</velocity>
+      <orientation>-0.765655</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.575258</x>
-      <y>-0.552644</y>
-      <steeringAngle>0.003502</steeringAngle>
-      <velocity>6.469577</velocity>
-      <orientation>-0.765943</orientation>
+      <x>1.707776</x>
+      <y>-1.640802</y>
+      <steeringAngle>0.004574</steeringAngle>
+      <velocity>6.469573</velocity>
+      <orientation>-0.765281</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>1.034441</x>
-      <y>-0.994128</y>
-      <steeringAngle>0.007591</steeringAngle>
-      <velocity>6.268296</velocity>
-      <orientation>-0.765330</orientation>
+      <x>2.168585</x>
+      <y>-2.080446</y>
+      <steeringAngle>0.005115</steeringAngle>
+      <velocity>6.268270</velocity>
+      <orientation>-0.764040</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>1.479405</x>
-      <y>-1.421364</y>
-      <steeringAngle>0.010317</steeringAngle>
-      <velocity>6.067153</velocity>
-      <orientation>-0.763753</orientation>
+      <x>2.615337</x>
+      <y>-2.505670</y>
+      <steeringAngle>0.004730</steeringAngle>
+      <velocity>6.067091</velocity>
+      <orientation>-0.762858</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>1.918737</x>
-      <y>-1.841887</y>
-      <steeringAngle>0.008218</steeringAngle>
-      <velocity>6.091613</velocity>
-      <orientation>-0.761769</orientation>
+      <x>3.055826</x>
+      <y>-2.924997</y>
+      <steeringAngle>0.002163</steeringAngle>
+      <velocity>6.091549</velocity>
+      <orientation>-0.762147</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>2.359825</x>
-      <y>-2.262589</y>
-      <steeringAngle>-0.004024</steeringAngle>
-      <velocity>6.096618</velocity>
-      <orientation>-0.760517</orientation>
+      <x>3.495647</x>
+      <y>-3.347031</y>
+      <steeringAngle>-0.007360</steeringAngle>
+      <velocity>6.096628</velocity>
+      <orientation>-0.763131</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>2.803621</x>
-      <y>-2.685099</y>
-      <steeringAngle>-0.011097</steeringAngle>
-      <velocity>6.154241</velocity>
-      <orientation>-0.761138</orientation>
+      <x>3.936367</x>
+      <y>-3.772799</y>
+      <steeringAngle>-0.007607</steeringAngle>
+      <velocity>6.154233</velocity>
+      <orientation>-0.764910</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>3.241790</x>
-      <y>-3.102942</y>
-      <steeringAngle>-0.028052</steeringAngle>
-      <velocity>5.953417</velocity>
-      <orientation>-0.763995</orientation>
+      <x>4.379229</x>
+      <y>-4.202505</y>
+      <steeringAngle>-0.008354</steeringAngle>
+      <velocity>6.182031</velocity>
+      <orientation>-0.766844</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>3.664135</x>
-      <y>-3.508244</y>
-      <steeringAngle>-0.031713</steeringAngle>
-      <velocity>5.752704</velocity>
-      <orientation>-0.769367</orientation>
+      <x>4.821402</x>
+      <y>-4.634746</y>
+      <steeringAngle>-0.012055</steeringAngle>
+      <velocity>6.179664</velocity>
+      <orientation>-0.769438</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>4.069885</x>
-      <y>-3.901805</y>
-      <steeringAngle>-0.035598</steeringAngle>
-      <velocity>5.552000</velocity>
-      <orientation>-0.775902</orientation>
+      <x>5.260787</x>
+      <y>-5.067342</y>
+      <steeringAngle>-0.012565</steeringAngle>
+      <velocity>6.147148</velocity>
+      <orientation>-0.772353</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>4.458704</x>
-      <y>-4.283955</y>
-      <steeringAngle>-0.038042</steeringAngle>
-      <velocity>5.351331</velocity>
-      <orientation>-0.783057</orientation>
+      <x>5.695294</x>
+      <y>-5.498108</y>
+      <steeringAngle>-0.013528</steeringAngle>
+      <velocity>6.084496</velocity>
+      <orientation>-0.775447</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>4.830530</x>
-      <y>-4.654733</y>
-      <steeringAngle>-0.039245</steeringAngle>
-      <velocity>5.150677</velocity>
-      <orientation>-0.790481</orientation>
+      <x>6.122825</x>
+      <y>-5.924868</y>
+      <steeringAngle>-0.013744</steeringAngle>
+      <velocity>5.991722</velocity>
+      <orientation>-0.778618</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>5.185465</x>
-      <y>-5.014005</y>
-      <steeringAngle>-0.038294</steeringAngle>
-      <velocity>4.949991</velocity>
-      <orientation>-0.797838</orientation>
+      <x>6.541380</x>
+      <y>-6.345352</y>
+      <steeringAngle>-0.013707</steeringAngle>
+      <velocity>5.868837</velocity>
+      <orientation>-0.781751</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>5.523743</x>
-      <y>-5.361510</y>
-      <steeringAngle>-0.038047</steeringAngle>
-      <velocity>4.749353</velocity>
-      <orientation>-0.804869</orientation>
+      <x>6.949056</x>
+      <y>-6.757197</y>
+      <steeringAngle>-0.012955</steeringAngle>
+      <velocity>5.715852</velocity>
+      <orientation>-0.784702</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>5.845701</x>
-      <y>-5.696896</y>
-      <steeringAngle>-0.026491</steeringAngle>
-      <velocity>4.548432</velocity>
-      <orientation>-0.811041</orientation>
+      <x>7.343775</x>
+      <y>-7.158221</y>
+      <steeringAngle>-0.013146</steeringAngle>
+      <velocity>5.532776</velocity>
+      <orientation>-0.787549</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>6.159371</x>
-      <y>-6.027631</y>
-      <steeringAngle>-0.033678</steeringAngle>
-      <velocity>4.564963</velocity>
-      <orientation>-0.816244</orientation>
+      <x>7.723447</x>
+      <y>-7.546788</y>
+      <steeringAngle>-0.014983</steeringAngle>
+      <velocity>5.332095</velocity>
+      <orientation>-0.790581</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>6.471564</x>
-      <y>-6.360401</y>
-      <steeringAngle>-0.034230</steeringAngle>
-      <velocity>4.562598</velocity>
-      <orientation>-0.821844</orientation>
+      <x>8.088079</x>
+      <y>-7.921977</y>
+      <steeringAngle>-0.013301</steeringAngle>
+      <velocity>5.131369</velocity>
+      <orientation>-0.793395</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>6.783932</x>
-      <y>-6.697048</y>
-      <steeringAngle>-0.020859</steeringAngle>
-      <velocity>4.619115</velocity>
-      <orientation>-0.827028</orientation>
+      <x>8.438428</x>
+      <y>-8.283054</y>
+      <steeringAngle>-0.009633</steeringAngle>
+      <velocity>4.930712</velocity>
+      <orientation>-0.795506</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>7.097550</x>
-      <y>-7.038275</y>
-      <steeringAngle>-0.010219</steeringAngle>
-      <velocity>4.645839</velocity>
-      <orientation>-0.830522</orientation>
+      <x>8.774763</x>
+      <y>-8.629767</y>
+      <steeringAngle>-0.006752</steeringAngle>
+      <velocity>4.730117</velocity>
+      <orientation>-0.796970</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>7.410899</x>
-      <y>-7.381381</y>
-      <steeringAngle>-0.001516</steeringAngle>
-      <velocity>4.642511</velocity>
-      <orientation>-0.832274</orientation>
+      <x>9.098412</x>
+      <y>-8.960832</y>
+      <steeringAngle>0.004219</steeringAngle>
+      <velocity>4.529579</velocity>
+      <orientation>-0.796858</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>7.722511</x>
-      <y>-7.723615</y>
-      <steeringAngle>0.006205</steeringAngle>
-      <velocity>4.609105</velocity>
-      <orientation>-0.832509</orientation>
+      <x>9.408913</x>
+      <y>-9.276710</y>
+      <steeringAngle>0.004567</steeringAngle>
+      <velocity>4.329092</velocity>
+      <orientation>-0.796082</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>8.030865</x>
-      <y>-8.062278</y>
-      <steeringAngle>0.013507</steeringAngle>
-      <velocity>4.545609</velocity>
-      <orientation>-0.831393</orientation>
+      <x>9.705550</x>
+      <y>-9.578106</y>
+      <steeringAngle>0.004062</steeringAngle>
+      <velocity>4.128652</velocity>
+      <orientation>-0.795379</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>8.334374</x>
-      <y>-8.394736</y>
-      <steeringAngle>0.019771</steeringAngle>
-      <velocity>4.452012</velocity>
-      <orientation>-0.829083</orientation>
+      <x>9.988458</x>
+      <y>-9.864893</y>
+      <steeringAngle>0.005435</steeringAngle>
+      <velocity>3.928253</velocity>
+      <orientation>-0.794588</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>8.631365</x>
-      <y>-8.718433</y>
-      <steeringAngle>0.024705</steeringAngle>
-      <velocity>4.328296</velocity>
-      <orientation>-0.825800</orientation>
+      <x>10.257520</x>
+      <y>-10.137192</y>
+      <steeringAngle>0.004848</steeringAngle>
+      <velocity>3.727893</velocity>
+      <orientation>-0.793828</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>8.933026</x>
-      <y>-9.044943</y>
-      <steeringAngle>0.029070</steeringAngle>
-      <velocity>4.560438</velocity>
-      <orientation>-0.821713</orientation>
+      <x>10.513057</x>
+      <y>-10.394691</y>
+      <steeringAngle>0.008555</steeringAngle>
+      <velocity>3.527567</velocity>
+      <orientation>-0.792778</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>9.250877</x>
-      <y>-9.386041</y>
-      <steeringAngle>0.039633</steeringAngle>
-      <velocity>4.762577</velocity>
-      <orientation>-0.816450</orientation>
+      <x>10.754836</x>
+      <y>-10.637623</y>
+      <steeringAngle>0.007637</steeringAngle>
+      <velocity>3.327272</velocity>
+      <orientation>-0.791704</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>9.583406</x>
-      <y>-9.738985</y>
-      <steeringAngle>0.040425</steeringAngle>
-      <velocity>4.934290</velocity>
-      <orientation>-0.809773</orientation>
+      <x>10.982568</x>
+      <y>-10.866278</y>
+      <steeringAngle>0.006431</steeringAngle>
+      <velocity>3.127005</velocity>
+      <orientation>-0.790834</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>9.917189</x>
-      <y>-10.088612</y>
-      <steeringAngle>0.042597</steeringAngle>
-      <velocity>4.733377</velocity>
-      <orientation>-0.802490</orientation>
+      <x>11.207348</x>
+      <y>-11.090725</y>
+      <steeringAngle>0.012536</steeringAngle>
+      <velocity>3.221004</velocity>
+      <orientation>-0.789581</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>10.239486</x>
-      <y>-10.421397</y>
-      <steeringAngle>0.027581</steeringAngle>
-      <velocity>4.531944</velocity>
-      <orientation>-0.795812</orientation>
+      <x>11.438436</x>
+      <y>-11.320057</y>
+      <steeringAngle>0.013830</steeringAngle>
+      <velocity>3.285307</velocity>
+      <orientation>-0.787936</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>10.558018</x>
-      <y>-10.746208</y>
-      <steeringAngle>0.012413</steeringAngle>
-      <velocity>4.563200</velocity>
-      <orientation>-0.791362</orientation>
+      <x>11.680804</x>
+      <y>-11.560676</y>
+      <steeringAngle>0.008642</steeringAngle>
+      <velocity>3.540090</velocity>
+      <orientation>-0.786628</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>10.879270</x>
-      <y>-11.070937</y>
-      <steeringAngle>0.040028</steeringAngle>
-      <velocity>4.570148</velocity>
-      <orientation>-0.787478</orientation>
+      <x>11.939553</x>
+      <y>-11.817256</y>
+      <steeringAngle>0.009359</steeringAngle>
+      <velocity>3.742741</velocity>
+      <orientation>-0.785390</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>11.202256</x>
-      <y>-11.394146</y>
-      <steeringAngle>0.086777</steeringAngle>
-      <velocity>4.572479</velocity>
-      <orientation>-0.779264</orientation>
+      <x>12.209418</x>
+      <y>-12.087202</y>
+      <steeringAngle>-0.005659</steeringAngle>
+      <velocity>3.886376</velocity>
+      <orientation>-0.785469</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>11.528166</x>
-      <y>-11.714591</y>
-      <steeringAngle>0.030531</steeringAngle>
-      <velocity>4.572202</velocity>
-      <orientation>-0.768528</orientation>
+      <x>12.489394</x>
+      <y>-12.370433</y>
+      <steeringAngle>-0.011522</steeringAngle>
+      <velocity>4.073623</velocity>
+      <orientation>-0.786888</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>11.856516</x>
-      <y>-12.031752</y>
-      <steeringAngle>-0.009648</steeringAngle>
-      <velocity>4.554352</velocity>
-      <orientation>-0.763769</orientation>
+      <x>12.780377</x>
+      <y>-12.667004</y>
+      <steeringAngle>-0.014074</steeringAngle>
+      <velocity>4.230844</velocity>
+      <orientation>-0.788941</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>12.183714</x>
-      <y>-12.345581</y>
-      <steeringAngle>-0.040597</steeringAngle>
-      <velocity>4.508188</velocity>
-      <orientation>-0.765415</orientation>
+      <x>13.079677</x>
+      <y>-12.975340</y>
+      <steeringAngle>-0.020802</steeringAngle>
+      <velocity>4.357958</velocity>
+      <orientation>-0.791936</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>12.505683</x>
-      <y>-12.655964</y>
-      <steeringAngle>-0.067534</steeringAngle>
-      <velocity>4.433059</velocity>
-      <orientation>-0.772340</orientation>
+      <x>13.385220</x>
+      <y>-13.293230</y>
+      <steeringAngle>-0.021665</steeringAngle>
+      <velocity>4.454854</velocity>
+      <orientation>-0.795499</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>12.818858</x>
-      <y>-12.962510</y>
-      <steeringAngle>-0.083012</steeringAngle>
-      <velocity>4.336592</velocity>
-      <orientation>-0.783271</orientation>
+      <x>13.685655</x>
+      <y>-13.608444</y>
+      <steeringAngle>-0.021666</steeringAngle>
+      <velocity>4.253685</velocity>
+      <orientation>-0.799189</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>13.118003</x>
-      <y>-13.262062</y>
-      <steeringAngle>-0.099920</steeringAngle>
-      <velocity>4.137528</velocity>
-      <orientation>-0.796836</orientation>
+      <x>13.970897</x>
+      <y>-13.910354</y>
+      <steeringAngle>-0.023479</steeringAngle>
+      <velocity>4.052627</velocity>
+      <orientation>-0.802910</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>13.398930</x>
-      <y>-13.551369</y>
-      <steeringAngle>-0.105986</steeringAngle>
-      <velocity>3.937744</velocity>
-      <orientation>-0.812025</orientation>
+      <x>14.241213</x>
+      <y>-14.198709</y>
+      <steeringAngle>-0.023132</steeringAngle>
+      <velocity>3.851670</velocity>
+      <orientation>-0.806511</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>13.661596</x>
-      <y>-13.830363</y>
-      <steeringAngle>-0.115225</steeringAngle>
-      <velocity>3.737961</velocity>
-      <orientation>-0.827792</orientation>
+      <x>14.497173</x>
+      <y>-14.472972</y>
+      <steeringAngle>-0.020191</steeringAngle>
+      <velocity>3.650804</velocity>
+      <orientation>-0.809623</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>13.906223</x>
-      <y>-14.098713</y>
-      <steeringAngle>-0.122632</steeringAngle>
-      <velocity>3.538104</velocity>
-      <orientation>-0.843970</orientation>
+      <x>14.738932</x>
+      <y>-14.733009</y>
+      <steeringAngle>-0.018982</steeringAngle>
+      <velocity>3.450020</velocity>
+      <orientation>-0.812323</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>14.133158</x>
-      <y>-14.355983</y>
-      <steeringAngle>-0.121774</steeringAngle>
-      <velocity>3.337398</velocity>
-      <orientation>-0.859980</orientation>
+      <x>14.966533</x>
+      <y>-14.978795</y>
+      <steeringAngle>-0.018022</steeringAngle>
+      <velocity>3.249311</velocity>
+      <orientation>-0.814737</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>14.342922</x>
-      <y>-14.601601</y>
-      <steeringAngle>-0.124411</steeringAngle>
-      <velocity>3.136768</velocity>
-      <orientation>-0.875247</orientation>
+      <x>15.180107</x>
+      <y>-15.210216</y>
+      <steeringAngle>-0.016889</steeringAngle>
+      <velocity>3.048670</velocity>
+      <orientation>-0.816876</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>14.536127</x>
-      <y>-14.834947</y>
-      <steeringAngle>-0.121202</steeringAngle>
-      <velocity>2.935675</velocity>
-      <orientation>-0.889654</orientation>
+      <x>15.380031</x>
+      <y>-15.426928</y>
+      <steeringAngle>-0.012836</steeringAngle>
+      <velocity>2.848089</velocity>
+      <orientation>-0.818521</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>14.721539</x>
-      <y>-15.065582</y>
-      <steeringAngle>-0.122490</steeringAngle>
-      <velocity>2.993089</velocity>
-      <orientation>-0.903363</orientation>
+      <x>15.576396</x>
+      <y>-15.639859</y>
+      <steeringAngle>-0.012270</steeringAngle>
+      <velocity>2.939921</velocity>
+      <orientation>-0.819874</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>14.906414</x>
-      <y>-15.302109</y>
-      <steeringAngle>-0.115891</steeringAngle>
-      <velocity>3.020311</velocity>
-      <orientation>-0.916991</orientation>
+      <x>15.777534</x>
+      <y>-15.858895</y>
+      <steeringAngle>-0.014429</steeringAngle>
+      <velocity>3.002578</velocity>
+      <orientation>-0.821410</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>15.088874</x>
-      <y>-15.542116</y>
-      <steeringAngle>-0.110936</steeringAngle>
-      <velocity>3.018179</velocity>
-      <orientation>-0.930100</orientation>
+      <x>15.981382</x>
+      <y>-16.081931</y>
+      <steeringAngle>-0.015206</steeringAngle>
+      <velocity>3.035502</velocity>
+      <orientation>-0.823122</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>15.267447</x>
-      <y>-15.783427</y>
-      <steeringAngle>-0.106681</steeringAngle>
-      <velocity>2.992469</velocity>
-      <orientation>-0.942635</orientation>
+      <x>16.188473</x>
+      <y>-16.304449</y>
+      <steeringAngle>0.017635</steeringAngle>
+      <velocity>3.040302</velocity>
+      <orientation>-0.822703</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>15.442446</x>
-      <y>-16.026257</y>
-      <steeringAngle>-0.125657</steeringAngle>
-      <velocity>3.002978</velocity>
-      <orientation>-0.955458</orientation>
+      <x>16.398755</x>
+      <y>-16.524106</y>
+      <steeringAngle>0.029459</steeringAngle>
+      <velocity>3.040694</velocity>
+      <orientation>-0.819689</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>15.614109</x>
-      <y>-16.271111</y>
-      <steeringAngle>-0.100217</steeringAngle>
-      <velocity>2.985197</velocity>
-      <orientation>-0.968565</orientation>
+      <x>16.610406</x>
+      <y>-16.742574</y>
+      <steeringAngle>0.030602</steeringAngle>
+      <velocity>3.041549</velocity>
+      <orientation>-0.816125</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>15.778608</x>
-      <y>-16.511996</y>
-      <steeringAngle>-0.080000</steeringAngle>
-      <velocity>2.861406</velocity>
-      <orientation>-0.979276</orientation>
+      <x>16.822555</x>
+      <y>-16.959862</y>
+      <steeringAngle>0.030833</steeringAngle>
+      <velocity>3.029145</velocity>
+      <orientation>-0.812507</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>15.939380</x>
-      <y>-16.752606</y>
-      <steeringAngle>-0.060014</steeringAngle>
-      <velocity>2.927537</velocity>
-      <orientation>-0.987594</orientation>
+      <x>17.034202</x>
+      <y>-17.175104</y>
+      <steeringAngle>0.030503</steeringAngle>
+      <velocity>3.005655</velocity>
+      <orientation>-0.808922</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>16.078305</x>
-      <y>-16.963989</y>
-      <steeringAngle>-0.066064</steeringAngle>
-      <velocity>2.127293</velocity>
-      <orientation>-0.994082</orientation>
+      <x>17.245285</x>
+      <y>-17.388343</y>
+      <steeringAngle>0.030185</steeringAngle>
+      <velocity>2.998054</velocity>
+      <orientation>-0.805405</orientation>
       <time>55</time>
+    </ksState>
+    <ksState>
+      <x>17.454461</x>
+      <y>-17.603141</y>
+      <steeringAngle>-0.007087</steeringAngle>
+      <velocity>2.998239</velocity>
+      <orientation>-0.804190</orientation>
+      <time>56</time>
+    </ksState>
+    <ksState>
+      <x>17.661265</x>
+      <y>-17.820244</y>
+      <steeringAngle>-0.010255</steeringAngle>
+      <velocity>2.998407</velocity>
+      <orientation>-0.805244</orientation>
+      <time>57</time>
+    </ksState>
+    <ksState>
+      <x>17.840746</x>
+      <y>-18.008137</y>
+      <steeringAngle>-0.001975</steeringAngle>
+      <velocity>2.198407</velocity>
+      <orientation>-0.805743</orientation>
+      <time>58</time>
+    </ksState>
+    <ksState>
+      <x>17.965234</x>
+      <y>-18.137927</y>
+      <steeringAngle>-0.000199</steeringAngle>
+      <velocity>1.398407</velocity>
+      <orientation>-0.805801</orientation>
+      <time>59</time>
+    </ksState>
+    <ksState>
+      <x>18.034374</x>
+      <y>-18.209954</y>
+      <steeringAngle>-0.000020</steeringAngle>
+      <velocity>0.598407</velocity>
+      <orientation>-0.805805</orientation>
+      <time>60</time>
+    </ksState>
+    <ksState>
+      <x>18.049873</x>
+      <y>-18.226100</y>
+      <steeringAngle>-0.000020</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805805</orientation>
+      <time>61</time>
+    </ksState>
+    <ksState>
+      <x>18.049873</x>
+      <y>-18.226100</y>
+      <steeringAngle>-0.000003</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805805</orientation>
+      <time>62</time>
+    </ksState>
+    <ksState>
+      <x>18.049873</x>
+      <y>-18.226100</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805805</orientation>
+      <time>63</time>
+    </ksState>
+    <ksState>
+      <x>18.058002</x>
+      <y>-18.234568</y>
+      <steeringAngle>0.000026</steeringAngle>
+      <velocity>0.229748</velocity>
+      <orientation>-0.805805</orientation>
+      <time>64</time>
+    </ksState>
+    <ksState>
+      <x>18.070450</x>
+      <y>-18.247534</y>
+      <steeringAngle>0.000003</steeringAngle>
+      <velocity>0.129748</velocity>
+      <orientation>-0.805805</orientation>
+      <time>65</time>
+    </ksState>
+    <ksState>
+      <x>18.075973</x>
+      <y>-18.253287</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.029748</velocity>
+      <orientation>-0.805805</orientation>
+      <time>66</time>
+    </ksState>
+    <ksState>
+      <x>18.076279</x>
+      <y>-18.253606</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805805</orientation>
+      <time>67</time>
+    </ksState>
+    <ksState>
+      <x>18.086667</x>
+      <y>-18.264427</y>
+      <steeringAngle>0.000023</steeringAngle>
+      <velocity>0.300000</velocity>
+      <orientation>-0.805805</orientation>
+      <time>68</time>
+    </ksState>
+    <ksState>
+      <x>18.117833</x>
+      <y>-18.296887</y>
+      <steeringAngle>0.000227</steeringAngle>
+      <velocity>0.600000</velocity>
+      <orientation>-0.805803</orientation>
+      <time>69</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000027</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>70</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000004</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>71</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>72</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>73</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>74</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>75</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>76</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>77</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>78</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>79</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>80</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>81</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>82</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>83</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>84</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>85</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>86</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>87</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>88</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>89</time>
+    </ksState>
+    <ksState>
+      <x>18.133417</x>
+      <y>-18.313117</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.805801</orientation>
+      <time>90</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

@@ -1,9 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
-      <x>13.430000</x>
+      <x>15.000000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.000000</velocity>
@@ -11,7 +11,7 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>15.620046</x>
+      <x>17.189945</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.798954</velocity>
@@ -19,7 +19,7 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>17.789992</x>
+      <x>19.359791</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.598008</velocity>
@@ -27,7 +27,7 @@
       <time>2</time>
     </ksState>
     <ksState>
-      <x>19.939848</x>
+      <x>21.509547</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.397152</velocity>
@@ -35,7 +35,7 @@
       <time>3</time>
     </ksState>
     <ksState>
-      <x>22.069623</x>
+      <x>23.639221</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.196377</velocity>
@@ -43,7 +43,7 @@
       <time>4</time>
     </ksState>
     <ksState>
-      <x>24.179323</x>
+      <x>25.748821</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>20.995677</velocity>
@@ -51,7 +51,7 @@
       <time>5</time>
     </ksState>
     <ksState>
-      <x>26.268957</x>
+      <x>27.838355</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>20.795043</velocity>
@@ -59,7 +59,7 @@
       <time>6</time>
     </ksState>
     <ksState>
-      <x>28.338531</x>
+      <x>29.907828</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>20.594469</velocity>
@@ -67,7 +67,7 @@
       <time>7</time>
     </ksState>
     <ksState>
-      <x>30.410877</x>
+      <x>31.980302</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>20.849975</velocity>
@@ -75,7 +75,7 @@
       <time>8</time>
     </ksState>
     <ksState>
-      <x>32.507276</x>
+      <x>34.076814</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.075230</velocity>
@@ -83,7 +83,7 @@
       <time>9</time>
     </ksState>
     <ksState>
-      <x>34.629353</x>
+      <x>36.199035</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.364495</velocity>
@@ -91,7 +91,7 @@
       <time>10</time>
     </ksState>
     <ksState>
-      <x>36.780652</x>
+      <x>38.350484</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.664495</velocity>
@@ -99,7 +99,7 @@
       <time>11</time>
     </ksState>
     <ksState>
-      <x>38.961952</x>
+      <x>40.531934</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.964495</velocity>
@@ -107,7 +107,7 @@
       <time>12</time>
     </ksState>
     <ksState>
-      <x>41.173251</x>
+      <x>42.743383</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.264495</velocity>
@@ -115,7 +115,7 @@
       <time>13</time>
     </ksState>
     <ksState>
-      <x>43.414551</x>
+      <x>44.984833</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.564495</velocity>
@@ -123,7 +123,7 @@
       <time>14</time>
     </ksState>
     <ksState>
-      <x>45.685844</x>
+      <x>47.256276</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.863679</velocity>
@@ -131,7 +131,7 @@
       <time>15</time>
     </ksState>
     <ksState>
-      <x>47.986216</x>
+      <x>49.556787</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.141492</velocity>
@@ -139,7 +139,7 @@
       <time>16</time>
     </ksState>
     <ksState>
-      <x>50.312869</x>
+      <x>51.883564</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.389009</velocity>
@@ -147,7 +147,7 @@
       <time>17</time>
     </ksState>
     <ksState>
-      <x>52.662775</x>
+      <x>54.233579</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.606258</velocity>
@@ -155,7 +155,7 @@
       <time>18</time>
     </ksState>
     <ksState>
-      <x>55.013431</x>
+      <x>56.584134</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.404897</velocity>
@@ -163,7 +163,7 @@
       <time>19</time>
     </ksState>
     <ksState>
-      <x>57.343957</x>
+      <x>58.914559</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.203667</velocity>
@@ -171,7 +171,7 @@
       <time>20</time>
     </ksState>
     <ksState>
-      <x>59.654366</x>
+      <x>61.224867</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.002553</velocity>
@@ -179,7 +179,7 @@
       <time>21</time>
     </ksState>
     <ksState>
-      <x>61.944669</x>
+      <x>63.515070</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.801545</velocity>
@@ -187,7 +187,7 @@
       <time>22</time>
     </ksState>
     <ksState>
-      <x>64.214876</x>
+      <x>65.785176</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.600634</velocity>
@@ -195,7 +195,7 @@
       <time>23</time>
     </ksState>
     <ksState>
-      <x>66.479175</x>
+      <x>68.049516</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.681246</velocity>
@@ -203,7 +203,7 @@
       <time>24</time>
     </ksState>
     <ksState>
-      <x>68.752448</x>
+      <x>70.322838</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.780261</velocity>
@@ -211,7 +211,7 @@
       <time>25</time>
     </ksState>
     <ksState>
-      <x>71.035434</x>
+      <x>72.605872</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.875500</velocity>
@@ -219,7 +219,7 @@
       <time>26</time>
     </ksState>
     <ksState>
-      <x>73.326903</x>
+      <x>74.897378</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.949719</velocity>
@@ -227,7 +227,7 @@
       <time>27</time>
     </ksState>
     <ksState>
-      <x>75.624317</x>
+      <x>77.194815</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.994028</velocity>
@@ -235,7 +235,7 @@
       <time>28</time>
     </ksState>
     <ksState>
-      <x>77.924669</x>
+      <x>79.495173</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.008158</velocity>
@@ -243,7 +243,7 @@
       <time>29</time>
     </ksState>
     <ksState>
-      <x>80.215529</x>
+      <x>81.785933</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.807086</velocity>
@@ -251,7 +251,7 @@
       <time>30</time>
     </ksState>
     <ksState>
-      <x>82.501009</x>
+      <x>84.071458</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.898500</velocity>
@@ -259,7 +259,7 @@
       <time>31</time>
     </ksState>
     <ksState>
-      <x>84.794184</x>
+      <x>86.364664</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.960749</velocity>
@@ -267,7 +267,7 @@
       <time>32</time>
     </ksState>
     <ksState>
-      <x>87.092121</x>
+      <x>88.662618</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.993558</velocity>
@@ -275,7 +275,7 @@
       <time>33</time>
     </ksState>
     <ksState>
-      <x>89.391980</x>
+      <x>90.962480</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>23.000304</velocity>
@@ -283,7 +283,7 @@
       <time>34</time>
     </ksState>
     <ksState>
-      <x>91.682055</x>
+      <x>93.252455</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.799232</velocity>

@@ -1,9 +1,9 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"accel_max":3.0,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.25,"lf":1.04,"lr":1.57,"mass":1400.0,"speed_gain":1.0,"steer_max":0.5,"steer_rate_max":1.0,"steer_time_constant":0.05,"step":0.001,"width":1.8,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"4fa936089dff51f9eca0aaa0570f630838d65507","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"vh2008","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"a03eea90e17e13d1f5f18b943078a48ee25fd7c6","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
-      <x>13.430000</x>
+      <x>15.000000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>22.000000</velocity>
@@ -11,7 +11,7 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>15.590400</x>
+      <x>17.160000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>21.200000</velocity>
@@ -19,7 +19,7 @@
       <time>1</time>
     </ksState>
     <ksState>
-      <x>17.670800</x>
+      <x>19.240000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>20.400000</velocity>
@@ -27,7 +27,7 @@
       <time>2</time>
     </ksState>
     <ksState>
-      <x>19.671200</x>
+      <x>21.240000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>19.600000</velocity>
@@ -35,7 +35,7 @@
       <time>3</time>
     </ksState>
     <ksState>
-      <x>21.591600</x>
+      <x>23.160000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>18.800000</velocity>
@@ -43,7 +43,7 @@
       <time>4</time>
     </ksState>
     <ksState>
-      <x>23.432000</x>
+      <x>25.000000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>18.000000</velocity>
@@ -51,7 +51,7 @@
       <time>5</time>
     </ksState>
     <ksState>
-      <x>25.192400</x>
+      <x>26.760000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>17.200000</velocity>
@@ -59,7 +59,7 @@
       <time>6</time>
     </ksState>
     <ksState>
-      <x>26.872800</x>
+      <x>28.440000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>16.400000</velocity>
@@ -67,7 +67,7 @@
       <time>7</time>
     </ksState>
     <ksState>
-      <x>28.473200</x>
+      <x>30.040000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>15.600000</velocity>
@@ -75,7 +75,7 @@
       <time>8</time>
     </ksState>
     <ksState>
-      <x>29.993600</x>
+      <x>31.560000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>14.800000</velocity>
@@ -83,7 +83,7 @@
       <time>9</time>
     </ksState>
     <ksState>
-      <x>31.434000</x>
+      <x>33.000000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>14.000000</velocity>
@@ -91,7 +91,7 @@
       <time>10</time>
     </ksState>
     <ksState>
-      <x>32.794400</x>
+      <x>34.360000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>13.200000</velocity>
@@ -99,7 +99,7 @@
       <time>11</time>
     </ksState>
     <ksState>
-      <x>34.074800</x>
+      <x>35.640000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>12.400000</velocity>
@@ -107,12 +107,20 @@
       <time>12</time>
     </ksState>
     <ksState>
-      <x>35.275200</x>
+      <x>36.840000</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
       <velocity>11.600000</velocity>
       <orientation>0.000000</orientation>
       <time>13</time>
+    </ksState>
+    <ksState>
+      <x>37.960000</x>
+      <y>0.000000</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>10.800000</velocity>
+      <orientation>0.000000</orientation>
+      <time>14</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>
