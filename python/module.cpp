@@ -20,6 +20,8 @@
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/provenance.hpp"
+#include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_check.hpp"
 #include "tentacles/formats/config_json.hpp"
 #include "tentacles/formats/json_io.hpp"
 #include "tentacles/formats/run.hpp"
@@ -657,6 +659,21 @@ void bind_harness(py::module_& m) {
       py::arg("threads"), py::arg("seed"), py::arg("config"),
       "the provenance object every result records: git SHA, build, compiler, CPU, threads, seed, "
       "config");
+  m.def(
+      "check_solution",
+      [](const std::string& scenario, const std::string& solution) {
+        const Scenario sc = load_commonroad(scenario);
+        const CommonRoadSolution s = load_commonroad_solution(solution);
+        SolutionVerdict v;
+        {
+          py::gil_scoped_release release;
+          v = check_solution(sc, s);
+        }
+        return from_json(verdict_json(v));
+      },
+      py::arg("scenario"), py::arg("solution"),
+      "CommonRoad's checks on a solution file: the verdict `check-solution --json` prints "
+      "(valid, and per check passed, first_failing_step, detail)");
   m.def(
       "compare", [](const py::kwargs& kw) { return run_subcommand("compare", kw); },
       "`tentacles compare` with its options as keyword arguments (out=..., families=[...], ...)");

@@ -129,6 +129,10 @@ Subcommand add_simulate(CLI::App& app) {
             std::printf(
                 "  goal %s%s\n", m.goal_reached ? "reached at " : "not reached",
                 m.goal_reached ? (show(std::round(m.goal_time * 100) / 100) + " s").c_str() : "");
+          if (m.official)
+            std::printf("  CommonRoad's checker: %s%s (KS-feasible pairs %d of %d)\n",
+                        m.official_valid ? "valid" : "not valid, fails ", m.official_failed.c_str(),
+                        m.official_feasible_pairs, m.official_pairs);
           if (!m.costs.empty()) {
             std::printf("  costs:");
             for (std::size_t k = 0; k < 4 && k < m.costs.size(); ++k)

@@ -152,5 +152,78 @@ TEST(CommonRoadCheck, TheStartIsTheInitialStateAtTheCentre) {
   EXPECT_EQ(c.first_failing_step, 0);
 }
 
+// A straight lanelet from x = 0 to 100, 4 m wide, a goal area over x in [56, 59], time step 0.1 s.
+Scenario straight_road() {
+  Scenario s;
+  auto info = std::make_shared<CommonRoadInfo>();
+  info->benchmark_id = "TEST_Straight-1_1_T-1";
+  s.commonroad = info;
+  s.source = "straight";
+  Lanelet l;
+  l.id = 1;
+  l.left = {{0.0, 2.0}, {100.0, 2.0}};
+  l.right = {{0.0, -2.0}, {100.0, -2.0}};
+  l.center = {{0.0, 0.0}, {100.0, 0.0}};
+  s.lanelets = {l};
+  s.ego.x = 10.0;
+  s.ego.vx = 50.0;
+  GoalState g;
+  g.t_start = 0.0;
+  g.t_end = 10.0;
+  g.areas = {{{56.0, -2.0}, {59.0, -2.0}, {59.0, 2.0}, {56.0, 2.0}}};
+  s.goal = GoalRegion{{g}};
+  return s;
+}
+
+// States along the x axis from x0, dx apart.
+std::vector<KsSolutionState> along_x(double x0, double dx, int n) {
+  std::vector<KsSolutionState> out;
+  for (int k = 0; k < n; ++k) out.push_back({k, x0 + dx * k, 0.0, 0.0, dx / 0.1, 0.0});
+  return out;
+}
+
+TEST(CommonRoadCheck, TheGoalCountsAtTheTimeStepsOnly) {
+  const Scenario s = straight_road();
+  const VehicleParams p = commonroad_vehicle(2);
+  // 5 m a step: x = 55 and 60 straddle the goal area, which the car crosses between them.
+  EXPECT_FALSE(check_states(s, along_x(10.0, 5.0, 12), p).check("goal_reached").passed);
+  const SolutionVerdict v = check_states(s, along_x(10.0, 4.7, 12), p);  // x = 57.0 at step 10
+  EXPECT_TRUE(v.check("goal_reached").passed);
+  EXPECT_EQ(v.goal_step, 10);
+}
+
+TEST(CommonRoadCheck, LeavingTheLaneletNetworkFailsWhereItHappens) {
+  const Scenario s = straight_road();
+  const VehicleParams p = commonroad_vehicle(2);
+  // 9 m steps from x = 16: the front is at 99.25 m at step 9, past the network's end (100 m)
+  // at step 10.
+  const CheckVerdict c = check_states(s, along_x(16.0, 9.0, 12), p).check("boundary_collision");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.first_failing_step, 10);
+  EXPECT_TRUE(check_states(s, along_x(16.0, 9.0, 9), p).check("boundary_collision").passed);
+}
+
+TEST(CommonRoadCheck, TouchingAnObstacleIsACollision) {
+  Scenario s = straight_road();
+  const VehicleParams p = commonroad_vehicle(2);
+  const double edge = 10.0 + 0.5 * p.length;  // the rectangle's front at the initial state
+  Obstacle o;
+  o.shape = Obstacle::Shape::polygon;
+  o.points = {{edge, -1.0}, {edge + 2.0, -1.0}, {edge + 2.0, 1.0}, {edge, 1.0}};
+  o.label = "static obstacle 7";
+  s.world.obstacles = {o};
+  const std::vector<KsSolutionState> still{{0, 10.0, 0.0, 0.0, 0.0, 0.0}};
+  const CheckVerdict c = check_states(s, still, p).check("obstacle_collision");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.first_failing_step, 0);
+  // 1 cm further away, and a traffic light where the obstacle was, are no collision.
+  s.world.obstacles[0].points = {
+      {edge + 0.01, -1.0}, {edge + 2.0, -1.0}, {edge + 2.0, 1.0}, {edge + 0.01, 1.0}};
+  EXPECT_TRUE(check_states(s, still, p).check("obstacle_collision").passed);
+  s.world.obstacles[0].points = o.points;
+  s.world.obstacles[0].label = "traffic light 3 at lanelet 1";
+  EXPECT_TRUE(check_states(s, still, p).check("obstacle_collision").passed);
+}
+
 }  // namespace
 }  // namespace tentacles

@@ -238,6 +238,23 @@ class PlannerRunsFromTwoThreads(unittest.TestCase):
 
 
 class CompareAndTuneWriteWhatTheCommandLineWrites(unittest.TestCase):
+    def test_check_solution_is_the_command_lines(self):
+        scen = str(DATA / "commonroad" / "scenarios" / "ZAM_Tutorial-1_2_T-1.xml")
+        with tempfile.TemporaryDirectory() as d:
+            sol = f"{d}/solution.xml"
+            subprocess.run([BIN, "simulate", "--scenario", scen, "--solution", sol], capture_output=True,
+                           timeout=600, check=True)
+            verdict = tentacles.check_solution(scen, sol)
+            r = subprocess.run([BIN, "check-solution", "--scenario", scen, "--solution", sol, "--json"],
+                               capture_output=True, timeout=600)
+            cli = json.loads(r.stdout)
+            self.assertEqual(r.returncode, 0 if cli["valid"] else 1)
+            self.assertEqual(verdict["checks"], cli["checks"])
+            self.assertEqual(verdict["valid"], cli["valid"])
+            with self.assertRaisesRegex(ValueError, "no <ksTrajectory>"):
+                pathlib.Path(f"{d}/empty.xml").write_text('<CommonRoadSolution benchmark_id="KS2:SM1:X:2020a"/>')
+                tentacles.check_solution(scen, f"{d}/empty.xml")
+
     def test_compare(self):
         with tempfile.TemporaryDirectory() as d:
             scen = str(SCENARIOS / "obstacle_avoidance_6mps.json")
