@@ -9,6 +9,7 @@
 
 #include "tentacles/base/io.hpp"
 #include "tentacles/formats/commonroad.hpp"
+#include "tentacles/formats/commonroad_check.hpp"
 #include "tentacles/formats/commonroad_solution.hpp"
 #include "tentacles/formats/commonroad_vehicle.hpp"
 #include "tentacles/formats/run.hpp"
@@ -406,6 +407,16 @@ TEST_F(CommonRoadErrors, SetBasedPredictionsBecomeTimedShapes) {
   SimConfig c;
   c.snapshot_every = 0;
   EXPECT_NO_THROW(simulate(s, c));
+  // CommonRoad's checker sees the occupancy of time step 1 at step 1 only.
+  const VehicleParams bmw = commonroad_vehicle(2);
+  const KsSolutionState far{0, -500.0, -500.0, 0.0, 0.0, 0.0};
+  auto at = [](int k, double x, double y) { return KsSolutionState{k, x, y, 0.0, 0.0, 0.0}; };
+  const CheckVerdict hit = check_states(s, {far, at(1, 7.0, 5.0)}, bmw).check("obstacle_collision");
+  EXPECT_FALSE(hit.passed);
+  EXPECT_EQ(hit.first_failing_step, 1);
+  EXPECT_TRUE(check_states(s, {far, at(1, -500.0, -500.0), at(2, 7.0, 5.0)}, bmw)
+                  .check("obstacle_collision")
+                  .passed);
 }
 TEST_F(CommonRoadErrors, DanglingReferences) {
   expect_error(replaced(base, "<adjacentLeft ref=\"2\"", "<adjacentLeft ref=\"987654\""),

@@ -154,7 +154,7 @@ void read_obstacles(const Reader& r, const pugi::xml_node& root, double dt, Worl
       const std::string type = dn.child("type").text().as_string();
       for (Obstacle& o : read_occupancies(r, dn, set,
                                           "dynamic obstacle " + std::to_string(id) + " (" +
-                                              (type.empty() ? "" : type + ", ") + "set-based)",
+                                              (type.empty() ? "" : type + ", ") + kSetBased + ")",
                                           dt))
         world.obstacles.push_back(std::move(o));
       ++info.set_based_obstacles;

@@ -19,6 +19,9 @@ namespace tentacles::commonroad_xml {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
+// What the label of an occupancy of a set-based prediction says it is (the checker reads it).
+constexpr const char* kSetBased = "set-based";
+
 // Errors name the file and the line of the element they concern.
 class Reader {
  public:
