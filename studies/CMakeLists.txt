@@ -4,6 +4,7 @@ add_library(tentacles_studies STATIC
   study_engine.cpp
   study_compare.cpp
   external_solutions.cpp
+  passability.cpp
   study_tune.cpp
   study_sweep.cpp
   run_output.cpp

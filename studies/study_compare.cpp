@@ -123,8 +123,11 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
     loaded.push_back(f.string());
   }
   std::vector<CompareRun> runs;
-  for (std::size_t s = 0; s < scenarios.size(); ++s)
-    for (const FamilySpec& fam : families) runs.push_back({scenarios[s].name, loaded[s], fam, {}});
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    const Passability pass = passability(scenarios[s]);
+    for (const FamilySpec& fam : families)
+      runs.push_back({scenarios[s].name, loaded[s], fam, {}, pass});
+  }
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::size_t s = i / families.size();
@@ -339,29 +342,47 @@ json claim_narrow_gate(const Pairs& by, const Duel& p, std::uint64_t seed) {
       std::move(rows), {{"passes", std::move(st)}}, v, static_cast<int>(d.size()));
 }
 
+// Per family: runs, successes, collisions; and over the passable and the impassable roads: runs
+// and successes, runs and safe stops (no collision).
+using OutcomeCounts = std::array<int, 7>;
+
+json outcome_json(const std::string& family, const OutcomeCounts& c) {
+  const Interval w = wilson_interval(c[1], c[0]);
+  json j = {{"family", family},
+            {"n", c[0]},
+            {"successes", c[1]},
+            {"success_rate", static_cast<double>(c[1]) / c[0]},
+            {"success_wilson_95", {w.lo, w.hi}},
+            {"collision_rate", static_cast<double>(c[2]) / c[0]},
+            {"stop_rate", static_cast<double>(c[0] - c[1] - c[2]) / c[0]}};
+  if (c[3] + c[5] == 0) return j;  // no scenario on a road
+  j["passable"] = {{"n", c[3]}, {"successes", c[4]}};
+  j["impassable"] = {{"n", c[5]}, {"safe_stops", c[6]}};
+  return j;
+}
+
 json family_outcomes(const std::vector<CompareRun>& runs) {
-  std::vector<std::pair<std::string, std::array<int, 3>>> count;  // runs, successes, collisions
+  std::vector<std::pair<std::string, OutcomeCounts>> count;
   for (const CompareRun& r : runs) {
     const std::string family = r.family.label();
     auto it =
         std::find_if(count.begin(), count.end(), [&](const auto& e) { return e.first == family; });
-    if (it == count.end()) it = count.insert(count.end(), {family, {0, 0, 0}});
+    if (it == count.end()) it = count.insert(count.end(), {family, {}});
     auto& c = it->second;
     ++c[0];
     c[1] += r.metrics.success();
     c[2] += r.metrics.collision;
+    if (!r.passable.known) continue;
+    if (r.passable.passable) {
+      ++c[3];
+      c[4] += r.metrics.success();
+    } else {
+      ++c[5];
+      c[6] += !r.metrics.collision;
+    }
   }
   json out = json::array();
-  for (const auto& [family, c] : count) {
-    const Interval w = wilson_interval(c[1], c[0]);
-    out.push_back({{"family", family},
-                   {"n", c[0]},
-                   {"successes", c[1]},
-                   {"success_rate", static_cast<double>(c[1]) / c[0]},
-                   {"success_wilson_95", {w.lo, w.hi}},
-                   {"collision_rate", static_cast<double>(c[2]) / c[0]},
-                   {"stop_rate", static_cast<double>(c[0] - c[1] - c[2]) / c[0]}});
-  }
+  for (const auto& [family, c] : count) out.push_back(outcome_json(family, c));
   return out;
 }
 
@@ -414,6 +435,48 @@ json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed) {
   return json(claims);
 }
 
+namespace {
+
+// The outcomes table of compare.md, and each external family against clothoid.
+std::string outcomes_markdown(const json& outcomes, const json& external) {
+  std::string md;
+  char line[600];
+  md +=
+      "\n### Outcomes per family\n\nSuccess: completed (goal reached or end of the road) without "
+      "collision; for a CommonRoad file, a valid solution by CommonRoad's own checks (start, KS "
+      "feasibility, obstacles and road boundary at the time steps, goal); the interval is "
+      "Wilson's, 95 %. On a road, a scenario is passable when beside every obstacle a free width "
+      "of 2 dc_min + a cell (3.05 m) remains; on the impassable ones a safe stop (no collision) is "
+      "the right outcome.\n\n| family | n | successes | success rate | 95 % interval | collision "
+      "rate | stop rate | passable: successes | impassable: safe stops |\n"
+      "|---|---:|---:|---:|---|---:|---:|---:|---:|\n";
+  for (const json& f : outcomes) {
+    auto split = [&](const char* key, const char* count) {
+      return f.contains(key) ? std::to_string(f[key][count].get<int>()) + " of " +
+                                   std::to_string(f[key]["n"].get<int>())
+                             : std::string("–");
+    };
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %d | %d | %.1f %% | [%.1f, %.1f] %% | %.1f %% | %.1f %% | %s | %s |\n",
+        f["family"].get<std::string>().c_str(), f["n"].get<int>(), f["successes"].get<int>(),
+        100 * f["success_rate"].get<double>(), 100 * f["success_wilson_95"][0].get<double>(),
+        100 * f["success_wilson_95"][1].get<double>(), 100 * f["collision_rate"].get<double>(),
+        100 * f["stop_rate"].get<double>(), split("passable", "successes").c_str(),
+        split("impassable", "safe_stops").c_str());
+    md += line;
+  }
+  for (const json& e : external)
+    md += "\n" + e["family"].get<std::string>() + " against clothoid, success paired on " +
+          std::to_string(e["pairs"].get<int>()) + " scenarios: better on " +
+          std::to_string(e["better"].get<int>()) + ", worse on " +
+          std::to_string(e["worse"].get<int>()) +
+          "; sign test p = " + brief(e["sign_test_p"].get<double>(), 3) + ".\n";
+  return md;
+}
+
+}  // namespace
+
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,
                              const SimConfig& base, int threads,
                              const std::vector<std::string>& errors) {
@@ -435,6 +498,11 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
     j["scenario"] = r.scenario;
     j["file"] = recorded_path(r.file);
     j["family"] = r.family.label();
+    if (r.passable.known) {
+      j["passable"] = r.passable.passable;
+      j["narrowest_gap"] =
+          std::isfinite(r.passable.narrowest) ? json(r.passable.narrowest) : json();
+    }
     j.erase("real_time_factor");  // wall_seconds stays: a timing field, like the latencies
     table.push_back(j);
     csv += csv_row(r);
@@ -471,28 +539,8 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
             " against " + a["second"].get<std::string>() + "): " + a["verdict"].get<std::string>() +
             ", " + std::to_string(a["scenarios_compared"].get<int>()) + " pairs\n";
   }
-  md +=
-      "\n### Outcomes per family\n\nSuccess: completed (goal reached or end of the road) without "
-      "collision; for a CommonRoad file, a valid solution by CommonRoad's own checks (start, KS "
-      "feasibility, obstacles and road boundary at the time steps, goal); the interval is "
-      "Wilson's, 95 %.\n\n| family | n | successes | success rate | "
-      "95 % interval | collision rate | stop rate |\n|---|---:|---:|---:|---|---:|---:|\n";
-  for (const json& f : outcomes) {
-    std::snprintf(
-        line, sizeof line, "| %s | %d | %d | %.1f %% | [%.1f, %.1f] %% | %.1f %% | %.1f %% |\n",
-        f["family"].get<std::string>().c_str(), f["n"].get<int>(), f["successes"].get<int>(),
-        100 * f["success_rate"].get<double>(), 100 * f["success_wilson_95"][0].get<double>(),
-        100 * f["success_wilson_95"][1].get<double>(), 100 * f["collision_rate"].get<double>(),
-        100 * f["stop_rate"].get<double>());
-    md += line;
-  }
   const json external = external_pairs(runs, base.seed);
-  for (const json& e : external)
-    md += "\n" + e["family"].get<std::string>() + " against clothoid, success paired on " +
-          std::to_string(e["pairs"].get<int>()) + " scenarios: better on " +
-          std::to_string(e["better"].get<int>()) + ", worse on " +
-          std::to_string(e["worse"].get<int>()) +
-          "; sign test p = " + brief(e["sign_test_p"].get<double>(), 3) + ".\n";
+  md += outcomes_markdown(outcomes, external);
   md +=
       "\nPlots: `compare_success.png` (success rate per family, Wilson 95 % interval), "
       "`compare_pairs.png` (paired differences per claim and metric).\n";

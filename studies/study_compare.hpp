@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "passability.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
 #include "tentacles/sim/simulation.hpp"
 
@@ -31,6 +32,7 @@ struct CompareRun {
   std::string scenario, file;
   FamilySpec family;
   RunMetrics metrics;
+  Passability passable;  // of the scenario's road (passability.hpp); not known off a road
 };
 
 // Runs every (scenario, family) pair, in parallel over `threads` (OpenMP, one run a thread).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "passability.hpp"
 #include "scenario_gen.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
@@ -409,4 +410,29 @@ TEST(ClosedLoop, RasterisingOnlyTheReachGivesTheSameRun) {
     EXPECT_EQ(full.metrics.completed, reach.metrics.completed);
     EXPECT_EQ(full.metrics.fallback_cycles, reach.metrics.fallback_cycles);
   }
+}
+
+// The gap of a gate against the paper's smallest zone, 2 × 1.4 m plus a 0.25 m cell.
+TEST(Passability, AGateNarrowerThanTheSmallestZoneIsImpassable) {
+  GateDifficulty g;
+  g.speed = 6.0;
+  g.offset = 0.5;
+  g.at = 100.0;
+  g.gap = 2.4;
+  const Passability narrow = passability(suite_gate_scenario(g, "g"));
+  ASSERT_TRUE(narrow.known);
+  EXPECT_FALSE(narrow.passable);
+  EXPECT_NEAR(narrow.narrowest, 2.4, 1e-9);
+  EXPECT_DOUBLE_EQ(narrow.needed, 3.05);
+  g.gap = 3.1;
+  EXPECT_TRUE(passability(suite_gate_scenario(g, "g")).passable);
+  // Blocks side by side on one stretch count together: 0.5 m on either side of one in the gap
+  // is no way past.
+  Scenario two = suite_gate_scenario(g, "g");
+  Obstacle middle = two.world.obstacles[0];
+  middle.center = {100.0, 0.5};
+  middle.width = 2.1;
+  two.world.obstacles.push_back(middle);
+  EXPECT_FALSE(passability(two).passable);
+  EXPECT_FALSE(passability(Scenario{}).known);  // no road to measure across
 }

@@ -42,13 +42,21 @@ def closed_loop_summary(cl):
     return lines
 
 
+def split(f, key, count):
+    """'k of n' over the passable or impassable scenarios of a family's row, '–' off a road."""
+    return f"{f[key][count]} of {f[key]['n']}" if key in f else "–"
+
+
 def family_table(compare, w):
-    """Success per family with its Wilson interval, collision and stop rates (compare.json)."""
-    w("| family | n | successes | success rate | Wilson 95 % | collision | stopped |\n|---|---:|---:|---:|---:|---:|---:|")
+    """Success per family with its Wilson interval, collision and stop rates, and success over the
+    passable roads beside safe stops over the impassable ones (compare.json)."""
+    w("| family | n | successes | success rate | Wilson 95 % | collision | stopped | passable: successes | "
+      "impassable: safe stops |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for f in compare["families"]:
         lo, hi = f["success_wilson_95"]
         w(f"| {f['family']} | {f['n']} | {f['successes']} | {100 * f['success_rate']:.1f} % | "
-          f"[{100 * lo:.1f}, {100 * hi:.1f}] % | {100 * f['collision_rate']:.1f} % | {100 * f['stop_rate']:.1f} % |")
+          f"[{100 * lo:.1f}, {100 * hi:.1f}] % | {100 * f['collision_rate']:.1f} % | {100 * f['stop_rate']:.1f} % | "
+          f"{split(f, 'passable', 'successes')} | {split(f, 'impassable', 'safe_stops')} |")
 
 
 def closed_loop_section(cl, w):
@@ -105,7 +113,8 @@ def closed_loop_section(cl, w):
 def suite_section(compare, w, title, folder, where, text):
     """One closed-loop suite: its heading, what it holds, the family table and the claims."""
     w(f"\n### {title} (`results/closed_loop/{folder}/`)\n")
-    w(text + "\n")
+    w(text + " Passable: beside every obstacle a free width of 2 dc_min + a cell (3.05 m) remains "
+      "(`studies/passability.hpp`); on an impassable one a safe stop is the right outcome.\n")
     family_table(compare, w)
     claims_with_statistics(compare["claims"], w, where)
 
