@@ -31,7 +31,7 @@ def summary_line(corpus):
     parts = []
     for fam, rs in group(corpus["runs"]).items():
         n, valid, house, col, rear = corpus_rates(rs)
-        parts.append(f"{fam} **{100 * valid / n:.1f} %** valid by CommonRoad's checker (house rules: "
+        parts.append(f"{fam} **{100 * valid / n:.1f} %** valid by CommonRoad's checker (the loop's checks: "
                      f"{100 * house / n:.1f} %; contact {100 * col / n:.1f} %, rear-ended {100 * rear / n:.1f} %)")
     errs = len(corpus.get("load_errors", []))
     n = len(group(corpus["runs"]).get("clothoid", []))
@@ -51,10 +51,11 @@ def corpus_section(corpus, w):
     w("Every `.xml` under the data root's `commonroad/`, driven with the vehicle the benchmark names (type 2, the "
       "BMW 320i, CommonRoad's KS model and its bounds). **Success** is CommonRoad's own verdict on the run's solution "
       "file (`tentacles check-solution`, the checks of `commonroad_dc`'s solution checker at the scenario's time "
-      "steps: start, KS feasibility, obstacles, road boundary, goal). Beside it, the house rules of the same runs: the "
-      "goal reached with no contact in continuous time (every control step, the drivable area extended 50 m past "
-      "open lane ends).\n")
-    w("| family | scenarios | success (official) | house rules: goal, no contact | contact | rear-ended | "
+      "steps: start, KS feasibility, obstacles, road boundary, goal). Beside it, the loop's own checks of the same "
+      "runs: the goal (judged at the time steps too) with no contact in continuous time (every control step, the "
+      "drivable area extended 50 m past open lane ends). The house rules before this, with the project's car and "
+      "the goal in continuous time, are in the README (*CommonRoad by its own rules*).\n")
+    w("| family | scenarios | success (official) | loop's checks: goal, no contact | contact | rear-ended | "
       + " | ".join(f"fails {c}" for c in CHECKS) + " |")
     w("|---|---:|---:|---:|---:|---:|" + "---:|" * len(CHECKS))
     for fam, rs in group(corpus["runs"]).items():
