@@ -81,11 +81,11 @@ void measure_states(const Scenario& sc, const std::vector<KsSolutionState>& st,
     yaw.push_back(s.v * std::tan(s.steer) / p.wheelbase());
     lateral.push_back(s.v * yaw.back());
     error.push_back(ref.project({s.x, s.y}).distance);
+    const double t = s.time_step * dt;
+    const std::vector<Vec2> rect = footprint(p, {s.x, s.y, s.psi});
     for (const Obstacle& o : sc.world.obstacles)
-      if (o.present_at(s.time_step * dt) && o.label.rfind("traffic light", 0) != 0)
-        m.min_clearance = std::min(
-            m.min_clearance,
-            footprint_distance(footprint(p, {s.x, s.y, s.psi}), o.snapshot(s.time_step * dt)));
+      if (obstacle_at_step(o, t, dt))
+        m.min_clearance = std::min(m.min_clearance, footprint_distance(rect, o.snapshot(t)));
     if (k == 0) continue;
     m.distance += std::hypot(s.x - st[k - 1].x, s.y - st[k - 1].y);
     steer_rate.push_back((s.steer - st[k - 1].steer) / dt);

@@ -121,6 +121,19 @@ std::vector<KsSolutionState> solution_states(const std::vector<TrajectoryRow>& r
   return out;
 }
 
+// Traffic lights are no obstacles to the checker. A set-based occupancy of one exact time step k,
+// which the loop keeps for the step's duration [k·dt, (k+1)·dt], is there at step k only; every
+// other window holds its ends.
+bool obstacle_at_step(const Obstacle& o, double t, double dt) {
+  if (o.label.rfind("traffic light", 0) == 0) return false;
+  if (o.label.find(commonroad_xml::kSetBased) == std::string::npos) return o.present_at(t);
+  for (const auto& w : o.present) {
+    const bool one_step = std::abs(w[1] - w[0] - dt) < 1e-9;
+    if (t >= w[0] - 1e-9 && (one_step ? t < w[1] - 1e-9 : t <= w[1] + 1e-9)) return true;
+  }
+  return false;
+}
+
 bool SolutionVerdict::valid() const {
   return std::all_of(checks.begin(), checks.end(), [](const CheckVerdict& c) { return c.passed; });
 }
@@ -176,29 +189,13 @@ CheckVerdict feasibility_check(const std::vector<KsSolutionState>& st, const Veh
   return c;
 }
 
-bool is_traffic_light(const Obstacle& o) {
-  return o.label.rfind("traffic light", 0) == 0;
-}
-
-// Present at the time step t: a set-based occupancy of one exact time step k, which the loop
-// keeps for the step's duration [k·dt, (k+1)·dt], is there at step k only; every other window
-// holds its ends.
-bool present_at_step(const Obstacle& o, double t, double dt) {
-  if (o.label.find(commonroad_xml::kSetBased) == std::string::npos) return o.present_at(t);
-  for (const auto& w : o.present) {
-    const bool one_step = std::abs(w[1] - w[0] - dt) < 1e-9;
-    if (t >= w[0] - 1e-9 && (one_step ? t < w[1] - 1e-9 : t <= w[1] + 1e-9)) return true;
-  }
-  return false;
-}
-
 CheckVerdict collision_check(const Scenario& sc, const std::vector<KsSolutionState>& st,
                              const VehicleParams& p, double dt) {
   for (const KsSolutionState& s : st) {
     const double t = s.time_step * dt;
     const std::vector<Vec2> rect = footprint(p, {s.x, s.y, s.psi});
     for (const Obstacle& o0 : sc.world.obstacles) {
-      if (is_traffic_light(o0) || !present_at_step(o0, t, dt)) continue;
+      if (!obstacle_at_step(o0, t, dt)) continue;
       const Obstacle o = o0.snapshot(t);
       if (o.shape != Obstacle::Shape::polygon && (o.center - Vec2(s.x, s.y)).norm() > 60.0)
         continue;

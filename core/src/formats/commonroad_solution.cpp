@@ -8,7 +8,7 @@
 
 #include "tentacles/base/error.hpp"
 #include "tentacles/formats/commonroad.hpp"
-#include "tentacles/formats/commonroad_costs.hpp"
+#include "tentacles/formats/commonroad_check.hpp"
 #include "tentacles/formats/commonroad_vehicle.hpp"
 
 namespace tentacles {
@@ -43,23 +43,21 @@ std::string commonroad_solution_xml(const Scenario& s, const std::vector<Traject
       (vehicle + ":" + cost + ":" + info.benchmark_id + ":2020a").c_str();
   pugi::xml_node traj = root.append_child("ksTrajectory");
   traj.append_attribute("planningProblem") = std::to_string(info.planning_problem_id).c_str();
-  const std::vector<TrajectoryRow> st = at_time_steps(rows, info.dt);
   char buf[64];
   auto add = [&](pugi::xml_node n, const char* name, double v) {
     std::snprintf(buf, sizeof buf, "%.6f", v);
     n.append_child(name).text() = buf;
   };
-  for (std::size_t k = 0; k < st.size(); ++k) {
-    const TrajectoryRow& r = st[k];
+  // The states as the checker reads them: the position b ahead of the rear axle, where the KS
+  // model (the loop's vehicle, model = ks) keeps the car's, and its steering angle and speed.
+  for (const KsSolutionState& st : solution_states(rows, info.dt)) {
     pugi::xml_node ks = traj.append_child("ksState");
-    // The state as the checker reads it: the position b ahead of the rear axle, where the KS
-    // model (the loop's vehicle, model = ks) keeps the car's, and its steering angle and speed.
-    add(ks, "x", r.x);
-    add(ks, "y", r.y);
-    add(ks, "steeringAngle", r.steer);
-    add(ks, "velocity", r.v);
-    add(ks, "orientation", r.psi);
-    ks.append_child("time").text() = static_cast<int>(k);
+    add(ks, "x", st.x);
+    add(ks, "y", st.y);
+    add(ks, "steeringAngle", st.steer);
+    add(ks, "velocity", st.v);
+    add(ks, "orientation", st.psi);
+    ks.append_child("time").text() = st.time_step;
   }
   std::ostringstream os;
   doc.save(os, "  ");

@@ -42,8 +42,12 @@ VehicleParams commonroad_vehicle(int type, const VehicleParams& base) {
   return v;
 }
 
+bool is_commonroad_vehicle(const VehicleParams& v) {
+  return v.model == VehicleModel::ks && v.commonroad_type >= 1 && v.commonroad_type <= 3;
+}
+
 std::string commonroad_vehicle_id(const VehicleParams& v) {
-  if (v.model != VehicleModel::ks || v.commonroad_type < 1 || v.commonroad_type > 3)
+  if (!is_commonroad_vehicle(v))
     throw InputError(
         "a CommonRoad solution needs a CommonRoad vehicle: vehicle model = ks and "
         "commonroad_type 1, 2 or 3 (the project's own car has no benchmark id)");

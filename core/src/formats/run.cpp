@@ -3,6 +3,7 @@
 #include "tentacles/formats/commonroad.hpp"
 #include "tentacles/formats/commonroad_check.hpp"
 #include "tentacles/formats/commonroad_costs.hpp"
+#include "tentacles/formats/commonroad_vehicle.hpp"
 
 namespace tentacles {
 
@@ -11,7 +12,7 @@ namespace {
 // CommonRoad's verdict on the run's solution file, for a run of a CommonRoad vehicle.
 void add_official_verdict(const Scenario& sc, const VehicleParams& v, RunMetrics& m,
                           const std::vector<TrajectoryRow>& rows) {
-  if (v.model != VehicleModel::ks || v.commonroad_type == 0) return;
+  if (!is_commonroad_vehicle(v)) return;
   record_verdict(check_states(sc, solution_states(rows, sc.commonroad->dt), v), m);
 }
 

@@ -42,6 +42,10 @@ CommonRoadSolution load_commonroad_solution(const std::filesystem::path& path);
 // The states a run's solution file holds: its rows at every time step (commonroad_solution.hpp).
 std::vector<KsSolutionState> solution_states(const std::vector<TrajectoryRow>& rows, double dt);
 
+// Whether the checker counts `o` as an obstacle at the time step at t seconds (dt the scenario's
+// time step): not a traffic light, and present then.
+bool obstacle_at_step(const Obstacle& o, double t, double dt);
+
 struct CheckVerdict {
   std::string name;
   bool passed{false};

@@ -18,6 +18,10 @@ inline constexpr int kCommonRoadVehicleType = 2;
 // the integration step stay `base`'s. Throws InputError for another type.
 VehicleParams commonroad_vehicle(int type, const VehicleParams& base = {});
 
+// A CommonRoad vehicle type driven by the KS model: what a solution file and the official
+// verdict need.
+bool is_commonroad_vehicle(const VehicleParams& v);
+
 // "KS2": the model and type a solution file's benchmark id names. Throws InputError for a vehicle
 // that is not a CommonRoad type driven by the KS model.
 std::string commonroad_vehicle_id(const VehicleParams& v);
