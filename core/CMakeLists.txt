@@ -10,6 +10,7 @@ add_library(tentacles_core
   src/sim/lidar.cpp
   src/perception/point_cloud.cpp
   src/perception/ground.cpp
+  src/perception/ground_zones.cpp
   src/perception/cloud_grid.cpp
   src/base/csv.cpp
   src/geometry/reference_path.cpp
@@ -74,5 +75,5 @@ set_source_files_properties(src/base/data_root.cpp PROPERTIES COMPILE_DEFINITION
 
 # The sensor stages vectorise their square roots and floors, which errno and trapping would keep
 # scalar (the values are the same either way; nothing here reads the floating-point flags).
-set_source_files_properties(src/perception/ground.cpp src/perception/cloud_grid.cpp src/sim/lidar.cpp PROPERTIES
+set_source_files_properties(src/perception/ground.cpp src/perception/ground_zones.cpp src/perception/cloud_grid.cpp src/sim/lidar.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -26,6 +26,7 @@
 #include "tentacles/formats/json_io.hpp"
 #include "tentacles/formats/run.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/perception/ground.hpp"
 #include "tentacles/perception/point_cloud.hpp"
 #include "tentacles/perception/ros_map.hpp"
 #include "tentacles/planner/fan_tables.hpp"
@@ -524,6 +525,56 @@ void bind_grid(py::module_& m) {
       });
 }
 
+// The ground model's per-point verdict: a cloud as an (n, 3+) array of x, y, z [m] in the sensor
+// frame (x forward, y left, z up), or a scan's path in `format`.
+PointCloud cloud_from(const py::object& points, const std::string& format) {
+  if (py::isinstance<py::str>(points))
+    return read_point_cloud(points.cast<std::string>(), parse_cloud_format(format));
+  const auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(points);
+  if (!a || a.ndim() != 2 || a.shape(1) < 3)
+    throw InputError("segment_ground: points must be an (n, 3) or wider array of x, y, z [m]");
+  const auto r = a.unchecked<2>();
+  PointCloud c;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(r(i, k)))
+        throw InputError("segment_ground: point " + std::to_string(i) + " coordinate " + "xyz"[k] +
+                         " = " + show(r(i, k)) + " is not finite");
+    c.x.push_back(r(i, 0));
+    c.y.push_back(r(i, 1));
+    c.z.push_back(r(i, 2));
+  }
+  return c;
+}
+
+void bind_ground(py::module_& m) {
+  m.def(
+      "segment_ground",
+      [](const py::object& points, const std::string& format, const py::kwargs& kw) {
+        const PointCloud c = cloud_from(points, format);
+        CloudParams p = default_cloud_params(parse_cloud_format(format));
+        set_fields(cloud_fields(), kw, p);
+        const GroundSegmentation g = segment_ground(c, p);
+        const auto n = static_cast<py::ssize_t>(g.label.size());
+        py::array_t<std::uint8_t> label(n);
+        py::array_t<float> height(n);
+        for (py::ssize_t i = 0; i < n; ++i) {
+          label.mutable_at(i) = static_cast<std::uint8_t>(g.label[i]);
+          height.mutable_at(i) = g.height[i];
+        }
+        py::dict out;
+        out["label"] = label;
+        out["height"] = height;
+        out["classes"] = py::make_tuple("ground", "obstacle", "overhang", "ego");
+        out["ground_model"] = to_string(p.ground_model);
+        return out;
+      },
+      py::arg("points"), py::arg("format") = "kitti",
+      "Per-point ground segmentation: {label: uint8 (n,) indexing classes (ground, obstacle, "
+      "overhang, ego), height: float32 (n,) [m] above the local ground}; points: (n, 3+) x, y, z "
+      "in the sensor frame, or a scan's path; keywords set CloudParams fields (ground_model, ...)");
+}
+
 // Agent: the closed loop's driving stack, one observation at a time.
 void bind_agent(py::module_& m) {
   py::class_<PyAgent>(m, "Agent")
@@ -695,6 +746,7 @@ PYBIND11_MODULE(tentacles, m) {
   });
   bind_fan(m);
   bind_grid(m);
+  bind_ground(m);
   bind_agent(m);
   bind_decision(m);
   bind_planner(m);

@@ -16,6 +16,7 @@ add_library(tentacles_studies STATIC
   statistics.cpp
   suites.cpp
   run_viewer.cpp
+  ground_eval.cpp
 )
 # The viewer's pages are files of the repository (studies/viewer/), compiled in as strings so that
 # the binary writes them wherever it runs; editing one re-runs this step.
@@ -40,6 +41,7 @@ add_library(tentacles_cli STATIC
   cmd_fan.cpp
   cmd_plan.cpp
   cmd_check_solution.cpp
+  cmd_ground_eval.cpp
   cmd_simulate.cpp
   cmd_generate.cpp
   cmd_compare.cpp

@@ -8,6 +8,7 @@
 #include "run_output.hpp"
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/io.hpp"
 #include "tentacles/base/provenance.hpp"
 #include "tentacles/formats/config_json.hpp"
 #include "tentacles/formats/json_io.hpp"
@@ -23,7 +24,7 @@ namespace tentacles::cli {
 namespace {
 
 struct PlanOptions {
-  std::string grid, pointcloud, save_grid, figure, camera, format{"kitti"}, reference,
+  std::string grid, pointcloud, save_grid, save_labels, figure, camera, format{"kitti"}, reference,
       family{"clothoid"}, engine{"reference"}, off_bin{"exact"}, speed_mode{"constant"};
   int threads{1};
   double speed{0.0}, steer{0.0};
@@ -71,6 +72,9 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o) {
       ->capture_default_str();
   cmd.add_flag("--json", o.json, "print one JSON object");
   cmd.add_option("--save-grid", o.save_grid, "also write the ego grid as a map_server YAML + PGM");
+  cmd.add_option("--save-labels", o.save_labels,
+                 "with --pointcloud: also write each return's class and height above the ground "
+                 "model's ground, one CSV row per point in the cloud's order");
   cmd.add_option("--figure", o.figure,
                  "also draw the grid, the fan and the chosen tentacle's zone (PNG), like Fig. 10");
   cmd.add_option("--camera", o.camera, "with --figure: a camera image to show beside the grid");
@@ -97,6 +101,21 @@ OccupancyGrid input_grid(const PlanOptions& o, CloudParams& cp, PointCloud& clou
   require_positive("resolution", o.resolution);
   cloud = read_point_cloud(o.pointcloud, format);
   return cloud_to_grid(cloud, GridSpec::ego_centred(o.grid_size, o.grid_size, o.resolution), cp);
+}
+
+// Each return's class (ground, low, obstacle, overhang, ego) and height [m] above the ground
+// model's ground, one row per point in the cloud's order.
+void write_labels(const std::filesystem::path& path, const PointCloud& cloud,
+                  const CloudParams& cp) {
+  const GroundSegmentation seg = segment_ground(cloud, cp);
+  std::string out = "class,height\n";
+  out.reserve(out.size() + 24 * seg.label.size());
+  char row[64];
+  for (std::size_t i = 0; i < seg.label.size(); ++i) {
+    std::snprintf(row, sizeof row, "%s,%.4f\n", to_string(seg.label[i]).c_str(), seg.height[i]);
+    out += row;
+  }
+  write_file_atomic(path, out);
 }
 
 // The cells of each state whose centres lie in the box [x0, x1] × [y0, y1].
@@ -205,6 +224,8 @@ void apply_params_file(PlanOptions& o) {
 int run_plan(PlanOptions& o) {
   if (o.grid.empty() && o.pointcloud.empty())
     throw InputError("plan needs --grid MAP.yaml or --pointcloud FILE");
+  if (!o.save_labels.empty() && o.pointcloud.empty())
+    throw InputError("save-labels needs --pointcloud FILE: a map has no returns to label");
   apply_params_file(o);
   const Family family = parse_family(o.family);
   EngineConfig ec;
@@ -219,6 +240,7 @@ int run_plan(PlanOptions& o) {
   const OccupancyGrid grid = input_grid(o, cp, cloud);
   if (!o.region.empty()) (void)region_counts(grid, o.region);  // refused before any output
   if (!o.save_grid.empty()) write_ros_map(grid, o.save_grid);
+  if (!o.save_labels.empty()) write_labels(o.save_labels, cloud, cp);
   // One agent step on the grid: the car at the origin, at the speed and steering given, the
   // reference in its frame, no objects but the grid's cells.
   validate_state(o.fan, o.speed, o.steer);  // the agent clamps to the fan's limits: refuse first

@@ -14,7 +14,7 @@ CommandLine::CommandLine()
   });
   commands = {add_fan(app),      add_plan(app),    add_simulate(app),
               add_generate(app), add_compare(app), add_tune(app),
-              add_sweep(app),    add_study(app),   add_check_solution(app)};
+              add_sweep(app),    add_study(app),   add_check_solution(app), add_ground_eval(app)};
 }
 
 int CommandLine::run() const {

@@ -27,6 +27,7 @@ Subcommand add_compare(CLI::App& app);
 Subcommand add_tune(CLI::App& app);
 Subcommand add_sweep(CLI::App& app);
 Subcommand add_check_solution(CLI::App& app);
+Subcommand add_ground_eval(CLI::App& app);
 
 // The options every closed-loop command shares (simulate, compare, tune).
 struct SimOptions {

@@ -195,7 +195,8 @@ void expect_agreement(const PointCloud& cloud, const GridSpec& spec, const Cloud
         }
       bool explained = false;
       for (std::size_t i = 0; i < cloud.x.size() && !explained; ++i) {
-        if (seg.label[i] != PointClass::ground && seg.label[i] != PointClass::obstacle) continue;
+        const PointClass l = seg.label[i];  // the returns that cast a ray
+        if (l != PointClass::ground && l != PointClass::low && l != PointClass::obstacle) continue;
         double d = std::atan2(cloud.y[i], cloud.x[i]) - centre;
         d -= two_pi * std::round(d / two_pi);
         explained = d >= lo - bin && d <= hi + bin && seg.range[i] > r - h * std::numbers::sqrt2;
@@ -238,11 +239,12 @@ TEST(Ground, AFlatBandBlocksTheUphillRoadTheLocalModelKeeps) {
   EXPECT_FALSE(plan_at_3mps(flat_grid).records[20].navigable);
 }
 
-// A 15 cm curb is ground by default (0.3 m) and an obstacle once the threshold is below it; the
-// road between the curbs stays free either way.
+// The local model: a 15 cm curb is ground by default (0.3 m) and an obstacle once the threshold is
+// below it; the road between the curbs stays free either way.
 TEST(Ground, ACurbCountsWhenConfigured) {
   const PointCloud cloud = scan(curbed(), 5);
   CloudParams p = default_cloud_params(CloudFormat::kitti);
+  p.ground_model = GroundModel::local;
   EXPECT_EQ(count(cloud_to_grid(cloud, kSpec, p), 5.0, 15.0, 4.1, 6.0, Cell::occupied), 0);
   p.obstacle_min_height = 0.1;
   const OccupancyGrid g = cloud_to_grid(cloud, kSpec, p);
@@ -253,6 +255,24 @@ TEST(Ground, ACurbCountsWhenConfigured) {
   const Decision d = plan_at_3mps(g);
   ASSERT_FALSE(d.fallback);
   EXPECT_TRUE(d.records[20].navigable);
+}
+
+// The zones model fits the raised sidewalk a plane of its own, as SemanticKITTI counts sidewalks
+// ground: it stays ground and free, even with the obstacle threshold below the curb, and so does
+// the road.
+TEST(Ground, TheZonesModelKeepsARaisedSidewalkGround) {
+  const PointCloud cloud = scan(curbed(), 5);
+  CloudParams p = default_cloud_params(CloudFormat::kitti);
+  ASSERT_EQ(p.ground_model, GroundModel::zones);
+  for (const double threshold : {0.3, 0.1}) {
+    p.obstacle_min_height = threshold;
+    const OccupancyGrid g = cloud_to_grid(cloud, kSpec, p);
+    EXPECT_LE(count(g, 5.0, 15.0, 4.5, 6.0, Cell::occupied) +
+                  count(g, 5.0, 15.0, -6.0, -4.5, Cell::occupied),
+              10);  // of 2 × 40 × 6 cells
+    EXPECT_EQ(count(g, 4.0, 25.0, -3.5, 3.5, Cell::occupied), 0);
+    EXPECT_TRUE(plan_at_3mps(g).records[20].navigable);
+  }
 }
 
 // The real nuScenes frame: the lane ahead and the one beside it, between the truck parked on the

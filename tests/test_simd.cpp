@@ -104,13 +104,13 @@ TEST(Simd, TheCriticsRootsAreTheSameAtEveryLevel) {
 
 TEST(Simd, TheGroundModelAndTheCloudsGridAreTheSameAtEveryLevel) {
   const GridSpec spec = GridSpec::ego_centred(400, 400, 0.25);
-  for (const PointCloud& cloud : {kitti_frame(), seeded_cloud(3), seeded_cloud(4)})
-    for (const GroundModel model : {GroundModel::local, GroundModel::flat}) {
+  for (const PointCloud& cloud : {kitti_frame(), seeded_cloud(3), seeded_cloud(4), seeded_cloud(5)})
+    for (const GroundModel model : {GroundModel::zones, GroundModel::local, GroundModel::flat}) {
       CloudParams p = default_cloud_params(CloudFormat::kitti);
       p.ground_model = model;
       at_every_level([&] {
         const GroundSegmentation g = segment_ground(cloud, p);
-        return std::make_pair(g.label, std::make_pair(g.height, g.range));
+        return std::make_pair(g.label, std::make_pair(g.height, std::make_pair(g.range, g.bearing)));
       });
       at_every_level([&] { return cloud_to_grid(cloud, spec, p).cells; });
     }

@@ -13,8 +13,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 
 
-# The point classes of ground.hpp: ground, obstacle, overhang, ego.
-CLASSES = [("ground", "#3a9d3a"), ("obstacle", "#d62728"), ("overhang", "#999999"), ("ego", "#000000")]
+# The point classes of ground.hpp (PointClass), in its order.
+CLASSES = [("ground", "#3a9d3a"), ("obstacle", "#d62728"), ("overhang", "#999999"), ("ego", "#000000"),
+           ("low", "#e6b800")]
 
 
 def draw_returns(ax, returns, view, model):

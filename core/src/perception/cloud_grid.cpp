@@ -254,9 +254,10 @@ bool cell_of(const GridSpec& spec, const CloudParams& p, double x, double y, int
   return true;
 }
 
-// A return that casts a ray: ground and obstacles, not the ego car nor what passes overhead.
+// A return that casts a ray: ground, low returns and obstacles, not the ego car nor what passes
+// overhead.
 bool casts_ray(PointClass c) {
-  return (c == PointClass::ground) | (c == PointClass::obstacle);  // no branch
+  return (c == PointClass::ground) | (c == PointClass::low) | (c == PointClass::obstacle);
 }
 
 // Each point's grid cell, or −1 outside the grid and for a return that casts no ray: a pass

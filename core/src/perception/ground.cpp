@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "tentacles/base/simd.hpp"
+#include "ground_zones.hpp"
 #include "tentacles/perception/azimuth.hpp"
 
 namespace tentacles {
@@ -131,22 +132,18 @@ TENTACLES_AVX512_CLONE("avx512f", void, polar_cells,
                         float per_bin, float reach, int sectors, int bins, std::int32_t* cell),
                        (range, bearing, n, per_sector, per_bin, reach, sectors, bins, cell))
 
-// Ground below obstacle_min_height above the ground, obstacles up to obstacle_max_height, and
-// overhangs higher; the ego car's returns keep their label.
+// Every return's class from its height (class_of); the ego car's returns keep their label.
 [[gnu::always_inline]] inline void classify_body(const float* height, std::size_t n,
-                                                 double min_height, double max_height,
-                                                 PointClass* label) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const PointClass c = height[i] < min_height    ? PointClass::ground
-                         : height[i] <= max_height ? PointClass::obstacle
-                                                   : PointClass::overhang;
-    label[i] = label[i] == PointClass::ego ? PointClass::ego : c;
-  }
+                                                 float ground_below, float min_height,
+                                                 float max_height, PointClass* label) {
+  for (std::size_t i = 0; i < n; ++i)
+    label[i] = class_of(height[i], ground_below, min_height, max_height,
+                        label[i] == PointClass::ego, true);
 }
 TENTACLES_AVX512_CLONE("avx512f", void, classify,
-                       (const float* height, std::size_t n, double min_height, double max_height,
-                        PointClass* label),
-                       (height, n, min_height, max_height, label))
+                       (const float* height, std::size_t n, float ground_below, float min_height,
+                        float max_height, PointClass* label),
+                       (height, n, ground_below, min_height, max_height, label))
 
 // Each point's height above its bin's ground.
 [[gnu::always_inline]] inline void heights_body(const float* __restrict z,
@@ -199,16 +196,22 @@ void segment_ground(const PointCloud& c, const CloudParams& p, GroundSegmentatio
   g.height.resize(n);
   g.range.resize(n);
   g.bearing.resize(n);
-  polar(c.x.data(), c.y.data(), n, g.range.data(), g.bearing.data());
   mark_ego(c.x.data(), c.y.data(), n, static_cast<float>(p.self_half_length),
            static_cast<float>(p.self_half_width), g.label.data());
+  if (p.ground_model == GroundModel::zones) {
+    zone_segment(c, p, g);  // its polar pass, heights and classes, each fused into fewer passes
+    return;
+  }
+  polar(c.x.data(), c.y.data(), n, g.range.data(), g.bearing.data());
   if (p.ground_model == GroundModel::flat) {
     const float below = static_cast<float>(p.sensor_height);
     for (std::size_t i = 0; i < n; ++i) g.height[i] = c.z[i] + below;
   } else {
     local_heights(c, p, farthest(g.range.data(), n), g);
   }
-  classify(g.height.data(), n, p.obstacle_min_height, p.obstacle_max_height, g.label.data());
+  const float min_height = static_cast<float>(p.obstacle_min_height);
+  classify(g.height.data(), n, min_height, min_height, static_cast<float>(p.obstacle_max_height),
+           g.label.data());
 }
 
 GroundSegmentation segment_ground(const PointCloud& c, const CloudParams& p) {

@@ -66,7 +66,7 @@ const FieldTable<CloudParams>& cloud_fields() {
       {field("sensor_height", &P::sensor_height, "m", "above the ground", R::positive()),
        field("ground_model", &P::ground_model, "",
              "local: a ground line per azimuth sector; flat: a plane under the sensor"),
-       field("ground_sectors", &P::ground_sectors, "", "azimuth sectors of the local model",
+       field("ground_sectors", &P::ground_sectors, "", "azimuth sectors of the fine polar cells",
              R::range(1, 36000)),
        field("ground_bin", &P::ground_bin, "m", "range bins of a sector", R::range(0.05, 100)),
        field("ground_max_slope", &P::ground_max_slope, "", "steepest ground line, rise over run",
@@ -75,6 +75,14 @@ const FieldTable<CloudParams>& cloud_fields() {
              "a bin's lowest return this far off the ground line is ground", R::range(0, 10)),
        field("ground_slope_change", &P::ground_slope_change, "m/m",
              "more tolerance per metre between ground returns", R::range(0, 10)),
+       field("zone_min_range", &P::zone_min_range, "m",
+             "zones: nearer returns are the car and its echoes", R::range(0, 100)),
+       field("zone_max_range", &P::zone_max_range, "m", "zones: the outer edge of the last zone",
+             R::range(1, kGroundReach)),
+       field("zone_seed_margin", &P::zone_seed_margin, "m",
+             "zones: seeds lie this far above a region's lowest candidates", R::range(0, 10)),
+       field("zone_plane_distance", &P::zone_plane_distance, "m",
+             "zones: returns within this of their region's plane are ground", R::range(0.001, 10)),
        field("obstacle_min_height", &P::obstacle_min_height, "m",
              "above the local ground: lower returns are ground", R::non_negative()),
        field("obstacle_max_height", &P::obstacle_max_height, "m",
@@ -99,6 +107,9 @@ void validate(const CloudParams& p) {
   if (!(p.obstacle_max_height > p.obstacle_min_height))
     fail_value("cloud obstacle_max_height", p.obstacle_max_height,
                "must be > obstacle_min_height = " + show(p.obstacle_min_height));
+  if (!(p.zone_max_range > p.zone_min_range))
+    fail_value("cloud zone_max_range", p.zone_max_range,
+               "must be > zone_min_range = " + show(p.zone_min_range));
   // The local model's polar grid: sectors × range bins over its reach.
   const double polar = p.ground_sectors * std::ceil(kGroundReach / p.ground_bin);
   if (polar > 2e7)

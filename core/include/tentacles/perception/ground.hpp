@@ -9,20 +9,33 @@
 // slope no steeper than ground_max_slope. So a road that rises or falls, a crowned road or a
 // pitched sensor keep their ground, while a curb, a car or a wall breaks the line. Every return
 // is then measured from its sector's ground at its range.
+//
+// The zones model (ground_zones.cpp) follows Patchwork and Patchwork++ (Lim et al., RA-L 2021;
+// Lee et al., RA-L 2022): concentric zones of regions, a ground plane fitted in each, and tests of
+// uprightness, elevation and flatness; each return is measured from its region's plane. The flat
+// model measures every return from the plane sensor_height below the sensor.
 #pragma once
 
 #include <cstdint>
 #include <vector>
+
+#include "tentacles/base/enum_table.hpp"
 
 #include "tentacles/perception/point_cloud.hpp"
 
 namespace tentacles {
 
 enum class PointClass : std::uint8_t {
-  ground,    // below obstacle_min_height above the local ground
-  obstacle,  // up to obstacle_max_height above it
+  ground,    // below obstacle_min_height above the local ground (zones: zone_plane_distance)
+  obstacle,  // from obstacle_min_height up to obstacle_max_height above it
   overhang,  // higher: trees, signs, bridges; not an obstacle to the car
-  ego,       // inside the ego box around the sensor
+  ego,       // inside the ego box around the sensor (zones: or nearer than zone_min_range)
+  low,       // zones only: above the ground band or in a region without a ground plane, but
+             // below obstacle_min_height: not ground, and no obstacle to the car either
+};
+template <>
+struct EnumNames<PointClass> {
+  static constexpr std::array<const char*, 5> names{"ground", "obstacle", "overhang", "ego", "low"};
 };
 
 struct GroundSegmentation {

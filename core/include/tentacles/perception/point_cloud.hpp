@@ -31,20 +31,30 @@ PointCloud read_point_cloud(const std::filesystem::path& path, CloudFormat forma
 // The cloud in the KITTI layout (x, y, z, reflectance 0), as read_point_cloud reads it back.
 void write_kitti_cloud(const std::filesystem::path& path, const PointCloud& cloud);
 
-// A ground line per azimuth sector (ground.hpp), or the plane under the sensor.
-enum class GroundModel { local, flat };
+// Region-wise ground planes in concentric zones, a ground line per azimuth sector (ground.hpp),
+// or the plane under the sensor.
+enum class GroundModel { zones, local, flat };
 template <>
 struct EnumNames<GroundModel> {
-  static constexpr std::array<const char*, 2> names{"local", "flat"};
+  static constexpr std::array<const char*, 3> names{"zones", "local", "flat"};
 };
 
 struct CloudParams {
   double sensor_height{1.73};  // [m] above the ground (KITTI HDL-64E; nuScenes 1.84)
-  // The ground: "local", a ground line per azimuth sector fitted outward from the car
-  // (ground.hpp), or "flat", the plane sensor_height below the sensor.
-  GroundModel ground_model{GroundModel::local};
-  int ground_sectors{360};           // azimuth sectors of the local model, over 360°
+  // The ground: "zones", a plane per region of concentric zones (ground.hpp); "local", a ground
+  // line per azimuth sector fitted outward from the car; or "flat", the plane sensor_height below
+  // the sensor.
+  GroundModel ground_model{GroundModel::zones};
+  int ground_sectors{360};           // azimuth sectors of the fine polar cells, over 360°
   double ground_bin{0.5};            // [m] range bins of a sector; each offers its lowest return
+  // The zones model. Its zones span [zone_min_range, zone_max_range] (Patchwork's 2.7 and 80 m):
+  // nearer, a KITTI scan holds only the car itself and the sensor's own echoes (SemanticKITTI
+  // leaves them unlabelled), which become ego; farther returns share the last ring's planes.
+  double zone_min_range{2.7};         // [m]
+  double zone_max_range{80.0};        // [m]
+  double zone_seed_margin{0.3};       // [m] seeds: fine-cell minima this far above the lowest
+  // [m] within this of the plane: ground (Patchwork's th_dist), and never at obstacle_min_height
+  double zone_plane_distance{0.125};
   double ground_max_slope{0.15};     // [-] steepest ground line (rise over run) still ground
   double ground_tolerance{0.08};     // [m] a bin's lowest return this far off the line is ground
   double ground_slope_change{0.05};  // [m/m] more tolerance per metre between ground returns
