@@ -565,13 +565,16 @@ void bind_ground(py::module_& m) {
         py::dict out;
         out["label"] = label;
         out["height"] = height;
-        out["classes"] = py::make_tuple("ground", "obstacle", "overhang", "ego");
+        py::list classes;
+        for (const char* name : EnumNames<PointClass>::names) classes.append(name);
+        out["classes"] = py::tuple(classes);
         out["ground_model"] = to_string(p.ground_model);
         return out;
       },
       py::arg("points"), py::arg("format") = "kitti",
       "Per-point ground segmentation: {label: uint8 (n,) indexing classes (ground, obstacle, "
-      "overhang, ego), height: float32 (n,) [m] above the local ground}; points: (n, 3+) x, y, z "
+      "overhang, ego, low), height: float32 (n,) [m] above the local ground}; points: (n, 3+) x, "
+      "y, z "
       "in the sensor frame, or a scan's path; keywords set CloudParams fields (ground_model, ...)");
 }
 

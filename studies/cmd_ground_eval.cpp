@@ -49,8 +49,7 @@ void print_table(const nlohmann::json& j) {
 
 int run_ground_eval(const GroundEvalOptions& o) {
   const auto protocol = parse_enum<studies::GroundProtocol>(o.protocol, "protocol");
-  if (o.repeats < 1 || o.repeats > 10000)
-    fail_value("repeats", o.repeats, "must be in [1, 10000]");
+  if (o.repeats < 1 || o.repeats > 10000) fail_value("repeats", o.repeats, "must be in [1, 10000]");
   validate(o.params);
   const auto pairs = studies::frame_pairs(o.cloud, o.labels);
   // A bad frame is reported and the rest go on; only when every frame fails is it an error.

@@ -12,9 +12,10 @@ CommandLine::CommandLine()
   app.set_version_flag("--version", [] {
     return std::string("tentacles ") + TENTACLES_VERSION + " (git " + build_info().git_sha + ")";
   });
-  commands = {add_fan(app),      add_plan(app),    add_simulate(app),
-              add_generate(app), add_compare(app), add_tune(app),
-              add_sweep(app),    add_study(app),   add_check_solution(app), add_ground_eval(app)};
+  commands = {add_fan(app),        add_plan(app),    add_simulate(app),
+              add_generate(app),   add_compare(app), add_tune(app),
+              add_sweep(app),      add_study(app),   add_check_solution(app),
+              add_ground_eval(app)};
 }
 
 int CommandLine::run() const {

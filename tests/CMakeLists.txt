@@ -28,6 +28,7 @@ add_executable(tentacles_tests
   test_statistics.cpp
   test_run_metrics.cpp
   test_commonroad_check.cpp
+  test_ground_eval.cpp
 )
 # The third-party data beside the checkout (README, Data); TENTACLES_DATA_ROOT overrides it.
 if(DEFINED ENV{TENTACLES_DATA_ROOT})

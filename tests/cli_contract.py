@@ -240,6 +240,39 @@ if os.path.isdir(cr_dir):
     check(r.returncode == 2 and "built-in" in r.stderr, f"compare --solutions with a built-in name: {r.stderr.strip()}")
 else:
     check(False, f"no CommonRoad data at {cr_dir}")
+# ground-eval: a frame pair, a folder of pairs where one bad frame is reported and the rest go on,
+# and bad input with exit 2 naming the file and the value.
+sk = os.path.join(data_root, "lidar", "semantickitti")
+frames = os.path.join(tmp, "frames")
+os.makedirs(frames, exist_ok=True)
+for name in ("a", "b"):
+    shutil.copy(os.path.join(sk, "seq00_000000.bin"), os.path.join(frames, name + ".bin"))
+    shutil.copy(os.path.join(sk, "seq00_000000.label"), os.path.join(frames, name + ".label"))
+r = run("ground-eval", "--cloud", os.path.join(sk, "seq00_000000.bin"), "--repeats", "2", "--json")
+ge = json.loads(r.stdout) if r.returncode == 0 else {}
+check(r.returncode == 0 and ge["protocol"] == "patchwork" and ge["ground_model"] == "zones"
+      and ge["time"]["repeats"] == 2 and ge["frames"][0]["points"] == 124668
+      and ge["frames"][0]["corridor"]["agrees"] and ge["provenance"]["config"]["protocol"] == "patchwork",
+      f"ground-eval on the shared frame: {r.returncode} {r.stderr.strip()}")
+r = run("ground-eval", "--cloud", frames, "--repeats", "1", "--json")
+gf = json.loads(r.stdout) if r.returncode == 0 else {}
+check(r.returncode == 0 and len(gf["frames"]) == 2 and gf["total"]["tp"] == 2 * ge["total"]["tp"],
+      f"ground-eval over a folder: {r.returncode} {r.stderr.strip()}")
+open(os.path.join(frames, "b.label"), "wb").write(b"\0" * 12)
+r = run("ground-eval", "--cloud", frames, "--repeats", "1", "--json")
+gf = json.loads(r.stdout) if r.returncode == 0 else {}
+check(r.returncode == 0 and len(gf["frames"]) == 1 and "b.label: 3 labels for 124668 points" in r.stderr
+      and len(gf["errors"]) == 1, f"ground-eval: one bad frame reported, the rest judged: {r.stderr.strip()}")
+for args, frag in [(["--cloud", os.path.join(frames, "b.bin")], "b.label: 3 labels"),
+                   (["--cloud", os.path.join(frames, "none.bin")], "none.bin"),
+                   (["--cloud", os.path.join(frames, "a.bin"), "--protocol", "loose"], "loose"),
+                   (["--cloud", os.path.join(frames, "a.bin"), "--repeats", "0"], "repeats = 0"),
+                   (["--cloud", os.path.join(frames, "a.bin"), "--zone-max-range", "1"], "zone_max_range")]:
+    r = run("ground-eval", *args, "--json")
+    check(r.returncode == 2 and frag in r.stderr and r.stdout == "", f"ground-eval {args}: {r.returncode} {r.stderr.strip()}")
+r = run("plan", "--grid", os.path.join(SRC, "datasets", "maps", "none.yaml"), "--speed", "3", "--save-labels",
+        os.path.join(tmp, "l.csv"))
+check(r.returncode == 2 and not os.path.exists(os.path.join(tmp, "l.csv")), "plan --save-labels needs a point cloud")
 gen = os.path.join(tmp, "gen.json")
 r = run("generate", "--obstacles", "3", "--seed", "5", "--out", gen)
 check(r.returncode == 0 and os.path.exists(gen), f"generate: {r.stderr}")

@@ -110,7 +110,8 @@ TEST(Simd, TheGroundModelAndTheCloudsGridAreTheSameAtEveryLevel) {
       p.ground_model = model;
       at_every_level([&] {
         const GroundSegmentation g = segment_ground(cloud, p);
-        return std::make_pair(g.label, std::make_pair(g.height, std::make_pair(g.range, g.bearing)));
+        return std::make_pair(g.label,
+                              std::make_pair(g.height, std::make_pair(g.range, g.bearing)));
       });
       at_every_level([&] { return cloud_to_grid(cloud, spec, p).cells; });
     }

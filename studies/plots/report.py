@@ -10,6 +10,7 @@ from sections.closed_loop import closed_loop, closed_loop_section
 from sections.common import load
 from sections.cycle import bound_section, planning_cycle_section, stages_section, targets_section
 from sections.figures import fan_table_section, figures_section, sweeps_section
+from sections.ground_quality import ground_quality_section
 from sections.perception import perception_section
 from sections.python_overhead import python_section
 from sections.real_data import real_data_section
@@ -33,6 +34,7 @@ def report(results):
     throughput_section(runs, results, float(ctx.get("mhz_per_cpu", 2000)), w)
     agent_cycle_section(runs, w)
     perception_section(runs, results, w)
+    ground_quality_section(results, w)
     viewer_section(results, w)
     python_section(results, w)
     bound_section(runs, ctx, w)

@@ -158,6 +158,66 @@ class PointCloudMatchesTheCommandLine(unittest.TestCase):
             tentacles.Grid.from_point_cloud(cloud, ground="flat")
 
 
+class GroundEvalMatchesAnIndependentCount(unittest.TestCase):
+    """ground-eval's figures on the shared SemanticKITTI frame, recomputed here from the labels with
+    numpy (the Patchwork protocol as the dataset's README states it) and the module's per-point classes,
+    which `plan --save-labels` writes too."""
+
+    FRAME = DATA / "lidar" / "semantickitti" / "seq00_000000"
+
+    def independent(self, classes, protocol):
+        scan = np.fromfile(str(self.FRAME) + ".bin", dtype="<f4").reshape(-1, 4)
+        semantic = np.fromfile(str(self.FRAME) + ".label", dtype="<u4") & 0xFFFF
+        surface = np.isin(semantic, [40, 44, 48, 49, 60])
+        truth = surface | (np.isin(semantic, [72]) | ((semantic == 70) & (scan[:, 2] < -1.3))
+                           if protocol == "patchwork" else False)
+        judged = ~np.isin(semantic, [0, 1])
+        said = classes == 0  # ground
+        tp, fp = int((said & truth & judged).sum()), int((said & ~truth & judged).sum())
+        fn = int((~said & truth & judged).sum())
+        return tp, fp, fn
+
+    def test_every_model_and_protocol(self):
+        cloud = str(self.FRAME) + ".bin"
+        for model in ("zones", "local", "flat"):
+            seg = tentacles.segment_ground(cloud, ground_model=model)
+            self.assertEqual(seg["classes"][0], "ground")
+            for protocol in ("patchwork", "strict"):
+                tp, fp, fn = self.independent(seg["label"], protocol)
+                j = cli_json("ground-eval", "--cloud", cloud, "--ground-model", model, "--protocol", protocol,
+                             "--repeats", "1")
+                t = j["total"]
+                self.assertEqual((t["tp"], t["fp"], t["fn"]), (tp, fp, fn), (model, protocol))
+                self.assertAlmostEqual(t["f1"], 200.0 * tp / (2 * tp + fp + fn), places=9)
+                self.assertAlmostEqual(t["precision"], 100.0 * tp / (tp + fp), places=9)
+                self.assertEqual(j["protocol"], protocol)
+        # The default model, on this frame, above Patchwork++'s published F1 (96.5).
+        seg = tentacles.segment_ground(cloud)
+        self.assertEqual(seg["ground_model"], "zones")
+        tp, fp, fn = self.independent(seg["label"], "patchwork")
+        self.assertGreaterEqual(200.0 * tp / (2 * tp + fp + fn), 96.5)
+
+    def test_save_labels_and_numpy_points_give_the_same_classes(self):
+        cloud = str(self.FRAME) + ".bin"
+        seg = tentacles.segment_ground(cloud)
+        scan = np.fromfile(cloud, dtype="<f4").reshape(-1, 4)
+        again = tentacles.segment_ground(scan[:, :3])
+        np.testing.assert_array_equal(again["label"], seg["label"])
+        np.testing.assert_array_equal(again["height"], seg["height"])
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "labels.csv")
+            subprocess.run([BIN, "plan", "--pointcloud", cloud, "--speed", "3", "--save-labels", out],
+                           check=True, capture_output=True)
+            rows = open(out).read().splitlines()
+        self.assertEqual(rows[0], "class,height")
+        names = [r.split(",")[0] for r in rows[1:]]
+        self.assertEqual(names, [seg["classes"][c] for c in seg["label"]])
+        with self.assertRaisesRegex(ValueError, "point 1 coordinate z = nan"):
+            tentacles.segment_ground(np.array([[1, 2, 3], [4, 5, np.nan]], np.float32))
+        with self.assertRaisesRegex(ValueError, "\\(n, 3\\)"):
+            tentacles.segment_ground(np.zeros((4, 2), np.float32))
+
+
 class SimulateMatchesTheCommandLine(unittest.TestCase):
     def test_shipped_scenario(self):
         for name, family in [("obstacle_avoidance_6mps", "clothoid"), ("crossing_6mps", "circular")]:

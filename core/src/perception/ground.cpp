@@ -8,8 +8,8 @@
 #include <limits>
 #include <numbers>
 
-#include "tentacles/base/simd.hpp"
 #include "ground_zones.hpp"
+#include "tentacles/base/simd.hpp"
 #include "tentacles/perception/azimuth.hpp"
 
 namespace tentacles {
@@ -196,13 +196,13 @@ void segment_ground(const PointCloud& c, const CloudParams& p, GroundSegmentatio
   g.height.resize(n);
   g.range.resize(n);
   g.bearing.resize(n);
+  polar(c.x.data(), c.y.data(), n, g.range.data(), g.bearing.data());
   mark_ego(c.x.data(), c.y.data(), n, static_cast<float>(p.self_half_length),
            static_cast<float>(p.self_half_width), g.label.data());
   if (p.ground_model == GroundModel::zones) {
-    zone_segment(c, p, g);  // its polar pass, heights and classes, each fused into fewer passes
+    zone_segment(c, p, g);  // its heights and classes in one pass
     return;
   }
-  polar(c.x.data(), c.y.data(), n, g.range.data(), g.bearing.data());
   if (p.ground_model == GroundModel::flat) {
     const float below = static_cast<float>(p.sensor_height);
     for (std::size_t i = 0; i < n; ++i) g.height[i] = c.z[i] + below;

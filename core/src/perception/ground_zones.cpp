@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "tentacles/base/simd.hpp"
-#include "tentacles/perception/azimuth.hpp"
 
 namespace tentacles {
 namespace {
@@ -28,10 +27,10 @@ namespace {
 // Patchwork's concentric zone model and its tests, as its KITTI configuration sets them.
 constexpr std::array<int, 4> kRings{2, 4, 4, 4};
 constexpr std::array<int, 4> kSectors{16, 32, 54, 32};
-constexpr std::array<double, 4> kElevation{0.523, 0.746, 0.879, 1.125};  // [m] rings 0-3
+constexpr std::array<double, 4> kElevation{0.523, 0.746, 0.879, 1.125};     // [m] rings 0-3
 constexpr std::array<double, 4> kFlatness{0.0005, 0.000725, 0.001, 0.001};  // [m²]
-constexpr double kUpright = 0.707;  // least z component of a ground plane's normal (45°)
-constexpr std::size_t kLowest = 20;  // the lowest candidates whose mean places the seeds
+constexpr double kUpright = 0.707;         // least z component of a ground plane's normal (45°)
+constexpr std::size_t kLowest = 20;        // the lowest candidates whose mean places the seeds
 constexpr std::size_t kMinCandidates = 5;  // fewer: the region has no plane
 constexpr int kFits = 3;                   // Patchwork's num_iter
 
@@ -69,14 +68,12 @@ struct Zones {
   int cells_of(int z) const { return deep[z] * wide[z]; }
 };
 
-// Every point's range and bearing (as the other models' polar pass), region and fine cell; the
-// near field gets region -1 and the spare cell past the end. Returns beyond the last zone share its last ring. The zone's constants are picked by
+// Every point's region and fine cell; the near field gets region -1 and the spare cell past the
+// end. Returns beyond the last zone share its last ring. The zone's constants are picked by
 // selects in sequence, not looked up, so that the loop vectorises.
-[[gnu::always_inline]] inline void zone_cells_body(const float* __restrict x,
-                                                   const float* __restrict y, std::size_t n,
-                                                   const Zones& zs, float* __restrict range,
-                                                   float* __restrict bearing,
-                                                   std::int32_t* __restrict region,
+[[gnu::always_inline]] inline void zone_cells_body(const float* __restrict range,
+                                                   const float* __restrict bearing, std::size_t n,
+                                                   const Zones& zs, std::int32_t* __restrict region,
                                                    std::int32_t* __restrict cell) {
   const float b0 = zs.bound[0], b1 = zs.bound[1], b2 = zs.bound[2], b3 = zs.bound[3];
   const std::array<float, 4> metre = zs.per_metre, radian = zs.per_radian;
@@ -84,9 +81,7 @@ struct Zones {
                            wide = zs.wide;
   const int spare = zs.cells;
   for (std::size_t i = 0; i < n; ++i) {
-    const float r = std::sqrt(x[i] * x[i] + y[i] * y[i]), theta = azimuth(x[i], y[i]);
-    range[i] = r;
-    bearing[i] = theta;
+    const float r = range[i], theta = bearing[i];
     const bool z1 = r >= b1, z2 = r >= b2, z3 = r >= b3;
     float lo = b0, m = metre[0], rad = radian[0];
     int rings = kRings[0], sectors = kSectors[0], start = first[0], cstart = first_cell[0],
@@ -117,10 +112,10 @@ struct Zones {
   }
 }
 TENTACLES_AVX512_CLONE("avx512f", void, zone_cells,
-                       (const float* __restrict x, const float* __restrict y, std::size_t n,
-                        const Zones& zs, float* __restrict range, float* __restrict bearing,
-                        std::int32_t* __restrict region, std::int32_t* __restrict cell),
-                       (x, y, n, zs, range, bearing, region, cell))
+                       (const float* __restrict range, const float* __restrict bearing,
+                        std::size_t n, const Zones& zs, std::int32_t* __restrict region,
+                        std::int32_t* __restrict cell),
+                       (range, bearing, n, zs, region, cell))
 
 // Each point's height above its region's ground z = a x + b y + c, and its class (class_of): the
 // near field goes to the spare region as ego, and a region without a plane (kept 0) gives no
@@ -131,13 +126,10 @@ struct RegionGround {
   std::int32_t spare;
   float ground_below, min_height, max_height;
 };
-[[gnu::always_inline]] inline void zone_classes_body(const float* __restrict x,
-                                                     const float* __restrict y,
-                                                     const float* __restrict z,
-                                                     const std::int32_t* __restrict region,
-                                                     const RegionGround& rg, std::size_t n,
-                                                     float* __restrict height,
-                                                     PointClass* __restrict label) {
+[[gnu::always_inline]] inline void zone_classes_body(
+    const float* __restrict x, const float* __restrict y, const float* __restrict z,
+    const std::int32_t* __restrict region, const RegionGround& rg, std::size_t n,
+    float* __restrict height, PointClass* __restrict label) {
   // Copies: the stores cannot alias them.
   const float *a = rg.a, *b = rg.b, *c = rg.c;
   const std::int32_t* kept = rg.kept;
@@ -165,7 +157,7 @@ TENTACLES_AVX512_CLONE("avx512f", void, zone_classes,
 struct Candidates {
   std::vector<float> x, y, z, valid;  // valid: 1, or 0 in the padding
   mutable std::vector<float> lowest;  // scratch: heights, partly sorted
-  std::size_t n{0}, padded{0};  // candidates, and with the padding
+  std::size_t n{0}, padded{0};        // candidates, and with the padding
   double x0{0}, y0{0}, z0{0};
 };
 constexpr std::size_t kBlock = 4;
@@ -220,8 +212,8 @@ bool fit_plane(const Candidates& cs, const Membership& m, Plane& out) {
     std::memcpy(&y, &cs.y[j], sizeof y);
     std::memcpy(&z, &cs.z[j], sizeof z);
     std::memcpy(&valid, &cs.valid[j], sizeof valid);
-    const Mask in = m.seeds ? z < m.below
-                            : m.nx * (x - m.mx) + m.ny * (y - m.my) + m.nz * (z - m.mz) < m.band;
+    const Mask in =
+        m.seeds ? z < m.below : m.nx * (x - m.mx) + m.ny * (y - m.my) + m.nz * (z - m.mz) < m.band;
     const Block w = reinterpret_cast<Block>(reinterpret_cast<Mask>(valid) & in);  // 1 or 0
     s[0] += w;
     s[1] += w * x, s[2] += w * y, s[3] += w * z;
@@ -331,8 +323,7 @@ void zone_segment(const PointCloud& c, const CloudParams& p, GroundSegmentation&
   thread_local Candidates cs;
   region.resize(n);
   cell.resize(n);
-  zone_cells(c.x.data(), c.y.data(), n, zs, g.range.data(), g.bearing.data(), region.data(),
-             cell.data());
+  zone_cells(g.range.data(), g.bearing.data(), n, zs, region.data(), cell.data());
   lowest_returns(c, g, cell, zs.cells, lowest);
   // Per region z = a x + b y + c, the flat ground where no plane is kept; one spare region past
   // the end serves the near field.

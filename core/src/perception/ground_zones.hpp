@@ -20,7 +20,7 @@ inline PointClass class_of(float height, float ground_below, float min_height, f
 
 // Every point's height above its region's ground plane, and its class. Near-field returns become
 // ego; returns of a region without a plane are measured from the flat ground and are never
-// ground. Sets g.range and g.bearing too; the ego labels are set.
+// ground. g.range, g.bearing and the ego labels are set.
 void zone_segment(const PointCloud& cloud, const CloudParams& p, GroundSegmentation& g);
 
 }  // namespace tentacles

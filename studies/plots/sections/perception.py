@@ -43,11 +43,11 @@ def perception_section(runs, results, w):
         w(f"against the world's segments and circles (no stepping).\n")
     w("### Ground model on the real frames\n")
     w("The road ahead of each frame, drawn by hand from the camera image (`scripts/study`, `--region`): its cells by")
-    w("state in the grid built with the local ground model (the default) and with the flat band it replaced.\n")
+    w("state in the grid built with the zones ground model (the default), the local model it replaced and the flat band.\n")
     w("| frame | region x0 x1 y0 y1 [m] | model | occupied | free | unknown | chosen tentacle | fallback |")
     w("|---|---|---|---:|---:|---:|---:|---|")
     for frame in ["kitti", "nuscenes"]:
-        for model, suffix in [("local", ""), ("flat", "_flat")]:
+        for model, suffix in [("zones", ""), ("local", "_local"), ("flat", "_flat")]:
             path = os.path.join(results, "real", f"{frame}_plan{suffix}.json")
             if not os.path.exists(path):
                 continue
@@ -58,7 +58,7 @@ def perception_section(runs, results, w):
               f"{j['selected']} | {'yes' if j['fallback'] else 'no'} |")
     w("")
     for frame in ["kitti", "nuscenes"]:
-        for suffix, label in [("", "local ground model"), ("_flat", "flat band")]:
+        for suffix, label in [("", "zones ground model"), ("_local", "local ground model"), ("_flat", "flat band")]:
             if os.path.exists(os.path.join(results, "real", f"{frame}_plan{suffix}.png")):
                 w(f"{frame}, {label}: grid and plan, segmented returns, camera: "
                   f"![{frame} {label}](real/{frame}_plan{suffix}.png)\n")

@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "tentacles/base/enum_table.hpp"
-
 #include "tentacles/perception/point_cloud.hpp"
 
 namespace tentacles {

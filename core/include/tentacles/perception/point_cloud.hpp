@@ -45,14 +45,14 @@ struct CloudParams {
   // line per azimuth sector fitted outward from the car; or "flat", the plane sensor_height below
   // the sensor.
   GroundModel ground_model{GroundModel::zones};
-  int ground_sectors{360};           // azimuth sectors of the fine polar cells, over 360°
-  double ground_bin{0.5};            // [m] range bins of a sector; each offers its lowest return
+  int ground_sectors{360};  // azimuth sectors of the fine polar cells, over 360°
+  double ground_bin{0.5};   // [m] range bins of a sector; each offers its lowest return
   // The zones model. Its zones span [zone_min_range, zone_max_range] (Patchwork's 2.7 and 80 m):
   // nearer, a KITTI scan holds only the car itself and the sensor's own echoes (SemanticKITTI
   // leaves them unlabelled), which become ego; farther returns share the last ring's planes.
-  double zone_min_range{2.7};         // [m]
-  double zone_max_range{80.0};        // [m]
-  double zone_seed_margin{0.3};       // [m] seeds: fine-cell minima this far above the lowest
+  double zone_min_range{2.7};    // [m]
+  double zone_max_range{80.0};   // [m]
+  double zone_seed_margin{0.3};  // [m] seeds: fine-cell minima this far above the lowest
   // [m] within this of the plane: ground (Patchwork's th_dist), and never at obstacle_min_height
   double zone_plane_distance{0.125};
   double ground_max_slope{0.15};     // [-] steepest ground line (rise over run) still ground
