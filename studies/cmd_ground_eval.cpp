@@ -1,6 +1,7 @@
 // tentacles ground-eval: the ground model judged per point on SemanticKITTI-labelled scans
 // (ground_eval.hpp): precision, recall and F1 of ground, counts per class, time per frame, and
 // the straight tentacle's navigability on the grid it gives.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -18,6 +19,7 @@ namespace {
 struct GroundEvalOptions {
   std::string cloud, labels, protocol{"patchwork"};
   int repeats{20};
+  double pitch{0.0};
   bool json{false};
   CloudParams params = default_cloud_params(CloudFormat::kitti);
 };
@@ -51,20 +53,22 @@ int run_ground_eval(const GroundEvalOptions& o) {
   const auto protocol = parse_enum<studies::GroundProtocol>(o.protocol, "protocol");
   if (o.repeats < 1 || o.repeats > 10000) fail_value("repeats", o.repeats, "must be in [1, 10000]");
   validate(o.params);
+  if (!(std::abs(o.pitch) <= 30.0)) fail_value("pitch", o.pitch, "must be in [-30, 30] degrees");
   const auto pairs = studies::frame_pairs(o.cloud, o.labels);
   // A bad frame is reported and the rest go on; only when every frame fails is it an error.
   std::vector<studies::FrameEval> frames;
   std::vector<std::string> errors;
   for (const auto& [cloud, labels] : pairs) {
     try {
-      frames.push_back(studies::evaluate_frame(cloud, labels, o.params, protocol, o.repeats));
+      frames.push_back(
+          studies::evaluate_frame(cloud, labels, o.params, protocol, o.repeats, o.pitch));
     } catch (const InputError& e) {
       errors.push_back(e.what());
       std::cerr << "tentacles: error: " << e.what() << "\n";
     }
   }
   if (frames.empty()) return 2;
-  const nlohmann::json j = studies::ground_eval_json(frames, o.params, protocol, errors);
+  const nlohmann::json j = studies::ground_eval_json(frames, o.params, protocol, o.pitch, errors);
   if (o.json)
     std::cout << j.dump(2) << "\n";
   else
@@ -93,6 +97,10 @@ Subcommand add_ground_eval(CLI::App& app) {
                       "terrain, vegetation below z = -1.3 m) or the road surface only")
       ->capture_default_str();
   cmd->add_option("--repeats", o->repeats, "timed segmentations per frame, on this thread")
+      ->capture_default_str();
+  cmd->add_option("--pitch", o->pitch,
+                  "turn each scan by this many degrees about the sensor's y axis before the model "
+                  "sees it (positive: the ground ahead rises); the labels stay the scan's")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object");
   add_field_flags(*cmd, cloud_fields(), o->params);

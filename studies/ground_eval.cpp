@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/data_root.hpp"
@@ -119,15 +120,24 @@ void GroundScore::add(const GroundScore& o) {
   }
 }
 
-GroundScore score_ground(const PointCloud& cloud, const std::vector<std::uint16_t>& semantic,
-                         const std::vector<PointClass>& segmented, GroundProtocol protocol) {
+std::vector<GroundTruth> label_truth(const std::vector<std::uint16_t>& semantic,
+                                     const std::vector<float>& z, GroundProtocol protocol) {
+  std::vector<GroundTruth> truth(semantic.size());
+  for (std::size_t i = 0; i < semantic.size(); ++i)
+    truth[i] = ground_truth(semantic[i], z[i], protocol);
+  return truth;
+}
+
+GroundScore score_ground(const std::vector<std::uint16_t>& semantic,
+                         const std::vector<GroundTruth>& truth,
+                         const std::vector<PointClass>& segmented) {
   GroundScore s;
   for (std::size_t i = 0; i < semantic.size(); ++i) {
     const bool as_ground = segmented[i] == PointClass::ground;
     ClassCount& c = s.classes[semantic[i]];
     ++c.points;
     c.as_ground += as_ground;
-    switch (ground_truth(semantic[i], cloud.z[i], protocol)) {
+    switch (truth[i]) {
       case GroundTruth::ignored:
         ++s.ignored;
         break;
@@ -147,15 +157,14 @@ namespace {
 // The labelled ground's height under each metre of the corridor ahead: the mean z of the points
 // labelled ground within `reach` of the x axis in that metre, or the metre before's where none
 // (the flat ground sensor_height down before the first).
-std::vector<double> labelled_ground(const PointCloud& c, const std::vector<std::uint16_t>& sem,
-                                    const CloudParams& p, GroundProtocol protocol, double length,
-                                    double reach) {
+std::vector<double> labelled_ground(const PointCloud& c, const std::vector<GroundTruth>& truth,
+                                    const CloudParams& p, double length, double reach) {
   const int slices = static_cast<int>(std::ceil(length + reach)) + 1;
   std::vector<double> sum(slices, 0.0), count(slices, 0.0);
-  for (std::size_t i = 0; i < sem.size(); ++i) {
+  for (std::size_t i = 0; i < truth.size(); ++i) {
     const double x = c.x[i] + p.mount_x, y = c.y[i] + p.mount_y;
     if (x < 0 || x >= slices || std::abs(y) > reach) continue;
-    if (ground_truth(sem[i], c.z[i], protocol) != GroundTruth::ground) continue;
+    if (truth[i] != GroundTruth::ground) continue;
     sum[static_cast<int>(x)] += c.z[i];
     ++count[static_cast<int>(x)];
   }
@@ -187,8 +196,8 @@ bool straight_navigable(const OccupancyGrid& grid, double speed) {
 
 }  // namespace
 
-CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<std::uint16_t>& semantic,
-                             const CloudParams& p, GroundProtocol protocol) {
+CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<GroundTruth>& truth,
+                             const CloudParams& p) {
   CorridorCheck k;
   const FanParams fp;
   const GridSpec spec = GridSpec::ego_centred(800, 800, 0.25);
@@ -197,9 +206,9 @@ CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<std::uin
   // The grid tests cell centres: a return half a cell's diagonal outside dc can block a cell
   // inside it, so the labels are read that much wider.
   const double reach = k.half_width + spec.resolution * std::sqrt(0.5);
-  const std::vector<double> ground = labelled_ground(cloud, semantic, p, protocol, k.length, reach);
-  for (std::size_t i = 0; i < semantic.size(); ++i) {
-    if (ground_truth(semantic[i], cloud.z[i], protocol) != GroundTruth::other) continue;
+  const std::vector<double> ground = labelled_ground(cloud, truth, p, k.length, reach);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (truth[i] != GroundTruth::other) continue;
     const double x = cloud.x[i] + p.mount_x, y = cloud.y[i] + p.mount_y;
     const double along = std::clamp(x, 0.0, k.length);
     if (std::hypot(x - along, y) > reach || x < 0) continue;
@@ -210,13 +219,25 @@ CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<std::uin
   return k;
 }
 
+PointCloud pitched(PointCloud c, double degrees) {
+  const double a = degrees * std::numbers::pi / 180.0, cs = std::cos(a), sn = std::sin(a);
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    const double x = c.x[i], z = c.z[i];
+    c.x[i] = static_cast<float>(cs * x - sn * z);
+    c.z[i] = static_cast<float>(sn * x + cs * z);
+  }
+  return c;
+}
+
 FrameEval evaluate_frame(const fs::path& cloud_path, const fs::path& label_path,
-                         const CloudParams& p, GroundProtocol protocol, int repeats) {
+                         const CloudParams& p, GroundProtocol protocol, int repeats, double pitch) {
   FrameEval f;
   f.cloud = cloud_path;
   f.labels = label_path;
-  const PointCloud cloud = read_point_cloud(cloud_path, CloudFormat::kitti);
-  const std::vector<std::uint16_t> semantic = read_semantic_labels(label_path, cloud.x.size());
+  const PointCloud recorded = read_point_cloud(cloud_path, CloudFormat::kitti);
+  const std::vector<std::uint16_t> semantic = read_semantic_labels(label_path, recorded.x.size());
+  const std::vector<GroundTruth> truth = label_truth(semantic, recorded.z, protocol);
+  const PointCloud cloud = pitch == 0.0 ? recorded : pitched(recorded, pitch);
   f.points = cloud.x.size();
   GroundSegmentation seg;
   segment_ground(cloud, p, seg);  // warm: the timed repeats reuse its storage, as the grid does
@@ -226,8 +247,8 @@ FrameEval evaluate_frame(const fs::path& cloud_path, const fs::path& label_path,
     f.micros.push_back(
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
   }
-  f.score = score_ground(cloud, semantic, seg.label, protocol);
-  f.corridor = check_corridor(cloud, semantic, p, protocol);
+  f.score = score_ground(semantic, truth, seg.label);
+  f.corridor = check_corridor(cloud, truth, p);
   return f;
 }
 
@@ -293,7 +314,8 @@ nlohmann::json corridor_json(const CorridorCheck& k) {
 }  // namespace
 
 nlohmann::json ground_eval_json(const std::vector<FrameEval>& frames, const CloudParams& p,
-                                GroundProtocol protocol, const std::vector<std::string>& errors) {
+                                GroundProtocol protocol, double pitch,
+                                const std::vector<std::string>& errors) {
   GroundScore total;
   std::vector<double> micros;
   nlohmann::json per = nlohmann::json::array();
@@ -311,7 +333,9 @@ nlohmann::json ground_eval_json(const std::vector<FrameEval>& frames, const Clou
   }
   nlohmann::json config = cloud_params_json(p);
   config["protocol"] = to_string(protocol);
+  config["pitch_deg"] = pitch;
   return {{"protocol", to_string(protocol)},
+          {"pitch_deg", pitch},
           {"ground_model", to_string(p.ground_model)},
           {"frames", per},
           {"total", score_json(total)},

@@ -55,8 +55,12 @@ struct GroundScore {
   void add(const GroundScore& other);
 };
 
-GroundScore score_ground(const PointCloud& cloud, const std::vector<std::uint16_t>& semantic,
-                         const std::vector<PointClass>& segmented, GroundProtocol protocol);
+// Each point's ground truth by `protocol`, from its label and its z as recorded.
+std::vector<GroundTruth> label_truth(const std::vector<std::uint16_t>& semantic,
+                                     const std::vector<float>& z, GroundProtocol protocol);
+GroundScore score_ground(const std::vector<std::uint16_t>& semantic,
+                         const std::vector<GroundTruth>& truth,
+                         const std::vector<PointClass>& segmented);
 
 // The planner's view of the same frame: the straight tentacle of the clothoid fan at 3 m/s on the
 // grid the model gives, and whether the labels leave its zone free (no point labelled other than
@@ -70,8 +74,8 @@ struct CorridorCheck {
   bool labelled_free() const { return labelled_obstacles == 0; }
   bool agrees() const { return navigable || !labelled_free(); }
 };
-CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<std::uint16_t>& semantic,
-                             const CloudParams& p, GroundProtocol protocol);
+CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<GroundTruth>& truth,
+                             const CloudParams& p);
 
 struct FrameEval {
   std::filesystem::path cloud, labels;
@@ -80,9 +84,15 @@ struct FrameEval {
   std::vector<double> micros;  // segment_ground's time, one per repeat [µs]
   CorridorCheck corridor;
 };
-// One frame: its score, `repeats` timed segmentations on this thread, and the corridor check.
+// One frame: its score, `repeats` timed segmentations on this thread, and the corridor check. With
+// `pitch` [deg], the model sees the scan turned about the sensor's y axis (positive: the ground
+// ahead rises, as before an uphill road), a test of how a model holds on slopes; the labels, and
+// the Patchwork protocol's vegetation cut, stay those of the scan as recorded.
 FrameEval evaluate_frame(const std::filesystem::path& cloud, const std::filesystem::path& labels,
-                         const CloudParams& p, GroundProtocol protocol, int repeats);
+                         const CloudParams& p, GroundProtocol protocol, int repeats,
+                         double pitch = 0.0);
+// The scan turned by `degrees` about the sensor's y axis.
+PointCloud pitched(PointCloud cloud, double degrees);
 
 // The frame pairs (scan, labels) of a --cloud and a --labels argument: two files, or two folders
 // whose .bin and .label files pair by name (labels defaults to the cloud folder itself, or, in
@@ -93,6 +103,7 @@ std::vector<std::pair<std::filesystem::path, std::filesystem::path>> frame_pairs
 // The whole evaluation: per frame, in total, and time per frame as p50 and p99 over every repeat
 // of every frame; `errors` lists the frames that could not be read.
 nlohmann::json ground_eval_json(const std::vector<FrameEval>& frames, const CloudParams& p,
-                                GroundProtocol protocol, const std::vector<std::string>& errors);
+                                GroundProtocol protocol, double pitch,
+                                const std::vector<std::string>& errors);
 
 }  // namespace tentacles::studies

@@ -267,6 +267,7 @@ for args, frag in [(["--cloud", os.path.join(frames, "b.bin")], "b.label: 3 labe
                    (["--cloud", os.path.join(frames, "none.bin")], "none.bin"),
                    (["--cloud", os.path.join(frames, "a.bin"), "--protocol", "loose"], "loose"),
                    (["--cloud", os.path.join(frames, "a.bin"), "--repeats", "0"], "repeats = 0"),
+                   (["--cloud", os.path.join(frames, "a.bin"), "--pitch", "45"], "pitch = 45"),
                    (["--cloud", os.path.join(frames, "a.bin"), "--zone-max-range", "1"], "zone_max_range")]:
     r = run("ground-eval", *args, "--json")
     check(r.returncode == 2 and frag in r.stderr and r.stdout == "", f"ground-eval {args}: {r.returncode} {r.stderr.strip()}")

@@ -58,7 +58,7 @@ TEST(GroundEval, TheCountsAreThoseOfEachPoint) {
   const std::vector<std::uint16_t> sem{40, 40, 10, 72, 70, 0};
   using PC = PointClass;
   const std::vector<PC> said{PC::ground, PC::obstacle, PC::ground, PC::ground, PC::low, PC::ground};
-  const GroundScore s = score_ground(c, sem, said, GroundProtocol::patchwork);
+  const GroundScore s = score_ground(sem, label_truth(sem, c.z, GroundProtocol::patchwork), said);
   // road ground (tp), road not (fn), car ground (fp), terrain ground (tp), vegetation at -1.5 m
   // ground by the protocol but low (fn), unlabeled (ignored).
   EXPECT_EQ(s.tp, 2u);
@@ -71,7 +71,7 @@ TEST(GroundEval, TheCountsAreThoseOfEachPoint) {
   EXPECT_DOUBLE_EQ(s.f1(), 100.0 * 4.0 / 7.0);
   EXPECT_EQ(s.classes.at(40).points, 2u);
   EXPECT_EQ(s.classes.at(40).as_ground, 1u);
-  const GroundScore strict = score_ground(c, sem, said, GroundProtocol::strict);
+  const GroundScore strict = score_ground(sem, label_truth(sem, c.z, GroundProtocol::strict), said);
   EXPECT_EQ(strict.tp, 1u);  // terrain and vegetation are not ground here
   EXPECT_EQ(strict.fp, 2u);
 }

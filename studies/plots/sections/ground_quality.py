@@ -37,5 +37,30 @@ def ground_quality_section(results, w):
     w("| Patchwork++, published (Lee et al., RA-L 2022: SemanticKITTI 00–10, one thread of an i7-12700) | patchwork "
       "| 94.9 | 98.2 | 96.5 | 8.9 | – | – |")
     w("")
+    pitched_table(results, w)
     cpu = rows[0][2]["provenance"].get("cpu", "")
     w(f"Measured here on {cpu} (`results/ground/*.json` record the commit, build and parameters).\n")
+
+
+def pitched_table(results, w):
+    """F1 by the Patchwork protocol with the scans turned about the sensor's y axis (`ground-eval --pitch`)."""
+    pitches = [0, 2, 4, 6]
+    table = {}
+    for model in MODELS:
+        for pitch in pitches:
+            name = f"{model}_patchwork.json" if pitch == 0 else f"{model}_patchwork_pitch{pitch}.json"
+            path = os.path.join(results, "ground", name)
+            if os.path.exists(path):
+                table[model, pitch] = load(path)["total"]
+    if not any(pitch for _, pitch in table):
+        return
+    w("The same frames turned about the sensor's y axis before the model sees them, the ground ahead rising as")
+    w("before an uphill road (`ground-eval --pitch`); the labels, and the protocol's vegetation cut, stay the")
+    w("scan's as recorded. F1 [%] (recall in brackets), Patchwork protocol:\n")
+    w("| model | " + " | ".join(f"{p}°" for p in pitches) + " |")
+    w("|---|" + "---:|" * len(pitches))
+    for model in MODELS:
+        cells = [f"{table[model, p]['f1']:.2f} ({table[model, p]['recall']:.1f})" if (model, p) in table else "–"
+                 for p in pitches]
+        w(f"| {model} | " + " | ".join(cells) + " |")
+    w("")
