@@ -118,11 +118,12 @@ TENTACLES_AVX512_CLONE("avx512f", void, zone_cells,
                        (range, bearing, n, zs, region, cell))
 
 // Each point's height above its region's ground z = a x + b y + c, and its class (class_of): the
-// near field goes to the spare region as ego, and a region without a plane (kept 0) gives no
-// ground.
+// near field goes to the spare region as ego, and a region without a plane gives no ground. Such a
+// region holds exactly the flat ground (0, 0, flat), which no kept plane does (zone_segment sees to
+// it), so that three lookups per point tell both: each costs a gather, the pass's largest cost.
 struct RegionGround {
   const float *a, *b, *c;
-  const std::int32_t* kept;
+  float flat;  // -sensor_height
   std::int32_t spare;
   float ground_below, min_height, max_height;
 };
@@ -132,15 +133,17 @@ struct RegionGround {
     float* __restrict height, PointClass* __restrict label) {
   // Copies: the stores cannot alias them.
   const float *a = rg.a, *b = rg.b, *c = rg.c;
-  const std::int32_t* kept = rg.kept;
+  const float flat = rg.flat;
   const std::int32_t spare = rg.spare;
   const float ground_below = rg.ground_below, min_height = rg.min_height,
               max_height = rg.max_height;
   for (std::size_t i = 0; i < n; ++i) {
     const bool near = region[i] < 0;
     const std::int32_t k = near ? spare : region[i];
-    const float h = z[i] - (a[k] * x[i] + b[k] * y[i] + c[k]);
-    const bool ego = near | (label[i] == PointClass::ego), has_plane = kept[k] != 0;
+    const float ak = a[k], bk = b[k], ck = c[k];
+    const float h = z[i] - (ak * x[i] + bk * y[i] + ck);
+    const bool ego = near | (label[i] == PointClass::ego);
+    const bool has_plane = (ak != 0.0f) | (bk != 0.0f) | (ck != flat);
     height[i] = h;
     label[i] = class_of(h, ground_below, min_height, max_height, ego, has_plane);
   }
@@ -284,11 +287,22 @@ void lowest_returns(const PointCloud& c, const GroundSegmentation& g,
                     const std::vector<std::int32_t>& cell, int cells,
                     std::vector<std::uint64_t>& lowest) {
   lowest.assign(static_cast<std::size_t>(cells) + 1, kEmpty);
-  for (std::size_t i = 0; i < c.z.size(); ++i) {
+  auto take = [&](std::size_t i) {
     const std::uint64_t key = std::uint64_t{ordered_bits(c.z[i])} << 32 | i;
     const std::size_t k = g.label[i] == PointClass::ego ? std::size_t(cells) : std::size_t(cell[i]);
     lowest[k] = std::min(lowest[k], key);
+  };
+  // A scan's consecutive returns mostly share a cell, so each update waits on the last one's
+  // store: four quarters of the scan, taken in turn, keep four such chains in flight. The
+  // minimum is the same in any order.
+  const std::size_t n = c.z.size(), q = n / 4;
+  for (std::size_t i = 0; i < q; ++i) {
+    take(i);
+    take(i + q);
+    take(i + 2 * q);
+    take(i + 3 * q);
   }
+  for (std::size_t i = 4 * q; i < n; ++i) take(i);
 }
 
 // A region's candidates from its `count` fine cells.
@@ -329,24 +343,25 @@ void zone_segment(const PointCloud& c, const CloudParams& p, GroundSegmentation&
   // the end serves the near field.
   std::vector<float> a(zs.regions + 1, 0.0f), b(zs.regions + 1, 0.0f),
       off(zs.regions + 1, static_cast<float>(-p.sensor_height));
-  std::vector<std::int32_t> kept(zs.regions + 1, 0);
-  kept[zs.regions] = 1;
   for (int k = 0; k < zs.regions; ++k) {
     const int z = zs.zone_of(k), in_zone = k - zs.first_region[z];
     region_candidates(c, &lowest[zs.first_cell[z] + in_zone * zs.cells_of(z)], zs.cells_of(z), cs);
     Plane pl;
     const int ring = zs.first_ring[z] + in_zone / kSectors[z];
     if (!region_plane(cs, z, ring, p, pl)) continue;
-    kept[k] = 1;
     const double mx = pl.mx + cs.x0, my = pl.my + cs.y0, mz = pl.mz + cs.z0;
     a[k] = static_cast<float>(-pl.nx / pl.nz);
     b[k] = static_cast<float>(-pl.ny / pl.nz);
     off[k] = static_cast<float>((pl.nx * mx + pl.ny * my + pl.nz * mz) / pl.nz);
+    // A kept plane that came out exactly the flat ground would read as none: tilt it by the
+    // least normal float, which moves no height by anything a float can hold.
+    if (a[k] == 0.0f && b[k] == 0.0f && off[k] == off.back())
+      b[k] = std::numeric_limits<float>::min();
   }
   const RegionGround rg{a.data(),
                         b.data(),
                         off.data(),
-                        kept.data(),
+                        off.back(),
                         zs.regions,
                         static_cast<float>(std::min(p.zone_plane_distance, p.obstacle_min_height)),
                         static_cast<float>(p.obstacle_min_height),
