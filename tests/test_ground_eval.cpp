@@ -36,10 +36,11 @@ TEST(GroundEval, TheLabelReaderTakesTheLowerSixteenBitsAndRefusesAMismatch) {
 TEST(GroundEval, TheProtocolsDifferInTerrainAndLowVegetation) {
   using P = GroundProtocol;
   for (const P p : {P::patchwork, P::strict}) {
-    for (const std::uint16_t c : {40, 44, 48, 49, 60})
+    for (const std::uint16_t c : std::vector<std::uint16_t>{40, 44, 48, 49, 60})
       EXPECT_EQ(ground_truth(c, 0.0f, p), GroundTruth::ground) << c;
-    for (const std::uint16_t c : {0, 1}) EXPECT_EQ(ground_truth(c, -1.7f, p), GroundTruth::ignored);
-    for (const std::uint16_t c : {10, 50, 51, 71, 80, 252})
+    for (const std::uint16_t c : std::vector<std::uint16_t>{0, 1})
+      EXPECT_EQ(ground_truth(c, -1.7f, p), GroundTruth::ignored);
+    for (const std::uint16_t c : std::vector<std::uint16_t>{10, 50, 51, 71, 80, 252})
       EXPECT_EQ(ground_truth(c, -1.7f, p), GroundTruth::other) << c;
   }
   EXPECT_EQ(ground_truth(72, 0.0f, P::patchwork), GroundTruth::ground);

@@ -103,8 +103,8 @@ struct Zones {
     const float u = std::min((r - lo) * m, float(rings)), v = theta * rad;
     const int ring = std::min(static_cast<int>(u), rings - 1);
     const int sector = std::min(static_cast<int>(v), sectors - 1);
-    const int across = std::min(static_cast<int>((u - ring) * dp), dp - 1);
-    const int along = std::min(static_cast<int>((v - sector) * wd), wd - 1);
+    const int across = std::min(static_cast<int>((u - float(ring)) * float(dp)), dp - 1);
+    const int along = std::min(static_cast<int>((v - float(sector)) * float(wd)), wd - 1);
     const int k = ring * sectors + sector;
     const bool near = r < b0;
     region[i] = near ? -1 : start + k;

@@ -13,7 +13,7 @@ inline PointClass class_of(float height, float ground_below, float min_height, f
                            bool ego, bool may_be_ground) {
   int c = height <= max_height ? int(PointClass::obstacle) : int(PointClass::overhang);
   c = height < min_height ? int(PointClass::low) : c;
-  c = (height < ground_below) & may_be_ground ? int(PointClass::ground) : c;
+  c = ((height < ground_below) & may_be_ground) ? int(PointClass::ground) : c;
   c = ego ? int(PointClass::ego) : c;
   return static_cast<PointClass>(c);
 }
