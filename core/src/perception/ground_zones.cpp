@@ -3,9 +3,9 @@
 // sectors (their zone model), each region gets a ground plane fitted by principal components to
 // its lowest returns and then to those near the plane, and a plane is kept only when it is upright
 // enough, and, in the four rings nearest the car, low enough or flat enough. Patchwork sorts each
-// region's points to find its seeds; here the seeds come from the lowest return of each fine
-// (sector, bin) cell of the local model, so the fits see a few thousand candidates, not every
-// return, and every return is measured once against its region's plane.
+// region's points to find its seeds; here the candidates are the lowest return of each fine cell
+// (about 1° × 0.5 m, inside its region), so the fits see a few thousand, not every return; and
+// every return is measured from its region's plane at its cell's centre, one table lookup each.
 #include "ground_zones.hpp"
 
 #include <Eigen/Core>
@@ -68,35 +68,33 @@ struct Zones {
   int cells_of(int z) const { return deep[z] * wide[z]; }
 };
 
-// Every point's region and fine cell; the near field gets region -1 and the spare cell past the
-// end. Returns beyond the last zone share its last ring. The zone's constants are picked by
-// selects in sequence, not looked up, so that the loop vectorises.
+// Every point's fine cell (its region's cells lie together); the near field gets the spare cell
+// past the end. Returns beyond the last zone share its last ring. The zone's constants are picked
+// by selects in sequence, not looked up, so that the loop vectorises.
 [[gnu::always_inline]] inline void zone_cells_body(const float* __restrict range,
                                                    const float* __restrict bearing, std::size_t n,
-                                                   const Zones& zs, std::int32_t* __restrict region,
-                                                   std::int32_t* __restrict cell) {
+                                                   const Zones& zs, std::int32_t* __restrict cell) {
   const float b0 = zs.bound[0], b1 = zs.bound[1], b2 = zs.bound[2], b3 = zs.bound[3];
   const std::array<float, 4> metre = zs.per_metre, radian = zs.per_radian;
-  const std::array<int, 4> first = zs.first_region, first_cell = zs.first_cell, deep = zs.deep,
-                           wide = zs.wide;
+  const std::array<int, 4> first_cell = zs.first_cell, deep = zs.deep, wide = zs.wide;
   const int spare = zs.cells;
   for (std::size_t i = 0; i < n; ++i) {
     const float r = range[i], theta = bearing[i];
     const bool z1 = r >= b1, z2 = r >= b2, z3 = r >= b3;
     float lo = b0, m = metre[0], rad = radian[0];
-    int rings = kRings[0], sectors = kSectors[0], start = first[0], cstart = first_cell[0],
-        dp = deep[0], wd = wide[0];
+    int rings = kRings[0], sectors = kSectors[0], cstart = first_cell[0], dp = deep[0],
+        wd = wide[0];
     lo = z1 ? b1 : lo, m = z1 ? metre[1] : m, rad = z1 ? radian[1] : rad;
     rings = z1 ? kRings[1] : rings, sectors = z1 ? kSectors[1] : sectors;
-    start = z1 ? first[1] : start, cstart = z1 ? first_cell[1] : cstart;
+    cstart = z1 ? first_cell[1] : cstart;
     dp = z1 ? deep[1] : dp, wd = z1 ? wide[1] : wd;
     lo = z2 ? b2 : lo, m = z2 ? metre[2] : m, rad = z2 ? radian[2] : rad;
     rings = z2 ? kRings[2] : rings, sectors = z2 ? kSectors[2] : sectors;
-    start = z2 ? first[2] : start, cstart = z2 ? first_cell[2] : cstart;
+    cstart = z2 ? first_cell[2] : cstart;
     dp = z2 ? deep[2] : dp, wd = z2 ? wide[2] : wd;
     lo = z3 ? b3 : lo, m = z3 ? metre[3] : m, rad = z3 ? radian[3] : rad;
     rings = z3 ? kRings[3] : rings, sectors = z3 ? kSectors[3] : sectors;
-    start = z3 ? first[3] : start, cstart = z3 ? first_cell[3] : cstart;
+    cstart = z3 ? first_cell[3] : cstart;
     dp = z3 ? deep[3] : dp, wd = z3 ? wide[3] : wd;
     // In rings and in sectors; clamped before the conversion, which is undefined for a return
     // beyond any scanner's range (a fuzzer's 1e38 m).
@@ -106,61 +104,54 @@ struct Zones {
     const int across = std::min(static_cast<int>((u - float(ring)) * float(dp)), dp - 1);
     const int along = std::min(static_cast<int>((v - float(sector)) * float(wd)), wd - 1);
     const int k = ring * sectors + sector;
-    const bool near = r < b0;
-    region[i] = near ? -1 : start + k;
-    cell[i] = near ? spare : cstart + (k * dp + across) * wd + along;
+    cell[i] = r < b0 ? spare : cstart + (k * dp + across) * wd + along;
   }
 }
 TENTACLES_AVX512_CLONE("avx512f", void, zone_cells,
                        (const float* __restrict range, const float* __restrict bearing,
-                        std::size_t n, const Zones& zs, std::int32_t* __restrict region,
-                        std::int32_t* __restrict cell),
-                       (range, bearing, n, zs, region, cell))
+                        std::size_t n, const Zones& zs, std::int32_t* __restrict cell),
+                       (range, bearing, n, zs, cell))
 
-// Each point's height above its region's ground z = a x + b y + c, and its class (class_of): the
-// near field goes to the spare region as ego, and a region without a plane gives no ground. Such a
-// region holds exactly the flat ground (0, 0, flat), which no kept plane does (zone_segment sees to
-// it), so that three lookups per point tell both: each costs a gather, the pass's largest cost.
-struct RegionGround {
-  const float *a, *b, *c;
+// Each point's height above its fine cell's ground, and its class (class_of). The near field's
+// spare cell is ego; a cell whose region kept no plane holds exactly the flat ground, which no
+// kept plane's cell does (zone_segment sees to it), so one lookup per return tells both.
+struct CellGround {
+  const float* ground;
   float flat;  // -sensor_height
   std::int32_t spare;
   float ground_below, min_height, max_height;
 };
-[[gnu::always_inline]] inline void zone_classes_body(
-    const float* __restrict x, const float* __restrict y, const float* __restrict z,
-    const std::int32_t* __restrict region, const RegionGround& rg, std::size_t n,
-    float* __restrict height, PointClass* __restrict label) {
+[[gnu::always_inline]] inline void zone_classes_body(const float* __restrict z,
+                                                     const std::int32_t* __restrict cell,
+                                                     const CellGround& cg, std::size_t n,
+                                                     float* __restrict height,
+                                                     PointClass* __restrict label) {
   // Copies: the stores cannot alias them.
-  const float *a = rg.a, *b = rg.b, *c = rg.c;
-  const float flat = rg.flat;
-  const std::int32_t spare = rg.spare;
-  const float ground_below = rg.ground_below, min_height = rg.min_height,
-              max_height = rg.max_height;
+  const float* ground = cg.ground;
+  const float flat = cg.flat, ground_below = cg.ground_below, min_height = cg.min_height,
+              max_height = cg.max_height;
+  const std::int32_t spare = cg.spare;
   for (std::size_t i = 0; i < n; ++i) {
-    const bool near = region[i] < 0;
-    const std::int32_t k = near ? spare : region[i];
-    const float ak = a[k], bk = b[k], ck = c[k];
-    const float h = z[i] - (ak * x[i] + bk * y[i] + ck);
-    const bool ego = near | (label[i] == PointClass::ego);
-    const bool has_plane = (ak != 0.0f) | (bk != 0.0f) | (ck != flat);
+    const std::int32_t k = cell[i];
+    const float gz = ground[k], h = z[i] - gz;
+    const bool ego = (k == spare) | (label[i] == PointClass::ego);
     height[i] = h;
-    label[i] = class_of(h, ground_below, min_height, max_height, ego, has_plane);
+    label[i] = class_of(h, ground_below, min_height, max_height, ego, gz != flat);
   }
 }
 TENTACLES_AVX512_CLONE("avx512f", void, zone_classes,
-                       (const float* __restrict x, const float* __restrict y,
-                        const float* __restrict z, const std::int32_t* __restrict region,
-                        const RegionGround& rg, std::size_t n, float* __restrict height,
+                       (const float* __restrict z, const std::int32_t* __restrict cell,
+                        const CellGround& cg, std::size_t n, float* __restrict height,
                         PointClass* __restrict label),
-                       (x, y, z, region, rg, n, height, label))
+                       (z, cell, cg, n, height, label))
 
 // A region's candidates: the lowest return of each of its fine cells, as offsets from the first.
 // Padded with unused candidates (valid 0) to whole blocks of four, which the fits take at once.
 struct Candidates {
-  std::vector<float> x, y, z, valid;  // valid: 1, or 0 in the padding
-  mutable std::vector<float> lowest;  // scratch: heights, partly sorted
-  std::size_t n{0}, padded{0};        // candidates, and with the padding
+  std::vector<float> x, y, z, valid;         // valid: 1, or 0 in the padding
+  mutable std::vector<float> lowest;         // scratch: heights, partly sorted
+  mutable std::vector<float> weights, last;  // scratch: a fit's weights, and the last fit's
+  std::size_t n{0}, padded{0};               // candidates, and with the padding
   double x0{0}, y0{0}, z0{0};
 };
 constexpr std::size_t kBlock = 4;
@@ -194,34 +185,59 @@ Eigen::Vector3d least_eigenvector(const Eigen::Matrix3d& c, Eigen::Vector3d v) {
   return v;
 }
 
-// Which candidates a fit takes: the seeds, below a height, or those within `band` of a plane
-// (or anywhere below it).
-struct Membership {
-  bool seeds{true};
-  float below{0};
-  float nx{0}, ny{0}, nz{1}, mx{0}, my{0}, mz{0}, band{0};
-};
+using Block = float __attribute__((vector_size(16)));  // four candidates, GCC's vector extension
+using BlockMask = std::int32_t __attribute__((vector_size(16)));
 
-// The principal-component plane of the candidates `m` takes; false for fewer than three. Four
-// candidates at a time, in GCC's vector extension: the same operations in the same order at every
-// SIMD level, and no branch per candidate (whose outcome would be a coin toss).
-bool fit_plane(const Candidates& cs, const Membership& m, Plane& out) {
-  using Block = float __attribute__((vector_size(16)));
-  using Mask = std::int32_t __attribute__((vector_size(16)));
+struct Blocks {  // a candidate block's coordinates and whether it is one (not padding)
+  Block x, y, z, valid;
+};
+inline Blocks block(const Candidates& cs, std::size_t j) {
+  Blocks b;
+  std::memcpy(&b.x, &cs.x[j], sizeof b.x);
+  std::memcpy(&b.y, &cs.y[j], sizeof b.y);
+  std::memcpy(&b.z, &cs.z[j], sizeof b.z);
+  std::memcpy(&b.valid, &cs.valid[j], sizeof b.valid);
+  return b;
+}
+inline Block weight(const Block& valid, BlockMask in) {  // 1 or 0
+  return reinterpret_cast<Block>(reinterpret_cast<BlockMask>(valid) & in);
+}
+
+// The weights (1 taken, 0 not) of the seeds, the candidates below `below`.
+void seeds_below(const Candidates& cs, float below, std::vector<float>& w) {
+  w.resize(cs.padded);
+  for (std::size_t j = 0; j < cs.padded; j += kBlock) {
+    const Blocks b = block(cs, j);
+    const Block in = weight(b.valid, b.z < below);
+    std::memcpy(&w[j], &in, sizeof in);
+  }
+}
+
+// The weights of the candidates within `band` of the plane, or anywhere below it.
+void near_plane(const Candidates& cs, const Plane& pl, float band, std::vector<float>& w) {
+  w.resize(cs.padded);
+  const float nx = float(pl.nx), ny = float(pl.ny), nz = float(pl.nz), mx = float(pl.mx),
+              my = float(pl.my), mz = float(pl.mz);
+  for (std::size_t j = 0; j < cs.padded; j += kBlock) {
+    const Blocks b = block(cs, j);
+    const Block in = weight(b.valid, nx * (b.x - mx) + ny * (b.y - my) + nz * (b.z - mz) < band);
+    std::memcpy(&w[j], &in, sizeof in);
+  }
+}
+
+// The principal-component plane of the candidates of weight 1; false for fewer than three. Four
+// candidates at a time: the same operations in the same order at every SIMD level, and no branch
+// per candidate (whose outcome would be a coin toss).
+bool fit_plane(const Candidates& cs, const std::vector<float>& weights, Plane& out) {
   Block s[10] = {};
   for (std::size_t j = 0; j < cs.padded; j += kBlock) {
-    Block x, y, z, valid;
-    std::memcpy(&x, &cs.x[j], sizeof x);
-    std::memcpy(&y, &cs.y[j], sizeof y);
-    std::memcpy(&z, &cs.z[j], sizeof z);
-    std::memcpy(&valid, &cs.valid[j], sizeof valid);
-    const Mask in =
-        m.seeds ? z < m.below : m.nx * (x - m.mx) + m.ny * (y - m.my) + m.nz * (z - m.mz) < m.band;
-    const Block w = reinterpret_cast<Block>(reinterpret_cast<Mask>(valid) & in);  // 1 or 0
+    const Blocks b = block(cs, j);
+    Block w;
+    std::memcpy(&w, &weights[j], sizeof w);
     s[0] += w;
-    s[1] += w * x, s[2] += w * y, s[3] += w * z;
-    s[4] += w * x * x, s[5] += w * x * y, s[6] += w * x * z;
-    s[7] += w * y * y, s[8] += w * y * z, s[9] += w * z * z;
+    s[1] += w * b.x, s[2] += w * b.y, s[3] += w * b.z;
+    s[4] += w * b.x * b.x, s[5] += w * b.x * b.y, s[6] += w * b.x * b.z;
+    s[7] += w * b.y * b.y, s[8] += w * b.y * b.z, s[9] += w * b.z * b.z;
   }
   double sum[10] = {};
   for (int k = 0; k < 10; ++k)
@@ -258,15 +274,14 @@ bool region_plane(const Candidates& cs, int zone, int ring, const CloudParams& p
   if (k < zs.size()) std::nth_element(zs.begin(), zs.begin() + (k - 1), zs.end());
   double lowest = 0;
   for (std::size_t i = 0; i < k; ++i) lowest += zs[i];
-  Membership m;
-  m.below = static_cast<float>(lowest / double(k) + p.zone_seed_margin);
-  if (!fit_plane(cs, m, plane)) return false;
-  m.seeds = false;
-  m.band = static_cast<float>(p.zone_plane_distance);
+  std::vector<float>&w = cs.weights, &last = cs.last;
+  seeds_below(cs, static_cast<float>(lowest / double(k) + p.zone_seed_margin), w);
+  if (!fit_plane(cs, w, plane)) return false;
   for (int f = 1; f < kFits; ++f) {
-    m.nx = float(plane.nx), m.ny = float(plane.ny), m.nz = float(plane.nz);
-    m.mx = float(plane.mx), m.my = float(plane.my), m.mz = float(plane.mz);
-    if (!fit_plane(cs, m, plane)) return false;
+    last.swap(w);
+    near_plane(cs, plane, static_cast<float>(p.zone_plane_distance), w);
+    if (w == last) break;  // the same candidates: the same plane, this fit and every later one
+    if (!fit_plane(cs, w, plane)) return false;
   }
   if (plane.nz < kUpright) return false;  // a wall, a car's side
   if (ring < 4 && plane.mz + cs.z0 > -p.sensor_height + kElevation[ring])
@@ -286,7 +301,9 @@ constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 void lowest_returns(const PointCloud& c, const GroundSegmentation& g,
                     const std::vector<std::int32_t>& cell, int cells,
                     std::vector<std::uint64_t>& lowest) {
-  lowest.assign(static_cast<std::size_t>(cells) + 1, kEmpty);
+  // Empty on entry: region_candidates empties each cell as it reads it.
+  if (lowest.size() != static_cast<std::size_t>(cells) + 1)
+    lowest.assign(static_cast<std::size_t>(cells) + 1, kEmpty);
   auto take = [&](std::size_t i) {
     const std::uint64_t key = std::uint64_t{ordered_bits(c.z[i])} << 32 | i;
     const std::size_t k = g.label[i] == PointClass::ego ? std::size_t(cells) : std::size_t(cell[i]);
@@ -305,9 +322,8 @@ void lowest_returns(const PointCloud& c, const GroundSegmentation& g,
   for (std::size_t i = 4 * q; i < n; ++i) take(i);
 }
 
-// A region's candidates from its `count` fine cells.
-void region_candidates(const PointCloud& c, const std::uint64_t* lowest, int count,
-                       Candidates& cs) {
+// A region's candidates from its `count` fine cells, which it leaves empty for the next frame.
+void region_candidates(const PointCloud& c, std::uint64_t* lowest, int count, Candidates& cs) {
   const std::size_t room = (static_cast<std::size_t>(count) / kBlock + 1) * kBlock;
   if (cs.x.size() < room) cs.x.resize(room), cs.y.resize(room), cs.z.resize(room);
   if (cs.valid.size() < room) cs.valid.resize(room);
@@ -315,6 +331,7 @@ void region_candidates(const PointCloud& c, const std::uint64_t* lowest, int cou
   for (int k = 0; k < count; ++k) {
     if (lowest[k] == kEmpty) continue;
     const std::size_t i = lowest[k] & 0xffffffffu;
+    lowest[k] = kEmpty;
     if (n == 0) cs.x0 = c.x[i], cs.y0 = c.y[i], cs.z0 = c.z[i];
     cs.x[n] = static_cast<float>(c.x[i] - cs.x0);
     cs.y[n] = static_cast<float>(c.y[i] - cs.y0);
@@ -327,47 +344,92 @@ void region_candidates(const PointCloud& c, const std::uint64_t* lowest, int cou
   for (std::size_t j = n; j < cs.padded; ++j) cs.x[j] = cs.y[j] = cs.z[j] = cs.valid[j] = 0.0f;
 }
 
+// A region's plane z = a x + b y + off at its cells' centres. A cell exactly at the flat ground
+// would read as one without a plane: the next float up moves no height by anything that matters.
+[[gnu::always_inline]] inline void plane_at_cells_body(const float* __restrict x,
+                                                       const float* __restrict y, int count,
+                                                       float a, float b, float off, float flat,
+                                                       float* __restrict ground) {
+  const float above = std::nextafter(flat, 0.0f);
+  for (int j = 0; j < count; ++j) {
+    const float gz = a * x[j] + b * y[j] + off;
+    ground[j] = gz == flat ? above : gz;
+  }
+}
+TENTACLES_AVX512_CLONE("avx512f", void, plane_at_cells,
+                       (const float* __restrict x, const float* __restrict y, int count, float a,
+                        float b, float off, float flat, float* __restrict ground),
+                       (x, y, count, a, b, off, flat, ground))
+
+// The centre of every fine cell in the sensor frame, kept per thread for the zones' geometry
+// (trigonometry per cell would cost more than the frame's fits).
+struct CellCentres {
+  std::array<double, 4> geometry{-1, -1, -1, -1};  // zone_min_range, zone_max_range, bin, sectors
+  std::vector<float> x, y;
+};
+const CellCentres& cell_centres(const Zones& zs, const CloudParams& p) {
+  thread_local CellCentres c;
+  const std::array<double, 4> geometry{p.zone_min_range, p.zone_max_range, p.ground_bin,
+                                       double(p.ground_sectors)};
+  if (c.geometry == geometry) return c;
+  c.geometry = geometry;
+  c.x.assign(static_cast<std::size_t>(zs.cells) + 1, 0.0f);
+  c.y.assign(static_cast<std::size_t>(zs.cells) + 1, 0.0f);
+  for (int z = 0; z < 4; ++z)
+    for (int k = 0; k < kRings[z] * kSectors[z]; ++k)
+      for (int j = 0; j < zs.cells_of(z); ++j) {
+        const double ring = k / kSectors[z] + (j / zs.wide[z] + 0.5) / zs.deep[z];
+        const double sector = k % kSectors[z] + (j % zs.wide[z] + 0.5) / zs.wide[z];
+        const double r = zs.bound[z] + ring / zs.per_metre[z], t = sector / zs.per_radian[z];
+        const std::size_t i = static_cast<std::size_t>(zs.first_cell[z] + k * zs.cells_of(z) + j);
+        c.x[i] = static_cast<float>(r * std::cos(t));
+        c.y[i] = static_cast<float>(r * std::sin(t));
+      }
+  return c;
+}
+
 }  // namespace
 
 void zone_segment(const PointCloud& c, const CloudParams& p, GroundSegmentation& g) {
   const std::size_t n = c.x.size();
   const Zones zs(p);
-  thread_local std::vector<std::int32_t> region, cell;
+  thread_local std::vector<std::int32_t> cell;
   thread_local std::vector<std::uint64_t> lowest;
   thread_local Candidates cs;
-  region.resize(n);
+  thread_local std::vector<float> ground;
   cell.resize(n);
-  zone_cells(g.range.data(), g.bearing.data(), n, zs, region.data(), cell.data());
+  zone_cells(g.range.data(), g.bearing.data(), n, zs, cell.data());
   lowest_returns(c, g, cell, zs.cells, lowest);
-  // Per region z = a x + b y + c, the flat ground where no plane is kept; one spare region past
-  // the end serves the near field.
-  std::vector<float> a(zs.regions + 1, 0.0f), b(zs.regions + 1, 0.0f),
-      off(zs.regions + 1, static_cast<float>(-p.sensor_height));
+  const CellCentres& centre = cell_centres(zs, p);
+  // Each cell's ground from its region's plane, at the cell's centre; the flat ground where no
+  // plane is kept, and in the spare cell of the near field.
+  const float flat = static_cast<float>(-p.sensor_height);
+  ground.resize(static_cast<std::size_t>(zs.cells) + 1);
+  ground[zs.cells] = flat;
+  lowest[zs.cells] = kEmpty;
   for (int k = 0; k < zs.regions; ++k) {
-    const int z = zs.zone_of(k), in_zone = k - zs.first_region[z];
-    region_candidates(c, &lowest[zs.first_cell[z] + in_zone * zs.cells_of(z)], zs.cells_of(z), cs);
+    const int z = zs.zone_of(k),
+              first = zs.first_cell[z] + (k - zs.first_region[z]) * zs.cells_of(z);
+    region_candidates(c, &lowest[first], zs.cells_of(z), cs);
     Plane pl;
-    const int ring = zs.first_ring[z] + in_zone / kSectors[z];
-    if (!region_plane(cs, z, ring, p, pl)) continue;
-    const double mx = pl.mx + cs.x0, my = pl.my + cs.y0, mz = pl.mz + cs.z0;
-    a[k] = static_cast<float>(-pl.nx / pl.nz);
-    b[k] = static_cast<float>(-pl.ny / pl.nz);
-    off[k] = static_cast<float>((pl.nx * mx + pl.ny * my + pl.nz * mz) / pl.nz);
-    // A kept plane that came out exactly the flat ground would read as none: tilt it by the
-    // least normal float, which moves no height by anything a float can hold.
-    if (a[k] == 0.0f && b[k] == 0.0f && off[k] == off.back())
-      b[k] = std::numeric_limits<float>::min();
+    const int ring = zs.first_ring[z] + (k - zs.first_region[z]) / kSectors[z];
+    if (!region_plane(cs, z, ring, p, pl)) {
+      std::fill_n(ground.begin() + first, zs.cells_of(z), flat);
+      continue;
+    }
+    const auto a = static_cast<float>(-pl.nx / pl.nz), b = static_cast<float>(-pl.ny / pl.nz);
+    const auto off = static_cast<float>(
+        (pl.nx * (pl.mx + cs.x0) + pl.ny * (pl.my + cs.y0) + pl.nz * (pl.mz + cs.z0)) / pl.nz);
+    plane_at_cells(centre.x.data() + first, centre.y.data() + first, zs.cells_of(z), a, b, off,
+                   flat, ground.data() + first);
   }
-  const RegionGround rg{a.data(),
-                        b.data(),
-                        off.data(),
-                        off.back(),
-                        zs.regions,
-                        static_cast<float>(std::min(p.zone_plane_distance, p.obstacle_min_height)),
-                        static_cast<float>(p.obstacle_min_height),
-                        static_cast<float>(p.obstacle_max_height)};
-  zone_classes(c.x.data(), c.y.data(), c.z.data(), region.data(), rg, n, g.height.data(),
-               g.label.data());
+  const CellGround cg{ground.data(),
+                      flat,
+                      zs.cells,
+                      static_cast<float>(std::min(p.zone_plane_distance, p.obstacle_min_height)),
+                      static_cast<float>(p.obstacle_min_height),
+                      static_cast<float>(p.obstacle_max_height)};
+  zone_classes(c.z.data(), cell.data(), cg, n, g.height.data(), g.label.data());
 }
 
 }  // namespace tentacles
