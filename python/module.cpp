@@ -573,9 +573,9 @@ void bind_ground(py::module_& m) {
       },
       py::arg("points"), py::arg("format") = "kitti",
       "Per-point ground segmentation: {label: uint8 (n,) indexing classes (ground, obstacle, "
-      "overhang, ego, low), height: float32 (n,) [m] above the local ground}; points: (n, 3+) x, "
-      "y, z "
-      "in the sensor frame, or a scan's path; keywords set CloudParams fields (ground_model, ...)");
+      "overhang, ego, low), height: float32 (n,) [m] above the local ground}; points: (n, 3+) "
+      "x, y, z in the sensor frame, or a scan's path; keywords set CloudParams fields "
+      "(ground_model, ...)");
 }
 
 // Agent: the closed loop's driving stack, one observation at a time.

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <numbers>
 
-#include "tentacles/agent/agent.hpp"
 #include "tentacles/base/data_root.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/io.hpp"
@@ -14,6 +13,7 @@
 #include "tentacles/formats/json_io.hpp"
 #include "tentacles/geometry/reference_path.hpp"
 #include "tentacles/perception/point_cloud.hpp"
+#include "tentacles/planner/planner.hpp"
 #include "tentacles/sim/run_metrics.hpp"
 
 namespace tentacles::studies {
@@ -174,20 +174,9 @@ std::vector<double> labelled_ground(const PointCloud& c, const std::vector<Groun
   return z;
 }
 
-// The straight tentacle's navigability on the model's grid (one agent step, as `plan` takes).
-bool straight_navigable(const OccupancyGrid& grid, double speed) {
-  AgentParams ap;
-  Mission mission;
-  mission.reference = ReferencePath::x_axis();
-  mission.target_speed = speed;
-  Agent agent(ap, mission, grid.spec);
-  FixedGrid source(grid);
-  Observation obs;
-  obs.ego.vx = speed;
-  obs.grid = &source;
-  (void)agent.step(obs);
-  const Fan& fan = agent.planner().fan();
-  const Decision& d = agent.record().decision;
+// The straight tentacle's navigability on the model's grid.
+bool straight_navigable(const Fan& fan, const OccupancyGrid& grid) {
+  const Decision d = plan_reference(fan, pack(grid), ReferencePath::x_axis(), PlannerParams{});
   for (const TentacleRecord& r : d.records)
     if (fan.tentacles[r.index].kappa0 == 0.0 && fan.tentacles[r.index].sharpness == 0.0)
       return r.navigable;
@@ -199,10 +188,10 @@ bool straight_navigable(const OccupancyGrid& grid, double speed) {
 CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<GroundTruth>& truth,
                              const CloudParams& p) {
   CorridorCheck k;
-  const FanParams fp;
+  const Fan fan = make_fan(Family::clothoid, FanParams{}, k.speed, 0.0);
   const GridSpec spec = GridSpec::ego_centred(800, 800, 0.25);
-  k.length = collision_distance(fp, k.speed);
-  k.half_width = zone_dc(Family::clothoid, fp, k.speed);
+  k.length = fan.collision_distance;
+  k.half_width = fan.dc;
   // The grid tests cell centres: a return half a cell's diagonal outside dc can block a cell
   // inside it, so the labels are read that much wider.
   const double reach = k.half_width + spec.resolution * std::sqrt(0.5);
@@ -215,7 +204,7 @@ CorridorCheck check_corridor(const PointCloud& cloud, const std::vector<GroundTr
     const double h = cloud.z[i] - ground[static_cast<std::size_t>(along)];
     k.labelled_obstacles += h >= p.obstacle_min_height && h <= p.obstacle_max_height;
   }
-  k.navigable = straight_navigable(cloud_to_grid(cloud, spec, p), k.speed);
+  k.navigable = straight_navigable(fan, cloud_to_grid(cloud, spec, p));
   return k;
 }
 

@@ -148,10 +148,10 @@ TENTACLES_AVX512_CLONE("avx512f", void, zone_classes,
 // A region's candidates: the lowest return of each of its fine cells, as offsets from the first.
 // Padded with unused candidates (valid 0) to whole blocks of four, which the fits take at once.
 struct Candidates {
-  std::vector<float> x, y, z, valid;         // valid: 1, or 0 in the padding
-  mutable std::vector<float> lowest;         // scratch: heights, partly sorted
-  mutable std::vector<float> weights, last;  // scratch: a fit's weights, and the last fit's
-  std::size_t n{0}, padded{0};               // candidates, and with the padding
+  std::vector<float> x, y, z, valid;  // valid: 1, or 0 in the padding
+  std::vector<float> lowest;          // scratch: heights, partly sorted
+  std::vector<float> weights, last;   // scratch: a fit's weights, and the last fit's
+  std::size_t n{0}, padded{0};        // candidates, and with the padding
   double x0{0}, y0{0}, z0{0};
 };
 constexpr std::size_t kBlock = 4;
@@ -262,7 +262,7 @@ bool fit_plane(const Candidates& cs, const std::vector<float>& weights, Plane& o
 // A region's ground plane from its candidates: seeds within seed_margin of the mean of its lowest
 // few, then kFits fits, each to the candidates within plane_distance of the last; kept when the
 // region's tests pass. `ring` counts from the car. The plane is in the candidates' offsets.
-bool region_plane(const Candidates& cs, int zone, int ring, const CloudParams& p, Plane& plane) {
+bool region_plane(Candidates& cs, int zone, int ring, const CloudParams& p, Plane& plane) {
   if (cs.n < kMinCandidates) return false;
   std::vector<float>& zs = cs.lowest;
   zs.clear();

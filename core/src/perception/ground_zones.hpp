@@ -18,7 +18,8 @@ inline PointClass class_of(float height, float ground_below, float min_height, f
   return static_cast<PointClass>(c);
 }
 
-// Every point's height above its region's ground plane, and its class. Near-field returns become
+// Every point's height above its region's ground plane, taken at its fine cell's centre, and its
+// class. Near-field returns become
 // ego; returns of a region without a plane are measured from the flat ground and are never
 // ground. g.range, g.bearing and the ego labels are set.
 void zone_segment(const PointCloud& cloud, const CloudParams& p, GroundSegmentation& g);

@@ -65,7 +65,8 @@ const FieldTable<CloudParams>& cloud_fields() {
       "cloud",
       {field("sensor_height", &P::sensor_height, "m", "above the ground", R::positive()),
        field("ground_model", &P::ground_model, "",
-             "local: a ground line per azimuth sector; flat: a plane under the sensor"),
+             "zones: a plane per region of concentric zones; local: a ground line per azimuth "
+             "sector; flat: a plane under the sensor"),
        field("ground_sectors", &P::ground_sectors, "", "azimuth sectors of the fine polar cells",
              R::range(1, 36000)),
        field("ground_bin", &P::ground_bin, "m", "range bins of a sector", R::range(0.05, 100)),

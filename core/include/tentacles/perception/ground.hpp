@@ -13,8 +13,8 @@
 // The zones model (ground_zones.cpp) follows Patchwork and Patchwork++ (Lim et al., RA-L 2021;
 // Lee et al., RA-L 2022): concentric zones of regions, a ground plane fitted in each, and tests of
 // uprightness, elevation and flatness; each return is measured from its region's plane at the
-// centre of its fine cell (about 1° × 0.5 m). The flat
-// model measures every return from the plane sensor_height below the sensor.
+// centre of its fine cell (about 1° × 0.5 m). The flat model measures every return from the
+// plane sensor_height below the sensor.
 #pragma once
 
 #include <cstdint>
