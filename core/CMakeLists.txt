@@ -36,6 +36,7 @@ add_library(tentacles_core
   src/agent/observation.cpp
   src/agent/prediction.cpp
   src/agent/agent.cpp
+  src/sim/traffic.cpp
   src/sim/simulation.cpp
   src/formats/run.cpp
   src/base/field_table.cpp

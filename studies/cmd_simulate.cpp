@@ -26,6 +26,7 @@ void add_sim_options(CLI::App& cmd, SimOptions& o) {
                  "table engines between bin centres: " + enum_help<OffBin>())
       ->capture_default_str();
   cmd.add_option("--sensor", o.sensor, enum_help<SensorMode>() + " (overrides the scenario)");
+  cmd.add_option("--traffic", o.traffic, enum_help<TrafficMode>() + " (overrides the scenario)");
   cmd.add_option("--controller", o.controller,
                  enum_help<SteeringLaw>() + " (overrides the scenario)");
   cmd.add_flag("--predict-moving", o.predict_moving,
@@ -73,6 +74,7 @@ ScenarioLoad scenario_load(const SimOptions& o) {
 
 void apply_cli_overrides(const SimOptions& o, SimConfig& c) {
   if (!o.sensor.empty()) c.sensor.mode = parse_enum<SensorMode>(o.sensor, "sensor");
+  if (!o.traffic.empty()) c.traffic.mode = parse_enum<TrafficMode>(o.traffic, "traffic");
   if (!o.controller.empty()) c.controller.law = parse_enum<SteeringLaw>(o.controller, "controller");
 }
 

@@ -206,10 +206,11 @@ Paths lap_scenarios(const Context& c) {
   return out;
 }
 
-// The closed loop with the five family specs on the race tracks, the CommonRoad corpus, a 100-road
+// The closed loop with the five family specs on the race tracks, the CommonRoad corpus (with
+// recorded traffic, and again with reactive traffic, as nuPlan's CLS-NR and CLS-R), a 100-road
 // slice of the roads suite and the gates suite; each suite's comparison in its folder, and all of
-// them with the shipped scenarios' `shipped` pooled in all/, whose claims count every comparable
-// pair (REPORT.md's closed-loop section reads them).
+// them (recorded traffic) with the shipped scenarios' `shipped` pooled in all/, whose claims count
+// every comparable pair (REPORT.md's closed-loop section reads them).
 constexpr int kRoadsSlice = 100;  // roads of the roads suite the default study runs
 
 void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
@@ -217,12 +218,16 @@ void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
   const std::filesystem::path dir = c.out("closed_loop");
   std::vector<CompareRun> all = std::move(shipped);
   std::vector<std::string> all_errors;
-  auto suite = [&](const std::string& name, const Paths& files) {
+  auto suite = [&](const std::string& name, const Paths& files, bool pooled = true,
+                   const SimConfig* base = nullptr) {
+    const SimConfig& cfg = base ? *base : c.base;
     std::vector<std::string> errors;
-    const auto runs = run_comparison(files, fams, c.base, c.study.data_root, 2, &errors);
-    write_comparison(dir / name, runs, c.base, 2, errors);
-    all.insert(all.end(), runs.begin(), runs.end());
-    all_errors.insert(all_errors.end(), errors.begin(), errors.end());
+    const auto runs = run_comparison(files, fams, cfg, c.study.data_root, 2, &errors);
+    write_comparison(dir / name, runs, cfg, 2, errors);
+    if (pooled) {
+      all.insert(all.end(), runs.begin(), runs.end());
+      all_errors.insert(all_errors.end(), errors.begin(), errors.end());
+    }
     std::cout << "Closed loop, " << name << ": " << runs.size() / fams.size()
               << " scenarios per family (" << errors.size() << " did not load)\n";
   };
@@ -230,6 +235,9 @@ void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
   suite("tracks",
         full ? suite_files("tracks", c.study.data_root, dir / "tracks") : lap_scenarios(c));
   suite("commonroad_corpus", commonroad_files(c.study.data_root));
+  SimConfig reactive = c.base;
+  reactive.traffic.mode = TrafficMode::reactive;
+  suite("commonroad_corpus_reactive", commonroad_files(c.study.data_root), false, &reactive);
   suite("roads",
         write_road_suite(dir / "roads" / "scenarios", kRoadsSeed, full ? kRoads : kRoadsSlice));
   suite("gates", write_gate_suite(dir / "gates" / "scenarios", kGatesSeed, kGates));

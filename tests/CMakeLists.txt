@@ -11,6 +11,7 @@ add_executable(tentacles_tests
   test_ground.cpp
   test_engines.cpp
   test_simulation.cpp
+  test_traffic.cpp
   test_studies.cpp
   test_commonroad.cpp
   test_geometry.cpp

@@ -172,7 +172,8 @@ check(open(os.path.join(out, "trajectory.csv")).readline().strip() == "t,x,y,psi
 bad = os.path.join(tmp, "bad.json")
 open(bad, "w").write('{"road": {"centerline": [[0, 0], [10, 0]]}, "obstacles": [{"shape": "circle", "center": [5, 0], "radius": "big"}]}')
 for args in [["--scenario", bad], ["--scenario", os.path.join(tmp, "none.json")], ["--scenario", short, "--family", "spiral"],
-             ["--scenario", short, "--sensor", "radar"], ["--scenario", short, "--threads", "0"]]:
+             ["--scenario", short, "--sensor", "radar"], ["--scenario", short, "--threads", "0"],
+             ["--scenario", short, "--traffic", "replayed"]]:
     r = run("simulate", *args)
     check(r.returncode == 2 and r.stderr.strip() != "" and r.stdout == "", f"simulate {args}: exit {r.returncode}")
 r = run("simulate", "--scenario", bad)
@@ -188,6 +189,9 @@ if os.path.isdir(cr_dir):
     m = json.loads(r.stdout)
     check("goal_reached" in m and "commonroad_costs" in m and set(m["commonroad_costs"]) >= {"JB1", "SA1", "SM1", "WX1"},
           "CommonRoad metrics: goal and costs")
+    r = run("simulate", "--scenario", tut, "--traffic", "reactive", "--json")
+    check(r.returncode == 0 and "valid" in json.loads(r.stdout).get("official", {}),
+          f"simulate CommonRoad with reactive traffic: the official verdict ({r.stderr})")
     check("KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a" in open(sol).read(), "solution benchmark id")
     text = open(tut).read()
     for name, broken, frag in [("v2018b.xml", text.replace('commonRoadVersion="2020a"', 'commonRoadVersion="2018b"'), "2018b"),

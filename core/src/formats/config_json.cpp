@@ -9,7 +9,7 @@ using nlohmann::json;
 const std::set<std::string>& config_sections() {
   static const std::set<std::string> s{
       "fan",        "planner",      "vehicle",          "controller",       "sensor",
-      "prediction", "speed_policy", "reference_offset", "reference_window", "simulation"};
+      "prediction", "speed_policy", "reference_offset", "reference_window", "simulation", "traffic"};
   return s;
 }
 
@@ -29,6 +29,7 @@ void apply_sections(const json& j, const std::string& ptr, const std::string& so
   section(offset_fields(), c.offset);
   section(window_fields(), c.window);
   section(simulation_fields(), c);
+  section(traffic_fields(), c.traffic);
 }
 
 json sim_config_json(const SimConfig& c) {
@@ -43,6 +44,7 @@ json sim_config_json(const SimConfig& c) {
   j["vehicle"] = to_json(vehicle_fields(), c.vehicle);
   j["controller"] = to_json(controller_fields(), c.controller);
   j["sensor"] = to_json(sensor_fields(), c.sensor);
+  j["traffic"] = to_json(traffic_fields(), c.traffic);
   j["prediction"] = to_json(prediction_fields(), c.prediction);
   j["speed_policy"] = to_json(speed_fields(), c.speed);
   j["reference_offset"] = to_json(offset_fields(), c.offset);

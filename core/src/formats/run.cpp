@@ -9,11 +9,17 @@ namespace tentacles {
 
 namespace {
 
-// CommonRoad's verdict on the run's solution file, for a run of a CommonRoad vehicle.
-void add_official_verdict(const Scenario& sc, const VehicleParams& v, RunMetrics& m,
-                          const std::vector<TrajectoryRow>& rows) {
+// CommonRoad's verdict on the run's solution file, for a run of a CommonRoad vehicle: against
+// the recorded obstacles, or with reactive traffic against the obstacles as they drove (as
+// CommonRoad's interactive benchmarks judge a run against its SUMO traffic).
+void add_official_verdict(const Scenario& sc, const VehicleParams& v, const RunResult& r,
+                          RunMetrics& m) {
   if (!is_commonroad_vehicle(v)) return;
-  record_verdict(check_states(sc, solution_states(rows, sc.commonroad->dt), v), m);
+  const std::vector<KsSolutionState> states = solution_states(r.rows, sc.commonroad->dt);
+  if (r.traffic.empty()) return record_verdict(check_states(sc, states, v), m);
+  Scenario driven = sc;
+  driven.world.obstacles = r.traffic;
+  record_verdict(check_states(driven, states, v), m);
 }
 
 }  // namespace
@@ -21,7 +27,7 @@ void add_official_verdict(const Scenario& sc, const VehicleParams& v, RunMetrics
 void add_format_measures(const Scenario& sc, const SimConfig& cfg, RunResult& r) {
   if (!sc.commonroad) return;
   r.metrics.costs = commonroad_costs(sc, r.rows, cfg.vehicle);
-  add_official_verdict(sc, cfg.vehicle, r.metrics, r.rows);
+  add_official_verdict(sc, cfg.vehicle, r, r.metrics);
 }
 
 RunResult run_scenario(const Scenario& sc, const SimConfig& cfg,

@@ -27,6 +27,7 @@ const FieldTable<SimConfig>& simulation_fields() {
 void validate(const SimConfig& c) {
   validate(static_cast<const AgentParams&>(c));
   validate(c.sensor);
+  validate(c.traffic);
   check_fields(simulation_fields(), c);
 }
 
@@ -199,8 +200,10 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   RunMetrics& m = out.metrics;
   m.lateral_security_distance.assign(sc.world.obstacles.size(), NAN);
   m.has_goal = sc.goal.has_value();
-  Sensor sensor(sc.world, cfg.sensor, sc.source);
-  SensedGrid source(sensor, sc.world, gates_moving(cfg.prediction, cfg.sensor));
+  Traffic traffic(sc.world, cfg.traffic, sc.duration);
+  const World& world = traffic.world();  // the obstacles as they drive
+  Sensor sensor(world, cfg.sensor, sc.source);
+  SensedGrid source(sensor, world, gates_moving(cfg.prediction, cfg.sensor));
   Agent agent(cfg, mission_of(sc), sensor.spec(), std::move(tables));
   ReferenceTracker ref(sc.reference, sc.reference_closed);
   const DrivableArea area(sc.world, sc.source);
@@ -227,8 +230,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     const bool planned_now = agent.plans_next();
     if (planned_now) {
       source.begin(t, pose, cfg.seed + c);
-      obs.objects = observe_objects(sc.world, t, lidar ? &sensor.seen() : nullptr);
-      if (oracle) obs.oracle_future = recorded_future(sc.world, t, cfg.prediction);
+      obs.objects = observe_objects(world, t, lidar ? &sensor.seen() : nullptr);
+      if (oracle) obs.oracle_future = recorded_future(world, t, cfg.prediction);
     }
     timer.lap(m.stages.measure);
     // 2, 3. plan and track: the agent
@@ -242,15 +245,15 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
       if (cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
         out.snapshots.push_back(snapshot(t, pose, rec.decision, agent.fan()));
       if (cfg.record_cycles)
-        out.cycles.push_back(cycle_record(t, st, agent, sensor.filled(), sc.world));
+        out.cycles.push_back(cycle_record(t, st, agent, sensor.filled(), world));
     }
     timer.lap(m.stages.measure);
     // 4. check
     const std::vector<Vec2> fp = footprint(cfg.vehicle, pose);
-    const std::vector<ObstacleGap> gaps = obstacle_gaps(sc.world, fp, pose, t);
+    const std::vector<ObstacleGap> gaps = obstacle_gaps(world, fp, pose, t);
     record_gaps(gaps, cfg.vehicle, m);
     if (!m.collision)
-      if (const auto hit = first_collision(gaps, area, sc.world, fp, st, t, cfg.vehicle))
+      if (const auto hit = first_collision(gaps, area, world, fp, st, t, cfg.vehicle))
         record(*hit, m);
     timer.lap(m.stages.check);
     // 5. measure
@@ -271,7 +274,10 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     m.time = t;
     if (progress.over(t, st, m)) break;
     timer.lap(m.stages.measure);
-    // 6. step
+    // 6. step: the traffic to its next update, then the car
+    if (traffic.due(t))
+      traffic.update(t, {fp, Vec2(std::cos(st.psi) * st.vx - std::sin(st.psi) * st.vy,
+                                  std::sin(st.psi) * st.vx + std::cos(st.psi) * st.vy)});
     const double x0 = st.x, y0 = st.y;
     for (int k = 0; k < clock.steps_per_control; ++k)
       st = step_vehicle(st, cfg.vehicle, cmd.steer, cmd.speed, cmd.brake);
@@ -280,6 +286,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     timer.lap(m.stages.step);
   }
   acc.finish(m);
+  m.reacting_vehicles = traffic.reacting();
+  if (cfg.traffic.mode == TrafficMode::reactive) out.traffic = world.obstacles;
   m.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return out;
 }

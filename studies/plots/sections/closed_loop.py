@@ -9,7 +9,8 @@ def closed_loop(results):
     """The closed-loop figures per family: shipped scenarios, track laps, CommonRoad corpus."""
     out = {}
     for name, sub in [("shipped", "compare"), ("tracks", "closed_loop/tracks"),
-                      ("corpus", "closed_loop/commonroad_corpus"), ("roads", "closed_loop/roads"),
+                      ("corpus", "closed_loop/commonroad_corpus"),
+                      ("corpus_reactive", "closed_loop/commonroad_corpus_reactive"), ("roads", "closed_loop/roads"),
                       ("gates", "closed_loop/gates"), ("all", "closed_loop/all")]:
         path = os.path.join(results, sub, "compare.json")
         if os.path.exists(path):
@@ -34,6 +35,8 @@ def closed_loop_summary(cl):
                      ", ".join(parts) + ".")
     if "corpus" in cl:
         lines.append(commonroad.summary_line(cl["corpus"]))
+    if "corpus_reactive" in cl:
+        lines.append(commonroad.summary_line(cl["corpus_reactive"], "reactive traffic"))
     if "all" in cl:
         lines.append("- **The paper's claims, every closed-loop suite pooled** (clothoid − circular, paired): " +
                      "; ".join(f"{c['claim'].split(':')[0].split(',')[0]}: **{c['verdict']}** "
@@ -91,6 +94,9 @@ def closed_loop_section(cl, w):
         claims_with_statistics(cl["corpus"]["claims"], w, "the corpus")
         w("\n![success per family](closed_loop/commonroad_corpus/compare_success.png)\n")
         w("![paired differences per claim](closed_loop/commonroad_corpus/compare_pairs.png)")
+    if "corpus" in cl and "corpus_reactive" in cl:
+        commonroad.traffic_section(cl["corpus"], cl["corpus_reactive"], w)
+        claims_with_statistics(cl["corpus_reactive"]["claims"], w, "the corpus with reactive traffic")
     if "roads" in cl:
         n_roads = len(group(cl["roads"]["runs"]).get("clothoid", []))
         suite_section(cl["roads"], w, "Generated roads", "roads", "the roads",

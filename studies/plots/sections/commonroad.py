@@ -27,7 +27,7 @@ def corpus_rates(rs):
     return len(rs), valid, house, col, rear
 
 
-def summary_line(corpus):
+def summary_line(corpus, traffic="recorded traffic"):
     parts = []
     for fam, rs in group(corpus["runs"]).items():
         n, valid, house, col, rear = corpus_rates(rs)
@@ -35,7 +35,7 @@ def summary_line(corpus):
                      f"{100 * house / n:.1f} %; contact {100 * col / n:.1f} %, rear-ended {100 * rear / n:.1f} %)")
     errs = len(corpus.get("load_errors", []))
     n = len(group(corpus["runs"]).get("clothoid", []))
-    return (f"- **CommonRoad corpus** ({n} scenarios run, {errs} did not load; the benchmark's BMW 320i, KS2): "
+    return (f"- **CommonRoad corpus, {traffic}** ({n} scenarios run, {errs} did not load; the benchmark's BMW 320i, KS2): "
             + "; ".join(parts) + ".")
 
 
@@ -78,3 +78,44 @@ def corpus_section(corpus, w):
     errs = corpus.get("load_errors", [])
     if errs:
         w(f"\nFiles that did not load ({len(errs)}): " + "; ".join(f"`{e}`" for e in errs))
+
+
+def contact_kinds(rs):
+    """Contacts by who drove into whom: the ego into a vehicle ahead (front), another into the ego
+    from behind (rear) or beside it (side), a standing obstacle, the road edge."""
+    kinds = {"front": 0, "rear": 0, "side": 0, "standing": 0, "road edge": 0}
+    for r in rs:
+        if not r["collision"]:
+            continue
+        if not r.get("collision_side"):
+            kinds["road edge"] += 1
+        elif not r.get("collision_moving"):
+            kinds["standing"] += 1
+        else:
+            kinds[r["collision_side"]] += 1
+    return kinds
+
+
+def traffic_section(recorded, reactive, w):
+    w("\n### Recorded and reactive traffic (`results/closed_loop/commonroad_corpus_reactive/`)\n")
+    w("The same corpus, agents and rules, once with the recorded vehicles replayed (nuPlan's CLS-NR) and once "
+      "reactive (CLS-R): each keeps its recorded path and replays its recording until the ego, or a vehicle that "
+      "has left its own recording, is ahead on that path within IDM's desired gap; from then on its speed follows "
+      "IDM toward its recorded speed (nuPlan's equations, clamp and parameters: s0 1 m, T 1.5 s, a 1 m/s², "
+      "b 2 m/s², `traffic` in `config`). The official verdict judges a reactive run against the obstacles as they "
+      "drove. Contacts by who drove into whom: the ego into a moving vehicle ahead (front), another into the ego "
+      "from behind (rear) or beside it (side).\n")
+    w("| family | success, recorded | success, reactive | rear-ended, recorded | rear-ended, reactive | "
+      "front, recorded | front, reactive | side, recorded | side, reactive | vehicles that reacted |")
+    w("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    rec, rea = group(recorded["runs"]), group(reactive["runs"])
+    for fam in rec:
+        a, b = rec[fam], rea.get(fam, [])
+        if not b:
+            continue
+        ka, kb = contact_kinds(a), contact_kinds(b)
+        va, vb = corpus_rates(a)[1], corpus_rates(b)[1]
+        reacted = sum(r.get("reacting_vehicles", 0) for r in b)
+        w(f"| {fam} | {100 * va / len(a):.1f} % | {100 * vb / len(b):.1f} % | {100 * ka['rear'] / len(a):.1f} % | "
+          f"{100 * kb['rear'] / len(b):.1f} % | {ka['front']} | {kb['front']} | {ka['side']} | {kb['side']} | "
+          f"{reacted} |")

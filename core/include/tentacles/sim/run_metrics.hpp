@@ -56,6 +56,7 @@ struct RunMetrics {
   int fallback_cycles{0};
   int search_cycles{0};  // cycles whose tentacle came from the speed search (adaptive policy)
   int plan_cycles{0};
+  int reacting_vehicles{0};  // reactive traffic: vehicles that left their recording
   double latency_p50_us{0}, latency_p99_us{0}, latency_max_us{0};  // planning only
   double wall_seconds{0};                                          // real time of the run
   // [s] real time in each stage of the loop (simulation.cpp), added up over the run: the grid
@@ -124,6 +125,7 @@ void for_each_metric(Metrics& m, F&& f) {
   f(MetricField{"fallback_cycles", "fallback_cycles", "%d", S::always}, m.fallback_cycles);
   f(MetricField{"search_cycles", nullptr, nullptr, S::always}, m.search_cycles);
   f(MetricField{"plan_cycles", nullptr, nullptr, S::always}, m.plan_cycles);
+  f(MetricField{"reacting_vehicles", nullptr, nullptr, S::always}, m.reacting_vehicles);
   f(MetricField{"planning_latency_us/p50", "latency_p50_us", "%.1f", S::always}, m.latency_p50_us);
   f(MetricField{"planning_latency_us/p99", "latency_p99_us", "%.1f", S::always}, m.latency_p99_us);
   f(MetricField{"planning_latency_us/max", nullptr, nullptr, S::always}, m.latency_max_us);

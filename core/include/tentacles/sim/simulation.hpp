@@ -31,6 +31,7 @@
 #include "tentacles/sim/run_metrics.hpp"
 #include "tentacles/sim/scenario.hpp"
 #include "tentacles/sim/sensing.hpp"
+#include "tentacles/sim/traffic.hpp"
 
 namespace tentacles {
 
@@ -38,6 +39,7 @@ namespace tentacles {
 // run keeps.
 struct SimConfig : AgentParams {
   SensorParams sensor;
+  TrafficParams traffic;   // the other road users: replayed or reactive (traffic.hpp)
   std::uint64_t seed{1};   // LIDAR noise
   int snapshot_every{20};  // keep every n-th planned fan for the plots (0: none)
   // Keep every planning cycle's decision, fan, grid and obstacles (RunResult::cycles) for the
@@ -91,6 +93,9 @@ struct RunResult {
   std::vector<TrajectoryRow> rows;
   std::vector<PlannedSnapshot> snapshots;
   std::vector<CycleRecord> cycles;  // with SimConfig::record_cycles
+  // The world's obstacles as they drove, with reactive traffic (what a format's verdict judges
+  // the run against); empty with recorded traffic.
+  std::vector<Obstacle> traffic;
 };
 
 // `tables` may be shared between runs of the same family, parameters and grid
