@@ -274,44 +274,58 @@ json claim_lateral_distance(const Pairs& by, const Duel& p, std::uint64_t seed) 
 // Smoother motion: where both completed without collision and at least one steered (rms
 // steering angle above kSteered; a straight run on which neither steered says nothing either way:
 // listed, not counted). Each metric has its own paired statistics; the claim holds only if all
-// of them do.
+// of them do. Lateral and longitudinal smoothness are judged apart: the speed controller, which
+// every family shares, drives the longitudinal jerk, the tentacle's shape the lateral.
 constexpr double kSteered = 1e-3;  // [rad]
 
-json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
-  static const std::vector<std::pair<const char*, double RunMetrics::*>> kMetrics = {
-      {"rms_steering_rate", &RunMetrics::rms_steering_rate},
-      {"rms_yaw_accel", &RunMetrics::rms_yaw_accel},
-      {"max_sideslip", &RunMetrics::max_sideslip},
-      {"rms_jerk", &RunMetrics::rms_jerk}};
+using Metric = std::pair<const char*, double (*)(const RunMetrics&)>;
+
+json claim_smooth(const Pairs& by, const Duel& p, std::uint64_t seed,
+                  const std::vector<Metric>& metrics, const char* text) {
   json rows = json::array();
-  std::vector<std::vector<double>> d(kMetrics.size());
+  std::vector<std::vector<double>> d(metrics.size());
   for (const auto& [s, m] : by) {
     const auto [c, r] = pair_of(by, s, p);
     if (!c || !r) continue;
     if (!(c->metrics.success() && r->metrics.success())) continue;
     json row = {{"scenario", s}};
-    for (const auto& [name, field] : kMetrics)
-      row[name] = {{"clothoid", c->metrics.*field}, {"circular", r->metrics.*field}};
+    for (const auto& [name, get] : metrics)
+      row[name] = {{"clothoid", get(c->metrics)}, {"circular", get(r->metrics)}};
     if (std::max(c->metrics.rms_steer, r->metrics.rms_steer) <= kSteered) {
       row["why_not_compared"] = "neither family steered";
     } else {
-      for (std::size_t k = 0; k < kMetrics.size(); ++k)
-        d[k].push_back(c->metrics.*kMetrics[k].second - r->metrics.*kMetrics[k].second);
+      for (std::size_t k = 0; k < metrics.size(); ++k)
+        d[k].push_back(metrics[k].second(c->metrics) - metrics[k].second(r->metrics));
     }
     rows.push_back(row);
   }
   json st = json::object();
   std::size_t holds = 0, fails = 0;
-  for (std::size_t k = 0; k < kMetrics.size(); ++k) {
-    st[kMetrics[k].first] = paired_statistics(d[k], Claimed::negative, seed);
-    holds += st[kMetrics[k].first]["verdict"] == "holds";
-    fails += st[kMetrics[k].first]["verdict"] == "fails";
+  for (std::size_t k = 0; k < metrics.size(); ++k) {
+    st[metrics[k].first] = paired_statistics(d[k], Claimed::negative, seed);
+    holds += st[metrics[k].first]["verdict"] == "holds";
+    fails += st[metrics[k].first]["verdict"] == "fails";
   }
-  const std::string v = fails > 0 ? "fails" : (holds == kMetrics.size() ? "holds" : "undetermined");
-  return claim(
-      "clothoid motion is smoother: rms steering rate, rms yaw acceleration, max sideslip, rms "
-      "jerk",
-      std::move(rows), std::move(st), v, static_cast<int>(d[0].size()));
+  const std::string v = fails > 0 ? "fails" : (holds == metrics.size() ? "holds" : "undetermined");
+  return claim(text, std::move(rows), std::move(st), v, static_cast<int>(d[0].size()));
+}
+
+json claim_smoothness(const Pairs& by, const Duel& p, std::uint64_t seed) {
+  static const std::vector<Metric> kLateral = {
+      {"rms_steering_rate", [](const RunMetrics& m) { return m.rms_steering_rate; }},
+      {"rms_yaw_accel", [](const RunMetrics& m) { return m.rms_yaw_accel; }},
+      {"max_sideslip", [](const RunMetrics& m) { return m.max_sideslip; }},
+      {"rms_lat_jerk", [](const RunMetrics& m) { return m.lat_jerk.rms; }}};
+  return claim_smooth(by, p, seed, kLateral,
+                      "clothoid motion is smoother laterally: rms steering rate, rms yaw "
+                      "acceleration, max sideslip, rms lateral jerk");
+}
+
+json claim_longitudinal(const Pairs& by, const Duel& p, std::uint64_t seed) {
+  static const std::vector<Metric> kLongitudinal = {
+      {"rms_long_jerk", [](const RunMetrics& m) { return m.long_jerk.rms; }}};
+  return claim_smooth(by, p, seed, kLongitudinal,
+                      "clothoid motion is smoother longitudinally: rms longitudinal jerk");
 }
 
 // The narrow gate at high speed: circular declares it impassable, clothoid passes. Per gate
@@ -391,7 +405,7 @@ json family_outcomes(const std::vector<CompareRun>& runs) {
 // The claims for one pair of families.
 std::vector<json> claims_for(const Pairs& by, const Duel& p, std::uint64_t seed) {
   return {claim_lateral_distance(by, p, seed), claim_smoothness(by, p, seed),
-          claim_narrow_gate(by, p, seed)};
+          claim_narrow_gate(by, p, seed), claim_longitudinal(by, p, seed)};
 }
 
 // Which factor carries claim k: the shape if it holds with the zone fixed at either rule, the

@@ -77,11 +77,11 @@ Paths write_gate_suite(const std::filesystem::path& dir, std::uint64_t seed, int
     nlohmann::json j = generated_scenario_json(
         suite_gate_scenario(g, name), suite_generator("gate_suite", seed, count, i, to_json(g)));
     // The paper's gate runs: constant speed, its own reference, the tentacle along the body axis,
-    // their vehicle.
+    // their vehicle (no longitudinal lag).
     j["speed_policy"] = {{"mode", "constant"}};
     j["reference_offset"] = {{"mode", "none"}};
     j["controller"] = {{"path_frame", "heading"}};
-    j["vehicle"] = {{"accel_max", 2.0}};
+    j["vehicle"] = {{"accel_max", 2.0}, {"accel_time_constant", 0.0}};
     return j;
   });
 }

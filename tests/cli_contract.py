@@ -305,7 +305,7 @@ cmp_dir = os.path.join(tmp, "cmp")
 r = run("compare", "--scenarios", short + "," + gen, "--families", "clothoid,circular", "--out", cmp_dir)
 check(r.returncode == 0, f"compare: {r.stderr}")
 c = json.load(open(os.path.join(cmp_dir, "compare.json")))
-check(len(c["runs"]) == 4 and len(c["claims"]) == 3, "compare: 2 scenarios x 2 families, 3 claims")
+check(len(c["runs"]) == 4 and len(c["claims"]) == 4, "compare: 2 scenarios x 2 families, 4 claims (lateral and longitudinal smoothness apart)")
 check(all(os.path.getsize(os.path.join(cmp_dir, p)) > 0 for p in ["compare_success.png", "compare_pairs.png"]),
       "compare: the success and paired-difference plots")
 check(all(k in c["provenance"] for k in ["git_sha", "build_type", "compiler", "cpu", "threads", "seed", "config"]), "provenance")

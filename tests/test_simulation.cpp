@@ -114,6 +114,43 @@ TEST(Vehicle, ActuatorLimits) {
   EXPECT_LE(s.vx, 10.0 + p.accel_max * 5.0 + 1e-9);
 }
 
+// The longitudinal actuator lags by accel_time_constant: a braking step reaches 1 − 1/e of
+// itself after one time constant, at once without a lag, on both models.
+TEST(Vehicle, TheLongitudinalLagIsFirstOrder) {
+  for (const VehicleModel model : {VehicleModel::dynamic, VehicleModel::ks}) {
+    VehicleParams p;
+    p.model = model;
+    VehicleState s;
+    s.vx = 10.0;
+    VehicleState literal = s;
+    const int steps = static_cast<int>(std::lround(p.accel_time_constant / p.step));
+    for (int k = 0; k < steps; ++k) s = step_vehicle(s, p, 0.0, 10.0, 4.0);
+    EXPECT_NEAR(s.accel, -4.0 * (1.0 - std::exp(-1.0)), 1e-3) << to_string(model);
+    p.accel_time_constant = 0.0;
+    literal = step_vehicle(literal, p, 0.0, 10.0, 4.0);
+    EXPECT_DOUBLE_EQ(literal.accel, -4.0) << to_string(model);
+  }
+}
+
+// The jerk metrics: longitudinal and lateral apart, at the control rate and every plan period.
+TEST(RunMetrics, LongitudinalAndLateralJerkApart) {
+  VehicleState s;
+  MetricsAccumulator acc(s, 0.01, 10);
+  RunMetrics m;
+  for (int k = 0; k <= 100; ++k) {  // a ramp of 2 m/s³ ahead, a step of 0.5 m/s² sideways
+    s.accel = 0.02 * k;
+    s.lateral_accel = k >= 50 ? 0.5 : 0.0;
+    acc.add({&s, 0.0}, m);
+  }
+  acc.finish(m);
+  EXPECT_NEAR(m.long_jerk.max, 2.0, 1e-9);
+  EXPECT_NEAR(m.long_jerk.rms, 2.0, 1e-9);
+  EXPECT_NEAR(m.long_jerk.rms_plan, 2.0, 1e-9);
+  EXPECT_NEAR(m.lat_jerk.max, 50.0, 1e-9);      // one step of 0.01 s
+  EXPECT_NEAR(m.lat_jerk.max_plan, 5.0, 1e-9);  // one plan period of 0.1 s
+  EXPECT_NEAR(m.lat_jerk.rms, std::sqrt(2500.0 / 100.0), 1e-9);
+}
+
 // Tracking a fixed path from an offset, at 3 to 15 m/s, with both laws.
 class Tracking : public ::testing::TestWithParam<std::tuple<std::string, double, bool>> {};
 
@@ -213,14 +250,14 @@ INSTANTIATE_TEST_SUITE_P(
         Outcome{"narrow_gate_15mps.json", Family::circular, false, false},
         Outcome{"winding_road_6mps.json", Family::clothoid, true, false},
         // Adaptive (the default policy, with the default reference offset "avoid"): every one
-        // completes but the oncoming block, which the car lets pass, stopped beside it.
+        // completes, the oncoming block's too (the car lets it pass, then drives on).
         Outcome{"obstacle_avoidance_6mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"narrow_gate_10mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"narrow_gate_15mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"winding_road_6mps_adaptive.json", Family::clothoid, true, false},
         Outcome{"slalom_6mps.json", Family::clothoid, true, false},
         Outcome{"crossing_6mps.json", Family::clothoid, true, false},
-        Outcome{"oncoming_6mps.json", Family::clothoid, false, false},
+        Outcome{"oncoming_6mps.json", Family::clothoid, true, false},
         Outcome{"s_bend_12mps.json", Family::clothoid, true, false},
         Outcome{"stopped_car_two_lane_10mps.json", Family::clothoid, true, false},
         Outcome{"slow_lead_car_10mps.json", Family::clothoid, true, false},
@@ -232,16 +269,27 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // The oncoming block on the three-lane road: with the reference offset (the default) the car
-// stands aside and the block goes by at a gap, on the paper's reference it drives into it.
+// stands aside, the block goes by at a gap and the car drives on to the end; on the paper's
+// reference it drives into it.
 TEST(Simulation, TheOncomingBlockPassesBesideTheCarThatStoodAside) {
   const RunResult aside = run("oncoming_6mps.json", Family::clothoid);
   EXPECT_FALSE(aside.metrics.collision);
   ASSERT_EQ(aside.metrics.lateral_security_distance.size(), 1u);
   EXPECT_GT(aside.metrics.lateral_security_distance[0], 0.2);  // [m] measured as it went by
-  EXPECT_EQ(aside.rows.back().v, 0.0);                         // stopped, facing the road edge
+  EXPECT_TRUE(aside.metrics.completed);
   SimConfig paper;
   paper.offset.mode = OffsetMode::none;
   EXPECT_TRUE(run("oncoming_6mps.json", Family::clothoid, paper).metrics.collision);
+}
+
+// In adaptive mode the speed command is jerk-limited and the car lags: the shipped obstacle
+// avoidance's longitudinal jerk stays within brake_jerk_max at the control rate.
+TEST(Simulation, AdaptiveLongitudinalJerkIsBounded) {
+  const RunResult r = run("obstacle_avoidance_6mps_adaptive.json", Family::clothoid);
+  EXPECT_LE(r.metrics.long_jerk.max, SpeedPolicyParams{}.brake_jerk_max + 0.5);
+  EXPECT_LT(r.metrics.long_jerk.rms, 2.0);
+  const RunResult paper = run("obstacle_avoidance_6mps.json", Family::clothoid);
+  EXPECT_GT(paper.metrics.long_jerk.max, 100.0);  // the paper's constant speed brakes at once
 }
 
 TEST(Simulation, SeededRunsAreDeterministic) {

@@ -33,11 +33,17 @@ TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
   const TrackedPath straight = straight_path();
   const ReferencePath line{{{-10, 0}, {200, 0}}};
   EXPECT_EQ(adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0).speed,
-            8.0);                              // nothing limits
-  d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = sqrt(2·2·9) = 6
+            8.0);  // nothing limits
+  // v_stop: v·t + v²/(2·2) = 9, the brake's onset t = 2/(2·brake_jerk_max) = 0.1 s
+  d.records[0].obstacle_distance = 2.0 + 9.0;
   SpeedCommand c = adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0);
-  EXPECT_DOUBLE_EQ(c.speed, 6.0);
+  EXPECT_NEAR(c.speed * 0.1 + c.speed * c.speed / 4.0, 9.0, 1e-12);
   EXPECT_EQ(c.reason, SpeedReason::stop);
+  // The vehicle's lag delays the brake further: a lower v_stop (onset 0.4 s).
+  c = adaptive_speed(p, {8.0, INFINITY, 0.0, 0.3}, d, straight, line, 8.0, 3.0);
+  EXPECT_NEAR(c.speed * 0.4 + c.speed * c.speed / 4.0, 9.0, 1e-12);
+  EXPECT_LT(c.speed, 5.3);
+  EXPECT_NEAR(braking_speed(9.0, 0.0, 2.0, 0.0), 6.0, 1e-12);  // no onset: sqrt(2·2·9)
   TrackedPath bend;
   bend.kappa = {0.0, 0.12};  // v_curve = sqrt(3/0.12) = 5
   bend.s = {0.0, 10.0};
@@ -48,7 +54,7 @@ TEST(SpeedPolicy, CommandIsTheLowestLimitAndAtLeastCreep) {
   c = adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0);
   EXPECT_EQ(c.speed, p.creep_speed);
   EXPECT_EQ(c.reason, SpeedReason::creep);
-  d.records[0].obstacle_distance = 2.0 + 6.0;  // v_follow = 6/1.5 = 4 < v_stop = sqrt(24)
+  d.records[0].obstacle_distance = 2.0 + 6.0;  // v_follow = 6/1.5 = 4 < v_stop = 4.70
   c = adaptive_speed(p, {8.0, INFINITY}, d, straight, line, 8.0, 3.0);
   EXPECT_DOUBLE_EQ(c.speed, 4.0);
   EXPECT_EQ(c.reason, SpeedReason::follow);
@@ -68,9 +74,9 @@ TEST(SpeedPolicy, AClosingCarLiftsTheComfortBoundsButNotTheLimitsOrObstacles) {
   EXPECT_EQ(c.reason, SpeedReason::rear);
   c = adaptive_speed(p, {6.0, 7.0, 8.5}, d, straight, line, 6.0, 3.0);
   EXPECT_EQ(c.reason, SpeedReason::limit);     // never above the limit
-  d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = 6
+  d.records[0].obstacle_distance = 2.0 + 9.0;  // v_stop = 5.80
   c = adaptive_speed(p, {6.0, INFINITY, 8.5}, d, straight, line, 6.0, 3.0);
-  EXPECT_DOUBLE_EQ(c.speed, 6.0);  // nor faster than it can stop for what is ahead
+  EXPECT_NEAR(c.speed, 5.8033, 1e-4);  // nor faster than it can stop for what is ahead
   EXPECT_EQ(c.reason, SpeedReason::stop);
   // After a speed search the floor lifts the speed found, within the limit.
   EXPECT_EQ(searched_speed({4.0, INFINITY, 0.0}).reason, SpeedReason::search);
@@ -167,19 +173,23 @@ TEST(SpeedPolicy, TheProfileKeepsComfortRatesAndJerkAndSettlesWithoutOvershoot) 
     EXPECT_NEAR(prof.speed, goal, 1e-6);
     EXPECT_NEAR(prof.accel, 0.0, 1e-6);
   }
-  // Braking for an obstacle starts at once; for a bend it builds up at jerk_max.
+  // Braking for an obstacle builds up at brake_jerk_max; for a bend at jerk_max.
   SpeedProfile follow{10.0, 0.0}, bend{10.0, 0.0};
   follow.step(p, {5.0, SpeedReason::follow}, dt);
   bend.step(p, {5.0, SpeedReason::curve}, dt);
-  EXPECT_DOUBLE_EQ(follow.accel, -p.comfort_decel);
+  EXPECT_DOUBLE_EQ(follow.accel, -p.brake_jerk_max * dt);
   EXPECT_DOUBLE_EQ(bend.accel, -p.jerk_max * dt);
+  // A brake is let off at brake_jerk_max too, never in one step.
+  SpeedProfile off{5.0, -2.0};
+  off.step(p, {8.0, SpeedReason::target}, dt);
+  EXPECT_DOUBLE_EQ(off.accel, -2.0 + p.brake_jerk_max * dt);
   // Fed forward, the target leads the profile by accel/gain.
   EXPECT_DOUBLE_EQ((SpeedProfile{5.0, 1.5}.vehicle_target(0.5)), 8.0);
 }
 
-// With a faster car closing in, the command rises at rear_accel at once, whatever binds it (here
-// the limit); without one, at comfort_accel after the jerk ramp.
-TEST(SpeedPolicy, AClosingCarMakesTheCommandRiseAtOnce) {
+// With a faster car closing in, the command rises toward rear_accel at brake_jerk_max, whatever
+// binds it (here the limit); without one, toward comfort_accel at jerk_max.
+TEST(SpeedPolicy, AClosingCarMakesTheCommandRiseSooner) {
   SpeedPolicyParams p;
   Decision d = one_tentacle();
   const TrackedPath straight = straight_path();
@@ -193,7 +203,7 @@ TEST(SpeedPolicy, AClosingCarMakesTheCommandRiseAtOnce) {
   SpeedProfile a{6.0, 0.0}, b{6.0, 0.0};
   a.step(p, pressed, 0.05);
   b.step(p, free, 0.05);
-  EXPECT_DOUBLE_EQ(a.accel, p.rear_accel);
+  EXPECT_DOUBLE_EQ(a.accel, p.brake_jerk_max * 0.05);
   EXPECT_DOUBLE_EQ(b.accel, p.jerk_max * 0.05);
   for (int k = 0; k < 40; ++k) a.step(p, pressed, 0.05);
   EXPECT_LE(a.speed, 9.0 + 1e-9);  // and settles at the command without overshoot
@@ -265,7 +275,8 @@ TEST(SpeedPolicy, PaperScenariosStateConstantAndHaveAdaptiveTwins) {
     const Scenario b = load_scenario(dir + name + "_adaptive.json", twin);
     EXPECT_EQ(to_string(paper.speed.mode), "constant") << name;
     EXPECT_EQ(to_string(paper.controller.path_frame), "heading") << name;
-    EXPECT_EQ(to_string(paper.offset.mode), "none") << name;  // the paper's reference, as given
+    EXPECT_EQ(to_string(paper.offset.mode), "none") << name;    // the paper's reference, as given
+    EXPECT_EQ(paper.vehicle.accel_time_constant, 0.0) << name;  // the literal vehicle, no lag
     EXPECT_EQ(to_string(twin.speed.mode), "adaptive") << name;
     EXPECT_EQ(to_string(twin.offset.mode), "avoid") << name;
     EXPECT_EQ(to_string(twin.controller.path_frame), "velocity") << name;

@@ -77,14 +77,16 @@ TEST(Claims, LateralSecurityDistanceEitherSide) {
 }
 
 TEST(Claims, SmoothnessNeedsAllFour) {
-  // Both steered (rms 0.01 rad) unless `steered` is false; jerk as the fourth metric.
+  // Both steered (rms 0.01 rad) unless `steered` is false; lateral jerk as the fourth metric.
   auto run = [](double sr, double ya, double ss, double jk, bool steered = true) {
     return check_claims(paired_runs(30, [&](int i) {
       const double j = 0.001 * (i % 5);
       RunMetrics c = metrics(true, false, 1, sr + j, ya + j, ss + j, 0);
       RunMetrics r = metrics(true, false, 1, 0.5 + j, 0.5 + j, 0.5 + j, 0);
-      c.rms_jerk = jk + j;
-      r.rms_jerk = 0.5 + j;
+      c.lat_jerk.rms = jk + j;
+      r.lat_jerk.rms = 0.5 + j;
+      c.long_jerk.rms = 0.7 + j;  // longitudinally rougher: its own claim, not this one
+      r.long_jerk.rms = 0.5 + j;
       c.rms_steer = r.rms_steer = steered ? 0.01 : 0.0;
       return std::pair{c, r};
     }));
@@ -99,7 +101,8 @@ TEST(Claims, SmoothnessNeedsAllFour) {
   EXPECT_EQ(verdict(open, 1), "undetermined");
   EXPECT_EQ(open[1]["statistics"]["rms_steering_rate"]["verdict"], "undetermined");
   EXPECT_EQ(open[1]["statistics"]["rms_yaw_accel"]["verdict"], "holds");
-  EXPECT_EQ(open[1]["statistics"]["rms_jerk"]["verdict"], "holds");
+  EXPECT_EQ(open[1]["statistics"]["rms_lat_jerk"]["verdict"], "holds");
+  EXPECT_EQ(verdict(open, 3), "fails");  // the longitudinal claim, judged apart
   // Where neither steered the motion says nothing either way: listed, not counted.
   const nlohmann::json straight = run(0.4, 0.4, 0.4, 0.4, false);
   EXPECT_EQ(straight[1]["scenarios_compared"], 0);

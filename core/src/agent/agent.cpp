@@ -107,13 +107,18 @@ Command Agent::step(const Observation& obs) {
   record_.tracking_error = proj.e;
   timer_->lap(stages_->track);
   const Decision& d = record_.decision;
-  if (d.fallback)
-    profile_ = {st.vx, 0.0};  // the brake leads; the profile restarts from where it leaves the car
-  else
+  cmd.brake = fallback_brake(d, p_.vehicle);
+  if (d.fallback && adaptive_) {
+    // The brake leads, its onset jerk-limited; the profile goes on from where it leaves the car.
+    profile_.speed = st.vx;
+    const double ramp = emergency_ ? INFINITY : p_.speed.brake_jerk_max * dt_;
+    profile_.accel = std::max(profile_.accel - ramp, -brake_);
+    cmd.brake = std::max(0.0, -profile_.accel);
+  } else if (!d.fallback) {
     profile_.step(p_.speed, record_.speed, dt_);
+  }
   cmd.v_cmd = adaptive_ ? profile_.speed : mission_.target_speed;
   cmd.speed = adaptive_ ? profile_.vehicle_target(p_.vehicle.speed_gain) : cmd.v_cmd;
-  cmd.brake = fallback_brake(d, p_.vehicle);
   cmd.speed_reason = d.fallback ? SpeedReason::fallback : record_.speed.reason;
   cmd.steer_reason = d.fallback ? SteerReason::fallback : SteerReason::tentacle;
   ++steps_;
@@ -152,6 +157,13 @@ void Agent::plan(const Observation& obs, double s) {
   else
     record_.speed = adaptive_speed(p_.speed, bounds(obs, s, v, INFINITY), record_.decision,
                                    record_.path, local, v, p_.fan.lateral_accel_max);
+  if (adaptive_ && record_.decision.fallback) {
+    brake_ = planned_brake(record_.decision, v);
+    // The paper's brake built up at the jerk limit would not stop in time (or the paper's own is
+    // at its cap): brake at once.
+    emergency_ = record_.decision.deceleration_capped ||
+                 brake_ > fallback_brake(record_.decision, p_.vehicle) + 1e-9;
+  }
   timer_->lap(stages_->policy);
 }
 
@@ -171,6 +183,7 @@ SpeedBounds Agent::bounds(const Observation& obs, double s, double v, double sea
   if (p_.speed.rear_range > 0.0)
     b.rear = closing_from_behind(obs.objects, pose, v, p_.speed.rear_range);
   b.target = std::min(b.target, searched);
+  b.lag = p_.vehicle.accel_time_constant;
   return b;
 }
 
@@ -230,6 +243,18 @@ double Agent::search(const Observation& obs, double v, double steer, CellBox reg
     return s;
   }
   return INFINITY;
+}
+
+// The adaptive policy's fallback brake: the paper's, raised for the time it takes to build up
+// (the vehicle's lag, the jerk ramp from the command's acceleration now), so that it still
+// stops where the paper's would.
+double Agent::planned_brake(const Decision& d, double v) const {
+  const double paper = fallback_brake(d, p_.vehicle);
+  const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
+  if (!free) return paper;
+  const double onset = p_.vehicle.accel_time_constant +
+                       (std::max(0.0, profile_.accel) + 0.5 * paper) / p_.speed.brake_jerk_max;
+  return delayed_brake(paper, *free - p_.planner.fallback_margin, v, onset, p_.vehicle);
 }
 
 // The decision's tentacle, fixed in the world frame at the car (from the fan planned last).

@@ -20,6 +20,8 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
        field("comfort_accel", &P::comfort_accel, "m/s^2", "the command's rise", R::positive()),
        field("jerk_max", &P::jerk_max, "m/s^3", "the command's change of acceleration",
              R::positive()),
+       field("brake_jerk_max", &P::brake_jerk_max, "m/s^3",
+             "its change braking, releasing, pressed from behind and in fallback", R::positive()),
        field("stop_margin", &P::stop_margin, "m", "v_stop stops this far before an obstacle",
              R::non_negative()),
        field("time_gap", &P::time_gap, "s", "v_follow = (d_free - margin)/time_gap", R::positive()),
@@ -38,13 +40,21 @@ const FieldTable<SpeedPolicyParams>& speed_fields() {
 
 void validate(const SpeedPolicyParams& p) {
   check_fields(speed_fields(), p);
+  if (p.brake_jerk_max < p.jerk_max)
+    fail_value("speed_policy brake_jerk_max", p.brake_jerk_max, "must be >= jerk_max");
 }
 
 double preview_reach(const SpeedPolicyParams& p, double v) {
   return v * v / (2.0 * p.comfort_decel) + p.preview_time * v;
 }
 
-double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, double v) {
+double braking_speed(double d, double v_end_sq, double b, double onset) {
+  const double bt = b * onset;
+  return -bt + std::sqrt(bt * bt + v_end_sq + 2.0 * b * std::max(0.0, d));
+}
+
+double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, double v,
+                       double onset) {
   const std::vector<Vec2>& pts = ref.points;
   const double reach = preview_reach(p, v) + kChord;
   // From the first point ahead of the car; s is the distance driven to reach each point.
@@ -61,7 +71,8 @@ double reference_speed(const SpeedPolicyParams& p, const ReferencePath& ref, dou
     if (lu >= kChord && lw >= kChord && lc > 0.0) {
       const double kappa = 2.0 * std::abs(u.x() * w.y() - u.y() * w.x()) / (lu * lw * lc);
       if (kappa > 0.0)
-        limit = std::min(limit, std::sqrt(p.lateral_accel_max / kappa + 2.0 * p.comfort_decel * s));
+        limit =
+            std::min(limit, braking_speed(s, p.lateral_accel_max / kappa, p.comfort_decel, onset));
     }
     if (i + 1 < pts.size()) s += (pts[i + 1] - pts[i]).norm();
   }
@@ -105,7 +116,11 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
                             const TrackedPath& path, const ReferencePath& reference, double v,
                             double tentacle_accel) {
   SpeedCommand c{b.target, SpeedReason::target};
-  const double v_bend = reference_speed(p, reference, v);
+  // The brake builds up over the lag and at the command's jerk limit (half its ramp's time is
+  // lost).
+  const double comfort_onset = b.lag + 0.5 * p.comfort_decel / p.jerk_max;
+  const double obstacle_onset = b.lag + 0.5 * p.comfort_decel / p.brake_jerk_max;
+  const double v_bend = reference_speed(p, reference, v, comfort_onset);
   if (v_bend < c.speed) c = {v_bend, SpeedReason::curve};
   c = lifted(c, b);
   // The tentacle is re-planned every cycle: only the part the car reaches before it could stop
@@ -120,7 +135,8 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
   }
   const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
   if (free) {
-    const double v_stop = std::sqrt(2.0 * p.comfort_decel * std::max(0.0, *free - p.stop_margin));
+    const double v_stop =
+        braking_speed(*free - p.stop_margin, 0.0, p.comfort_decel, obstacle_onset);
     if (v_stop < c.speed) c = {v_stop, SpeedReason::stop};
     const double v_follow = std::max(0.0, *free - p.stop_margin) / p.time_gap;
     if (v_follow < c.speed) c = {v_follow, SpeedReason::follow};
@@ -149,10 +165,12 @@ void SpeedProfile::step(const SpeedPolicyParams& p, const SpeedCommand& goal, do
   const double wanted = std::clamp(std::copysign(ease, e), -p.comfort_decel, up);
   const bool obstacle = goal.reason == SpeedReason::stop || goal.reason == SpeedReason::follow ||
                         goal.reason == SpeedReason::search;
-  const double jd_fall = obstacle ? INFINITY : jd;
-  // A brake is let off at once: holding it while jerk-limited would slow the car below what the
-  // way needs, to where the fan is so short that the car creeps into what it slowed for.
-  const double rise_to = goal.pressed ? INFINITY : std::max(accel + jd, std::min(0.0, wanted));
+  const double jb = p.brake_jerk_max * dt;
+  const double jd_fall = obstacle ? jb : jd;
+  // A brake is let off at brake_jerk_max: holding it at the comfort jerk would slow the car below
+  // what the way needs, to where the fan is so short that the car creeps into what it slowed for.
+  const double rise_to =
+      goal.pressed ? accel + jb : std::max(accel + jd, std::min(accel + jb, std::min(0.0, wanted)));
   accel = std::clamp(wanted, accel - jd_fall, rise_to);
   speed = std::max(0.0, speed + accel * dt);
 }

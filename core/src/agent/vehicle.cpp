@@ -26,6 +26,8 @@ const FieldTable<VehicleParams>& vehicle_fields() {
        field("accel_max", &P::accel_max, "m/s^2", "", R::positive()),
        field("decel_max", &P::decel_max, "m/s^2", "", R::positive()),
        field("speed_gain", &P::speed_gain, "1/s", "speed tracking gain", R::positive()),
+       field("accel_time_constant", &P::accel_time_constant, "s",
+             "longitudinal actuator lag (0: none)", R::non_negative()),
        field("kinematic_below", &P::kinematic_below, "m/s", "kinematic model below this speed",
              R::non_negative()),
        field("kinematic_only", &P::kinematic_only, "", "the kinematic model at every speed"),
@@ -105,6 +107,17 @@ KsState ks_rk4(const KsState& x, double u1, double u2, double h, const VehiclePa
   return o;
 }
 
+// The longitudinal actuator over one step: the demanded acceleration (the speed tracking's, or
+// the brake's), within the car's limits, reached through the first-order lag from `applied`.
+double actuated_accel(const VehicleParams& p, double applied, double v, double speed_target,
+                      double decel) {
+  double a = decel > 0.0 ? -decel : p.speed_gain * (speed_target - v);
+  a = std::clamp(a, -p.decel_max, p.accel_max);
+  if (p.accel_time_constant > 0.0)
+    a = applied + (a - applied) * (1.0 - std::exp(-p.step / p.accel_time_constant));
+  return a;
+}
+
 // One step of CommonRoad's KS model, the inputs held over it and saturated to the model's bounds:
 // the steering actuator's rate, and the speed tracking's acceleration within what the friction
 // circle leaves beside the lateral acceleration (and a steering angle that keeps that inside it).
@@ -117,8 +130,7 @@ VehicleState step_ks(const VehicleState& s, const VehicleParams& p, double steer
     cmd = std::clamp(cmd, -grip, grip);
   }
   const double u1 = ks_steering_rate(p, s.steer, (cmd - s.steer) / p.steer_time_constant);
-  double a = decel > 0.0 ? -decel : p.speed_gain * (speed_target - v);
-  a = std::clamp(a, -p.decel_max, p.accel_max);
+  double a = actuated_accel(p, s.accel, v, speed_target, decel);
   const double lat = v * v * std::tan(s.steer) / l;
   const double room = std::sqrt(std::max(0.0, p.a_max * p.a_max - lat * lat));
   a = ks_acceleration(p, v, std::clamp(a, -room, room));
@@ -158,8 +170,7 @@ VehicleState step_vehicle(const VehicleState& s0, const VehicleParams& p, double
       std::clamp((cmd - s.steer) / p.steer_time_constant, -p.steer_rate_max, p.steer_rate_max);
   s.steer = std::clamp(s.steer + rate * h, -p.steer_max, p.steer_max);
   // Speed: proportional tracking within the limits; a braking command overrides it.
-  double a = decel > 0.0 ? -decel : p.speed_gain * (speed_target - s.vx);
-  a = std::clamp(a, -p.decel_max, p.accel_max);
+  double a = actuated_accel(p, s.accel, s.vx, speed_target, decel);
   if (s.vx + a * h < 0.0) a = -s.vx / h;  // stop, do not reverse
   s.accel = a;
 

@@ -39,6 +39,8 @@ VehicleParams commonroad_vehicle(int type, const VehicleParams& base) {
   v.speed_max = t.speed_max;
   v.v_switch = t.v_switch;
   v.a_max = t.a_max;
+  // The KS model takes the acceleration as its input: the benchmark's car has no actuator lag.
+  v.accel_time_constant = 0.0;
   return v;
 }
 

@@ -49,6 +49,23 @@ void MetricsAccumulator::add(const StepSample& sample, RunMetrics& m) {
     sq_sr_ += steer_rate * steer_rate;
     sq_ra_ += yaw_accel * yaw_accel;
     sq_j_ += jx * jx + jy * jy;
+    sq_jx_ += jx * jx;
+    sq_jy_ += jy * jy;
+    m.long_jerk.max = std::max(m.long_jerk.max, std::abs(jx));
+    m.lat_jerk.max = std::max(m.lat_jerk.max, std::abs(jy));
+  }
+  if (n_ % static_cast<std::size_t>(plan_every_) == 0) {  // a planning step
+    if (n_ > 0) {
+      const double h = dt_ * plan_every_;
+      const double px = (st.accel - plan_ax_) / h, py = (st.lateral_accel - plan_ay_) / h;
+      sq_px_ += px * px;
+      sq_py_ += py * py;
+      m.long_jerk.max_plan = std::max(m.long_jerk.max_plan, std::abs(px));
+      m.lat_jerk.max_plan = std::max(m.lat_jerk.max_plan, std::abs(py));
+      ++plans_;
+    }
+    plan_ax_ = st.accel;
+    plan_ay_ = st.lateral_accel;
   }
   sq_a_ += st.accel * st.accel + st.lateral_accel * st.lateral_accel;
   sq_d_ += st.steer * st.steer;
@@ -66,6 +83,10 @@ void MetricsAccumulator::finish(RunMetrics& m) {
   m.rms_yaw_rate = rms(sq_r_, n_);
   m.rms_steering_rate = rms(sq_sr_, rates);
   m.rms_jerk = rms(sq_j_, rates);
+  m.long_jerk.rms = rms(sq_jx_, rates);
+  m.lat_jerk.rms = rms(sq_jy_, rates);
+  m.long_jerk.rms_plan = rms(sq_px_, plans_);
+  m.lat_jerk.rms_plan = rms(sq_py_, plans_);
   m.rms_yaw_accel = rms(sq_ra_, rates);
   m.rms_accel = rms(sq_a_, n_);
   m.rms_steer = rms(sq_d_, n_);

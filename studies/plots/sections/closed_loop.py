@@ -75,6 +75,8 @@ def closed_loop_section(cl, w):
         w("| family | completed | collided | stopped |\n|---|---:|---:|---:|")
         for fam, c in counts(cl["shipped"]["runs"], outcome).items():
             w(f"| {fam} | {c.get('completed', 0)} | {c.get('collided', 0)} | {c.get('stopped', 0)} |")
+    if "shipped" in cl:
+        jerk_table(cl["shipped"]["runs"], w)
     if "tracks" in cl:
         w("\n### Track laps (`results/closed_loop/tracks/`)\n")
         w("The 25 TUMFTM tracks, each with 12 seeded obstacles (seed 7), target 15 m/s, goal one lap within twice the "
@@ -139,3 +141,25 @@ def claims_with_statistics(claims, w, where):
             w(f"  - Ablation (shape × zone), carried by: **{ab['carried_by']}**. " + "; ".join(
                 f"{a['factor']} ({a['first']} against {a['second']}): {a['verdict']}, "
                 f"{a['scenarios_compared']} pairs" for a in ab["pairs"]) + ".")
+
+
+def jerk_table(runs, w):
+    """Longitudinal and lateral jerk apart, rms and max, at the control rate (10 ms) and from the
+    accelerations every plan period (0.1 s), for the clothoid runs of the shipped scenarios."""
+    w("\nJerk of the clothoid runs, longitudinal and lateral apart [m/s³]: rms / max at the control rate (10 ms), "
+      "and from the accelerations every plan period (0.1 s). The adaptive policy's command is jerk-limited "
+      "(`speed_policy` `jerk_max` 3, `brake_jerk_max` 10; an emergency fallback brakes at once) and the car's "
+      "longitudinal actuator lags (`vehicle` `accel_time_constant` 0.3 s); the paper-figure scenarios keep the "
+      "paper's constant speed and a car without lag.\n")
+    w("| scenario | policy | longitudinal, 10 ms | longitudinal, 0.1 s | lateral, 10 ms | lateral, 0.1 s |")
+    w("|---|---|---:|---:|---:|---:|")
+    for r in runs:
+        if r["family"] != "clothoid":
+            continue
+        lo, la = r["long_jerk"], r["lat_jerk"]
+        policy = "constant" if r["scenario"] in PAPER else "adaptive"
+        w(f"| {r['scenario']} | {policy} | {lo['rms']:.2f} / {lo['max']:.1f} | {lo['rms_plan']:.2f} / {lo['max_plan']:.1f} | "
+          f"{la['rms']:.2f} / {la['max']:.1f} | {la['rms_plan']:.2f} / {la['max_plan']:.1f} |")
+
+
+PAPER = {"obstacle_avoidance_6mps", "narrow_gate_10mps", "narrow_gate_15mps", "winding_road_6mps"}

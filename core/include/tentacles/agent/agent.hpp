@@ -107,6 +107,7 @@ class Agent {
                 const ReferencePath& local);
   Decision timed(const BitGrid& bits, double v, double steer, const ReferencePath& local);
   TrackedPath chosen_path(const VehicleState& st, const Decision& d);
+  double planned_brake(const Decision& d, double v) const;
 
   AgentParams p_;
   Mission mission_;
@@ -120,6 +121,8 @@ class Agent {
   std::size_t steps_{0};
   BitGrid bits_;
   SpeedProfile profile_;
+  double brake_{0.0};      // [m/s²] the adaptive policy's fallback brake, set where it is planned
+  bool emergency_{false};  // it is applied at once, not jerk-limited
   AgentRecord record_;
   struct Samples;  // the chosen tentacles sampled for tracking
   std::shared_ptr<Samples> samples_;

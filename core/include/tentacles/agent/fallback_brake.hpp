@@ -17,4 +17,14 @@ inline double fallback_brake(const Decision& d, const VehicleParams& v) {
   return d.fallback ? std::min(std::max(d.deceleration, kHoldDecel), v.decel_max) : 0.0;
 }
 
+// [m/s²] the brake `paper` [m/s²] raised so that it still stops within `stop` [m] when it takes
+// effect only `onset` [s] from now (the actuator's lag, the command's jerk ramp) and the car
+// drives on at v [m/s] meanwhile: v²/(2·(stop − v·onset)), at most what the vehicle can brake.
+inline double delayed_brake(double paper, double stop, double v, double onset,
+                            const VehicleParams& car) {
+  const double room = stop - v * onset;
+  const double needed = room > 0.0 ? v * v / (2.0 * room) : car.decel_max;
+  return std::min(std::max(paper, needed), car.decel_max);
+}
+
 }  // namespace tentacles

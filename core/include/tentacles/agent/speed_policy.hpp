@@ -35,10 +35,14 @@ struct SpeedPolicyParams {
   double comfort_accel{1.5};  // [m/s²] the speed command rises at most this fast (but
                               // rear_accel)
   // [m/s³] the command's acceleration changes at most this fast; except that braking for an
-  // obstacle (stop, follow, search) starts at once, as in ACC, where comfort yields to safety,
-  // a brake is let off at once, and the rise while a faster car closes in (rear_accel) starts at
-  // once.
+  // obstacle (stop, follow, search), letting a brake off, the rise while a faster car closes in
+  // (rear_accel) and the fallback brake change it at brake_jerk_max, as in ACC, where comfort
+  // yields to safety.
   double jerk_max{3.0};
+  // [m/s³] the fastest the command's acceleration changes at all: the adaptive command is
+  // jerk-limited throughout, the fallback brake's onset too (a house bound: 9 m/s² of braking
+  // is reached in 0.9 s).
+  double brake_jerk_max{10.0};
   double stop_margin{2.0};  // [m] v_stop stops this far before the first obstacle
   // [s] v_follow = (d_free − margin)/time_gap: behind a car on the chosen tentacle the gap
   // settles at margin + time_gap·v, a constant-time-gap ACC (ISO 15622 asks at least 0.8 s).
@@ -82,6 +86,7 @@ struct SpeedBounds {
   double target{0.0};      // the scenario's target, or the speed the search found navigable
   double limit{INFINITY};  // the legal limit here (the scenario's and its zones')
   double rear{0.0};        // the speed of a faster car closing in from behind; 0: none
+  double lag{0.0};         // [s] the vehicle's longitudinal lag: braking builds up after it
 };
 
 // The adaptive command on a navigable decision: min(target, v_curve, v_stop, v_follow), lifted
@@ -110,7 +115,15 @@ double preview_reach(const SpeedPolicyParams& p, double v);
 // preview: the highest speed now from which the car still slows, at comfort deceleration, to
 // sqrt(a_lat/|κ|) at each bend. Curvature is taken over chords of at least kChord metres, so the
 // small kinks where lanelets join do not read as bends. INFINITY on a straight reference.
-double reference_speed(const SpeedPolicyParams& p, const ReferencePath& reference, double v);
+// With `onset` [s], the braking reaches the comfort deceleration only that long after it starts
+// (the vehicle's lag and the command's jerk limit), and the car drives on meanwhile.
+double reference_speed(const SpeedPolicyParams& p, const ReferencePath& reference, double v,
+                       double onset = 0.0);
+
+// [m/s] the highest speed from which the car still slows to √v_end_sq within d [m] at deceleration
+// b [m/s²], its braking reaching b only `onset` [s] after it starts: v·onset + (v² − v_end²)/2b =
+// d.
+double braking_speed(double d, double v_end_sq, double b, double onset);
 inline constexpr double kChord = 4.0;  // [m]
 
 // [m/s] the speed limit at arc length s [m] of the reference: a zone's limit inside it, and
@@ -132,7 +145,7 @@ struct SpeedProfile {
   double speed{0.0};  // [m/s]
   double accel{0.0};  // [m/s²]
 
-  // One step of dt [s] toward the command (its reason says whether braking may start at once).
+  // One step of dt [s] toward the command (its reason says how fast braking may build up).
   void step(const SpeedPolicyParams& p, const SpeedCommand& goal, double dt);
   // The vehicle's speed target: the profile's speed with its acceleration fed forward through
   // the vehicle's proportional speed loop (gain [1/s]). Without it the car lags the profile by

@@ -41,8 +41,12 @@ struct VehicleParams {
   // [m/s²] a mid-size car's at urban speeds; recorded CommonRoad traffic pulls away at up to
   // 2.5 m/s², and a slower ego in front of it is rear-ended. The paper's runs pin 2.0.
   double accel_max{3.0};
-  double decel_max{8.0};        // [m/s²]
-  double speed_gain{1.0};       // [1/s] speed tracking: a = gain·(v_target − v), limited
+  double decel_max{8.0};   // [m/s²]
+  double speed_gain{1.0};  // [1/s] speed tracking: a = gain·(v_target − v), limited
+  // [s] first-order lag between the demanded and the applied acceleration (drive and brakes); 0:
+  // none, as in the paper's runs. 0.3 s is a house value inside the 0.2–0.5 s that longitudinal
+  // models of passenger cars use (an engine and brake lag, as in ACC and platooning studies).
+  double accel_time_constant{0.3};
   double kinematic_below{1.0};  // [m/s] the kinematic model runs below this speed
   bool kinematic_only{false};   // use the kinematic model at every speed
   double step{0.001};           // [s] RK4 step

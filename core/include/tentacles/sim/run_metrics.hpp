@@ -51,8 +51,14 @@ struct RunMetrics {
   double rms_steering_rate{0};                        // [rad/s]
   double max_lateral_accel{0};                        // [m/s²]
   double rms_jerk{0};                                 // [m/s³] of the acceleration vector
-  double rms_accel{0};                                // [m/s²]
-  double rms_steer{0};                                // [rad]
+  // [m/s³] the longitudinal and the lateral jerk apart, rms and max: at the control rate, and
+  // from the accelerations every plan period (the 0.1 s a planner's output is judged at).
+  struct Jerk {
+    double rms{0}, max{0}, rms_plan{0}, max_plan{0};
+  };
+  Jerk long_jerk, lat_jerk;
+  double rms_accel{0};  // [m/s²]
+  double rms_steer{0};  // [rad]
   int fallback_cycles{0};
   int search_cycles{0};  // cycles whose tentacle came from the speed search (adaptive policy)
   int plan_cycles{0};
@@ -120,6 +126,14 @@ void for_each_metric(Metrics& m, F&& f) {
   f(MetricField{"rms_steering_rate", "rms_steering_rate", "%.5f", S::always}, m.rms_steering_rate);
   f(MetricField{"max_lateral_accel", "max_lateral_accel", "%.4f", S::always}, m.max_lateral_accel);
   f(MetricField{"rms_jerk", "rms_jerk", "%.4f", S::always}, m.rms_jerk);
+  f(MetricField{"long_jerk/rms", "rms_long_jerk", "%.4f", S::always}, m.long_jerk.rms);
+  f(MetricField{"long_jerk/max", nullptr, nullptr, S::always}, m.long_jerk.max);
+  f(MetricField{"long_jerk/rms_plan", nullptr, nullptr, S::always}, m.long_jerk.rms_plan);
+  f(MetricField{"long_jerk/max_plan", nullptr, nullptr, S::always}, m.long_jerk.max_plan);
+  f(MetricField{"lat_jerk/rms", "rms_lat_jerk", "%.4f", S::always}, m.lat_jerk.rms);
+  f(MetricField{"lat_jerk/max", nullptr, nullptr, S::always}, m.lat_jerk.max);
+  f(MetricField{"lat_jerk/rms_plan", nullptr, nullptr, S::always}, m.lat_jerk.rms_plan);
+  f(MetricField{"lat_jerk/max_plan", nullptr, nullptr, S::always}, m.lat_jerk.max_plan);
   f(MetricField{"rms_accel", nullptr, nullptr, S::always}, m.rms_accel);
   f(MetricField{"rms_steer", nullptr, nullptr, S::always}, m.rms_steer);
   f(MetricField{"fallback_cycles", "fallback_cycles", "%d", S::always}, m.fallback_cycles);
@@ -161,7 +175,9 @@ struct StepSample {
 // Sums of squares and maxima over the control steps of a run; finish() writes the rms values.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(const VehicleState& start, double dt) : prev_(start), dt_(dt) {}
+  // dt [s] between control steps; every plan_every-th step is a planning step.
+  MetricsAccumulator(const VehicleState& start, double dt, int plan_every)
+      : prev_(start), dt_(dt), plan_every_(plan_every) {}
   void add(const StepSample& sample, RunMetrics& m);
   void add_latency(double microseconds) { latencies_.push_back(microseconds); }
   void finish(RunMetrics& m);
@@ -169,9 +185,15 @@ class MetricsAccumulator {
  private:
   VehicleState prev_;  // the state of the step before (steering, yaw rate, accelerations)
   double dt_;          // [s] between control steps
+  int plan_every_;
   bool first_{true};
   std::size_t n_{0};
   double sq_e_{0}, sq_r_{0}, sq_sr_{0}, sq_ra_{0}, sq_j_{0}, sq_a_{0}, sq_d_{0};
+  // The longitudinal and lateral jerk: sums of squares at the control rate and at the plan
+  // rate, with the accelerations of the last planning step.
+  double sq_jx_{0}, sq_jy_{0}, sq_px_{0}, sq_py_{0};
+  double plan_ax_{0}, plan_ay_{0};
+  std::size_t plans_{0};
   std::vector<double> latencies_;
 };
 
