@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"17c1529283df5fb13576d6930c36bc59c8f461a8","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"8f15bc8ed35c9a072734228d1d2f53d9eb910f37","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ARG_Carcarana-4_5_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -11,267 +11,267 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>-271.029909</x>
-      <y>-413.395370</y>
-      <steeringAngle>0.005058</steeringAngle>
-      <velocity>10.276254</velocity>
-      <orientation>2.935321</orientation>
+      <x>-271.037868</x>
+      <y>-413.393764</y>
+      <steeringAngle>0.005203</steeringAngle>
+      <velocity>10.422008</velocity>
+      <orientation>2.935358</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>-272.026799</x>
-      <y>-413.191215</y>
-      <steeringAngle>0.005706</steeringAngle>
-      <velocity>10.075308</velocity>
-      <orientation>2.937581</orientation>
+      <x>-272.052111</x>
+      <y>-413.186301</y>
+      <steeringAngle>0.005987</steeringAngle>
+      <velocity>10.266221</velocity>
+      <orientation>2.937753</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>-273.004389</x>
-      <y>-412.992962</y>
-      <steeringAngle>0.004678</steeringAngle>
-      <velocity>9.874452</velocity>
-      <orientation>2.939602</orientation>
+      <x>-273.048488</x>
+      <y>-412.984652</y>
+      <steeringAngle>0.004919</steeringAngle>
+      <velocity>10.065278</velocity>
+      <orientation>2.939921</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>-273.962632</x>
-      <y>-412.800361</y>
-      <steeringAngle>0.004745</steeringAngle>
-      <velocity>9.673677</velocity>
-      <orientation>2.941463</orientation>
+      <x>-274.025541</x>
+      <y>-412.788815</y>
+      <steeringAngle>0.004999</steeringAngle>
+      <velocity>9.864425</velocity>
+      <orientation>2.941921</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>-274.901600</x>
-      <y>-412.613736</y>
-      <steeringAngle>0.005364</steeringAngle>
-      <velocity>9.472977</velocity>
-      <orientation>2.943450</orientation>
+      <x>-274.983348</x>
+      <y>-412.599143</y>
+      <steeringAngle>0.005660</steeringAngle>
+      <velocity>9.663653</velocity>
+      <orientation>2.944062</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>-275.821322</x>
-      <y>-412.433226</y>
-      <steeringAngle>0.005910</steeringAngle>
-      <velocity>9.272343</velocity>
-      <orientation>2.945607</orientation>
+      <x>-275.921941</x>
+      <y>-412.415793</y>
+      <steeringAngle>0.006245</steeringAngle>
+      <velocity>9.462954</velocity>
+      <orientation>2.946391</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>-276.721669</x>
-      <y>-412.258169</y>
-      <steeringAngle>0.004833</steeringAngle>
-      <velocity>9.071769</velocity>
-      <orientation>2.947516</orientation>
+      <x>-276.841181</x>
+      <y>-412.238051</y>
+      <steeringAngle>0.005110</steeringAngle>
+      <velocity>9.262322</velocity>
+      <orientation>2.948454</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>-277.602531</x>
-      <y>-412.087986</y>
-      <steeringAngle>0.003997</steeringAngle>
-      <velocity>8.871250</velocity>
-      <orientation>2.949052</orientation>
+      <x>-277.740949</x>
+      <y>-412.065287</y>
+      <steeringAngle>0.004231</steeringAngle>
+      <velocity>9.061751</velocity>
+      <orientation>2.950116</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>-278.463900</x>
-      <y>-411.922607</y>
-      <steeringAngle>0.003734</steeringAngle>
-      <velocity>8.670780</velocity>
-      <orientation>2.950392</orientation>
+      <x>-278.621236</x>
+      <y>-411.897420</y>
+      <steeringAngle>0.003960</steeringAngle>
+      <velocity>8.861233</velocity>
+      <orientation>2.951569</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>-279.305768</x>
-      <y>-411.761967</y>
-      <steeringAngle>0.003502</steeringAngle>
-      <velocity>8.470355</velocity>
-      <orientation>2.951617</orientation>
+      <x>-279.482032</x>
+      <y>-411.734381</y>
+      <steeringAngle>0.003721</steeringAngle>
+      <velocity>8.660765</velocity>
+      <orientation>2.952901</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>-280.128056</x>
-      <y>-411.605642</y>
-      <steeringAngle>0.002502</steeringAngle>
-      <velocity>8.269971</velocity>
-      <orientation>2.952563</orientation>
+      <x>-280.323252</x>
+      <y>-411.575704</y>
+      <steeringAngle>0.002661</steeringAngle>
+      <velocity>8.460342</velocity>
+      <orientation>2.953931</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>-280.930951</x>
-      <y>-411.454598</y>
-      <steeringAngle>0.005203</steeringAngle>
-      <velocity>8.069623</velocity>
-      <orientation>2.953966</orientation>
+      <x>-281.145212</x>
+      <y>-411.423042</y>
+      <steeringAngle>0.007105</steeringAngle>
+      <velocity>8.259958</velocity>
+      <orientation>2.955809</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>-281.714132</x>
-      <y>-411.307121</y>
-      <steeringAngle>0.000276</steeringAngle>
-      <velocity>7.869308</velocity>
-      <orientation>2.954571</orientation>
+      <x>-281.947457</x>
+      <y>-411.273969</y>
+      <steeringAngle>0.000360</steeringAngle>
+      <velocity>8.059612</velocity>
+      <orientation>2.956652</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>-282.477428</x>
-      <y>-411.162288</y>
-      <steeringAngle>-0.001239</steeringAngle>
-      <velocity>7.669023</velocity>
-      <orientation>2.954343</orientation>
+      <x>-282.729752</x>
+      <y>-411.127201</y>
+      <steeringAngle>-0.001326</steeringAngle>
+      <velocity>7.859298</velocity>
+      <orientation>2.956409</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>-283.222778</x>
-      <y>-411.020383</y>
-      <steeringAngle>-0.001244</steeringAngle>
-      <velocity>7.510702</velocity>
-      <orientation>2.953970</orientation>
+      <x>-283.492222</x>
+      <y>-410.983389</y>
+      <steeringAngle>-0.001947</steeringAngle>
+      <velocity>7.659014</velocity>
+      <orientation>2.955872</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>-283.952494</x>
-      <y>-410.881009</y>
-      <steeringAngle>-0.001728</steeringAngle>
-      <velocity>7.352379</velocity>
-      <orientation>2.953509</orientation>
+      <x>-284.236456</x>
+      <y>-410.842517</y>
+      <steeringAngle>-0.001863</steeringAngle>
+      <velocity>7.497714</velocity>
+      <orientation>2.955305</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>-284.664776</x>
-      <y>-410.744616</y>
-      <steeringAngle>-0.001485</steeringAngle>
-      <velocity>7.152128</velocity>
-      <orientation>2.953059</orientation>
+      <x>-284.964255</x>
+      <y>-410.704195</y>
+      <steeringAngle>-0.002314</steeringAngle>
+      <velocity>7.310378</velocity>
+      <orientation>2.954670</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>-285.359087</x>
-      <y>-410.611013</y>
-      <steeringAngle>-0.002662</steeringAngle>
-      <velocity>6.993782</velocity>
-      <orientation>2.952425</orientation>
+      <x>-285.672467</x>
+      <y>-410.568870</y>
+      <steeringAngle>-0.002856</steeringAngle>
+      <velocity>7.110144</velocity>
+      <orientation>2.953905</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>-286.037733</x>
-      <y>-410.479802</y>
-      <steeringAngle>-0.002576</steeringAngle>
-      <velocity>6.835436</velocity>
-      <orientation>2.951715</orientation>
+      <x>-286.362437</x>
+      <y>-410.436448</y>
+      <steeringAngle>-0.002702</steeringAngle>
+      <velocity>6.948829</velocity>
+      <orientation>2.953142</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>-286.700754</x>
-      <y>-410.351193</y>
-      <steeringAngle>-0.002417</steeringAngle>
-      <velocity>6.677089</velocity>
-      <orientation>2.951058</orientation>
+      <x>-287.036039</x>
+      <y>-410.306949</y>
+      <steeringAngle>-0.001792</steeringAngle>
+      <velocity>6.761490</velocity>
+      <orientation>2.952574</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>-287.348158</x>
-      <y>-410.225231</y>
-      <steeringAngle>-0.002329</steeringAngle>
-      <velocity>6.518742</velocity>
-      <orientation>2.950446</orientation>
+      <x>-287.690084</x>
+      <y>-410.180596</y>
+      <steeringAngle>-0.003085</steeringAngle>
+      <velocity>6.561293</velocity>
+      <orientation>2.951875</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>-287.979919</x>
-      <y>-410.101781</y>
-      <steeringAngle>-0.002849</steeringAngle>
-      <velocity>6.360394</velocity>
-      <orientation>2.949768</orientation>
+      <x>-288.325850</x>
+      <y>-410.056953</y>
+      <steeringAngle>-0.003633</steeringAngle>
+      <velocity>6.399966</velocity>
+      <orientation>2.950995</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>-288.596018</x>
-      <y>-409.980749</y>
-      <steeringAngle>-0.003324</steeringAngle>
-      <velocity>6.202046</velocity>
-      <orientation>2.948986</orientation>
+      <x>-288.946137</x>
+      <y>-409.935730</y>
+      <steeringAngle>-0.003440</steeringAngle>
+      <velocity>6.243457</velocity>
+      <orientation>2.950124</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>-289.204922</x>
-      <y>-409.860431</y>
-      <steeringAngle>-0.003900</steeringAngle>
-      <velocity>6.216440</velocity>
-      <orientation>2.948094</orientation>
+      <x>-289.551029</x>
+      <y>-409.817421</y>
+      <steeringAngle>-0.001923</steeringAngle>
+      <velocity>6.086779</velocity>
+      <orientation>2.949536</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>-289.806658</x>
-      <y>-409.740948</y>
-      <steeringAngle>-0.003586</steeringAngle>
-      <velocity>6.058160</velocity>
-      <orientation>2.947205</orientation>
+      <x>-290.140416</x>
+      <y>-409.701458</y>
+      <steeringAngle>-0.004023</steeringAngle>
+      <velocity>5.930110</velocity>
+      <orientation>2.948751</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>-290.392673</x>
-      <y>-409.623562</y>
-      <steeringAngle>-0.005619</steeringAngle>
-      <velocity>5.899874</velocity>
-      <orientation>2.946044</orientation>
+      <x>-290.714223</x>
+      <y>-409.587459</y>
+      <steeringAngle>-0.005329</steeringAngle>
+      <velocity>5.773445</velocity>
+      <orientation>2.947626</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>-290.962958</x>
-      <y>-409.508240</y>
-      <steeringAngle>-0.006076</steeringAngle>
-      <velocity>5.741582</velocity>
-      <orientation>2.944690</orientation>
+      <x>-291.272487</x>
+      <y>-409.475628</y>
+      <steeringAngle>-0.005710</steeringAngle>
+      <velocity>5.616782</velocity>
+      <orientation>2.946378</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>-291.526000</x>
-      <y>-409.393423</y>
-      <steeringAngle>-0.006664</steeringAngle>
-      <velocity>5.755914</velocity>
-      <orientation>2.943255</orientation>
+      <x>-291.815408</x>
+      <y>-409.366970</y>
+      <steeringAngle>-0.002232</steeringAngle>
+      <velocity>5.460121</velocity>
+      <orientation>2.945644</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>-292.080005</x>
-      <y>-409.279610</y>
-      <steeringAngle>-0.006205</steeringAngle>
-      <velocity>5.555549</velocity>
-      <orientation>2.941838</orientation>
+      <x>-292.342775</x>
+      <y>-409.260418</y>
+      <steeringAngle>-0.006744</steeringAngle>
+      <velocity>5.303463</velocity>
+      <orientation>2.944536</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>-292.615968</x>
-      <y>-409.168303</y>
-      <steeringAngle>-0.008262</steeringAngle>
-      <velocity>5.397287</velocity>
-      <orientation>2.940211</orientation>
+      <x>-292.854505</x>
+      <y>-409.155581</y>
+      <steeringAngle>-0.008065</steeringAngle>
+      <velocity>5.146807</velocity>
+      <orientation>2.942974</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>-293.136158</x>
-      <y>-409.058881</y>
-      <steeringAngle>-0.009372</steeringAngle>
-      <velocity>5.239017</velocity>
-      <orientation>2.938334</orientation>
+      <x>-293.353269</x>
+      <y>-409.052237</y>
+      <steeringAngle>-0.009077</steeringAngle>
+      <velocity>5.056818</velocity>
+      <orientation>2.941242</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>-293.649023</x>
-      <y>-408.949609</y>
-      <steeringAngle>-0.010769</steeringAngle>
-      <velocity>5.253324</velocity>
-      <orientation>2.936253</orientation>
+      <x>-293.847619</x>
+      <y>-408.948545</y>
+      <steeringAngle>-0.010391</steeringAngle>
+      <velocity>5.053961</velocity>
+      <orientation>2.939304</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>-294.154492</x>
-      <y>-408.840148</y>
-      <steeringAngle>-0.012987</steeringAngle>
-      <velocity>5.095109</velocity>
-      <orientation>2.933806</orientation>
+      <x>-294.340777</x>
+      <y>-408.843301</y>
+      <steeringAngle>-0.013596</steeringAngle>
+      <velocity>5.014477</velocity>
+      <orientation>2.936891</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

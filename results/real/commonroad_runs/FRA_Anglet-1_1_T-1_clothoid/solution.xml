@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"17c1529283df5fb13576d6930c36bc59c8f461a8","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"8f15bc8ed35c9a072734228d1d2f53d9eb910f37","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -43,235 +43,235 @@
       <time>4</time>
     </ksState>
     <ksState>
-      <x>425.247483</x>
-      <y>795.671950</y>
+      <x>425.235401</x>
+      <y>795.670125</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.098435</velocity>
+      <velocity>7.321239</velocity>
       <orientation>-2.991735</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>424.545171</x>
-      <y>795.565908</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>7.111982</velocity>
+      <x>424.512409</x>
+      <y>795.560961</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>7.285917</velocity>
       <orientation>-2.991735</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>423.839983</x>
-      <y>795.459744</y>
-      <steeringAngle>-0.000990</steeringAngle>
-      <velocity>7.155682</velocity>
-      <orientation>-2.991917</orientation>
+      <x>423.797775</x>
+      <y>795.453392</y>
+      <steeringAngle>-0.001019</steeringAngle>
+      <velocity>7.155582</velocity>
+      <orientation>-2.991929</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>423.128885</x>
-      <y>795.353357</y>
-      <steeringAngle>-0.002093</steeringAngle>
-      <velocity>7.229520</velocity>
-      <orientation>-2.992398</orientation>
+      <x>423.095582</x>
+      <y>795.348333</y>
+      <steeringAngle>-0.002004</steeringAngle>
+      <velocity>7.061198</velocity>
+      <orientation>-2.992396</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>422.408905</x>
-      <y>795.246249</y>
-      <steeringAngle>-0.002237</steeringAngle>
-      <velocity>7.333482</velocity>
-      <orientation>-2.993015</orientation>
+      <x>422.397885</x>
+      <y>795.244461</y>
+      <steeringAngle>-0.002040</steeringAngle>
+      <velocity>7.056147</velocity>
+      <orientation>-2.992954</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>421.691507</x>
-      <y>795.140011</y>
-      <steeringAngle>-0.002193</steeringAngle>
-      <velocity>7.175910</velocity>
-      <orientation>-2.993647</orientation>
+      <x>421.698582</x>
+      <y>795.140759</y>
+      <steeringAngle>-0.002058</steeringAngle>
+      <velocity>7.087834</velocity>
+      <orientation>-2.993518</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>420.989672</x>
-      <y>795.036274</y>
-      <steeringAngle>-0.001435</steeringAngle>
-      <velocity>7.018264</velocity>
-      <orientation>-2.994120</orientation>
+      <x>420.997111</x>
+      <y>795.036950</y>
+      <steeringAngle>-0.001436</steeringAngle>
+      <velocity>7.077780</velocity>
+      <orientation>-2.993973</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>420.303358</x>
-      <y>794.935363</y>
-      <steeringAngle>-0.002522</steeringAngle>
-      <velocity>6.860550</velocity>
-      <orientation>-2.994711</orientation>
+      <x>420.301521</x>
+      <y>794.934603</y>
+      <steeringAngle>-0.002625</steeringAngle>
+      <velocity>6.967407</velocity>
+      <orientation>-2.994590</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>419.632545</x>
-      <y>794.837466</y>
-      <steeringAngle>-0.003006</steeringAngle>
-      <velocity>6.702776</velocity>
-      <orientation>-2.995471</orientation>
+      <x>419.620071</x>
+      <y>794.835134</y>
+      <steeringAngle>-0.003143</steeringAngle>
+      <velocity>6.810300</velocity>
+      <orientation>-2.995396</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>418.968754</x>
-      <y>794.741323</y>
-      <steeringAngle>-0.003537</steeringAngle>
-      <velocity>6.716535</velocity>
-      <orientation>-2.996346</orientation>
+      <x>418.953948</x>
+      <y>794.738653</y>
+      <steeringAngle>-0.003545</steeringAngle>
+      <velocity>6.654281</velocity>
+      <orientation>-2.996301</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>418.312131</x>
-      <y>794.645936</y>
-      <steeringAngle>-0.000239</steeringAngle>
-      <velocity>6.558726</velocity>
-      <orientation>-2.996694</orientation>
+      <x>418.300679</x>
+      <y>794.643723</y>
+      <steeringAngle>-0.000241</steeringAngle>
+      <velocity>6.564921</velocity>
+      <orientation>-2.996648</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>417.657745</x>
-      <y>794.551548</y>
-      <steeringAngle>-0.003707</steeringAngle>
-      <velocity>6.659497</velocity>
-      <orientation>-2.997341</orientation>
+      <x>417.651185</x>
+      <y>794.549991</y>
+      <steeringAngle>-0.003607</steeringAngle>
+      <velocity>6.576109</velocity>
+      <orientation>-2.997280</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>416.992864</x>
-      <y>794.457241</y>
-      <steeringAngle>-0.005657</steeringAngle>
-      <velocity>6.766238</velocity>
-      <orientation>-2.998636</orientation>
+      <x>416.995487</x>
+      <y>794.456860</y>
+      <steeringAngle>-0.005439</steeringAngle>
+      <velocity>6.680041</velocity>
+      <orientation>-2.998510</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>416.317743</x>
-      <y>794.363067</y>
-      <steeringAngle>-0.006826</steeringAngle>
-      <velocity>6.861895</velocity>
-      <orientation>-3.000330</orientation>
+      <x>416.327898</x>
+      <y>794.363539</y>
+      <steeringAngle>-0.006617</steeringAngle>
+      <velocity>6.796742</velocity>
+      <orientation>-3.000126</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>415.633284</x>
-      <y>794.267779</y>
-      <steeringAngle>-0.002820</steeringAngle>
-      <velocity>6.954348</velocity>
-      <orientation>-3.001444</orientation>
+      <x>415.649165</x>
+      <y>794.268844</y>
+      <steeringAngle>-0.002756</steeringAngle>
+      <velocity>6.905268</velocity>
+      <orientation>-3.001200</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>414.938890</x>
-      <y>794.173038</y>
-      <steeringAngle>-0.008854</steeringAngle>
-      <velocity>7.057176</velocity>
-      <orientation>-3.003293</orientation>
+      <x>414.959338</x>
+      <y>794.174486</y>
+      <steeringAngle>-0.008693</steeringAngle>
+      <velocity>7.017442</velocity>
+      <orientation>-3.002999</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>414.232160</x>
-      <y>794.080524</y>
-      <steeringAngle>-0.013594</steeringAngle>
-      <velocity>7.192767</velocity>
-      <orientation>-3.006593</orientation>
+      <x>414.257033</x>
+      <y>794.082230</y>
+      <steeringAngle>-0.013356</steeringAngle>
+      <velocity>7.151909</velocity>
+      <orientation>-3.006219</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>413.511205</x>
-      <y>793.990317</y>
-      <steeringAngle>-0.016683</steeringAngle>
-      <velocity>7.333322</velocity>
-      <orientation>-3.010903</orientation>
+      <x>413.540028</x>
+      <y>793.992119</y>
+      <steeringAngle>-0.016469</steeringAngle>
+      <velocity>7.297902</velocity>
+      <orientation>-3.010442</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>412.776223</x>
-      <y>793.893379</y>
-      <steeringAngle>0.014865</steeringAngle>
-      <velocity>7.488643</velocity>
-      <orientation>-3.010393</orientation>
+      <x>412.808729</x>
+      <y>793.895267</y>
+      <steeringAngle>0.014687</steeringAngle>
+      <velocity>7.455012</velocity>
+      <orientation>-3.009908</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>412.025992</x>
-      <y>793.784372</y>
-      <steeringAngle>0.021621</steeringAngle>
-      <velocity>7.667778</velocity>
-      <orientation>-3.004819</orientation>
+      <x>412.062259</x>
+      <y>793.786572</y>
+      <steeringAngle>0.021358</steeringAngle>
+      <velocity>7.632315</velocity>
+      <orientation>-3.004431</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>411.258099</x>
-      <y>793.665830</y>
-      <steeringAngle>0.024998</steeringAngle>
-      <velocity>7.865764</velocity>
-      <orientation>-2.997752</orientation>
+      <x>411.298108</x>
+      <y>793.669048</y>
+      <steeringAngle>0.023039</steeringAngle>
+      <velocity>7.829493</velocity>
+      <orientation>-2.997815</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>410.471538</x>
-      <y>793.535993</y>
-      <steeringAngle>0.030372</steeringAngle>
-      <velocity>8.071527</velocity>
-      <orientation>-2.989048</orientation>
+      <x>410.515086</x>
+      <y>793.540436</y>
+      <steeringAngle>0.029935</steeringAngle>
+      <velocity>8.037066</velocity>
+      <orientation>-2.989447</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>409.665417</x>
-      <y>793.400536</y>
-      <steeringAngle>0.014338</steeringAngle>
-      <velocity>8.270983</velocity>
-      <orientation>-2.983002</orientation>
+      <x>409.713190</x>
+      <y>793.399474</y>
+      <steeringAngle>0.031923</steeringAngle>
+      <velocity>8.240413</velocity>
+      <orientation>-2.979696</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>408.841402</x>
-      <y>793.253234</y>
-      <steeringAngle>0.032871</steeringAngle>
-      <velocity>8.463988</velocity>
-      <orientation>-2.974467</orientation>
+      <x>408.892603</x>
+      <y>793.249643</y>
+      <steeringAngle>0.023948</steeringAngle>
+      <velocity>8.436873</velocity>
+      <orientation>-2.971303</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>407.999999</x>
-      <y>793.102366</y>
-      <steeringAngle>-0.007107</steeringAngle>
-      <velocity>8.626895</velocity>
-      <orientation>-2.970221</orientation>
+      <x>408.053468</x>
+      <y>793.100338</y>
+      <steeringAngle>-0.003279</steeringAngle>
+      <velocity>8.604235</velocity>
+      <orientation>-2.968985</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>407.161069</x>
-      <y>792.950197</y>
-      <steeringAngle>0.031971</steeringAngle>
-      <velocity>8.425272</velocity>
-      <orientation>-2.965999</orientation>
+      <x>407.201809</x>
+      <y>792.942268</y>
+      <steeringAngle>0.035617</steeringAngle>
+      <velocity>8.702705</velocity>
+      <orientation>-2.963377</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>406.345136</x>
-      <y>792.784441</y>
-      <steeringAngle>0.036377</steeringAngle>
-      <velocity>8.223803</velocity>
-      <orientation>-2.954709</orientation>
+      <x>406.348414</x>
+      <y>792.767336</y>
+      <steeringAngle>0.032392</steeringAngle>
+      <velocity>8.700659</velocity>
+      <orientation>-2.952179</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>405.548914</x>
-      <y>792.623363</y>
-      <steeringAngle>-0.003623</steeringAngle>
-      <velocity>8.022475</velocity>
-      <orientation>-2.949523</orientation>
+      <x>405.499788</x>
+      <y>792.595771</y>
+      <steeringAngle>-0.007608</steeringAngle>
+      <velocity>8.598146</velocity>
+      <orientation>-2.948005</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>404.772899</x>
-      <y>792.464006</y>
-      <steeringAngle>0.036257</steeringAngle>
-      <velocity>7.821273</velocity>
-      <orientation>-2.944518</orientation>
+      <x>404.666230</x>
+      <y>792.425658</y>
+      <steeringAngle>0.032392</steeringAngle>
+      <velocity>8.408511</velocity>
+      <orientation>-2.943941</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

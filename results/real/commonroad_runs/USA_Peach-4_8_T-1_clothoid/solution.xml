@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"17c1529283df5fb13576d6930c36bc59c8f461a8","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"8f15bc8ed35c9a072734228d1d2f53d9eb910f37","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_Peach-4_8_T-1:2020a">
   <ksTrajectory planningProblem="603">
     <ksState>
@@ -11,420 +11,188 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>0.000796</x>
-      <y>0.016200</y>
-      <steeringAngle>-0.000028</steeringAngle>
-      <velocity>0.312192</velocity>
+      <x>0.000155</x>
+      <y>0.003151</y>
+      <steeringAngle>-0.000005</steeringAngle>
+      <velocity>0.067484</velocity>
       <orientation>1.521700</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>0.003043</x>
-      <y>0.061865</y>
-      <steeringAngle>-0.000208</steeringAngle>
-      <velocity>0.597173</velocity>
-      <orientation>1.521698</orientation>
+      <x>0.000761</x>
+      <y>0.015491</y>
+      <steeringAngle>-0.000021</steeringAngle>
+      <velocity>0.184567</velocity>
+      <orientation>1.521700</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
-      <steeringAngle>-0.000025</steeringAngle>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000003</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
-      <steeringAngle>-0.000003</steeringAngle>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>0.004139</x>
-      <y>0.084128</y>
+      <x>0.000866</x>
+      <y>0.017618</y>
       <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>1.521697</orientation>
+      <orientation>1.521700</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>0.004874</x>
-      <y>0.099109</y>
-      <steeringAngle>0.000075</steeringAngle>
-      <velocity>0.300000</velocity>
-      <orientation>1.521697</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>0.007079</x>
-      <y>0.144055</y>
-      <steeringAngle>0.000233</steeringAngle>
-      <velocity>0.600000</velocity>
-      <orientation>1.521699</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>0.010772</x>
-      <y>0.218964</y>
-      <steeringAngle>-0.000710</steeringAngle>
-      <velocity>0.900000</velocity>
-      <orientation>1.521691</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>0.015875</x>
-      <y>0.323840</y>
-      <steeringAngle>0.002030</steeringAngle>
-      <velocity>1.200000</velocity>
-      <orientation>1.521726</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>0.022250</x>
-      <y>0.458690</y>
-      <steeringAngle>0.004529</steeringAngle>
-      <velocity>1.500000</velocity>
-      <orientation>1.521893</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>0.030566</x>
-      <y>0.623480</y>
-      <steeringAngle>-0.007261</steeringAngle>
-      <velocity>1.800000</velocity>
-      <orientation>1.521720</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>0.040833</x>
-      <y>0.818211</y>
-      <steeringAngle>-0.006377</steeringAngle>
-      <velocity>2.100000</velocity>
-      <orientation>1.521259</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>0.051866</x>
-      <y>1.042940</y>
-      <steeringAngle>0.005085</steeringAngle>
-      <velocity>2.400000</velocity>
-      <orientation>1.521341</orientation>
+      <x>0.000866</x>
+      <y>0.017618</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>1.521700</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>0.062955</x>
-      <y>1.297204</y>
-      <steeringAngle>0.013590</steeringAngle>
-      <velocity>2.684981</velocity>
-      <orientation>1.522316</orientation>
+      <x>0.000961</x>
+      <y>0.019552</y>
+      <steeringAngle>0.000010</steeringAngle>
+      <velocity>0.055292</velocity>
+      <orientation>1.521700</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>0.073834</x>
-      <y>1.578489</y>
-      <steeringAngle>0.019292</steeringAngle>
-      <velocity>2.939664</velocity>
-      <orientation>1.524094</orientation>
+      <x>0.001574</x>
+      <y>0.032027</y>
+      <steeringAngle>0.000060</steeringAngle>
+      <velocity>0.211079</velocity>
+      <orientation>1.521700</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>0.084830</x>
-      <y>1.883744</y>
-      <steeringAngle>0.017982</steeringAngle>
-      <velocity>3.164078</velocity>
-      <orientation>1.526166</orientation>
+      <x>0.003196</x>
+      <y>0.065080</y>
+      <steeringAngle>0.000156</steeringAngle>
+      <velocity>0.467171</velocity>
+      <orientation>1.521701</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>0.095557</x>
-      <y>2.209953</y>
-      <steeringAngle>0.021158</steeringAngle>
-      <velocity>3.358248</velocity>
-      <orientation>1.528593</orientation>
+      <x>0.006215</x>
+      <y>0.126723</y>
+      <steeringAngle>0.000494</steeringAngle>
+      <velocity>0.767171</velocity>
+      <orientation>1.521708</orientation>
       <time>23</time>
-    </ksState>
-    <ksState>
-      <x>0.105116</x>
-      <y>2.537545</y>
-      <steeringAngle>0.020935</steeringAngle>
-      <velocity>3.200909</velocity>
-      <orientation>1.531285</orientation>
-      <time>24</time>
-    </ksState>
-    <ksState>
-      <x>0.112885</x>
-      <y>2.849445</y>
-      <steeringAngle>0.025043</steeringAngle>
-      <velocity>3.043473</velocity>
-      <orientation>1.534179</orientation>
-      <time>25</time>
-    </ksState>
-    <ksState>
-      <x>0.119506</x>
-      <y>3.145618</y>
-      <steeringAngle>0.022199</steeringAngle>
-      <velocity>2.885950</velocity>
-      <orientation>1.536865</orientation>
-      <time>26</time>
-    </ksState>
-    <ksState>
-      <x>0.124789</x>
-      <y>3.424130</y>
-      <steeringAngle>0.025069</steeringAngle>
-      <velocity>2.684816</velocity>
-      <orientation>1.539537</orientation>
-      <time>27</time>
-    </ksState>
-    <ksState>
-      <x>0.129203</x>
-      <y>3.684463</y>
-      <steeringAngle>0.022489</steeringAngle>
-      <velocity>2.527125</velocity>
-      <orientation>1.541932</orientation>
-      <time>28</time>
-    </ksState>
-    <ksState>
-      <x>0.133233</x>
-      <y>3.929022</y>
-      <steeringAngle>0.019235</steeringAngle>
-      <velocity>2.369371</velocity>
-      <orientation>1.543889</orientation>
-      <time>29</time>
-    </ksState>
-    <ksState>
-      <x>0.137017</x>
-      <y>4.157800</y>
-      <steeringAngle>0.016025</steeringAngle>
-      <velocity>2.211560</velocity>
-      <orientation>1.545429</orientation>
-      <time>30</time>
-    </ksState>
-    <ksState>
-      <x>0.140615</x>
-      <y>4.371134</y>
-      <steeringAngle>0.013086</steeringAngle>
-      <velocity>2.050661</velocity>
-      <orientation>1.546612</orientation>
-      <time>31</time>
-    </ksState>
-    <ksState>
-      <x>0.144025</x>
-      <y>4.566874</y>
-      <steeringAngle>0.010185</steeringAngle>
-      <velocity>1.860123</velocity>
-      <orientation>1.547481</orientation>
-      <time>32</time>
-    </ksState>
-    <ksState>
-      <x>0.148223</x>
-      <y>4.767843</y>
-      <steeringAngle>0.001215</steeringAngle>
-      <velocity>2.160123</velocity>
-      <orientation>1.547795</orientation>
-      <time>33</time>
-    </ksState>
-    <ksState>
-      <x>0.152224</x>
-      <y>4.998343</y>
-      <steeringAngle>0.015334</steeringAngle>
-      <velocity>2.445454</velocity>
-      <orientation>1.548656</orientation>
-      <time>34</time>
-    </ksState>
-    <ksState>
-      <x>0.157005</x>
-      <y>5.255848</y>
-      <steeringAngle>0.001254</steeringAngle>
-      <velocity>2.700457</velocity>
-      <orientation>1.549232</orientation>
-      <time>35</time>
-    </ksState>
-    <ksState>
-      <x>0.162392</x>
-      <y>5.515785</y>
-      <steeringAngle>0.001422</steeringAngle>
-      <velocity>2.499447</velocity>
-      <orientation>1.549373</orientation>
-      <time>36</time>
-    </ksState>
-    <ksState>
-      <x>0.167297</x>
-      <y>5.755632</y>
-      <steeringAngle>0.001672</steeringAngle>
-      <velocity>2.298533</velocity>
-      <orientation>1.549525</orientation>
-      <time>37</time>
-    </ksState>
-    <ksState>
-      <x>0.171636</x>
-      <y>5.975427</y>
-      <steeringAngle>0.002916</steeringAngle>
-      <velocity>2.099850</velocity>
-      <orientation>1.549746</orientation>
-      <time>38</time>
-    </ksState>
-    <ksState>
-      <x>0.174851</x>
-      <y>6.189733</y>
-      <steeringAngle>0.014211</steeringAngle>
-      <velocity>2.181787</velocity>
-      <orientation>1.550604</orientation>
-      <time>39</time>
-    </ksState>
-    <ksState>
-      <x>0.177765</x>
-      <y>6.367889</y>
-      <steeringAngle>0.001911</steeringAngle>
-      <velocity>1.381787</velocity>
-      <orientation>1.551048</orientation>
-      <time>40</time>
-    </ksState>
-    <ksState>
-      <x>0.179655</x>
-      <y>6.466050</y>
-      <steeringAngle>0.000197</steeringAngle>
-      <velocity>0.581787</velocity>
-      <orientation>1.551081</orientation>
-      <time>41</time>
-    </ksState>
-    <ksState>
-      <x>0.180070</x>
-      <y>6.487201</y>
-      <steeringAngle>0.000023</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.551082</orientation>
-      <time>42</time>
-    </ksState>
-    <ksState>
-      <x>0.180070</x>
-      <y>6.487201</y>
-      <steeringAngle>0.000003</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.551082</orientation>
-      <time>43</time>
-    </ksState>
-    <ksState>
-      <x>0.180070</x>
-      <y>6.487201</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.551082</orientation>
-      <time>44</time>
-    </ksState>
-    <ksState>
-      <x>0.180070</x>
-      <y>6.487201</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>1.551082</orientation>
-      <time>45</time>
-    </ksState>
-    <ksState>
-      <x>0.180366</x>
-      <y>6.502198</y>
-      <steeringAngle>0.000075</steeringAngle>
-      <velocity>0.300000</velocity>
-      <orientation>1.551082</orientation>
-      <time>46</time>
-    </ksState>
-    <ksState>
-      <x>0.181249</x>
-      <y>6.547190</y>
-      <steeringAngle>0.000233</steeringAngle>
-      <velocity>0.600000</velocity>
-      <orientation>1.551085</orientation>
-      <time>47</time>
-    </ksState>
-    <ksState>
-      <x>0.182707</x>
-      <y>6.622175</y>
-      <steeringAngle>0.000840</steeringAngle>
-      <velocity>0.900000</velocity>
-      <orientation>1.551099</orientation>
-      <time>48</time>
-    </ksState>
-    <ksState>
-      <x>0.184699</x>
-      <y>6.727157</y>
-      <steeringAngle>0.001875</steeringAngle>
-      <velocity>1.200000</velocity>
-      <orientation>1.551151</orientation>
-      <time>49</time>
-    </ksState>
-    <ksState>
-      <x>0.187101</x>
-      <y>6.861637</y>
-      <steeringAngle>0.004448</steeringAngle>
-      <velocity>1.484981</velocity>
-      <orientation>1.551313</orientation>
-      <time>50</time>
-    </ksState>
-    <ksState>
-      <x>0.189695</x>
-      <y>7.023101</y>
-      <steeringAngle>0.007622</steeringAngle>
-      <velocity>1.739664</velocity>
-      <orientation>1.551682</orientation>
-      <time>51</time>
-    </ksState>
-    <ksState>
-      <x>0.192229</x>
-      <y>7.208525</y>
-      <steeringAngle>0.011206</steeringAngle>
-      <velocity>1.964078</velocity>
-      <orientation>1.552351</orientation>
-      <time>52</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

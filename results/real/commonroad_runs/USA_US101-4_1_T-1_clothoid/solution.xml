@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"17c1529283df5fb13576d6930c36bc59c8f461a8","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"8f15bc8ed35c9a072734228d1d2f53d9eb910f37","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -11,724 +11,804 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>0.395393</x>
-      <y>-0.379576</y>
+      <x>0.385969</x>
+      <y>-0.370528</y>
       <steeringAngle>0.000007</steeringAngle>
-      <velocity>5.631000</velocity>
+      <velocity>5.386292</velocity>
       <orientation>-0.765004</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>0.812424</x>
-      <y>-0.779932</y>
+      <x>0.779548</x>
+      <y>-0.748371</y>
       <steeringAngle>0.000001</steeringAngle>
-      <velocity>5.930998</velocity>
+      <velocity>5.542079</velocity>
       <orientation>-0.765003</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>1.249970</x>
-      <y>-1.201477</y>
-      <steeringAngle>-0.004307</steeringAngle>
-      <velocity>6.215434</velocity>
-      <orientation>-0.765655</orientation>
+      <x>1.187971</x>
+      <y>-1.140466</y>
+      <steeringAngle>0.000000</steeringAngle>
+      <velocity>5.795316</velocity>
+      <orientation>-0.765003</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>1.707776</x>
-      <y>-1.640802</y>
-      <steeringAngle>0.004574</steeringAngle>
-      <velocity>6.469573</velocity>
-      <orientation>-0.765281</orientation>
+      <x>1.616386</x>
+      <y>-1.550401</y>
+      <steeringAngle>0.004005</steeringAngle>
+      <velocity>6.058566</velocity>
+      <orientation>-0.764412</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>2.168585</x>
-      <y>-2.080446</y>
-      <steeringAngle>0.005115</steeringAngle>
-      <velocity>6.268270</velocity>
-      <orientation>-0.764040</orientation>
+      <x>2.063543</x>
+      <y>-1.976637</y>
+      <steeringAngle>0.004795</steeringAngle>
+      <velocity>6.291550</velocity>
+      <orientation>-0.763349</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>2.615337</x>
-      <y>-2.505670</y>
-      <steeringAngle>0.004730</steeringAngle>
-      <velocity>6.067091</velocity>
-      <orientation>-0.762858</orientation>
+      <x>2.526148</x>
+      <y>-2.416277</y>
+      <steeringAngle>0.005270</steeringAngle>
+      <velocity>6.455589</velocity>
+      <orientation>-0.762100</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>3.055826</x>
-      <y>-2.924997</y>
-      <steeringAngle>0.002163</steeringAngle>
-      <velocity>6.091549</velocity>
-      <orientation>-0.762147</orientation>
+      <x>2.997678</x>
+      <y>-2.863038</y>
+      <steeringAngle>0.005527</steeringAngle>
+      <velocity>6.519063</velocity>
+      <orientation>-0.760735</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>3.495647</x>
-      <y>-3.347031</y>
-      <steeringAngle>-0.007360</steeringAngle>
-      <velocity>6.096628</velocity>
-      <orientation>-0.763131</orientation>
+      <x>3.469109</x>
+      <y>-3.313780</y>
+      <steeringAngle>-0.008323</steeringAngle>
+      <velocity>6.520730</velocity>
+      <orientation>-0.761668</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>3.936367</x>
-      <y>-3.772799</y>
-      <steeringAngle>-0.007607</steeringAngle>
-      <velocity>6.154233</velocity>
-      <orientation>-0.764910</orientation>
+      <x>3.937236</x>
+      <y>-3.766038</y>
+      <steeringAngle>-0.010224</steeringAngle>
+      <velocity>6.492282</velocity>
+      <orientation>-0.764099</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>4.379229</x>
-      <y>-4.202505</y>
-      <steeringAngle>-0.008354</steeringAngle>
-      <velocity>6.182031</velocity>
-      <orientation>-0.766844</orientation>
+      <x>4.400349</x>
+      <y>-4.217225</y>
+      <steeringAngle>-0.013601</steeringAngle>
+      <velocity>6.433729</velocity>
+      <orientation>-0.767181</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>4.821402</x>
-      <y>-4.634746</y>
-      <steeringAngle>-0.012055</steeringAngle>
-      <velocity>6.179664</velocity>
-      <orientation>-0.769438</orientation>
+      <x>4.856561</x>
+      <y>-4.664945</y>
+      <steeringAngle>-0.012982</steeringAngle>
+      <velocity>6.345081</velocity>
+      <orientation>-0.770414</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>5.260787</x>
-      <y>-5.067342</y>
-      <steeringAngle>-0.012565</steeringAngle>
-      <velocity>6.147148</velocity>
-      <orientation>-0.772353</orientation>
+      <x>5.303942</x>
+      <y>-5.106853</y>
+      <steeringAngle>-0.013367</steeringAngle>
+      <velocity>6.226348</velocity>
+      <orientation>-0.773613</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>5.695294</x>
-      <y>-5.498108</y>
-      <steeringAngle>-0.013528</steeringAngle>
-      <velocity>6.084496</velocity>
-      <orientation>-0.775447</orientation>
+      <x>5.740319</x>
+      <y>-5.540862</y>
+      <steeringAngle>-0.013714</steeringAngle>
+      <velocity>6.077537</velocity>
+      <orientation>-0.776839</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>6.122825</x>
-      <y>-5.924868</y>
-      <steeringAngle>-0.013744</steeringAngle>
-      <velocity>5.991722</velocity>
-      <orientation>-0.778618</orientation>
+      <x>6.163737</x>
+      <y>-5.964661</y>
+      <steeringAngle>-0.013436</steeringAngle>
+      <velocity>5.898656</velocity>
+      <orientation>-0.779971</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>6.541380</x>
-      <y>-6.345352</y>
-      <steeringAngle>-0.013707</steeringAngle>
-      <velocity>5.868837</velocity>
-      <orientation>-0.781751</orientation>
+      <x>6.572714</x>
+      <y>-6.375785</y>
+      <steeringAngle>-0.011445</steeringAngle>
+      <velocity>5.698478</velocity>
+      <orientation>-0.782684</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>6.949056</x>
-      <y>-6.757197</y>
-      <steeringAngle>-0.012955</steeringAngle>
-      <velocity>5.715852</velocity>
-      <orientation>-0.784702</orientation>
+      <x>6.966515</x>
+      <y>-6.773668</y>
+      <steeringAngle>-0.012229</steeringAngle>
+      <velocity>5.497571</velocity>
+      <orientation>-0.785276</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>7.343775</x>
-      <y>-7.158221</y>
-      <steeringAngle>-0.013146</steeringAngle>
-      <velocity>5.532776</velocity>
-      <orientation>-0.787549</orientation>
+      <x>7.345197</x>
+      <y>-7.158250</y>
+      <steeringAngle>-0.011852</steeringAngle>
+      <velocity>5.296751</velocity>
+      <orientation>-0.787778</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>7.723447</x>
-      <y>-7.546788</y>
-      <steeringAngle>-0.014983</steeringAngle>
-      <velocity>5.332095</velocity>
-      <orientation>-0.790581</orientation>
+      <x>7.708676</x>
+      <y>-7.529623</y>
+      <steeringAngle>-0.013341</steeringAngle>
+      <velocity>5.096008</velocity>
+      <orientation>-0.790368</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>8.088079</x>
-      <y>-7.921977</y>
-      <steeringAngle>-0.013301</steeringAngle>
-      <velocity>5.131369</velocity>
-      <orientation>-0.793395</orientation>
+      <x>8.057368</x>
+      <y>-7.887380</y>
+      <steeringAngle>-0.011458</steeringAngle>
+      <velocity>4.895337</velocity>
+      <orientation>-0.792707</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>8.438428</x>
-      <y>-8.283054</y>
-      <steeringAngle>-0.009633</steeringAngle>
-      <velocity>4.930712</velocity>
-      <orientation>-0.795506</orientation>
+      <x>8.391841</x>
+      <y>-8.230971</y>
+      <steeringAngle>-0.008511</steeringAngle>
+      <velocity>4.694729</velocity>
+      <orientation>-0.794465</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>8.774763</x>
-      <y>-8.629767</y>
-      <steeringAngle>-0.006752</steeringAngle>
-      <velocity>4.730117</velocity>
-      <orientation>-0.796970</orientation>
+      <x>8.713563</x>
+      <y>-8.558970</y>
+      <steeringAngle>0.003178</steeringAngle>
+      <velocity>4.494179</velocity>
+      <orientation>-0.794585</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>9.098412</x>
-      <y>-8.960832</y>
-      <steeringAngle>0.004219</steeringAngle>
-      <velocity>4.529579</velocity>
-      <orientation>-0.796858</orientation>
+      <x>9.022104</x>
+      <y>-8.871808</y>
+      <steeringAngle>0.003695</steeringAngle>
+      <velocity>4.293682</velocity>
+      <orientation>-0.793976</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>9.408913</x>
-      <y>-9.276710</y>
-      <steeringAngle>0.004567</steeringAngle>
-      <velocity>4.329092</velocity>
-      <orientation>-0.796082</orientation>
+      <x>9.316731</x>
+      <y>-9.170212</y>
+      <steeringAngle>0.003301</steeringAngle>
+      <velocity>4.093232</velocity>
+      <orientation>-0.793410</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>9.705550</x>
-      <y>-9.578106</y>
-      <steeringAngle>0.004062</steeringAngle>
-      <velocity>4.128652</velocity>
-      <orientation>-0.795379</orientation>
+      <x>9.597638</x>
+      <y>-9.453996</y>
+      <steeringAngle>0.005236</steeringAngle>
+      <velocity>3.892824</velocity>
+      <orientation>-0.792686</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>9.988458</x>
-      <y>-9.864893</y>
-      <steeringAngle>0.005435</steeringAngle>
-      <velocity>3.928253</velocity>
-      <orientation>-0.794588</orientation>
+      <x>9.864694</x>
+      <y>-9.723295</y>
+      <steeringAngle>0.004711</steeringAngle>
+      <velocity>3.692456</velocity>
+      <orientation>-0.791957</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>10.257520</x>
-      <y>-10.137192</y>
-      <steeringAngle>0.004848</steeringAngle>
-      <velocity>3.727893</velocity>
-      <orientation>-0.793828</orientation>
+      <x>10.118084</x>
+      <y>-9.977931</y>
+      <steeringAngle>0.007433</steeringAngle>
+      <velocity>3.492122</velocity>
+      <orientation>-0.791030</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>10.513057</x>
-      <y>-10.394691</y>
-      <steeringAngle>0.008555</steeringAngle>
-      <velocity>3.527567</velocity>
-      <orientation>-0.792778</orientation>
+      <x>10.357619</x>
+      <y>-10.218093</y>
+      <steeringAngle>0.006588</steeringAngle>
+      <velocity>3.291821</velocity>
+      <orientation>-0.790111</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>10.754836</x>
-      <y>-10.637623</y>
-      <steeringAngle>0.007637</steeringAngle>
-      <velocity>3.327272</velocity>
-      <orientation>-0.791704</orientation>
+      <x>10.583073</x>
+      <y>-10.444011</y>
+      <steeringAngle>0.005533</steeringAngle>
+      <velocity>3.091548</velocity>
+      <orientation>-0.789370</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>10.982568</x>
-      <y>-10.866278</y>
-      <steeringAngle>0.006431</steeringAngle>
-      <velocity>3.127005</velocity>
-      <orientation>-0.790834</orientation>
+      <x>10.796209</x>
+      <y>-10.656665</y>
+      <steeringAngle>0.009701</steeringAngle>
+      <velocity>2.946593</velocity>
+      <orientation>-0.788386</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>11.207348</x>
-      <y>-11.090725</y>
-      <steeringAngle>0.012536</steeringAngle>
-      <velocity>3.221004</velocity>
-      <orientation>-0.789581</orientation>
+      <x>11.002976</x>
+      <y>-10.862299</y>
+      <steeringAngle>0.009371</steeringAngle>
+      <velocity>2.902156</velocity>
+      <orientation>-0.787320</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>11.438436</x>
-      <y>-11.320057</y>
-      <steeringAngle>0.013830</steeringAngle>
-      <velocity>3.285307</velocity>
-      <orientation>-0.787936</orientation>
+      <x>11.210288</x>
+      <y>-11.067981</y>
+      <steeringAngle>0.010139</steeringAngle>
+      <velocity>2.946951</velocity>
+      <orientation>-0.786226</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>11.680804</x>
-      <y>-11.560676</y>
-      <steeringAngle>0.008642</steeringAngle>
-      <velocity>3.540090</velocity>
-      <orientation>-0.786628</orientation>
+      <x>11.423008</x>
+      <y>-11.278511</y>
+      <steeringAngle>0.010253</steeringAngle>
+      <velocity>3.052292</velocity>
+      <orientation>-0.785083</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>11.939553</x>
-      <y>-11.817256</y>
-      <steeringAngle>0.009359</steeringAngle>
-      <velocity>3.742741</velocity>
-      <orientation>-0.785390</orientation>
+      <x>11.644579</x>
+      <y>-11.496963</y>
+      <steeringAngle>0.012151</steeringAngle>
+      <velocity>3.165672</velocity>
+      <orientation>-0.783744</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>12.209418</x>
-      <y>-12.087202</y>
-      <steeringAngle>-0.005659</steeringAngle>
-      <velocity>3.886376</velocity>
-      <orientation>-0.785469</orientation>
+      <x>11.873670</x>
+      <y>-11.721815</y>
+      <steeringAngle>0.013322</steeringAngle>
+      <velocity>3.249253</velocity>
+      <orientation>-0.782184</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>12.489394</x>
-      <y>-12.370433</y>
-      <steeringAngle>-0.011522</steeringAngle>
-      <velocity>4.073623</velocity>
-      <orientation>-0.786888</orientation>
+      <x>12.108170</x>
+      <y>-11.950973</y>
+      <steeringAngle>0.014146</steeringAngle>
+      <velocity>3.303266</velocity>
+      <orientation>-0.780465</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>12.780377</x>
-      <y>-12.667004</y>
-      <steeringAngle>-0.014074</steeringAngle>
-      <velocity>4.230844</velocity>
-      <orientation>-0.788941</orientation>
+      <x>12.347096</x>
+      <y>-12.184801</y>
+      <steeringAngle>0.007416</steeringAngle>
+      <velocity>3.399347</velocity>
+      <orientation>-0.779249</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>13.079677</x>
-      <y>-12.975340</y>
-      <steeringAngle>-0.020802</steeringAngle>
-      <velocity>4.357958</velocity>
-      <orientation>-0.791936</orientation>
+      <x>12.596463</x>
+      <y>-12.428809</y>
+      <steeringAngle>0.008213</steeringAngle>
+      <velocity>3.590929</velocity>
+      <orientation>-0.778217</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>13.385220</x>
-      <y>-13.293230</y>
-      <steeringAngle>-0.021665</steeringAngle>
-      <velocity>4.454854</velocity>
-      <orientation>-0.795499</orientation>
+      <x>12.860051</x>
+      <y>-12.685820</y>
+      <steeringAngle>0.009552</steeringAngle>
+      <velocity>3.764213</velocity>
+      <orientation>-0.776964</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>13.685655</x>
-      <y>-13.608444</y>
-      <steeringAngle>-0.021666</steeringAngle>
-      <velocity>4.253685</velocity>
-      <orientation>-0.799189</orientation>
+      <x>13.134389</x>
+      <y>-12.956637</y>
+      <steeringAngle>-0.010651</steeringAngle>
+      <velocity>3.945886</velocity>
+      <orientation>-0.777493</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>13.970897</x>
-      <y>-13.910354</y>
-      <steeringAngle>-0.023479</steeringAngle>
-      <velocity>4.052627</velocity>
-      <orientation>-0.802910</orientation>
+      <x>13.418863</x>
+      <y>-13.241763</y>
+      <steeringAngle>-0.017295</steeringAngle>
+      <velocity>4.104207</velocity>
+      <orientation>-0.779757</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>14.241213</x>
-      <y>-14.198709</y>
-      <steeringAngle>-0.023132</steeringAngle>
-      <velocity>3.851670</velocity>
-      <orientation>-0.806511</orientation>
+      <x>13.711843</x>
+      <y>-13.538638</y>
+      <steeringAngle>-0.021451</steeringAngle>
+      <velocity>4.232302</velocity>
+      <orientation>-0.782902</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>14.497173</x>
-      <y>-14.472972</y>
-      <steeringAngle>-0.020191</steeringAngle>
-      <velocity>3.650804</velocity>
-      <orientation>-0.809623</orientation>
+      <x>14.010004</x>
+      <y>-13.844377</y>
+      <steeringAngle>-0.025756</steeringAngle>
+      <velocity>4.291487</velocity>
+      <orientation>-0.786844</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>14.738932</x>
-      <y>-14.733009</y>
-      <steeringAngle>-0.018982</steeringAngle>
-      <velocity>3.450020</velocity>
-      <orientation>-0.812323</orientation>
+      <x>14.310863</x>
+      <y>-14.148669</y>
+      <steeringAngle>0.014244</steeringAngle>
+      <velocity>4.250140</velocity>
+      <orientation>-0.787804</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>14.966533</x>
-      <y>-14.978795</y>
-      <steeringAngle>-0.018022</steeringAngle>
-      <velocity>3.249311</velocity>
-      <orientation>-0.814737</orientation>
+      <x>14.611345</x>
+      <y>-14.440390</y>
+      <steeringAngle>0.034338</steeringAngle>
+      <velocity>4.108312</velocity>
+      <orientation>-0.783324</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>15.180107</x>
-      <y>-15.210216</y>
-      <steeringAngle>-0.016889</steeringAngle>
-      <velocity>3.048670</velocity>
-      <orientation>-0.816876</orientation>
+      <x>14.898075</x>
+      <y>-14.720474</y>
+      <steeringAngle>-0.005662</steeringAngle>
+      <velocity>3.907589</velocity>
+      <orientation>-0.781069</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>15.380031</x>
-      <y>-15.426928</y>
-      <steeringAngle>-0.012836</steeringAngle>
-      <velocity>2.848089</velocity>
-      <orientation>-0.818521</orientation>
+      <x>15.165270</x>
+      <y>-14.991691</y>
+      <steeringAngle>-0.025902</steeringAngle>
+      <velocity>3.706563</velocity>
+      <orientation>-0.783910</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>15.576396</x>
-      <y>-15.639859</y>
-      <steeringAngle>-0.012270</steeringAngle>
-      <velocity>2.939921</velocity>
-      <orientation>-0.819874</orientation>
+      <x>15.416452</x>
+      <y>-15.250482</y>
+      <steeringAngle>-0.026127</steeringAngle>
+      <velocity>3.505636</velocity>
+      <orientation>-0.787602</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>15.777534</x>
-      <y>-15.858895</y>
-      <steeringAngle>-0.014429</steeringAngle>
-      <velocity>3.002578</velocity>
-      <orientation>-0.821410</orientation>
+      <x>15.655655</x>
+      <y>-15.492839</y>
+      <steeringAngle>0.013873</steeringAngle>
+      <velocity>3.304796</velocity>
+      <orientation>-0.788437</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>15.981382</x>
-      <y>-16.081931</y>
-      <steeringAngle>-0.015206</steeringAngle>
-      <velocity>3.035502</velocity>
-      <orientation>-0.823122</orientation>
+      <x>15.884657</x>
+      <y>-15.717015</y>
+      <steeringAngle>0.026142</steeringAngle>
+      <velocity>3.104036</velocity>
+      <orientation>-0.785642</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>16.188473</x>
-      <y>-16.304449</y>
-      <steeringAngle>0.017635</steeringAngle>
-      <velocity>3.040302</velocity>
-      <orientation>-0.822703</orientation>
+      <x>16.100169</x>
+      <y>-15.926279</y>
+      <steeringAngle>0.023023</steeringAngle>
+      <velocity>2.903349</velocity>
+      <orientation>-0.782792</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>16.398755</x>
-      <y>-16.524106</y>
-      <steeringAngle>0.029459</steeringAngle>
-      <velocity>3.040694</velocity>
-      <orientation>-0.819689</orientation>
+      <x>16.302774</x>
+      <y>-16.122797</y>
+      <steeringAngle>0.019422</steeringAngle>
+      <velocity>2.758019</velocity>
+      <orientation>-0.780516</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>16.610406</x>
-      <y>-16.742574</y>
-      <steeringAngle>0.030602</steeringAngle>
-      <velocity>3.041549</velocity>
-      <orientation>-0.816125</orientation>
+      <x>16.499195</x>
+      <y>-16.312044</y>
+      <steeringAngle>0.024247</steeringAngle>
+      <velocity>2.713243</velocity>
+      <orientation>-0.778110</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>16.822555</x>
-      <y>-16.959862</y>
-      <steeringAngle>0.030833</steeringAngle>
-      <velocity>3.029145</velocity>
-      <orientation>-0.812507</orientation>
+      <x>16.693331</x>
+      <y>-16.498864</y>
+      <steeringAngle>0.017548</steeringAngle>
+      <velocity>2.658385</velocity>
+      <orientation>-0.776058</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>17.034202</x>
-      <y>-17.175104</y>
-      <steeringAngle>0.030503</steeringAngle>
-      <velocity>3.005655</velocity>
-      <orientation>-0.808922</orientation>
+      <x>16.883159</x>
+      <y>-16.680582</y>
+      <steeringAngle>0.022344</steeringAngle>
+      <velocity>2.613575</velocity>
+      <orientation>-0.773940</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>17.245285</x>
-      <y>-17.388343</y>
-      <steeringAngle>0.030185</steeringAngle>
-      <velocity>2.998054</velocity>
-      <orientation>-0.805405</orientation>
+      <x>17.073965</x>
+      <y>-16.862070</y>
+      <steeringAngle>0.023070</steeringAngle>
+      <velocity>2.669269</velocity>
+      <orientation>-0.771641</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>17.454461</x>
-      <y>-17.603141</y>
-      <steeringAngle>-0.007087</steeringAngle>
-      <velocity>2.998239</velocity>
-      <orientation>-0.804190</orientation>
+      <x>17.272416</x>
+      <y>-17.049648</y>
+      <steeringAngle>0.024897</steeringAngle>
+      <velocity>2.790460</velocity>
+      <orientation>-0.769116</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>17.661265</x>
-      <y>-17.820244</y>
-      <steeringAngle>-0.010255</steeringAngle>
-      <velocity>2.998407</velocity>
-      <orientation>-0.805244</orientation>
+      <x>17.479638</x>
+      <y>-17.244023</y>
+      <steeringAngle>0.026870</steeringAngle>
+      <velocity>2.886381</velocity>
+      <orientation>-0.766263</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>17.840746</x>
-      <y>-18.008137</y>
-      <steeringAngle>-0.001975</steeringAngle>
-      <velocity>2.198407</velocity>
-      <orientation>-0.805743</orientation>
+      <x>17.693568</x>
+      <y>-17.443100</y>
+      <steeringAngle>0.028388</steeringAngle>
+      <velocity>2.952639</velocity>
+      <orientation>-0.763129</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>17.965234</x>
-      <y>-18.137927</y>
-      <steeringAngle>-0.000199</steeringAngle>
-      <velocity>1.398407</velocity>
-      <orientation>-0.805801</orientation>
+      <x>17.912070</x>
+      <y>-17.644835</y>
+      <steeringAngle>0.029372</steeringAngle>
+      <velocity>2.989600</velocity>
+      <orientation>-0.759794</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>18.034374</x>
-      <y>-18.209954</y>
-      <steeringAngle>-0.000020</steeringAngle>
-      <velocity>0.598407</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.133025</x>
+      <y>-17.847280</y>
+      <steeringAngle>0.029916</steeringAngle>
+      <velocity>2.999147</velocity>
+      <orientation>-0.756347</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>18.049873</x>
-      <y>-18.226100</y>
-      <steeringAngle>-0.000020</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.323664</x>
+      <y>-18.023964</y>
+      <steeringAngle>0.004309</steeringAngle>
+      <velocity>2.199147</velocity>
+      <orientation>-0.754891</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>18.049873</x>
-      <y>-18.226100</y>
-      <steeringAngle>-0.000003</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.454839</x>
+      <y>-18.147099</y>
+      <steeringAngle>0.000434</steeringAngle>
+      <velocity>1.399147</velocity>
+      <orientation>-0.754763</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>18.049873</x>
-      <y>-18.226100</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.527628</x>
+      <y>-18.215544</y>
+      <steeringAngle>0.000045</steeringAngle>
+      <velocity>0.599147</velocity>
+      <orientation>-0.754755</orientation>
       <time>63</time>
     </ksState>
     <ksState>
-      <x>18.058002</x>
-      <y>-18.234568</y>
-      <steeringAngle>0.000026</steeringAngle>
-      <velocity>0.229748</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000054</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
       <time>64</time>
     </ksState>
     <ksState>
-      <x>18.070450</x>
-      <y>-18.247534</y>
-      <steeringAngle>0.000003</steeringAngle>
-      <velocity>0.129748</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000007</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
       <time>65</time>
     </ksState>
     <ksState>
-      <x>18.075973</x>
-      <y>-18.253287</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>0.029748</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000001</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
       <time>66</time>
     </ksState>
     <ksState>
-      <x>18.076279</x>
-      <y>-18.253606</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805805</orientation>
+      <orientation>-0.754756</orientation>
       <time>67</time>
     </ksState>
     <ksState>
-      <x>18.086667</x>
-      <y>-18.264427</y>
-      <steeringAngle>0.000023</steeringAngle>
-      <velocity>0.300000</velocity>
-      <orientation>-0.805805</orientation>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
       <time>68</time>
     </ksState>
     <ksState>
-      <x>18.117833</x>
-      <y>-18.296887</y>
-      <steeringAngle>0.000227</steeringAngle>
-      <velocity>0.600000</velocity>
-      <orientation>-0.805803</orientation>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
       <time>69</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000027</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>70</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000004</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>71</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>72</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>73</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>74</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>75</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>76</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>77</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>78</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>79</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>80</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>81</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>82</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>83</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>84</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>85</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>86</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>87</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>88</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>89</time>
     </ksState>
     <ksState>
-      <x>18.133417</x>
-      <y>-18.313117</y>
-      <steeringAngle>0.000000</steeringAngle>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.805801</orientation>
+      <orientation>-0.754756</orientation>
       <time>90</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>91</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>92</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>93</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>94</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>95</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>96</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>97</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>98</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>99</time>
+    </ksState>
+    <ksState>
+      <x>18.543971</x>
+      <y>-18.230916</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.754756</orientation>
+      <time>100</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>

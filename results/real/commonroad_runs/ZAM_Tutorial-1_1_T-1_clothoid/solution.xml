@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"vehicle":{"a_max":11.5,"accel_max":3.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"17c1529283df5fb13576d6930c36bc59c8f461a8","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"8f15bc8ed35c9a072734228d1d2f53d9eb910f37","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a">
   <ksTrajectory planningProblem="100">
     <ksState>
@@ -11,282 +11,282 @@
       <time>0</time>
     </ksState>
     <ksState>
-      <x>17.189945</x>
+      <x>17.198064</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.798954</velocity>
+      <velocity>21.944708</velocity>
       <orientation>0.000000</orientation>
       <time>1</time>
     </ksState>
     <ksState>
-      <x>19.359791</x>
+      <x>19.385573</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.598008</velocity>
+      <velocity>21.788921</velocity>
       <orientation>0.000000</orientation>
       <time>2</time>
     </ksState>
     <ksState>
-      <x>21.509547</x>
+      <x>21.554416</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.397152</velocity>
+      <velocity>21.587978</velocity>
       <orientation>0.000000</orientation>
       <time>3</time>
     </ksState>
     <ksState>
-      <x>23.639221</x>
+      <x>23.703169</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.196377</velocity>
+      <velocity>21.387125</velocity>
       <orientation>0.000000</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>25.748821</x>
+      <x>25.831840</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.995677</velocity>
+      <velocity>21.186353</velocity>
       <orientation>0.000000</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>27.838355</x>
+      <x>27.940438</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.795043</velocity>
+      <velocity>20.985654</velocity>
       <orientation>0.000000</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>29.907828</x>
+      <x>30.028970</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.594469</velocity>
+      <velocity>20.785022</velocity>
       <orientation>0.000000</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>31.980302</x>
+      <x>32.099377</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>20.849975</velocity>
+      <velocity>20.639743</velocity>
       <orientation>0.000000</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>34.076814</x>
+      <x>34.160285</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.075230</velocity>
+      <velocity>20.595012</velocity>
       <orientation>0.000000</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>36.199035</x>
+      <x>36.221746</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.364495</velocity>
+      <velocity>20.650779</velocity>
       <orientation>0.000000</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>38.350484</x>
+      <x>38.293808</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.664495</velocity>
+      <velocity>20.806996</velocity>
       <orientation>0.000000</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>40.531934</x>
+      <x>40.386511</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>21.964495</velocity>
+      <velocity>21.063440</velocity>
       <orientation>0.000000</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>42.743383</x>
+      <x>42.507855</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.264495</velocity>
+      <velocity>21.363440</velocity>
       <orientation>0.000000</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>44.984833</x>
+      <x>44.659199</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.564495</velocity>
+      <velocity>21.663440</velocity>
       <orientation>0.000000</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>47.256276</x>
+      <x>46.840543</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.863679</velocity>
+      <velocity>21.963440</velocity>
       <orientation>0.000000</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>49.556787</x>
+      <x>49.051887</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.141492</velocity>
+      <velocity>22.263440</velocity>
       <orientation>0.000000</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>51.883564</x>
+      <x>51.293217</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.389009</velocity>
+      <velocity>22.562014</velocity>
       <orientation>0.000000</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>54.233579</x>
+      <x>53.563448</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.606258</velocity>
+      <velocity>22.837567</velocity>
       <orientation>0.000000</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>56.584134</x>
+      <x>55.859719</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.404897</velocity>
+      <velocity>23.082817</velocity>
       <orientation>0.000000</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>58.914559</x>
+      <x>58.177646</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.203667</velocity>
+      <velocity>23.259090</velocity>
       <orientation>0.000000</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>61.224867</x>
+      <x>60.508169</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.002553</velocity>
+      <velocity>23.334770</velocity>
       <orientation>0.000000</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>63.515070</x>
+      <x>62.841232</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.801545</velocity>
+      <velocity>23.309911</velocity>
       <orientation>0.000000</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>65.785176</x>
+      <x>65.166784</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.600634</velocity>
+      <velocity>23.184567</velocity>
       <orientation>0.000000</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>68.049516</x>
+      <x>67.475469</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.681246</velocity>
+      <velocity>22.986562</velocity>
       <orientation>0.000000</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>70.322838</x>
+      <x>69.764070</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.780261</velocity>
+      <velocity>22.785494</velocity>
       <orientation>0.000000</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>72.605872</x>
+      <x>72.034504</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.875500</velocity>
+      <velocity>22.639819</velocity>
       <orientation>0.000000</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>74.897378</x>
+      <x>74.295401</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.949719</velocity>
+      <velocity>22.594731</velocity>
       <orientation>0.000000</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>77.194815</x>
+      <x>76.556818</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.994028</velocity>
+      <velocity>22.650175</velocity>
       <orientation>0.000000</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>79.495173</x>
+      <x>78.828037</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.008158</velocity>
+      <velocity>22.773777</velocity>
       <orientation>0.000000</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>81.785933</x>
+      <x>81.110632</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.807086</velocity>
+      <velocity>22.873181</velocity>
       <orientation>0.000000</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>84.071458</x>
+      <x>83.401752</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.898500</velocity>
+      <velocity>22.944325</velocity>
       <orientation>0.000000</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>86.364664</x>
+      <x>85.698544</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.960749</velocity>
+      <velocity>22.986698</velocity>
       <orientation>0.000000</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>88.662618</x>
+      <x>87.998121</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.993558</velocity>
+      <velocity>23.000429</velocity>
       <orientation>0.000000</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>90.962480</x>
+      <x>90.296346</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>23.000304</velocity>
+      <velocity>22.947503</velocity>
       <orientation>0.000000</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>93.252455</x>
+      <x>92.588125</x>
       <y>0.000000</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>22.799232</velocity>
+      <velocity>22.904670</velocity>
       <orientation>0.000000</orientation>
       <time>35</time>
     </ksState>
