@@ -56,13 +56,9 @@ struct Agent::Samples {
   std::map<Key, SampledPath> cache;
 };
 
-namespace {
-
 int control_steps_per_plan(const AgentParams& p) {
   return std::max(1, static_cast<int>(std::lround(p.plan_period / p.controller.period)));
 }
-
-}  // namespace
 
 int vehicle_steps_per_control(const AgentParams& p) {
   return std::max(1, static_cast<int>(std::lround(p.controller.period / p.vehicle.step)));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "tentacles/geometry/nearest_batch.hpp"
 
@@ -54,6 +55,10 @@ double polygon_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) 
                     distance_to_segment(b0, a0, a1), distance_to_segment(b1, a0, a1)});
     }
   return d;
+}
+
+double lerp_angle(double a, double b, double u) {
+  return a + u * std::remainder(b - a, 2.0 * std::numbers::pi);
 }
 
 Vec2 centroid(const std::vector<Vec2>& poly) {

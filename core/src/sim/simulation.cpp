@@ -212,8 +212,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   VehicleState st = sc.ego;
   Progress progress{sc, sc.goal_distance > 0 ? sc.goal_distance : ref.length(), 0.0,
                     ref.project({st.x, st.y}).s};
-  MetricsAccumulator acc(st, clock.dt,
-                         std::max(1, static_cast<int>(std::lround(cfg.plan_period / clock.dt))));
+  MetricsAccumulator acc(st, clock.dt, control_steps_per_plan(cfg));
   StageTimer timer(cfg.time_stages);
   agent.time_stages(&timer, &m.stages);
   const bool lidar = cfg.sensor.mode == SensorMode::lidar;

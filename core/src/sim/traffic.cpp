@@ -58,40 +58,25 @@ std::pair<std::size_t, double> recorded_segment(const std::vector<double>& times
   return {i, (t - times[i]) / (times[i + 1] - times[i])};
 }
 
-double lerp_angle(double a, double b, double u) {
-  return a + u * std::remainder(b - a, 2.0 * std::numbers::pi);
-}
-
 double idm_desired_gap(const TrafficParams& p, double v, double closing) {
   // Treiber's s* = s0 + max(0, v·T + v·Δv / (2·√(a·b))).
   return p.min_gap +
          std::max(0.0, v * p.headway + v * closing / (2.0 * std::sqrt(p.accel_max * p.decel_max)));
 }
 
-struct Leader {
-  bool found{false};
-  double gap{INFINITY};  // [m] from the vehicle's front, along its path
-  double speed{0.0};     // [m/s] its velocity along the path there
-};
-
-// nuPlan's IDM acceleration, clamped to [-decel_max, accel_max].
-double idm_accel(const TrafficParams& p, double v, double v0, const Leader& l) {
-  double a = 1.0 - std::pow(v / std::max(v0, kMinDesired), 4.0);
-  if (l.found) {
-    const double s_star = idm_desired_gap(p, v, v - l.speed);
-    a -= std::pow(s_star / std::max(l.gap, p.min_gap), 2.0);
-  }
+// nuPlan's IDM acceleration behind a leader `gap` [m] ahead going lead_speed [m/s] (INFINITY:
+// none, the free road), clamped to [-decel_max, accel_max].
+double idm_accel(const TrafficParams& p, double v, double v0, double gap, double lead_speed) {
+  const double s_star = idm_desired_gap(p, v, v - lead_speed);
+  const double a = 1.0 - std::pow(v / std::max(v0, kMinDesired), 4.0) -
+                   std::pow(s_star / std::max(gap, p.min_gap), 2.0);
   return std::clamp(p.accel_max * a, -p.decel_max, p.accel_max);
 }
 
 }  // namespace
 
-namespace {
-
-// The pose at arc length s along a vehicle's recorded path (clamped to its ends).
-Pose2 pose_at(const std::vector<Vec2>& path, const std::vector<double>& arc,
-              const std::vector<double>& headings, double s) {
-  s = std::clamp(s, arc.front(), arc.back());
+Pose2 Traffic::Vehicle::pose(double at) const {
+  const double s = std::clamp(at, arc.front(), arc.back());
   auto it = std::upper_bound(arc.begin(), arc.end(), s);
   std::size_t i = it == arc.begin() ? 0 : static_cast<std::size_t>(it - arc.begin()) - 1;
   if (i + 1 >= arc.size()) i = arc.size() - 2;
@@ -105,8 +90,6 @@ Pose2 pose_at(const std::vector<Vec2>& path, const std::vector<double>& arc,
                                       : lerp_angle(headings[i], headings[i + 1], u);
   return {p.x(), p.y(), psi};
 }
-
-}  // namespace
 
 Traffic::Traffic(const World& world, const TrafficParams& p, double duration)
     : p_(p), world_(world) {
@@ -168,61 +151,52 @@ std::vector<Traffic::Candidate> Traffic::candidates(double t, const EgoOutline& 
   return out;
 }
 
-namespace {
-
 // The nearest candidate ahead on a vehicle's path from its front, within the lookahead: one
 // whose shape comes within the vehicle's half width of the path. The ego counts whatever its
 // heading; another vehicle when it heads along the path (crossing traffic is left to the
 // recording), and only a deviated one when `deviated_only`.
-template <class C>
-Leader find_leader(const std::vector<Vec2>& path, const std::vector<double>& arc,
-                   const std::vector<double>& headings, double s, double half_length,
-                   double half_width, std::size_t self, const std::vector<C>& around,
-                   double lookahead, bool deviated_only) {
-  const Pose2 here = pose_at(path, arc, headings, s);
-  std::vector<const C*> near;
-  for (const C& c : around) {
+Traffic::Leader Traffic::leader(const Vehicle& v, const std::vector<Candidate>& around,
+                                bool deviated_only) const {
+  const std::size_t self = static_cast<std::size_t>(&v - vehicles_.data());
+  const Pose2 here = v.pose(v.s);
+  std::vector<const Candidate*> near;
+  for (const Candidate& c : around) {
     if (c.vehicle == self || (deviated_only && !c.deviated)) continue;
-    if ((c.shape.center - Vec2(here.x, here.y)).norm() <= lookahead + half_length + c.radius)
+    if ((c.shape.center - Vec2(here.x, here.y)).norm() <= p_.lookahead + v.half_length + c.radius)
       near.push_back(&c);
   }
   if (near.empty()) return {};
-  const double front = s + half_length, end = std::min(front + lookahead, arc.back());
+  const double front = v.s + v.half_length, end = std::min(front + p_.lookahead, v.arc.back());
   for (double q = front; q <= end + 1e-9; q += kSampleStep) {
-    const Pose2 at = pose_at(path, arc, headings, q);
+    const Pose2 at = v.pose(q);
     const Vec2 tangent(std::cos(at.psi), std::sin(at.psi));
-    for (const C* c : near) {
+    for (const Candidate* c : near) {
       const bool is_ego = c->vehicle == static_cast<std::size_t>(-1);
       if (!is_ego && c->shape.shape == Obstacle::Shape::rectangle &&
           std::cos(c->shape.heading - at.psi) < kAligned)
         continue;
-      if (c->shape.distance({at.x, at.y}) <= half_width)
-        return {true, q - front, c->velocity.dot(tangent)};
+      if (c->shape.distance({at.x, at.y}) <= v.half_width)
+        return {q - front, c->velocity.dot(tangent)};
     }
   }
   return {};
 }
 
-}  // namespace
-
 void Traffic::advance(Vehicle& v, double t, const std::vector<Candidate>& around) {
   const std::vector<double>& T = v.times;
   const auto [i, u] = recorded_segment(T, t);
   const double rec_speed = (v.arc[i + 1] - v.arc[i]) / (T[i + 1] - T[i]);
-  const std::size_t self = static_cast<std::size_t>(&v - vehicles_.data());
   if (!v.reacting) {
     v.s = v.arc[i] + u * (v.arc[i + 1] - v.arc[i]);
     v.v = rec_speed;
-    const Leader l = find_leader(v.path, v.arc, v.headings, v.s, v.half_length, v.half_width, self,
-                                 around, p_.lookahead, true);
-    if (!l.found || l.gap >= idm_desired_gap(p_, v.v, v.v - l.speed)) return;
+    const Leader l = leader(v, around, true);
+    if (!(l.gap < idm_desired_gap(p_, v.v, v.v - l.speed))) return;
     v.reacting = true;  // from here on IDM drives it: its recording ends at t
     truncate(v, t);
   }
-  const Leader l = find_leader(v.path, v.arc, v.headings, v.s, v.half_length, v.half_width, self,
-                               around, p_.lookahead, false);
+  const Leader l = leader(v, around, false);
   // Past its recording's end (it lags) it keeps the last recorded speed as its desired one.
-  const double a = idm_accel(p_, v.v, rec_speed, l);
+  const double a = idm_accel(p_, v.v, rec_speed, l.gap, l.speed);
   // nuPlan's forward Euler: progress by the current speed, then the speed by the acceleration.
   v.s = std::min(v.s + p_.period * v.v, v.arc.back());
   v.v = std::max(0.0, v.v + p_.period * a);
@@ -252,7 +226,7 @@ void Traffic::truncate(const Vehicle& v, double t) {
 void Traffic::push(const Vehicle& v, double t, double s) {
   Obstacle& o = world_.obstacles[v.index];
   const bool turns = o.waypoint_headings.size() == o.waypoints.size();
-  const Pose2 q = pose_at(v.path, v.arc, v.headings, s);
+  const Pose2 q = v.pose(s);
   o.waypoints.push_back({t, q.x, q.y});
   if (turns) o.waypoint_headings.push_back(q.psi);
 }

@@ -16,12 +16,6 @@ bool Obstacle::present_at(double t) const {
   return false;
 }
 
-// Shortest-way interpolation between two headings.
-static double lerp_angle(double a, double b, double u) {
-  const double d = std::remainder(b - a, 2.0 * std::numbers::pi);
-  return a + u * d;
-}
-
 Obstacle Obstacle::at(double t) const {
   Obstacle o = *this;
   move_to(t, o);

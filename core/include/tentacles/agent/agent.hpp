@@ -55,9 +55,10 @@ struct AgentParams {
 void validate(const AgentParams& p);
 
 // The control clock the agent and the simulator share: the controller's period rounded to whole
-// vehicle steps, as that many vehicle steps and as seconds.
+// vehicle steps, as that many vehicle steps and as seconds; and the plan period in control steps.
 int vehicle_steps_per_control(const AgentParams& p);
 double control_period(const AgentParams& p);
+int control_steps_per_plan(const AgentParams& p);
 
 // Why the steering command is what it is.
 enum class SteerReason { tentacle, fallback };

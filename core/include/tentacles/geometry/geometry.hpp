@@ -43,6 +43,8 @@ bool segments_intersect(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2&
 // Distance between two closed polygons; 0 when they touch or overlap.
 double polygon_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b);
 Vec2 centroid(const std::vector<Vec2>& poly);  // the mean of the vertices
+// The heading a fraction u of the way from a to b [rad], the short way round.
+double lerp_angle(double a, double b, double u);
 double polyline_length(const std::vector<Vec2>& points);
 
 // The nearest point to p on segments first, first + 1, … (count of them, indices taken modulo

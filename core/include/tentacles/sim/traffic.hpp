@@ -8,6 +8,7 @@
 // script/config/simulation/observation/idm_agents_observation.yaml).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "tentacles/base/enum_table.hpp"
@@ -68,9 +69,18 @@ class Traffic {
     double half_length{0.0}, half_width{0.0};  // [m]
     bool reacting{false};
     double s{0.0}, v{0.0};  // [m], [m/s] once reacting
+
+    Pose2 pose(double at) const;  // at arc length `at`, clamped to the path's ends
+  };
+  // The nearest object ahead on a vehicle's path: its gap [m] from the vehicle's front along the
+  // path (INFINITY: none) and its speed along the path [m/s].
+  struct Leader {
+    double gap{INFINITY};
+    double speed{0.0};
   };
   struct Candidate;
   std::vector<Candidate> candidates(double t, const EgoOutline& ego) const;
+  Leader leader(const Vehicle& v, const std::vector<Candidate>& around, bool deviated_only) const;
   void advance(Vehicle& v, double t, const std::vector<Candidate>& around);
   void truncate(const Vehicle& v, double t);
   void push(const Vehicle& v, double t, double s);
