@@ -16,6 +16,8 @@
 #include <variant>
 
 #include "command_line.hpp"
+#include "observation_dict.hpp"
+#include "python_agent.hpp"
 #include "run_output.hpp"
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/error.hpp"
@@ -36,6 +38,7 @@
 
 namespace py = pybind11;
 using namespace tentacles;
+using namespace tentacles::pyapi;
 
 namespace {
 
@@ -159,13 +162,6 @@ py::array_t<std::uint8_t> grid_to_numpy(const OccupancyGrid& g) {
   return out;
 }
 
-// A grid as the planner reads it: the cells and their packed bits.
-struct Grid {
-  OccupancyGrid cells;
-  BitGrid bits;
-  explicit Grid(OccupancyGrid g) : cells(std::move(g)), bits(pack(cells)) {}
-};
-
 // What plan() returns: the decision, and the planner that made it, which holds its fan.
 struct PlanResult {
   Decision decision;
@@ -246,58 +242,6 @@ class PyPlanner {
   std::vector<std::pair<GridSpec, std::shared_ptr<FanTables>>> tables_;
 };
 
-// A number of an observation dict, with the key named when it is missing or not a number.
-// d[key] as a finite number; without the key, `fallback`, or an error when the key is required.
-double number(const py::dict& d, const char* key, const std::string& where,
-              std::optional<double> fallback = std::nullopt) {
-  if (!d.contains(key)) {
-    if (!fallback) throw InputError(where + ": missing \"" + key + "\"");
-    return *fallback;
-  }
-  const double v = py::cast<double>(d[key]);
-  if (!std::isfinite(v)) fail_value(where + " " + key, v, "must be finite");
-  return v;
-}
-
-Vec2 pair_of(const py::handle& h, const std::string& where) {
-  const auto xy = py::cast<std::vector<double>>(h);
-  if (xy.size() != 2 || !std::isfinite(xy[0]) || !std::isfinite(xy[1]))
-    throw InputError(where + ": must be two finite numbers [x, y]");
-  return {xy[0], xy[1]};
-}
-
-// {"shape": "circle" | "rectangle" | "polygon", "center", "radius" | "length", "width",
-// "heading" | "points", "velocity", "moving"}: an object as the car's sensing reports it.
-ObservedObject object_from(const py::dict& d, const std::string& where) {
-  ObservedObject o;
-  const std::string shape = d.contains("shape") ? py::cast<std::string>(d["shape"]) : "circle";
-  Obstacle& s = o.shape;
-  if (shape == "circle") {
-    s.shape = Obstacle::Shape::circle;
-    s.center = pair_of(d["center"], where + " center");
-    s.radius = number(d, "radius", where);
-  } else if (shape == "rectangle") {
-    s.shape = Obstacle::Shape::rectangle;
-    s.center = pair_of(d["center"], where + " center");
-    s.length = number(d, "length", where);
-    s.width = number(d, "width", where);
-    s.heading = number(d, "heading", where, 0.0);
-  } else if (shape == "polygon") {
-    s.shape = Obstacle::Shape::polygon;
-    for (const py::handle p : py::cast<py::list>(d["points"]))
-      s.points.push_back(pair_of(p, where + " points"));
-    if (s.points.size() < 3) throw InputError(where + ": a polygon needs 3 points or more");
-    Vec2 c(0, 0);
-    for (const Vec2& p : s.points) c += p;
-    s.center = c / static_cast<double>(s.points.size());
-  } else {
-    throw InputError(where + ": shape \"" + shape + "\" is not circle, rectangle or polygon");
-  }
-  if (d.contains("velocity")) o.velocity = pair_of(d["velocity"], where + " velocity");
-  o.moving = d.contains("moving") ? py::cast<bool>(d["moving"]) : o.velocity.squaredNorm() > 0.0;
-  return o;
-}
-
 // The driving agent over a whole grid each step (Grid): the observation and command as dicts.
 class PyAgent {
  public:
@@ -318,28 +262,27 @@ class PyAgent {
   py::dict step(const py::dict& obs) {
     Observation o;
     o.t = number(obs, "t", "observation", 0.0);
-    const py::dict ego = py::cast<py::dict>(obs["ego"]);
-    o.ego.x = number(ego, "x", "observation ego", 0.0);
-    o.ego.y = number(ego, "y", "observation ego", 0.0);
-    o.ego.psi = number(ego, "psi", "observation ego", 0.0);
-    o.ego.vx = number(ego, "v", "observation ego");
-    o.ego.steer = number(ego, "steer", "observation ego", 0.0);
-    o.ego.yaw_rate = number(ego, "yaw_rate", "observation ego", 0.0);
-    const py::object grid = obs["grid"];
-    const Grid& g = py::cast<const Grid&>(grid);
-    const GridSpec& s = g.cells.spec;
-    if (s.nx != spec_.nx || s.ny != spec_.ny || s.resolution != spec_.resolution ||
-        s.origin_x != spec_.origin_x || s.origin_y != spec_.origin_y)
-      throw InputError("observation grid: not the geometry the agent was made for");
+    o.ego = ego_from(py::cast<py::dict>(obs["ego"]), "observation ego");
+    // The grid is read on planning steps; a step without one keeps the last.
+    if (obs.contains("grid") || !source_) {
+      if (!obs.contains("grid"))
+        throw InputError("observation: missing \"grid\" (the first step needs one)");
+      const py::object grid = obs["grid"];
+      const Grid& g = py::cast<const Grid&>(grid);
+      const GridSpec& s = g.cells.spec;
+      if (s.nx != spec_.nx || s.ny != spec_.ny || s.resolution != spec_.resolution ||
+          s.origin_x != spec_.origin_x || s.origin_y != spec_.origin_y)
+        throw InputError("observation grid: not the geometry the agent was made for");
+      if (!grid.is(last_grid_)) {  // a new grid: handed over whole (the old one held)
+        source_ = std::make_unique<FixedGrid>(g.cells);
+        last_grid_ = grid;
+      }
+    }
     if (obs.contains("objects")) {
       int k = 0;
       for (const py::handle h : py::cast<py::list>(obs["objects"]))
         o.objects.push_back(
             object_from(py::cast<py::dict>(h), "observation objects[" + std::to_string(k++) + "]"));
-    }
-    if (!grid.is(last_grid_)) {  // a new grid: handed over whole (the old one held)
-      source_ = std::make_unique<FixedGrid>(g.cells);
-      last_grid_ = grid;
     }
     o.grid = source_.get();
     Command cmd;
@@ -347,19 +290,7 @@ class PyAgent {
       py::gil_scoped_release release;
       cmd = agent_->step(o);
     }
-    const AgentRecord& r = agent_->record();
-    py::dict out;
-    out["steer"] = cmd.steer;
-    out["steer_reason"] = cmd.steer_reason == SteerReason::fallback ? "fallback" : "tentacle";
-    out["speed"] = cmd.v_cmd;
-    out["speed_target"] = cmd.speed;
-    out["speed_reason"] = to_string(cmd.speed_reason);
-    out["brake"] = cmd.brake;
-    out["planned"] = r.planned;
-    out["selected"] = r.decision.selected;
-    out["fallback"] = r.decision.fallback;
-    out["searched"] = r.searched;
-    return out;
+    return command_dict(cmd, agent_->record());
   }
 
  private:
@@ -407,9 +338,18 @@ py::object trajectory_array(const RunResult& r) {
 
 py::tuple simulate_run(const py::object& scenario, const std::string& family,
                        const py::object& params, const std::string& engine,
-                       const std::string& off_bin, const std::string& data_root) {
+                       const std::string& off_bin, const std::string& data_root,
+                       const py::object& agent) {
   SimConfig cfg;
-  cfg.family = parse_family(family);
+  std::optional<AddedAgents> added;
+  if (agent.is_none()) {
+    set_agent(cfg, family);
+  } else if (py::isinstance<py::str>(agent)) {
+    set_agent(cfg, agent.cast<std::string>());
+  } else {
+    added.emplace(py::str(agent.get_type().attr("__name__")).cast<std::string>(), agent);
+    set_agent(cfg, added->names().front());
+  }
   cfg.engine.engine = parse_engine(engine);
   cfg.engine.off_bin = parse_off_bin(off_bin);
   ScenarioLoad load(data_root);
@@ -431,10 +371,25 @@ py::tuple simulate_run(const py::object& scenario, const std::string& family,
 }
 
 // compare() and tune(): keyword arguments become the subcommand's options (a_b=... → --a-b ...;
-// True → the flag; lists joined by commas).
+// True → the flag; lists joined by commas). compare's agents={"name": obj} run as families of
+// those names, after the families named (by default the three tentacle families).
 int run_subcommand(const std::string& name, const py::kwargs& kw) {
   std::vector<std::string> args{name};
-  for (const auto& [k, v] : kw) {
+  std::optional<AddedAgents> added;
+  py::dict options;
+  for (const auto& [k, v] : kw) options[k] = v;
+  if (name == "compare" && options.contains("agents")) {
+    added.emplace(py::cast<py::dict>(options["agents"]));
+    py::list families;
+    if (options.contains("families"))
+      for (const auto& f : options["families"]) families.append(f);
+    else
+      for (const char* f : {"clothoid", "circular", "vh2008"}) families.append(f);
+    for (const std::string& n : added->names()) families.append(n);
+    options["families"] = families;
+    PyDict_DelItemString(options.ptr(), "agents");
+  }
+  for (const auto& [k, v] : options) {
     std::string flag = "--" + py::str(k).cast<std::string>();
     std::replace(flag.begin(), flag.end(), '_', '-');
     if (py::isinstance<py::bool_>(v)) {
@@ -590,7 +545,8 @@ void bind_agent(py::module_& m) {
            "reference (n, 2) in the world frame (default: the x axis); grid: a grid of the "
            "geometry every observation's will have")
       .def("step", &PyAgent::step, py::arg("observation"),
-           "One control step: {t, ego: {x, y, psi, v, steer, yaw_rate}, grid: Grid, objects: "
+           "One control step: {t, ego: {x, y, psi, v, steer, yaw_rate, vy, accel, lateral_accel}, "
+           "grid: Grid, objects: "
            "[{shape, center, radius | length, width, heading | points, velocity, moving}]} -> "
            "{steer, steer_reason, speed, speed_target, speed_reason, brake, planned, selected, "
            "fallback, searched}; it plans every plan period (the params' simulation.plan_period "
@@ -702,9 +658,11 @@ void bind_planner(py::module_& m) {
 void bind_harness(py::module_& m) {
   m.def("simulate", &simulate_run, py::arg("scenario"), py::arg("family") = "clothoid",
         py::arg("params") = py::none(), py::arg("engine") = "fast", py::arg("off_bin") = "nearest",
-        py::arg("data_root") = "",
+        py::arg("data_root") = "", py::arg("agent") = py::none(),
         "Runs a scenario (a path, or a dict in the scenario format): (metrics dict, trajectory "
-        "array)");
+        "array). agent: an agent's name (as family), or any object with step(observation) -> "
+        "{steer, speed}, run every control step (observation: {t, ego, planned, mission, and "
+        "on planning steps grid and objects}, as Agent.step reads it)");
   m.def(
       "provenance",
       [](int threads, std::uint64_t seed, const py::object& config) {
@@ -730,7 +688,8 @@ void bind_harness(py::module_& m) {
       "(valid, and per check passed, first_failing_step, detail)");
   m.def(
       "compare", [](const py::kwargs& kw) { return run_subcommand("compare", kw); },
-      "`tentacles compare` with its options as keyword arguments (out=..., families=[...], ...)");
+      "`tentacles compare` with its options as keyword arguments (out=..., families=[...], ...); "
+      "agents={name: obj} adds Python agents (objects with step(observation)) as families");
   m.def(
       "tune", [](const py::kwargs& kw) { return run_subcommand("tune", kw); },
       "`tentacles tune` with its options as keyword arguments");

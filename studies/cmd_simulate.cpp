@@ -14,11 +14,23 @@
 #include "tentacles/formats/commonroad_solution.hpp"
 #include "tentacles/formats/run.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/agents.hpp"
 
 namespace tentacles::cli {
 
+namespace {
+
+// "one of clothoid, circular, ..., idm_lane, ...": every agent the process knows.
+std::string agent_help() {
+  std::string names;
+  for (const AgentEntry& e : agent_entries()) names += (names.empty() ? "" : ", ") + e.name;
+  return "the agent that drives: " + names;
+}
+
+}  // namespace
+
 void add_sim_options(CLI::App& cmd, SimOptions& o) {
-  cmd.add_option("--family", o.family, enum_help<Family>())->capture_default_str();
+  cmd.add_option("--family,--agent", o.family, agent_help())->capture_default_str();
   cmd.add_option("--engine", o.engine, enum_help<Engine>())->capture_default_str();
   cmd.add_option("--threads", o.threads, "OpenMP threads of the fast engine")
       ->capture_default_str();
@@ -40,7 +52,7 @@ void add_sim_options(CLI::App& cmd, SimOptions& o) {
 
 SimConfig make_config(const SimOptions& o) {
   SimConfig c;
-  c.family = parse_family(o.family);
+  set_agent(c, o.family);
   c.engine.engine = parse_engine(o.engine);
   c.engine.threads = o.threads;
   c.engine.off_bin = parse_off_bin(o.off_bin);
@@ -122,7 +134,7 @@ Subcommand add_simulate(CLI::App& app) {
           std::printf(
               "%s (%s): %s%s after %.1f s, %.1f m; min clearance %.2f m, rms lateral error %.2f m, "
               "fallback cycles %d, planning p50 %.0f us, real-time factor %.0f\n",
-              sc.name.c_str(), to_string(cfg.family).c_str(),
+              sc.name.c_str(), agent_name(cfg).c_str(),
               m.collision ? "COLLISION with " : (m.completed ? "completed" : "not completed"),
               m.collision ? m.collision_with.c_str() : "", m.time, m.distance, m.min_clearance,
               m.rms_lateral_error, m.fallback_cycles, m.latency_p50_us,

@@ -12,6 +12,7 @@
 #include "tentacles/base/lru_cache.hpp"
 #include "tentacles/formats/run.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/agents.hpp"
 
 namespace tentacles::studies {
 
@@ -54,9 +55,7 @@ class RunTimes {
   }
 
  private:
-  static std::string key(const Job& j) {
-    return j.scenario->source + "\n" + to_string(j.config.family);
-  }
+  static std::string key(const Job& j) { return j.scenario->source + "\n" + agent_name(j.config); }
   std::mutex mutex_;
   std::map<std::string, double> seconds_;
 };

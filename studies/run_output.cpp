@@ -90,6 +90,7 @@ json run_json(const Scenario& s, const SimConfig& c, const RunResult& r) {
                        {"notes", cr.notes}};
   }
   j["family"] = to_string(c.family);
+  if (!c.agent.empty()) j["agent"] = c.agent;
   j["provenance"] = provenance(c.engine.threads, c.seed, sim_config_json(c));
   return j;
 }

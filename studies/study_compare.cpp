@@ -25,6 +25,7 @@
 #include "tentacles/formats/config_json.hpp"
 #include "tentacles/formats/run.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/agents.hpp"
 
 namespace tentacles::studies {
 
@@ -80,12 +81,25 @@ std::vector<std::filesystem::path> scenario_list(const std::string& arg) {
 
 std::string FamilySpec::label() const {
   if (!solutions.empty()) return solutions;
+  if (!agent.empty()) return agent;
   return zone == ZoneRule::own ? to_string(shape) : to_string(shape) + "/" + to_string(zone);
+}
+
+void FamilySpec::apply(SimConfig& c) const {
+  c.family = shape;
+  c.agent = agent;
+  if (zone != ZoneRule::own) c.fan.zone = zone;
 }
 
 FamilySpec parse_family_spec(const std::string& text) {
   const auto slash = text.find('/');
-  if (slash == std::string::npos) return {parse_family(text)};
+  if (slash == std::string::npos) {
+    SimConfig c;
+    set_agent(c, text);
+    FamilySpec spec(c.family);
+    spec.agent = c.agent;
+    return spec;
+  }
   const std::string zone = text.substr(slash + 1);
   if (zone != "clothoid" && zone != "circular")
     throw InputError("family '" + text + "': the zone after '/' must be clothoid or circular");
@@ -132,8 +146,7 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::size_t s = i / families.size();
     Job j{&scenarios[s], configs[s]};
-    j.config.family = runs[i].family.shape;
-    if (runs[i].family.zone != ZoneRule::own) j.config.fan.zone = runs[i].family.zone;
+    runs[i].family.apply(j.config);
     j.config.engine.threads = 1;
     j.config.snapshot_every = 0;
     jobs.push_back(std::move(j));
@@ -151,8 +164,7 @@ void write_compare_runs(const std::filesystem::path& dir, const std::vector<Comp
     if (!runs[i].family.solutions.empty()) continue;  // judged from files: nothing to run
     SimConfig c = base;
     const Scenario sc = load_scenario(runs[i].file, c, data_root);
-    c.family = runs[i].family.shape;
-    if (runs[i].family.zone != ZoneRule::own) c.fan.zone = runs[i].family.zone;
+    runs[i].family.apply(c);
     c.engine.threads = 1;
     c.snapshot_every = 0;
     c.record_cycles = true;

@@ -23,10 +23,14 @@ struct FamilySpec {
   // Set for another planner's solution files (compare --solutions): the family's name; its runs
   // are judged from the files, never simulated.
   std::string solutions;
-  std::string label() const;  // "clothoid", "circular/clothoid", ..., or `solutions`
+  // Set for an agent other than the tentacles (agents.hpp): its name.
+  std::string agent;
+  std::string label() const;       // "clothoid", "circular/clothoid", ..., `agent` or `solutions`
+  void apply(SimConfig& c) const;  // the family's agent, shape and zone on a configuration
   bool operator<(const FamilySpec& o) const { return label() < o.label(); }
 };
-FamilySpec parse_family_spec(const std::string& text);  // throws InputError, naming the text
+// SHAPE, SHAPE/ZONE or any agent's name; throws InputError, naming the text.
+FamilySpec parse_family_spec(const std::string& text);
 
 struct CompareRun {
   std::string scenario, file;

@@ -94,6 +94,7 @@ Command Agent::step(const Observation& obs) {
   // Where the car is along the reference: for the speed policy's limits and the window.
   const Polyline::Projection near = reference_.project({st.x, st.y});
   record_.latencies_us.clear();
+  record_.candidates = 0;
   record_.planned = plans_next();
   if (record_.planned) plan(obs, near.s);
   timer_->lap(stages_->measure);
@@ -211,6 +212,7 @@ Decision Agent::timed(const BitGrid& bits, double v, double steer, const Referen
   Decision d = planner_.plan(bits, v, steer, local);
   record_.latencies_us.push_back(
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  record_.candidates += planner_.fan().tentacles.size();
   timer_->lap(stages_->plan);
   return d;
 }

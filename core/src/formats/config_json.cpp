@@ -8,8 +8,8 @@ using nlohmann::json;
 
 const std::set<std::string>& config_sections() {
   static const std::set<std::string> s{
-      "fan",        "planner",      "vehicle",          "controller",       "sensor",
-      "prediction", "speed_policy", "reference_offset", "reference_window", "simulation", "traffic"};
+      "fan",          "planner",          "vehicle",          "controller", "sensor",  "prediction",
+      "speed_policy", "reference_offset", "reference_window", "simulation", "traffic", "idm_lane"};
   return s;
 }
 
@@ -30,11 +30,14 @@ void apply_sections(const json& j, const std::string& ptr, const std::string& so
   section(window_fields(), c.window);
   section(simulation_fields(), c);
   section(traffic_fields(), c.traffic);
+  section(idm_lane_fields(), c.idm_lane);
 }
 
 json sim_config_json(const SimConfig& c) {
   json j = to_json(simulation_fields(), c);
   j["family"] = to_string(c.family);
+  if (!c.agent.empty()) j["agent"] = c.agent;
+  j["idm_lane"] = to_json(idm_lane_fields(), c.idm_lane);
   j["engine"] = to_string(c.engine.engine);
   j["threads"] = c.engine.threads;
   j["off_bin"] = to_string(c.engine.off_bin);

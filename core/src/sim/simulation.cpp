@@ -6,6 +6,7 @@
 
 #include "tentacles/agent/reference_tracker.hpp"
 #include "tentacles/base/error.hpp"
+#include "tentacles/sim/agents.hpp"
 #include "tentacles/sim/collision.hpp"
 #include "tentacles/sim/drivable_area.hpp"
 
@@ -28,16 +29,19 @@ void validate(const SimConfig& c) {
   validate(static_cast<const AgentParams&>(c));
   validate(c.sensor);
   validate(c.traffic);
+  validate(c.idm_lane);
   check_fields(simulation_fields(), c);
 }
 
 std::shared_ptr<FanTables> make_tables(const SimConfig& c) {
-  if (c.engine.engine == Engine::reference) return nullptr;
+  // Only the tentacle agent reads them.
+  if (c.engine.engine == Engine::reference || !c.agent.empty()) return nullptr;
   return std::make_shared<FanTables>(c.family, c.fan, c.planner.sample_step, ego_grid(c.sensor),
                                      c.engine.bins);
 }
 
 std::string tables_key(const SimConfig& c) {
+  if (!c.agent.empty()) return "agent " + c.agent;  // none (make_tables)
   return FanTables::key(c.family, c.fan, c.planner.sample_step, ego_grid(c.sensor), c.engine.bins);
 }
 
@@ -77,7 +81,7 @@ std::vector<int> blocked_runs(const BitGrid& bits, const CellBox& box) {
   return runs;
 }
 
-CycleRecord cycle_record(double t, const VehicleState& st, const Agent& agent, const CellBox& box,
+CycleRecord cycle_record(double t, const VehicleState& st, const Driver& agent, const CellBox& box,
                          const World& world) {
   CycleRecord r;
   r.t = t;
@@ -87,7 +91,8 @@ CycleRecord cycle_record(double t, const VehicleState& st, const Agent& agent, c
   r.decision = agent.record().decision;
   r.fan = agent.record().fan;
   r.box = box;
-  if (!box.empty()) r.blocked_runs = blocked_runs(agent.grid(), box);
+  const auto* tentacles = dynamic_cast<const Agent*>(&agent);
+  if (tentacles && !box.empty()) r.blocked_runs = blocked_runs(tentacles->grid(), box);
   r.obstacles = world.at(t).obstacles;
   return r;
 }
@@ -181,6 +186,12 @@ struct Progress {
   }
 };
 
+void count_plan(const AgentRecord& rec, RunMetrics& m) {
+  m.fallback_cycles += rec.decision.fallback;
+  m.search_cycles += rec.searched;
+  ++m.plan_cycles;
+}
+
 void record(const CollisionEvent& e, RunMetrics& m) {
   m.collision = true;
   m.collision_with = e.with;
@@ -204,7 +215,8 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
   const World& world = traffic.world();  // the obstacles as they drive
   Sensor sensor(world, cfg.sensor, sc.source);
   SensedGrid source(sensor, world, gates_moving(cfg.prediction, cfg.sensor));
-  Agent agent(cfg, mission_of(sc), sensor.spec(), std::move(tables));
+  const std::unique_ptr<Driver> agent = make_agent({cfg, mission_of(sc), sensor.spec(), tables});
+  const auto* tentacles = dynamic_cast<const Agent*>(agent.get());
   ReferenceTracker ref(sc.reference, sc.reference_closed);
   const DrivableArea area(sc.world, sc.source);
   const Clock clock = make_clock(sc, cfg);
@@ -214,7 +226,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
                     ref.project({st.x, st.y}).s};
   MetricsAccumulator acc(st, clock.dt, control_steps_per_plan(cfg));
   StageTimer timer(cfg.time_stages);
-  agent.time_stages(&timer, &m.stages);
+  agent->time_stages(&timer, &m.stages);
   const bool lidar = cfg.sensor.mode == SensorMode::lidar;
   const bool oracle = cfg.prediction.enabled && cfg.prediction.model == PredictionModel::recorded;
   Observation obs;
@@ -227,7 +239,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     // 1. sense: the observation; the grid is filled where the agent asks for it.
     obs.t = t;
     obs.ego = st;
-    const bool planned_now = agent.plans_next();
+    const bool planned_now = agent->plans_next();
     if (planned_now) {
       source.begin(t, pose, cfg.seed + c);
       obs.objects = observe_objects(world, t, lidar ? &sensor.seen() : nullptr);
@@ -235,17 +247,15 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     }
     timer.lap(m.stages.measure);
     // 2, 3. plan and track: the agent
-    const Command cmd = agent.step(obs);
-    const AgentRecord& rec = agent.record();
+    const Command cmd = agent->step(obs);
+    const AgentRecord& rec = agent->record();
     for (const double us : rec.latencies_us) acc.add_latency(us);
     if (planned_now) {
-      m.fallback_cycles += rec.decision.fallback;
-      m.search_cycles += rec.searched;
-      ++m.plan_cycles;
-      if (cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
-        out.snapshots.push_back(snapshot(t, pose, rec.decision, agent.fan()));
+      count_plan(rec, m);
+      if (tentacles && cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
+        out.snapshots.push_back(snapshot(t, pose, rec.decision, tentacles->fan()));
       if (cfg.record_cycles)
-        out.cycles.push_back(cycle_record(t, st, agent, sensor.filled(), world));
+        out.cycles.push_back(cycle_record(t, st, *agent, sensor.filled(), world));
     }
     timer.lap(m.stages.measure);
     // 4. check

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "tentacles/agent/idm.hpp"
+#include "tentacles/agent/idm.hpp"
 #include "tentacles/sim/sensing.hpp"
 
 namespace tentacles {
@@ -32,10 +34,9 @@ void validate(const TrafficParams& p) {
 
 namespace {
 
-constexpr double kSampleStep = 0.5;   // [m] between the path points a leader is sought at
-constexpr double kProjection = 5.0;   // [s] the straight run beyond the next update
-constexpr double kMinDesired = 0.01;  // [m/s] the desired speed where the recording stands
-constexpr double kAligned = 0.5;      // cos 60°: a vehicle ahead counts when it heads this way
+constexpr double kSampleStep = 0.5;  // [m] between the path points a leader is sought at
+constexpr double kProjection = 5.0;  // [s] the straight run beyond the next update
+constexpr double kAligned = 0.5;     // cos 60°: a vehicle ahead counts when it heads this way
 
 }  // namespace
 
@@ -58,19 +59,8 @@ std::pair<std::size_t, double> recorded_segment(const std::vector<double>& times
   return {i, (t - times[i]) / (times[i + 1] - times[i])};
 }
 
-double idm_desired_gap(const TrafficParams& p, double v, double closing) {
-  // Treiber's s* = s0 + max(0, v·T + v·Δv / (2·√(a·b))).
-  return p.min_gap +
-         std::max(0.0, v * p.headway + v * closing / (2.0 * std::sqrt(p.accel_max * p.decel_max)));
-}
-
-// nuPlan's IDM acceleration behind a leader `gap` [m] ahead going lead_speed [m/s] (INFINITY:
-// none, the free road), clamped to [-decel_max, accel_max].
-double idm_accel(const TrafficParams& p, double v, double v0, double gap, double lead_speed) {
-  const double s_star = idm_desired_gap(p, v, v - lead_speed);
-  const double a = 1.0 - std::pow(v / std::max(v0, kMinDesired), 4.0) -
-                   std::pow(s_star / std::max(gap, p.min_gap), 2.0);
-  return std::clamp(p.accel_max * a, -p.decel_max, p.accel_max);
+IdmParams idm_of(const TrafficParams& p) {
+  return {p.min_gap, p.headway, p.accel_max, p.decel_max};
 }
 
 }  // namespace
@@ -190,13 +180,13 @@ void Traffic::advance(Vehicle& v, double t, const std::vector<Candidate>& around
     v.s = v.arc[i] + u * (v.arc[i + 1] - v.arc[i]);
     v.v = rec_speed;
     const Leader l = leader(v, around, true);
-    if (!(l.gap < idm_desired_gap(p_, v.v, v.v - l.speed))) return;
+    if (!(l.gap < idm_desired_gap(idm_of(p_), v.v, v.v - l.speed))) return;
     v.reacting = true;  // from here on IDM drives it: its recording ends at t
     truncate(v, t);
   }
   const Leader l = leader(v, around, false);
   // Past its recording's end (it lags) it keeps the last recorded speed as its desired one.
-  const double a = idm_accel(p_, v.v, rec_speed, l.gap, l.speed);
+  const double a = idm_accel(idm_of(p_), v.v, rec_speed, l.gap, l.speed);
   // nuPlan's forward Euler: progress by the current speed, then the speed by the acceleration.
   v.s = std::min(v.s + p_.period * v.v, v.arc.back());
   v.v = std::max(0.0, v.v + p_.period * a);

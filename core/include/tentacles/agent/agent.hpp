@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "tentacles/agent/driver.hpp"
 #include "tentacles/agent/lane_prediction.hpp"
 #include "tentacles/agent/mission.hpp"
 #include "tentacles/agent/observation.hpp"
@@ -60,45 +61,21 @@ int vehicle_steps_per_control(const AgentParams& p);
 double control_period(const AgentParams& p);
 int control_steps_per_plan(const AgentParams& p);
 
-// Why the steering command is what it is.
-enum class SteerReason { tentacle, fallback };
-
-struct Command {
-  double steer{0.0};  // [rad] the steering angle the tracking law asks for
-  double speed{0.0};  // [m/s] the speed the vehicle's speed loop tracks (the command fed forward)
-  double brake{0.0};  // [m/s²] the fallback brake, 0 while a tentacle is navigable
-  double v_cmd{0.0};  // [m/s] the speed command itself (the adaptive profile, else the target)
-  SpeedReason speed_reason{SpeedReason::target};
-  SteerReason steer_reason{SteerReason::tentacle};
-};
-
-// What the agent decided and why, as of its last step.
-struct AgentRecord {
-  bool planned{false};               // the last step was a planning cycle
-  Decision decision;                 // of the last planning cycle
-  bool searched{false};              // its tentacle came from the speed search
-  Fan fan;                           // its fan, with AgentParams::record_cycles
-  TrackedPath path;                  // the chosen tentacle, world frame
-  SpeedCommand speed;                // what the speed command moves toward
-  double tracking_error{0.0};        // [m] from the tracked tentacle, this step
-  std::vector<double> latencies_us;  // the planner calls of this step [µs]
-};
-
-class Agent {
+class Agent : public Driver {
  public:
   Agent(const AgentParams& params, const Mission& mission, const GridSpec& grid,
         std::shared_ptr<FanTables> tables = nullptr);
 
   // One control step: plans every plan period (the first step included), tracks every step.
-  Command step(const Observation& obs);
+  Command step(const Observation& obs) override;
   // The next step plans (it reads the observation's objects; other steps do not).
-  bool plans_next() const { return steps_ % controls_per_plan_ == 0; }
-  const AgentRecord& record() const { return record_; }
+  bool plans_next() const override { return steps_ % controls_per_plan_ == 0; }
+  const AgentRecord& record() const override { return record_; }
   const Fan& fan() const { return planner_.fan(); }
   const BitGrid& grid() const { return bits_; }  // the grid the last plan read, predictions in
   const Planner& planner() const { return planner_; }
   // Splits the agent's time into the loop's stages (off: none).
-  void time_stages(StageTimer* timer, StageSeconds* stages);
+  void time_stages(StageTimer* timer, StageSeconds* stages) override;
 
  private:
   void plan(const Observation& obs, double s);

@@ -26,6 +26,7 @@
 #include "tentacles/agent/speed_policy.hpp"
 #include "tentacles/agent/tracking.hpp"
 #include "tentacles/agent/vehicle.hpp"
+#include "tentacles/peers/idm_lane.hpp"
 #include "tentacles/planner/fan_tables.hpp"
 #include "tentacles/planner/planner.hpp"
 #include "tentacles/sim/run_metrics.hpp"
@@ -38,6 +39,9 @@ namespace tentacles {
 // The agent's configuration, and the simulator's own: its sensor, the noise seed and what the
 // run keeps.
 struct SimConfig : AgentParams {
+  // The agent that drives, by name (agents.hpp); empty: the tentacle agent of `family`.
+  std::string agent;
+  IdmLaneParams idm_lane;  // the idm_lane peer's
   SensorParams sensor;
   TrafficParams traffic;   // the other road users: replayed or reactive (traffic.hpp)
   std::uint64_t seed{1};   // LIDAR noise

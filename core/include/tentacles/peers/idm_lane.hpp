@@ -1,0 +1,55 @@
+// The floor every planner should clear: follow the route's lane centre, with IDM on the nearest
+// object ahead in the lane and no avoidance. It is nuPlan's IDM baseline (nuplan-devkit
+// `planning/simulation/planner/idm_planner.py`); its parameters are PDM-Closed's (Dauner et al.,
+// CoRL 2023; tuplan_garage `pdm_closed_planner.yaml`: s0 1 m, T 1.5 s, a 1.5, b 3.0 m/s²).
+#pragma once
+
+#include "tentacles/agent/driver.hpp"
+#include "tentacles/agent/idm.hpp"
+#include "tentacles/agent/mission.hpp"
+#include "tentacles/agent/reference_tracker.hpp"
+#include "tentacles/agent/tracking.hpp"
+#include "tentacles/agent/vehicle.hpp"
+#include "tentacles/base/field_table.hpp"
+
+namespace tentacles {
+
+struct IdmLaneParams {
+  double min_gap{1.0};      // s0 [m]
+  double headway{1.5};      // T [s]
+  double accel_max{1.5};    // a [m/s²]
+  double decel_max{3.0};    // b [m/s²], comfortable
+  double lane_margin{0.3};  // [m] an object this near the car's side of the lane centre is in it
+  double lookahead{80.0};   // [m] objects are looked for this far ahead on the route
+};
+const FieldTable<IdmLaneParams>& idm_lane_fields();
+void validate(const IdmLaneParams& p);
+
+IdmParams idm_of(const IdmLaneParams& p);
+
+class IdmLaneAgent : public Driver {
+ public:
+  IdmLaneAgent(const IdmLaneParams& params, const VehicleParams& vehicle,
+               const ControllerParams& controller, const SpeedPolicyParams& speed,
+               double plan_period, const Mission& mission);
+  Command step(const Observation& obs) override;
+  bool plans_next() const override { return steps_ % per_plan_ == 0; }
+  const AgentRecord& record() const override { return record_; }
+
+ private:
+  void plan(const Observation& obs);
+
+  IdmLaneParams p_;
+  VehicleParams vehicle_;
+  ControllerParams controller_;  // pure pursuit, whatever the tentacles' law
+  SpeedPolicyParams speed_;
+  Mission mission_;
+  ReferenceTracker reference_;
+  int per_plan_;
+  std::size_t steps_{0};
+  double accel_{0.0};      // [m/s²] IDM's, held over the plan period
+  bool following_{false};  // a lead (or the route's end) is in sight
+  AgentRecord record_;
+};
+
+}  // namespace tentacles

@@ -1,0 +1,29 @@
+// What the peers share: the route ahead of the car as a path to track, and the nearest object on
+// it. Both read only the mission and the observation.
+#pragma once
+
+#include <vector>
+
+#include "tentacles/agent/mission.hpp"
+#include "tentacles/agent/observation.hpp"
+#include "tentacles/agent/reference_tracker.hpp"
+#include "tentacles/agent/tracking.hpp"
+
+namespace tentacles {
+
+// The mission's reference around the car, world frame, `behind` metres back to `ahead` metres
+// on, sampled as the reference is (unwrapped headings, curvature from their change).
+TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double behind,
+                         double ahead);
+
+// The nearest observed object ahead of the car's front on a path, within `half_width` of it:
+// its gap [m] from the front along the path, and its speed along the path [m/s]. INFINITY gap:
+// none within the path's length.
+struct Lead {
+  double gap{INFINITY};
+  double speed{0.0};
+};
+Lead lead_on_path(const TrackedPath& path, const std::vector<ObservedObject>& objects,
+                  double front_s, double half_width);
+
+}  // namespace tentacles

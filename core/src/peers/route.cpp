@@ -1,0 +1,79 @@
+#include "tentacles/peers/route.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tentacles {
+
+TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double behind,
+                         double ahead) {
+  const ReferencePath local = reference.local_window(pose, behind, ahead);
+  TrackedPath p;
+  for (const Vec2& q : local.points) {
+    const Vec2 w = pose.to_world(q);
+    if (!p.points.empty() && (w - p.points.back()).norm() < 1e-6) continue;
+    p.points.push_back(w);
+  }
+  if (p.points.size() < 2)
+    p.points.push_back(p.points.back() + Vec2(std::cos(pose.psi), std::sin(pose.psi)));
+  const std::size_t n = p.points.size();
+  p.s.assign(n, 0.0);
+  p.theta.assign(n, 0.0);
+  p.kappa.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t a = i + 1 < n ? i : i - 1;
+    const Vec2 d = p.points[a + 1] - p.points[a];
+    p.theta[i] = std::atan2(d.y(), d.x());
+    if (i > 0) {
+      p.s[i] = p.s[i - 1] + (p.points[i] - p.points[i - 1]).norm();
+      p.theta[i] = p.theta[i - 1] + std::remainder(p.theta[i] - p.theta[i - 1], 2.0 * M_PI);
+    }
+  }
+  for (std::size_t i = 1; i + 1 < n; ++i)
+    p.kappa[i] = (p.theta[i] - p.theta[i - 1]) / std::max(1e-6, 0.5 * (p.s[i + 1] - p.s[i - 1]));
+  return p;
+}
+
+namespace {
+
+// The object's outline, its edges sampled every 0.5 m so that one lying across the path is met
+// where it crosses it (a circle: 16 points on it).
+std::vector<Vec2> outline_points(const Obstacle& o) {
+  std::vector<Vec2> out;
+  if (o.shape == Obstacle::Shape::circle) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = k * M_PI / 8.0;
+      out.push_back(o.center + o.radius * Vec2(std::cos(a), std::sin(a)));
+    }
+    return out;
+  }
+  const std::vector<Vec2> poly = o.outline();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.5)));
+    for (int k = 0; k < steps; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / steps));
+  }
+  return out;
+}
+
+}  // namespace
+
+Lead lead_on_path(const TrackedPath& path, const std::vector<ObservedObject>& objects,
+                  double front_s, double half_width) {
+  Lead lead;
+  const double end = path.s.back();
+  for (const ObservedObject& o : objects) {
+    double nearest = INFINITY, heading = 0.0;
+    for (const Vec2& q : outline_points(o.shape)) {
+      const TrackedPath::Projection pr = path.project(q);
+      if (pr.s <= front_s || pr.s >= end || std::abs(pr.e) > half_width) continue;
+      if (pr.s < nearest) nearest = pr.s, heading = pr.heading;
+    }
+    if (!std::isfinite(nearest) || nearest - front_s >= lead.gap) continue;
+    lead.gap = nearest - front_s;
+    lead.speed = o.velocity.x() * std::cos(heading) + o.velocity.y() * std::sin(heading);
+  }
+  return lead;
+}
+
+}  // namespace tentacles

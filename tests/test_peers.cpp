@@ -1,0 +1,97 @@
+// The agents by name (sim/agents.hpp) and the idm_lane peer: the lane centre with IDM on the
+// lead, no avoidance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tentacles/peers/idm_lane.hpp"
+#include "tentacles/sim/agents.hpp"
+#include "test_support.hpp"
+
+namespace tentacles {
+namespace {
+
+// A straight road; a box across the lane at x = 60, and a car ahead at 5 m/s in the next lane.
+const char* kBoxInLane = R"({"name": "box_in_lane", "duration": 30,
+    "road": {"centerline": [[0, 0], [300, 0]], "width_left": 5, "width_right": 2},
+    "obstacles": [{"shape": "rectangle", "center": [60, 0], "length": 2, "width": 3},
+                  {"shape": "rectangle", "center": [40, 3.5], "length": 4.5, "width": 1.8,
+                   "velocity": [5, 0]}],
+    "ego": {"speed": 8}, "target_speed": 8})";
+
+// A lead car at 5 m/s, 30 m ahead in the ego's lane.
+const char* kLeadCar = R"({"name": "lead_car", "duration": 40,
+    "road": {"centerline": [[0, 0], [400, 0]], "width_left": 2, "width_right": 2},
+    "obstacles": [{"shape": "rectangle", "center": [30, 0], "length": 4.5, "width": 1.8,
+                   "velocity": [5, 0]}],
+    "ego": {"speed": 10}, "target_speed": 10})";
+
+TEST(Agents, EveryAgentIsNamedAndUnknownNamesListThem) {
+  for (const char* name : {"clothoid", "circular", "vh2008", "idm_lane"})
+    EXPECT_TRUE(is_agent(name)) << name;
+  SimConfig c;
+  set_agent(c, "circular");
+  EXPECT_EQ(c.family, Family::circular);
+  EXPECT_EQ(agent_name(c), "circular");
+  testing::expect_input_error([&] { set_agent(c, "nope"); }, "idm_lane");
+}
+
+TEST(Agents, AnAddedAgentRunsUntilRemoved) {
+  int made = 0;
+  add_agent({"test_added", "stands still", [&made](const AgentContext& ctx) {
+               ++made;
+               IdmLaneParams p;
+               Mission m = ctx.mission;
+               m.target_speed = 0.001;
+               return std::make_unique<IdmLaneAgent>(p, ctx.config.vehicle, ctx.config.controller,
+                                                     ctx.config.speed, 0.1, m);
+             }});
+  testing::expect_input_error([] { add_agent({"test_added", "", nullptr}); }, "taken");
+  const RunResult r =
+      testing::run_scenario_text(kLeadCar, [](SimConfig& c) { set_agent(c, "test_added"); });
+  EXPECT_EQ(made, 1);
+  EXPECT_LT(r.metrics.distance, 60.0);  // it slowed from 10 m/s toward a standstill
+  remove_agent("test_added");
+  EXPECT_FALSE(is_agent("test_added"));
+}
+
+TEST(IdmLane, StopsBehindABoxInItsLaneAndIgnoresTheNextLane) {
+  const RunResult r =
+      testing::run_scenario_text(kBoxInLane, [](SimConfig& c) { set_agent(c, "idm_lane"); });
+  EXPECT_FALSE(r.metrics.collision);
+  EXPECT_FALSE(r.metrics.completed);  // no avoidance: it waits behind the box
+  const TrajectoryRow& last = r.rows.back();
+  EXPECT_LT(last.v, 0.05);
+  const double front = last.x + 0.5 * (VehicleParams{}.lf - VehicleParams{}.lr) + 0.5 * 4.25;
+  EXPECT_NEAR(59.0 - front, IdmLaneParams{}.min_gap, 0.3);  // s0 from the box's face
+  EXPECT_LT(std::abs(last.y), 0.05);                        // on the lane centre
+}
+
+TEST(IdmLane, FollowsALeadCarAtItsSpeed) {
+  const RunResult r =
+      testing::run_scenario_text(kLeadCar, [](SimConfig& c) { set_agent(c, "idm_lane"); });
+  EXPECT_FALSE(r.metrics.collision);
+  const TrajectoryRow& last = r.rows.back();
+  EXPECT_NEAR(last.v, 5.0, 0.1);
+  // At 5 m/s IDM's equilibrium gap is s*/sqrt(1 − (v/v0)^4): 8.5 m / 0.968.
+  const double lead_rear = 30.0 + 5.0 * last.t - 2.25;
+  const double front = last.x + 0.5 * (VehicleParams{}.lf - VehicleParams{}.lr) + 2.125;
+  EXPECT_NEAR(lead_rear - front, 8.5 / std::sqrt(1.0 - std::pow(0.5, 4.0)), 0.5);
+}
+
+TEST(IdmLane, IdmIsNuPlans) {
+  const IdmParams p = idm_of(IdmLaneParams{});
+  EXPECT_DOUBLE_EQ(idm_accel(p, 0.0, 10.0, INFINITY, 0.0), p.accel_max);
+  EXPECT_DOUBLE_EQ(idm_accel(p, 10.0, 10.0, INFINITY, 0.0), 0.0);
+  // Standing s0 behind a standing lead, or nearer (the gap floored at s0): it stays.
+  EXPECT_DOUBLE_EQ(idm_accel(p, 0.0, 10.0, p.min_gap, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(idm_accel(p, 0.0, 10.0, 0.5 * p.min_gap, 0.0), 0.0);
+  // Closing fast on a standing lead: the clamp, −b.
+  EXPECT_DOUBLE_EQ(idm_accel(p, 10.0, 10.0, 5.0, 0.0), -p.decel_max);
+  IdmLaneParams bad;
+  bad.accel_max = 0.0;
+  EXPECT_THROW(validate(bad), InputError);
+}
+
+}  // namespace
+}  // namespace tentacles
