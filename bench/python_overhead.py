@@ -1,24 +1,18 @@
-#!/ usr / bin / python3
-""
-    "The Python call overhead of tentacles.Planner.plan() against the C++ cycle it wraps, and of a
-    Python agent in the closed loop.
+#!/usr/bin/python3
+"""The Python call overhead of tentacles.Planner.plan() against the C++ cycle it wraps, and of a
+Python agent in the closed loop.
 
-    Usage : PYTHONPATH = build / release /
-                         python python_overhead.py OUT.json[DATA_ROOT]
+Usage: PYTHONPATH=build/release/python python_overhead.py OUT.json [DATA_ROOT]
 
-                         For each scene,
-            one Planner makes `calls` planning cycles timed in C++(Planner.bench
-                                                                   : the cycle alone) and
-                then `calls` Python calls of Planner.plan() on the same planner and grid,
-            timed with perf_counter around the call;
-both in one process, alternating in blocks,
-    so that the machine's drift hits both.The overhead is the difference of the medians.
+For each scene, one Planner makes `calls` planning cycles timed in C++ (Planner.bench: the cycle
+alone) and then `calls` Python calls of Planner.plan() on the same planner and grid, timed with
+perf_counter around the call; both in one process, alternating in blocks, so that the machine's
+drift hits both. The overhead is the difference of the medians.
 
-    The agent's: a Python agent that returns a constant command (Hold), run by tentacles.simulate on a shipped
-        scenario,
-    every control step a Python call.Its planning steps, timed in C++ around the call,
-    hold the whole overhead there(the observation with the grid and the objects built, the call,
-                                  the command read); the run's wall time per control step against the same run with the
+The agent's: a Python agent that returns a constant command (Hold), run by tentacles.simulate on a
+shipped scenario, every control step a Python call. Its planning steps, timed in C++ around the
+call, hold the whole overhead there (the observation with the grid and the objects built, the
+call, the command read); the run's wall time per control step against the same run with the
 C++ agent idm_lane gives the mean overhead of a step.
 """
 import json
@@ -58,14 +52,9 @@ def measure(planner, grid, speed):
             planner.plan(grid, speed, 0.0)
             py.append((time.perf_counter() - t0) * 1e6)
     q = lambda a, p: float(np.percentile(a, p))
-    return {
-  "cpp_p50_us" : q(cpp, 50),
-                 "cpp_p99_us" : q(cpp, 99),
-                                "python_p50_us" : q(py, 50),
-                                                  "python_p99_us"
-      : q(py, 99),
-        "overhead_p50_us" : q(py, 50) - q(cpp, 50)
-}
+    return {"cpp_p50_us": q(cpp, 50), "cpp_p99_us": q(cpp, 99), "python_p50_us": q(py, 50),
+            "python_p99_us": q(py, 99), "overhead_p50_us": q(py, 50) - q(cpp, 50)}
+
 
 class Hold:
     """The cheapest agent: steer straight at 6 m/s."""
@@ -75,8 +64,7 @@ class Hold:
 
 
 def agent_overhead(scenario):
-    walls = {
-  "python" : [], "cpp" : []}
+    walls = {"python": [], "cpp": []}
     for _ in range(BLOCKS):
         m, rows = tentacles.simulate(scenario, agent=Hold())
         walls["python"].append(m["wall_seconds"] / len(rows) * 1e6)

@@ -61,9 +61,17 @@ const std::vector<FamilySpec> kFamilySpecs = {Family::clothoid,
                                               {Family::circular, ZoneRule::clothoid},
                                               {Family::clothoid, ZoneRule::circular}};
 
+// The closed loop's agents: the five family specs and the two reference peers (peers/).
+std::vector<FamilySpec> closed_loop_specs() {
+  std::vector<FamilySpec> out = kFamilySpecs;
+  for (const char* peer : {"idm_lane", "frenet"}) out.push_back(parse_family_spec(peer));
+  return out;
+}
+
 // Returns the runs, which the closed loop's pooled comparison counts too.
 std::vector<CompareRun> compare_shipped(const Context& c) {
-  auto runs = run_comparison(scenario_list(c.shipped), kFamilySpecs, c.base, c.study.data_root, 2);
+  auto runs =
+      run_comparison(scenario_list(c.shipped), closed_loop_specs(), c.base, c.study.data_root, 2);
   std::cout << "\n" << write_comparison(c.out("compare"), runs, c.base, 2);
   write_index(c.out("compare"), "");
   return runs;
@@ -206,7 +214,7 @@ Paths lap_scenarios(const Context& c) {
   return out;
 }
 
-// The closed loop with the five family specs on the race tracks, the CommonRoad corpus (with
+// The closed loop with the five family specs and the two peers on the race tracks, the CommonRoad corpus (with
 // recorded traffic, and again with reactive traffic, as nuPlan's CLS-NR and CLS-R), a 100-road
 // slice of the roads suite and the gates suite; each suite's comparison in its folder, and all of
 // them (recorded traffic) with the shipped scenarios' `shipped` pooled in all/, whose claims count
@@ -214,7 +222,7 @@ Paths lap_scenarios(const Context& c) {
 constexpr int kRoadsSlice = 100;  // roads of the roads suite the default study runs
 
 void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
-  const std::vector<FamilySpec>& fams = kFamilySpecs;
+  const std::vector<FamilySpec> fams = closed_loop_specs();
   const std::filesystem::path dir = c.out("closed_loop");
   std::vector<CompareRun> all = std::move(shipped);
   std::vector<std::string> all_errors;

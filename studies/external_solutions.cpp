@@ -157,12 +157,15 @@ std::vector<CompareRun> judge_solution_set(const SolutionSet& set,
   return out;
 }
 
-json external_pairs(const std::vector<CompareRun>& runs, std::uint64_t seed) {
+json pairs_against_clothoid(const std::vector<CompareRun>& runs, std::uint64_t seed,
+                            bool solutions_only) {
   std::map<std::string, std::map<std::string, const CompareRun*>> by;  // family -> scenario
   for (const CompareRun& r : runs) by[r.family.label()][r.scenario] = &r;
   json out = json::array();
   for (const CompareRun& r : runs) {
-    if (r.family.solutions.empty() || by.count("clothoid") == 0) continue;
+    if ((solutions_only && r.family.solutions.empty()) || r.family.label() == "clothoid" ||
+        by.count("clothoid") == 0)
+      continue;
     if (std::any_of(out.begin(), out.end(),
                     [&](const json& e) { return e["family"] == r.family.label(); }))
       continue;

@@ -32,9 +32,10 @@ std::vector<CompareRun> judge_solution_set(const SolutionSet& set,
                                            const ScenarioLoad& load,
                                            std::vector<std::string>& errors);
 
-// Each external family against the clothoid runs on the scenarios both hold: the paired
-// differences of success (1 valid, 0 not; external − clothoid), their median, bootstrap interval
-// and sign test. An empty array without external families.
-nlohmann::json external_pairs(const std::vector<CompareRun>& runs, std::uint64_t seed);
+// Each family (with `solutions_only`, each external one) against the clothoid runs on the
+// scenarios both hold: the paired differences of success (1 valid, 0 not; family − clothoid),
+// their median, bootstrap interval and sign test. Empty without such a family or without clothoid.
+nlohmann::json pairs_against_clothoid(const std::vector<CompareRun>& runs, std::uint64_t seed,
+                                      bool solutions_only);
 
 }  // namespace tentacles::studies

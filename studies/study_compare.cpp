@@ -463,7 +463,7 @@ json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed) {
 
 namespace {
 
-// The outcomes table of compare.md, and each external family against clothoid.
+// The outcomes table of compare.md, and each family against clothoid.
 std::string outcomes_markdown(const json& outcomes, const json& external) {
   std::string md;
   char line[600];
@@ -565,8 +565,9 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
             " against " + a["second"].get<std::string>() + "): " + a["verdict"].get<std::string>() +
             ", " + std::to_string(a["scenarios_compared"].get<int>()) + " pairs\n";
   }
-  const json external = external_pairs(runs, base.seed);
-  md += outcomes_markdown(outcomes, external);
+  const json external = pairs_against_clothoid(runs, base.seed, true);
+  const json against = pairs_against_clothoid(runs, base.seed, false);
+  md += outcomes_markdown(outcomes, against);
   md +=
       "\nPlots: `compare_success.png` (success rate per family, Wilson 95 % interval), "
       "`compare_pairs.png` (paired differences per claim and metric).\n";
@@ -580,6 +581,7 @@ std::string write_comparison(const std::filesystem::path& dir, const std::vector
               {"claims", claims},
               {"load_errors", errors}};
   if (!external.empty()) out["external"] = external;
+  out["against_clothoid"] = against;
   if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
   if (!mpi::is_root()) return md;  // rank 0 writes
   write_file_atomic(dir / "compare.json", out.dump(1) + "\n");

@@ -193,6 +193,19 @@ if os.path.isdir(cr_dir):
     check(r.returncode == 0 and "valid" in json.loads(r.stdout).get("official", {}),
           f"simulate CommonRoad with reactive traffic: the official verdict ({r.stderr})")
     check("KS2:SM1:ZAM_Tutorial-1_1_T-1:2020a" in open(sol).read(), "solution benchmark id")
+    # The peers by name: a solution file the official checks judge, as the tentacles' are.
+    for peer in ("idm_lane", "frenet"):
+        psol = os.path.join(tmp, f"{peer}.xml")
+        r = run("simulate", "--scenario", tut, "--agent", peer, "--solution", psol, "--json")
+        pm = json.loads(r.stdout) if r.returncode == 0 else {}
+        check(pm.get("agent") == peer and "valid" in pm.get("official", {}) and os.path.exists(psol),
+              f"simulate --agent {peer}: the official verdict and a solution ({r.stderr})")
+        r = run("check-solution", "--scenario", tut, "--solution", psol, "--json")
+        check(r.returncode in (0, 1) and json.loads(r.stdout)["valid"] == pm.get("official", {}).get("valid"),
+              f"check-solution on {peer}'s file agrees with its run's verdict")
+    r = run("simulate", "--scenario", tut, "--agent", "nope")
+    check(r.returncode == 2 and "idm_lane" in r.stderr and "frenet" in r.stderr and r.stdout == "",
+          f"an unknown agent exits 2 naming the agents: {r.stderr}")
     text = open(tut).read()
     for name, broken, frag in [("v2018b.xml", text.replace('commonRoadVersion="2020a"', 'commonRoadVersion="2018b"'), "2018b"),
                                ("nan.xml", text.replace("<x>15.0</x>", "<x>nan</x>", 1), "nan"),

@@ -1,4 +1,4 @@
-#!/ usr / bin / env python3
+#!/usr/bin/env python3
 """The shape the codebase keeps (issue 14): no function in core/, studies/ or python/ longer than
 100 lines, C++ or Python (issue 33), no core source file or Python module longer than 600, a closed
 loop that knows no file format, and a core in layers (issue 33): a file of core/include/tentacles/LAYER/
@@ -14,7 +14,7 @@ import sys
 
 MAX_FUNCTION = 100
 MAX_CORE_FILE = 600
-#The core's layers, lowest first (docs/ARCHITECTURE.md).
+# The core's layers, lowest first (docs/ARCHITECTURE.md).
 LAYERS = ["base", "geometry", "perception", "planner", "agent", "peers", "sim", "formats"]
 INCLUDE = re.compile(r'#include "tentacles/([a-z]+)/[a-z_0-9]+\.hpp"')
 

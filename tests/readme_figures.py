@@ -1,8 +1,6 @@
-#!/ usr / bin / env python3
-""
-    "The README's figures that follow the code, checked against it (issue 33), so they cannot drift:
-    - the layout table names every file of every layer of core /
-    , and only files that exist there;
+#!/usr/bin/env python3
+"""The README's figures that follow the code, checked against it (issue 33), so they cannot drift:
+- the layout table names every file of every layer of core/, and only files that exist there;
 - the params file's sections are the ones config_sections() reads (core/src/formats/config_json.cpp).
 
 Usage: readme_figures.py SOURCE_DIR. Prints each mismatch and exits 1 if there is one.

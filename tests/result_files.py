@@ -4,7 +4,7 @@ and a failure counter."""
 # Wall time, latency, and the thread and rank counts the provenance records.
 TIMING = {"wall_seconds", "real_time_factor", "planning_latency_us", "latency_p50_us", "latency_p99_us",
           "latency_max_us", "threads", "mpi_ranks", "seconds", "eval_seconds", "projected_seconds", "date",
-          "timing", "stage_seconds"}
+          "timing", "stage_seconds", "agent_cycle"}
 
 
 def strip(x):

@@ -4,7 +4,9 @@
 
 #include <cmath>
 
+#include "tentacles/peers/frenet.hpp"
 #include "tentacles/peers/idm_lane.hpp"
+#include "tentacles/peers/polynomial.hpp"
 #include "tentacles/sim/agents.hpp"
 #include "test_support.hpp"
 
@@ -91,6 +93,62 @@ TEST(IdmLane, IdmIsNuPlans) {
   IdmLaneParams bad;
   bad.accel_max = 0.0;
   EXPECT_THROW(validate(bad), InputError);
+}
+
+TEST(Frenet, ThePolynomialsMeetTheirEndStates) {
+  const Polynomial q = quintic(0.5, 1.0, -0.3, 3.5, 0.0, 0.0, 4.0);
+  EXPECT_DOUBLE_EQ(q.x(0.0), 0.5);
+  EXPECT_DOUBLE_EQ(q.dx(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(q.ddx(0.0), -0.3);
+  EXPECT_NEAR(q.x(4.0), 3.5, 1e-12);
+  EXPECT_NEAR(q.dx(4.0), 0.0, 1e-12);
+  EXPECT_NEAR(q.ddx(4.0), 0.0, 1e-12);
+  const Polynomial p = quartic(2.0, 6.0, 0.5, 10.0, 0.0, 3.0);
+  EXPECT_DOUBLE_EQ(p.x(0.0), 2.0);
+  EXPECT_DOUBLE_EQ(p.dx(0.0), 6.0);
+  EXPECT_NEAR(p.dx(3.0), 10.0, 1e-12);
+  EXPECT_NEAR(p.ddx(3.0), 0.0, 1e-12);
+}
+
+// A box in the lane, room to pass on the left.
+const char* kPassBox = R"({"name": "pass_box", "duration": 40,
+    "road": {"centerline": [[0, 0], [200, 0]], "width_left": 5.5, "width_right": 2},
+    "obstacles": [{"shape": "rectangle", "center": [50, 0], "length": 3, "width": 2.5}],
+    "ego": {"speed": 8}, "target_speed": 8})";
+
+TEST(Frenet, PassesABoxAndComesBackToTheRoute) {
+  const RunResult r =
+      testing::run_scenario_text(kPassBox, [](SimConfig& c) { set_agent(c, "frenet"); });
+  EXPECT_FALSE(r.metrics.collision);
+  EXPECT_TRUE(r.metrics.completed);
+  double beside = 0.0;
+  for (const TrajectoryRow& row : r.rows)
+    if (std::abs(row.x - 50.0) < 1.0) beside = row.y;
+  EXPECT_GT(beside, 1.25 + 0.9);  // it went round on the left
+  // and back toward the route (its cost asks for the route; each replan's fresh end time makes
+  // the way back slow)
+  EXPECT_LT(std::abs(r.rows.back().y), 1.0);
+  EXPECT_LE(r.metrics.max_lateral_accel, 3.0 + 0.5);  // the candidates' limit, tracked
+}
+
+TEST(Frenet, StopsBeforeABoxAcrossTheRoad) {
+  const RunResult r = testing::run_scenario_text(kBoxInLane, [](SimConfig& c) {
+    set_agent(c, "frenet");
+    c.frenet.max_offset = 1.0;  // no room to pass: 3 m box on a lane it may leave by 1 m
+  });
+  EXPECT_FALSE(r.metrics.collision);
+  EXPECT_FALSE(r.metrics.completed);
+  EXPECT_LT(r.rows.back().v, 0.05);
+  EXPECT_LT(r.rows.back().x, 59.0 - 2.0);
+}
+
+TEST(Frenet, BadParametersAreRejected) {
+  FrenetParams p;
+  p.offsets = 4;
+  EXPECT_THROW(validate(p), InputError);
+  p = FrenetParams{};
+  p.t_max = 1.0;
+  EXPECT_THROW(validate(p), InputError);
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#!/ usr / bin / python3
+#!/usr/bin/python3
 """A driving agent written in Python, run through `compare` beside the clothoid tentacles on the
 same CommonRoad files, with the same metrics, statistics and official verdicts.
 
@@ -32,11 +32,10 @@ class LaneKeeper:
         alpha = np.arctan2(*(look - here)[::-1]) - ego["psi"]
         steer = np.arctan2(2.0 * car["wheelbase"] * np.sin(alpha), np.hypot(*(look - here)))
         speed = min(obs["mission"]["target_speed"], np.sqrt(4.0 * max(0.0, self.gap - 8.0)))
-        return {
-  "steer" : float(steer), "speed" : float(speed)
-}
+        return {"steer": float(steer), "speed": float(speed)}
 
-if __name__
-== "__main__" : *scenarios,
-    out = sys.argv [1:] tentacles.compare(scenarios = ",".join(scenarios), families = ["clothoid"],
-                                          out = out, agents = {"lane_keeper" : LaneKeeper()})
+
+if __name__ == "__main__":
+    *scenarios, out = sys.argv[1:]
+    tentacles.compare(scenarios=",".join(scenarios), families=["clothoid"], out=out,
+                      agents={"lane_keeper": LaneKeeper()})

@@ -1,37 +1,36 @@
-""
-    "The Python module against the command line it mirrors (unittest, system python3).
+"""The Python module against the command line it mirrors (unittest, system python3).
 
-    Usage : PYTHONPATH = build / release / python python3 tests / python /
-                         test_api
-                             .py TENTACLES_BIN SCENARIOS_DIR DATA_ROOT
-                         ""
-                         "
-                         import concurrent.futures import json import os import pathlib import
-                             subprocess import sys import tempfile import unittest
+Usage: PYTHONPATH=build/release/python python3 tests/python/test_api.py TENTACLES_BIN SCENARIOS_DIR DATA_ROOT
+"""
+import concurrent.futures
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+import unittest
 
-                                 import numpy as np
+import numpy as np
 
-                                     import tentacles
+import tentacles
 
-                                         BIN,
-            SCENARIOS, DATA = sys.argv[1], pathlib.Path(sys.argv[2]),
-            pathlib.Path(sys.argv[3])
-#Fields that are timings or records of how a result was made(scripts / same_results' list).
-                TIMING = {"provenance", "wall_seconds", "real_time_factor", "planning_latency_us",
-                          "stage_seconds"}
+BIN, SCENARIOS, DATA = sys.argv[1], pathlib.Path(sys.argv[2]), pathlib.Path(sys.argv[3])
+# Fields that are timings or records of how a result was made (scripts/same_results' list).
+TIMING = {"provenance", "wall_seconds", "real_time_factor", "planning_latency_us", "stage_seconds", "agent_cycle"}
 
-            def cli_json(*args)
-    : r = subprocess
-              .run([ BIN, *args, "--json" ], capture_output = True, text = True,
-                   timeout = 600) if r.returncode
-          != 0
-    : raise AssertionError(f "{args}: exit {r.returncode}: {r.stderr}") return json.loads(r.stdout)
 
-          def strip(value)
-    : if isinstance (value, dict) : return {
-k: strip(v) for k, v in value.items() if k not in TIMING
-}
-if isinstance (value, list):
+def cli_json(*args):
+    r = subprocess.run([BIN, *args, "--json"], capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise AssertionError(f"{args}: exit {r.returncode}: {r.stderr}")
+    return json.loads(r.stdout)
+
+
+def strip(value):
+    if isinstance(value, dict):
+        return {k: strip(v) for k, v in value.items() if k not in TIMING}
+    if isinstance(value, list):
         return [strip(v) for v in value]
     return value
 
@@ -89,12 +88,12 @@ class PlanMatchesTheCommandLineOnTheSameMap(unittest.TestCase):
                 py = tentacles.plan(grid, speed, steer, engine=engine).to_dict(engine)
                 cli = cli_json("plan", "--grid", str(yaml), "--speed", str(speed), "--steer", str(steer),
                                "--engine", engine)
-#The command line also counts the input grid 's cells: the same grid' s.
+                # The command line also counts the input grid's cells: the same grid's.
                 self.assertEqual(cli.pop("grid_cells"), {"free": int((array == 0).sum()),
                                                          "occupied": int((array == 1).sum()),
                                                          "unknown": int((array == 2).sum())})
-#And the agent 's command, under the paper' s constant speed : the target speed, or
-#the fallback brake.
+                # And the agent's command, under the paper's constant speed: the target speed, or
+                # the fallback brake.
                 command = cli.pop("command")
                 self.assertEqual(command["speed_reason"], "fallback" if py["fallback"] else "target")
                 self.assertEqual(command["speed"], speed)
@@ -126,8 +125,8 @@ class AgentStepsAsTheCommandLinePlans(unittest.TestCase):
             self.assertEqual((cmd["selected"], cmd["fallback"]), (d.selected, d.fallback), f"seed {seed}")
             self.assertTrue(cmd["planned"])
             self.assertEqual(cmd["speed_reason"], "fallback" if d.fallback else "target")
-#A car standing on the reference 15 m ahead moves the reference aside(the offset), so
-#the agent steers away from it; without it the free grid keeps the car straight.
+        # A car standing on the reference 15 m ahead moves the reference aside (the offset), so
+        # the agent steers away from it; without it the free grid keeps the car straight.
         free = tentacles.Grid.from_numpy(np.zeros((400, 400), np.uint8), 0.25, (-50.0, -50.0))
         ego = {"v": 6.0}
         straight = tentacles.Agent(grid=free).step({"ego": ego, "grid": free})
@@ -192,7 +191,7 @@ class GroundEvalMatchesAnIndependentCount(unittest.TestCase):
                 self.assertAlmostEqual(t["f1"], 200.0 * tp / (2 * tp + fp + fn), places=9)
                 self.assertAlmostEqual(t["precision"], 100.0 * tp / (tp + fp), places=9)
                 self.assertEqual(j["protocol"], protocol)
-#The default model, on this frame, above Patchwork++'s published F1 (96.5).
+        # The default model, on this frame, above Patchwork++'s published F1 (96.5).
         seg = tentacles.segment_ground(cloud)
         self.assertEqual(seg["ground_model"], "zones")
         tp, fp, fn = self.independent(seg["label"], "patchwork")
@@ -226,7 +225,7 @@ class SimulateMatchesTheCommandLine(unittest.TestCase):
             metrics, trajectory = tentacles.simulate(path, family=family)
             cli = cli_json("simulate", "--scenario", path, "--family", family)
             self.assertEqual(strip(metrics), strip(cli), name)
-#The trajectory is the one `simulate-- out` writes(trajectory.csv, 4 - 5 decimals).
+        # The trajectory is the one `simulate --out` writes (trajectory.csv, 4-5 decimals).
         with tempfile.TemporaryDirectory() as d:
             subprocess.run([BIN, "simulate", "--scenario", path, "--family", family, "--out", d, "--no-plots"],
                            check=True, capture_output=True, timeout=600)
@@ -241,10 +240,7 @@ class SimulateMatchesTheCommandLine(unittest.TestCase):
     def test_a_dict_scenario_and_params_equal_the_files(self):
         path = SCENARIOS / "obstacle_avoidance_6mps.json"
         scenario = json.loads(path.read_text())
-        params = {
-    "planner" : {
-      "a0" : 0.2
-    }}
+        params = {"planner": {"a0": 0.2}}
         with tempfile.TemporaryDirectory() as d:
             pfile = pathlib.Path(d) / "p.json"
             pfile.write_text(json.dumps(params))
@@ -356,8 +352,8 @@ class PythonAgents(unittest.TestCase):
                 "ego": {"speed": 6}, "target_speed": 6}
 
     def test_the_observation_and_command_are_the_cpp_agents(self):
-#The tentacle agent inside a Python agent drives exactly as the built - in one(tentacles.Agent plans
-#between bin centres exactly, simulate's default is the nearest bin: both exact here).
+        # The tentacle agent inside a Python agent drives exactly as the built-in one (tentacles.Agent plans
+        # between bin centres exactly, simulate's default is the nearest bin: both exact here).
         m, rows = tentacles.simulate(self.SCENARIO, family="clothoid", off_bin="exact")
         pm, prows = tentacles.simulate(self.SCENARIO, agent=Forward(), off_bin="exact")
         self.assertEqual(pm["agent"], "Forward")

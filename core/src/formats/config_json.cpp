@@ -9,7 +9,7 @@ using nlohmann::json;
 const std::set<std::string>& config_sections() {
   static const std::set<std::string> s{
       "fan",          "planner",          "vehicle",          "controller", "sensor",  "prediction",
-      "speed_policy", "reference_offset", "reference_window", "simulation", "traffic", "idm_lane"};
+      "speed_policy", "reference_offset", "reference_window", "simulation", "traffic", "idm_lane", "frenet"};
   return s;
 }
 
@@ -31,6 +31,7 @@ void apply_sections(const json& j, const std::string& ptr, const std::string& so
   section(simulation_fields(), c);
   section(traffic_fields(), c.traffic);
   section(idm_lane_fields(), c.idm_lane);
+  section(frenet_fields(), c.frenet);
 }
 
 json sim_config_json(const SimConfig& c) {
@@ -38,6 +39,7 @@ json sim_config_json(const SimConfig& c) {
   j["family"] = to_string(c.family);
   if (!c.agent.empty()) j["agent"] = c.agent;
   j["idm_lane"] = to_json(idm_lane_fields(), c.idm_lane);
+  j["frenet"] = to_json(frenet_fields(), c.frenet);
   j["engine"] = to_string(c.engine.engine);
   j["threads"] = c.engine.threads;
   j["off_bin"] = to_string(c.engine.off_bin);

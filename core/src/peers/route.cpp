@@ -5,17 +5,9 @@
 
 namespace tentacles {
 
-TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double behind,
-                         double ahead) {
-  const ReferencePath local = reference.local_window(pose, behind, ahead);
+TrackedPath path_through(std::vector<Vec2> points) {
   TrackedPath p;
-  for (const Vec2& q : local.points) {
-    const Vec2 w = pose.to_world(q);
-    if (!p.points.empty() && (w - p.points.back()).norm() < 1e-6) continue;
-    p.points.push_back(w);
-  }
-  if (p.points.size() < 2)
-    p.points.push_back(p.points.back() + Vec2(std::cos(pose.psi), std::sin(pose.psi)));
+  p.points = std::move(points);
   const std::size_t n = p.points.size();
   p.s.assign(n, 0.0);
   p.theta.assign(n, 0.0);
@@ -24,14 +16,26 @@ TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double 
     const std::size_t a = i + 1 < n ? i : i - 1;
     const Vec2 d = p.points[a + 1] - p.points[a];
     p.theta[i] = std::atan2(d.y(), d.x());
-    if (i > 0) {
-      p.s[i] = p.s[i - 1] + (p.points[i] - p.points[i - 1]).norm();
-      p.theta[i] = p.theta[i - 1] + std::remainder(p.theta[i] - p.theta[i - 1], 2.0 * M_PI);
-    }
+    if (i == 0) continue;
+    p.s[i] = p.s[i - 1] + (p.points[i] - p.points[i - 1]).norm();
+    p.theta[i] = p.theta[i - 1] + std::remainder(p.theta[i] - p.theta[i - 1], 2.0 * M_PI);
   }
   for (std::size_t i = 1; i + 1 < n; ++i)
     p.kappa[i] = (p.theta[i] - p.theta[i - 1]) / std::max(1e-6, 0.5 * (p.s[i + 1] - p.s[i - 1]));
   return p;
+}
+
+TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double behind,
+                         double ahead) {
+  const ReferencePath local = reference.local_window(pose, behind, ahead);
+  std::vector<Vec2> points;
+  for (const Vec2& q : local.points) {
+    const Vec2 w = pose.to_world(q);
+    if (points.empty() || (w - points.back()).norm() >= 1e-6) points.push_back(w);
+  }
+  if (points.size() < 2)
+    points.push_back(points.back() + Vec2(std::cos(pose.psi), std::sin(pose.psi)));
+  return path_through(std::move(points));
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/error.hpp"
+#include "tentacles/peers/frenet.hpp"
 #include "tentacles/peers/idm_lane.hpp"
 #include "tentacles/sim/simulation.hpp"
 
@@ -22,6 +23,12 @@ std::unique_ptr<Driver> idm_lane(const AgentContext& c) {
                                         c.mission);
 }
 
+std::unique_ptr<Driver> frenet(const AgentContext& c) {
+  const SimConfig& s = c.config;
+  return std::make_unique<FrenetAgent>(s.frenet, s.vehicle, s.controller, s.speed,
+                                       s.fan.lateral_accel_max, s.plan_period, c.mission);
+}
+
 // The built-in agents: one line each.
 const std::vector<AgentEntry>& built_in() {
   static const std::vector<AgentEntry> t{
@@ -31,6 +38,8 @@ const std::vector<AgentEntry>& built_in() {
       {"vh2008", "von Hundelshausen's own speed sets and lengths", tentacles_agent},
       {"idm_lane", "the route's lane centre with IDM on the lead, no avoidance (nuPlan's IDM)",
        idm_lane},
+      {"frenet", "Frenet-frame sampling, quintic lateral and quartic longitudinal (Werling 2010)",
+       frenet},
   };
   return t;
 }

@@ -96,6 +96,12 @@ void MetricsAccumulator::finish(RunMetrics& m) {
     m.latency_p99_us = percentile(latencies_, 0.99);
     m.latency_max_us = latencies_.back();
   }
+  std::sort(cycles_.begin(), cycles_.end());
+  if (!cycles_.empty()) {
+    m.cycle_p50_us = percentile(cycles_, 0.5);
+    m.cycle_p99_us = percentile(cycles_, 0.99);
+  }
+  if (planning_us_ > 0.0) m.candidates_per_us = static_cast<double>(candidates_) / planning_us_;
 }
 
 }  // namespace tentacles

@@ -30,6 +30,7 @@ void validate(const SimConfig& c) {
   validate(c.sensor);
   validate(c.traffic);
   validate(c.idm_lane);
+  validate(c.frenet);
   check_fields(simulation_fields(), c);
 }
 
@@ -186,7 +187,21 @@ struct Progress {
   }
 };
 
-void count_plan(const AgentRecord& rec, RunMetrics& m) {
+double microseconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The agent's step in the metrics: its planning calls' latencies and, when it planned, the
+// cycle's time, candidates and outcome.
+void count_step(const AgentRecord& rec, bool planned, double step_us, MetricsAccumulator& acc,
+                RunMetrics& m) {
+  double planning_us = 0.0;
+  for (const double us : rec.latencies_us) {
+    acc.add_latency(us);
+    planning_us += us;
+  }
+  if (!planned) return;
+  acc.add_cycle(step_us, rec.candidates, planning_us);
   m.fallback_cycles += rec.decision.fallback;
   m.search_cycles += rec.searched;
   ++m.plan_cycles;
@@ -247,11 +262,11 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
     }
     timer.lap(m.stages.measure);
     // 2, 3. plan and track: the agent
+    const auto step0 = std::chrono::steady_clock::now();
     const Command cmd = agent->step(obs);
     const AgentRecord& rec = agent->record();
-    for (const double us : rec.latencies_us) acc.add_latency(us);
+    count_step(rec, planned_now, microseconds_since(step0), acc, m);
     if (planned_now) {
-      count_plan(rec, m);
       if (tentacles && cfg.snapshot_every > 0 && (m.plan_cycles - 1) % cfg.snapshot_every == 0)
         out.snapshots.push_back(snapshot(t, pose, rec.decision, tentacles->fan()));
       if (cfg.record_cycles)

@@ -11,6 +11,10 @@
 
 namespace tentacles {
 
+// A path through `points` (at least 2, none repeated): arc length, unwrapped segment headings,
+// and the curvature from their change (0 at the ends).
+TrackedPath path_through(std::vector<Vec2> points);
+
 // The mission's reference around the car, world frame, `behind` metres back to `ahead` metres
 // on, sampled as the reference is (unwrapped headings, curvature from their change).
 TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double behind,

@@ -64,7 +64,10 @@ struct RunMetrics {
   int plan_cycles{0};
   int reacting_vehicles{0};  // reactive traffic: vehicles that left their recording
   double latency_p50_us{0}, latency_p99_us{0}, latency_max_us{0};  // planning only
-  double wall_seconds{0};                                          // real time of the run
+  // The agent's whole planning step (its step() when it plans) [µs], and the candidates its
+  // planning calls checked (tentacles, trajectories) per µs of those calls: timings.
+  double cycle_p50_us{0}, cycle_p99_us{0}, candidates_per_us{0};
+  double wall_seconds{0};  // real time of the run
   // [s] real time in each stage of the loop (simulation.cpp), added up over the run: the grid
   // filled (sense), moving obstacles predicted into it, packed, planned (every planner call,
   // those of the speed search too), the speed policy and the choice of path, the tracking
@@ -143,6 +146,9 @@ void for_each_metric(Metrics& m, F&& f) {
   f(MetricField{"planning_latency_us/p50", "latency_p50_us", "%.1f", S::always}, m.latency_p50_us);
   f(MetricField{"planning_latency_us/p99", "latency_p99_us", "%.1f", S::always}, m.latency_p99_us);
   f(MetricField{"planning_latency_us/max", nullptr, nullptr, S::always}, m.latency_max_us);
+  f(MetricField{"agent_cycle/p50_us", nullptr, nullptr, S::always}, m.cycle_p50_us);
+  f(MetricField{"agent_cycle/p99_us", nullptr, nullptr, S::always}, m.cycle_p99_us);
+  f(MetricField{"agent_cycle/candidates_per_us", nullptr, nullptr, S::always}, m.candidates_per_us);
   f(MetricField{"wall_seconds", nullptr, nullptr, S::always}, m.wall_seconds);
   f(MetricField{"stage_seconds/sense", nullptr, nullptr, S::always}, m.stages.sense);
   f(MetricField{"stage_seconds/predict", nullptr, nullptr, S::always}, m.stages.predict);
@@ -180,6 +186,13 @@ class MetricsAccumulator {
       : prev_(start), dt_(dt), plan_every_(plan_every) {}
   void add(const StepSample& sample, RunMetrics& m);
   void add_latency(double microseconds) { latencies_.push_back(microseconds); }
+  // One planning step of the agent: its whole step [µs], and the candidates its planning calls
+  // checked in `planning_us`.
+  void add_cycle(double microseconds, std::size_t candidates, double planning_us) {
+    cycles_.push_back(microseconds);
+    candidates_ += candidates;
+    planning_us_ += planning_us;
+  }
   void finish(RunMetrics& m);
 
  private:
@@ -194,7 +207,9 @@ class MetricsAccumulator {
   double sq_jx_{0}, sq_jy_{0}, sq_px_{0}, sq_py_{0};
   double plan_ax_{0}, plan_ay_{0};
   std::size_t plans_{0};
-  std::vector<double> latencies_;
+  std::vector<double> latencies_, cycles_;
+  std::size_t candidates_{0};
+  double planning_us_{0};
 };
 
 }  // namespace tentacles

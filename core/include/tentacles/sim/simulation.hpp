@@ -26,6 +26,7 @@
 #include "tentacles/agent/speed_policy.hpp"
 #include "tentacles/agent/tracking.hpp"
 #include "tentacles/agent/vehicle.hpp"
+#include "tentacles/peers/frenet.hpp"
 #include "tentacles/peers/idm_lane.hpp"
 #include "tentacles/planner/fan_tables.hpp"
 #include "tentacles/planner/planner.hpp"
@@ -42,6 +43,7 @@ struct SimConfig : AgentParams {
   // The agent that drives, by name (agents.hpp); empty: the tentacle agent of `family`.
   std::string agent;
   IdmLaneParams idm_lane;  // the idm_lane peer's
+  FrenetParams frenet;     // the frenet peer's
   SensorParams sensor;
   TrafficParams traffic;   // the other road users: replayed or reactive (traffic.hpp)
   std::uint64_t seed{1};   // LIDAR noise
