@@ -50,12 +50,14 @@ Subcommand add_tune(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("tune", "Tune planner weights and parameters offline (NLopt)");
   cmd->add_option("--params", o->params,
-                  "comma-separated: a0, a1, a2, dc, Lc; or a params file (.json, e.g. a "
+                  "comma-separated: a0, a1, a2, dc, Lc, or any real-valued SECTION.FIELD of the "
+                  "params sections (frenet.k_jerk, ...); or a params file (.json, e.g. a "
                   "best_params.json): all five tuned from its values, its sections applied to "
                   "every scenario")
       ->capture_default_str();
   cmd->add_option("--bounds", o->bounds,
-                  "name=lower:upper,... (defaults: weights [0,1], dc [0.7,1.5], Lc [0.5,1.5])");
+                  "name=lower:upper,... (defaults: weights [0,1], dc [0.7,1.5], Lc [0.5,1.5], a "
+                  "SECTION.FIELD [0, twice its default])");
   cmd->add_option("--algorithm", o->tune.algorithm,
                   "NLopt algorithm, or GLOBAL+LOCAL (e.g. GN_DIRECT_L+LN_BOBYQA)")
       ->capture_default_str();

@@ -38,6 +38,33 @@ ScenarioTerms scenario_objective(const RunMetrics& m, double duration, const Obj
   return t;
 }
 
+namespace {
+
+// A params section's field by name, "section.field", set on a configuration as a params file's
+// override would set it (its rule checked).
+void set_field(const std::string& name, double value, SimConfig& c) {
+  const auto dot = name.find('.');
+  apply_sections(json{{name.substr(0, dot), {{name.substr(dot + 1), value}}}}, "", "tune", c);
+}
+
+// A "section.field" parameter: a real-valued field of a params section, from its default value,
+// between 0 and twice it (0 to 1 from a default of 0) unless --bounds says otherwise.
+TuneParam field_param(const std::string& name) {
+  const auto dot = name.find('.');
+  const json defaults = sim_config_json(SimConfig{});
+  const std::string section = name.substr(0, dot), key = name.substr(dot + 1);
+  const json* v = nullptr;
+  if (config_sections().count(section) && section != "simulation" && defaults.contains(section) &&
+      defaults[section].contains(key))
+    v = &defaults[section][key];
+  if (!v || !v->is_number_float())
+    throw InputError("params: '" + name + "' is not a real-valued field of a params section");
+  const double start = v->get<double>();
+  return {name, std::min(0.0, 2.0 * start), start > 0.0 ? 2.0 * start : 1.0, start};
+}
+
+}  // namespace
+
 SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double>& x) const {
   SimConfig c = base;
   double a[3] = {c.planner.a0, c.planner.a1, c.planner.a2};
@@ -54,6 +81,8 @@ SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double
       c.fan.dc_scale = x[i];
     else if (n == "Lc")
       c.fan.lc_scale = x[i];
+    else
+      set_field(n, x[i], c);
   }
   if (weights) {
     const double sum = a[0] + a[1] + a[2];
@@ -78,11 +107,13 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     const auto it = known.find(item);
-    if (it == known.end())
-      throw InputError("params: '" + item + "' is not one of a0, a1, a2, dc, Lc");
+    if (it == known.end() && item.find('.') == std::string::npos)
+      throw InputError("params: '" + item +
+                       "' is not one of a0, a1, a2, dc, Lc, nor a SECTION.FIELD of the params "
+                       "sections");
     for (const auto& q : p.params)
       if (q.name == item) throw InputError("params: '" + item + "' given twice");
-    p.params.push_back(it->second);
+    p.params.push_back(it != known.end() ? it->second : field_param(item));
   }
   if (p.params.empty()) throw InputError("params = '" + names + "' names no parameter");
   // --bounds name=lo:hi,...
@@ -381,6 +412,9 @@ json best_params_json(const TuneReport& r, const SimConfig& base) {
   for (const TuneParam& q : r.p.params) {
     if (q.name == "dc") j["fan"]["dc_scale"] = r.tuned.fan.dc_scale;
     if (q.name == "Lc") j["fan"]["lc_scale"] = r.tuned.fan.lc_scale;
+    if (const auto dot = q.name.find('.'); dot != std::string::npos)
+      j[q.name.substr(0, dot)][q.name.substr(dot + 1)] =
+          sim_config_json(r.tuned)[q.name.substr(0, dot)][q.name.substr(dot + 1)];
     if (q.name[0] == 'a')  // the weights are normalised together: all three are written
       j["planner"] = {
           {"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}};
@@ -445,9 +479,13 @@ const FieldTable<ObjectiveWeights>& objective_fields() {
 
 void start_from(const nlohmann::json& params, const std::string& file, TuneProblem& problem) {
   for (TuneParam& q : problem.params) {
-    const bool weight = q.name[0] == 'a';
-    const std::string section = weight ? "planner" : "fan";
-    const std::string key = weight ? q.name : (q.name == "dc" ? "dc_scale" : "lc_scale");
+    const bool weight = q.name[0] == 'a', field = q.name.find('.') != std::string::npos;
+    const std::string section = field    ? q.name.substr(0, q.name.find('.'))
+                                : weight ? "planner"
+                                         : "fan";
+    const std::string key = field    ? q.name.substr(q.name.find('.') + 1)
+                            : weight ? q.name
+                                     : (q.name == "dc" ? "dc_scale" : "lc_scale");
     if (!params.contains(section) || !params[section].contains(key)) continue;
     const double v = params[section][key].get<double>();  // read_params_file checked the type
     if (!(v >= q.lower && v <= q.upper))

@@ -275,6 +275,23 @@ TEST(Tune, StartsFromAParamsFile) {
   }
 }
 
+// Any real-valued field of a params section tunes by name: the frenet peer's cost weights,
+// from their defaults, within [0, twice the default] unless bounded otherwise.
+TEST(Tune, AFieldOfAnySectionTunesByName) {
+  TuneProblem p = make_problem("frenet.k_jerk,speed_policy.jerk_max", "speed_policy.jerk_max=1:5");
+  ASSERT_EQ(p.params.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.params[0].start, FrenetParams{}.k_jerk);
+  EXPECT_DOUBLE_EQ(p.params[0].upper, 2.0 * FrenetParams{}.k_jerk);
+  EXPECT_DOUBLE_EQ(p.params[1].lower, 1.0);
+  const SimConfig c = p.configure(SimConfig{}, {0.15, 4.0});
+  EXPECT_DOUBLE_EQ(c.frenet.k_jerk, 0.15);
+  EXPECT_DOUBLE_EQ(c.speed.jerk_max, 4.0);
+  start_from(nlohmann::json::parse(R"({"frenet": {"k_jerk": 0.12}})"), "best.json", p);
+  EXPECT_DOUBLE_EQ(p.params[0].start, 0.12);
+  for (const char* bad : {"frenet.offsets", "frenet.nope", "nowhere.k", "simulation.plan_period"})
+    EXPECT_THROW(make_problem(bad, ""), InputError) << bad;
+}
+
 TEST(Tune, ShortTuneImprovesAndResumes) {
   const auto dir = tentacles::testing::temp_dir("tune_short");
   SimConfig base;

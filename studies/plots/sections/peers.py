@@ -13,10 +13,11 @@ def success_cell(compare, fam):
     f = next((f for f in compare["families"] if f["family"] == fam), None)
     if f is None:
         return "–"
+    cell = f"{100 * f['success_rate']:.1f} % ({f['successes']}/{f['n']})"
     if "passable" in f:
-        return (f"{f['passable']['successes']} of {f['passable']['n']}; impassable safe stops "
-                f"{f['impassable']['safe_stops']} of {f['impassable']['n']}")
-    return f"{100 * f['success_rate']:.1f} % ({f['successes']}/{f['n']})"
+        cell += (f"; passable {f['passable']['successes']} of {f['passable']['n']}, impassable safe stops "
+                 f"{f['impassable']['safe_stops']} of {f['impassable']['n']}")
+    return cell
 
 
 def cycle_figures(runs):
