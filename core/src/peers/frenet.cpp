@@ -112,7 +112,9 @@ FrenetAgent::FrenetAgent(const FrenetParams& params, const VehicleParams& vehicl
       mission_(mission),
       reference_(mission_.reference, mission_.closed),
       per_plan_(std::max(1, static_cast<int>(std::lround(plan_period / controller.period)))),
-      dt_(controller.period) {}
+      dt_(controller.period) {
+  controller_.law = SteeringLaw::pure_pursuit;  // robust to the sampled path's curvature noise
+}
 
 bool FrenetAgent::feasible(const FrenetTrajectory& c, double heading) const {
   const double kappa_max = std::tan(vehicle_.steer_max) / vehicle_.wheelbase();
@@ -123,8 +125,7 @@ bool FrenetAgent::feasible(const FrenetTrajectory& c, double heading) const {
     if (v < -1e-6 || c.accel[k] > vehicle_.accel_max + 1e-9 ||
         c.accel[k] < -vehicle_.decel_max - 1e-9)
       return false;
-    if (std::abs(kappa[k]) > kappa_max || v * v * std::abs(kappa[k]) > lateral_accel_max_)
-      return false;
+    if (std::abs(kappa[k]) > kappa_max || v * v * std::abs(kappa[k]) > vehicle_.a_max) return false;
   }
   return true;
 }
@@ -272,7 +273,10 @@ std::vector<FrenetCandidate> FrenetAgent::candidates(const FrenetStart& a) const
       for (const double d1 : spaced(-p_.max_offset, p_.max_offset, p_.offsets)) {
         FrenetCandidate c{{}, lon, T, 0.0};
         double c_lat = p_.k_time * T + p_.k_offset * d1 * d1;
-        if (a.low_speed && arc > 0.5) {
+        if (a.low_speed && arc <= 0.5) {
+          // Barely moving: a car does not move sideways, it keeps its offset.
+          c.lat = quintic(a.d0, 0.0, 0.0, a.d0, 0.0, 0.0, T);
+        } else if (a.low_speed) {
           c.arc = arc;
           c.s0 = a.s0;
           c.lat = quintic(a.d0, dd_ds, 0.0, d1, 0.0, 0.0, arc);
@@ -304,6 +308,8 @@ FrenetStart FrenetAgent::start_state(const VehicleState& st, const TrackedPath& 
     v = std::max(0.0, chosen_.speed[k]);
     a = chosen_.accel[k];
   }
+  // A car standing still does not keep decelerating: a braked stop leaves st.accel at the brake's.
+  if (v < 0.1) a = std::max(a, 0.0);
   const TrackedPath::Projection at = route.project(p);
   const double dth = std::remainder(heading - at.heading, 2.0 * M_PI);
   // The end of an open route stands like a wall: no candidate's front goes past it.
@@ -311,6 +317,16 @@ FrenetStart FrenetAgent::start_state(const VehicleState& st, const TrackedPath& 
   const double s_end = route.s.back() - (mission_.closed ? 0.0 : front);
   return {at.s,  at.e,  v * std::cos(dth), v * std::sin(dth), a, dth, heading,
           v_des, s_end, v < p_.low_speed};
+}
+
+// [m/s] the speed at which the route's sharpest bend within `reach` metres of s0 is driven at
+// the comfortable lateral acceleration (its curvature over 5 m spans, so that a polyline's kinks
+// do not count); INFINITY on a straight route.
+double FrenetAgent::curve_speed(const TrackedPath& route, double s0, double reach) const {
+  double kappa = 0.0;
+  for (double s = s0; s + 5.0 <= std::min(s0 + reach, route.s.back()); s += 1.0)
+    kappa = std::max(kappa, std::abs(theta_at(route, s + 5.0) - theta_at(route, s)) / 5.0);
+  return kappa > 0.0 ? std::sqrt(lateral_accel_max_ / kappa) : INFINITY;
 }
 
 // Every plan period: the car's Frenet state along the route, every end state's candidate and
@@ -325,7 +341,10 @@ void FrenetAgent::plan(const Observation& obs) {
   const double v = std::hypot(st.vx, st.vy);
   const double ahead = std::max(30.0, std::max(v_des, v) * p_.t_max + 20.0);
   const TrackedPath route = route_window(reference_, pose, 10.0, ahead);
-  const FrenetStart start = start_state(st, route, v_des);
+  const FrenetStart start = start_state(
+      st, route,
+      std::min(v_des,
+               curve_speed(route, route.project({st.x, st.y}).s, std::max(v_des, v) * p_.t_max)));
   const double heading = start.heading;
   std::vector<FrenetCandidate> all = candidates(start);
   std::sort(all.begin(), all.end(),

@@ -4,10 +4,13 @@
 // (lateral offset × end time × end speed); each candidate costs
 //   k_lat·(k_jerk·∫d⃛² + k_time·T + k_offset·d1²) + k_lon·(k_jerk·∫s⃛² + k_time·T + k_speed·(ṡ1 −
 //   v)²),
-// and the cheapest one that is kinematically feasible (speed, acceleration, curvature, lateral
-// acceleration) and clear of the ego grid and of the observed moving objects, each predicted at
-// constant velocity, is tracked until the next plan. The cost weights are house starting values
-// (the paper gives the form, not the numbers); `tune --family frenet` tunes them.
+// and the cheapest one that is kinematically feasible (speed, acceleration, curvature, the
+// friction circle's lateral acceleration) and clear of the ego grid and of the observed moving
+// objects, each predicted at constant velocity, is tracked until the next plan. Its end speeds
+// reach up to the desired speed, capped where the route bends ahead at the comfortable lateral
+// acceleration (the speed policy's lateral_accel_max, which the tentacles' curve speed reads too).
+// The cost weights are house starting values (the paper gives the form, not the numbers); `tune
+// --family frenet` tunes them.
 #pragma once
 
 #include <vector>
@@ -64,6 +67,7 @@ class FrenetAgent : public Driver {
 
  private:
   void plan(const Observation& obs);
+  double curve_speed(const TrackedPath& route, double s0, double reach) const;
   FrenetStart start_state(const VehicleState& st, const TrackedPath& route, double v_des) const;
   std::vector<FrenetCandidate> candidates(const FrenetStart& start) const;
   // Within the car's limits, from the car's velocity heading.
