@@ -15,6 +15,7 @@
 #include "run_jobs.hpp"
 #include "run_output.hpp"
 #include "tentacles/base/csv.hpp"
+#include "tentacles/base/data_root.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/io.hpp"
 #include "tentacles/base/provenance.hpp"
@@ -146,11 +147,18 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
 }
 
 ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
-                     const ScenarioLoad& root) {
+                     const ScenarioLoad& root, std::vector<std::string>* errors) {
   ScenarioSet l;
   for (const auto& f : files) {
     SimConfig c = base;
-    l.scenarios.push_back(load_scenario(f, c, root));
+    try {
+      l.scenarios.push_back(load_scenario(f, c, root));
+    } catch (const InputError& e) {
+      if (!errors) throw;
+      errors->push_back(recorded_path(e.what()));
+      std::fprintf(stderr, "tentacles: %s (left out)\n", e.what());
+      continue;
+    }
     l.configs.push_back(c);
   }
   return l;
@@ -507,8 +515,14 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   const std::optional<nlopt::algorithm> polish =
       plus == std::string::npos ? std::nullopt
                                 : std::optional(parse_algorithm(o.algorithm.substr(plus + 1)));
-  const ScenarioSet train = load_set(train_files, base, root),
-                    test = load_set(test_files, base, root);
+  // A file that does not load is reported and left out; the batch goes on (a set left empty
+  // stops it).
+  std::vector<std::string> errors;
+  const ScenarioSet train = load_set(train_files, base, root, &errors),
+                    test = load_set(test_files, base, root, &errors);
+  if (train.scenarios.empty() || test.scenarios.empty())
+    throw InputError(std::string(train.scenarios.empty() ? "train" : "test") +
+                     ": no scenario loaded (" + std::to_string(errors.size()) + " did not)");
   const ObjectiveWeights w;
   std::filesystem::create_directories(dir);
   TuneLog log(dir, p, train);
@@ -533,7 +547,9 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   r.tuned = p.configure(base, objective.best_x);
   const std::string md = tune_markdown(r);
   if (mpi::is_root()) {  // under MPI every rank computed the same; rank 0 writes
-    write_file_atomic(dir / "tune.json", tune_json(r, base).dump(1) + "\n");
+    json tj = tune_json(r, base);
+    tj["load_errors"] = errors;
+    write_file_atomic(dir / "tune.json", tj.dump(1) + "\n");
     write_file_atomic(dir / "best_params.json", best_params_json(r, base).dump(1) + "\n");
     write_file_atomic(dir / "tune.md", md);
     if (o.plots) run_plot_script("plot_tune.py", {dir.string()});

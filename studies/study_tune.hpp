@@ -56,8 +56,10 @@ struct ScenarioSet {
   std::vector<Scenario> scenarios;
   std::vector<SimConfig> configs;  // each scenario's own overrides on top of the base
 };
+// Every file loaded; without `errors` a bad one throws, with it its message ("file: place:
+// value") is recorded there and on stderr and the file left out.
 ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
-                     const ScenarioLoad& data_root);
+                     const ScenarioLoad& data_root, std::vector<std::string>* errors = nullptr);
 double evaluate(const TuneProblem& p, const std::vector<double>& x, const ScenarioSet& set,
                 const ObjectiveWeights& w, int jobs, std::vector<ScenarioTerms>& terms);
 

@@ -395,6 +395,19 @@ r = run("simulate", "--scenario", short, "--params", os.path.join(tmp, "missing.
 check(r.returncode == 2 and "missing.json" in r.stderr, "missing params file")
 check(run("tune", "--train", short, "--test", short, "--algorithm", "NOPE", "--out", tdir).returncode == 2, "tune: bad algorithm")
 check(run("tune", "--train", short, "--test", short, "--params", "a9", "--out", tdir).returncode == 2, "tune: bad param")
+# In a batch one bad file is reported and the batch goes on, tune included; a set left empty stops it.
+tbad = os.path.join(tmp, "tune_bad")
+r = run("tune", "--train", f"{short},{bad}", "--test", short, "--budget", "2", "--algorithm", "LN_BOBYQA", "--out", tbad)
+tj = json.load(open(os.path.join(tbad, "tune.json"))) if r.returncode == 0 else {}
+check(r.returncode == 0 and "bad" in r.stderr and len(tj.get("load_errors", [])) == 1,
+      f"tune: a bad training file is reported and left out: {r.returncode} {r.stderr.strip()[-200:]}")
+r = run("tune", "--train", bad, "--test", short, "--budget", "2", "--out", os.path.join(tmp, "tune_bad2"))
+check(r.returncode == 2 and "no scenario loaded" in r.stderr, f"tune: a training set left empty: {r.stderr.strip()[-200:]}")
+# A peer's cost weight tunes by name.
+r = run("tune", "--family", "frenet", "--train", short, "--test", short, "--params", "frenet.k_jerk", "--budget", "2",
+        "--algorithm", "LN_BOBYQA", "--out", os.path.join(tmp, "tune_frenet"))
+check(r.returncode == 0 and "k_jerk" in open(os.path.join(tmp, "tune_frenet", "best_params.json")).read(),
+      f"tune --family frenet --params frenet.k_jerk: {r.stderr.strip()[-200:]}")
 
 # A tuning study killed with SIGKILL loses at most the evaluation in flight and resumes to the
 # same result as an uninterrupted run.
