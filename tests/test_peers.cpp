@@ -46,7 +46,8 @@ TEST(Agents, AnAddedAgentRunsUntilRemoved) {
                Mission m = ctx.mission;
                m.target_speed = 0.001;
                return std::make_unique<IdmLaneAgent>(p, ctx.config.vehicle, ctx.config.controller,
-                                                     ctx.config.speed, 0.1, m);
+                                                     ctx.config.speed,
+                                                     control_steps_per_plan(ctx.config), m);
              }});
   testing::expect_input_error([] { add_agent({"test_added", "", nullptr}); }, "taken");
   const RunResult r =

@@ -103,7 +103,7 @@ void headings(const std::vector<Vec2>& pts, double start, std::vector<double>& t
 
 FrenetAgent::FrenetAgent(const FrenetParams& params, const VehicleParams& vehicle,
                          const ControllerParams& controller, const SpeedPolicyParams& speed,
-                         double lateral_accel_max, double plan_period, const Mission& mission)
+                         double lateral_accel_max, int controls_per_plan, const Mission& mission)
     : p_((validate(params), params)),
       vehicle_(vehicle),
       controller_(controller),
@@ -111,7 +111,7 @@ FrenetAgent::FrenetAgent(const FrenetParams& params, const VehicleParams& vehicl
       lateral_accel_max_(lateral_accel_max),
       mission_(mission),
       reference_(mission_.reference, mission_.closed),
-      per_plan_(std::max(1, static_cast<int>(std::lround(plan_period / controller.period)))),
+      per_plan_(controls_per_plan),
       dt_(controller.period) {
   controller_.law = SteeringLaw::pure_pursuit;  // robust to the sampled path's curvature noise
 }

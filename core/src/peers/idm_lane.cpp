@@ -33,14 +33,14 @@ IdmParams idm_of(const IdmLaneParams& p) {
 
 IdmLaneAgent::IdmLaneAgent(const IdmLaneParams& params, const VehicleParams& vehicle,
                            const ControllerParams& controller, const SpeedPolicyParams& speed,
-                           double plan_period, const Mission& mission)
+                           int controls_per_plan, const Mission& mission)
     : p_((validate(params), params)),
       vehicle_(vehicle),
       controller_(controller),
       speed_(speed),
       mission_(mission),
       reference_(mission_.reference, mission_.closed),
-      per_plan_(std::max(1, static_cast<int>(std::lround(plan_period / controller.period)))) {
+      per_plan_(controls_per_plan) {
   controller_.law = SteeringLaw::pure_pursuit;
 }
 
@@ -52,11 +52,11 @@ void IdmLaneAgent::plan(const Observation& obs) {
   const Pose2 pose{st.x, st.y, st.psi};
   const double s = reference_.project({st.x, st.y}).s;
   record_.path = route_window(reference_, pose, 10.0, p_.lookahead + 10.0);
-  const double front = record_.path.project({st.x, st.y}).s + 0.5 * (vehicle_.lf - vehicle_.lr) +
-                       0.5 * vehicle_.length;
+  const double here = record_.path.project({st.x, st.y}).s;  // the car along the lane
+  const double front = here + 0.5 * (vehicle_.lf - vehicle_.lr) + 0.5 * vehicle_.length;
   Lead lead = lead_on_path(record_.path, obs.objects, front, 0.5 * vehicle_.width + p_.lane_margin);
   if (!mission_.closed) {
-    const double to_end = reference_.length() - s - (front - record_.path.project({st.x, st.y}).s);
+    const double to_end = reference_.length() - s - (front - here);
     if (to_end < lead.gap) lead = {std::max(0.0, to_end), 0.0};
   }
   following_ = std::isfinite(lead.gap);

@@ -19,14 +19,15 @@ std::unique_ptr<Driver> tentacles_agent(const AgentContext& c) {
 
 std::unique_ptr<Driver> idm_lane(const AgentContext& c) {
   const SimConfig& s = c.config;
-  return std::make_unique<IdmLaneAgent>(s.idm_lane, s.vehicle, s.controller, s.speed, s.plan_period,
-                                        c.mission);
+  return std::make_unique<IdmLaneAgent>(s.idm_lane, s.vehicle, s.controller, s.speed,
+                                        control_steps_per_plan(s), c.mission);
 }
 
 std::unique_ptr<Driver> frenet(const AgentContext& c) {
   const SimConfig& s = c.config;
   return std::make_unique<FrenetAgent>(s.frenet, s.vehicle, s.controller, s.speed,
-                                       s.fan.lateral_accel_max, s.plan_period, c.mission);
+                                       s.fan.lateral_accel_max, control_steps_per_plan(s),
+                                       c.mission);
 }
 
 // The built-in agents: one line each.

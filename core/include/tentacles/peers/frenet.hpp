@@ -60,7 +60,7 @@ class FrenetAgent : public Driver {
  public:
   FrenetAgent(const FrenetParams& params, const VehicleParams& vehicle,
               const ControllerParams& controller, const SpeedPolicyParams& speed,
-              double lateral_accel_max, double plan_period, const Mission& mission);
+              double lateral_accel_max, int controls_per_plan, const Mission& mission);
   Command step(const Observation& obs) override;
   bool plans_next() const override { return steps_ % per_plan_ == 0; }
   const AgentRecord& record() const override { return record_; }

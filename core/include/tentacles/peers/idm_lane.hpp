@@ -31,7 +31,7 @@ class IdmLaneAgent : public Driver {
  public:
   IdmLaneAgent(const IdmLaneParams& params, const VehicleParams& vehicle,
                const ControllerParams& controller, const SpeedPolicyParams& speed,
-               double plan_period, const Mission& mission);
+               int controls_per_plan, const Mission& mission);
   Command step(const Observation& obs) override;
   bool plans_next() const override { return steps_ % per_plan_ == 0; }
   const AgentRecord& record() const override { return record_; }
