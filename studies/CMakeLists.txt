@@ -6,6 +6,7 @@ add_library(tentacles_studies STATIC
   external_solutions.cpp
   passability.cpp
   study_tune.cpp
+  study_tune_families.cpp
   study_sweep.cpp
   run_output.cpp
   scenario_gen.cpp

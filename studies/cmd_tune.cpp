@@ -8,8 +8,10 @@
 #include "commands.hpp"
 #include "study_compare.hpp"
 #include "study_tune.hpp"
+#include "study_tune_families.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/agents.hpp"
 
 namespace tentacles::cli {
 
@@ -17,8 +19,7 @@ namespace {
 
 using Paths = std::vector<std::filesystem::path>;
 
-// --train and --test, or a suite split alternately (the first file to training), so that both
-// halves sample the whole suite.
+// --train and --test, or a suite split alternately (studies::split_alternately).
 std::pair<Paths, Paths> tuning_sets(const std::string& train, const std::string& test,
                                     const std::string& suite, const SimOptions& sim,
                                     const std::string& out) {
@@ -33,17 +34,33 @@ std::pair<Paths, Paths> tuning_sets(const std::string& train, const std::string&
   if (files.size() < 2)
     throw InputError("suite '" + suite + "' has " + std::to_string(files.size()) +
                      " scenario(s); tuning needs at least 2 (one to train, one to test)");
-  std::pair<Paths, Paths> sets;
-  for (std::size_t i = 0; i < files.size(); ++i)
-    (i % 2 ? sets.second : sets.first).push_back(files[i]);
-  return sets;
+  return studies::split_alternately(files);
+}
+
+// --params as names, or a params file whose sections every scenario gets and whose values the
+// family's own parameters start from; an empty --params tunes the family's own
+// (studies::family_tuning).
+studies::TuneProblem tune_problem(const std::string& params, const std::string& bounds,
+                                  const SimConfig& base, ScenarioLoad& load) {
+  const studies::FamilyTuning family = studies::family_tuning(base);
+  const bool file = params.size() > 5 && params.substr(params.size() - 5) == ".json";
+  const std::string names = params.empty() || file ? family.params : params;
+  if (names.empty())
+    throw InputError("tune --family " + agent_name(base) +
+                     ": the agent has no default parameters; name them with --params "
+                     "SECTION.FIELD,...");
+  if (file) read_params_file(params, load);
+  auto problem = studies::make_problem(names, bounds, family.bounds);
+  studies::check_params_act(problem, base);
+  if (file) studies::start_from(load.params, load.params_file, problem);
+  return problem;
 }
 
 }  // namespace
 
 Subcommand add_tune(CLI::App& app) {
   struct Options {
-    std::string params{"a0,a1,a2,dc,Lc"}, bounds, train, test, suite, out{"results/tune"};
+    std::string params, bounds, train, test, suite, families, out{"results/tune"};
     studies::TuneOptions tune;
     SimOptions sim;
   };
@@ -52,12 +69,20 @@ Subcommand add_tune(CLI::App& app) {
   cmd->add_option("--params", o->params,
                   "comma-separated: a0, a1, a2, dc, Lc, or any real-valued SECTION.FIELD of the "
                   "params sections (frenet.k_jerk, ...); or a params file (.json, e.g. a "
-                  "best_params.json): all five tuned from its values, its sections applied to "
-                  "every scenario")
-      ->capture_default_str();
+                  "best_params.json): the family's own tuned from its values, its sections "
+                  "applied to every scenario. Default: the family's own five (tentacles: "
+                  "a0,a1,a2,dc,Lc; frenet: its cost weights; idm_lane: its IDM parameters)");
   cmd->add_option("--bounds", o->bounds,
-                  "name=lower:upper,... (defaults: weights [0,1], dc [0.7,1.5], Lc [0.5,1.5], a "
-                  "SECTION.FIELD [0, twice its default])");
+                  "name=lower:upper,... (defaults: weights [0,1], dc [0.3,1.5], Lc [0.5,1.5], "
+                  "frenet's and idm_lane's own (README, Agents), any other SECTION.FIELD [0, "
+                  "twice its default])");
+  cmd->add_option(
+         "--families", o->families,
+         "comma-separated agents, each tuned over its own parameters with the same budget, "
+         "then all compared on the test set with their defaults and tuned, paired against "
+         "clothoid (DIR/<family>/, DIR/test_default/, DIR/test_tuned/, DIR/families.md)")
+      ->excludes("--params")
+      ->excludes("--bounds");
   cmd->add_option("--algorithm", o->tune.algorithm,
                   "NLopt algorithm, or GLOBAL+LOCAL (e.g. GN_DIRECT_L+LN_BOBYQA)")
       ->capture_default_str();
@@ -79,16 +104,17 @@ Subcommand add_tune(CLI::App& app) {
             apply_cli_overrides(o->sim, base);
             o->tune.seed = o->sim.seed;
             ScenarioLoad load = o->sim.data_root;
-            std::string names = o->params;
-            const bool file = names.size() > 5 && names.substr(names.size() - 5) == ".json";
-            if (file) {
-              read_params_file(names, load);
-              names = "a0,a1,a2,dc,Lc";
+            if (!o->families.empty()) {
+              const auto families = studies::family_list(o->families);
+              const auto [train, test] = tuning_sets(o->train, o->test, o->suite, o->sim, o->out);
+              std::cout << studies::run_families_tuning(families, train, test, base, o->tune, load,
+                                                        o->out);
+              return 0;
             }
-            auto problem = studies::make_problem(names, o->bounds);
-            if (file) studies::start_from(load.params, load.params_file, problem);
+            const auto problem = tune_problem(o->params, o->bounds, base, load);
             const auto [train, test] = tuning_sets(o->train, o->test, o->suite, o->sim, o->out);
-            std::cout << studies::run_tuning(problem, train, test, base, o->tune, load, o->out);
+            std::cout
+                << studies::run_tuning(problem, train, test, base, o->tune, load, o->out).markdown;
             return 0;
           }};
 }

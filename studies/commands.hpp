@@ -31,7 +31,8 @@ Subcommand add_ground_eval(CLI::App& app);
 
 // The options every closed-loop command shares (simulate, compare, tune).
 struct SimOptions {
-  std::string family{"clothoid"}, engine{"fast"}, off_bin{"nearest"}, sensor, traffic, controller, data_root;
+  std::string family{"clothoid"}, engine{"fast"}, off_bin{"nearest"}, sensor, traffic, controller,
+      data_root;
   std::string params_file;  // --params (simulate, compare, sweep)
   int threads{1};
   bool predict_moving{false};

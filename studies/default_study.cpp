@@ -9,7 +9,9 @@
 //   7. real/     every CommonRoad scenario of the data root, with a run folder each;
 //   8. closed_loop/  the five family specs on the 25 track laps, the CommonRoad corpus, 100 roads
 //                and 40 gates, and pooled;
-//   9. runs/     the paper's figures (Figs. 7 and 8, and the gate).
+//   9. tune_families/  every family tuned with one budget on the CommonRoad corpus's training half,
+//                judged on its test half with defaults and tuned;
+//  10. runs/     the paper's figures (Figs. 7 and 8, and the gate).
 #include "default_study.hpp"
 
 #include <algorithm>
@@ -24,6 +26,7 @@
 #include "study_fans.hpp"
 #include "study_sweep.hpp"
 #include "study_tune.hpp"
+#include "study_tune_families.hpp"
 #include "suites.hpp"
 #include "tentacles/base/data_root.hpp"
 #include "tentacles/base/io.hpp"
@@ -115,7 +118,8 @@ void tune_short(const Context& c, const Paths& roads) {
                 c.scenario("crossing_6mps"), roads[2], roads[3]};
   std::cout << "\n"
             << run_tuning(make_problem("a0,a1,a2,dc,Lc", ""), train, test, c.base, short_tune(),
-                          c.study.data_root, c.out("tune"));
+                          c.study.data_root, c.out("tune"))
+                   .markdown;
 }
 
 // The tuning-speed target, measured rather than projected: 200 evaluations on 10 scenarios
@@ -214,11 +218,11 @@ Paths lap_scenarios(const Context& c) {
   return out;
 }
 
-// The closed loop with the five family specs and the two peers on the race tracks, the CommonRoad corpus (with
-// recorded traffic, and again with reactive traffic, as nuPlan's CLS-NR and CLS-R), a 100-road
-// slice of the roads suite and the gates suite; each suite's comparison in its folder, and all of
-// them (recorded traffic) with the shipped scenarios' `shipped` pooled in all/, whose claims count
-// every comparable pair (REPORT.md's closed-loop section reads them).
+// The closed loop with the five family specs and the two peers on the race tracks, the CommonRoad
+// corpus (with recorded traffic, and again with reactive traffic, as nuPlan's CLS-NR and CLS-R), a
+// 100-road slice of the roads suite and the gates suite; each suite's comparison in its folder, and
+// all of them (recorded traffic) with the shipped scenarios' `shipped` pooled in all/, whose claims
+// count every comparable pair (REPORT.md's closed-loop section reads them).
 constexpr int kRoadsSlice = 100;  // roads of the roads suite the default study runs
 
 void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
@@ -252,6 +256,22 @@ void closed_loop(const Context& c, std::vector<CompareRun> shipped) {
   write_comparison(dir / "all", all, c.base, 2, all_errors);
 }
 
+// Every family at its best (tune --families): the five families, each over its own five
+// parameters with one budget, on the corpus's files alternately to training and test, recorded
+// traffic and the official verdicts.
+constexpr int kFamiliesBudget = 40;
+
+void tune_families(const Context& c) {
+  TuneOptions o = short_tune();
+  o.budget = kFamiliesBudget;
+  const std::vector<FamilySpec> fams = {Family::clothoid, Family::circular, Family::vh2008,
+                                        parse_family_spec("idm_lane"), parse_family_spec("frenet")};
+  const auto [train, test] = split_alternately(commonroad_files(c.study.data_root));
+  std::cout << "\n"
+            << run_families_tuning(fams, train, test, c.base, o, c.study.data_root,
+                                   c.out("tune_families"));
+}
+
 }  // namespace
 
 void run_default_study(const DefaultStudy& study) {
@@ -279,6 +299,7 @@ void run_default_study(const DefaultStudy& study) {
   timed("sweeps", [&] { sweeps(c); });
   timed("real", [&] { real_data(c); });
   timed("closed_loop", [&] { closed_loop(c, std::move(shipped)); });
+  timed("tune_families", [&] { tune_families(c); });
   timed("runs", [&] {
     for (const std::string name : {"obstacle_avoidance_6mps", "narrow_gate_10mps"})
       write_runs(c, c.scenario(name), c.out("runs"), false, name == "obstacle_avoidance_6mps");

@@ -21,6 +21,7 @@
 #include "tentacles/base/provenance.hpp"
 #include "tentacles/formats/config_json.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
+#include "tentacles/sim/agents.hpp"
 
 namespace tentacles::studies {
 
@@ -49,7 +50,8 @@ void set_field(const std::string& name, double value, SimConfig& c) {
 }
 
 // A "section.field" parameter: a real-valued field of a params section, from its default value,
-// between 0 and twice it (0 to 1 from a default of 0) unless --bounds says otherwise.
+// between 0 (a tenth of the default where the field's rule wants it positive) and twice the
+// default (1 from a default of 0), unless --bounds says otherwise.
 TuneParam field_param(const std::string& name) {
   const auto dot = name.find('.');
   const json defaults = sim_config_json(SimConfig{});
@@ -61,7 +63,18 @@ TuneParam field_param(const std::string& name) {
   if (!v || !v->is_number_float())
     throw InputError("params: '" + name + "' is not a real-valued field of a params section");
   const double start = v->get<double>();
-  return {name, std::min(0.0, 2.0 * start), start > 0.0 ? 2.0 * start : 1.0, start};
+  double lower = std::min(0.0, 2.0 * start);
+  try {
+    SimConfig probe;
+    set_field(name, lower, probe);
+  } catch (const InputError&) {
+    lower = 0.1 * start;
+  }
+  return {name, lower, start > 0.0 ? 2.0 * start : 1.0, start};
+}
+
+bool tentacle_param(const std::string& name) {
+  return name.find('.') == std::string::npos;
 }
 
 }  // namespace
@@ -95,12 +108,58 @@ SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double
   return c;
 }
 
-TuneProblem make_problem(const std::string& names, const std::string& bounds) {
-  // Defaults: weights in [0, 1] from the paper's values; dc ×0.7–1.5; Lc ×0.5–1.5.
+namespace {
+
+// name=lower:upper,... on the problem's params; with `named_only`, bounds for params it does not
+// tune are passed over (a family's defaults), else they are an error.
+void apply_bounds(TuneProblem& p, const std::string& bounds, bool named_only) {
+  std::stringstream bs(bounds);
+  std::string item;
+  while (std::getline(bs, item, ',')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('='), colon = item.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw InputError("bounds: '" + item + "' is not name=lower:upper");
+    const std::string name = item.substr(0, eq);
+    auto it = std::find_if(p.params.begin(), p.params.end(),
+                           [&](const TuneParam& q) { return q.name == name; });
+    if (it == p.params.end() && named_only) continue;
+    if (it == p.params.end())
+      throw InputError("bounds: '" + name + "' is not among the tuned params");
+    try {
+      it->lower = std::stod(item.substr(eq + 1, colon - eq - 1));
+      it->upper = std::stod(item.substr(colon + 1));
+    } catch (const std::exception&) {
+      throw InputError("bounds: '" + item + "' has a value that is not a number");
+    }
+    if (!std::isfinite(it->lower) || !std::isfinite(it->upper) || !(it->lower < it->upper))
+      throw InputError("bounds: '" + item + "' needs finite lower < upper");
+    if (name.size() == 2 && name[0] == 'a' && (it->lower < 0))
+      throw InputError("bounds: weights must be >= 0 in '" + item + "'");
+    if ((name == "dc" || name == "Lc") && !(it->lower > 0.1 && it->upper <= 10))
+      throw InputError("bounds: scales must lie in (0.1, 10] in '" + item + "'");
+    if (!tentacle_param(name)) {  // both ends within the field's rule, checked now, not mid-tune
+      SimConfig probe;
+      for (const double v : {it->lower, it->upper}) try {
+          set_field(name, v, probe);
+        } catch (const InputError& e) {
+          throw InputError("bounds: '" + item + "': " + e.what());
+        }
+    }
+    it->start = std::clamp(it->start, it->lower, it->upper);
+  }
+}
+
+}  // namespace
+
+TuneProblem make_problem(const std::string& names, const std::string& bounds,
+                         const std::string& defaults) {
+  // Defaults: weights in [0, 1] from the paper's values; dc ×0.3–1.5 (a circular tune sat on
+  // 0.7, the earlier floor); Lc ×0.5–1.5.
   const std::map<std::string, TuneParam> known = {{"a0", {"a0", 0.0, 1.0, 0.1}},
                                                   {"a1", {"a1", 0.0, 1.0, 0.2}},
                                                   {"a2", {"a2", 0.0, 1.0, 0.5}},
-                                                  {"dc", {"dc", 0.7, 1.5, 1.0}},
+                                                  {"dc", {"dc", 0.3, 1.5, 1.0}},
                                                   {"Lc", {"Lc", 0.5, 1.5, 1.0}}};
   TuneProblem p;
   std::stringstream ss(names);
@@ -117,33 +176,47 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds) {
     p.params.push_back(it != known.end() ? it->second : field_param(item));
   }
   if (p.params.empty()) throw InputError("params = '" + names + "' names no parameter");
-  // --bounds name=lo:hi,...
-  std::stringstream bs(bounds);
-  while (std::getline(bs, item, ',')) {
-    if (item.empty()) continue;
-    const auto eq = item.find('='), colon = item.find(':');
-    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw InputError("bounds: '" + item + "' is not name=lower:upper");
-    const std::string name = item.substr(0, eq);
-    auto it = std::find_if(p.params.begin(), p.params.end(),
-                           [&](const TuneParam& q) { return q.name == name; });
-    if (it == p.params.end())
-      throw InputError("bounds: '" + name + "' is not among the tuned params");
-    try {
-      it->lower = std::stod(item.substr(eq + 1, colon - eq - 1));
-      it->upper = std::stod(item.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw InputError("bounds: '" + item + "' has a value that is not a number");
-    }
-    if (!std::isfinite(it->lower) || !std::isfinite(it->upper) || !(it->lower < it->upper))
-      throw InputError("bounds: '" + item + "' needs finite lower < upper");
-    if (name.size() == 2 && name[0] == 'a' && (it->lower < 0))
-      throw InputError("bounds: weights must be >= 0 in '" + item + "'");
-    if ((name == "dc" || name == "Lc") && !(it->lower > 0.1 && it->upper <= 10))
-      throw InputError("bounds: scales must lie in (0.1, 10] in '" + item + "'");
-    it->start = std::clamp(it->start, it->lower, it->upper);
-  }
+  apply_bounds(p, defaults, true);
+  apply_bounds(p, bounds, false);
   return p;
+}
+
+FamilyTuning family_tuning(const SimConfig& config) {
+  const std::string agent = agent_name(config);
+  if (config.agent.empty()) return {"a0,a1,a2,dc,Lc", ""};  // a tentacle family
+  if (agent == "frenet")  // Werling's weights; the defaults' 10 (k_jerk, k_time) or 5 times
+    return {"frenet.k_jerk,frenet.k_time,frenet.k_offset,frenet.k_speed,frenet.k_lat",
+            "frenet.k_jerk=0:1,frenet.k_time=0:1,frenet.k_offset=0:5,frenet.k_speed=0:5,"
+            "frenet.k_lat=0:5"};
+  if (agent == "idm_lane")  // about PDM-Closed's values ÷4 to ×2.5
+    return {
+        "idm_lane.headway,idm_lane.min_gap,idm_lane.accel_max,idm_lane.decel_max,"
+        "idm_lane.lane_margin",
+        "idm_lane.headway=0.3:4,idm_lane.min_gap=0.25:4,idm_lane.accel_max=0.4:4,"
+        "idm_lane.decel_max=0.75:8,idm_lane.lane_margin=0:1.5"};
+  return {};  // an added agent: its parameters are named by --params
+}
+
+void check_params_act(const TuneProblem& problem, const SimConfig& config) {
+  const std::string agent = agent_name(config);
+  const bool tentacles = config.agent.empty();
+  for (const TuneParam& q : problem.params) {
+    const std::string section = q.name.substr(0, q.name.find('.'));
+    if (tentacle_param(q.name) && !tentacles)
+      throw InputError("params: '" + q.name + "' is a tentacle parameter; agent " + agent +
+                       " does not read it");
+    if (!tentacle_param(q.name) && section != agent && is_agent(section))
+      throw InputError("params: '" + q.name + "' is agent " + section + "'s; agent " + agent +
+                       " does not read it");
+  }
+}
+
+std::pair<std::vector<std::filesystem::path>, std::vector<std::filesystem::path>> split_alternately(
+    const std::vector<std::filesystem::path>& files) {
+  std::pair<std::vector<std::filesystem::path>, std::vector<std::filesystem::path>> sets;
+  for (std::size_t i = 0; i < files.size(); ++i)
+    (i % 2 ? sets.second : sets.first).push_back(files[i]);
+  return sets;
 }
 
 ScenarioSet load_set(const std::vector<std::filesystem::path>& files, const SimConfig& base,
@@ -382,7 +455,24 @@ struct TuneReport {
   double default_train, test_default, test_best, tune_seconds;
   std::vector<ScenarioTerms> t_default, t_best;
   SimConfig tuned;
+  std::vector<std::string> on_bound;
 };
+
+bool tunes_weights(const TuneProblem& p) {
+  return std::any_of(p.params.begin(), p.params.end(),
+                     [](const TuneParam& q) { return q.name.size() == 2 && q.name[0] == 'a'; });
+}
+
+// The parameters whose best value lies within 1 % of the range from a bound.
+std::vector<std::string> params_on_bound(const TuneProblem& p, const std::vector<double>& x) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < p.params.size(); ++i) {
+    const TuneParam& q = p.params[i];
+    const double tol = 0.01 * (q.upper - q.lower);
+    if (x[i] <= q.lower + tol || x[i] >= q.upper - tol) out.push_back(q.name);
+  }
+  return out;
+}
 
 json tune_json(const TuneReport& r, const SimConfig& base) {
   json params_json = json::object();
@@ -405,10 +495,12 @@ json tune_json(const TuneReport& r, const SimConfig& base) {
       {"objective_weights", to_json(objective_fields(), r.w)},
       {"normalisation", "a0, a1, a2 divided by their sum before use"},
       {"params", params_json},
-      {"tuned_weights",
-       {{"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}}},
+      {"on_bound", r.on_bound},
       {"train", {{"default", r.default_train}, {"best", r.objective.best_f}}},
       {"test", {{"default", r.test_default}, {"tuned", r.test_best}, {"scenarios", test_rows}}}};
+  if (tunes_weights(r.p))
+    out["tuned_weights"] = {
+        {"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}};
   if (mpi::active()) out["provenance"]["mpi_ranks"] = mpi::size();
   return out;
 }
@@ -423,7 +515,7 @@ json best_params_json(const TuneReport& r, const SimConfig& base) {
     if (const auto dot = q.name.find('.'); dot != std::string::npos)
       j[q.name.substr(0, dot)][q.name.substr(dot + 1)] =
           sim_config_json(r.tuned)[q.name.substr(0, dot)][q.name.substr(dot + 1)];
-    if (q.name[0] == 'a')  // the weights are normalised together: all three are written
+    if (tentacle_param(q.name) && q.name[0] == 'a')  // normalised together: all three written
       j["planner"] = {
           {"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}};
   }
@@ -440,9 +532,15 @@ std::string tune_markdown(const TuneReport& r) {
   for (std::size_t i = 0; i < params.size(); ++i)
     md += "| " + params[i].name + " | " + fmt_md(r.x0[i]) + " | " + fmt_md(r.objective.best_x[i]) +
           " | [" + fmt_md(params[i].lower) + ", " + fmt_md(params[i].upper) + "] |\n";
-  md += "\nWeights used (normalised to sum 1): a0 = " + fmt_md(r.tuned.planner.a0) +
-        ", a1 = " + fmt_md(r.tuned.planner.a1) + ", a2 = " + fmt_md(r.tuned.planner.a2) +
-        ".\n\n| set | default | tuned |\n|---|---:|---:|\n";
+  if (tunes_weights(r.p))
+    md += "\nWeights used (normalised to sum 1): a0 = " + fmt_md(r.tuned.planner.a0) +
+          ", a1 = " + fmt_md(r.tuned.planner.a1) + ", a2 = " + fmt_md(r.tuned.planner.a2) + ".\n";
+  if (!r.on_bound.empty()) {
+    md += "\nOn a bound (the family may do better past it):";
+    for (const auto& n : r.on_bound) md += " " + n;
+    md += ".\n";
+  }
+  md += "\n| set | default | tuned |\n|---|---:|---:|\n";
   md += "| train (" + std::to_string(r.train.scenarios.size()) + " scenarios) | " +
         fmt_md(r.default_train) + " | " + fmt_md(r.objective.best_f) + " |\n";
   md += "| test (" + std::to_string(r.test.scenarios.size()) + " scenarios) | " +
@@ -504,7 +602,7 @@ void start_from(const nlohmann::json& params, const std::string& file, TuneProbl
   }
 }
 
-std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
+TuneOutcome run_tuning(const TuneProblem& p, const std::vector<std::filesystem::path>& train_files,
                        const std::vector<std::filesystem::path>& test_files, const SimConfig& base,
                        const TuneOptions& o, const ScenarioLoad& root,
                        const std::filesystem::path& dir) {
@@ -529,7 +627,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   log.start(o.resume);
   Objective objective{p, train, w, o, log};
   nlopt::srand(o.seed);
-  TuneReport r{p, o, w, train, test, objective, log.x.size(), {}, 0, 0, 0, 0, {}, {}, {}};
+  TuneReport r{p, o, w, train, test, objective, log.x.size(), {}, 0, 0, 0, 0, {}, {}, {}, {}};
   for (const auto& q : p.params) r.x0.push_back(q.start);
   const auto wall0 = std::chrono::steady_clock::now();
   r.default_train = objective(r.x0);  // evaluation 0: the paper's values
@@ -545,6 +643,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
   r.test_default = evaluate(p, r.x0, test, w, o.jobs, r.t_default);
   r.test_best = evaluate(p, objective.best_x, test, w, o.jobs, r.t_best);
   r.tuned = p.configure(base, objective.best_x);
+  r.on_bound = params_on_bound(p, objective.best_x);
   const std::string md = tune_markdown(r);
   if (mpi::is_root()) {  // under MPI every rank computed the same; rank 0 writes
     json tj = tune_json(r, base);
@@ -554,7 +653,7 @@ std::string run_tuning(const TuneProblem& p, const std::vector<std::filesystem::
     write_file_atomic(dir / "tune.md", md);
     if (o.plots) run_plot_script("plot_tune.py", {dir.string()});
   }
-  return md;
+  return {md, r.on_bound};
 }
 
 }  // namespace tentacles::studies

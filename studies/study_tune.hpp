@@ -38,7 +38,7 @@ struct ScenarioTerms {
 ScenarioTerms scenario_objective(const RunMetrics& m, double duration, const ObjectiveWeights& w);
 
 struct TuneParam {
-  std::string name;  // a0, a1, a2, dc, Lc
+  std::string name;  // a0, a1, a2, dc, Lc, or SECTION.FIELD
   double lower, upper, start;
 };
 
@@ -49,7 +49,25 @@ struct TuneProblem {
   SimConfig configure(const SimConfig& base, const std::vector<double>& x) const;
 };
 
-TuneProblem make_problem(const std::string& names, const std::string& bounds);
+// `bounds` (--bounds) over `defaults` (a family's, for the params it names among `names`).
+TuneProblem make_problem(const std::string& names, const std::string& bounds,
+                         const std::string& defaults = "");
+
+// What an agent's tune varies when --params is not given (--bounds syntax for the bounds): the
+// tentacle families their weights, dc and Lc; frenet its cost weights (k_lon keeps the scale);
+// idm_lane its IDM parameters and lane margin. Every family five parameters.
+struct FamilyTuning {
+  std::string params, bounds;
+};
+FamilyTuning family_tuning(const SimConfig& config);  // of agent_name(config)
+// An InputError for a parameter the agent does not read: a0..Lc off the tentacles, another
+// agent's own section (frenet.*, idm_lane.*).
+void check_params_act(const TuneProblem& problem, const SimConfig& config);
+
+// A suite's files in order, alternately to training (the first) and test, so that both halves
+// sample the whole suite.
+std::pair<std::vector<std::filesystem::path>, std::vector<std::filesystem::path>> split_alternately(
+    const std::vector<std::filesystem::path>& files);
 
 // Mean objective of a parameter point over a scenario set (common random numbers), with the terms.
 struct ScenarioSet {
@@ -78,10 +96,17 @@ struct TuneOptions {
 // value outside the parameter's bounds is an input error naming `file` and the key.
 void start_from(const nlohmann::json& params, const std::string& file, TuneProblem& problem);
 
+// What a tune found: its markdown, and the parameters whose best value lies on a bound (within
+// 1 % of the range), where the family may not be at its best.
+struct TuneOutcome {
+  std::string markdown;
+  std::vector<std::string> on_bound;
+};
+
 // Runs the study: writes DIR/log.csv (one row an evaluation, appended as it completes),
 // DIR/tune.json, DIR/tune.md and DIR/best_params.json (the best point as a params file for
-// --params); returns the markdown.
-std::string run_tuning(const TuneProblem& problem, const std::vector<std::filesystem::path>& train,
+// --params).
+TuneOutcome run_tuning(const TuneProblem& problem, const std::vector<std::filesystem::path>& train,
                        const std::vector<std::filesystem::path>& test, const SimConfig& base,
                        const TuneOptions& options, const ScenarioLoad& data_root,
                        const std::filesystem::path& dir);

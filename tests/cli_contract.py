@@ -408,6 +408,30 @@ r = run("tune", "--family", "frenet", "--train", short, "--test", short, "--para
         "--algorithm", "LN_BOBYQA", "--out", os.path.join(tmp, "tune_frenet"))
 check(r.returncode == 0 and "k_jerk" in open(os.path.join(tmp, "tune_frenet", "best_params.json")).read(),
       f"tune --family frenet --params frenet.k_jerk: {r.stderr.strip()[-200:]}")
+# Without --params a family tunes its own five: frenet its cost weights, idm_lane its IDM model.
+for fam, key in (("frenet", "frenet.k_speed"), ("idm_lane", "idm_lane.headway"), ("circular", "dc")):
+    out = os.path.join(tmp, "tune_own_" + fam)
+    r = run("tune", "--family", fam, "--train", short, "--test", short, "--budget", "2", "--algorithm", "LN_BOBYQA", "--out", out)
+    params = json.load(open(os.path.join(out, "tune.json")))["params"] if r.returncode == 0 else {}
+    check(len(params) == 5 and key in params, f"tune --family {fam} tunes its own five: {list(params)} {r.stderr.strip()[-200:]}")
+# A parameter the agent does not read, or a bound its rule refuses, is an input error.
+for fam, params, bounds in (("frenet", "a0", ""), ("idm_lane", "frenet.k_jerk", ""), ("clothoid", "idm_lane.headway", ""),
+                            ("idm_lane", "idm_lane.accel_max", "idm_lane.accel_max=0:2")):
+    out = os.path.join(tmp, "tune_wrong")
+    r = run("tune", "--family", fam, "--train", short, "--test", short, "--params", params, *(["--bounds", bounds] if bounds else []), "--out", out)
+    check(r.returncode == 2 and params in r.stderr and not os.path.exists(out), f"tune --family {fam} --params {params}: {r.returncode} {r.stderr.strip()[-200:]}")
+# tune --families: each tuned with the same budget, then both comparisons on the test set.
+fdir = os.path.join(tmp, "tune_families")
+r = run("tune", "--families", "clothoid,idm_lane", "--train", short, "--test", f"{short},{bad}", "--budget", "2",
+        "--algorithm", "LN_BOBYQA", "--out", fdir)
+fj = json.load(open(os.path.join(fdir, "families.json"))) if r.returncode == 0 else {}
+tuned = json.load(open(os.path.join(fdir, "test_tuned", "compare.json"))) if r.returncode == 0 else {}
+check(r.returncode == 0 and [f["family"] for f in fj.get("families", [])] == ["clothoid", "idm_lane"] and fj["budget"] == 2
+      and len(fj["load_errors"]) == 1 and sorted(f["family"] for f in tuned["families"]) == ["clothoid", "idm_lane"]
+      and all(json.load(open(os.path.join(fdir, f, "tune.json")))["evaluations"] == 2 for f in ("clothoid", "idm_lane")),
+      f"tune --families: {r.returncode} {r.stderr.strip()[-300:]}")
+r = run("tune", "--families", "clothoid", "--params", "a0", "--train", short, "--test", short, "--out", os.path.join(tmp, "tf2"))
+check(r.returncode == 2, f"tune --families with --params: {r.returncode}")
 
 # A tuning study killed with SIGKILL loses at most the evaluation in flight and resumes to the
 # same result as an uninterrupted run.

@@ -12,6 +12,7 @@
 #include "tentacles/base/error.hpp"
 #include "tentacles/formats/scenario_reader.hpp"
 #include "tentacles/planner/fan.hpp"
+#include "tentacles/sim/agents.hpp"
 #include "test_support.hpp"
 
 using namespace tentacles;
@@ -290,6 +291,45 @@ TEST(Tune, AFieldOfAnySectionTunesByName) {
   EXPECT_DOUBLE_EQ(p.params[0].start, 0.12);
   for (const char* bad : {"frenet.offsets", "frenet.nope", "nowhere.k", "simulation.plan_period"})
     EXPECT_THROW(make_problem(bad, ""), InputError) << bad;
+}
+
+// Each family tunes its own five by default, within bounds its rules accept at both ends; a
+// parameter the agent does not read is refused.
+TEST(Tune, EachFamilyTunesItsOwnParameters) {
+  for (const char* agent : {"clothoid", "circular", "vh2008", "idm_lane", "frenet"}) {
+    SimConfig c;
+    set_agent(c, agent);
+    const FamilyTuning own = family_tuning(c);
+    const TuneProblem p = make_problem(own.params, "", own.bounds);
+    EXPECT_EQ(p.params.size(), 5u) << agent;
+    EXPECT_NO_THROW(check_params_act(p, c)) << agent;
+    std::vector<double> lo, hi;
+    for (const TuneParam& q : p.params) {
+      EXPECT_TRUE(q.lower <= q.start && q.start <= q.upper) << agent << " " << q.name;
+      lo.push_back(q.lower);
+      hi.push_back(q.upper);
+    }
+    EXPECT_NO_THROW(p.configure(c, lo)) << agent;
+    EXPECT_NO_THROW(p.configure(c, hi)) << agent;
+  }
+  SimConfig frenet;
+  set_agent(frenet, "frenet");
+  EXPECT_THROW(check_params_act(make_problem("a0", ""), frenet), InputError);
+  EXPECT_THROW(check_params_act(make_problem("idm_lane.headway", ""), frenet), InputError);
+  EXPECT_NO_THROW(check_params_act(make_problem("speed_policy.jerk_max", ""), frenet));
+  // A field that must be positive starts its default bounds at a tenth of its value, not at 0.
+  EXPECT_DOUBLE_EQ(make_problem("idm_lane.accel_max", "").params[0].lower,
+                   0.1 * IdmLaneParams{}.accel_max);
+  EXPECT_THROW(make_problem("idm_lane.accel_max", "idm_lane.accel_max=0:2"), InputError);
+  // The family's bounds give way to --bounds, and pass over the params not tuned.
+  SimConfig idm;
+  set_agent(idm, "idm_lane");
+  const TuneProblem q =
+      make_problem("idm_lane.headway", "idm_lane.headway=1:2", family_tuning(idm).bounds);
+  EXPECT_DOUBLE_EQ(q.params[0].lower, 1.0);
+  const auto [train, test] = split_alternately({"a", "b", "c"});
+  EXPECT_EQ(train, (Paths{"a", "c"}));
+  EXPECT_EQ(test, Paths{"b"});
 }
 
 TEST(Tune, ShortTuneImprovesAndResumes) {

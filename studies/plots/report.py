@@ -17,6 +17,7 @@ from sections.python_overhead import python_section
 from sections.real_data import real_data_section
 from sections.studies import study_sections
 from sections.summary import head_section
+from sections.tuned import tuned_section
 from sections.throughput import agent_cycle_section, throughput_section
 from sections.viewer import viewer_section
 
@@ -45,6 +46,7 @@ def report(results):
     cl = closed_loop(results)
     closed_loop_section(cl, w)
     peers_section(cl, w)
+    tuned_section(results, w)
     real_data_section(results, w)
     sweeps_section(results, w)
     fan_table_section(results, w)
