@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <tuple>
 
 #include "tentacles/peers/frenet.hpp"
 #include "tentacles/peers/idm_lane.hpp"
 #include "tentacles/peers/polynomial.hpp"
+#include "tentacles/peers/route.hpp"
 #include "tentacles/sim/agents.hpp"
 #include "test_support.hpp"
 
@@ -141,6 +144,64 @@ TEST(Frenet, StopsBeforeABoxAcrossTheRoad) {
   EXPECT_FALSE(r.metrics.completed);
   EXPECT_LT(r.rows.back().v, 0.05);
   EXPECT_LT(r.rows.back().x, 59.0 - 2.0);
+}
+
+// A circle of radius 25 m as a polygon of 5 m chords: the spline through it passes through every
+// vertex and bends as the circle does everywhere, across a closed line's seam too, where the
+// polygon's heading turns 0.2 rad at once at each vertex.
+TEST(Route, TheSplineThroughAPolygonBendsAsItsCircle) {
+  const double R = 25.0;
+  const int n = 31;
+  std::vector<Vec2> polygon;
+  for (int i = 0; i < n; ++i)
+    polygon.emplace_back(R * std::cos(2 * M_PI * i / n), R * std::sin(2 * M_PI * i / n));
+  const std::vector<Vec2> closed = spline_through(polygon, true, 0.5);
+  ASSERT_GT(closed.size(), 300u);
+  EXPECT_GT((closed.back() - closed.front()).norm(), 0.4);  // the first point is not repeated
+  for (const Vec2& v : polygon)
+    EXPECT_TRUE(std::any_of(closed.begin(), closed.end(),
+                            [&](const Vec2& q) { return (q - v).norm() < 1e-9; }));
+  std::vector<Vec2> loop = closed;
+  loop.insert(loop.end(), closed.begin(), closed.begin() + 40);  // across the seam
+  const TrackedPath p = path_through(loop);
+  for (std::size_t k = 1; k + 1 < p.kappa.size(); ++k)
+    EXPECT_NEAR(p.kappa[k], 1.0 / R, 0.1 / R) << k;
+  // An open line keeps its ends.
+  const std::vector<Vec2> open = spline_through(polygon, false, 0.5);
+  EXPECT_NEAR((open.front() - polygon.front()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((open.back() - polygon.back()).norm(), 0.0, 1e-12);
+}
+
+// A road given by 5 m points, as the race tracks are: a box to pass, then a hairpin. Each replan
+// starts from the plan's own lateral acceleration (Werling), so the way round the box and into
+// the bend does not drift off; restarting each from none, it left the road or stopped in these.
+std::string hairpin(double speed, double half_width, double box_y, double radius) {
+  std::string line = "[[0, 0]";
+  for (int i = 1; i <= 12; ++i) line += ", [" + std::to_string(5 * i) + ", 0]";
+  for (int i = 1; i <= 16; ++i) {
+    const double a = M_PI * i / 16;
+    line += ", [" + std::to_string(60 + radius * std::sin(a)) + ", " +
+            std::to_string(radius - radius * std::cos(a)) + "]";
+  }
+  for (int i = 1; i <= 20; ++i)
+    line += ", [" + std::to_string(60 - 5 * i) + ", " + std::to_string(2 * radius) + "]";
+  const std::string w = std::to_string(half_width), v = std::to_string(speed);
+  return R"({"name": "hairpin", "duration": 40, "road": {"centerline": )" + line +
+         R"(], "width_left": )" + w + R"(, "width_right": )" + w +
+         R"(}, "obstacles": [{"shape": "rectangle", "center": [35, )" + std::to_string(box_y) +
+         R"(], "length": 3, "width": 2}], "ego": {"speed": )" + v + R"(}, "target_speed": )" + v +
+         "}";
+}
+
+TEST(Frenet, PassesABoxAndDrivesAHairpinOfFiveMetrePoints) {
+  for (const auto& [speed, box_y, radius] :
+       {std::tuple{10.0, -0.5, 25.0}, {10.0, 0.5, 15.0}, {15.0, 0.5, 25.0}, {15.0, 1.5, 15.0}}) {
+    const RunResult r = testing::run_scenario_text(hairpin(speed, 3.5, box_y, radius),
+                                                   [](SimConfig& c) { set_agent(c, "frenet"); });
+    EXPECT_FALSE(r.metrics.collision)
+        << speed << " " << box_y << " " << radius << ": " << r.metrics.collision_with;
+    EXPECT_TRUE(r.metrics.completed) << speed << " " << box_y << " " << radius;
+  }
 }
 
 TEST(Frenet, BadParametersAreRejected) {

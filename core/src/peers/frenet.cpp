@@ -45,7 +45,9 @@ void validate(const FrenetParams& p) {
 
 namespace {
 
-constexpr double kOnPlan = 0.25;  // [m] the car is on its plan
+constexpr double kOnPlan = 0.25;         // [m] the car is on its plan
+constexpr double kSplineStep = 0.5;      // [m] between the smooth reference line's samples
+constexpr double kSpeedTolerance = 0.5;  // [m/s] over the maximum speed a candidate may go
 
 std::vector<double> spaced(double lo, double hi, int n) {
   std::vector<double> v(static_cast<std::size_t>(n), lo);
@@ -110,19 +112,22 @@ FrenetAgent::FrenetAgent(const FrenetParams& params, const VehicleParams& vehicl
       speed_(speed),
       lateral_accel_max_(lateral_accel_max),
       mission_(mission),
-      reference_(mission_.reference, mission_.closed),
+      reference_(
+          ReferencePath{spline_through(mission_.reference.points, mission_.closed, kSplineStep)},
+          mission_.closed),
       per_plan_(controls_per_plan),
       dt_(controller.period) {
   controller_.law = SteeringLaw::pure_pursuit;  // robust to the sampled path's curvature noise
 }
 
-bool FrenetAgent::feasible(const FrenetTrajectory& c, double heading) const {
+bool FrenetAgent::feasible(const FrenetTrajectory& c, double heading, double v_max) const {
+  v_max = std::max(v_max, c.speed.front() + 1e-6);
   const double kappa_max = std::tan(vehicle_.steer_max) / vehicle_.wheelbase();
   std::vector<double> theta, kappa;
   headings(c.points, heading, theta, kappa);
   for (std::size_t k = 0; k < c.points.size(); ++k) {
     const double v = c.speed[k];
-    if (v < -1e-6 || c.accel[k] > vehicle_.accel_max + 1e-9 ||
+    if (v < -1e-6 || v > v_max || c.accel[k] > vehicle_.accel_max + 1e-9 ||
         c.accel[k] < -vehicle_.decel_max - 1e-9)
       return false;
     if (std::abs(kappa[k]) > kappa_max || v * v * std::abs(kappa[k]) > vehicle_.a_max) return false;
@@ -210,6 +215,8 @@ struct FrenetCandidate {
 // The car's state along the route, where its candidates start, and their bounds.
 struct FrenetStart {
   double s0, d0, ds0, dd0, dds0, dth;  // dth: the heading from the route's
+  double dd_ds;                        // the offset's slope along the route
+  double ddd0;                         // d̈ [m/s²]: the last plan's, where the car is on it
   double heading;                      // [rad] world frame
   double v_des, s_end;                 // [m/s] the desired speed; [m] no front beyond
   bool low_speed;
@@ -236,6 +243,7 @@ FrenetTrajectory sampled(const FrenetCandidate& c, const TrackedPath& route, dou
       d = c.lat.x(u);
       dd = u < c.arc ? c.lat.dx(u) * ds : 0.0;
     }
+    out.lateral_accel.push_back(c.arc > 0.0 || !on ? 0.0 : c.lat.ddx(t));
     const double th = theta_at(route, s);
     out.points.push_back(route.point_at(s) + d * Vec2(-std::sin(th), std::cos(th)));
     const double along = ds * (1.0 - route.kappa_at(s) * d);
@@ -254,7 +262,6 @@ FrenetTrajectory sampled(const FrenetCandidate& c, const TrackedPath& route, dou
 // so that its curvature does not grow as the speed falls (Werling's low-speed trajectories).
 std::vector<FrenetCandidate> FrenetAgent::candidates(const FrenetStart& a) const {
   std::vector<FrenetCandidate> all;
-  const double dd_ds = std::tan(std::clamp(a.dth, -1.0, 1.0));
   for (const double T : spaced(p_.t_min, p_.t_max, p_.times)) {
     std::vector<std::pair<Polynomial, double>> lons;  // with their cost
     for (const double v1 : spaced(0.0, a.v_des, p_.speeds)) {
@@ -279,10 +286,10 @@ std::vector<FrenetCandidate> FrenetAgent::candidates(const FrenetStart& a) const
         } else if (a.low_speed) {
           c.arc = arc;
           c.s0 = a.s0;
-          c.lat = quintic(a.d0, dd_ds, 0.0, d1, 0.0, 0.0, arc);
+          c.lat = quintic(a.d0, a.dd_ds, 0.0, d1, 0.0, 0.0, arc);
           c_lat += p_.k_jerk * jerk_cost(c.lat, arc, arc / 50.0);
         } else {
-          c.lat = quintic(a.d0, a.dd0, 0.0, d1, 0.0, 0.0, T);
+          c.lat = quintic(a.d0, a.dd0, a.ddd0, d1, 0.0, 0.0, T);
           c_lat += p_.k_jerk * jerk_cost(c.lat, T, p_.sample_step);
         }
         c.cost = p_.k_lat * c_lat + p_.k_lon * c_lon;
@@ -299,7 +306,7 @@ std::vector<FrenetCandidate> FrenetAgent::candidates(const FrenetStart& a) const
 FrenetStart FrenetAgent::start_state(const VehicleState& st, const TrackedPath& route,
                                      double v_des) const {
   Vec2 p(st.x, st.y);
-  double heading = st.psi + st.beta(), v = std::hypot(st.vx, st.vy), a = st.accel;
+  double heading = st.psi + st.beta(), v = std::hypot(st.vx, st.vy), a = st.accel, dd_dt2 = 0.0;
   const std::size_t k = static_cast<std::size_t>(std::lround(since_plan_ / p_.sample_step));
   if (!braking_ && k + 1 < chosen_.points.size() && (chosen_.points[k] - p).norm() < kOnPlan) {
     const Vec2 d = chosen_.points[k + 1] - chosen_.points[k];
@@ -307,6 +314,7 @@ FrenetStart FrenetAgent::start_state(const VehicleState& st, const TrackedPath& 
     if (d.norm() > 0.05) heading = std::atan2(d.y(), d.x());
     v = std::max(0.0, chosen_.speed[k]);
     a = chosen_.accel[k];
+    dd_dt2 = chosen_.lateral_accel[k];
   }
   // A car standing still does not keep decelerating: a braked stop leaves st.accel at the brake's.
   if (v < 0.1) a = std::max(a, 0.0);
@@ -315,8 +323,21 @@ FrenetStart FrenetAgent::start_state(const VehicleState& st, const TrackedPath& 
   // The end of an open route stands like a wall: no candidate's front goes past it.
   const double front = 0.5 * (vehicle_.lf - vehicle_.lr) + 0.5 * vehicle_.length;
   const double s_end = route.s.back() - (mission_.closed ? 0.0 : front);
-  return {at.s,  at.e,  v * std::cos(dth), v * std::sin(dth), a, dth, heading,
-          v_des, s_end, v < p_.low_speed};
+  // Werling's Cartesian-to-Frenet state: off a bending route an arc length of the route is not
+  // one of the car's, by the factor 1 - kappa_r d.
+  const double scale = std::max(0.1, 1.0 - route.kappa_at(at.s) * at.e);
+  return {at.s,
+          at.e,
+          v * std::cos(dth) / scale,
+          v * std::sin(dth),
+          a,
+          dth,
+          scale * std::tan(std::clamp(dth, -1.0, 1.0)),
+          dd_dt2,
+          heading,
+          v_des,
+          s_end,
+          v < p_.low_speed};
 }
 
 // [m/s] the speed at which the route's sharpest bend within `reach` metres of s0 is driven at
@@ -346,6 +367,10 @@ void FrenetAgent::plan(const Observation& obs) {
       std::min(v_des,
                curve_speed(route, route.project({st.x, st.y}).s, std::max(v_des, v) * p_.t_max)));
   const double heading = start.heading;
+  // Werling's maximum speed: the desired one with a tolerance; without it a quartic leaving a
+  // bend at full acceleration overshoots, and each replan from the plan's state carries the
+  // overshoot on. A car faster already (a bend ahead) may keep its speed, not gain.
+  const double v_max = start.v_des + kSpeedTolerance;
   std::vector<FrenetCandidate> all = candidates(start);
   std::sort(all.begin(), all.end(),
             [](const FrenetCandidate& a, const FrenetCandidate& b) { return a.cost < b.cost; });
@@ -360,7 +385,7 @@ void FrenetAgent::plan(const Observation& obs) {
   std::vector<FrenetTrajectory> drivable;
   for (const FrenetCandidate& c : all) {
     FrenetTrajectory tr = sampled(c, route, p_.sample_step, p_.t_max);
-    if (feasible(tr, heading)) drivable.push_back(std::move(tr));
+    if (feasible(tr, heading, v_max)) drivable.push_back(std::move(tr));
   }
   for (const double margin : {p_.margin, 0.0}) {
     for (FrenetTrajectory& tr : drivable) {

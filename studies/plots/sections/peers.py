@@ -38,7 +38,7 @@ def peers_section(cl, w):
       "no avoidance (nuPlan's IDM baseline, PDM-Closed's parameters: s0 1 m, T 1.5 s, a 1.5, b 3 m/s²), and "
       "**frenet**, Werling et al.'s Frenet-frame sampling (ICRA 2010; quintic lateral, quartic longitudinal, "
       "15 offsets × 4 end times × 7 end speeds = 420 candidates, checked in order of cost against the grid and the "
-      "observed moving objects at constant velocity, its end speeds capped where the route bends at the comfortable lateral acceleration, tracked by pure pursuit; its cost weights are house starting values, untuned). Every "
+      "observed moving objects at constant velocity, its end speeds capped where the route bends at the comfortable lateral acceleration, its route a cubic spline through the reference, each replan from the last plan's state with its lateral acceleration, tracked by pure pursuit; its cost weights are house starting values, tuned in *Every family at its best*). Every "
       "family runs with its paper or house defaults; success is CommonRoad's checker on CommonRoad files.\n")
     w("| suite | " + " | ".join(PEERS) + " |\n|---|" + "---:|" * len(PEERS))
     for key, title in SUITES:

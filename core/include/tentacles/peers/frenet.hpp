@@ -6,7 +6,10 @@
 //   v)²),
 // and the cheapest one that is kinematically feasible (speed, acceleration, curvature, the
 // friction circle's lateral acceleration) and clear of the ego grid and of the observed moving
-// objects, each predicted at constant velocity, is tracked until the next plan. Its end speeds
+// objects, each predicted at constant velocity, is tracked until the next plan. As Werling's:
+// the route is a cubic spline through the mission's reference (route.hpp), the car's state
+// enters the Frenet frame with the factor 1 − κ_r·d, and a replan starts from the last plan's
+// state where the car is on it, its lateral acceleration included. Its end speeds
 // reach up to the desired speed, capped where the route bends ahead at the comfortable lateral
 // acceleration (the speed policy's lateral_accel_max, which the tentacles' curve speed reads too).
 // The cost weights are house starting values (the paper gives the form, not the numbers); `tune
@@ -50,6 +53,7 @@ void validate(const FrenetParams& p);
 struct FrenetTrajectory {
   std::vector<Vec2> points;
   std::vector<double> speed, accel;
+  std::vector<double> lateral_accel;  // d̈ [m/s²], where the next plan starts on this one
   double cost{0.0};
 };
 
@@ -70,8 +74,9 @@ class FrenetAgent : public Driver {
   double curve_speed(const TrackedPath& route, double s0, double reach) const;
   FrenetStart start_state(const VehicleState& st, const TrackedPath& route, double v_des) const;
   std::vector<FrenetCandidate> candidates(const FrenetStart& start) const;
-  // Within the car's limits, from the car's velocity heading.
-  bool feasible(const FrenetTrajectory& c, double heading) const;
+  // Within the car's limits, from the car's velocity heading, and never faster than `v_max` or
+  // than it starts.
+  bool feasible(const FrenetTrajectory& c, double heading, double v_max) const;
   bool grid_hit(const OccupancyGrid& grid, const Pose2& pose, const Vec2& centre, const Vec2& dir,
                 double margin, const Observation& obs) const;
   // Clear by `margin` of the grid taken at `pose` and of the moving objects where each will be.

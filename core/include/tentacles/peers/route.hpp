@@ -20,6 +20,14 @@ TrackedPath path_through(std::vector<Vec2> points);
 TrackedPath route_window(ReferenceTracker& reference, const Pose2& pose, double behind,
                          double ahead);
 
+// A natural cubic spline through a line's points (by chord length, points closer than 0.1 m
+// merged), sampled evenly within each chord, at most `spacing` metres apart: the smooth reference
+// line of Werling's method, as Frenetix and the public implementations build it, whose heading and
+// curvature are continuous where a polyline's (a track's 5 m points, a lanelet's vertices) turn at
+// once. A closed line is splined across its seam too, and stays closed (its first point not
+// repeated).
+std::vector<Vec2> spline_through(const std::vector<Vec2>& points, bool closed, double spacing);
+
 // The nearest observed object ahead of the car's front on a path, within `half_width` of it:
 // its gap [m] from the front along the path, and its speed along the path [m/s]. INFINITY gap:
 // none within the path's length.
