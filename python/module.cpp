@@ -22,6 +22,7 @@
 #include "tentacles/agent/agent.hpp"
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/provenance.hpp"
+#include "tentacles/base/stage_timer.hpp"
 #include "tentacles/formats/commonroad.hpp"
 #include "tentacles/formats/commonroad_check.hpp"
 #include "tentacles/formats/config_json.hpp"
@@ -210,8 +211,7 @@ class PyPlanner {
     for (int i = 0; i < calls; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
       const Decision d = p->plan(grid.bits, speed, steer, ref);
-      us.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      us.push_back(microseconds_since(t0));
       if (d.selected < -1) throw std::logic_error("unreachable");  // keeps the call
     }
     return us;

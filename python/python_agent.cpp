@@ -9,6 +9,7 @@
 
 #include "observation_dict.hpp"
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/stage_timer.hpp"
 #include "tentacles/sim/simulation.hpp"
 
 namespace tentacles::pyapi {
@@ -74,8 +75,7 @@ class PythonAgent : public Driver {
       }
     }
     if (record_.planned) {
-      record_.latencies_us.push_back(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+      record_.latencies_us.push_back(microseconds_since(t0));
       record_.candidates = 1;
     }
     ++steps_;

@@ -10,6 +10,7 @@
 #include "tentacles/base/error.hpp"
 #include "tentacles/base/io.hpp"
 #include "tentacles/base/provenance.hpp"
+#include "tentacles/base/stage_timer.hpp"
 #include "tentacles/formats/json_io.hpp"
 #include "tentacles/geometry/reference_path.hpp"
 #include "tentacles/perception/point_cloud.hpp"
@@ -233,8 +234,7 @@ FrameEval evaluate_frame(const fs::path& cloud_path, const fs::path& label_path,
   for (int r = 0; r < repeats; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
     segment_ground(cloud, p, seg);
-    f.micros.push_back(
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    f.micros.push_back(microseconds_since(t0));
   }
   f.score = score_ground(semantic, truth, seg.label);
   f.corridor = check_corridor(cloud, truth, p);

@@ -8,6 +8,7 @@
 
 #include "tentacles/agent/fallback_brake.hpp"
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/stage_timer.hpp"
 
 namespace tentacles {
 
@@ -210,8 +211,7 @@ Decision Agent::timed(const BitGrid& bits, double v, double steer, const Referen
   timer_->lap(stages_->policy);
   const auto t0 = std::chrono::steady_clock::now();
   Decision d = planner_.plan(bits, v, steer, local);
-  record_.latencies_us.push_back(
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  record_.latencies_us.push_back(microseconds_since(t0));
   record_.candidates += planner_.fan().tentacles.size();
   timer_->lap(stages_->plan);
   return d;

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "tentacles/base/error.hpp"
+#include "tentacles/base/stage_timer.hpp"
 #include "tentacles/peers/polynomial.hpp"
 #include "tentacles/peers/route.hpp"
 
@@ -77,7 +78,7 @@ struct Circles {
   double radius;
 };
 Circles circles(const VehicleParams& v) {
-  const double centre = 0.5 * (v.lf - v.lr), third = v.length / 3.0;
+  const double centre = v.body_centre(), third = v.length / 3.0;
   return {{centre - third, centre, centre + third}, std::hypot(v.length / 6.0, v.width / 2.0)};
 }
 
@@ -171,7 +172,7 @@ bool FrenetAgent::clear(const FrenetTrajectory& c, const Observation& obs,
                         double margin) const {
   const Circles cc = circles(vehicle_);
   const double reach = cc.radius + margin;
-  const double body = 0.5 * (vehicle_.lf - vehicle_.lr);  // the body's centre from the CoG
+  const double body = vehicle_.body_centre();
   std::vector<double> theta, kappa;
   headings(c.points, heading, theta, kappa);
   for (std::size_t k = 0; k < c.points.size(); ++k) {
@@ -321,7 +322,7 @@ FrenetStart FrenetAgent::start_state(const VehicleState& st, const TrackedPath& 
   const TrackedPath::Projection at = route.project(p);
   const double dth = std::remainder(heading - at.heading, 2.0 * M_PI);
   // The end of an open route stands like a wall: no candidate's front goes past it.
-  const double front = 0.5 * (vehicle_.lf - vehicle_.lr) + 0.5 * vehicle_.length;
+  const double front = vehicle_.front();
   const double s_end = route.s.back() - (mission_.closed ? 0.0 : front);
   // Werling's Cartesian-to-Frenet state: off a bending route an arc length of the route is not
   // one of the car's, by the factor 1 - kappa_r d.
@@ -399,8 +400,7 @@ void FrenetAgent::plan(const Observation& obs) {
   if (!braking_) record_.path = tracked(chosen_.points, route);
   if (record_.path.points.size() < 2) record_.path = route;
   since_plan_ = 0.0;
-  record_.latencies_us.push_back(
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  record_.latencies_us.push_back(microseconds_since(t0));
   record_.candidates = all.size();
 }
 

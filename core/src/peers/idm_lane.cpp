@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "tentacles/base/stage_timer.hpp"
 #include "tentacles/peers/route.hpp"
 
 namespace tentacles {
@@ -53,7 +54,7 @@ void IdmLaneAgent::plan(const Observation& obs) {
   const double s = reference_.project({st.x, st.y}).s;
   record_.path = route_window(reference_, pose, 10.0, p_.lookahead + 10.0);
   const double here = record_.path.project({st.x, st.y}).s;  // the car along the lane
-  const double front = here + 0.5 * (vehicle_.lf - vehicle_.lr) + 0.5 * vehicle_.length;
+  const double front = here + vehicle_.body_centre() + 0.5 * vehicle_.length;
   Lead lead = lead_on_path(record_.path, obs.objects, front, 0.5 * vehicle_.width + p_.lane_margin);
   if (!mission_.closed) {
     const double to_end = reference_.length() - s - (front - here);
@@ -63,8 +64,7 @@ void IdmLaneAgent::plan(const Observation& obs) {
   const double v0 = std::min(
       {mission_.target_speed, mission_.speed_limit, zone_limit(speed_, mission_.speed_zones, s)});
   accel_ = idm_accel(idm_of(p_), st.vx, v0, lead.gap, lead.speed);
-  record_.latencies_us.push_back(
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  record_.latencies_us.push_back(microseconds_since(t0));
   record_.candidates = 1;
 }
 

@@ -24,7 +24,7 @@ void record_gaps(const std::vector<ObstacleGap>& gaps, const VehicleParams& v, R
     const double reach =
         0.5 * v.length +
         (o.shape == Obstacle::Shape::circle ? o.radius : 0.5 * std::max(o.length, o.width) + 1.0);
-    if (std::abs(g.relative.x() - 0.5 * (v.lf - v.lr)) <= reach) {
+    if (std::abs(g.relative.x() - v.body_centre()) <= reach) {
       double& lsd = m.lateral_security_distance[g.index];
       lsd = std::isnan(lsd) ? g.distance : std::min(lsd, g.distance);
     }

@@ -187,10 +187,6 @@ struct Progress {
   }
 };
 
-double microseconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // The agent's step in the metrics: its planning calls' latencies and, when it planned, the
 // cycle's time, candidates and outcome.
 void count_step(const AgentRecord& rec, bool planned, double step_us, MetricsAccumulator& acc,

@@ -61,6 +61,9 @@ struct VehicleParams {
   double speed_max{50.8};   // [m/s]
 
   double wheelbase() const { return lf + lr; }
+  // [m] the body's centre ahead of the CoG (the overhangs split evenly), and its front.
+  double body_centre() const { return 0.5 * (lf - lr); }
+  double front() const { return body_centre() + 0.5 * length; }
 };
 
 const FieldTable<VehicleParams>& vehicle_fields();  // field_table.hpp

@@ -10,6 +10,11 @@ struct StageSeconds {
   double sense{0}, predict{0}, pack{0}, plan{0}, policy{0}, track{0}, check{0}, measure{0}, step{0};
 };
 
+// [µs] the real time since t0: every latency the project reports is read with it.
+inline double microseconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // Adds the real time since its last lap to a stage's total: laps placed after each stage split
 // a loop's time between its stages.
 class StageTimer {

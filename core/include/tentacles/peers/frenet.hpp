@@ -89,7 +89,7 @@ class FrenetAgent : public Driver {
   SpeedPolicyParams speed_;
   double lateral_accel_max_;
   Mission mission_;
-  ReferenceTracker reference_;
+  ReferenceTracker reference_;  // the spline through the mission's reference
   int per_plan_;
   double dt_;
   std::size_t steps_{0};
