@@ -24,6 +24,7 @@
 #include "tentacles/perception/ground.hpp"
 #include "tentacles/perception/point_cloud.hpp"
 #include "tentacles/planner/planner.hpp"
+#include "tentacles/sim/agents.hpp"
 #include "tentacles/sim/lidar.hpp"
 #include "tentacles/sim/rasterize.hpp"
 #include "tentacles/sim/simulation.hpp"
@@ -43,6 +44,7 @@ class CallTimer {
     f();
     samples_.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
+  std::size_t count() const { return samples_.size(); }
   void report(benchmark::State& state) {
     if (samples_.empty()) return;
     std::sort(samples_.begin(), samples_.end());
@@ -100,13 +102,13 @@ OccupancyGrid make_scene(const std::string& scene, const GridSpec& spec) {
   return g;
 }
 
-// Tables are built once per grid geometry and shared by every benchmark.
-std::shared_ptr<FanTables> tables_for(const GridSpec& spec) {
-  static std::map<int, std::shared_ptr<FanTables>> cache;
-  auto& t = cache[spec.nx];
+// Tables are built once per grid geometry and family and shared by every benchmark.
+std::shared_ptr<FanTables> tables_for(const GridSpec& spec, Family family = Family::clothoid) {
+  static std::map<std::pair<int, Family>, std::shared_ptr<FanTables>> cache;
+  auto& t = cache[{spec.nx, family}];
   if (!t) {
-    t = std::make_shared<FanTables>(Family::clothoid, FanParams{}, PlannerParams{}.sample_step,
-                                    spec, BinSpec{});
+    t = std::make_shared<FanTables>(family, FanParams{}, PlannerParams{}.sample_step, spec,
+                                    BinSpec{});
     t->build_all(2);
   }
   return t;
@@ -225,6 +227,41 @@ void agent_cycle(benchmark::State& state, std::string scene, double speed, int n
   state.counters["selected"] = agent.record().decision.selected;
   state.counters["searched"] = agent.record().searched;
   state.SetItemsProcessed(state.iterations() * FanParams{}.count);
+}
+
+// Every registered agent's step on the same scenes (AgentCycle/<agent>/<scene>/v<speed>/t1): the
+// agent as the loop makes it (agents.hpp), its defaults, every step a plan (control period = plan
+// period), the 800² grid; beside p50 and p99, the candidates it checks per µs of the step.
+void named_agent_cycle(benchmark::State& state, std::string name, std::string scene, double speed) {
+  const GridSpec spec = GridSpec::ego_centred(800, 800, 0.25);
+  FixedGrid source(make_scene(scene, spec));
+  SimConfig c;
+  c.engine.engine = Engine::fast;
+  set_agent(c, name);
+  c.controller.period = c.plan_period;
+  Mission mission;
+  mission.reference = ReferencePath::x_axis();
+  mission.target_speed = speed;
+  const auto driver =
+      make_agent({c, mission, spec,
+                  agent_name(c) == to_string(c.family) ? tables_for(spec, c.family) : nullptr});
+  Observation obs;
+  obs.ego.vx = speed;
+  obs.grid = &source;
+  for (int k = 0; k < 20; ++k) benchmark::DoNotOptimize(driver->step(obs));
+  CallTimer timer;
+  double candidates = 0.0;
+  for (auto _ : state) {
+    timer.time([&] { benchmark::DoNotOptimize(driver->step(obs)); });
+    candidates += static_cast<double>(driver->record().candidates);
+  }
+  // frenet's step takes milliseconds: its percentiles from 100 steps at least, whatever the time.
+  while (timer.count() < 100) timer.time([&] { benchmark::DoNotOptimize(driver->step(obs)); });
+  timer.report(state);
+  const double steps =
+      static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["candidates"] = candidates / steps;
+  state.counters["candidates_per_us"] = candidates / steps / state.counters["p50_us"];
 }
 
 // Per stage -----------------------------------------------------------------------------------
@@ -524,6 +561,12 @@ const bool registered = [] {
         add("AgentCycle/fast/" + std::string(scene) + "/v" + std::to_string(static_cast<int>(v)) +
                 "/t1" + (n == 400 ? "/g400" : ""),
             agent_cycle, std::string(scene), v, n);
+  for (const char* name : {"clothoid", "circular", "vh2008", "idm_lane", "frenet"})
+    for (const char* scene : {"empty", "clutter", "road", "kitti"})
+      for (const double v : {3.0, 6.0, 10.0, 15.0})
+        add("AgentCycle/" + std::string(name) + "/" + scene + "/v" +
+                std::to_string(static_cast<int>(v)) + "/t1",
+            named_agent_cycle, std::string(name), std::string(scene), v);
   return true;
 }();
 

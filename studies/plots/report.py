@@ -11,7 +11,7 @@ from sections.common import load
 from sections.cycle import bound_section, planning_cycle_section, stages_section, targets_section
 from sections.figures import fan_table_section, figures_section, sweeps_section
 from sections.ground_quality import ground_quality_section
-from sections.peers import peers_section
+from sections.peers import bench_agents_section, peers_section
 from sections.perception import perception_section
 from sections.python_overhead import python_section
 from sections.real_data import real_data_section
@@ -46,6 +46,7 @@ def report(results):
     cl = closed_loop(results)
     closed_loop_section(cl, w)
     peers_section(cl, w)
+    bench_agents_section(runs, w)
     tuned_section(results, w)
     real_data_section(results, w)
     sweeps_section(results, w)

@@ -71,3 +71,30 @@ def peers_section(cl, w):
                 p50, p99, cpu, n = fig
                 w(f"| {fam} | {n} | {p50:.1f} | {p99:.1f} | {cpu:.2f} |")
         w("")
+
+
+def us(x):
+    return f"{x:.1f}" if x >= 10 else f"{x:.2f}"
+
+
+def bench_agents_section(runs, w):
+    """Every agent's step on the benchmark's scenes (AgentCycle/<agent>/<scene>/v<speed>/t1)."""
+    scenes, speeds = ["empty", "clutter", "road", "kitti"], [3, 6, 10, 15]
+    have = [a for a in PEERS if any(f"AgentCycle/{a}/{s}/v{v}/t1" in runs for s in scenes for v in speeds)]
+    if not have:
+        return
+    w("On the benchmark's scenes (`AgentCycle/<agent>/<scene>/v<speed>/t1`, `results/bench/latest.json`): each "
+      "agent's whole step as the loop makes it, every step a plan, on the 800² grid with the x axis as its route, "
+      "all in one run; p50 / p99 [µs] at 10 m/s per scene, and over all 16 scene × speed cases the median "
+      "candidates checked per µs of the step (frenet's 420, the fans' tentacles over every speed searched).\n")
+    w("| agent | " + " | ".join(f"{s} p50 / p99" for s in scenes) + " | candidates per µs |\n|---|" +
+      "---:|" * (len(scenes) + 1))
+    for a in have:
+        cells = []
+        for s in scenes:
+            b = runs.get(f"AgentCycle/{a}/{s}/v10/t1")
+            cells.append(f"{us(b['p50_us'])} / {us(b['p99_us'])}" if b else "–")
+        cpu = [runs[n]["candidates_per_us"] for n in (f"AgentCycle/{a}/{s}/v{v}/t1" for s in scenes for v in speeds)
+               if n in runs]
+        w(f"| {a} | " + " | ".join(cells) + f" | {statistics.median(cpu):.2f} |")
+    w("")
