@@ -387,6 +387,8 @@ json outcome_json(const std::string& family, const OutcomeCounts& c) {
   return j;
 }
 
+}  // namespace
+
 json family_outcomes(const std::vector<CompareRun>& runs) {
   std::vector<std::pair<std::string, OutcomeCounts>> count;
   for (const CompareRun& r : runs) {
@@ -411,8 +413,6 @@ json family_outcomes(const std::vector<CompareRun>& runs) {
   for (const auto& [family, c] : count) out.push_back(outcome_json(family, c));
   return out;
 }
-
-}  // namespace
 
 // The claims for one pair of families.
 std::vector<json> claims_for(const Pairs& by, const Duel& p, std::uint64_t seed) {

@@ -54,6 +54,11 @@ std::vector<CompareRun> run_comparison(const std::vector<std::filesystem::path>&
 // shape at either zone and for the zone with either shape, and the factor that carries it.
 nlohmann::json check_claims(const std::vector<CompareRun>& runs, std::uint64_t seed = 1);
 
+// Per family, in the order first run: its runs, successes, collisions, success rate (Wilson
+// interval) and, on roads, its passable successes and impassable safe stops (compare.json's
+// "families").
+nlohmann::json family_outcomes(const std::vector<CompareRun>& runs);
+
 // Writes DIR/compare.{json,csv,md}; returns the markdown.
 // `errors`: the files that did not load, listed in compare.json ("load_errors") and the markdown.
 std::string write_comparison(const std::filesystem::path& dir, const std::vector<CompareRun>& runs,

@@ -77,6 +77,10 @@ bool tentacle_param(const std::string& name) {
   return name.find('.') == std::string::npos;
 }
 
+bool weight_param(const std::string& name) {  // a0, a1, a2: normalised together
+  return tentacle_param(name) && name.size() == 2 && name[0] == 'a';
+}
+
 }  // namespace
 
 SimConfig TuneProblem::configure(const SimConfig& base, const std::vector<double>& x) const {
@@ -134,7 +138,7 @@ void apply_bounds(TuneProblem& p, const std::string& bounds, bool named_only) {
     }
     if (!std::isfinite(it->lower) || !std::isfinite(it->upper) || !(it->lower < it->upper))
       throw InputError("bounds: '" + item + "' needs finite lower < upper");
-    if (name.size() == 2 && name[0] == 'a' && (it->lower < 0))
+    if (weight_param(name) && (it->lower < 0))
       throw InputError("bounds: weights must be >= 0 in '" + item + "'");
     if ((name == "dc" || name == "Lc") && !(it->lower > 0.1 && it->upper <= 10))
       throw InputError("bounds: scales must lie in (0.1, 10] in '" + item + "'");
@@ -167,7 +171,7 @@ TuneProblem make_problem(const std::string& names, const std::string& bounds,
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     const auto it = known.find(item);
-    if (it == known.end() && item.find('.') == std::string::npos)
+    if (it == known.end() && tentacle_param(item))
       throw InputError("params: '" + item +
                        "' is not one of a0, a1, a2, dc, Lc, nor a SECTION.FIELD of the params "
                        "sections");
@@ -460,7 +464,7 @@ struct TuneReport {
 
 bool tunes_weights(const TuneProblem& p) {
   return std::any_of(p.params.begin(), p.params.end(),
-                     [](const TuneParam& q) { return q.name.size() == 2 && q.name[0] == 'a'; });
+                     [](const TuneParam& q) { return weight_param(q.name); });
 }
 
 // The parameters whose best value lies within 1 % of the range from a bound.
@@ -515,7 +519,7 @@ json best_params_json(const TuneReport& r, const SimConfig& base) {
     if (const auto dot = q.name.find('.'); dot != std::string::npos)
       j[q.name.substr(0, dot)][q.name.substr(dot + 1)] =
           sim_config_json(r.tuned)[q.name.substr(0, dot)][q.name.substr(dot + 1)];
-    if (tentacle_param(q.name) && q.name[0] == 'a')  // normalised together: all three written
+    if (weight_param(q.name))  // normalised together: all three written
       j["planner"] = {
           {"a0", r.tuned.planner.a0}, {"a1", r.tuned.planner.a1}, {"a2", r.tuned.planner.a2}};
   }

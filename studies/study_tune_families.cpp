@@ -1,7 +1,6 @@
 #include "study_tune_families.hpp"
 
 #include <cstdio>
-#include <map>
 
 #include "external_solutions.hpp"
 #include "mpi_runs.hpp"
@@ -57,15 +56,12 @@ std::vector<CompareRun> tuned_runs(const std::vector<FamilySpec>& families, cons
   return out;
 }
 
-// Per family: successes and runs.
-std::map<std::string, std::pair<int, int>> successes(const std::vector<CompareRun>& runs) {
-  std::map<std::string, std::pair<int, int>> out;
-  for (const auto& r : runs) {
-    auto& [ok, n] = out[r.family.label()];
-    ok += r.metrics.success();
-    ++n;
-  }
-  return out;
+// A family's successes of its runs, "k/n".
+std::string success_cell(const json& outcomes, const std::string& family) {
+  for (const auto& f : outcomes)
+    if (f["family"] == family)
+      return std::to_string(f["successes"].get<int>()) + "/" + std::to_string(f["n"].get<int>());
+  return "";
 }
 
 std::string pair_cell(const json& pairs, const std::string& family) {
@@ -80,9 +76,10 @@ std::string pair_cell(const json& pairs, const std::string& family) {
 }
 
 std::string summary_markdown(const json& summary, const std::vector<CompareRun>& defaults,
-                             const std::vector<CompareRun>& tuned, const json& pairs_default,
-                             const json& pairs_tuned) {
-  const auto ok_default = successes(defaults), ok_tuned = successes(tuned);
+                             const std::vector<CompareRun>& tuned) {
+  const json ok_default = family_outcomes(defaults), ok_tuned = family_outcomes(tuned);
+  const json& pairs_default = summary["against_clothoid"]["defaults"];
+  const json& pairs_tuned = summary["against_clothoid"]["tuned"];
   std::string md = "Each family tuned with " + std::to_string(summary["budget"].get<int>()) +
                    " evaluations (" + summary["algorithm"].get<std::string>() + ") on " +
                    std::to_string(summary["train"].size()) + " training files, judged on " +
@@ -94,12 +91,9 @@ std::string summary_markdown(const json& summary, const std::vector<CompareRun>&
     const std::string name = f["family"];
     std::string bound;
     for (const auto& b : f["on_bound"]) bound += (bound.empty() ? "" : ", ") + b.get<std::string>();
-    const auto cell = [](const std::pair<int, int>& s) {
-      return std::to_string(s.first) + "/" + std::to_string(s.second);
-    };
-    md += "| " + name + " | " + cell(ok_default.at(name)) + " | " + cell(ok_tuned.at(name)) +
-          " | " + (bound.empty() ? "none" : bound) + " | " + pair_cell(pairs_default, name) +
-          " | " + pair_cell(pairs_tuned, name) + " |\n";
+    md += "| " + name + " | " + success_cell(ok_default, name) + " | " +
+          success_cell(ok_tuned, name) + " | " + (bound.empty() ? "none" : bound) + " | " +
+          pair_cell(pairs_default, name) + " | " + pair_cell(pairs_tuned, name) + " |\n";
   }
   return md;
 }
@@ -135,9 +129,7 @@ std::string run_families_tuning(const std::vector<FamilySpec>& families, const P
   summary["against_clothoid"] = {
       {"defaults", pairs_against_clothoid(defaults, options.seed, false)},
       {"tuned", pairs_against_clothoid(tuned, options.seed, false)}};
-  const std::string md =
-      summary_markdown(summary, defaults, tuned, summary["against_clothoid"]["defaults"],
-                       summary["against_clothoid"]["tuned"]);
+  const std::string md = summary_markdown(summary, defaults, tuned);
   write_file_atomic(dir / "families.json", summary.dump(1) + "\n");
   write_file_atomic(dir / "families.md", md);
   return md;
