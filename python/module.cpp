@@ -328,7 +328,8 @@ py::object trajectory_array(const RunResult& r) {
   columns.append(selected);
   columns.append(fallback);
   columns.append(v_cmd);
-  columns.append(py::module_::import("numpy").attr("array")(reason, "U8"));
+  // Wide enough for the longest reason name.
+  columns.append(py::module_::import("numpy").attr("array")(reason, "U16"));
   py::list all_names;
   for (const char* n : names) all_names.append(n);
   for (const char* n : {"selected", "fallback", "v_cmd", "speed_reason"}) all_names.append(n);

@@ -98,6 +98,21 @@ INSTANTIATE_TEST_SUITE_P(Grid, FanFormulas,
                                            State{6, 0.3}, State{6, -0.3}, State{6, 0}, State{15, 0},
                                            State{15, 0.5}, State{15, -0.5}, State{10, 0.1}));
 
+// The speed up to which a tentacle free for d stays navigable inverts Lc(v) = v²/acmax (eq. 6),
+// its scale included; below Lc's floor no speed is.
+TEST(FanFormulas, NavigableSpeedInvertsTheCollisionDistance) {
+  FanParams p = kDefault;
+  EXPECT_DOUBLE_EQ(navigable_speed(p, 24.0), 6.0);  // Lc(6) = 36/1.5
+  for (const double lc_scale : {1.0, 0.7, 1.4})
+    for (const double v : {2.5, 4.0, 9.5, 15.0}) {
+      p.lc_scale = lc_scale;
+      EXPECT_NEAR(navigable_speed(p, collision_distance(p, v)), v, 1e-12);
+    }
+  EXPECT_EQ(navigable_speed(p, p.collision_distance_min - 0.01), 0.0);
+  EXPECT_DOUBLE_EQ(collision_distance(p, navigable_speed(p, p.collision_distance_min)),
+                   p.collision_distance_min);
+}
+
 TEST(FanFormulas, PaperExampleAt6mps) {
   const Fan fan = make_fan(Family::clothoid, kDefault, 6.0, 0.1);
   EXPECT_DOUBLE_EQ(fan.length, 37.0);

@@ -292,6 +292,30 @@ TEST(Simulation, AdaptiveLongitudinalJerkIsBounded) {
   EXPECT_GT(paper.metrics.long_jerk.max, 100.0);  // the paper's constant speed brakes at once
 }
 
+// Behind a slower car in a lane too narrow to pass, the command keeps the fan navigable: the car
+// settles behind it at the lead's speed instead of sawing between the speed search and v_stop
+// (rms jerk 3.3 m/s³ and 4.4–5.8 m/s before), and its longitudinal jerk stays within the issue's
+// bounds.
+TEST(Simulation, ALeadCarIsFollowedWithoutASpeedSearch) {
+  const RunResult r = run("slow_lead_car_10mps.json", Family::clothoid);
+  EXPECT_TRUE(r.metrics.completed);
+  EXPECT_FALSE(r.metrics.collision);
+  EXPECT_LT(r.metrics.long_jerk.rms, 2.0);
+  EXPECT_LE(r.metrics.long_jerk.max, 10.0);
+  int searched = 0, rows = 0;
+  double v_min = INFINITY, v_max = 0.0;
+  for (const TrajectoryRow& row : r.rows) {
+    if (row.t < 15.0 || row.t > 60.0) continue;
+    searched += row.reason == SpeedReason::search;
+    ++rows;
+    v_min = std::min(v_min, row.v);
+    v_max = std::max(v_max, row.v);
+  }
+  EXPECT_LT(searched, rows / 20);  // 53 % of the control steps before, 1.3 % now
+  EXPECT_GT(v_min, 4.6);           // the lead drives 5 m/s
+  EXPECT_LT(v_max, 5.4);
+}
+
 TEST(Simulation, SeededRunsAreDeterministic) {
   SimConfig cfg;
   cfg.sensor.mode = SensorMode::lidar;

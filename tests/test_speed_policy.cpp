@@ -84,6 +84,29 @@ TEST(SpeedPolicy, AClosingCarLiftsTheComfortBoundsButNotTheLimitsOrObstacles) {
   EXPECT_DOUBLE_EQ(searched_speed({4.0, 7.0, 8.5}).speed, 7.0);
 }
 
+// Above the speed at which the fan stays navigable the next plan finds nothing and the search
+// brakes the car back: the command keeps below it, braking at the obstacle rate, and a faster car
+// closing in from behind lifts it as it lifts the target.
+TEST(SpeedPolicy, TheCommandKeepsTheFanNavigable) {
+  const SpeedPolicyParams p;
+  const Decision d = one_tentacle();
+  const ReferencePath line{{{-10, 0}, {200, 0}}};
+  SpeedBounds b{8.0, INFINITY};
+  b.navigable = 5.0;
+  SpeedCommand c = adaptive_speed(p, b, d, straight_path(), line, 8.0, 3.0);
+  EXPECT_DOUBLE_EQ(c.speed, 5.0);
+  EXPECT_EQ(c.reason, SpeedReason::navigable);
+  SpeedProfile slow{8.0, 0.0}, comfort{8.0, 0.0};
+  slow.step(p, c, 0.01);
+  comfort.step(p, {5.0, SpeedReason::target}, 0.01);
+  EXPECT_NEAR(slow.accel, -p.brake_jerk_max * 0.01, 1e-12);
+  EXPECT_NEAR(comfort.accel, -p.jerk_max * 0.01, 1e-12);
+  b.rear = 7.0;
+  c = adaptive_speed(p, b, d, straight_path(), line, 8.0, 3.0);
+  EXPECT_DOUBLE_EQ(c.speed, 7.0);
+  EXPECT_EQ(c.reason, SpeedReason::rear);
+}
+
 TEST(SpeedPolicy, ALimitZoneAheadIsEnteredAtItsLimit) {
   SpeedPolicyParams p;  // comfort_decel 2: zones are approached at 1 m/s²
   const std::vector<SpeedZone> zones{{100.0, 150.0, 4.0}};

@@ -152,9 +152,16 @@ void Agent::plan(const Observation& obs, double s) {
     record_.speed = {0.0, SpeedReason::fallback};
   else if (record_.searched)
     record_.speed = searched_speed(bounds(obs, s, v, searched));
-  else
-    record_.speed = adaptive_speed(p_.speed, bounds(obs, s, v, INFINITY), record_.decision,
-                                   record_.path, local, v, p_.fan.lateral_accel_max);
+  else {
+    SpeedBounds b = bounds(obs, s, v, INFINITY);
+    const Decision& d = record_.decision;
+    const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
+    // The fan stays navigable while Lc fits the chosen tentacle's free length: a command above it
+    // blocks the fan and the search below brakes it back, a limit cycle behind a lead car.
+    if (free) b.navigable = navigable_speed(p_.fan, *free);
+    record_.speed =
+        adaptive_speed(p_.speed, b, d, record_.path, local, v, p_.fan.lateral_accel_max);
+  }
   if (adaptive_ && record_.decision.fallback) {
     brake_ = planned_brake(record_.decision, v);
     // The paper's brake built up at the jerk limit would not stop in time (or the paper's own is

@@ -122,6 +122,7 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
   const double obstacle_onset = b.lag + 0.5 * p.comfort_decel / p.brake_jerk_max;
   const double v_bend = reference_speed(p, reference, v, comfort_onset);
   if (v_bend < c.speed) c = {v_bend, SpeedReason::curve};
+  if (b.navigable < c.speed) c = {b.navigable, SpeedReason::navigable};
   c = lifted(c, b);
   // The tentacle is re-planned every cycle: only the part the car reaches before it could stop
   // (plus the preview) bounds the speed, not the far end of an outer tentacle.
@@ -164,7 +165,7 @@ void SpeedProfile::step(const SpeedPolicyParams& p, const SpeedCommand& goal, do
   const double up = goal.pressed ? p.rear_accel : p.comfort_accel;
   const double wanted = std::clamp(std::copysign(ease, e), -p.comfort_decel, up);
   const bool obstacle = goal.reason == SpeedReason::stop || goal.reason == SpeedReason::follow ||
-                        goal.reason == SpeedReason::search;
+                        goal.reason == SpeedReason::navigable || goal.reason == SpeedReason::search;
   const double jb = p.brake_jerk_max * dt;
   const double jd_fall = obstacle ? jb : jd;
   // A brake is let off at brake_jerk_max: holding it at the comfort jerk would slow the car below

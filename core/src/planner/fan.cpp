@@ -63,6 +63,11 @@ double collision_distance(const FanParams& p, double v) {
   return std::max(p.lc_scale * v * v / p.comfort_decel_max, p.collision_distance_min);
 }
 
+double navigable_speed(const FanParams& p, double d) {
+  if (d < p.collision_distance_min) return 0.0;
+  return std::sqrt(d * p.comfort_decel_max / p.lc_scale);
+}
+
 double kappa_limit(const FanParams& p) {
   return std::tan(p.steer_max) / p.wheelbase;
 }

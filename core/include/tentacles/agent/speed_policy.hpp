@@ -1,10 +1,10 @@
 // The longitudinal layer the closed loop adds around the paper's planner, the same for every
 // family. The paper fixes the path, not the speed: its runs hold a constant speed and brake only
 // in fallback ("constant", kept for reproducing them). "adaptive" commands
-// v = min(target, v_curve, v_stop, v_follow, v_limit), lifted to the speed of a faster car
-// closing from behind, at least the creep speed while a tentacle is navigable, reached within
-// comfort rates and jerk (SpeedProfile); where nothing is navigable at the current speed the loop
-// plans the lower speeds too and slows toward the highest one with a navigable tentacle
+// v = min(target, v_curve, v_navigable, v_stop, v_follow, v_limit), lifted to the speed of a
+// faster car closing from behind, at least the creep speed while a tentacle is navigable, reached
+// within comfort rates and jerk (SpeedProfile); where nothing is navigable at the current speed the
+// loop plans the lower speeds too and slows toward the highest one with a navigable tentacle
 // (simulation.cpp) before falling back to the paper's brake.
 #pragma once
 
@@ -67,11 +67,23 @@ const FieldTable<SpeedPolicyParams>& speed_fields();  // field_table.hpp
 void validate(const SpeedPolicyParams& p);
 
 // Why the command is what it is (the binding limit).
-enum class SpeedReason { target, curve, stop, follow, limit, creep, search, fallback, rear };
+enum class SpeedReason {
+  target,
+  curve,
+  stop,
+  follow,
+  limit,
+  creep,
+  search,
+  fallback,
+  rear,
+  navigable
+};
 template <>
 struct EnumNames<SpeedReason> {
-  static constexpr std::array<const char*, 9> names{
-      "target", "curve", "stop", "follow", "limit", "creep", "search", "fallback", "rear"};
+  static constexpr std::array<const char*, 10> names{"target", "curve",    "stop",   "follow",
+                                                     "limit",  "creep",    "search", "fallback",
+                                                     "rear",   "navigable"};
 };
 
 struct SpeedCommand {
@@ -83,10 +95,11 @@ struct SpeedCommand {
 
 // What bounds the adaptive command besides the decision [m/s].
 struct SpeedBounds {
-  double target{0.0};      // the scenario's target, or the speed the search found navigable
-  double limit{INFINITY};  // the legal limit here (the scenario's and its zones')
-  double rear{0.0};        // the speed of a faster car closing in from behind; 0: none
-  double lag{0.0};         // [s] the vehicle's longitudinal lag: braking builds up after it
+  double target{0.0};          // the scenario's target, or the speed the search found navigable
+  double limit{INFINITY};      // the legal limit here (the scenario's and its zones')
+  double rear{0.0};            // the speed of a faster car closing in from behind; 0: none
+  double lag{0.0};             // [s] the vehicle's longitudinal lag: braking builds up after it
+  double navigable{INFINITY};  // the highest speed whose Lc fits the chosen tentacle's free length
 };
 
 // The adaptive command on a navigable decision: min(target, v_curve, v_stop, v_follow), lifted

@@ -68,10 +68,13 @@ void validate(const FanParams& p);
 // The closed-form quantities of the fan at speed v [m/s].
 double tentacle_length(const FanParams& p, double v);     // L(v) [m]
 double collision_distance(const FanParams& p, double v);  // Lc(v) [m]
-double kappa_limit(const FanParams& p);                   // tan(δmax)/ℓ [1/m]
-double kappa_max(const FanParams& p, double v);           // min(amax/v², κlim) [1/m]
-double clothoid_dc(double v);                             // dc(v) of §II-C [m]
-double initial_kappa(const FanParams& p, double steer);   // tan(δ0)/ℓ [1/m]
+// [m/s] the highest speed whose Lc(v) is at most d [m], the inverse of collision_distance: a
+// tentacle free for d stays navigable up to it. 0 when d is below Lc's floor.
+double navigable_speed(const FanParams& p, double d);
+double kappa_limit(const FanParams& p);                  // tan(δmax)/ℓ [1/m]
+double kappa_max(const FanParams& p, double v);          // min(amax/v², κlim) [1/m]
+double clothoid_dc(double v);                            // dc(v) of §II-C [m]
+double initial_kappa(const FanParams& p, double steer);  // tan(δ0)/ℓ [1/m]
 
 struct Tentacle {
   int index{0};           // 0 is the rightmost tentacle
