@@ -216,6 +216,31 @@ TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
   EXPECT_FALSE(plain.prediction.enabled);
 }
 
+// The fan is drawn for the car that drives: the benchmark's BMW 320i by default (its wheelbase
+// a + b for the initial curvature, its width for the circular families' zone), the project's
+// own car and fan with commonroad_type 0, and a params file's fan fields win.
+TEST(CommonRoad, TheFanIsDrawnForTheBenchmarksCar) {
+  const std::filesystem::path file = scenario_dir() / "FRA_Anglet-1_1_T-1.xml";
+  SimConfig bmw;
+  load_scenario(file, bmw, {});
+  EXPECT_DOUBLE_EQ(bmw.fan.vehicle_width, 1.610);
+  EXPECT_DOUBLE_EQ(bmw.fan.wheelbase, bmw.vehicle.lf + bmw.vehicle.lr);
+  EXPECT_NEAR(bmw.fan.wheelbase, 2.579, 1e-3);
+  ScenarioLoad own;
+  own.params = nlohmann::json::parse(R"({"vehicle": {"commonroad_type": 0}})");
+  own.params_file = "own.json";
+  SimConfig project;
+  load_scenario(file, project, own);
+  EXPECT_EQ(project.fan.vehicle_width, FanParams{}.vehicle_width);
+  EXPECT_EQ(project.fan.wheelbase, FanParams{}.wheelbase);
+  ScenarioLoad set;
+  set.params = nlohmann::json::parse(R"({"fan": {"vehicle_width": 2.0}})");
+  set.params_file = "set.json";
+  SimConfig wide;
+  load_scenario(file, wide, set);
+  EXPECT_EQ(wide.fan.vehicle_width, 2.0);
+}
+
 TEST(CommonRoad, SolutionFileHasTheStructureCommonRoadExpects) {
   const Scenario s = load_commonroad(scenario_dir() / "USA_US101-4_1_T-1.xml");
   SimConfig cfg;

@@ -276,6 +276,18 @@ void read_params_text(const std::string& text, const std::string& path, Scenario
   load.params = std::move(j);
 }
 
+namespace {
+
+// The fan drawn for the car that drives: the initial curvature tan(δ0)/ℓ from its wheelbase, and
+// the circular families' zone, 2 × vehicle width (von Hundelshausen 2008), from its width. A
+// params file may still set either.
+void fit_fan(SimConfig& config) {
+  config.fan.vehicle_width = config.vehicle.width;
+  config.fan.wheelbase = config.vehicle.wheelbase();
+}
+
+}  // namespace
+
 Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
                        const ScenarioLoad& load) {
   Scenario s;
@@ -287,11 +299,15 @@ Scenario load_scenario(const std::filesystem::path& path, SimConfig& config,
     config.prediction.gate = PredictionGate::reach;
     // The benchmark's car, unless a params file names another type (0: the project's own car).
     const VehicleParams own = config.vehicle;
+    const FanParams own_fan = config.fan;
     config.vehicle = commonroad_vehicle(kCommonRoadVehicleType, own);
+    fit_fan(config);
     apply_params(load, path.string(), config);
     if (config.vehicle.commonroad_type != kCommonRoadVehicleType) {
       const int type = config.vehicle.commonroad_type;
       config.vehicle = type == 0 ? own : commonroad_vehicle(type, own);
+      config.fan = own_fan;
+      if (type != 0) fit_fan(config);
       apply_params(load, path.string(), config);
     }
     return s;
