@@ -217,8 +217,8 @@ TEST(CommonRoad, LoadingPredictsTrafficAndReadsTheSpeedLimit) {
 }
 
 // The fan is drawn for the car that drives: the benchmark's BMW 320i by default (its wheelbase
-// a + b for the initial curvature, its width for the circular families' zone), the project's
-// own car and fan with commonroad_type 0, and a params file's fan fields win.
+// a + b and steering limit for the curvatures, its width for the circular families' zone), the
+// project's own car and fan with commonroad_type 0, and a params file's fan fields win.
 TEST(CommonRoad, TheFanIsDrawnForTheBenchmarksCar) {
   const std::filesystem::path file = scenario_dir() / "FRA_Anglet-1_1_T-1.xml";
   SimConfig bmw;
@@ -226,6 +226,7 @@ TEST(CommonRoad, TheFanIsDrawnForTheBenchmarksCar) {
   EXPECT_DOUBLE_EQ(bmw.fan.vehicle_width, 1.610);
   EXPECT_DOUBLE_EQ(bmw.fan.wheelbase, bmw.vehicle.lf + bmw.vehicle.lr);
   EXPECT_NEAR(bmw.fan.wheelbase, 2.579, 1e-3);
+  EXPECT_DOUBLE_EQ(bmw.fan.steer_max, 1.066);
   ScenarioLoad own;
   own.params = nlohmann::json::parse(R"({"vehicle": {"commonroad_type": 0}})");
   own.params_file = "own.json";
@@ -233,6 +234,7 @@ TEST(CommonRoad, TheFanIsDrawnForTheBenchmarksCar) {
   load_scenario(file, project, own);
   EXPECT_EQ(project.fan.vehicle_width, FanParams{}.vehicle_width);
   EXPECT_EQ(project.fan.wheelbase, FanParams{}.wheelbase);
+  EXPECT_EQ(project.fan.steer_max, FanParams{}.steer_max);
   ScenarioLoad set;
   set.params = nlohmann::json::parse(R"({"fan": {"vehicle_width": 2.0}})");
   set.params_file = "set.json";

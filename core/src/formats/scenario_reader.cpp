@@ -278,12 +278,13 @@ void read_params_text(const std::string& text, const std::string& path, Scenario
 
 namespace {
 
-// The fan drawn for the car that drives: the initial curvature tan(δ0)/ℓ from its wheelbase, and
-// the circular families' zone, 2 × vehicle width (von Hundelshausen 2008), from its width. A
-// params file may still set either.
+// The fan drawn for the car that drives: the curvatures tan(δ)/ℓ from its wheelbase and steering
+// limit, and the circular families' zone, 2 × vehicle width (von Hundelshausen 2008), from its
+// width. A params file may still set any of them.
 void fit_fan(SimConfig& config) {
   config.fan.vehicle_width = config.vehicle.width;
   config.fan.wheelbase = config.vehicle.wheelbase();
+  config.fan.steer_max = config.vehicle.steer_max;
 }
 
 }  // namespace
