@@ -40,6 +40,7 @@ add_library(tentacles_core
   src/sim/traffic.cpp
   src/sim/simulation.cpp
   src/sim/agents.cpp
+  src/peers/peer_agent.cpp
   src/peers/route.cpp
   src/peers/idm_lane.cpp
   src/peers/polynomial.cpp

@@ -107,19 +107,15 @@ void headings(const std::vector<Vec2>& pts, double start, std::vector<double>& t
 FrenetAgent::FrenetAgent(const FrenetParams& params, const VehicleParams& vehicle,
                          const ControllerParams& controller, const SpeedPolicyParams& speed,
                          double lateral_accel_max, int controls_per_plan, const Mission& mission)
-    : p_((validate(params), params)),
-      vehicle_(vehicle),
-      controller_(controller),
+    : PeerAgent(vehicle, controller, controls_per_plan),
+      p_((validate(params), params)),
       speed_(speed),
       lateral_accel_max_(lateral_accel_max),
       mission_(mission),
       reference_(
           ReferencePath{spline_through(mission_.reference.points, mission_.closed, kSplineStep)},
           mission_.closed),
-      per_plan_(controls_per_plan),
-      dt_(controller.period) {
-  controller_.law = SteeringLaw::pure_pursuit;  // robust to the sampled path's curvature noise
-}
+      dt_(controller.period) {}
 
 bool FrenetAgent::feasible(const FrenetTrajectory& c, double heading, double v_max) const {
   v_max = std::max(v_max, c.speed.front() + 1e-6);
@@ -405,15 +401,7 @@ void FrenetAgent::plan(const Observation& obs) {
 }
 
 Command FrenetAgent::step(const Observation& obs) {
-  record_.latencies_us.clear();
-  record_.candidates = 0;
-  record_.planned = plans_next();
-  if (record_.planned) plan(obs);
-  const VehicleState& st = obs.ego;
-  const TrackedPath::Projection proj = record_.path.project({st.x, st.y});
-  Command cmd;
-  cmd.steer = steering_command(controller_, vehicle_, st, record_.path, proj);
-  record_.tracking_error = proj.e;
+  Command cmd = steer(obs);
   if (braking_) {
     cmd.brake = vehicle_.decel_max;
     cmd.speed_reason = SpeedReason::fallback;

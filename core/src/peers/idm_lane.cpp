@@ -35,15 +35,11 @@ IdmParams idm_of(const IdmLaneParams& p) {
 IdmLaneAgent::IdmLaneAgent(const IdmLaneParams& params, const VehicleParams& vehicle,
                            const ControllerParams& controller, const SpeedPolicyParams& speed,
                            int controls_per_plan, const Mission& mission)
-    : p_((validate(params), params)),
-      vehicle_(vehicle),
-      controller_(controller),
+    : PeerAgent(vehicle, controller, controls_per_plan),
+      p_((validate(params), params)),
       speed_(speed),
       mission_(mission),
-      reference_(mission_.reference, mission_.closed),
-      per_plan_(controls_per_plan) {
-  controller_.law = SteeringLaw::pure_pursuit;
-}
+      reference_(mission_.reference, mission_.closed) {}
 
 // Every plan period: the lane ahead, the lead in it (the route's end, when open, a standing
 // one), and IDM toward the route's speed.
@@ -69,15 +65,8 @@ void IdmLaneAgent::plan(const Observation& obs) {
 }
 
 Command IdmLaneAgent::step(const Observation& obs) {
-  record_.latencies_us.clear();
-  record_.candidates = 0;
-  record_.planned = plans_next();
-  if (record_.planned) plan(obs);
+  Command cmd = steer(obs);
   const VehicleState& st = obs.ego;
-  const TrackedPath::Projection proj = record_.path.project({st.x, st.y});
-  Command cmd;
-  cmd.steer = steering_command(controller_, vehicle_, st, record_.path, proj);
-  record_.tracking_error = proj.e;
   // The speed loop's target that asks for IDM's acceleration, stopping rather than reversing.
   cmd.v_cmd = std::max(0.0, st.vx + accel_ * controller_.period);
   cmd.speed = std::max(0.0, st.vx + accel_ / vehicle_.speed_gain);

@@ -18,13 +18,13 @@
 
 #include <vector>
 
-#include "tentacles/agent/driver.hpp"
 #include "tentacles/agent/mission.hpp"
 #include "tentacles/agent/reference_tracker.hpp"
 #include "tentacles/agent/speed_policy.hpp"
 #include "tentacles/agent/tracking.hpp"
 #include "tentacles/agent/vehicle.hpp"
 #include "tentacles/base/field_table.hpp"
+#include "tentacles/peers/peer_agent.hpp"
 #include "tentacles/planner/fan.hpp"
 
 namespace tentacles {
@@ -60,17 +60,15 @@ struct FrenetTrajectory {
 struct FrenetCandidate;  // frenet.cpp
 struct FrenetStart;
 
-class FrenetAgent : public Driver {
+class FrenetAgent : public PeerAgent {
  public:
   FrenetAgent(const FrenetParams& params, const VehicleParams& vehicle,
               const ControllerParams& controller, const SpeedPolicyParams& speed,
               double lateral_accel_max, int controls_per_plan, const Mission& mission);
   Command step(const Observation& obs) override;
-  bool plans_next() const override { return steps_ % per_plan_ == 0; }
-  const AgentRecord& record() const override { return record_; }
 
  private:
-  void plan(const Observation& obs);
+  void plan(const Observation& obs) override;
   double curve_speed(const TrackedPath& route, double s0, double reach) const;
   FrenetStart start_state(const VehicleState& st, const TrackedPath& route, double v_des) const;
   std::vector<FrenetCandidate> candidates(const FrenetStart& start) const;
@@ -84,19 +82,14 @@ class FrenetAgent : public Driver {
              const Pose2& pose, double heading, double margin) const;
 
   FrenetParams p_;
-  VehicleParams vehicle_;
-  ControllerParams controller_;
   SpeedPolicyParams speed_;
   double lateral_accel_max_;
   Mission mission_;
   ReferenceTracker reference_;  // the spline through the mission's reference
-  int per_plan_;
   double dt_;
-  std::size_t steps_{0};
   double since_plan_{0.0};  // [s]
   bool braking_{false};     // no candidate was clear: brake along the last path
   FrenetTrajectory chosen_;
-  AgentRecord record_;
 };
 
 }  // namespace tentacles

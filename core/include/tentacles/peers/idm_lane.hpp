@@ -4,13 +4,13 @@
 // CoRL 2023; tuplan_garage `pdm_closed_planner.yaml`: s0 1 m, T 1.5 s, a 1.5, b 3.0 m/s²).
 #pragma once
 
-#include "tentacles/agent/driver.hpp"
 #include "tentacles/agent/idm.hpp"
 #include "tentacles/agent/mission.hpp"
 #include "tentacles/agent/reference_tracker.hpp"
 #include "tentacles/agent/tracking.hpp"
 #include "tentacles/agent/vehicle.hpp"
 #include "tentacles/base/field_table.hpp"
+#include "tentacles/peers/peer_agent.hpp"
 
 namespace tentacles {
 
@@ -27,29 +27,22 @@ void validate(const IdmLaneParams& p);
 
 IdmParams idm_of(const IdmLaneParams& p);
 
-class IdmLaneAgent : public Driver {
+class IdmLaneAgent : public PeerAgent {
  public:
   IdmLaneAgent(const IdmLaneParams& params, const VehicleParams& vehicle,
                const ControllerParams& controller, const SpeedPolicyParams& speed,
                int controls_per_plan, const Mission& mission);
   Command step(const Observation& obs) override;
-  bool plans_next() const override { return steps_ % per_plan_ == 0; }
-  const AgentRecord& record() const override { return record_; }
 
  private:
-  void plan(const Observation& obs);
+  void plan(const Observation& obs) override;
 
   IdmLaneParams p_;
-  VehicleParams vehicle_;
-  ControllerParams controller_;  // pure pursuit, whatever the tentacles' law
   SpeedPolicyParams speed_;
   Mission mission_;
   ReferenceTracker reference_;
-  int per_plan_;
-  std::size_t steps_{0};
   double accel_{0.0};      // [m/s²] IDM's, held over the plan period
   bool following_{false};  // a lead (or the route's end) is in sight
-  AgentRecord record_;
 };
 
 }  // namespace tentacles
