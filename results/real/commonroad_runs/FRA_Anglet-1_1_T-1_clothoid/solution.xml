@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"frenet":{"k_jerk":0.1,"k_lat":1.0,"k_lon":1.0,"k_offset":1.0,"k_speed":1.0,"k_time":0.1,"low_speed":3.0,"margin":0.3,"max_offset":3.5,"offsets":15,"sample_step":0.1,"speeds":7,"t_max":5.0,"t_min":2.0,"times":4},"idm_lane":{"accel_max":1.5,"decel_max":3.0,"headway":1.5,"lane_margin":0.3,"lookahead":80.0,"min_gap":1.0},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"369d2ba57d3915a458a1e7252224dff0c14294ba","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":1.066,"t0":7.0,"vehicle_width":1.61,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.5789128,"zone":"own"},"frenet":{"k_jerk":0.1,"k_lat":1.0,"k_lon":1.0,"k_offset":1.0,"k_speed":1.0,"k_time":0.1,"low_speed":3.0,"margin":0.3,"max_offset":3.5,"offsets":15,"sample_step":0.1,"speeds":7,"t_max":5.0,"t_min":2.0,"times":4},"idm_lane":{"accel_max":1.5,"decel_max":3.0,"headway":1.5,"lane_margin":0.3,"lookahead":80.0,"min_gap":1.0},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"6a6e66ce8b25626ac1e55c4f14dae428ac413c2c","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:FRA_Anglet-1_1_T-1:2020a">
   <ksTrajectory planningProblem="1">
     <ksState>
@@ -35,243 +35,243 @@
       <time>3</time>
     </ksState>
     <ksState>
-      <x>425.956916</x>
-      <y>795.779067</y>
+      <x>425.958676</x>
+      <y>795.779332</y>
       <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.256016</velocity>
+      <velocity>7.209987</velocity>
       <orientation>-2.991735</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>425.235401</x>
-      <y>795.670125</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.321239</velocity>
+      <x>425.245345</x>
+      <y>795.671627</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.201741</velocity>
       <orientation>-2.991735</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>424.512409</x>
-      <y>795.560961</y>
-      <steeringAngle>0.000000</steeringAngle>
-      <velocity>7.285917</velocity>
+      <x>424.537134</x>
+      <y>795.564694</y>
+      <steeringAngle>-0.000000</steeringAngle>
+      <velocity>7.122649</velocity>
       <orientation>-2.991735</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>423.797775</x>
-      <y>795.453392</y>
-      <steeringAngle>-0.001019</steeringAngle>
-      <velocity>7.155582</velocity>
-      <orientation>-2.991929</orientation>
+      <x>423.836346</x>
+      <y>795.459189</y>
+      <steeringAngle>-0.000966</steeringAngle>
+      <velocity>7.055945</velocity>
+      <orientation>-2.991914</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>423.095582</x>
-      <y>795.348333</y>
-      <steeringAngle>-0.002004</steeringAngle>
-      <velocity>7.061198</velocity>
-      <orientation>-2.992396</orientation>
+      <x>423.139442</x>
+      <y>795.354882</y>
+      <steeringAngle>-0.001969</steeringAngle>
+      <velocity>7.047334</velocity>
+      <orientation>-2.992363</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>422.397885</x>
-      <y>795.244461</y>
-      <steeringAngle>-0.002040</steeringAngle>
-      <velocity>7.056147</velocity>
-      <orientation>-2.992954</orientation>
+      <x>422.441558</x>
+      <y>795.250951</y>
+      <steeringAngle>-0.002042</steeringAngle>
+      <velocity>7.061788</velocity>
+      <orientation>-2.992917</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>421.698582</x>
-      <y>795.140759</y>
-      <steeringAngle>-0.002058</steeringAngle>
-      <velocity>7.087834</velocity>
-      <orientation>-2.993518</orientation>
+      <x>421.744386</x>
+      <y>795.147535</y>
+      <steeringAngle>-0.002034</steeringAngle>
+      <velocity>7.028875</velocity>
+      <orientation>-2.993478</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>420.997111</x>
-      <y>795.036950</y>
-      <steeringAngle>-0.001436</steeringAngle>
-      <velocity>7.077780</velocity>
-      <orientation>-2.993973</orientation>
+      <x>421.052720</x>
+      <y>795.045128</y>
+      <steeringAngle>-0.001378</steeringAngle>
+      <velocity>6.938662</velocity>
+      <orientation>-2.993916</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>420.301521</x>
-      <y>794.934603</y>
-      <steeringAngle>-0.002625</steeringAngle>
-      <velocity>6.967407</velocity>
-      <orientation>-2.994590</orientation>
+      <x>420.373979</x>
+      <y>794.945153</y>
+      <steeringAngle>-0.002442</steeringAngle>
+      <velocity>6.784255</velocity>
+      <orientation>-2.994481</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>419.620071</x>
-      <y>794.835134</y>
-      <steeringAngle>-0.003143</steeringAngle>
-      <velocity>6.810300</velocity>
-      <orientation>-2.995396</orientation>
+      <x>419.710576</x>
+      <y>794.848136</y>
+      <steeringAngle>-0.002912</steeringAngle>
+      <velocity>6.628142</velocity>
+      <orientation>-2.995209</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>418.953948</x>
-      <y>794.738653</y>
-      <steeringAngle>-0.003545</steeringAngle>
-      <velocity>6.654281</velocity>
-      <orientation>-2.996301</orientation>
+      <x>419.059883</x>
+      <y>794.753646</y>
+      <steeringAngle>-0.003326</steeringAngle>
+      <velocity>6.538804</velocity>
+      <orientation>-2.996030</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>418.300679</x>
-      <y>794.643723</y>
-      <steeringAngle>-0.000241</steeringAngle>
-      <velocity>6.564921</velocity>
-      <orientation>-2.996648</orientation>
+      <x>418.413096</x>
+      <y>794.659436</y>
+      <steeringAngle>-0.000228</steeringAngle>
+      <velocity>6.550015</velocity>
+      <orientation>-2.996351</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>417.651185</x>
-      <y>794.549991</y>
-      <steeringAngle>-0.003607</steeringAngle>
-      <velocity>6.576109</velocity>
-      <orientation>-2.997280</orientation>
+      <x>417.760468</x>
+      <y>794.565062</y>
+      <steeringAngle>-0.003677</steeringAngle>
+      <velocity>6.642814</velocity>
+      <orientation>-2.996991</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>416.995487</x>
-      <y>794.456860</y>
-      <steeringAngle>-0.005439</steeringAngle>
-      <velocity>6.680041</velocity>
-      <orientation>-2.998510</orientation>
+      <x>417.097316</x>
+      <y>794.470745</y>
+      <steeringAngle>-0.005617</steeringAngle>
+      <velocity>6.751289</velocity>
+      <orientation>-2.998272</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>416.327898</x>
-      <y>794.363539</y>
-      <steeringAngle>-0.006617</steeringAngle>
-      <velocity>6.796742</velocity>
-      <orientation>-3.000126</orientation>
+      <x>416.423556</x>
+      <y>794.376490</y>
+      <steeringAngle>-0.006789</steeringAngle>
+      <velocity>6.850586</velocity>
+      <orientation>-2.999952</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>415.649165</x>
-      <y>794.268844</y>
-      <steeringAngle>-0.002756</steeringAngle>
-      <velocity>6.905268</velocity>
-      <orientation>-3.001200</orientation>
+      <x>415.739953</x>
+      <y>794.282850</y>
+      <steeringAngle>-0.008799</steeringAngle>
+      <velocity>6.945245</velocity>
+      <orientation>-3.002118</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>414.959338</x>
-      <y>794.174486</y>
-      <steeringAngle>-0.008693</steeringAngle>
-      <velocity>7.017442</velocity>
-      <orientation>-3.002999</orientation>
+      <x>415.046451</x>
+      <y>794.189874</y>
+      <steeringAngle>-0.009197</steeringAngle>
+      <velocity>7.047236</velocity>
+      <orientation>-3.004570</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>414.257033</x>
-      <y>794.082230</y>
-      <steeringAngle>-0.013356</steeringAngle>
-      <velocity>7.151909</velocity>
-      <orientation>-3.006219</orientation>
+      <x>414.341417</x>
+      <y>794.098535</y>
+      <steeringAngle>-0.013517</steeringAngle>
+      <velocity>7.174788</velocity>
+      <orientation>-3.007880</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>413.540028</x>
-      <y>793.992119</y>
-      <steeringAngle>-0.016469</steeringAngle>
-      <velocity>7.297902</velocity>
-      <orientation>-3.010442</orientation>
+      <x>413.622265</x>
+      <y>794.009031</y>
+      <steeringAngle>-0.015299</steeringAngle>
+      <velocity>7.316334</velocity>
+      <orientation>-3.011913</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>412.808729</x>
-      <y>793.895267</y>
-      <steeringAngle>0.014687</steeringAngle>
-      <velocity>7.455012</velocity>
-      <orientation>-3.009908</orientation>
+      <x>412.889239</x>
+      <y>793.912577</y>
+      <steeringAngle>0.014963</steeringAngle>
+      <velocity>7.470001</velocity>
+      <orientation>-3.011127</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>412.062259</x>
-      <y>793.786572</y>
-      <steeringAngle>0.021358</steeringAngle>
-      <velocity>7.632315</velocity>
-      <orientation>-3.004431</orientation>
+      <x>412.141309</x>
+      <y>793.804477</y>
+      <steeringAngle>0.021554</steeringAngle>
+      <velocity>7.644726</velocity>
+      <orientation>-3.005576</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>411.298108</x>
-      <y>793.669048</y>
-      <steeringAngle>0.023039</steeringAngle>
-      <velocity>7.829493</velocity>
-      <orientation>-2.997815</orientation>
+      <x>411.375989</x>
+      <y>793.686992</y>
+      <steeringAngle>0.024885</steeringAngle>
+      <velocity>7.840047</velocity>
+      <orientation>-2.998566</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>410.515086</x>
-      <y>793.540436</y>
-      <steeringAngle>0.029935</steeringAngle>
-      <velocity>8.037066</velocity>
-      <orientation>-2.989447</orientation>
+      <x>410.591882</x>
+      <y>793.558950</y>
+      <steeringAngle>0.028427</steeringAngle>
+      <velocity>8.046160</velocity>
+      <orientation>-2.990302</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>409.713190</x>
-      <y>793.399474</y>
-      <steeringAngle>0.031923</steeringAngle>
-      <velocity>8.240413</velocity>
-      <orientation>-2.979696</orientation>
+      <x>409.788464</x>
+      <y>793.422059</y>
+      <steeringAngle>0.022955</steeringAngle>
+      <velocity>8.248251</velocity>
+      <orientation>-2.982579</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>408.892603</x>
-      <y>793.249643</y>
-      <steeringAngle>0.023948</steeringAngle>
-      <velocity>8.436873</velocity>
-      <orientation>-2.971303</orientation>
+      <x>408.966724</x>
+      <y>793.274517</y>
+      <steeringAngle>0.028546</steeringAngle>
+      <velocity>8.443631</velocity>
+      <orientation>-2.974056</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>408.053468</x>
-      <y>793.100338</y>
-      <steeringAngle>-0.003279</steeringAngle>
-      <velocity>8.604235</velocity>
-      <orientation>-2.968985</orientation>
+      <x>408.126919</x>
+      <y>793.125368</y>
+      <steeringAngle>-0.002492</steeringAngle>
+      <velocity>8.609932</velocity>
+      <orientation>-2.970673</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>407.201809</x>
-      <y>792.942268</y>
-      <steeringAngle>0.035617</steeringAngle>
-      <velocity>8.702705</velocity>
-      <orientation>-2.963377</orientation>
+      <x>407.274259</x>
+      <y>792.969917</y>
+      <steeringAngle>0.024132</steeringAngle>
+      <velocity>8.707343</velocity>
+      <orientation>-2.965923</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>406.348414</x>
-      <y>792.767336</y>
-      <steeringAngle>0.032392</steeringAngle>
-      <velocity>8.700659</velocity>
-      <orientation>-2.952179</orientation>
+      <x>406.420507</x>
+      <y>792.794512</y>
+      <steeringAngle>0.045440</steeringAngle>
+      <velocity>8.704239</velocity>
+      <orientation>-2.953007</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>405.499788</x>
-      <y>792.595771</y>
-      <steeringAngle>-0.007608</steeringAngle>
-      <velocity>8.598146</velocity>
-      <orientation>-2.948005</orientation>
+      <x>405.573015</x>
+      <y>792.615606</y>
+      <steeringAngle>0.005440</steeringAngle>
+      <velocity>8.600668</velocity>
+      <orientation>-2.944447</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>404.666230</x>
-      <y>792.425658</y>
-      <steeringAngle>0.032392</steeringAngle>
-      <velocity>8.408511</velocity>
-      <orientation>-2.943941</orientation>
+      <x>404.741334</x>
+      <y>792.435302</y>
+      <steeringAngle>0.037806</steeringAngle>
+      <velocity>8.410505</velocity>
+      <orientation>-2.936487</orientation>
       <time>33</time>
     </ksState>
   </ksTrajectory>

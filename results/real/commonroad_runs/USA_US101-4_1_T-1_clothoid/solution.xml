@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":0.5,"t0":7.0,"vehicle_width":1.8,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.61,"zone":"own"},"frenet":{"k_jerk":0.1,"k_lat":1.0,"k_lon":1.0,"k_offset":1.0,"k_speed":1.0,"k_time":0.1,"low_speed":3.0,"margin":0.3,"max_offset":3.5,"offsets":15,"sample_step":0.1,"speeds":7,"t_max":5.0,"t_min":2.0,"times":4},"idm_lane":{"accel_max":1.5,"decel_max":3.0,"headway":1.5,"lane_margin":0.3,"lookahead":80.0,"min_gap":1.0},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"369d2ba57d3915a458a1e7252224dff0c14294ba","seed":1,"simd_level":"vbmi","threads":1} -->
+<!-- written by tentacles; provenance: {"build_type":"Release","compiler":"GNU 12.2.0","config":{"bins":{"speed_max":15.0,"speed_step":0.5,"steer_step":0.02},"controller":{"K":2.0,"lambda":2.0,"law":"ii","lookahead_min":3.0,"lookahead_time":0.8,"path_frame":"velocity","period":0.01,"preview_time":1.0},"engine":"fast","family":"clothoid","fan":{"L0":5.0,"circular_dc_factor":2.0,"collision_distance_min":2.0,"comfort_decel_max":1.5,"count":41,"dc_scale":1.0,"lateral_accel_max":3.0,"lc_scale":1.0,"low_speed_length":2.0,"speed_max":30.0,"steer_max":1.066,"t0":7.0,"vehicle_width":1.61,"vh_base_length":8.0,"vh_count":81,"vh_length_gain":33.5,"vh_radius_ratio":1.15,"vh_speed_end":10.0,"vh_speed_sets":16,"vh_speed_start":0.25,"wheelbase":2.5789128,"zone":"own"},"frenet":{"k_jerk":0.1,"k_lat":1.0,"k_lon":1.0,"k_offset":1.0,"k_speed":1.0,"k_time":0.1,"low_speed":3.0,"margin":0.3,"max_offset":3.5,"offsets":15,"sample_step":0.1,"speeds":7,"t_max":5.0,"t_min":2.0,"times":4},"idm_lane":{"accel_max":1.5,"decel_max":3.0,"headway":1.5,"lane_margin":0.3,"lookahead":80.0,"min_gap":1.0},"off_bin":"nearest","plan_period":0.1,"planner":{"a0":0.1,"a1":0.2,"a2":0.5,"clearance_half_distance":20.0,"fallback_decel_max":9.0,"fallback_margin":2.0,"heading_weight":0.3,"sample_step":0.25},"prediction":{"enabled":true,"gate":"reach","horizon":3.0,"model":"lane_following","reach_margin":3.0,"step":0.5},"rasterize_full":false,"reference_offset":{"closing_speed":0.5,"horizon":6.0,"max_offset":4.0,"mode":"avoid","offset_step":0.25,"sample_step":0.5},"reference_window":{"ahead_margin":20.0,"ahead_speed":15.0,"behind":10.0},"seed":1,"sensor":{"angular_resolution":0.004363323129985824,"fov":6.283185307179586,"grid_size":800,"mode":"map","mount_x":1.04,"mount_y":0.0,"noise_std":0.0,"range":100.0,"resolution":0.25},"snapshot_every":20,"speed_policy":{"brake_jerk_max":10.0,"comfort_accel":1.5,"comfort_decel":2.0,"creep_speed":1.0,"jerk_max":3.0,"lateral_accel_max":2.0,"mode":"adaptive","preview_time":2.0,"rear_accel":3.0,"rear_range":30.0,"search_step":0.5,"stop_margin":2.0,"time_gap":1.5},"threads":1,"traffic":{"accel_max":1.0,"decel_max":2.0,"headway":1.5,"lookahead":60.0,"min_gap":1.0,"mode":"recorded","period":0.1},"vehicle":{"a_max":11.5,"accel_max":3.0,"accel_time_constant":0.0,"commonroad_type":2,"cornering_front":80000.0,"cornering_rear":80000.0,"decel_max":8.0,"kinematic_below":1.0,"kinematic_only":false,"length":4.508,"lf":1.1561957064,"lr":1.4227170936,"mass":1400.0,"model":"ks","speed_gain":1.0,"speed_max":50.8,"speed_min":-13.6,"steer_max":1.066,"steer_rate_max":0.4,"steer_time_constant":0.05,"step":0.001,"v_switch":7.319,"width":1.61,"yaw_inertia":2400.0}},"cpu":"AMD EPYC","flags":" -O3 -DNDEBUG","git_sha":"6a6e66ce8b25626ac1e55c4f14dae428ac413c2c","seed":1,"simd_level":"vbmi","threads":1} -->
 <CommonRoadSolution benchmark_id="KS2:SM1:USA_US101-4_1_T-1:2020a">
   <ksTrajectory planningProblem="458">
     <ksState>
@@ -35,780 +35,700 @@
       <time>3</time>
     </ksState>
     <ksState>
-      <x>1.616386</x>
-      <y>-1.550401</y>
-      <steeringAngle>0.004005</steeringAngle>
+      <x>1.614921</x>
+      <y>-1.551927</y>
+      <steeringAngle>-0.004686</steeringAngle>
       <velocity>6.058566</velocity>
-      <orientation>-0.764412</orientation>
+      <orientation>-0.765696</orientation>
       <time>4</time>
     </ksState>
     <ksState>
-      <x>2.063543</x>
-      <y>-1.976637</y>
-      <steeringAngle>0.004795</steeringAngle>
+      <x>2.060653</x>
+      <y>-1.979650</y>
+      <steeringAngle>0.004933</steeringAngle>
       <velocity>6.291550</velocity>
-      <orientation>-0.763349</orientation>
+      <orientation>-0.765306</orientation>
       <time>5</time>
     </ksState>
     <ksState>
-      <x>2.526148</x>
-      <y>-2.416277</y>
-      <steeringAngle>0.005270</steeringAngle>
+      <x>2.522570</x>
+      <y>-2.420014</y>
+      <steeringAngle>0.006119</steeringAngle>
       <velocity>6.455589</velocity>
-      <orientation>-0.762100</orientation>
+      <orientation>-0.763909</orientation>
       <time>6</time>
     </ksState>
     <ksState>
-      <x>2.997678</x>
-      <y>-2.863038</y>
-      <steeringAngle>0.005527</steeringAngle>
+      <x>2.992828</x>
+      <y>-2.868111</y>
+      <steeringAngle>0.002633</steeringAngle>
       <velocity>6.519063</velocity>
-      <orientation>-0.760735</orientation>
+      <orientation>-0.762954</orientation>
       <time>7</time>
     </ksState>
     <ksState>
-      <x>3.469109</x>
-      <y>-3.313780</y>
-      <steeringAngle>-0.008323</steeringAngle>
+      <x>3.463096</x>
+      <y>-3.320067</y>
+      <steeringAngle>-0.007498</steeringAngle>
       <velocity>6.520730</velocity>
-      <orientation>-0.761668</orientation>
+      <orientation>-0.763994</orientation>
       <time>8</time>
     </ksState>
     <ksState>
-      <x>3.937236</x>
-      <y>-3.766038</y>
-      <steeringAngle>-0.010224</steeringAngle>
+      <x>3.930572</x>
+      <y>-3.772996</y>
+      <steeringAngle>-0.008643</steeringAngle>
       <velocity>6.492282</velocity>
-      <orientation>-0.764099</orientation>
+      <orientation>-0.766088</orientation>
       <time>9</time>
     </ksState>
     <ksState>
-      <x>4.400349</x>
-      <y>-4.217225</y>
-      <steeringAngle>-0.013601</steeringAngle>
-      <velocity>6.433729</velocity>
-      <orientation>-0.767181</orientation>
+      <x>4.392187</x>
+      <y>-4.223774</y>
+      <steeringAngle>-0.012143</steeringAngle>
+      <velocity>6.395024</velocity>
+      <orientation>-0.768861</orientation>
       <time>10</time>
     </ksState>
     <ksState>
-      <x>4.856561</x>
-      <y>-4.664945</y>
-      <steeringAngle>-0.012982</steeringAngle>
-      <velocity>6.345081</velocity>
-      <orientation>-0.770414</orientation>
+      <x>4.842607</x>
+      <y>-4.666843</y>
+      <steeringAngle>-0.012579</steeringAngle>
+      <velocity>6.236030</velocity>
+      <orientation>-0.771884</orientation>
       <time>11</time>
     </ksState>
     <ksState>
-      <x>5.303942</x>
-      <y>-5.106853</y>
-      <steeringAngle>-0.013367</steeringAngle>
-      <velocity>6.226348</velocity>
-      <orientation>-0.773613</orientation>
+      <x>5.279299</x>
+      <y>-5.099049</y>
+      <steeringAngle>-0.012476</steeringAngle>
+      <velocity>6.047124</velocity>
+      <orientation>-0.774849</orientation>
       <time>12</time>
     </ksState>
     <ksState>
-      <x>5.740319</x>
-      <y>-5.540862</y>
-      <steeringAngle>-0.013714</steeringAngle>
-      <velocity>6.077537</velocity>
-      <orientation>-0.776839</orientation>
+      <x>5.700712</x>
+      <y>-5.518623</y>
+      <steeringAngle>-0.012636</steeringAngle>
+      <velocity>5.846024</velocity>
+      <orientation>-0.777742</orientation>
       <time>13</time>
     </ksState>
     <ksState>
-      <x>6.163737</x>
-      <y>-5.964661</y>
-      <steeringAngle>-0.013436</steeringAngle>
-      <velocity>5.898656</velocity>
-      <orientation>-0.779971</orientation>
+      <x>6.106787</x>
+      <y>-5.925103</y>
+      <steeringAngle>-0.012170</steeringAngle>
+      <velocity>5.645029</velocity>
+      <orientation>-0.780479</orientation>
       <time>14</time>
     </ksState>
     <ksState>
-      <x>6.572714</x>
-      <y>-6.375785</y>
-      <steeringAngle>-0.011445</steeringAngle>
-      <velocity>5.698478</velocity>
-      <orientation>-0.782684</orientation>
+      <x>6.497971</x>
+      <y>-6.318050</y>
+      <steeringAngle>-0.010235</steeringAngle>
+      <velocity>5.444129</velocity>
+      <orientation>-0.782806</orientation>
       <time>15</time>
     </ksState>
     <ksState>
-      <x>6.966515</x>
-      <y>-6.773668</y>
-      <steeringAngle>-0.012229</steeringAngle>
-      <velocity>5.497571</velocity>
-      <orientation>-0.785276</orientation>
+      <x>6.874264</x>
+      <y>-6.697475</y>
+      <steeringAngle>-0.010377</steeringAngle>
+      <velocity>5.243315</velocity>
+      <orientation>-0.784937</orientation>
       <time>16</time>
     </ksState>
     <ksState>
-      <x>7.345197</x>
-      <y>-7.158250</y>
-      <steeringAngle>-0.011852</steeringAngle>
-      <velocity>5.296751</velocity>
-      <orientation>-0.787778</orientation>
+      <x>7.235599</x>
+      <y>-7.063457</y>
+      <steeringAngle>-0.010644</steeringAngle>
+      <velocity>5.042578</velocity>
+      <orientation>-0.787035</orientation>
       <time>17</time>
     </ksState>
     <ksState>
-      <x>7.708676</x>
-      <y>-7.529623</y>
-      <steeringAngle>-0.013341</steeringAngle>
-      <velocity>5.096008</velocity>
-      <orientation>-0.790368</orientation>
+      <x>7.581898</x>
+      <y>-7.416079</y>
+      <steeringAngle>-0.011892</steeringAngle>
+      <velocity>4.841911</velocity>
+      <orientation>-0.789234</orientation>
       <time>18</time>
     </ksState>
     <ksState>
-      <x>8.057368</x>
-      <y>-7.887380</y>
-      <steeringAngle>-0.011458</steeringAngle>
-      <velocity>4.895337</velocity>
-      <orientation>-0.792707</orientation>
+      <x>7.913651</x>
+      <y>-7.754862</y>
+      <steeringAngle>-0.009505</steeringAngle>
+      <velocity>4.641308</velocity>
+      <orientation>-0.791123</orientation>
       <time>19</time>
     </ksState>
     <ksState>
-      <x>8.391841</x>
-      <y>-8.230971</y>
-      <steeringAngle>-0.008511</steeringAngle>
-      <velocity>4.694729</velocity>
-      <orientation>-0.794465</orientation>
+      <x>8.232622</x>
+      <y>-8.080793</y>
+      <steeringAngle>-0.006951</steeringAngle>
+      <velocity>4.496054</velocity>
+      <orientation>-0.792513</orientation>
       <time>20</time>
     </ksState>
     <ksState>
-      <x>8.713563</x>
-      <y>-8.558970</y>
-      <steeringAngle>0.003178</steeringAngle>
-      <velocity>4.494179</velocity>
-      <orientation>-0.794585</orientation>
+      <x>8.544243</x>
+      <y>-8.397098</y>
+      <steeringAngle>0.002950</steeringAngle>
+      <velocity>4.379467</velocity>
+      <orientation>-0.792570</orientation>
       <time>21</time>
     </ksState>
     <ksState>
-      <x>9.022104</x>
-      <y>-8.871808</y>
-      <steeringAngle>0.003695</steeringAngle>
-      <velocity>4.293682</velocity>
-      <orientation>-0.793976</orientation>
+      <x>8.847362</x>
+      <y>-8.703297</y>
+      <steeringAngle>0.003498</steeringAngle>
+      <velocity>4.232732</velocity>
+      <orientation>-0.792012</orientation>
       <time>22</time>
     </ksState>
     <ksState>
-      <x>9.316731</x>
-      <y>-9.170212</y>
-      <steeringAngle>0.003301</steeringAngle>
-      <velocity>4.093232</velocity>
-      <orientation>-0.793410</orientation>
+      <x>9.139587</x>
+      <y>-8.997513</y>
+      <steeringAngle>0.005851</steeringAngle>
+      <velocity>4.055863</velocity>
+      <orientation>-0.791186</orientation>
       <time>23</time>
     </ksState>
     <ksState>
-      <x>9.597638</x>
-      <y>-9.453996</y>
-      <steeringAngle>0.005236</steeringAngle>
-      <velocity>3.892824</velocity>
-      <orientation>-0.792686</orientation>
+      <x>9.418734</x>
+      <y>-9.277930</y>
+      <steeringAngle>0.005333</steeringAngle>
+      <velocity>3.856613</velocity>
+      <orientation>-0.790328</orientation>
       <time>24</time>
     </ksState>
     <ksState>
-      <x>9.864694</x>
-      <y>-9.723295</y>
-      <steeringAngle>0.004711</steeringAngle>
-      <velocity>3.692456</velocity>
-      <orientation>-0.791957</orientation>
+      <x>9.683859</x>
+      <y>-9.544038</y>
+      <steeringAngle>0.004602</steeringAngle>
+      <velocity>3.656200</velocity>
+      <orientation>-0.789612</orientation>
       <time>25</time>
     </ksState>
     <ksState>
-      <x>10.118084</x>
-      <y>-9.977931</y>
-      <steeringAngle>0.007433</steeringAngle>
-      <velocity>3.492122</velocity>
-      <orientation>-0.791030</orientation>
+      <x>9.935268</x>
+      <y>-9.795526</y>
+      <steeringAngle>0.007376</steeringAngle>
+      <velocity>3.455826</velocity>
+      <orientation>-0.788705</orientation>
       <time>26</time>
     </ksState>
     <ksState>
-      <x>10.357619</x>
-      <y>-10.218093</y>
-      <steeringAngle>0.006588</steeringAngle>
-      <velocity>3.291821</velocity>
-      <orientation>-0.790111</orientation>
+      <x>10.172781</x>
+      <y>-10.032575</y>
+      <steeringAngle>0.006533</steeringAngle>
+      <velocity>3.255488</velocity>
+      <orientation>-0.787803</orientation>
       <time>27</time>
     </ksState>
     <ksState>
-      <x>10.583073</x>
-      <y>-10.444011</y>
-      <steeringAngle>0.005533</steeringAngle>
-      <velocity>3.091548</velocity>
-      <orientation>-0.789370</orientation>
+      <x>10.397548</x>
+      <y>-10.256776</y>
+      <steeringAngle>0.005594</steeringAngle>
+      <velocity>3.110474</velocity>
+      <orientation>-0.787069</orientation>
       <time>28</time>
     </ksState>
     <ksState>
-      <x>10.796209</x>
-      <y>-10.656665</y>
-      <steeringAngle>0.009701</steeringAngle>
-      <velocity>2.946593</velocity>
-      <orientation>-0.788386</orientation>
+      <x>10.616113</x>
+      <y>-10.473782</y>
+      <steeringAngle>0.010268</steeringAngle>
+      <velocity>3.065984</velocity>
+      <orientation>-0.786034</orientation>
       <time>29</time>
     </ksState>
     <ksState>
-      <x>11.002976</x>
-      <y>-10.862299</y>
-      <steeringAngle>0.009371</steeringAngle>
-      <velocity>2.902156</velocity>
-      <orientation>-0.787320</orientation>
+      <x>10.835404</x>
+      <y>-10.690666</y>
+      <steeringAngle>0.010371</steeringAngle>
+      <velocity>3.111348</velocity>
+      <orientation>-0.784831</orientation>
       <time>30</time>
     </ksState>
     <ksState>
-      <x>11.210288</x>
-      <y>-11.067981</y>
-      <steeringAngle>0.010139</steeringAngle>
-      <velocity>2.946951</velocity>
-      <orientation>-0.786226</orientation>
+      <x>11.058493</x>
+      <y>-10.910686</y>
+      <steeringAngle>0.010797</steeringAngle>
+      <velocity>3.150416</velocity>
+      <orientation>-0.783568</orientation>
       <time>31</time>
     </ksState>
     <ksState>
-      <x>11.423008</x>
-      <y>-11.278511</y>
-      <steeringAngle>0.010253</steeringAngle>
-      <velocity>3.052292</velocity>
-      <orientation>-0.785083</orientation>
+      <x>11.283679</x>
+      <y>-11.132120</y>
+      <steeringAngle>0.011027</steeringAngle>
+      <velocity>3.161699</velocity>
+      <orientation>-0.782255</orientation>
       <time>32</time>
     </ksState>
     <ksState>
-      <x>11.644579</x>
-      <y>-11.496963</y>
-      <steeringAngle>0.012151</steeringAngle>
-      <velocity>3.165672</velocity>
-      <orientation>-0.783744</orientation>
+      <x>11.510846</x>
+      <y>-11.354863</y>
+      <steeringAngle>0.011308</steeringAngle>
+      <velocity>3.215753</velocity>
+      <orientation>-0.780908</orientation>
       <time>33</time>
     </ksState>
     <ksState>
-      <x>11.873670</x>
-      <y>-11.721815</y>
-      <steeringAngle>0.013322</steeringAngle>
-      <velocity>3.249253</velocity>
-      <orientation>-0.782184</orientation>
+      <x>11.742557</x>
+      <y>-11.581061</y>
+      <steeringAngle>0.013255</steeringAngle>
+      <velocity>3.243770</velocity>
+      <orientation>-0.779361</orientation>
       <time>34</time>
     </ksState>
     <ksState>
-      <x>12.108170</x>
-      <y>-11.950973</y>
-      <steeringAngle>0.014146</steeringAngle>
-      <velocity>3.303266</velocity>
-      <orientation>-0.780465</orientation>
+      <x>11.973131</x>
+      <y>-11.805248</y>
+      <steeringAngle>0.013072</steeringAngle>
+      <velocity>3.172846</velocity>
+      <orientation>-0.777736</orientation>
       <time>35</time>
     </ksState>
     <ksState>
-      <x>12.347096</x>
-      <y>-12.184801</y>
-      <steeringAngle>0.007416</steeringAngle>
-      <velocity>3.399347</velocity>
-      <orientation>-0.779249</orientation>
+      <x>12.198582</x>
+      <y>-12.023909</y>
+      <steeringAngle>0.012310</steeringAngle>
+      <velocity>3.125033</velocity>
+      <orientation>-0.776221</orientation>
       <time>36</time>
     </ksState>
     <ksState>
-      <x>12.596463</x>
-      <y>-12.428809</y>
-      <steeringAngle>0.008213</steeringAngle>
-      <velocity>3.590929</velocity>
-      <orientation>-0.778217</orientation>
+      <x>12.424485</x>
+      <y>-12.242455</y>
+      <steeringAngle>0.012388</steeringAngle>
+      <velocity>3.177597</velocity>
+      <orientation>-0.774754</orientation>
       <time>37</time>
     </ksState>
     <ksState>
-      <x>12.860051</x>
-      <y>-12.685820</y>
-      <steeringAngle>0.009552</steeringAngle>
-      <velocity>3.764213</velocity>
-      <orientation>-0.776964</orientation>
+      <x>12.656330</x>
+      <y>-12.465944</y>
+      <steeringAngle>0.013234</steeringAngle>
+      <velocity>3.257821</velocity>
+      <orientation>-0.773185</orientation>
       <time>38</time>
     </ksState>
     <ksState>
-      <x>13.134389</x>
-      <y>-12.956637</y>
-      <steeringAngle>-0.010651</steeringAngle>
-      <velocity>3.945886</velocity>
-      <orientation>-0.777493</orientation>
+      <x>12.894551</x>
+      <y>-12.695846</y>
+      <steeringAngle>0.007221</steeringAngle>
+      <velocity>3.379966</velocity>
+      <orientation>-0.772039</orientation>
       <time>39</time>
     </ksState>
     <ksState>
-      <x>13.418863</x>
-      <y>-13.241763</y>
-      <steeringAngle>-0.017295</steeringAngle>
-      <velocity>4.104207</velocity>
-      <orientation>-0.779757</orientation>
+      <x>13.142845</x>
+      <y>-12.938495</y>
+      <steeringAngle>-0.008956</steeringAngle>
+      <velocity>3.560681</velocity>
+      <orientation>-0.772481</orientation>
       <time>40</time>
     </ksState>
     <ksState>
-      <x>13.711843</x>
-      <y>-13.538638</y>
-      <steeringAngle>-0.021451</steeringAngle>
-      <velocity>4.232302</velocity>
-      <orientation>-0.782902</orientation>
+      <x>13.401864</x>
+      <y>-13.194215</y>
+      <steeringAngle>-0.011862</steeringAngle>
+      <velocity>3.713826</velocity>
+      <orientation>-0.773965</orientation>
       <time>41</time>
     </ksState>
     <ksState>
-      <x>14.010004</x>
-      <y>-13.844377</y>
-      <steeringAngle>-0.025756</steeringAngle>
-      <velocity>4.291487</velocity>
-      <orientation>-0.786844</orientation>
+      <x>13.670113</x>
+      <y>-13.460232</y>
+      <steeringAngle>-0.012105</steeringAngle>
+      <velocity>3.836735</velocity>
+      <orientation>-0.775667</orientation>
       <time>42</time>
     </ksState>
     <ksState>
-      <x>14.310863</x>
-      <y>-14.148669</y>
-      <steeringAngle>0.014244</steeringAngle>
-      <velocity>4.250140</velocity>
-      <orientation>-0.787804</orientation>
+      <x>13.944957</x>
+      <y>-13.734911</y>
+      <steeringAngle>-0.017360</steeringAngle>
+      <velocity>3.929432</velocity>
+      <orientation>-0.777948</orientation>
       <time>43</time>
     </ksState>
     <ksState>
-      <x>14.611345</x>
-      <y>-14.440390</y>
-      <steeringAngle>0.034338</steeringAngle>
-      <velocity>4.108312</velocity>
-      <orientation>-0.783324</orientation>
+      <x>14.222952</x>
+      <y>-14.015503</y>
+      <steeringAngle>-0.020874</steeringAngle>
+      <velocity>3.953231</velocity>
+      <orientation>-0.780909</orientation>
       <time>44</time>
     </ksState>
     <ksState>
-      <x>14.898075</x>
-      <y>-14.720474</y>
-      <steeringAngle>-0.005662</steeringAngle>
-      <velocity>3.907589</velocity>
-      <orientation>-0.781069</orientation>
+      <x>14.501299</x>
+      <y>-14.291971</y>
+      <steeringAngle>0.018816</steeringAngle>
+      <velocity>3.876509</velocity>
+      <orientation>-0.781053</orientation>
       <time>45</time>
     </ksState>
     <ksState>
-      <x>15.165270</x>
-      <y>-14.991691</y>
-      <steeringAngle>-0.025902</steeringAngle>
-      <velocity>3.706563</velocity>
-      <orientation>-0.783910</orientation>
+      <x>14.770955</x>
+      <y>-14.559213</y>
+      <steeringAngle>-0.016728</steeringAngle>
+      <velocity>3.702689</velocity>
+      <orientation>-0.781125</orientation>
       <time>46</time>
     </ksState>
     <ksState>
-      <x>15.416452</x>
-      <y>-15.250482</y>
-      <steeringAngle>-0.026127</steeringAngle>
-      <velocity>3.505636</velocity>
-      <orientation>-0.787602</orientation>
+      <x>15.023608</x>
+      <y>-14.815995</y>
+      <steeringAngle>-0.021226</steeringAngle>
+      <velocity>3.501652</velocity>
+      <orientation>-0.783918</orientation>
       <time>47</time>
     </ksState>
     <ksState>
-      <x>15.655655</x>
-      <y>-15.492839</y>
-      <steeringAngle>0.013873</steeringAngle>
-      <velocity>3.304796</velocity>
-      <orientation>-0.788437</orientation>
+      <x>15.261350</x>
+      <y>-15.059250</y>
+      <steeringAngle>-0.020381</steeringAngle>
+      <velocity>3.300714</velocity>
+      <orientation>-0.786679</orientation>
       <time>48</time>
     </ksState>
     <ksState>
-      <x>15.884657</x>
-      <y>-15.717015</y>
-      <steeringAngle>0.026142</steeringAngle>
-      <velocity>3.104036</velocity>
-      <orientation>-0.785642</orientation>
+      <x>15.487177</x>
+      <y>-15.286008</y>
+      <steeringAngle>0.019619</steeringAngle>
+      <velocity>3.099865</velocity>
+      <orientation>-0.786752</orientation>
       <time>49</time>
     </ksState>
     <ksState>
-      <x>16.100169</x>
-      <y>-15.926279</y>
-      <steeringAngle>0.023023</steeringAngle>
-      <velocity>2.903349</velocity>
-      <orientation>-0.782792</orientation>
+      <x>15.699248</x>
+      <y>-15.498124</y>
+      <steeringAngle>-0.011311</steeringAngle>
+      <velocity>2.899097</velocity>
+      <orientation>-0.786575</orientation>
       <time>50</time>
     </ksState>
     <ksState>
-      <x>16.302774</x>
-      <y>-16.122797</y>
-      <steeringAngle>0.019422</steeringAngle>
-      <velocity>2.758019</velocity>
-      <orientation>-0.780516</orientation>
+      <x>15.896634</x>
+      <y>-15.699270</y>
+      <steeringAngle>-0.014649</steeringAngle>
+      <velocity>2.753695</velocity>
+      <orientation>-0.788068</orientation>
       <time>51</time>
     </ksState>
     <ksState>
-      <x>16.499195</x>
-      <y>-16.312044</y>
-      <steeringAngle>0.024247</steeringAngle>
-      <velocity>2.713243</velocity>
-      <orientation>-0.778110</orientation>
+      <x>16.087220</x>
+      <y>-15.893759</y>
+      <steeringAngle>-0.011317</steeringAngle>
+      <velocity>2.708853</velocity>
+      <orientation>-0.789367</orientation>
       <time>52</time>
     </ksState>
     <ksState>
-      <x>16.693331</x>
-      <y>-16.498864</y>
-      <steeringAngle>0.017548</steeringAngle>
-      <velocity>2.658385</velocity>
-      <orientation>-0.776058</orientation>
+      <x>16.280336</x>
+      <y>-16.086501</y>
+      <steeringAngle>0.028683</steeringAngle>
+      <velocity>2.764519</velocity>
+      <orientation>-0.788441</orientation>
       <time>53</time>
     </ksState>
     <ksState>
-      <x>16.883159</x>
-      <y>-16.680582</y>
-      <steeringAngle>0.022344</steeringAngle>
-      <velocity>2.613575</velocity>
-      <orientation>-0.773940</orientation>
+      <x>16.480452</x>
+      <y>-16.285519</y>
+      <steeringAngle>-0.007678</steeringAngle>
+      <velocity>2.876888</velocity>
+      <orientation>-0.787458</orientation>
       <time>54</time>
     </ksState>
     <ksState>
-      <x>17.073965</x>
-      <y>-16.862070</y>
-      <steeringAngle>0.023070</steeringAngle>
-      <velocity>2.669269</velocity>
-      <orientation>-0.771641</orientation>
+      <x>16.684885</x>
+      <y>-16.494251</y>
+      <steeringAngle>-0.017652</steeringAngle>
+      <velocity>2.961290</velocity>
+      <orientation>-0.789029</orientation>
       <time>55</time>
     </ksState>
     <ksState>
-      <x>17.272416</x>
-      <y>-17.049648</y>
-      <steeringAngle>0.024897</steeringAngle>
-      <velocity>2.790460</velocity>
-      <orientation>-0.769116</orientation>
+      <x>16.893051</x>
+      <y>-16.709032</y>
+      <steeringAngle>-0.021595</steeringAngle>
+      <velocity>3.015472</velocity>
+      <orientation>-0.791320</orientation>
       <time>56</time>
     </ksState>
     <ksState>
-      <x>17.479638</x>
-      <y>-17.244023</y>
-      <steeringAngle>0.026870</steeringAngle>
-      <velocity>2.886381</velocity>
-      <orientation>-0.766263</orientation>
+      <x>17.102193</x>
+      <y>-16.928325</y>
+      <steeringAngle>-0.034059</steeringAngle>
+      <velocity>3.039455</velocity>
+      <orientation>-0.794762</orientation>
       <time>57</time>
     </ksState>
     <ksState>
-      <x>17.693568</x>
-      <y>-17.443100</y>
-      <steeringAngle>0.028388</steeringAngle>
-      <velocity>2.952639</velocity>
-      <orientation>-0.763129</orientation>
+      <x>17.313101</x>
+      <y>-17.147117</y>
+      <steeringAngle>0.005941</steeringAngle>
+      <velocity>3.033258</velocity>
+      <orientation>-0.796420</orientation>
       <time>58</time>
     </ksState>
     <ksState>
-      <x>17.912070</x>
-      <y>-17.644835</y>
-      <steeringAngle>0.029372</steeringAngle>
-      <velocity>2.989600</velocity>
-      <orientation>-0.759794</orientation>
+      <x>17.497524</x>
+      <y>-17.335076</y>
+      <steeringAngle>0.000577</steeringAngle>
+      <velocity>2.233258</velocity>
+      <orientation>-0.796169</orientation>
       <time>59</time>
     </ksState>
     <ksState>
-      <x>18.133025</x>
-      <y>-17.847280</y>
-      <steeringAngle>0.029916</steeringAngle>
-      <velocity>2.999147</velocity>
-      <orientation>-0.756347</orientation>
+      <x>17.625771</x>
+      <y>-17.466076</y>
+      <steeringAngle>0.000058</steeringAngle>
+      <velocity>1.433258</velocity>
+      <orientation>-0.796151</orientation>
       <time>60</time>
     </ksState>
     <ksState>
-      <x>18.323664</x>
-      <y>-18.023964</y>
-      <steeringAngle>0.004309</steeringAngle>
-      <velocity>2.199147</velocity>
-      <orientation>-0.754891</orientation>
+      <x>17.699769</x>
+      <y>-17.541175</y>
+      <steeringAngle>0.005452</steeringAngle>
+      <velocity>0.691984</velocity>
+      <orientation>-0.795909</orientation>
       <time>61</time>
     </ksState>
     <ksState>
-      <x>18.454839</x>
-      <y>-18.147099</y>
-      <steeringAngle>0.000434</steeringAngle>
-      <velocity>1.399147</velocity>
-      <orientation>-0.754763</orientation>
+      <x>17.725222</x>
+      <y>-17.567072</y>
+      <steeringAngle>0.001089</steeringAngle>
+      <velocity>0.050878</velocity>
+      <orientation>-0.795862</orientation>
       <time>62</time>
     </ksState>
     <ksState>
-      <x>18.527628</x>
-      <y>-18.215544</y>
-      <steeringAngle>0.000045</steeringAngle>
-      <velocity>0.599147</velocity>
-      <orientation>-0.754755</orientation>
+      <x>17.725377</x>
+      <y>-17.567230</y>
+      <steeringAngle>0.000147</steeringAngle>
+      <velocity>0.000000</velocity>
+      <orientation>-0.795862</orientation>
       <time>63</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000054</steeringAngle>
+      <x>17.725377</x>
+      <y>-17.567230</y>
+      <steeringAngle>0.000019</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795862</orientation>
       <time>64</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000007</steeringAngle>
+      <x>17.725377</x>
+      <y>-17.567230</y>
+      <steeringAngle>0.000003</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795862</orientation>
       <time>65</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000001</steeringAngle>
+      <x>17.725377</x>
+      <y>-17.567230</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795862</orientation>
       <time>66</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.725377</x>
+      <y>-17.567230</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795862</orientation>
       <time>67</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.725377</x>
+      <y>-17.567230</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795862</orientation>
       <time>68</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.726731</x>
+      <y>-17.568613</y>
+      <steeringAngle>0.000034</steeringAngle>
+      <velocity>0.055292</velocity>
+      <orientation>-0.795862</orientation>
       <time>69</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.735472</x>
+      <y>-17.577537</y>
+      <steeringAngle>0.000201</steeringAngle>
+      <velocity>0.211079</velocity>
+      <orientation>-0.795861</orientation>
       <time>70</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.758630</x>
+      <y>-17.601175</y>
+      <steeringAngle>0.000524</steeringAngle>
+      <velocity>0.467171</velocity>
+      <orientation>-0.795857</orientation>
       <time>71</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.801734</x>
+      <y>-17.645143</y>
+      <steeringAngle>0.001640</steeringAngle>
+      <velocity>0.760599</velocity>
+      <orientation>-0.795834</orientation>
       <time>72</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.864507</x>
+      <y>-17.709026</y>
+      <steeringAngle>0.004590</steeringAngle>
+      <velocity>1.025639</velocity>
+      <orientation>-0.795731</orientation>
       <time>73</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.908344</x>
+      <y>-17.753665</y>
+      <steeringAngle>0.000484</steeringAngle>
+      <velocity>0.225639</velocity>
+      <orientation>-0.795677</orientation>
       <time>74</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000091</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>75</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000012</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>76</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000002</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>77</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>78</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>79</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>80</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>81</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
+      <x>17.910624</x>
+      <y>-17.755991</y>
+      <steeringAngle>0.000000</steeringAngle>
       <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <orientation>-0.795676</orientation>
       <time>82</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.911978</x>
+      <y>-17.757374</y>
+      <steeringAngle>0.000034</steeringAngle>
+      <velocity>0.055292</velocity>
+      <orientation>-0.795676</orientation>
       <time>83</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.920720</x>
+      <y>-17.766296</y>
+      <steeringAngle>0.000201</steeringAngle>
+      <velocity>0.211079</velocity>
+      <orientation>-0.795676</orientation>
       <time>84</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.943883</x>
+      <y>-17.789930</y>
+      <steeringAngle>0.000524</steeringAngle>
+      <velocity>0.467171</velocity>
+      <orientation>-0.795671</orientation>
       <time>85</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>17.986995</x>
+      <y>-17.833891</y>
+      <steeringAngle>0.001640</steeringAngle>
+      <velocity>0.760599</velocity>
+      <orientation>-0.795648</orientation>
       <time>86</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>18.049780</x>
+      <y>-17.897762</y>
+      <steeringAngle>0.004590</steeringAngle>
+      <velocity>1.025639</velocity>
+      <orientation>-0.795546</orientation>
       <time>87</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>18.130276</x>
+      <y>-17.979279</y>
+      <steeringAngle>0.009303</steeringAngle>
+      <velocity>1.260601</velocity>
+      <orientation>-0.795247</orientation>
       <time>88</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>18.226557</x>
+      <y>-18.076115</y>
+      <steeringAngle>0.015503</steeringAngle>
+      <velocity>1.465415</velocity>
+      <orientation>-0.794606</orientation>
       <time>89</time>
     </ksState>
     <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
+      <x>18.301504</x>
+      <y>-18.151839</y>
+      <steeringAngle>0.001673</steeringAngle>
+      <velocity>0.665415</velocity>
+      <orientation>-0.794317</orientation>
       <time>90</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>91</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>92</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>93</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>94</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>95</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>96</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>97</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>98</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>99</time>
-    </ksState>
-    <ksState>
-      <x>18.543971</x>
-      <y>-18.230916</y>
-      <steeringAngle>-0.000000</steeringAngle>
-      <velocity>0.000000</velocity>
-      <orientation>-0.754756</orientation>
-      <time>100</time>
     </ksState>
   </ksTrajectory>
 </CommonRoadSolution>
