@@ -155,7 +155,7 @@ void Agent::plan(const Observation& obs, double s) {
   else {
     SpeedBounds b = bounds(obs, s, v, INFINITY);
     const Decision& d = record_.decision;
-    const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
+    const auto& free = d.chosen_free();
     // The fan stays navigable while Lc fits the chosen tentacle's free length: a command above it
     // blocks the fan and the search below brakes it back, a limit cycle behind a lead car.
     if (free) b.navigable = navigable_speed(p_.fan, *free);
@@ -255,7 +255,7 @@ double Agent::search(const Observation& obs, double v, double steer, CellBox reg
 // stops where the paper's would.
 double Agent::planned_brake(const Decision& d, double v) const {
   const double paper = fallback_brake(d, p_.vehicle);
-  const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
+  const auto& free = d.chosen_free();
   if (!free) return paper;
   const double onset = p_.vehicle.accel_time_constant +
                        (std::max(0.0, profile_.accel) + 0.5 * paper) / p_.speed.brake_jerk_max;

@@ -134,7 +134,7 @@ SpeedCommand adaptive_speed(const SpeedPolicyParams& p, const SpeedBounds& b, co
     const double v_curve = std::sqrt(std::max(p.lateral_accel_max, tentacle_accel) / kappa);
     if (v_curve < c.speed) c = {v_curve, SpeedReason::curve};
   }
-  const auto& free = d.records[static_cast<std::size_t>(d.selected)].obstacle_distance;
+  const auto& free = d.chosen_free();
   if (free) {
     const double v_stop =
         braking_speed(*free - p.stop_margin, 0.0, p.comfort_decel, obstacle_onset);

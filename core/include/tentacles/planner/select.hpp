@@ -58,6 +58,10 @@ struct Decision {
   double deceleration{0.0};  // [m/s²] commanded when fallback, else 0
   bool deceleration_capped{false};
   std::vector<TentacleRecord> records;
+  // The chosen tentacle's arc length to its first obstacle; none: free over its length.
+  const std::optional<double>& chosen_free() const {
+    return records[static_cast<std::size_t>(selected)].obstacle_distance;
+  }
 };
 
 // The pose at which each tentacle meets the trajectory criterion: arc length min(Lc, length).
