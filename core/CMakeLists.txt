@@ -35,6 +35,7 @@ add_library(tentacles_core
   src/agent/reference_offset.cpp
   src/agent/observation.cpp
   src/agent/prediction.cpp
+  src/agent/recovery.cpp
   src/agent/agent.cpp
   src/agent/idm.cpp
   src/sim/traffic.cpp

@@ -549,7 +549,8 @@ void bind_agent(py::module_& m) {
            "One control step: {t, ego: {x, y, psi, v, steer, yaw_rate, vy, accel, lateral_accel}, "
            "grid: Grid, objects: "
            "[{shape, center, radius | length, width, heading | points, velocity, moving}]} -> "
-           "{steer, steer_reason, speed, speed_target, speed_reason, brake, planned, selected, "
+           "{steer, steer_reason, speed, speed_target, speed_reason, brake, reverse, planned, "
+           "selected, "
            "fallback, searched}; it plans every plan period (the params' simulation.plan_period "
            "over controller.period steps), the first step included");
 }

@@ -110,11 +110,12 @@ py::dict ego_dict(const VehicleState& s) {
 py::dict command_dict(const Command& c, const AgentRecord& r) {
   py::dict out;
   out["steer"] = c.steer;
-  out["steer_reason"] = c.steer_reason == SteerReason::fallback ? "fallback" : "tentacle";
+  out["steer_reason"] = to_string(c.steer_reason);
   out["speed"] = c.v_cmd;
   out["speed_target"] = c.speed;
   out["speed_reason"] = to_string(c.speed_reason);
   out["brake"] = c.brake;
+  out["reverse"] = c.reverse;
   out["planned"] = r.planned;
   out["selected"] = r.decision.selected;
   out["fallback"] = r.decision.fallback;
@@ -133,6 +134,12 @@ Command command_from(const py::handle& out, const std::string& where) {
   c.speed = number(d, "speed_target", where, c.v_cmd);
   c.brake = number(d, "brake", where, 0.0);
   if (c.brake < 0.0) fail_value(where + " brake", c.brake, "must be >= 0");
+  if (d.contains("reverse")) {
+    if (!py::isinstance<py::bool_>(d["reverse"]))
+      throw InputError(where + " reverse: " + std::string(py::repr(d["reverse"])) +
+                       ", not true or false");
+    c.reverse = d["reverse"].cast<bool>();
+  }
   return c;
 }
 

@@ -147,7 +147,7 @@ nlohmann::json labelled_returns(const PointCloud& cloud, const CloudParams& cp) 
 // The agent's command: steering and speed, and what bound each.
 nlohmann::json command_json(const Command& c, const AgentRecord& r) {
   return {{"steer", c.steer},
-          {"steer_reason", c.steer_reason == SteerReason::fallback ? "fallback" : "tentacle"},
+          {"steer_reason", to_string(c.steer_reason)},
           {"speed", c.v_cmd},
           {"speed_reason", to_string(c.speed_reason)},
           {"speed_target", r.speed.speed},

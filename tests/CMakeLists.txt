@@ -21,6 +21,7 @@ add_executable(tentacles_tests
   test_speed_policy.cpp
   test_reference_offset.cpp
   test_agent.cpp
+  test_recovery.cpp
   test_simd.cpp
   test_goal.cpp
   test_fallback_brake.cpp

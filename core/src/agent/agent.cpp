@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <tuple>
 
 #include "tentacles/agent/fallback_brake.hpp"
@@ -33,6 +34,7 @@ void validate(const AgentParams& p) {
   validate(p.prediction);
   validate(p.speed);
   validate(p.offset);
+  validate(p.recovery);
   check_fields(window_fields(), p.window);
   if (!(p.plan_period > 0.0)) fail_value("plan_period", p.plan_period, "must be > 0");
   if (p.controller.period < p.vehicle.step)
@@ -97,7 +99,7 @@ Command Agent::step(const Observation& obs) {
   record_.latencies_us.clear();
   record_.candidates = 0;
   record_.planned = plans_next();
-  if (record_.planned) plan(obs, near.s);
+  if (record_.planned) plan(obs, near);
   timer_->lap(stages_->measure);
   const TrackedPath::Projection proj = record_.path.project({st.x, st.y});
   Command cmd;
@@ -107,8 +109,9 @@ Command Agent::step(const Observation& obs) {
   const Decision& d = record_.decision;
   cmd.brake = fallback_brake(d, p_.vehicle);
   if (d.fallback && adaptive_) {
-    // The brake leads, its onset jerk-limited; the profile goes on from where it leaves the car.
-    profile_.speed = st.vx;
+    // The brake leads, its onset jerk-limited; the profile goes on from where it leaves the car
+    // (standing, after a reverse).
+    profile_.speed = std::max(0.0, st.vx);
     const double ramp = emergency_ ? INFINITY : p_.speed.brake_jerk_max * dt_;
     profile_.accel = std::max(profile_.accel - ramp, -brake_);
     cmd.brake = std::max(0.0, -profile_.accel);
@@ -119,12 +122,14 @@ Command Agent::step(const Observation& obs) {
   cmd.speed = adaptive_ ? profile_.vehicle_target(p_.vehicle.speed_gain) : cmd.v_cmd;
   cmd.speed_reason = d.fallback ? SpeedReason::fallback : record_.speed.reason;
   cmd.steer_reason = d.fallback ? SteerReason::fallback : SteerReason::tentacle;
+  if (phase_ != RecoveryPhase::none) reverse(st, cmd);
   ++steps_;
   return cmd;
 }
 
-// Plans at the car's place s [m] along the reference.
-void Agent::plan(const Observation& obs, double s) {
+// Plans at the car's place `near` on the reference.
+void Agent::plan(const Observation& obs, const Polyline::Projection& near) {
+  const double s = near.s;
   const VehicleState& st = obs.ego;
   const Pose2 pose{st.x, st.y, st.psi};
   const double v = std::clamp(st.vx, 0.0, p_.fan.speed_max);
@@ -169,7 +174,42 @@ void Agent::plan(const Observation& obs, double s) {
     emergency_ = record_.decision.deceleration_capped ||
                  brake_ > fallback_brake(record_.decision, p_.vehicle) + 1e-9;
   }
+  if (adaptive_) phase_ = recover(obs, near.heading, region);
   timer_->lap(stages_->policy);
+}
+
+// The recovery's phase after this plan: the grid behind the car is sensed only while standing
+// blocked or reversing.
+RecoveryPhase Agent::recover(const Observation& obs, double heading, CellBox region) {
+  const RecoveryParams& rp = p_.recovery;
+  const double error = std::remainder(heading - obs.ego.psi, 2.0 * std::numbers::pi);
+  bool sensed = false;
+  auto clear = [&](double steer, double distance) {
+    if (!sensed) {
+      region.include(reverse_region(obs.grid->spec(), p_.vehicle, rp.distance, rp.clearance));
+      sense(obs, region, std::max(0.0, obs.ego.vx));
+      sensed = true;
+    }
+    return reverse_clear(bits_, p_.vehicle, steer, distance, rp.clearance);
+  };
+  const Vec2 here(obs.ego.x, obs.ego.y);
+  const bool at_goal = std::any_of(mission_.goal_areas.begin(), mission_.goal_areas.end(),
+                                   [&](const auto& a) { return point_in_polygon(a, here); });
+  return recovery_.update(rp, obs, record_.decision.fallback && !at_goal, error,
+                          p_.vehicle.steer_max, p_.plan_period, clear);
+}
+
+// The recovery's command: the wheels to the manoeuvre's angle, standing, then back at its speed.
+// The speed command starts again from the car's speed once it ends.
+void Agent::reverse(const VehicleState& st, Command& cmd) {
+  cmd.steer = recovery_.steer();
+  cmd.reverse = phase_ == RecoveryPhase::reverse;
+  cmd.speed = cmd.reverse ? -p_.recovery.speed : 0.0;
+  cmd.v_cmd = cmd.speed;
+  cmd.brake = 0.0;
+  cmd.speed_reason = SpeedReason::recovery;
+  cmd.steer_reason = SteerReason::recovery;
+  profile_ = {std::max(0.0, st.vx), 0.0};
 }
 
 // The target (lowered to the speed searched), the limit at s, and the speed of a faster car

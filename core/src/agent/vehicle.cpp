@@ -111,18 +111,29 @@ KsState ks_rk4(const KsState& x, double u1, double u2, double h, const VehiclePa
 // the brake's), within the car's limits, reached through the first-order lag from `applied`.
 double actuated_accel(const VehicleParams& p, double applied, double v, double speed_target,
                       double decel) {
-  double a = decel > 0.0 ? -decel : p.speed_gain * (speed_target - v);
+  // A brake acts against the motion, reversing too.
+  double a = decel > 0.0 ? (v < 0.0 ? decel : -decel) : p.speed_gain * (speed_target - v);
   a = std::clamp(a, -p.decel_max, p.accel_max);
   if (p.accel_time_constant > 0.0)
     a = applied + (a - applied) * (1.0 - std::exp(-p.step / p.accel_time_constant));
   return a;
 }
 
+// The acceleration a over a step h, but that the speed v does not cross zero: driving forward
+// the car stops, and does not reverse (a speed target below zero only brakes harder); in reverse
+// (the recovery, recovery.hpp) it does not drive forward, and out of it, it comes to a stop.
+double stop_at_zero(double a, double v, double h, bool reverse) {
+  const double next = v + a * h;
+  if (reverse) return next > 0.0 ? -v / h : a;
+  if (v < 0.0) return next > 0.0 ? -v / h : std::max(a, 0.0);
+  return next < 0.0 ? -v / h : a;
+}
+
 // One step of CommonRoad's KS model, the inputs held over it and saturated to the model's bounds:
 // the steering actuator's rate, and the speed tracking's acceleration within what the friction
 // circle leaves beside the lateral acceleration (and a steering angle that keeps that inside it).
 VehicleState step_ks(const VehicleState& s, const VehicleParams& p, double steer_cmd,
-                     double speed_target, double decel) {
+                     double speed_target, double decel, bool reverse) {
   const double h = p.step, l = p.wheelbase(), v = s.vx;
   double cmd = std::clamp(steer_cmd, -p.steer_max, p.steer_max);
   if (v > 0.1) {
@@ -134,7 +145,7 @@ VehicleState step_ks(const VehicleState& s, const VehicleParams& p, double steer
   const double lat = v * v * std::tan(s.steer) / l;
   const double room = std::sqrt(std::max(0.0, p.a_max * p.a_max - lat * lat));
   a = ks_acceleration(p, v, std::clamp(a, -room, room));
-  if (v + a * h < 0.0) a = -v / h;  // stop, do not reverse
+  a = stop_at_zero(a, v, h, reverse);
   const double c = std::cos(s.psi), sn = std::sin(s.psi);
   const KsState x = ks_rk4({s.x - p.lr * c, s.y - p.lr * sn, s.steer, v, s.psi}, u1, a, h, p);
   VehicleState o = s;
@@ -160,8 +171,8 @@ KsState ks_integrate(const KsState& x, double u1, double u2, double duration, in
 }
 
 VehicleState step_vehicle(const VehicleState& s0, const VehicleParams& p, double steer_cmd,
-                          double speed_target, double decel) {
-  if (p.model == VehicleModel::ks) return step_ks(s0, p, steer_cmd, speed_target, decel);
+                          double speed_target, double decel, bool reverse) {
+  if (p.model == VehicleModel::ks) return step_ks(s0, p, steer_cmd, speed_target, decel, reverse);
   const double h = p.step;
   VehicleState s = s0;
   // Steering actuator: first-order lag toward the clamped command, rate-limited.
@@ -171,7 +182,7 @@ VehicleState step_vehicle(const VehicleState& s0, const VehicleParams& p, double
   s.steer = std::clamp(s.steer + rate * h, -p.steer_max, p.steer_max);
   // Speed: proportional tracking within the limits; a braking command overrides it.
   double a = actuated_accel(p, s.accel, s.vx, speed_target, decel);
-  if (s.vx + a * h < 0.0) a = -s.vx / h;  // stop, do not reverse
+  a = stop_at_zero(a, s.vx, h, reverse);
   s.accel = a;
 
   if (p.kinematic_only || s.vx < p.kinematic_below) {

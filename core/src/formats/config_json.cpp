@@ -7,9 +7,20 @@ namespace tentacles {
 using nlohmann::json;
 
 const std::set<std::string>& config_sections() {
-  static const std::set<std::string> s{
-      "fan",          "planner",          "vehicle",          "controller", "sensor",  "prediction",
-      "speed_policy", "reference_offset", "reference_window", "simulation", "traffic", "idm_lane", "frenet"};
+  static const std::set<std::string> s{"fan",
+                                       "planner",
+                                       "vehicle",
+                                       "controller",
+                                       "sensor",
+                                       "prediction",
+                                       "speed_policy",
+                                       "reference_offset",
+                                       "reference_window",
+                                       "recovery",
+                                       "simulation",
+                                       "traffic",
+                                       "idm_lane",
+                                       "frenet"};
   return s;
 }
 
@@ -27,6 +38,7 @@ void apply_sections(const json& j, const std::string& ptr, const std::string& so
   section(prediction_fields(), c.prediction);
   section(speed_fields(), c.speed);
   section(offset_fields(), c.offset);
+  section(recovery_fields(), c.recovery);
   section(window_fields(), c.window);
   section(simulation_fields(), c);
   section(traffic_fields(), c.traffic);
@@ -53,6 +65,7 @@ json sim_config_json(const SimConfig& c) {
   j["prediction"] = to_json(prediction_fields(), c.prediction);
   j["speed_policy"] = to_json(speed_fields(), c.speed);
   j["reference_offset"] = to_json(offset_fields(), c.offset);
+  j["recovery"] = to_json(recovery_fields(), c.recovery);
   j["reference_window"] = to_json(window_fields(), c.window);
   j["seed"] = c.seed;
   return j;

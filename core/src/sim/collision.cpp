@@ -6,12 +6,7 @@
 namespace tentacles {
 
 std::vector<Vec2> footprint(const VehicleParams& v, const Pose2& pose) {
-  // CommonRoad's rectangle is centred on the KS model's reference point; the project's car has
-  // its overhangs split evenly beyond the axles.
-  const double overhang = 0.5 * (v.length - v.wheelbase());
-  const bool centred = v.model == VehicleModel::ks;
-  const double front = centred ? 0.5 * v.length : v.lf + overhang;
-  const double rear = centred ? 0.5 * v.length : v.lr + overhang, hw = 0.5 * v.width;
+  const double front = v.body_front(), rear = v.body_rear(), hw = 0.5 * v.width;
   return {pose.to_world({front, hw}), pose.to_world({-rear, hw}), pose.to_world({-rear, -hw}),
           pose.to_world({front, -hw})};
 }

@@ -144,6 +144,9 @@ Mission mission_of(const Scenario& sc) {
     m.goal_t_start = g.t_start;
     m.goal_t_end = g.t_end;
   }
+  if (sc.goal)
+    for (const GoalState& g : sc.goal->any_of)
+      m.goal_areas.insert(m.goal_areas.end(), g.areas.begin(), g.areas.end());
   m.lanelets = sc.lanelets;
   return m;
 }
@@ -301,7 +304,7 @@ RunResult simulate(const Scenario& sc, const SimConfig& cfg, std::shared_ptr<Fan
                                   std::sin(st.psi) * st.vx + std::cos(st.psi) * st.vy)});
     const double x0 = st.x, y0 = st.y;
     for (int k = 0; k < clock.steps_per_control; ++k)
-      st = step_vehicle(st, cfg.vehicle, cmd.steer, cmd.speed, cmd.brake);
+      st = step_vehicle(st, cfg.vehicle, cmd.steer, cmd.speed, cmd.brake, cmd.reverse);
     m.distance += std::hypot(st.x - x0, st.y - y0);
     m.time = t + clock.dt;
     timer.lap(m.stages.step);

@@ -13,6 +13,7 @@
 #include "tentacles/agent/mission.hpp"
 #include "tentacles/agent/observation.hpp"
 #include "tentacles/agent/prediction.hpp"
+#include "tentacles/agent/recovery.hpp"
 #include "tentacles/agent/reference_offset.hpp"
 #include "tentacles/agent/reference_tracker.hpp"
 #include "tentacles/agent/speed_policy.hpp"
@@ -45,6 +46,7 @@ struct AgentParams {
   PredictionParams prediction;
   SpeedPolicyParams speed;
   OffsetParams offset;
+  RecoveryParams recovery;  // the adaptive mode's way out of a stop (recovery.hpp)
   ReferenceWindow window;
   double plan_period{0.1};  // [s] the paper's LIDAR period
   // Ask for the whole ego grid each cycle instead of only the planner's reach (Planner::reach);
@@ -78,7 +80,9 @@ class Agent : public Driver {
   void time_stages(StageTimer* timer, StageSeconds* stages) override;
 
  private:
-  void plan(const Observation& obs, double s);
+  void plan(const Observation& obs, const Polyline::Projection& near);
+  RecoveryPhase recover(const Observation& obs, double heading, CellBox region);
+  void reverse(const VehicleState& st, Command& cmd);
   const BitGrid& sense(const Observation& obs, const CellBox& region, double v);
   SpeedBounds bounds(const Observation& obs, double s, double v, double searched) const;
   double search(const Observation& obs, double v, double steer, CellBox region,
@@ -101,6 +105,8 @@ class Agent : public Driver {
   SpeedProfile profile_;
   double brake_{0.0};      // [m/s²] the adaptive policy's fallback brake, set where it is planned
   bool emergency_{false};  // it is applied at once, not jerk-limited
+  Recovery recovery_;
+  RecoveryPhase phase_{RecoveryPhase::none};
   AgentRecord record_;
   struct Samples;  // the chosen tentacles sampled for tracking
   std::shared_ptr<Samples> samples_;

@@ -15,13 +15,18 @@
 namespace tentacles {
 
 // Why the steering command is what it is.
-enum class SteerReason { tentacle, fallback };
+enum class SteerReason { tentacle, fallback, recovery };
+template <>
+struct EnumNames<SteerReason> {
+  static constexpr std::array<const char*, 3> names{"tentacle", "fallback", "recovery"};
+};
 
 struct Command {
-  double steer{0.0};  // [rad] the steering angle the tracking law asks for
-  double speed{0.0};  // [m/s] the speed the vehicle's speed loop tracks (the command fed forward)
-  double brake{0.0};  // [m/s²] a brake that overrides the speed loop, 0: none
-  double v_cmd{0.0};  // [m/s] the speed command itself (the adaptive profile, else the target)
+  double steer{0.0};    // [rad] the steering angle the tracking law asks for
+  double speed{0.0};    // [m/s] the speed the vehicle's speed loop tracks (the command fed forward)
+  double brake{0.0};    // [m/s²] a brake that overrides the speed loop, 0: none
+  bool reverse{false};  // in reverse gear: the speed loop tracks a speed below zero
+  double v_cmd{0.0};    // [m/s] the speed command itself (the adaptive profile, else the target)
   SpeedReason speed_reason{SpeedReason::target};
   SteerReason steer_reason{SteerReason::tentacle};
 };

@@ -26,6 +26,8 @@ struct Mission {
   // policy schedules toward; NAN: no goal area.
   double goal_s{NAN};
   double goal_t_start{0.0}, goal_t_end{INFINITY};
+  // Every goal state's areas (world frame): a car that stands in one is not reversed out of it.
+  std::vector<std::vector<Vec2>> goal_areas;
   std::vector<Lanelet> lanelets;  // the road map's lanes, for the lane-following prediction
 };
 

@@ -77,13 +77,14 @@ enum class SpeedReason {
   search,
   fallback,
   rear,
-  navigable
+  navigable,
+  recovery
 };
 template <>
 struct EnumNames<SpeedReason> {
-  static constexpr std::array<const char*, 10> names{"target", "curve",    "stop",   "follow",
-                                                     "limit",  "creep",    "search", "fallback",
-                                                     "rear",   "navigable"};
+  static constexpr std::array<const char*, 11> names{"target", "curve",     "stop",    "follow",
+                                                     "limit",  "creep",     "search",  "fallback",
+                                                     "rear",   "navigable", "recovery"};
 };
 
 struct SpeedCommand {

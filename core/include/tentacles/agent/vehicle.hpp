@@ -64,6 +64,15 @@ struct VehicleParams {
   // [m] the body's centre ahead of the CoG (the overhangs split evenly), and its front.
   double body_centre() const { return 0.5 * (lf - lr); }
   double front() const { return body_centre() + 0.5 * length; }
+  // [m] the body's ends ahead of and behind the reference point (VehicleState x, y):
+  // CommonRoad's rectangle is centred on the KS model's; the project's car has its overhangs
+  // split evenly beyond the axles.
+  double body_front() const {
+    return model == VehicleModel::ks ? 0.5 * length : lf + 0.5 * (length - wheelbase());
+  }
+  double body_rear() const {
+    return model == VehicleModel::ks ? 0.5 * length : lr + 0.5 * (length - wheelbase());
+  }
 };
 
 const FieldTable<VehicleParams>& vehicle_fields();  // field_table.hpp
@@ -96,9 +105,10 @@ KsState ks_integrate(const KsState& x, double u1, double u2, double duration, in
                      const VehicleParams& p);
 
 // Advances the state by one step of p.step seconds toward the commanded steering angle and speed
-// (a braking command `decel` > 0 overrides the speed target).
+// (a braking command `decel` > 0 overrides the speed target). The speed does not cross zero: only
+// in `reverse` does the car move backward, toward a speed target below zero.
 VehicleState step_vehicle(const VehicleState& s, const VehicleParams& p, double steer_cmd,
-                          double speed_target, double decel = 0.0);
+                          double speed_target, double decel = 0.0, bool reverse = false);
 
 // The steady-state yaw-rate gain ψ̇/δ of the linear bicycle model at speed v [1/s].
 double steady_state_yaw_gain(const VehicleParams& p, double v);
