@@ -193,10 +193,10 @@ RecoveryPhase Agent::recover(const Observation& obs, double heading, CellBox reg
     return reverse_clear(bits_, p_.vehicle, steer, distance, rp.clearance);
   };
   const Vec2 here(obs.ego.x, obs.ego.y);
-  const bool at_goal = std::any_of(mission_.goal_areas.begin(), mission_.goal_areas.end(),
-                                   [&](const auto& a) { return point_in_polygon(a, here); });
-  return recovery_.update(rp, obs, record_.decision.fallback && !at_goal, error,
-                          p_.vehicle.steer_max, p_.plan_period, clear);
+  const bool blocked = record_.decision.fallback &&
+                       std::none_of(mission_.goal_areas.begin(), mission_.goal_areas.end(),
+                                    [&](const auto& a) { return point_in_polygon(a, here); });
+  return recovery_.update(rp, obs, blocked, error, p_.vehicle.steer_max, p_.plan_period, clear);
 }
 
 // The recovery's command: the wheels to the manoeuvre's angle, standing, then back at its speed.

@@ -118,7 +118,8 @@ RecoveryPhase Recovery::update(const RecoveryParams& p, const Observation& obs, 
                                const Clear& clear) {
   const VehicleState& st = obs.ego;
   const Vec2 here(st.x, st.y);
-  if (phase_ == RecoveryPhase::none) {
+  const bool idle = phase_ == RecoveryPhase::none;  // so far: here it may begin
+  if (idle) {
     if (attempts_ > 0 && (here - start_).norm() > p.progress) attempts_ = 0;  // a new stop
     standing_ = blocked && std::abs(st.vx) < 0.05 ? standing_ + period : 0.0;
     if (!p.enabled || standing_ < p.wait || attempts_ >= p.attempts || traffic_near(p, obs))
@@ -128,17 +129,18 @@ RecoveryPhase Recovery::update(const RecoveryParams& p, const Observation& obs, 
     start_ = last_ = here;
     reversed_ = 0.0;
     ++attempts_;
+  } else {
+    reversed_ += (here - last_).norm();
+    last_ = here;
   }
-  reversed_ += (here - last_).norm();
-  last_ = here;
   const double left = p.distance - reversed_;
   // The wheels turn first, standing, so that the car drives the arc checked. It ends once the
   // distance is driven (a tentacle navigable a metre back would block again a metre on), the way
-  // back closes or traffic comes near.
+  // back closes or traffic comes near (all known clear as it begins: choose checked the arc).
   const bool reversing = phase_ == RecoveryPhase::reverse;
   const double ahead = std::min(left, kLookBack);
-  if (left <= 0.0 || traffic_near(p, obs) || !clear(steer_, ahead) ||
-      (reversing && !clear(st.steer, ahead))) {
+  if (!idle && (left <= 0.0 || traffic_near(p, obs) || !clear(steer_, ahead) ||
+                (reversing && !clear(st.steer, ahead)))) {
     phase_ = RecoveryPhase::none;
     standing_ = 0.0;
   } else if (!reversing && std::abs(st.steer - steer_) < 0.02) {

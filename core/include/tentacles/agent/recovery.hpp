@@ -3,9 +3,10 @@
 // metre finds nothing navigable for ever: facing the edge at the outside of a bend, or boxed in
 // beside an obstacle. After standing `wait` seconds with nothing navigable and no moving object
 // near, the car turns its wheels and reverses along an arc that turns its heading toward the
-// reference's, while its body swept back keeps `clearance` from every blocked cell, for at most
-// `distance`, or until a tentacle is navigable again; then it drives on as before. The same for
-// every tentacle family; the paper's constant-speed mode keeps its literal stop.
+// reference's (or half as much, or straight back, whichever is clear), while its body swept back
+// keeps `clearance` from every blocked cell, for `distance` or as far as it stays clear; then it
+// drives on as before. The same for every tentacle family; the paper's constant-speed mode keeps
+// its literal stop.
 #pragma once
 
 #include <functional>
